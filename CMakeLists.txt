@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.16)
+# C is needed too: Debian's VTK drags in MPI::MPI_C.
+project(ChainMail VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif ()
+
+include(GNUInstallDirs)
+include(CTest)
+
+option(CHAINMAIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CHAINMAIL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(CHAINMAIL_WARNING_FLAGS -Wall -Wextra)
+if (CHAINMAIL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
+
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore
+  CommonDataModel
+  CommonExecutionModel
+  CommonMath
+  IOXML
+  IOLegacy)
+
+set(BUILD_SHARED_LIBS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+vtk_module_find_modules(chainmail_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Module")
+vtk_module_scan(
+  MODULE_FILES      ${chainmail_module_files}
+  REQUEST_MODULES   ChainMail::Deformation
+  PROVIDES_MODULES  chainmail_modules
+  ENABLE_TESTS      OFF)
+vtk_module_build(
+  MODULES             ${chainmail_modules}
+  PACKAGE             ChainMail
+  INSTALL_EXPORT      ChainMail
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/ChainMail"
+  CMAKE_DESTINATION   "${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail"
+  VERSION             "${PROJECT_VERSION}"
+  ENABLE_WRAPPING     OFF)
+
+# The CMake package: find_package(ChainMail) gives ChainMail::Deformation.
+include(CMakePackageConfigHelpers)
+configure_package_config_file(CMake/ChainMailConfig.cmake.in
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail/ChainMailConfig.cmake"
+  INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail")
+write_basic_package_version_file(
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail/ChainMailConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail/ChainMailConfig.cmake"
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail/ChainMailConfigVersion.cmake"
+  DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail")
+
+add_subdirectory(Applications)
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

@@ -1,0 +1,139 @@
+/**
+ * @class   vtkChainMailLattice
+ * @brief   the numerical core of 3D ChainMail on a structured lattice
+ *
+ * Every point of a structured grid is an element linked to its lattice neighbours along
+ * i, j and k (fewer for 2D and 1D grids). The rest shape gives each lattice axis a its rest
+ * length h_a (the mean along-axis extent of its links). A link along a constrains
+ * d = neighbour(+a) - element: compression_a*h_a <= d_a <= stretch_a*h_a along a, and
+ * |d_c| <= shear_a*h_a for each other component c.
+ *
+ * Move() grabs one element and sends it to a target; the neighbours that then violate a
+ * link are clamped against their sponsor and sponsor their own neighbours (Gibson 1997,
+ * section 3.3), in the paper's order: along i first, then j, then k. That order gives each
+ * element a unique sponsor, so propagation is a sweep, plane by plane, over flat arrays,
+ * with no queue and no allocation. Pinned elements never move: a move that would move one
+ * is undone from the moved list and retried with a smaller step (bisection), so the
+ * grabbed element ends at the largest permissible step toward its target.
+ *
+ * The state is stored in the rest points' precision (float or double); GetPoints() shares
+ * it, so a pipeline output can show it without a copy. The class keeps no pipeline
+ * plumbing: vtkChainMailFilter is its pipeline face.
+ *
+ * @sa vtkChainMailFilter
+ */
+
+#ifndef vtkChainMailLattice_h
+#define vtkChainMailLattice_h
+
+#include "ChainMailDeformationModule.h" // For export macro
+#include "vtkObject.h"
+
+#include <memory> // For std::unique_ptr
+#include <string> // For std::string
+
+class vtkDataArray;
+class vtkPoints;
+
+class CHAINMAILDEFORMATION_EXPORT vtkChainMailLattice : public vtkObject
+{
+public:
+  static vtkChainMailLattice* New();
+  vtkTypeMacro(vtkChainMailLattice, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /**
+   * Build the lattice with `rest` (dims[0]*dims[1]*dims[2] points, i fastest) as the rest
+   * shape and the current state. The points are copied; float points stay float.
+   * Returns false, with GetLastError() set, when the grid cannot be a ChainMail object
+   * (too few points, non-finite coordinates, an axis whose links do not point along +x, +y
+   * or +z, or a rest shape that violates the current limits).
+   */
+  bool Initialize(const int dims[3], vtkPoints* rest);
+
+  /**
+   * Set the link limits, per lattice axis, as ratios of the rest length: compression in
+   * (0, 1], stretch >= 1, shear >= 0. Returns false, leaving the limits unchanged, when a
+   * value is out of range or when the current state would violate them.
+   */
+  bool SetLimits(const double compression[3], const double stretch[3], const double shear[3]);
+  void GetLimits(double compression[3], double stretch[3], double shear[3]) const;
+
+  /**
+   * Pin elements: non-zero entries of a one-component array with one tuple per element
+   * never move. nullptr clears all pins. Returns false for a mask of the wrong size.
+   */
+  bool SetPinned(vtkDataArray* mask);
+  bool IsPinned(vtkIdType id) const;
+  vtkIdType GetNumberOfPinned() const;
+
+  /**
+   * Move element (i, j, k) toward `target` (world coordinates). Returns the fraction of the
+   * step that was reached: 1 when the target is permissible, less when a pinned element
+   * blocked it (the largest permissible step, within 0.1% of the step), or -1 for an index
+   * out of range or a non-finite target (nothing moves then).
+   */
+  double Move(int i, int j, int k, const double target[3]);
+
+  /** Drop the lattice and its state; IsInitialized() is false until Initialize(). */
+  void ReleaseState();
+
+  /** Return every element to its rest position. */
+  void Reset();
+
+  /** Elements whose position changed in the last Move() (the grabbed one included). */
+  vtkIdType GetLastMovedCount() const { return this->LastMovedCount; }
+
+  /** Number of propagation attempts the last Move() needed (1 unless blocked). */
+  int GetLastAttemptCount() const { return this->LastAttemptCount; }
+
+  /** The current element positions; shares memory with the solver state. */
+  vtkPoints* GetPoints();
+  vtkPoints* GetRestPoints();
+
+  const int* GetDimensions() const { return this->Dimensions; }
+  vtkIdType GetNumberOfElements() const;
+  vtkIdType ElementId(int i, int j, int k) const;
+  bool IsInitialized() const;
+
+  /** Rest length h_a of lattice axis a (0 for an axis with a single layer). */
+  double GetRestLength(int axis) const { return this->RestLength[axis]; }
+
+  /**
+   * The largest link-limit violation over all links of the current state, relative to the
+   * rest length of the link's axis; 0 when every link holds. O(number of elements).
+   */
+  double GetMaxLimitViolation() const;
+
+  /**
+   * Write state - rest into `displacement` (3 components, one tuple per element) over the
+   * region that moved since the last call, or everywhere when `full` is set.
+   */
+  void UpdateDisplacement(vtkDataArray* displacement, bool full);
+
+  /** The message of the last failed call, empty when it succeeded. */
+  const std::string& GetLastError() const { return this->LastError; }
+
+  class vtkInternals; // the state in the points' precision (implementation detail)
+
+protected:
+  vtkChainMailLattice();
+  ~vtkChainMailLattice() override;
+
+  int Dimensions[3] = { 0, 0, 0 };
+  double Compression[3] = { 0.8, 0.8, 0.8 };
+  double Stretch[3] = { 1.2, 1.2, 1.2 };
+  double Shear[3] = { 0.1, 0.1, 0.1 };
+  double RestLength[3] = { 0, 0, 0 };
+  vtkIdType LastMovedCount = 0;
+  int LastAttemptCount = 0;
+  std::string LastError;
+
+private:
+  vtkChainMailLattice(const vtkChainMailLattice&) = delete;
+  void operator=(const vtkChainMailLattice&) = delete;
+
+  std::unique_ptr<vtkInternals> Internals;
+};
+
+#endif
