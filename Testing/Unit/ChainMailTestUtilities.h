@@ -1,0 +1,57 @@
+// Independent oracles for the ChainMail tests: they re-derive limits and the closed form
+// from ALGORITHM.md instead of asking the code under test.
+#ifndef ChainMailTestUtilities_h
+#define ChainMailTestUtilities_h
+
+#include "vtkSmartPointer.h"
+
+#include <array>
+#include <random>
+#include <vector>
+
+class vtkPoints;
+class vtkStructuredGrid;
+
+namespace chainmail_test
+{
+using Vec3 = std::array<double, 3>;
+
+struct Limits
+{
+  Vec3 Compression{ { 0.8, 0.8, 0.8 } };
+  Vec3 Stretch{ { 1.2, 1.2, 1.2 } };
+  Vec3 Shear{ { 0.1, 0.1, 0.1 } };
+};
+
+struct Grid
+{
+  int Dims[3] = { 1, 1, 1 };
+  Vec3 Spacing{ { 1, 1, 1 } };
+  Vec3 Origin{ { 0, 0, 0 } };
+  long Id(int i, int j, int k) const { return i + Dims[0] * (j + static_cast<long>(Dims[1]) * k); }
+  long Size() const { return static_cast<long>(Dims[0]) * Dims[1] * Dims[2]; }
+};
+
+// Regular rest points of `grid`, float or double.
+vtkSmartPointer<vtkPoints> MakePoints(const Grid& grid, bool useFloat = false);
+vtkSmartPointer<vtkStructuredGrid> MakeStructuredGrid(const Grid& grid, bool useFloat = false);
+
+std::vector<Vec3> Positions(vtkPoints* points);
+
+// Largest violation of any link of `x`, relative to the rest length of its axis.
+double MaxViolation(const Grid& grid, const Limits& limits, const std::vector<Vec3>& x);
+
+// ALGORITHM.md section 2: every element ends at clamp(old, P + R(offset)).
+std::vector<Vec3> ClosedForm(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
+  int gi, int gj, int gk, const Vec3& target);
+
+// Largest t in [0, 1] for which the grabbed element at `start` can go to
+// start + t (target - start) without moving any pinned element (closed form).
+double LargestPermissibleStep(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
+  const std::vector<char>& pinned, int gi, int gj, int gk, const Vec3& target);
+
+Grid RandomGrid(std::mt19937& rng, int maxPerAxis = 12);
+Limits RandomLimits(std::mt19937& rng);
+}
+
+#endif

@@ -1,0 +1,302 @@
+// The pipeline face: output structure, shared state, persistence, rebuilds, pins by name,
+// parameter errors, batch moves with progress and abort.
+#include "ChainMailTestUtilities.h"
+
+#include "vtkCallbackCommand.h"
+#include "vtkChainMailFilter.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace chainmail_test;
+
+namespace
+{
+// Collects error and warning events so that tests can assert on them (and keep stderr clean).
+class MessageCatcher
+{
+public:
+  explicit MessageCatcher(vtkObject* object)
+  {
+    this->Callback->SetClientData(this);
+    this->Callback->SetCallback(&MessageCatcher::Catch);
+    object->AddObserver(vtkCommand::ErrorEvent, this->Callback);
+    object->AddObserver(vtkCommand::WarningEvent, this->Callback);
+  }
+  std::string Errors;
+  std::string Warnings;
+
+private:
+  static void Catch(vtkObject*, unsigned long event, void* clientData, void* callData)
+  {
+    auto* self = static_cast<MessageCatcher*>(clientData);
+    (event == vtkCommand::ErrorEvent ? self->Errors : self->Warnings) +=
+      static_cast<const char*>(callData);
+  }
+  vtkNew<vtkCallbackCommand> Callback;
+};
+
+vtkSmartPointer<vtkStructuredGrid> Block(int n, bool useFloat = true)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = n;
+  auto sg = MakeStructuredGrid(grid, useFloat);
+  vtkNew<vtkFloatArray> scalars;
+  scalars->SetName("Density");
+  scalars->SetNumberOfTuples(grid.Size());
+  for (vtkIdType id = 0; id < grid.Size(); ++id)
+  {
+    scalars->SetValue(id, static_cast<float>(id));
+  }
+  sg->GetPointData()->SetScalars(scalars);
+  return sg;
+}
+}
+
+TEST(Filter, OutputHasDeformedPointsDataAndDisplacement)
+{
+  auto input = Block(6);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  const double target[3] = { 8.0, 5.0, 5.0 };
+  ASSERT_EQ(1.0, filter->MoveElement(5, 5, 5, target));
+  filter->Update();
+  vtkStructuredGrid* out = filter->GetOutput();
+
+  int dims[3];
+  out->GetDimensions(dims);
+  EXPECT_EQ(6, dims[0]);
+  EXPECT_EQ(6, dims[1]);
+  EXPECT_EQ(6, dims[2]);
+  ASSERT_NE(nullptr, out->GetPointData()->GetArray("Density"));
+  vtkDataArray* displacement = out->GetPointData()->GetArray("Displacement");
+  ASSERT_NE(nullptr, displacement);
+  ASSERT_EQ(3, displacement->GetNumberOfComponents());
+
+  double p[3];
+  out->GetPoint(5 + 6 * (5 + 6 * 5), p);
+  EXPECT_EQ(8.0, p[0]);
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    double x[3], x0[3], d[3];
+    out->GetPoint(id, x);
+    input->GetPoint(id, x0);
+    displacement->GetTuple(id, d);
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_FLOAT_EQ(static_cast<float>(x[c] - x0[c]), static_cast<float>(d[c]));
+    }
+  }
+  // The input stays the rest shape.
+  input->GetPoint(5 + 6 * (5 + 6 * 5), p);
+  EXPECT_EQ(5.0, p[0]);
+
+  // The output shows the solver state itself, not a copy.
+  EXPECT_EQ(filter->GetLattice()->GetPoints()->GetData()->GetVoidPointer(0),
+    out->GetPoints()->GetData()->GetVoidPointer(0));
+}
+
+TEST(Filter, StatePersistsAcrossMovesAndResets)
+{
+  auto input = Block(5);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->SetCompression(1.0);
+  filter->SetStretch(1.0);
+  filter->SetShear(0.0);
+  filter->MoveElement(0, 0, 0, 1.0, 0.0, 0.0);
+  filter->MoveElement(4, 4, 4, 5.0, 4.0, 6.0); // rigid: both moves add up
+  filter->Update();
+  double p[3];
+  filter->GetOutput()->GetPoint(0, p);
+  EXPECT_DOUBLE_EQ(1.0, p[0]);
+  EXPECT_DOUBLE_EQ(0.0, p[1]);
+  EXPECT_DOUBLE_EQ(2.0, p[2]);
+  EXPECT_EQ(125, filter->GetLastMovedCount());
+
+  filter->Reset();
+  filter->Update();
+  filter->GetOutput()->GetPoint(0, p);
+  EXPECT_EQ(0.0, p[0]);
+  EXPECT_EQ(0.0, p[2]);
+  double d[3];
+  filter->GetOutput()->GetPointData()->GetArray("Displacement")->GetTuple(124, d);
+  EXPECT_EQ(0.0, d[0]);
+  EXPECT_EQ(0.0, d[2]);
+}
+
+TEST(Filter, ChangedInputRebuildsTheRestShape)
+{
+  auto input = Block(4);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->MoveElement(0, 0, 0, -3.0, 0.0, 0.0);
+  input->GetPoints()->SetPoint(63, 3.05, 3.0, 3.0);
+  input->Modified();
+  filter->Update();
+  double p[3];
+  filter->GetOutput()->GetPoint(0, p);
+  EXPECT_EQ(0.0, p[0]); // deformation dropped with the old rest shape
+  filter->GetOutput()->GetPoint(63, p);
+  EXPECT_FLOAT_EQ(3.05f, static_cast<float>(p[0]));
+}
+
+TEST(Filter, PinnedArrayByName)
+{
+  auto input = Block(5);
+  vtkNew<vtkUnsignedCharArray> pinned;
+  pinned->SetName("Pinned");
+  pinned->SetNumberOfTuples(125);
+  pinned->FillValue(0);
+  for (int id = 0; id < 25; ++id)
+  {
+    pinned->SetValue(id, 1); // the k = 0 face
+  }
+  input->GetPointData()->AddArray(pinned);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->SetPinnedArrayName("Pinned");
+  const double fraction = filter->MoveElement(2, 2, 4, 2.0, 2.0, 50.0);
+  EXPECT_LT(fraction, 0.1);
+  EXPECT_GT(fraction, 0.0);
+  filter->Update();
+  double p[3];
+  for (int id = 0; id < 25; ++id)
+  {
+    filter->GetOutput()->GetPoint(id, p);
+    EXPECT_EQ(0.0, p[2]);
+  }
+  filter->GetOutput()->GetPoint(2 + 5 * (2 + 5 * 4), p);
+  EXPECT_LE(p[2], 4 * 1.2 + 1e-5);
+  EXPECT_GE(p[2], 4 * 1.2 - 0.05);
+
+  // Unpinned, the same drag goes all the way.
+  filter->SetPinnedArrayName(nullptr);
+  EXPECT_EQ(1.0, filter->MoveElement(2, 2, 4, 2.0, 2.0, 50.0));
+}
+
+TEST(Filter, BadParametersAndInputsReportErrors)
+{
+  auto input = Block(4);
+  vtkNew<vtkChainMailFilter> filter;
+  MessageCatcher catcher(filter);
+  filter->SetInputData(input);
+
+  filter->SetCompression(0.0);
+  EXPECT_NE(std::string::npos, catcher.Errors.find("Compression"));
+  EXPECT_EQ(0.8, filter->GetCompression()[0]);
+  catcher.Errors.clear();
+  filter->SetStretch(1.5, 0.5, 1.5);
+  EXPECT_NE(std::string::npos, catcher.Errors.find("stretch"));
+  EXPECT_EQ(1.2, filter->GetStretch()[1]);
+  catcher.Errors.clear();
+  filter->SetShear(-0.1);
+  EXPECT_FALSE(catcher.Errors.empty());
+
+  catcher.Errors.clear();
+  EXPECT_EQ(-1.0, filter->MoveElement(9, 0, 0, 0.0, 0.0, 0.0));
+  EXPECT_NE(std::string::npos, catcher.Errors.find("outside"));
+
+  catcher.Errors.clear();
+  filter->SetPinnedArrayName("NoSuchArray");
+  EXPECT_EQ(-1.0, filter->MoveElement(0, 0, 0, 0.0, 0.0, 1.0));
+  EXPECT_NE(std::string::npos, catcher.Errors.find("NoSuchArray"));
+  EXPECT_EQ(0, filter->GetOutput()->GetNumberOfPoints());
+
+  // A float array cannot pin.
+  catcher.Errors.clear();
+  filter->SetPinnedArrayName("Density");
+  filter->Update();
+  EXPECT_NE(std::string::npos, catcher.Errors.find("integer"));
+
+  // A rest shape that violates the limits gives an empty output.
+  filter->SetPinnedArrayName(nullptr);
+  catcher.Errors.clear();
+  input->GetPoints()->SetPoint(1, 1.0, 0.5, 0.0);
+  input->Modified();
+  filter->Update();
+  EXPECT_NE(std::string::npos, catcher.Errors.find("violates"));
+  EXPECT_EQ(0, filter->GetOutput()->GetNumberOfPoints());
+}
+
+TEST(Filter, TighterLimitsOnDeformedStateResetWithWarning)
+{
+  auto input = Block(5);
+  vtkNew<vtkChainMailFilter> filter;
+  MessageCatcher catcher(filter);
+  filter->SetInputData(input);
+  filter->MoveElement(4, 0, 0, 12.0, 0.0, 0.0);
+  filter->SetStretch(1.1);
+  filter->Update();
+  EXPECT_NE(std::string::npos, catcher.Warnings.find("Resetting"));
+  double p[3];
+  filter->GetOutput()->GetPoint(4, p);
+  EXPECT_EQ(4.0, p[0]);
+  // Looser limits keep the state.
+  filter->MoveElement(4, 0, 0, 6.0, 0.0, 0.0);
+  filter->SetStretch(1.5);
+  filter->Update();
+  filter->GetOutput()->GetPoint(4, p);
+  EXPECT_EQ(6.0, p[0]);
+}
+
+TEST(Filter, ApplyMovesReportsProgressAndHonoursAbort)
+{
+  auto input = Block(6);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  vtkNew<vtkIntArray> indices;
+  indices->SetNumberOfComponents(3);
+  vtkNew<vtkDoubleArray> targets;
+  targets->SetNumberOfComponents(3);
+  for (int m = 0; m < 10; ++m)
+  {
+    indices->InsertNextTypedTuple(std::array<int, 3>{ { 5, 5, 5 } }.data());
+    targets->InsertNextTuple3(5.0 + 0.5 * m, 5.0, 5.0);
+  }
+  int progressEvents = 0;
+  vtkNew<vtkCallbackCommand> onProgress;
+  onProgress->SetClientData(&progressEvents);
+  onProgress->SetCallback([](vtkObject* caller, unsigned long, void* data, void*) {
+    auto* count = static_cast<int*>(data);
+    if (++*count == 4)
+    {
+      static_cast<vtkChainMailFilter*>(caller)->SetAbortExecute(1);
+    }
+  });
+  vtkNew<vtkDoubleArray> fractions;
+  vtkNew<vtkChainMailFilter> plain;
+  plain->SetInputData(input);
+  EXPECT_EQ(10, plain->ApplyMoves(indices, targets, fractions));
+  EXPECT_EQ(10, fractions->GetNumberOfTuples());
+  plain->Update();
+  double p[3];
+  plain->GetOutput()->GetPoint(215, p);
+  EXPECT_EQ(9.5, p[0]);
+
+  filter->AddObserver(vtkCommand::ProgressEvent, onProgress);
+  const vtkIdType applied = filter->ApplyMoves(indices, targets, nullptr);
+  EXPECT_LT(applied, 10);
+  EXPECT_GT(applied, 0);
+}
+
+TEST(Filter, PrintSelfNamesTheParameters)
+{
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetShear(0.1, 0.2, 0.3);
+  std::ostringstream os;
+  filter->Print(os);
+  EXPECT_NE(std::string::npos, os.str().find("Shear: 0.1 0.2 0.3"));
+  EXPECT_NE(std::string::npos, os.str().find("Lattice"));
+}
