@@ -1,19 +1,24 @@
 #include "vtkChainMailLattice.h"
 
+#include "vtkChainMailLatticeInternals.h"
+#include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
-#include "vtkDoubleArray.h"
-#include "vtkFloatArray.h"
+#include "vtkImplicitFunction.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <map>
 #include <sstream>
-#include <vector>
 
 vtkStandardNewMacro(vtkChainMailLattice);
+
+using chainmail::Box3;
+using chainmail::LinkBox;
+using chainmail::Violation;
 
 namespace
 {
@@ -22,452 +27,158 @@ const char AxisName[3] = { 'i', 'j', 'k' };
 
 bool ValidLimits(const double c[3], const double s[3], const double h[3], std::string& why)
 {
-  for (int a = 0; a < 3; ++a)
+  vtkChainMailTissueTable::Tissue t;
+  std::copy_n(c, 3, t.Compression);
+  std::copy_n(s, 3, t.Stretch);
+  std::copy_n(h, 3, t.Shear);
+  std::fill_n(t.ElasticCompression, 3, 1.0);
+  std::fill_n(t.ElasticStretch, 3, 1.0);
+  std::fill_n(t.ElasticShear, 3, 0.0);
+  if (!vtkChainMailTissueTable::Validate(t, why))
   {
-    std::ostringstream msg;
-    if (!std::isfinite(c[a]) || c[a] <= 0.0 || c[a] > 1.0)
-    {
-      msg << "compression along " << AxisName[a] << " is " << c[a] << ", must be in (0, 1]";
-    }
-    else if (!std::isfinite(s[a]) || s[a] < 1.0)
-    {
-      msg << "stretch along " << AxisName[a] << " is " << s[a] << ", must be >= 1";
-    }
-    else if (!std::isfinite(h[a]) || h[a] < 0.0)
-    {
-      msg << "shear along " << AxisName[a] << " is " << h[a] << ", must be >= 0";
-    }
-    if (!msg.str().empty())
-    {
-      why = msg.str();
-      return false;
-    }
+    why = why.substr(why.find(": ") + 2); // the uniform material has no label to name
+    return false;
   }
   return true;
 }
 
-// Axis-aligned bounds of a link vector d = neighbour(+a) - element, per lattice axis a.
-struct LinkBox
+chainmail::Material MaterialFrom(const vtkChainMailTissueTable::Tissue& t)
 {
-  double Lo[3][3];
-  double Hi[3][3];
-};
-
-LinkBox MakeLinkBox(const double c[3], const double s[3], const double sh[3], const double h[3])
-{
-  LinkBox box;
-  for (int a = 0; a < 3; ++a)
-  {
-    for (int comp = 0; comp < 3; ++comp)
-    {
-      box.Lo[a][comp] = comp == a ? c[a] * h[a] : -sh[a] * h[a];
-      box.Hi[a][comp] = comp == a ? s[a] * h[a] : sh[a] * h[a];
-    }
-  }
-  return box;
+  chainmail::Material m;
+  std::copy_n(t.Compression, 3, m.Compression);
+  std::copy_n(t.Stretch, 3, m.Stretch);
+  std::copy_n(t.Shear, 3, m.Shear);
+  std::copy_n(t.ElasticCompression, 3, m.ElasticCompression);
+  std::copy_n(t.ElasticStretch, 3, m.ElasticStretch);
+  std::copy_n(t.ElasticShear, 3, m.ElasticShear);
+  m.Relaxation = t.Relaxation;
+  return m;
 }
 
-struct Violation
+std::string ElementName(const vtkChainMailLattice::vtkInternals& in, vtkIdType id)
 {
-  double Amount = 0.0; // relative to the rest length of the link's axis
-  vtkIdType Element = -1;
-  int Axis = -1;
-};
-
-struct Box3
-{
-  int Min[3];
-  int Max[3];
-  void SetEmpty()
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      this->Min[a] = std::numeric_limits<int>::max();
-      this->Max[a] = -1;
-    }
-  }
-  bool IsEmpty() const { return this->Max[0] < this->Min[0]; }
-  void Add(const Box3& o)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      this->Min[a] = std::min(this->Min[a], o.Min[a]);
-      this->Max[a] = std::max(this->Max[a], o.Max[a]);
-    }
-  }
-};
+  int ijk[3];
+  in.Ijk(id, ijk);
+  std::ostringstream os;
+  os << "element (" << ijk[0] << "," << ijk[1] << "," << ijk[2] << ")";
+  return os.str();
+}
 }
 
 //------------------------------------------------------------------------------
-// Type-erased state; KernelT<T> holds the arrays and the loops in the points' precision.
-class vtkChainMailLattice::vtkInternals
+vtkChainMailLattice::vtkInternals::vtkInternals(const int dims[3], vtkPoints* rest)
+  : N(static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2])
+  , Rest(rest)
 {
-public:
-  virtual ~vtkInternals() = default;
+  std::copy_n(dims, 3, this->Dims);
+  this->Stride[0] = 1;
+  this->Stride[1] = dims[0];
+  this->Stride[2] = static_cast<vtkIdType>(dims[0]) * dims[1];
+  vtkSmartPointer<vtkDataArray> state;
+  state.TakeReference(rest->GetData()->NewInstance());
+  state->DeepCopy(rest->GetData());
+  this->State = vtkSmartPointer<vtkPoints>::New();
+  this->State->SetData(state);
+  this->UseFloat = rest->GetDataType() == VTK_FLOAT;
+  this->X = state->GetVoidPointer(0);
+  this->R = rest->GetData()->GetVoidPointer(0);
+  this->Base.assign(this->Stride[2], 0);
+  this->Ping.assign(this->Stride[2], 0);
+  this->Pong.assign(this->Stride[2], 0);
+  this->AttemptBox.SetEmpty();
+  this->DirtyBox.SetEmpty();
+  this->RelaxBox.SetEmpty();
+}
 
-  virtual void SetLinkBox(const LinkBox& box) = 0;
-  virtual Violation MaxViolation(const LinkBox& box, const double h[3]) const = 0;
-  virtual bool Propagate(int gi, int gj, int gk, const double target[3], bool checked) = 0;
-  virtual void Restore() = 0;
-  virtual void Reset() = 0;
-  virtual void GetPosition(vtkIdType id, double x[3]) const = 0;
-  virtual void ReserveMovedList() = 0;
-  virtual void WriteDisplacement(vtkDataArray* out, const Box3& box) const = 0;
-
-  vtkSmartPointer<vtkPoints> Rest;
-  vtkSmartPointer<vtkPoints> State;
-  std::vector<unsigned char> Pinned; // empty when nothing is pinned
-  vtkIdType NumberOfPinned = 0;
-  vtkIdType Moved = 0;
-  Box3 AttemptBox; // region touched by the last propagation
-  Box3 DirtyBox;   // region changed since the last displacement update
-};
-
-namespace
+void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) const
 {
-template <typename T>
-class KernelT final : public vtkChainMailLattice::vtkInternals
-{
-public:
-  KernelT(const int dims[3], vtkPoints* rest, vtkDataArray* state)
-    : Ni(dims[0])
-    , Nj(dims[1])
-    , Nk(dims[2])
-    , Nij(static_cast<vtkIdType>(dims[0]) * dims[1])
-  {
-    this->Rest = rest;
-    this->State = vtkSmartPointer<vtkPoints>::New();
-    this->State->SetData(state);
-    this->R = static_cast<const T*>(rest->GetData()->GetVoidPointer(0));
-    this->X = static_cast<T*>(state->GetVoidPointer(0));
-    this->Base.assign(this->Nij, 0);
-    this->Ping.assign(this->Nij, 0);
-    this->Pong.assign(this->Nij, 0);
-    this->BaseBox[0] = this->BaseBox[2] = 0;
-    this->BaseBox[1] = this->BaseBox[3] = -1;
-    this->AttemptBox.SetEmpty();
-    this->DirtyBox.SetEmpty();
-  }
-
-  void SetLinkBox(const LinkBox& box) override
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        // [dir][0..2] lower bounds, [dir][3..5] upper bounds; dir 1 walks toward -a.
-        this->Off[a][0][c] = static_cast<T>(box.Lo[a][c]);
-        this->Off[a][0][3 + c] = static_cast<T>(box.Hi[a][c]);
-        this->Off[a][1][c] = static_cast<T>(-box.Hi[a][c]);
-        this->Off[a][1][3 + c] = static_cast<T>(-box.Lo[a][c]);
-      }
-    }
-  }
-
-  Violation MaxViolation(const LinkBox& box, const double h[3]) const override
-  {
-    Violation worst;
-    const int dims[3] = { this->Ni, this->Nj, this->Nk };
-    const vtkIdType stride[3] = { 1, this->Ni, this->Nij };
-    for (int k = 0; k < this->Nk; ++k)
-    {
-      for (int j = 0; j < this->Nj; ++j)
-      {
-        for (int i = 0; i < this->Ni; ++i)
-        {
-          const int ijk[3] = { i, j, k };
-          const vtkIdType id = i + j * stride[1] + k * stride[2];
-          for (int a = 0; a < 3; ++a)
-          {
-            if (ijk[a] + 1 >= dims[a])
-            {
-              continue;
-            }
-            const T* p = this->X + 3 * id;
-            const T* q = this->X + 3 * (id + stride[a]);
-            for (int c = 0; c < 3; ++c)
-            {
-              const double d = static_cast<double>(q[c]) - static_cast<double>(p[c]);
-              const double v = std::max(box.Lo[a][c] - d, d - box.Hi[a][c]) / h[a];
-              if (v > worst.Amount || std::isnan(d))
-              {
-                worst.Amount = std::isnan(d) ? std::numeric_limits<double>::infinity() : v;
-                worst.Element = id;
-                worst.Axis = a;
-              }
-            }
-          }
-        }
-      }
-    }
-    return worst;
-  }
-
-  bool Propagate(int gi, int gj, int gk, const double target[3], bool checked) override
-  {
-    return checked ? this->Sweep<true>(gi, gj, gk, target) : this->Sweep<false>(gi, gj, gk, target);
-  }
-
-  void Restore() override
-  {
-    for (size_t n = this->MovedIds.size(); n-- > 0;)
-    {
-      T* x = this->X + 3 * this->MovedIds[n];
-      std::copy_n(this->MovedOld.data() + 3 * n, 3, x);
-    }
-    this->MovedIds.clear();
-    this->MovedOld.clear();
-    this->Moved = 0;
-    this->AttemptBox.SetEmpty();
-  }
-
-  void Reset() override
-  {
-    std::copy_n(this->R, 3 * this->Nij * this->Nk, this->X);
-    this->DirtyBox = Box3{ { 0, 0, 0 }, { this->Ni - 1, this->Nj - 1, this->Nk - 1 } };
-  }
-
-  void GetPosition(vtkIdType id, double x[3]) const override
-  {
+  this->Dispatch([&](const auto* X, const auto*) {
     for (int c = 0; c < 3; ++c)
     {
-      x[c] = this->X[3 * id + c];
+      x[c] = X[3 * id + c];
     }
-  }
+  });
+}
 
-  void ReserveMovedList() override
+void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
+{
+  const size_t m = this->Materials.size();
+  this->PairBoxes.resize(m * m * 3);
+  const double* h = this->RestLength;
+  for (size_t u = 1; u < m; ++u)
   {
-    // Reserved once, so that a move never allocates.
-    this->MovedIds.reserve(this->Nij * this->Nk);
-    this->MovedOld.reserve(3 * this->Nij * this->Nk);
+    for (size_t v = 1; v < m; ++v)
+    {
+      const chainmail::Material& a = this->Materials[u];
+      const chainmail::Material& b = this->Materials[v];
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        // A link between two tissues takes the mean of each ratio.
+        auto mean = [&](const double* x, const double* y) { return 0.5 * (x[axis] + y[axis]); };
+        const double c = mean(a.Compression, b.Compression), s = mean(a.Stretch, b.Stretch);
+        const double sh = mean(a.Shear, b.Shear);
+        const double ec = mean(a.ElasticCompression, b.ElasticCompression);
+        const double es = mean(a.ElasticStretch, b.ElasticStretch);
+        const double esh = mean(a.ElasticShear, b.ElasticShear);
+        LinkBox& box = this->PairBoxes[(u * m + v) * 3 + axis];
+        for (int comp = 0; comp < 3; ++comp)
+        {
+          const bool along = comp == axis;
+          box.Lo[comp] = along ? c * h[axis] : -sh * h[axis];
+          box.Hi[comp] = along ? s * h[axis] : sh * h[axis];
+          box.ElasticLo[comp] = along ? ec * h[axis] : -esh * h[axis];
+          box.ElasticHi[comp] = along ? es * h[axis] : esh * h[axis];
+        }
+      }
+    }
   }
 
-  void WriteDisplacement(vtkDataArray* out, const Box3& box) const override
+  // The fast path applies to a full lattice whose links all have the same limits.
+  bool full = true, single = true;
+  int first = 0;
+  for (vtkIdType id = 0; id < static_cast<vtkIdType>(this->MaterialOf.size()); ++id)
   {
-    T* d = static_cast<T*>(out->GetVoidPointer(0));
-    for (int k = box.Min[2]; k <= box.Max[2]; ++k)
+    const int mat = this->MaterialOf[id];
+    full = full && mat != 0;
+    if (mat && !first)
     {
-      for (int j = box.Min[1]; j <= box.Max[1]; ++j)
-      {
-        const vtkIdType row = 3 * (j * static_cast<vtkIdType>(this->Ni) + k * this->Nij);
-        for (vtkIdType c = row + 3 * box.Min[0]; c < row + 3 * (box.Max[0] + 1); ++c)
-        {
-          d[c] = this->X[c] - this->R[c];
-        }
-      }
+      first = mat;
     }
+    single = single && (mat == first || mat == 0);
   }
-
-private:
-  // Clamp `child` per component into the link box around `sponsor`. Returns whether it
-  // moved; a pinned child that would move sets Blocked instead.
-  template <bool Checked>
-  bool Step(vtkIdType child, vtkIdType sponsor, const T* off)
+  this->Uniform = full && single;
+  const LinkBox* uniform = this->Uniform ? &this->PairBox(first ? first : 1, first ? first : 1, 0) : nullptr;
+  if (uniform)
   {
-    T* c = this->X + 3 * child;
-    const T* s = this->X + 3 * sponsor;
-    T n[3];
-    for (int a = 0; a < 3; ++a)
+    const int mat = first ? first : 1;
+    for (int axis = 0; axis < 3; ++axis)
     {
-      const T lo = s[a] + off[a];
-      const T hi = s[a] + off[3 + a];
-      n[a] = c[a] < lo ? lo : (c[a] > hi ? hi : c[a]);
-    }
-    if (n[0] == c[0] && n[1] == c[1] && n[2] == c[2])
-    {
-      return false;
-    }
-    if (Checked)
-    {
-      if (this->Pinned[child])
+      const LinkBox& box = this->PairBox(mat, mat, axis);
+      for (int c = 0; c < 3; ++c)
       {
-        this->Blocked = true;
-        return false;
+        this->OffD[axis][0][c] = box.Lo[c];
+        this->OffD[axis][0][3 + c] = box.Hi[c];
+        this->OffD[axis][1][c] = -box.Hi[c];
+        this->OffD[axis][1][3 + c] = -box.Lo[c];
       }
-      this->MovedIds.push_back(child);
-      this->MovedOld.insert(this->MovedOld.end(), c, c + 3);
+      for (int c = 0; c < 6; ++c)
+      {
+        this->OffF[axis][0][c] = static_cast<float>(this->OffD[axis][0][c]);
+        this->OffF[axis][1][c] = static_cast<float>(this->OffD[axis][1][c]);
+      }
     }
-    c[0] = n[0];
-    c[1] = n[1];
-    c[2] = n[2];
-    ++this->Moved;
-    return true;
   }
-
-  template <bool Checked>
-  bool Sweep(int gi, int gj, int gk, const double target[3])
+  if (!this->Uniform && this->Stamp.size() != static_cast<size_t>(this->N))
   {
-    const int ni = this->Ni;
-    this->Moved = 0;
-    this->Blocked = false;
-    this->MovedIds.clear();
-    this->MovedOld.clear();
-    this->AttemptBox.SetEmpty();
-
-    // Clear what the previous sweep left in the grabbed plane's flags.
-    for (int j = this->BaseBox[2]; j <= this->BaseBox[3]; ++j)
-    {
-      std::fill_n(this->Base.data() + j * ni + this->BaseBox[0],
-        this->BaseBox[1] - this->BaseBox[0] + 1, 0);
-    }
-    this->BaseBox[0] = this->BaseBox[2] = 0;
-    this->BaseBox[1] = this->BaseBox[3] = -1;
-
-    const vtkIdType g = gi + gj * static_cast<vtkIdType>(ni) + gk * this->Nij;
-    T* x = this->X + 3 * g;
-    const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
-      static_cast<T>(target[2]) };
-    if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
-    {
-      return true;
-    }
-    if (Checked)
-    {
-      if (this->Pinned[g])
-      {
-        return false;
-      }
-      this->MovedIds.push_back(g);
-      this->MovedOld.insert(this->MovedOld.end(), x, x + 3);
-    }
-    std::copy_n(p, 3, x);
-    this->Moved = 1;
-
-    // The grabbed row: each element is sponsored by its neighbour toward gi.
-    const vtkIdType row = g - gi;
-    int ilo = gi, ihi = gi;
-    while (ihi + 1 < ni && this->Step<Checked>(row + ihi + 1, row + ihi, this->Off[0][0]))
-    {
-      ++ihi;
-    }
-    while (ilo > 0 && this->Step<Checked>(row + ilo - 1, row + ilo, this->Off[0][1]))
-    {
-      --ilo;
-    }
-    if (Checked && this->Blocked)
-    {
-      return false;
-    }
-    std::fill_n(this->Base.data() + gj * ni + ilo, ihi - ilo + 1, 1);
-    int pb[4] = { ilo, ihi, gj, gj }; // bounding box of moved elements in the grabbed plane
-
-    // The grabbed plane: rows j != gj are sponsored by the row toward gj.
-    const vtkIdType plane = gk * this->Nij;
-    for (int dir = 0; dir < 2; ++dir)
-    {
-      const int dj = dir == 0 ? 1 : -1;
-      const T* off = this->Off[1][dir];
-      int a = ilo, b = ihi;
-      for (int j = gj + dj; j >= 0 && j < this->Nj && a <= b; j += dj)
-      {
-        const unsigned char* prev = this->Base.data() + (j - dj) * ni;
-        unsigned char* cur = this->Base.data() + j * ni;
-        const vtkIdType rowId = plane + j * static_cast<vtkIdType>(ni);
-        int na = std::numeric_limits<int>::max(), nb = -1;
-        for (int i = a; i <= b; ++i)
-        {
-          if (prev[i] && this->Step<Checked>(rowId + i, rowId - dj * ni + i, off))
-          {
-            cur[i] = 1;
-            na = std::min(na, i);
-            nb = i;
-          }
-        }
-        a = na;
-        b = nb;
-        if (a <= b)
-        {
-          pb[0] = std::min(pb[0], a);
-          pb[1] = std::max(pb[1], b);
-          pb[2] = std::min(pb[2], j);
-          pb[3] = std::max(pb[3], j);
-        }
-        if (Checked && this->Blocked)
-        {
-          this->SetBaseBox(pb);
-          return false;
-        }
-      }
-    }
-    this->SetBaseBox(pb);
-    Box3 moved{ { pb[0], pb[2], gk }, { pb[1], pb[3], gk } };
-
-    // Planes k != gk are sponsored by the plane toward gk, element by element: a dense,
-    // sequential sweep over the moved region of the previous plane.
-    for (int dir = 0; dir < 2; ++dir)
-    {
-      const int dk = dir == 0 ? 1 : -1;
-      const T* off = this->Off[2][dir];
-      const unsigned char* prev = this->Base.data();
-      unsigned char* cur = this->Ping.data();
-      int box[4] = { pb[0], pb[1], pb[2], pb[3] };
-      for (int k = gk + dk; k >= 0 && k < this->Nk && box[0] <= box[1]; k += dk)
-      {
-        const vtkIdType planeId = k * this->Nij;
-        const vtkIdType back = dk * this->Nij;
-        int nb[4] = { std::numeric_limits<int>::max(), -1, std::numeric_limits<int>::max(), -1 };
-        for (int j = box[2]; j <= box[3]; ++j)
-        {
-          const vtkIdType rowId = planeId + j * static_cast<vtkIdType>(ni);
-          const unsigned char* pf = prev + j * ni;
-          unsigned char* cf = cur + j * ni;
-          int rowLo = std::numeric_limits<int>::max(), rowHi = -1;
-          for (int i = box[0]; i <= box[1]; ++i)
-          {
-            const bool m = pf[i] && this->Step<Checked>(rowId + i, rowId - back + i, off);
-            cf[i] = m;
-            if (m)
-            {
-              rowLo = std::min(rowLo, i);
-              rowHi = i;
-            }
-          }
-          if (rowHi >= 0)
-          {
-            nb[0] = std::min(nb[0], rowLo);
-            nb[1] = std::max(nb[1], rowHi);
-            nb[2] = std::min(nb[2], j);
-            nb[3] = j;
-          }
-        }
-        if (Checked && this->Blocked)
-        {
-          return false;
-        }
-        std::copy_n(nb, 4, box);
-        if (box[0] <= box[1])
-        {
-          moved.Add(Box3{ { box[0], box[2], k }, { box[1], box[3], k } });
-        }
-        prev = cur;
-        cur = cur == this->Ping.data() ? this->Pong.data() : this->Ping.data();
-      }
-    }
-    this->AttemptBox = moved;
-    return true;
+    this->Stamp.assign(this->N, 0);
+    this->CurrentStamp = 0;
   }
-
-  void SetBaseBox(const int pb[4]) { std::copy_n(pb, 4, this->BaseBox); }
-
-  const int Ni, Nj, Nk;
-  const vtkIdType Nij;
-  const T* R = nullptr;
-  T* X = nullptr;
-  T Off[3][2][6];
-  bool Blocked = false;
-  // Moved flags of the grabbed plane and of the two planes in flight, one byte per column.
-  std::vector<unsigned char> Base, Ping, Pong;
-  int BaseBox[4];
-  std::vector<vtkIdType> MovedIds; // recorded only when something can block a move
-  std::vector<T> MovedOld;
-};
 }
 
 //------------------------------------------------------------------------------
 vtkChainMailLattice::vtkChainMailLattice() = default;
 vtkChainMailLattice::~vtkChainMailLattice() = default;
 
-//------------------------------------------------------------------------------
 bool vtkChainMailLattice::IsInitialized() const
 {
   return this->Internals != nullptr;
@@ -493,6 +204,16 @@ vtkPoints* vtkChainMailLattice::GetRestPoints()
   return this->Internals ? this->Internals->Rest.Get() : nullptr;
 }
 
+bool vtkChainMailLattice::IsElement(vtkIdType id) const
+{
+  return this->Internals && this->Internals->Exists(id);
+}
+
+bool vtkChainMailLattice::IsUniform() const
+{
+  return this->Internals && this->Internals->Uniform;
+}
+
 //------------------------------------------------------------------------------
 bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
 {
@@ -508,8 +229,8 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
   const vtkIdType n = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
   if (rest->GetNumberOfPoints() != n)
   {
-    err << "the grid has " << rest->GetNumberOfPoints() << " points, its dimensions "
-        << dims[0] << "x" << dims[1] << "x" << dims[2] << " need " << n;
+    err << "the grid has " << rest->GetNumberOfPoints() << " points, its dimensions " << dims[0]
+        << "x" << dims[1] << "x" << dims[2] << " need " << n;
     this->LastError = err.str();
     return false;
   }
@@ -521,8 +242,7 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
 
   // Keep float and double points as they are (no copy); convert anything else to double.
   vtkSmartPointer<vtkPoints> restPoints = rest;
-  const int type = rest->GetDataType();
-  if (type != VTK_FLOAT && type != VTK_DOUBLE)
+  if (rest->GetDataType() != VTK_FLOAT && rest->GetDataType() != VTK_DOUBLE)
   {
     restPoints = vtkSmartPointer<vtkPoints>::New();
     restPoints->SetDataTypeToDouble();
@@ -542,9 +262,8 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
     }
   }
 
+  std::unique_ptr<vtkInternals> in(new vtkInternals(dims, restPoints));
   // Rest length per axis: the mean along-axis extent of its links.
-  const vtkIdType stride[3] = { 1, dims[0], static_cast<vtkIdType>(dims[0]) * dims[1] };
-  double restLength[3] = { 0, 0, 0 };
   for (int a = 0; a < 3; ++a)
   {
     if (dims[a] < 2)
@@ -555,62 +274,94 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
     vtkIdType count = 0;
     for (vtkIdType id = 0; id < n; ++id)
     {
-      if ((id / stride[a]) % dims[a] + 1 < dims[a])
+      if ((id / in->Stride[a]) % dims[a] + 1 < dims[a])
       {
-        sum += restData->GetComponent(id + stride[a], a) - restData->GetComponent(id, a);
+        sum += restData->GetComponent(id + in->Stride[a], a) - restData->GetComponent(id, a);
         ++count;
       }
     }
-    restLength[a] = sum / count;
-    if (!(restLength[a] > 0.0))
+    in->RestLength[a] = sum / count;
+    if (!(in->RestLength[a] > 0.0))
     {
       err << "links along lattice axis " << AxisName[a] << " do not point along +"
-          << static_cast<char>('x' + a) << " (mean extent " << restLength[a]
+          << static_cast<char>('x' + a) << " (mean extent " << in->RestLength[a]
           << "); ChainMail needs lattice axes i, j, k along +x, +y, +z";
       this->LastError = err.str();
       return false;
     }
   }
 
-  vtkSmartPointer<vtkDataArray> state;
-  state.TakeReference(restData->NewInstance());
-  state->DeepCopy(restData);
-  std::unique_ptr<vtkInternals> internals;
-  if (restPoints->GetDataType() == VTK_FLOAT)
-  {
-    internals.reset(new KernelT<float>(dims, restPoints, state));
-  }
-  else
-  {
-    internals.reset(new KernelT<double>(dims, restPoints, state));
-  }
+  vtkChainMailTissueTable::Tissue uniform;
+  std::copy_n(this->Compression, 3, uniform.Compression);
+  std::copy_n(this->Stretch, 3, uniform.Stretch);
+  std::copy_n(this->Shear, 3, uniform.Shear);
+  std::copy_n(this->ElasticCompression, 3, uniform.ElasticCompression);
+  std::copy_n(this->ElasticStretch, 3, uniform.ElasticStretch);
+  std::copy_n(this->ElasticShear, 3, uniform.ElasticShear);
+  uniform.Relaxation = this->RelaxationRate;
+  in->Materials.assign(2, MaterialFrom(uniform));
+  in->BuildPairBoxes();
+  in->Eps = (in->UseFloat ? 4.0 * 1.2e-7 : 64.0 * 2.3e-16) *
+    (restData->GetMaxNorm() + in->RestLength[0] + in->RestLength[1] + in->RestLength[2]);
 
-  const LinkBox box = MakeLinkBox(this->Compression, this->Stretch, this->Shear, restLength);
-  const Violation v = internals->MaxViolation(box, restLength);
+  const Violation v = in->MaxViolation(false);
   // Rounding of the rest coordinates alone must not count as a violation.
-  const double tolerance = 1e-6 + 8.0 * (type == VTK_FLOAT ? 1.2e-7 : 2.3e-16) *
-      restPoints->GetData()->GetMaxNorm() /
-      std::max({ restLength[0], restLength[1], restLength[2] });
+  const double eps = in->UseFloat ? 1.2e-7 : 2.3e-16;
+  const double tolerance = 1e-6 +
+    8.0 * eps * restData->GetMaxNorm() /
+      std::max({ in->RestLength[0], in->RestLength[1], in->RestLength[2] });
   if (v.Amount > tolerance)
   {
-    const int i = static_cast<int>(v.Element % dims[0]);
-    const int j = static_cast<int>((v.Element / dims[0]) % dims[1]);
-    const int k = static_cast<int>(v.Element / stride[2]);
-    err << "the rest shape violates the limits: the link from element (" << i << "," << j << ","
-        << k << ") along " << AxisName[v.Axis] << " is off by " << v.Amount
-        << " of its rest length";
+    err << "the rest shape violates the limits: the link from " << ElementName(*in, v.Element)
+        << " along " << AxisName[v.Axis] << " is off by " << v.Amount << " of its rest length";
     this->LastError = err.str();
     return false;
   }
-  internals->SetLinkBox(box);
 
   std::copy_n(dims, 3, this->Dimensions);
-  std::copy_n(restLength, 3, this->RestLength);
-  this->Internals = std::move(internals);
+  std::copy_n(in->RestLength, 3, this->RestLength);
+  this->HasTissueTable = false;
+  this->Internals = std::move(in);
   return true;
 }
 
+void vtkChainMailLattice::ReleaseState()
+{
+  this->Internals.reset();
+  std::fill_n(this->Dimensions, 3, 0);
+  std::fill_n(this->RestLength, 3, 0.0);
+  this->LastMovedCount = 0;
+  this->HasTissueTable = false;
+  this->Modified();
+}
+
 //------------------------------------------------------------------------------
+namespace
+{
+// Swap in new materials; keep them only if the current state satisfies their limits.
+bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
+  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf,
+  std::string& why)
+{
+  std::swap(in.Materials, materials);
+  std::swap(in.MaterialOf, materialOf);
+  in.BuildPairBoxes();
+  const Violation v = in.MaxViolation(false);
+  if (v.Amount > 1e-5)
+  {
+    std::ostringstream err;
+    err << "the current shape violates the limits: the link from " << ElementName(in, v.Element)
+        << " along " << AxisName[v.Axis] << " is off by " << v.Amount << " of its rest length";
+    why = err.str();
+    std::swap(in.Materials, materials);
+    std::swap(in.MaterialOf, materialOf);
+    in.BuildPairBoxes();
+    return false;
+  }
+  return true;
+}
+}
+
 bool vtkChainMailLattice::SetLimits(
   const double compression[3], const double stretch[3], const double shear[3])
 {
@@ -619,23 +370,39 @@ bool vtkChainMailLattice::SetLimits(
   {
     return false;
   }
-  if (this->Internals)
+  // The elastic range must stay inside the limits: clip it.
+  double ec[3], es[3], esh[3];
+  for (int a = 0; a < 3; ++a)
   {
-    const LinkBox box = MakeLinkBox(compression, stretch, shear, this->RestLength);
-    const Violation v = this->Internals->MaxViolation(box, this->RestLength);
-    if (v.Amount > 1e-5)
+    ec[a] = std::max(this->ElasticCompression[a], compression[a]);
+    es[a] = std::min(this->ElasticStretch[a], stretch[a]);
+    esh[a] = std::min(this->ElasticShear[a], shear[a]);
+  }
+  if (this->Internals && !this->HasTissueTable)
+  {
+    std::vector<chainmail::Material> materials = this->Internals->Materials;
+    std::vector<uint16_t> materialOf = this->Internals->MaterialOf;
+    for (size_t m = 1; m < materials.size(); ++m)
     {
-      std::ostringstream err;
-      err << "the current shape violates the new limits by " << v.Amount
-          << " of a rest length (Reset() first)";
-      this->LastError = err.str();
+      std::copy_n(compression, 3, materials[m].Compression);
+      std::copy_n(stretch, 3, materials[m].Stretch);
+      std::copy_n(shear, 3, materials[m].Shear);
+      std::copy_n(ec, 3, materials[m].ElasticCompression);
+      std::copy_n(es, 3, materials[m].ElasticStretch);
+      std::copy_n(esh, 3, materials[m].ElasticShear);
+    }
+    if (!ReplaceMaterials(*this->Internals, materials, materialOf, this->LastError))
+    {
+      this->LastError += " (Reset() first)";
       return false;
     }
-    this->Internals->SetLinkBox(box);
   }
   std::copy_n(compression, 3, this->Compression);
   std::copy_n(stretch, 3, this->Stretch);
   std::copy_n(shear, 3, this->Shear);
+  std::copy_n(ec, 3, this->ElasticCompression);
+  std::copy_n(es, 3, this->ElasticStretch);
+  std::copy_n(esh, 3, this->ElasticShear);
   this->Modified();
   return true;
 }
@@ -647,14 +414,149 @@ void vtkChainMailLattice::GetLimits(double compression[3], double stretch[3], do
   std::copy_n(this->Shear, 3, shear);
 }
 
-double vtkChainMailLattice::GetMaxLimitViolation() const
+bool vtkChainMailLattice::SetElasticLimits(
+  const double compression[3], const double stretch[3], const double shear[3])
 {
+  vtkChainMailTissueTable::Tissue t;
+  t.Label = 1;
+  std::copy_n(this->Compression, 3, t.Compression);
+  std::copy_n(this->Stretch, 3, t.Stretch);
+  std::copy_n(this->Shear, 3, t.Shear);
+  std::copy_n(compression, 3, t.ElasticCompression);
+  std::copy_n(stretch, 3, t.ElasticStretch);
+  std::copy_n(shear, 3, t.ElasticShear);
+  if (!vtkChainMailTissueTable::Validate(t, this->LastError))
+  {
+    this->LastError = this->LastError.substr(this->LastError.find(": ") + 2);
+    return false;
+  }
+  std::copy_n(compression, 3, this->ElasticCompression);
+  std::copy_n(stretch, 3, this->ElasticStretch);
+  std::copy_n(shear, 3, this->ElasticShear);
+  if (this->Internals && !this->HasTissueTable)
+  {
+    for (size_t m = 1; m < this->Internals->Materials.size(); ++m)
+    {
+      std::copy_n(compression, 3, this->Internals->Materials[m].ElasticCompression);
+      std::copy_n(stretch, 3, this->Internals->Materials[m].ElasticStretch);
+      std::copy_n(shear, 3, this->Internals->Materials[m].ElasticShear);
+    }
+    this->Internals->BuildPairBoxes();
+    this->Internals->RelaxBox = Box3{ { 0, 0, 0 },
+      { this->Dimensions[0] - 1, this->Dimensions[1] - 1, this->Dimensions[2] - 1 } };
+  }
+  this->Modified();
+  return true;
+}
+
+void vtkChainMailLattice::SetRelaxationRate(double rate)
+{
+  rate = std::min(1.0, std::max(0.0, rate));
+  this->RelaxationRate = rate;
+  if (this->Internals && !this->HasTissueTable)
+  {
+    for (size_t m = 1; m < this->Internals->Materials.size(); ++m)
+    {
+      this->Internals->Materials[m].Relaxation = rate;
+    }
+  }
+  this->Modified();
+}
+
+bool vtkChainMailLattice::SetMaterials(
+  vtkDataArray* labels, vtkChainMailTissueTable* table, vtkDataArray* mask)
+{
+  this->LastError.clear();
   if (!this->Internals)
   {
-    return 0.0;
+    this->LastError = "the lattice is not initialized";
+    return false;
   }
-  const LinkBox box = MakeLinkBox(this->Compression, this->Stretch, this->Shear, this->RestLength);
-  return std::max(0.0, this->Internals->MaxViolation(box, this->RestLength).Amount);
+  vtkInternals& in = *this->Internals;
+  std::ostringstream err;
+  for (vtkDataArray* array : { labels, mask })
+  {
+    if (array && (array->GetNumberOfTuples() != in.N || array->GetNumberOfComponents() != 1))
+    {
+      err << "array \"" << (array->GetName() ? array->GetName() : "") << "\" has "
+          << array->GetNumberOfTuples() << " tuples of " << array->GetNumberOfComponents()
+          << " components; it needs " << in.N << " of 1";
+      this->LastError = err.str();
+      return false;
+    }
+  }
+  if (table && !labels)
+  {
+    this->LastError = "a tissue table needs a label array";
+    return false;
+  }
+
+  std::vector<chainmail::Material> materials(1);
+  std::vector<uint16_t> materialOf;
+  std::map<long long, uint16_t> index; // label -> material index
+  if (table)
+  {
+    for (int t = 0; t < table->GetNumberOfTissues(); ++t)
+    {
+      index[table->GetTissue(t).Label] = static_cast<uint16_t>(materials.size());
+      materials.push_back(MaterialFrom(table->GetTissue(t)));
+      if (materials.size() > 4096)
+      {
+        this->LastError = "the tissue table has more than 4095 tissues";
+        return false;
+      }
+    }
+  }
+  else
+  {
+    materials.push_back(in.Materials[1]);
+  }
+  if (labels || mask)
+  {
+    materialOf.assign(in.N, 1);
+    for (vtkIdType id = 0; id < in.N; ++id)
+    {
+      if (mask && mask->GetComponent(id, 0) == 0.0)
+      {
+        materialOf[id] = 0;
+        continue;
+      }
+      if (!labels)
+      {
+        continue;
+      }
+      const double value = labels->GetComponent(id, 0);
+      const long long label = static_cast<long long>(value);
+      if (label == 0)
+      {
+        materialOf[id] = 0;
+      }
+      else if (table)
+      {
+        auto it = index.find(label);
+        if (it == index.end() || value != static_cast<double>(label))
+        {
+          err << "label " << value << " (at " << ElementName(in, id)
+              << ") is not in the tissue table";
+          this->LastError = err.str();
+          return false;
+        }
+        materialOf[id] = it->second;
+      }
+    }
+  }
+  if (!ReplaceMaterials(in, materials, materialOf, this->LastError))
+  {
+    return false;
+  }
+  this->HasTissueTable = table != nullptr;
+  this->Modified();
+  return true;
+}
+
+double vtkChainMailLattice::GetMaxLimitViolation() const
+{
+  return this->Internals ? std::max(0.0, this->Internals->MaxViolation(false).Amount) : 0.0;
 }
 
 //------------------------------------------------------------------------------
@@ -674,32 +576,23 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
     this->Modified();
     return true;
   }
-  const vtkIdType n = this->GetNumberOfElements();
-  if (mask->GetNumberOfTuples() != n || mask->GetNumberOfComponents() != 1)
+  if (mask->GetNumberOfTuples() != in.N || mask->GetNumberOfComponents() != 1)
   {
     std::ostringstream err;
     err << "the pinned mask has " << mask->GetNumberOfTuples() << " tuples of "
-        << mask->GetNumberOfComponents() << " components; it needs " << n << " of 1";
+        << mask->GetNumberOfComponents() << " components; it needs " << in.N << " of 1";
     this->LastError = err.str();
     return false;
   }
-  in.Pinned.assign(n, 0);
+  in.Pinned.assign(in.N, 0);
   in.NumberOfPinned = 0;
-  for (vtkIdType id = 0; id < n; ++id)
+  for (vtkIdType id = 0; id < in.N; ++id)
   {
     if (mask->GetComponent(id, 0) != 0.0)
     {
       in.Pinned[id] = 1;
       ++in.NumberOfPinned;
     }
-  }
-  if (in.NumberOfPinned == 0)
-  {
-    in.Pinned.clear();
-  }
-  else
-  {
-    in.ReserveMovedList();
   }
   this->Modified();
   return true;
@@ -713,6 +606,98 @@ bool vtkChainMailLattice::IsPinned(vtkIdType id) const
 vtkIdType vtkChainMailLattice::GetNumberOfPinned() const
 {
   return this->Internals ? this->Internals->NumberOfPinned : 0;
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailLattice::AddObstacle(vtkImplicitFunction* obstacle)
+{
+  this->LastError.clear();
+  if (!this->Internals || !obstacle)
+  {
+    this->LastError = !obstacle ? "no obstacle given" : "the lattice is not initialized";
+    return false;
+  }
+  this->Internals->Obstacles.emplace_back(obstacle);
+  if (this->Internals->RestCollides(this->LastError))
+  {
+    this->Internals->Obstacles.pop_back();
+    return false;
+  }
+  this->Modified();
+  return true;
+}
+
+bool vtkChainMailLattice::SetWalls(const double bounds[6])
+{
+  this->LastError.clear();
+  if (!this->Internals)
+  {
+    this->LastError = "the lattice is not initialized";
+    return false;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!std::isfinite(bounds[2 * a]) || !std::isfinite(bounds[2 * a + 1]) ||
+      bounds[2 * a] > bounds[2 * a + 1])
+    {
+      this->LastError = "walls need finite bounds with min <= max on every axis";
+      return false;
+    }
+  }
+  vtkInternals& in = *this->Internals;
+  const bool had = in.HasWalls;
+  double old[6];
+  std::copy_n(in.Walls, 6, old);
+  std::copy_n(bounds, 6, in.Walls);
+  in.HasWalls = true;
+  if (in.RestCollides(this->LastError))
+  {
+    in.HasWalls = had;
+    std::copy_n(old, 6, in.Walls);
+    return false;
+  }
+  this->Modified();
+  return true;
+}
+
+bool vtkChainMailLattice::AddCollider(vtkChainMailLattice* other)
+{
+  this->LastError.clear();
+  if (!this->Internals || !other || !other->Internals || other == this)
+  {
+    this->LastError = "a collider must be another initialized lattice";
+    return false;
+  }
+  if (this->Dimensions[2] < 2 || other->Dimensions[2] < 2 || this->Dimensions[1] < 2 ||
+    other->Dimensions[1] < 2 || this->Dimensions[0] < 2 || other->Dimensions[0] < 2)
+  {
+    this->LastError = "collisions between objects need 3D lattices (cells with volume)";
+    return false;
+  }
+  this->Internals->Colliders.push_back(other);
+  if (this->Internals->RestCollides(this->LastError))
+  {
+    this->Internals->Colliders.pop_back();
+    return false;
+  }
+  this->Modified();
+  return true;
+}
+
+void vtkChainMailLattice::RemoveAllConstraints()
+{
+  if (this->Internals)
+  {
+    this->Internals->Obstacles.clear();
+    this->Internals->Colliders.clear();
+    this->Internals->HasWalls = false;
+    this->Modified();
+  }
+}
+
+int vtkChainMailLattice::GetNumberOfObstacles() const
+{
+  return this->Internals ? static_cast<int>(this->Internals->Obstacles.size()) : 0;
 }
 
 //------------------------------------------------------------------------------
@@ -740,12 +725,18 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
     this->LastError = "the target is not finite";
     return -1.0;
   }
-
   vtkInternals& in = *this->Internals;
-  const bool checked = in.NumberOfPinned > 0;
+  if (!in.Exists(this->ElementId(i, j, k)))
+  {
+    std::ostringstream err;
+    err << "element (" << i << "," << j << "," << k << ") is not part of the object";
+    this->LastError = err.str();
+    return -1.0;
+  }
+
   double fraction = 1.0;
   ++this->LastAttemptCount;
-  if (!in.Propagate(i, j, k, target, checked))
+  if (!in.Propagate(i, j, k, target))
   {
     // Blocked: bisect the step toward the target, undoing each trial from the moved list.
     in.Restore();
@@ -764,7 +755,7 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
         trial[c] = start[c] + mid * step[c];
       }
       ++this->LastAttemptCount;
-      (in.Propagate(i, j, k, trial, true) ? lo : hi) = mid;
+      (in.Propagate(i, j, k, trial) ? lo : hi) = mid;
       in.Restore();
     }
     fraction = lo;
@@ -775,36 +766,71 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
         trial[c] = start[c] + lo * step[c];
       }
       ++this->LastAttemptCount;
-      in.Propagate(i, j, k, trial, true);
+      if (!in.Propagate(i, j, k, trial))
+      {
+        in.Restore(); // cannot happen for a deterministic propagation; stay valid anyway
+        fraction = 0.0;
+      }
     }
   }
   this->LastMovedCount = in.Moved;
   if (in.Moved > 0)
   {
     in.DirtyBox.Add(in.AttemptBox);
+    in.RelaxBox.Add(in.AttemptBox);
     in.State->Modified();
     this->Modified();
   }
   return fraction;
 }
 
-void vtkChainMailLattice::ReleaseState()
+void vtkChainMailLattice::Reset()
 {
-  this->Internals.reset();
-  std::fill_n(this->Dimensions, 3, 0);
-  std::fill_n(this->RestLength, 3, 0.0);
-  this->LastMovedCount = 0;
+  if (!this->Internals)
+  {
+    return;
+  }
+  vtkInternals& in = *this->Internals;
+  in.Dispatch([&](auto* X, const auto* R) { std::copy_n(R, 3 * in.N, X); });
+  in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
+  in.RelaxBox.SetEmpty();
+  in.HashTime = 0;
+  in.State->Modified();
   this->Modified();
 }
 
-void vtkChainMailLattice::Reset()
+//------------------------------------------------------------------------------
+int vtkChainMailLattice::Relax(int maxSweeps, double tolerance, vtkIdType held)
 {
-  if (this->Internals)
+  this->LastRelaxationMove = 0.0;
+  if (!this->Internals || maxSweeps <= 0)
   {
-    this->Internals->Reset();
-    this->Internals->State->Modified();
+    return 0;
+  }
+  vtkInternals& in = *this->Internals;
+  int sweeps = 0;
+  const int threads = vtkSMPTools::GetEstimatedNumberOfThreads();
+  while (sweeps < maxSweeps && !in.RelaxBox.IsEmpty())
+  {
+    this->LastRelaxationMove = in.RelaxSweep(held, threads);
+    ++sweeps;
+    if (this->LastRelaxationMove < tolerance)
+    {
+      in.RelaxBox.SetEmpty();
+    }
+  }
+  if (sweeps > 0)
+  {
+    in.HashTime = 0;
+    in.State->Modified();
     this->Modified();
   }
+  return sweeps;
+}
+
+double vtkChainMailLattice::GetEnergy() const
+{
+  return this->Internals ? this->Internals->Energy() : 0.0;
 }
 
 //------------------------------------------------------------------------------
@@ -816,8 +842,7 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
   }
   vtkInternals& in = *this->Internals;
   if (displacement->GetDataType() != in.State->GetDataType() ||
-    displacement->GetNumberOfComponents() != 3 ||
-    displacement->GetNumberOfTuples() != this->GetNumberOfElements())
+    displacement->GetNumberOfComponents() != 3 || displacement->GetNumberOfTuples() != in.N)
   {
     vtkErrorMacro("UpdateDisplacement needs a 3-component array of the points' type with one "
                   "tuple per element.");
@@ -825,12 +850,26 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
   }
   if (full)
   {
-    in.DirtyBox = Box3{ { 0, 0, 0 },
-      { this->Dimensions[0] - 1, this->Dimensions[1] - 1, this->Dimensions[2] - 1 } };
+    in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
   }
-  if (!in.DirtyBox.IsEmpty())
+  const Box3 box = in.DirtyBox;
+  if (!box.IsEmpty())
   {
-    in.WriteDisplacement(displacement, in.DirtyBox);
+    in.Dispatch([&](const auto* X, const auto* R) {
+      using T = std::remove_const_t<std::remove_pointer_t<decltype(X)>>;
+      T* out = static_cast<T*>(displacement->GetVoidPointer(0));
+      for (int k = box.Min[2]; k <= box.Max[2]; ++k)
+      {
+        for (int j = box.Min[1]; j <= box.Max[1]; ++j)
+        {
+          const vtkIdType row = 3 * (j * in.Stride[1] + k * in.Stride[2]);
+          for (vtkIdType c = row + 3 * box.Min[0]; c < row + 3 * (box.Max[0] + 1); ++c)
+          {
+            out[c] = X[c] - R[c];
+          }
+        }
+      }
+    });
     displacement->Modified();
   }
   in.DirtyBox.SetEmpty();
@@ -840,16 +879,22 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
 void vtkChainMailLattice::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  auto print3 = [&](const char* name, const double* v) {
+    os << indent << name << ": " << v[0] << " " << v[1] << " " << v[2] << "\n";
+  };
   os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
      << this->Dimensions[2] << "\n";
-  os << indent << "RestLength: " << this->RestLength[0] << " " << this->RestLength[1] << " "
-     << this->RestLength[2] << "\n";
-  os << indent << "Compression: " << this->Compression[0] << " " << this->Compression[1] << " "
-     << this->Compression[2] << "\n";
-  os << indent << "Stretch: " << this->Stretch[0] << " " << this->Stretch[1] << " "
-     << this->Stretch[2] << "\n";
-  os << indent << "Shear: " << this->Shear[0] << " " << this->Shear[1] << " " << this->Shear[2]
-     << "\n";
+  print3("RestLength", this->RestLength);
+  print3("Compression", this->Compression);
+  print3("Stretch", this->Stretch);
+  print3("Shear", this->Shear);
+  print3("ElasticCompression", this->ElasticCompression);
+  print3("ElasticStretch", this->ElasticStretch);
+  print3("ElasticShear", this->ElasticShear);
+  os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
+  os << indent << "TissueTable: " << (this->HasTissueTable ? "yes" : "no") << "\n";
+  os << indent << "Uniform: " << (this->IsUniform() ? "yes" : "no") << "\n";
   os << indent << "NumberOfPinned: " << this->GetNumberOfPinned() << "\n";
+  os << indent << "NumberOfObstacles: " << this->GetNumberOfObstacles() << "\n";
   os << indent << "LastMovedCount: " << this->LastMovedCount << "\n";
 }

@@ -32,7 +32,9 @@
 #include <memory> // For std::unique_ptr
 #include <string> // For std::string
 
+class vtkChainMailTissueTable;
 class vtkDataArray;
+class vtkImplicitFunction;
 class vtkPoints;
 
 class CHAINMAILDEFORMATION_EXPORT vtkChainMailLattice : public vtkObject
@@ -59,6 +61,31 @@ public:
   bool SetLimits(const double compression[3], const double stretch[3], const double shear[3]);
   void GetLimits(double compression[3], double stretch[3], double shear[3]) const;
 
+  ///@{
+  /**
+   * Elastic range of the uniform material (used when no tissue table is set): the dead
+   * zone of relaxation, ratios like the limits and inside them. 1, 1, 0 (the default) is
+   * fully elastic; equal to the limits is fully plastic. Relaxation rate in [0, 1].
+   */
+  bool SetElasticLimits(const double compression[3], const double stretch[3], const double shear[3]);
+  void SetRelaxationRate(double rate);
+  double GetRelaxationRate() const { return this->RelaxationRate; }
+  ///@}
+
+  /**
+   * Per-element materials and non-convex objects. An element exists where `labels` (an
+   * integer point-data array) is non-zero and `mask` is non-zero (either may be nullptr);
+   * links join existing neighbours only. With a tissue table each label takes its tissue's
+   * limits, elastic range and relaxation rate; a link between two tissues takes the mean of
+   * each ratio. Without a table every element has the uniform limits. Returns false (and
+   * keeps the previous materials) for a label missing from the table, arrays of the wrong
+   * size, or a current state that violates the new limits.
+   */
+  bool SetMaterials(vtkDataArray* labels, vtkChainMailTissueTable* table, vtkDataArray* mask);
+  bool IsElement(vtkIdType id) const;
+  /** Whether moves take the homogeneous fast path (full lattice, one set of limits). */
+  bool IsUniform() const;
+
   /**
    * Pin elements: non-zero entries of a one-component array with one tuple per element
    * never move. nullptr clears all pins. Returns false for a mask of the wrong size.
@@ -67,6 +94,26 @@ public:
   bool IsPinned(vtkIdType id) const;
   vtkIdType GetNumberOfPinned() const;
 
+  ///@{
+  /**
+   * Collisions (Gibson 1997, section 3.5). Obstacles: the object stays where each implicit
+   * function is >= 0 (outside a vtkSphere, on the normal's side of a vtkPlane, ...). Walls:
+   * an axis-aligned box (xmin, xmax, ymin, ymax, zmin, zmax) the object stays inside.
+   * Colliders: other 3D lattices whose cells this object's elements must not enter, nor
+   * their elements this object's cells (not owned; remove them before they are deleted).
+   * A move that would collide is undone and retried with a smaller step. Adding a
+   * constraint that the current state already breaks fails, naming the element.
+   */
+  bool AddObstacle(vtkImplicitFunction* obstacle);
+  bool SetWalls(const double bounds[6]);
+  bool AddCollider(vtkChainMailLattice* other);
+  void RemoveAllConstraints();
+  int GetNumberOfObstacles() const;
+  ///@}
+
+  /** Whether world point p lies inside one of this object's cells (3D lattices). */
+  bool ContainsPoint(const double p[3]);
+
   /**
    * Move element (i, j, k) toward `target` (world coordinates). Returns the fraction of the
    * step that was reached: 1 when the target is permissible, less when a pinned element
@@ -74,6 +121,26 @@ public:
    * out of range or a non-finite target (nothing moves then).
    */
   double Move(int i, int j, int k, const double target[3]);
+
+  /**
+   * Elastic relaxation (ALGORITHM.md section 3): red-black sweeps in which every element
+   * moves, by its relaxation rate, toward where its links' elastic ranges want it; links
+   * inside their elastic range pull with no force. Grabbed (`held`, -1 for none) and pinned
+   * elements do not move; every deformation limit and constraint keeps holding. Runs at
+   * most `maxSweeps` sweeps, stopping early once the largest element move of a sweep is
+   * below `tolerance` (world units); sweeps only the region that is not at rest.
+   * Deterministic for any number of threads (vtkSMPTools). Returns the sweeps done.
+   */
+  int Relax(int maxSweeps, double tolerance, vtkIdType held = -1);
+
+  /** The largest element move of the last relaxation sweep. */
+  double GetLastRelaxationMove() const { return this->LastRelaxationMove; }
+
+  /**
+   * Elastic energy: the sum over links of the squared distance (world units) of the link
+   * vector from its elastic range. 0 at rest and for any shape of a fully plastic object.
+   */
+  double GetEnergy() const;
 
   /** Drop the lattice and its state; IsInitialized() is false until Initialize(). */
   void ReleaseState();
@@ -124,7 +191,12 @@ protected:
   double Compression[3] = { 0.8, 0.8, 0.8 };
   double Stretch[3] = { 1.2, 1.2, 1.2 };
   double Shear[3] = { 0.1, 0.1, 0.1 };
+  double ElasticCompression[3] = { 1, 1, 1 };
+  double ElasticStretch[3] = { 1, 1, 1 };
+  double ElasticShear[3] = { 0, 0, 0 };
+  double RelaxationRate = 0.5;
   double RestLength[3] = { 0, 0, 0 };
+  double LastRelaxationMove = 0.0;
   vtkIdType LastMovedCount = 0;
   int LastAttemptCount = 0;
   std::string LastError;
@@ -134,6 +206,7 @@ private:
   void operator=(const vtkChainMailLattice&) = delete;
 
   std::unique_ptr<vtkInternals> Internals;
+  bool HasTissueTable = false;
 };
 
 #endif

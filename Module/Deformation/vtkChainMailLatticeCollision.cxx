@@ -1,0 +1,442 @@
+// Collisions (Gibson 1997, section 3.5): implicit obstacles, walls, and other ChainMail
+// objects. Checked on the moved list of each propagation attempt; obstacles whose region
+// cannot reach the moved elements' bounding box are skipped without evaluating them.
+#include "vtkChainMailLatticeInternals.h"
+
+#include "vtkImplicitFunction.h"
+#include "vtkPlane.h"
+#include "vtkSphere.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+using Internals = vtkChainMailLattice::vtkInternals;
+
+namespace
+{
+// Whether an obstacle's region (f < 0) can meet the box [lo, hi]; false only when sure.
+bool MayReach(vtkImplicitFunction* f, const double lo[3], const double hi[3])
+{
+  if (f->GetTransform())
+  {
+    return true;
+  }
+  if (auto* sphere = vtkSphere::SafeDownCast(f))
+  {
+    double d2 = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double v = sphere->GetCenter()[c];
+      const double e = v < lo[c] ? lo[c] - v : (v > hi[c] ? v - hi[c] : 0.0);
+      d2 += e * e;
+    }
+    return d2 < sphere->GetRadius() * sphere->GetRadius();
+  }
+  if (auto* plane = vtkPlane::SafeDownCast(f))
+  {
+    // Linear: its minimum over the box is at the corner furthest against the normal.
+    double corner[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      corner[c] = plane->GetNormal()[c] >= 0.0 ? lo[c] : hi[c];
+    }
+    return plane->EvaluateFunction(corner) < 0.0;
+  }
+  return true;
+}
+
+// Point in tetrahedron (a, b, c, d), strictly inside up to a relative margin.
+double Det(const double* a, const double* b, const double* c, const double* p)
+{
+  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double v[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  const double w[3] = { p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+  return u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+    u[2] * (v[0] * w[1] - v[1] * w[0]);
+}
+
+bool InTetrahedron(const double* a, const double* b, const double* c, const double* d,
+  const double* p)
+{
+  const double vol = Det(a, b, c, d);
+  if (vol == 0.0)
+  {
+    return false;
+  }
+  const double margin = 1e-9 * std::abs(vol);
+  const double s = vol > 0 ? 1.0 : -1.0;
+  return s * Det(p, b, c, d) > margin && s * Det(a, p, c, d) > margin &&
+    s * Det(a, b, p, d) > margin && s * Det(a, b, c, p) > margin;
+}
+}
+
+//------------------------------------------------------------------------------
+bool Internals::CellContains(vtkIdType minCorner, const double p[3]) const
+{
+  int ijk[3];
+  this->Ijk(minCorner, ijk);
+  if (ijk[0] + 1 >= this->Dims[0] || ijk[1] + 1 >= this->Dims[1] || ijk[2] + 1 >= this->Dims[2])
+  {
+    return false;
+  }
+  double v[8][3];
+  for (int b = 0; b < 8; ++b)
+  {
+    const vtkIdType id = minCorner + (b & 1) + ((b >> 1) & 1) * this->Stride[1] +
+      ((b >> 2) & 1) * this->Stride[2];
+    if (!this->Exists(id))
+    {
+      return false;
+    }
+    this->GetPosition(id, v[b]);
+  }
+  // Six tetrahedra around the diagonal 0-7 (corner bits: x = 1, y = 2, z = 4).
+  static const int tets[6][2] = { { 1, 3 }, { 3, 2 }, { 2, 6 }, { 6, 4 }, { 4, 5 }, { 5, 1 } };
+  for (const auto& t : tets)
+  {
+    if (InTetrahedron(v[0], v[t[0]], v[t[1]], v[7], p))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+void Internals::BuildHash()
+{
+  const vtkMTimeType now = this->State->GetMTime();
+  if (this->HashTime == now && !this->HashStart.empty())
+  {
+    return;
+  }
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  double cell = 0.0;
+  for (vtkIdType id = 0; id < this->N; ++id)
+  {
+    if (!this->Exists(id))
+    {
+      continue;
+    }
+    double x[3];
+    this->GetPosition(id, x);
+    int ijk[3];
+    this->Ijk(id, ijk);
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::min(lo[c], x[c]);
+      hi[c] = std::max(hi[c], x[c]);
+    }
+    // Buckets must hold a whole cell around its min corner: the largest link extent.
+    for (int a = 0; a < 3; ++a)
+    {
+      if (ijk[a] + 1 < this->Dims[a] && this->Exists(id + this->Stride[a]))
+      {
+        double y[3];
+        this->GetPosition(id + this->Stride[a], y);
+        for (int c = 0; c < 3; ++c)
+        {
+          cell = std::max(cell, std::abs(y[c] - x[c]));
+        }
+      }
+    }
+  }
+  cell = std::max(cell * 3.0, 1e-12); // a cell spans at most three link extents per axis
+  for (int c = 0; c < 3; ++c)
+  {
+    cell = std::max(cell, (hi[c] - lo[c]) / 256.0); // bound the bucket count
+  }
+  this->HashCell = cell;
+  vtkIdType buckets = 1;
+  for (int c = 0; c < 3; ++c)
+  {
+    this->HashOrigin[c] = lo[c];
+    this->HashDims[c] = std::max(1, static_cast<int>((hi[c] - lo[c]) / cell) + 1);
+    buckets *= this->HashDims[c];
+  }
+  this->HashStart.assign(buckets + 1, 0);
+  auto bucketOf = [&](const double x[3]) {
+    vtkIdType b = 0;
+    for (int c = 2; c >= 0; --c)
+    {
+      const int q = std::min(this->HashDims[c] - 1,
+        std::max(0, static_cast<int>((x[c] - this->HashOrigin[c]) / this->HashCell)));
+      b = b * this->HashDims[c] + q;
+    }
+    return b;
+  };
+  for (vtkIdType id = 0; id < this->N; ++id)
+  {
+    if (this->Exists(id))
+    {
+      double x[3];
+      this->GetPosition(id, x);
+      ++this->HashStart[bucketOf(x) + 1];
+    }
+  }
+  for (vtkIdType b = 0; b < buckets; ++b)
+  {
+    this->HashStart[b + 1] += this->HashStart[b];
+  }
+  this->HashIds.resize(this->HashStart[buckets]);
+  std::vector<vtkIdType> fill(this->HashStart.begin(), this->HashStart.end() - 1);
+  for (vtkIdType id = 0; id < this->N; ++id)
+  {
+    if (this->Exists(id))
+    {
+      double x[3];
+      this->GetPosition(id, x);
+      this->HashIds[fill[bucketOf(x)]++] = id;
+    }
+  }
+  this->HashTime = now;
+}
+
+template <typename F>
+void Internals::ForElementsNear(const double lo[3], const double hi[3], F&& f) const
+{
+  int q0[3], q1[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    const double a = (lo[c] - this->HashOrigin[c]) / this->HashCell;
+    const double b = (hi[c] - this->HashOrigin[c]) / this->HashCell;
+    if (b < -1.0 || a > this->HashDims[c] + 1.0)
+    {
+      return;
+    }
+    q0[c] = std::max(0, static_cast<int>(std::floor(a)));
+    q1[c] = std::min(this->HashDims[c] - 1, static_cast<int>(std::floor(b)));
+  }
+  for (int z = q0[2]; z <= q1[2]; ++z)
+  {
+    for (int y = q0[1]; y <= q1[1]; ++y)
+    {
+      for (int x = q0[0]; x <= q1[0]; ++x)
+      {
+        const vtkIdType b = x + this->HashDims[0] * (y + static_cast<vtkIdType>(this->HashDims[1]) * z);
+        for (vtkIdType n = this->HashStart[b]; n < this->HashStart[b + 1]; ++n)
+        {
+          if (f(this->HashIds[n]))
+          {
+            return;
+          }
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// Whether p lies inside a cell of `other` (whose hash is current).
+bool InsideCells(const Internals& other, const double p[3])
+{
+  // A cell's min corner is within one bucket size of any point inside the cell.
+  const double lo[3] = { p[0] - other.HashCell, p[1] - other.HashCell, p[2] - other.HashCell };
+  const double hi[3] = { p[0] + other.HashCell, p[1] + other.HashCell, p[2] + other.HashCell };
+  bool inside = false;
+  other.ForElementsNear(lo, hi, [&](vtkIdType corner) {
+    inside = other.CellContains(corner, p);
+    return inside;
+  });
+  return inside;
+}
+
+// Whether an element of `other` lies inside one of the cells of `self` that touch `id`.
+bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internals& other)
+{
+  int ijk[3];
+  self.Ijk(id, ijk);
+  for (int b = 0; b < 8; ++b)
+  {
+    const int c[3] = { ijk[0] - (b & 1), ijk[1] - ((b >> 1) & 1), ijk[2] - ((b >> 2) & 1) };
+    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] + 1 >= self.Dims[0] ||
+      c[1] + 1 >= self.Dims[1] || c[2] + 1 >= self.Dims[2])
+    {
+      continue;
+    }
+    const vtkIdType corner = c[0] + c[1] * self.Stride[1] + c[2] * self.Stride[2];
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    bool exists = true;
+    for (int v = 0; v < 8 && exists; ++v)
+    {
+      const vtkIdType vid = corner + (v & 1) + ((v >> 1) & 1) * self.Stride[1] +
+        ((v >> 2) & 1) * self.Stride[2];
+      exists = self.Exists(vid);
+      double x[3];
+      self.GetPosition(vid, x);
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], x[k]);
+        hi[k] = std::max(hi[k], x[k]);
+      }
+    }
+    if (!exists)
+    {
+      continue;
+    }
+    bool found = false;
+    other.ForElementsNear(lo, hi, [&](vtkIdType e) {
+      double p[3];
+      other.GetPosition(e, p);
+      found = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] &&
+        p[2] >= lo[2] && p[2] <= hi[2] && self.CellContains(corner, p);
+      return found;
+    });
+    if (found)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+}
+
+bool Internals::PositionCollides(const double x[3]) const
+{
+  if (this->HasWalls)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      if (x[c] < this->Walls[2 * c] || x[c] > this->Walls[2 * c + 1])
+      {
+        return true;
+      }
+    }
+  }
+  for (const auto& f : this->Obstacles)
+  {
+    if (f->FunctionValue(x) < 0.0)
+    {
+      return true;
+    }
+  }
+  for (vtkChainMailLattice* other : this->Colliders)
+  {
+    vtkInternals& o = *other->Internals;
+    o.BuildHash();
+    if (InsideCells(o, x))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Internals::MovedCollide()
+{
+  if (this->Obstacles.empty() && !this->HasWalls && this->Colliders.empty())
+  {
+    return false;
+  }
+  const size_t n = this->MovedIds.size();
+  if (n == 0)
+  {
+    return false;
+  }
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  for (size_t m = 0; m < n; ++m)
+  {
+    double x[3];
+    this->GetPosition(this->MovedIds[m], x);
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::min(lo[c], x[c]);
+      hi[c] = std::max(hi[c], x[c]);
+    }
+  }
+  auto anyMoved = [&](auto&& test) {
+    for (size_t m = 0; m < n; ++m)
+    {
+      double x[3];
+      this->GetPosition(this->MovedIds[m], x);
+      if (test(x, this->MovedIds[m]))
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  if (this->HasWalls)
+  {
+    const double* w = this->Walls;
+    if (lo[0] < w[0] || hi[0] > w[1] || lo[1] < w[2] || hi[1] > w[3] || lo[2] < w[4] ||
+      hi[2] > w[5])
+    {
+      return true; // the box of moved elements is exact: one of them is outside
+    }
+  }
+  for (const auto& f : this->Obstacles)
+  {
+    if (MayReach(f, lo, hi) &&
+      anyMoved([&](const double* x, vtkIdType) { return f->FunctionValue(x) < 0.0; }))
+    {
+      return true;
+    }
+  }
+  for (vtkChainMailLattice* other : this->Colliders)
+  {
+    vtkInternals& o = *other->Internals;
+    o.BuildHash();
+    const double* ol = o.HashOrigin;
+    bool apart = false;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
+      apart = apart || hi[c] + o.HashCell < ol[c] || lo[c] - o.HashCell > ohi;
+    }
+    if (apart)
+    {
+      continue;
+    }
+    if (anyMoved([&](const double* x, vtkIdType id) {
+          return InsideCells(o, x) || CellsAroundContainOther(*this, id, o);
+        }))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Internals::RestCollides(std::string& why) const
+{
+  for (vtkIdType id = 0; id < this->N; ++id)
+  {
+    if (!this->Exists(id))
+    {
+      continue;
+    }
+    double x[3];
+    this->GetPosition(id, x);
+    bool hit = this->PositionCollides(x);
+    for (vtkChainMailLattice* other : this->Colliders)
+    {
+      hit = hit || CellsAroundContainOther(*this, id, *other->Internals);
+    }
+    if (hit)
+    {
+      int ijk[3];
+      this->Ijk(id, ijk);
+      std::ostringstream err;
+      err << "the object already collides at element (" << ijk[0] << "," << ijk[1] << ","
+          << ijk[2] << ") at (" << x[0] << ", " << x[1] << ", " << x[2] << ")";
+      why = err.str();
+      return true;
+    }
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailLattice::ContainsPoint(const double p[3])
+{
+  if (!this->Internals || this->Dimensions[0] < 2 || this->Dimensions[1] < 2 ||
+    this->Dimensions[2] < 2)
+  {
+    return false;
+  }
+  this->Internals->BuildHash();
+  return InsideCells(*this->Internals, p);
+}

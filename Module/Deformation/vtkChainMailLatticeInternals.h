@@ -1,0 +1,247 @@
+// Private to ChainMail::Deformation: the flat-array state of vtkChainMailLattice and the
+// loops over it, shared by the propagation, collision and relaxation translation units.
+#ifndef vtkChainMailLatticeInternals_h
+#define vtkChainMailLatticeInternals_h
+
+#include "vtkChainMailLattice.h"
+
+#include "vtkPoints.h"
+#include "vtkSmartPointer.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+class vtkImplicitFunction;
+
+namespace chainmail
+{
+// Axis-aligned bounds of a link vector d = neighbour(+a) - element along lattice axis a:
+// the deformation limits and the elastic range (dead zone), in world units.
+struct LinkBox
+{
+  double Lo[3];
+  double Hi[3];
+  double ElasticLo[3];
+  double ElasticHi[3];
+};
+
+// Per-material ratios (index 0 is "no element").
+struct Material
+{
+  double Compression[3], Stretch[3], Shear[3];
+  double ElasticCompression[3], ElasticStretch[3], ElasticShear[3];
+  double Relaxation;
+};
+
+struct Box3
+{
+  int Min[3];
+  int Max[3];
+  static Box3 Empty()
+  {
+    Box3 b;
+    b.SetEmpty();
+    return b;
+  }
+  void SetEmpty()
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Min[a] = std::numeric_limits<int>::max();
+      this->Max[a] = -1;
+    }
+  }
+  bool IsEmpty() const
+  {
+    return this->Max[0] < this->Min[0] || this->Max[1] < this->Min[1] ||
+      this->Max[2] < this->Min[2];
+  }
+  void Add(const Box3& o)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Min[a] = std::min(this->Min[a], o.Min[a]);
+      this->Max[a] = std::max(this->Max[a], o.Max[a]);
+    }
+  }
+  void Add(int i, int j, int k)
+  {
+    const int p[3] = { i, j, k };
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Min[a] = std::min(this->Min[a], p[a]);
+      this->Max[a] = std::max(this->Max[a], p[a]);
+    }
+  }
+  // Grow by `n` layers, clipped to the lattice.
+  Box3 Dilated(int n, const int dims[3]) const
+  {
+    if (this->IsEmpty())
+    {
+      return *this;
+    }
+    Box3 b;
+    for (int a = 0; a < 3; ++a)
+    {
+      b.Min[a] = std::max(0, this->Min[a] - n);
+      b.Max[a] = std::min(dims[a] - 1, this->Max[a] + n);
+    }
+    return b;
+  }
+};
+
+struct Violation
+{
+  double Amount = 0.0; // relative to the rest length of the link's axis
+  vtkIdType Element = -1;
+  int Axis = -1;
+};
+
+struct HeapEntry
+{
+  double Priority;
+  vtkIdType Id;
+  bool operator<(const HeapEntry& o) const { return this->Priority < o.Priority; }
+};
+}
+
+//------------------------------------------------------------------------------
+class vtkChainMailLattice::vtkInternals
+{
+public:
+  using LinkBox = chainmail::LinkBox;
+  using Box3 = chainmail::Box3;
+
+  vtkInternals(const int dims[3], vtkPoints* rest);
+
+  int Dims[3];
+  vtkIdType Stride[3];
+  vtkIdType N;
+  vtkSmartPointer<vtkPoints> Rest;
+  vtkSmartPointer<vtkPoints> State;
+  bool UseFloat;
+  void* X;
+  const void* R;
+
+  // Call f(X, R) with the state and rest coordinates in their own precision.
+  template <typename F>
+  decltype(auto) Dispatch(F&& f)
+  {
+    if (this->UseFloat)
+    {
+      return f(static_cast<float*>(this->X), static_cast<const float*>(this->R));
+    }
+    return f(static_cast<double*>(this->X), static_cast<const double*>(this->R));
+  }
+  template <typename F>
+  decltype(auto) Dispatch(F&& f) const
+  {
+    if (this->UseFloat)
+    {
+      return f(static_cast<const float*>(this->X), static_cast<const float*>(this->R));
+    }
+    return f(static_cast<const double*>(this->X), static_cast<const double*>(this->R));
+  }
+
+  double RestLength[3] = { 0, 0, 0 };
+  double Eps = 0.0; // absolute slack for rounding in the general path's violation tests
+
+  // Materials: MaterialOf is empty for a full lattice of material 1; otherwise one entry
+  // per element, 0 where there is no element.
+  std::vector<chainmail::Material> Materials; // [0] unused
+  std::vector<uint16_t> MaterialOf;
+  std::vector<LinkBox> PairBoxes; // [(mu * M + mv) * 3 + axis]
+  bool Uniform = true;            // full lattice, one set of limits: the fast path applies
+  bool RestIsRegular = false;     // every rest link is exactly (h_a along a)
+
+  bool Exists(vtkIdType id) const { return this->MaterialOf.empty() || this->MaterialOf[id]; }
+  int MaterialIndex(vtkIdType id) const { return this->MaterialOf.empty() ? 1 : this->MaterialOf[id]; }
+  const LinkBox& PairBox(int mu, int mv, int axis) const
+  {
+    return this->PairBoxes[(mu * this->Materials.size() + mv) * 3 + axis];
+  }
+  // The box of the link from `from` to its neighbour along +axis.
+  const LinkBox& Link(vtkIdType from, vtkIdType to, int axis) const
+  {
+    return this->PairBox(this->MaterialIndex(from), this->MaterialIndex(to), axis);
+  }
+  void BuildPairBoxes();
+
+  // Fast-path offsets, [axis][dir][lo0 lo1 lo2 hi0 hi1 hi2] (dir 1 walks toward -axis).
+  float OffF[3][2][6];
+  double OffD[3][2][6];
+
+  // Pins and the element held by relaxation.
+  std::vector<unsigned char> Pinned;
+  vtkIdType NumberOfPinned = 0;
+
+  // Obstacles: the object stays where each function is >= 0, and inside the walls.
+  std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
+  bool HasWalls = false;
+  double Walls[6] = { 0, 0, 0, 0, 0, 0 };
+  std::vector<vtkChainMailLattice*> Colliders; // not owned: the scene keeps them
+  bool HasConstraints() const
+  {
+    return this->NumberOfPinned > 0 || !this->Obstacles.empty() || this->HasWalls ||
+      !this->Colliders.empty();
+  }
+
+  // The moved list of one propagation attempt: ids and old positions, for undo.
+  std::vector<vtkIdType> MovedIds;
+  std::vector<float> MovedOldF; // old positions in the points' precision
+  std::vector<double> MovedOldD;
+  std::vector<float>& MovedOld(float*) { return this->MovedOldF; }
+  std::vector<double>& MovedOld(double*) { return this->MovedOldD; }
+  vtkIdType Moved = 0;
+  bool Blocked = false;
+  Box3 AttemptBox;
+  Box3 DirtyBox; // changed since the last displacement update
+  Box3 RelaxBox; // may be out of equilibrium
+
+  // General propagation: stamps of the current attempt and the candidate heap.
+  std::vector<uint32_t> Stamp;
+  uint32_t CurrentStamp = 0;
+  std::vector<chainmail::HeapEntry> Heap;
+  vtkIdType MaxPops = 0;
+
+  // Flags of the fast path's plane sweep.
+  std::vector<unsigned char> Base, Ping, Pong;
+  int BaseBox[4] = { 0, -1, 0, -1 };
+
+  // Spatial hash of element positions, for other objects' collision queries.
+  std::vector<vtkIdType> HashStart, HashIds;
+  double HashOrigin[3] = { 0, 0, 0 };
+  double HashCell = 1.0;
+  int HashDims[3] = { 0, 0, 0 };
+  vtkMTimeType HashTime = 0;
+
+  void Ijk(vtkIdType id, int ijk[3]) const
+  {
+    ijk[0] = static_cast<int>(id % this->Dims[0]);
+    ijk[1] = static_cast<int>((id / this->Dims[0]) % this->Dims[1]);
+    ijk[2] = static_cast<int>(id / this->Stride[2]);
+  }
+  void GetPosition(vtkIdType id, double x[3]) const;
+
+  // Propagation (vtkChainMailLatticePropagation.cxx).
+  bool Propagate(int gi, int gj, int gk, const double target[3]);
+  void Restore();
+  chainmail::Violation MaxViolation(bool elastic) const;
+
+  // Collisions (vtkChainMailLatticeCollision.cxx).
+  bool PositionCollides(const double x[3]) const;
+  bool MovedCollide();
+  bool CellContains(vtkIdType minCorner, const double p[3]) const;
+  void BuildHash();
+  template <typename F>
+  void ForElementsNear(const double lo[3], const double hi[3], F&& f) const;
+  bool RestCollides(std::string& why) const;
+
+  // Relaxation (vtkChainMailLatticeRelaxation.cxx).
+  double RelaxSweep(vtkIdType held, int threads);
+  double Energy() const;
+};
+
+#endif

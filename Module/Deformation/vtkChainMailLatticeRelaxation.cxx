@@ -1,0 +1,203 @@
+// Elastic relaxation (Gibson 1997, section 3.4; ALGORITHM.md section 3) as red-black
+// projected gradient sweeps: elements of one colour share no link, so each half-sweep
+// updates them in parallel from fixed neighbours, deterministically for any thread count.
+#include "vtkChainMailLatticeInternals.h"
+
+#include "vtkImplicitFunction.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+
+#include <algorithm>
+#include <cmath>
+
+using chainmail::Box3;
+using chainmail::LinkBox;
+using Internals = vtkChainMailLattice::vtkInternals;
+
+namespace
+{
+// The force of one link on its element: how far the link vector d = x(n) - x(e) lies
+// outside its elastic range, a box around the rest offset (zero inside: plasticity).
+template <typename T>
+inline void LinkPull(const Internals& in, const T* X, const T* R, vtkIdType e, vtkIdType n,
+  int axis, int dir, const LinkBox& box, double pull[3])
+{
+  for (int c = 0; c < 3; ++c)
+  {
+    const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * e + c]);
+    const double r = static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * e + c]);
+    const double rest = c == axis ? dir * in.RestLength[axis] : 0.0;
+    // The elastic box for the step toward -axis is the negated +axis box.
+    const double lo = r - rest + (dir > 0 ? box.ElasticLo[c] : -box.ElasticHi[c]);
+    const double hi = r - rest + (dir > 0 ? box.ElasticHi[c] : -box.ElasticLo[c]);
+    pull[c] = d < lo ? d - lo : (d > hi ? d - hi : 0.0);
+  }
+}
+
+template <typename T>
+struct HalfSweep
+{
+  Internals& In;
+  T* X;
+  const T* R;
+  Box3 Region;
+  int Colour;
+  vtkIdType Held;
+  bool CheckCollisions;
+  vtkSMPThreadLocal<double> MaxMove;
+  vtkSMPThreadLocal<Box3> Moved;
+
+  void Initialize()
+  {
+    this->MaxMove.Local() = 0.0;
+    this->Moved.Local().SetEmpty();
+  }
+
+  void operator()(vtkIdType k0, vtkIdType k1)
+  {
+    Internals& in = this->In;
+    double& maxMove = this->MaxMove.Local();
+    Box3& moved = this->Moved.Local();
+    for (int k = static_cast<int>(k0); k < k1; ++k)
+    {
+      for (int j = this->Region.Min[1]; j <= this->Region.Max[1]; ++j)
+      {
+        int i = this->Region.Min[0];
+        i += ((i + j + k) & 1) != this->Colour;
+        for (; i <= this->Region.Max[0]; i += 2)
+        {
+          const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
+          if (e == this->Held || !in.Exists(e) || (!in.Pinned.empty() && in.Pinned[e]))
+          {
+            continue;
+          }
+          const int me = in.MaterialIndex(e);
+          const double alpha = in.Materials[me].Relaxation;
+          if (alpha <= 0.0)
+          {
+            continue;
+          }
+          const int ijk[3] = { i, j, k };
+          double sum[3] = { 0, 0, 0 };
+          double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+          double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+          int links = 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            for (int dir = -1; dir <= 1; dir += 2)
+            {
+              if (ijk[a] + dir < 0 || ijk[a] + dir >= in.Dims[a])
+              {
+                continue;
+              }
+              const vtkIdType n = e + dir * in.Stride[a];
+              if (!in.Exists(n))
+              {
+                continue;
+              }
+              ++links;
+              const LinkBox& box = in.PairBox(me, in.MaterialIndex(n), a);
+              double pull[3];
+              LinkPull(in, this->X, this->R, e, n, a, dir, box, pull);
+              for (int c = 0; c < 3; ++c)
+              {
+                sum[c] += pull[c];
+                // Keep the deformation limit: x(n) - x(e) stays in the link box.
+                const double l = dir > 0 ? box.Lo[c] : -box.Hi[c];
+                const double h = dir > 0 ? box.Hi[c] : -box.Lo[c];
+                lo[c] = std::max(lo[c], this->X[3 * n + c] - h);
+                hi[c] = std::min(hi[c], this->X[3 * n + c] - l);
+              }
+            }
+          }
+          if (links == 0 || (sum[0] == 0.0 && sum[1] == 0.0 && sum[2] == 0.0))
+          {
+            continue;
+          }
+          T* x = this->X + 3 * e;
+          double next[3];
+          double move = 0.0;
+          for (int c = 0; c < 3; ++c)
+          {
+            // A gradient step of 1/L on this element's energy, then the projection.
+            const double v = x[c] + alpha * sum[c] / links;
+            next[c] = lo[c] <= hi[c] ? std::min(std::max(v, lo[c]), hi[c]) : x[c];
+            move = std::max(move, std::abs(next[c] - x[c]));
+          }
+          if (move == 0.0 || (this->CheckCollisions && in.PositionCollides(next)))
+          {
+            continue;
+          }
+          for (int c = 0; c < 3; ++c)
+          {
+            x[c] = static_cast<T>(next[c]);
+          }
+          maxMove = std::max(maxMove, move);
+          moved.Add(i, j, k);
+        }
+      }
+    }
+  }
+
+  void Reduce() {}
+};
+}
+
+double Internals::RelaxSweep(vtkIdType held, int)
+{
+  const Box3 region = this->RelaxBox.Dilated(1, this->Dims);
+  if (region.IsEmpty())
+  {
+    return 0.0;
+  }
+  const bool collisions = !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
+  double maxMove = 0.0;
+  Box3 moved = Box3::Empty();
+  this->Dispatch([&](auto* X, const auto* R) {
+    using T = std::remove_pointer_t<decltype(X)>;
+    for (int colour = 0; colour < 2; ++colour)
+    {
+      HalfSweep<T> sweep{ *this, X, R, region, colour, held, collisions, {}, {} };
+      vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
+      for (double m : sweep.MaxMove)
+      {
+        maxMove = std::max(maxMove, m);
+      }
+      for (const Box3& b : sweep.Moved)
+      {
+        moved.Add(b);
+      }
+    }
+  });
+  this->RelaxBox = moved;
+  this->DirtyBox.Add(moved);
+  return maxMove;
+}
+
+double Internals::Energy() const
+{
+  double energy = 0.0;
+  this->Dispatch([&](const auto* X, const auto* R) {
+    for (vtkIdType e = 0; e < this->N; ++e)
+    {
+      if (!this->Exists(e))
+      {
+        continue;
+      }
+      int ijk[3];
+      this->Ijk(e, ijk);
+      for (int a = 0; a < 3; ++a)
+      {
+        const vtkIdType n = e + this->Stride[a];
+        if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
+        {
+          continue;
+        }
+        double pull[3];
+        LinkPull(*this, X, R, e, n, a, 1, this->Link(e, n, a), pull);
+        energy += pull[0] * pull[0] + pull[1] * pull[1] + pull[2] * pull[2];
+      }
+    }
+  });
+  return energy;
+}

@@ -1,0 +1,338 @@
+#include "vtkChainMailTissueTable.h"
+
+#include "vtkObjectFactory.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+vtkStandardNewMacro(vtkChainMailTissueTable);
+
+namespace
+{
+using json = nlohmann::json;
+
+std::string Label(const vtkChainMailTissueTable::Tissue& t)
+{
+  std::ostringstream os;
+  os << "tissue " << t.Label;
+  if (!t.Name.empty())
+  {
+    os << " (\"" << t.Name << "\")";
+  }
+  return os.str();
+}
+
+// A ratio is a number or an [i, j, k] triple.
+bool ReadRatio(const json& entry, const char* key, double out[3], std::string& why)
+{
+  auto it = entry.find(key);
+  if (it == entry.end())
+  {
+    return true;
+  }
+  if (it->is_number())
+  {
+    std::fill_n(out, 3, it->get<double>());
+    return true;
+  }
+  if (it->is_array() && it->size() == 3 &&
+    std::all_of(it->begin(), it->end(), [](const json& v) { return v.is_number(); }))
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      out[a] = (*it)[a].get<double>();
+    }
+    return true;
+  }
+  why = std::string(key) + " must be a number or an [i, j, k] array of numbers";
+  return false;
+}
+
+json Ratio(const double v[3])
+{
+  if (v[0] == v[1] && v[1] == v[2])
+  {
+    return v[0];
+  }
+  return json::array({ v[0], v[1], v[2] });
+}
+
+bool InRange(double v, double lo, double hi)
+{
+  return std::isfinite(v) && v >= lo && v <= hi;
+}
+}
+
+vtkChainMailTissueTable::vtkChainMailTissueTable() = default;
+vtkChainMailTissueTable::~vtkChainMailTissueTable() = default;
+
+//------------------------------------------------------------------------------
+bool vtkChainMailTissueTable::Validate(const Tissue& t, std::string& why)
+{
+  std::ostringstream err;
+  const char axis[3] = { 'i', 'j', 'k' };
+  if (t.Label <= 0)
+  {
+    err << "tissue label " << t.Label << ": labels must be > 0 (0 is not part of the object)";
+  }
+  for (int a = 0; a < 3 && err.str().empty(); ++a)
+  {
+    const char* field = nullptr;
+    const char* rule = nullptr;
+    double value = 0.0;
+    if (!(InRange(t.Compression[a], 0.0, 1.0) && t.Compression[a] > 0.0))
+    {
+      field = "compression", rule = "in (0, 1]", value = t.Compression[a];
+    }
+    else if (!InRange(t.Stretch[a], 1.0, HUGE_VAL))
+    {
+      field = "stretch", rule = ">= 1", value = t.Stretch[a];
+    }
+    else if (!InRange(t.Shear[a], 0.0, HUGE_VAL))
+    {
+      field = "shear", rule = ">= 0", value = t.Shear[a];
+    }
+    else if (!InRange(t.ElasticCompression[a], t.Compression[a], 1.0))
+    {
+      field = "elastic_compression", rule = "in [compression, 1]", value = t.ElasticCompression[a];
+    }
+    else if (!InRange(t.ElasticStretch[a], 1.0, t.Stretch[a]))
+    {
+      field = "elastic_stretch", rule = "in [1, stretch]", value = t.ElasticStretch[a];
+    }
+    else if (!InRange(t.ElasticShear[a], 0.0, t.Shear[a]))
+    {
+      field = "elastic_shear", rule = "in [0, shear]", value = t.ElasticShear[a];
+    }
+    if (field)
+    {
+      err << Label(t) << ": " << field << " along " << axis[a] << " is " << value << ", must be "
+          << rule;
+    }
+  }
+  if (err.str().empty() && !InRange(t.Relaxation, 0.0, 1.0))
+  {
+    err << Label(t) << ": relaxation is " << t.Relaxation << ", must be in [0, 1]";
+  }
+  for (int c = 0; c < 3 && err.str().empty(); ++c)
+  {
+    if (!InRange(t.Color[c], 0.0, 1.0))
+    {
+      err << Label(t) << ": color components must be in [0, 1]";
+    }
+  }
+  why = err.str();
+  return why.empty();
+}
+
+bool vtkChainMailTissueTable::SetTissue(const Tissue& tissue)
+{
+  if (!Validate(tissue, this->LastError))
+  {
+    return false;
+  }
+  auto it = std::find_if(this->Tissues.begin(), this->Tissues.end(),
+    [&](const Tissue& t) { return t.Label == tissue.Label; });
+  if (it != this->Tissues.end())
+  {
+    *it = tissue;
+  }
+  else
+  {
+    this->Tissues.push_back(tissue);
+  }
+  this->Modified();
+  return true;
+}
+
+bool vtkChainMailTissueTable::RemoveTissue(int label)
+{
+  auto it = std::find_if(this->Tissues.begin(), this->Tissues.end(),
+    [&](const Tissue& t) { return t.Label == label; });
+  if (it == this->Tissues.end())
+  {
+    return false;
+  }
+  this->Tissues.erase(it);
+  this->Modified();
+  return true;
+}
+
+void vtkChainMailTissueTable::RemoveAllTissues()
+{
+  this->Tissues.clear();
+  this->Modified();
+}
+
+const vtkChainMailTissueTable::Tissue* vtkChainMailTissueTable::FindTissue(int label) const
+{
+  for (const Tissue& t : this->Tissues)
+  {
+    if (t.Label == label)
+    {
+      return &t;
+    }
+  }
+  return nullptr;
+}
+
+void vtkChainMailTissueTable::SetUniform(
+  const double compression[3], const double stretch[3], const double shear[3])
+{
+  Tissue t;
+  t.Name = "uniform";
+  std::copy_n(compression, 3, t.Compression);
+  std::copy_n(stretch, 3, t.Stretch);
+  std::copy_n(shear, 3, t.Shear);
+  this->Tissues.assign(1, t);
+  this->Modified();
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
+{
+  json doc = json::parse(text, nullptr, false);
+  if (doc.is_discarded())
+  {
+    this->LastError = "invalid JSON";
+    return false;
+  }
+  if (!doc.is_object() || !doc.contains("tissues") || !doc["tissues"].is_array())
+  {
+    this->LastError = "expected an object with a \"tissues\" array";
+    return false;
+  }
+  std::vector<Tissue> tissues;
+  for (const json& entry : doc["tissues"])
+  {
+    Tissue t;
+    if (!entry.is_object() || !entry.contains("label") || !entry["label"].is_number_integer())
+    {
+      std::ostringstream err;
+      err << "tissue entry " << tissues.size() + 1 << ": needs an integer \"label\"";
+      this->LastError = err.str();
+      return false;
+    }
+    t.Label = entry["label"].get<int>();
+    if (entry.contains("name"))
+    {
+      if (!entry["name"].is_string())
+      {
+        this->LastError = Label(t) + ": name must be a string";
+        return false;
+      }
+      t.Name = entry["name"].get<std::string>();
+    }
+    std::string why;
+    const bool ok = ReadRatio(entry, "compression", t.Compression, why) &&
+      ReadRatio(entry, "stretch", t.Stretch, why) && ReadRatio(entry, "shear", t.Shear, why) &&
+      ReadRatio(entry, "elastic_compression", t.ElasticCompression, why) &&
+      ReadRatio(entry, "elastic_stretch", t.ElasticStretch, why) &&
+      ReadRatio(entry, "elastic_shear", t.ElasticShear, why) &&
+      ReadRatio(entry, "color", t.Color, why);
+    if (!ok)
+    {
+      this->LastError = Label(t) + ": " + why;
+      return false;
+    }
+    if (entry.contains("relaxation"))
+    {
+      if (!entry["relaxation"].is_number())
+      {
+        this->LastError = Label(t) + ": relaxation must be a number";
+        return false;
+      }
+      t.Relaxation = entry["relaxation"].get<double>();
+    }
+    if (!Validate(t, this->LastError))
+    {
+      return false;
+    }
+    for (const Tissue& other : tissues)
+    {
+      if (other.Label == t.Label)
+      {
+        this->LastError = Label(t) + ": label appears twice";
+        return false;
+      }
+    }
+    tissues.push_back(t);
+  }
+  this->Tissues = tissues;
+  this->LastError.clear();
+  this->Modified();
+  return true;
+}
+
+bool vtkChainMailTissueTable::ReadJSON(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+  {
+    this->LastError = "cannot read " + path;
+    return false;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!this->ParseJSON(text.str()))
+  {
+    this->LastError = path + ": " + this->LastError;
+    return false;
+  }
+  return true;
+}
+
+std::string vtkChainMailTissueTable::ToJSON() const
+{
+  json tissues = json::array();
+  for (const Tissue& t : this->Tissues)
+  {
+    tissues.push_back({ { "label", t.Label }, { "name", t.Name },
+      { "color", json::array({ t.Color[0], t.Color[1], t.Color[2] }) },
+      { "compression", Ratio(t.Compression) }, { "stretch", Ratio(t.Stretch) },
+      { "shear", Ratio(t.Shear) }, { "elastic_compression", Ratio(t.ElasticCompression) },
+      { "elastic_stretch", Ratio(t.ElasticStretch) }, { "elastic_shear", Ratio(t.ElasticShear) },
+      { "relaxation", t.Relaxation } });
+  }
+  return json{ { "tissues", tissues } }.dump(2) + "\n";
+}
+
+bool vtkChainMailTissueTable::WriteJSON(const std::string& path) const
+{
+  const std::string temp = path + ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out << this->ToJSON();
+    if (!out.flush())
+    {
+      this->LastError = "cannot write " + path;
+      std::remove(temp.c_str());
+      return false;
+    }
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0)
+  {
+    this->LastError = "cannot write " + path;
+    std::remove(temp.c_str());
+    return false;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailTissueTable::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfTissues: " << this->Tissues.size() << "\n";
+  for (const Tissue& t : this->Tissues)
+  {
+    os << indent.GetNextIndent() << Label(t) << ": compression " << t.Compression[0]
+       << ", stretch " << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation "
+       << t.Relaxation << "\n";
+  }
+}

@@ -1,0 +1,93 @@
+/**
+ * @class   vtkChainMailTissueTable
+ * @brief   tissue label -> material of a ChainMail object
+ *
+ * Each tissue has a label (> 0; label 0 is "not part of the object"), a name, a colour,
+ * deformation limits (compression, stretch, shear: ratios of the rest length, per lattice
+ * axis), an elastic range (the dead zone of relaxation, the same kind of ratios, inside the
+ * limits: 1, 1, 0 is fully elastic, equal to the limits is fully plastic) and a relaxation
+ * rate in [0, 1].
+ *
+ * The JSON form, which scripts rely on:
+ *
+ *     {"tissues": [{"label": 1, "name": "soft tissue", "color": [0.9, 0.6, 0.5],
+ *                   "compression": 0.8, "stretch": 1.2, "shear": 0.1,
+ *                   "elastic_compression": 1.0, "elastic_stretch": 1.0,
+ *                   "elastic_shear": 0.0, "relaxation": 0.5}]}
+ *
+ * Each ratio is a number or an [i, j, k] triple. Only "label" is required; missing keys
+ * take the defaults of Tissue below, unknown keys are ignored.
+ */
+
+#ifndef vtkChainMailTissueTable_h
+#define vtkChainMailTissueTable_h
+
+#include "ChainMailDeformationModule.h" // For export macro
+#include "vtkObject.h"
+
+#include <string> // For std::string
+#include <vector> // For std::vector
+
+class CHAINMAILDEFORMATION_EXPORT vtkChainMailTissueTable : public vtkObject
+{
+public:
+  static vtkChainMailTissueTable* New();
+  vtkTypeMacro(vtkChainMailTissueTable, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  struct Tissue
+  {
+    int Label = 1;
+    std::string Name;
+    double Color[3] = { 0.8, 0.8, 0.8 };
+    double Compression[3] = { 0.8, 0.8, 0.8 };
+    double Stretch[3] = { 1.2, 1.2, 1.2 };
+    double Shear[3] = { 0.1, 0.1, 0.1 };
+    double ElasticCompression[3] = { 1, 1, 1 };
+    double ElasticStretch[3] = { 1, 1, 1 };
+    double ElasticShear[3] = { 0, 0, 0 };
+    double Relaxation = 0.5;
+  };
+
+  /**
+   * Check a tissue; on failure `why` names the label and the field.
+   */
+  static bool Validate(const Tissue& tissue, std::string& why);
+
+  /** Add a tissue or replace the one with its label. Returns false if it is invalid. */
+  bool SetTissue(const Tissue& tissue);
+  bool RemoveTissue(int label);
+  void RemoveAllTissues();
+  int GetNumberOfTissues() const { return static_cast<int>(this->Tissues.size()); }
+  const Tissue& GetTissue(int index) const { return this->Tissues[index]; }
+  /** The tissue with `label`, or nullptr. */
+  const Tissue* FindTissue(int label) const;
+
+  /** One material for the whole object, from uniform limits (label 1). */
+  void SetUniform(const double compression[3], const double stretch[3], const double shear[3]);
+
+  ///@{
+  /** Read or parse the JSON form; on failure the table is unchanged and GetLastError says why. */
+  bool ReadJSON(const std::string& path);
+  bool ParseJSON(const std::string& text);
+  ///@}
+
+  /** Write the JSON form (through a temporary file, renamed into place). */
+  bool WriteJSON(const std::string& path) const;
+  std::string ToJSON() const;
+
+  const std::string& GetLastError() const { return this->LastError; }
+
+protected:
+  vtkChainMailTissueTable();
+  ~vtkChainMailTissueTable() override;
+
+  std::vector<Tissue> Tissues;
+  mutable std::string LastError;
+
+private:
+  vtkChainMailTissueTable(const vtkChainMailTissueTable&) = delete;
+  void operator=(const vtkChainMailTissueTable&) = delete;
+};
+
+#endif
