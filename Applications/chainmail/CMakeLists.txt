@@ -1,4 +1,13 @@
-add_executable(chainmail chainmail.cxx)
-target_link_libraries(chainmail PRIVATE ChainMail::Deformation VTK::IOXML VTK::CommonCore)
+add_executable(chainmail
+  chainmail.cxx
+  chainmailFiles.cxx
+  chainmailGrid.cxx
+  chainmailParse.cxx)
+target_link_libraries(chainmail PRIVATE
+  ChainMail::Deformation
+  VTK::CommonCore
+  VTK::CommonDataModel
+  VTK::CommonExecutionModel
+  VTK::IOXML)
 target_compile_options(chainmail PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 install(TARGETS chainmail RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
