@@ -171,7 +171,10 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
   if (!this->Uniform && this->Stamp.size() != static_cast<size_t>(this->N))
   {
     this->Stamp.assign(this->N, 0);
+    this->VisitStamp.assign(this->N, 0);
+    this->Bound.assign(this->N, 0.0);
     this->CurrentStamp = 0;
+    this->Heap.reserve(this->N);
   }
 }
 
@@ -736,41 +739,32 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
 
   double fraction = 1.0;
   ++this->LastAttemptCount;
-  if (!in.Propagate(i, j, k, target))
+  if (in.Propagate(i, j, k, target) != vtkInternals::Done)
   {
     // Blocked: bisect the step toward the target, undoing each trial from the moved list.
     in.Restore();
-    double start[3], step[3], trial[3];
+    double start[3], trial[3];
     in.GetPosition(this->ElementId(i, j, k), start);
-    for (int c = 0; c < 3; ++c)
-    {
-      step[c] = target[c] - start[c];
-    }
+    auto at = [&](double t) {
+      for (int c = 0; c < 3; ++c)
+      {
+        trial[c] = start[c] + t * (target[c] - start[c]);
+      }
+      ++this->LastAttemptCount;
+      return in.Propagate(i, j, k, trial) == vtkInternals::Done;
+    };
     double lo = 0.0, hi = 1.0;
     while (hi - lo > FractionTolerance)
     {
       const double mid = 0.5 * (lo + hi);
-      for (int c = 0; c < 3; ++c)
-      {
-        trial[c] = start[c] + mid * step[c];
-      }
-      ++this->LastAttemptCount;
-      (in.Propagate(i, j, k, trial) ? lo : hi) = mid;
+      (at(mid) ? lo : hi) = mid;
       in.Restore();
     }
     fraction = lo;
-    if (lo > 0.0)
+    if (lo > 0.0 && !at(lo))
     {
-      for (int c = 0; c < 3; ++c)
-      {
-        trial[c] = start[c] + lo * step[c];
-      }
-      ++this->LastAttemptCount;
-      if (!in.Propagate(i, j, k, trial))
-      {
-        in.Restore(); // cannot happen for a deterministic propagation; stay valid anyway
-        fraction = 0.0;
-      }
+      in.Restore(); // cannot happen for a deterministic propagation; stay valid anyway
+      fraction = 0.0;
     }
   }
   this->LastMovedCount = in.Moved;

@@ -195,13 +195,15 @@ public:
   std::vector<float>& MovedOld(float*) { return this->MovedOldF; }
   std::vector<double>& MovedOld(double*) { return this->MovedOldD; }
   vtkIdType Moved = 0;
-  bool Blocked = false;
+  bool HitPin = false; // the fast sweep met a pinned element
   Box3 AttemptBox;
   Box3 DirtyBox; // changed since the last displacement update
   Box3 RelaxBox; // may be out of equilibrium
 
   // General propagation: stamps of the current attempt and the candidate heap.
   std::vector<uint32_t> Stamp;
+  std::vector<uint32_t> VisitStamp; // stamp of the bound search that set Bound
+  std::vector<double> Bound;        // per-component reach bound of the current search
   uint32_t CurrentStamp = 0;
   std::vector<chainmail::HeapEntry> Heap;
   vtkIdType MaxPops = 0;
@@ -226,7 +228,14 @@ public:
   void GetPosition(vtkIdType id, double x[3]) const;
 
   // Propagation (vtkChainMailLatticePropagation.cxx).
-  bool Propagate(int gi, int gj, int gk, const double target[3]);
+  // Done: every link and constraint holds. Blocked: a pinned element would move or
+  // something would collide.
+  enum Outcome
+  {
+    Done,
+    Blocked
+  };
+  Outcome Propagate(int gi, int gj, int gk, const double target[3]);
   void Restore();
   chainmail::Violation MaxViolation(bool elastic) const;
 

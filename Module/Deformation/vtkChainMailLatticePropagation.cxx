@@ -39,7 +39,7 @@ public:
   }
 
   // Clamp `child` per component into the link box around `sponsor`. Returns whether it
-  // moved; a pinned child that would move sets Blocked instead.
+  // moved; a pinned child that would move sets HitPin instead.
   bool Step(vtkIdType child, vtkIdType sponsor, const T* off)
   {
     T* c = this->X + 3 * child;
@@ -59,7 +59,7 @@ public:
     {
       if (!this->In.Pinned.empty() && this->In.Pinned[child])
       {
-        this->In.Blocked = true;
+        this->In.HitPin = true;
         return false;
       }
       Record(this->In, this->X, child);
@@ -116,7 +116,7 @@ public:
     {
       --ilo;
     }
-    if (Checked && in.Blocked)
+    if (Checked && in.HitPin)
     {
       return false;
     }
@@ -154,7 +154,7 @@ public:
           pb[2] = std::min(pb[2], j);
           pb[3] = std::max(pb[3], j);
         }
-        if (Checked && in.Blocked)
+        if (Checked && in.HitPin)
         {
           std::copy_n(pb, 4, in.BaseBox);
           return false;
@@ -202,7 +202,7 @@ public:
             nb[3] = j;
           }
         }
-        if (Checked && in.Blocked)
+        if (Checked && in.HitPin)
         {
           return false;
         }
@@ -257,159 +257,119 @@ inline void ForNeighbours(const Internals& in, vtkIdType id, F&& f)
   }
 }
 
+// The general path: varying limits and non-convex objects. The homogeneous closed form
+// clamp(x, P + R(offset)) generalises exactly: per component, an element can be no higher
+// than U = P + the least sum of link upper bounds over the lattice paths from the grabbed
+// element, and no lower than L = P + the largest sum of lower bounds; it moves to the
+// nearest point of [L, U]. Each bound is a shortest path, found by Dijkstra with the rest
+// coordinates as potentials (which makes every reduced link weight >= 0 because the rest
+// shape is valid): candidates leave the queue tightest first, the stiff material before
+// the soft material around it, and an element is revisited whenever a later path tightens
+// its bound (Enhanced ChainMail, done as an exact shortest-path problem). The search stops
+// wherever the old position already satisfies the bound, so it explores only what moves.
+// Every link holds afterwards: old, L and U positions each satisfy every link, and a
+// per-component median of three link-satisfying configurations satisfies it too.
 template <typename T>
-double LinkViolation(const Internals& in, const T* X, vtkIdType from, vtkIdType to, int a, int dir)
+Internals::Outcome GeneralSweep(
+  Internals& in, T* X, const T* R, int gi, int gj, int gk, const double target[3])
 {
-  double lo[3], hi[3];
-  LinkBounds(in, from, to, a, dir, lo, hi);
-  double v = 0.0;
-  for (int c = 0; c < 3; ++c)
-  {
-    const double d = static_cast<double>(X[3 * to + c]) - static_cast<double>(X[3 * from + c]);
-    v = std::max(v, std::max(lo[c] - d, d - hi[c]));
-  }
-  return v;
-}
-
-// The general path: one candidate heap ordered by violation, largest first. A candidate is
-// clamped into the intersection of the link boxes of its neighbours that moved in this
-// move (when that is empty, into the box of the one it violates most, the grabbed element
-// first), and every neighbour it then violates becomes a candidate, moved ones included.
-template <typename T>
-bool GeneralSweep(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
-{
-  if (++in.CurrentStamp == 0)
-  {
-    std::fill(in.Stamp.begin(), in.Stamp.end(), 0);
-    in.CurrentStamp = 1;
-  }
-  const uint32_t stamp = in.CurrentStamp;
-  in.Heap.clear();
   const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
   const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
     static_cast<T>(target[2]) };
   T* x = X + 3 * g;
   if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
   {
-    return true;
+    return Internals::Done;
   }
-
-  auto moveTo = [&](vtkIdType id, const T n[3]) -> bool {
-    if (!in.Pinned.empty() && in.Pinned[id])
+  if (!in.Pinned.empty() && in.Pinned[g])
+  {
+    return Internals::Blocked;
+  }
+  auto nextStamp = [&]() {
+    if (++in.CurrentStamp == 0)
     {
-      return false;
+      std::fill(in.Stamp.begin(), in.Stamp.end(), 0);
+      std::fill(in.VisitStamp.begin(), in.VisitStamp.end(), 0);
+      in.CurrentStamp = 1;
     }
-    if (in.Stamp[id] != stamp)
+    return in.CurrentStamp;
+  };
+  const uint32_t moveStamp = nextStamp();
+  auto touch = [&](vtkIdType id) {
+    if (in.Stamp[id] != moveStamp)
     {
-      in.Stamp[id] = stamp;
+      in.Stamp[id] = moveStamp;
       Record(in, X, id);
       ++in.Moved;
       int ijk[3];
       in.Ijk(id, ijk);
       in.AttemptBox.Add(ijk[0], ijk[1], ijk[2]);
     }
-    std::copy_n(n, 3, X + 3 * id);
-    return true;
   };
-  auto pushViolated = [&](vtkIdType id) {
-    ForNeighbours(in, id, [&](vtkIdType n, int a, int dir) {
-      const double v = LinkViolation(in, X, id, n, a, dir);
-      if (v > in.Eps)
-      {
-        in.Heap.push_back(HeapEntry{ v, n });
-        std::push_heap(in.Heap.begin(), in.Heap.end());
-      }
-    });
-  };
+  touch(g);
+  std::copy_n(p, 3, x);
 
-  if (!moveTo(g, p))
+  std::vector<double>& bound = in.Bound;
+  for (int c = 0; c < 3; ++c)
   {
-    return false;
+    for (int upper = 0; upper < 2; ++upper)
+    {
+      // Keys are reduced: (bound - rest coordinate) for U, its negative for L; smallest first.
+      const uint32_t run = nextStamp();
+      const double sign = upper ? 1.0 : -1.0;
+      in.Heap.clear();
+      bound[g] = p[c];
+      in.VisitStamp[g] = run;
+      in.Heap.push_back(HeapEntry{ -sign * (bound[g] - R[3 * g + c]), g });
+      while (!in.Heap.empty())
+      {
+        std::pop_heap(in.Heap.begin(), in.Heap.end());
+        const HeapEntry top = in.Heap.back();
+        in.Heap.pop_back();
+        const vtkIdType e = top.Id;
+        if (-top.Priority != sign * (bound[e] - R[3 * e + c]))
+        {
+          continue; // stale: e was reached by a tighter path since
+        }
+        if (e != g)
+        {
+          const double xe = X[3 * e + c];
+          if (sign * (xe - bound[e]) <= 0.0)
+          {
+            continue; // the old position satisfies the bound: so will everything past it
+          }
+          if (!in.Pinned.empty() && in.Pinned[e])
+          {
+            return Internals::Blocked;
+          }
+          touch(e);
+          X[3 * e + c] = static_cast<T>(bound[e]);
+        }
+        ForNeighbours(in, e, [&](vtkIdType v, int a, int dir) {
+          double lo[3], hi[3];
+          LinkBounds(in, e, v, a, dir, lo, hi);
+          const double candidate = bound[e] + (upper ? hi[c] : lo[c]);
+          if (in.VisitStamp[v] != run || sign * (candidate - bound[v]) < 0.0)
+          {
+            in.VisitStamp[v] = run;
+            bound[v] = candidate;
+            in.Heap.push_back(HeapEntry{ -sign * (candidate - R[3 * v + c]), v });
+            std::push_heap(in.Heap.begin(), in.Heap.end());
+          }
+        });
+      }
+    }
   }
-  pushViolated(g);
-  const vtkIdType maxPops = 64 * in.N + 1024;
-  vtkIdType pops = 0;
-  while (!in.Heap.empty())
-  {
-    std::pop_heap(in.Heap.begin(), in.Heap.end());
-    const vtkIdType c = in.Heap.back().Id;
-    in.Heap.pop_back();
-    if (++pops > maxPops)
-    {
-      return false; // not converging: the caller tries a smaller step
-    }
-    if (c == g)
-    {
-      // The grabbed element is held: its violated neighbours must give way instead.
-      pushViolated(g);
-      continue;
-    }
-    double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
-    vtkIdType worst = -1;
-    int worstAxis = 0, worstDir = 0;
-    double worstViolation = -1.0;
-    ForNeighbours(in, c, [&](vtkIdType n, int a, int dir) {
-      if (in.Stamp[n] != stamp)
-      {
-        return;
-      }
-      double l[3], h[3];
-      LinkBounds(in, n, c, a, -dir, l, h);
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::max(lo[k], X[3 * n + k] + l[k]);
-        hi[k] = std::min(hi[k], X[3 * n + k] + h[k]);
-      }
-      const double v = n == g ? HUGE_VAL : LinkViolation(in, X, n, c, a, -dir);
-      if (v > worstViolation)
-      {
-        worstViolation = v;
-        worst = n;
-        worstAxis = a;
-        worstDir = -dir;
-      }
-    });
-    if (worst < 0)
-    {
-      continue; // pushed by an element that has since been restored: nothing to follow
-    }
-    if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2])
-    {
-      double l[3], h[3];
-      LinkBounds(in, worst, c, worstAxis, worstDir, l, h);
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = X[3 * worst + k] + l[k];
-        hi[k] = X[3 * worst + k] + h[k];
-      }
-    }
-    const T* xc = X + 3 * c;
-    T n[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      const T l = static_cast<T>(lo[k]), h = static_cast<T>(hi[k]);
-      n[k] = xc[k] < l ? l : (xc[k] > h ? h : xc[k]);
-    }
-    if (n[0] == xc[0] && n[1] == xc[1] && n[2] == xc[2])
-    {
-      continue;
-    }
-    if (!moveTo(c, n))
-    {
-      return false;
-    }
-    pushViolated(c);
-  }
-  return true;
+  return Internals::Done;
 }
 }
 
 //------------------------------------------------------------------------------
-bool Internals::Propagate(int gi, int gj, int gk, const double target[3])
+Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double target[3])
 {
   const bool checked = this->HasConstraints() || !this->Uniform;
   this->Moved = 0;
-  this->Blocked = false;
+  this->HitPin = false;
   this->MovedIds.clear();
   this->MovedOldF.clear();
   this->MovedOldD.clear();
@@ -421,7 +381,7 @@ bool Internals::Propagate(int gi, int gj, int gk, const double target[3])
     (this->UseFloat ? static_cast<void>(this->MovedOldF.reserve(3 * this->N))
                     : static_cast<void>(this->MovedOldD.reserve(3 * this->N)));
   }
-  const bool ok = this->Dispatch([&](auto* X, const auto*) {
+  const Outcome outcome = this->Dispatch([&](auto* X, const auto* R) {
     using T = std::remove_pointer_t<decltype(X)>;
     const T(*off)[2][6] = nullptr;
     if constexpr (std::is_same<T, float>::value)
@@ -434,16 +394,17 @@ bool Internals::Propagate(int gi, int gj, int gk, const double target[3])
     }
     if (!this->Uniform)
     {
-      return GeneralSweep(*this, X, gi, gj, gk, target);
+      return GeneralSweep(*this, X, R, gi, gj, gk, target);
     }
-    return checked ? FastSweep<T, true>(*this, X, off).Run(gi, gj, gk, target)
-                   : FastSweep<T, false>(*this, X, off).Run(gi, gj, gk, target);
+    const bool done = checked ? FastSweep<T, true>(*this, X, off).Run(gi, gj, gk, target)
+                              : FastSweep<T, false>(*this, X, off).Run(gi, gj, gk, target);
+    return done ? Internals::Done : Internals::Blocked;
   });
-  if (!ok)
+  if (outcome != Done)
   {
-    return false;
+    return outcome;
   }
-  return !this->MovedCollide();
+  return this->MovedCollide() ? Blocked : Done;
 }
 
 void Internals::Restore()

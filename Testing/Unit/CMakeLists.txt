@@ -1,7 +1,8 @@
 add_executable(chainmail_unit_tests
   ChainMailTestUtilities.cxx
   TestChainMailLattice.cxx
-  TestChainMailFilter.cxx)
+  TestChainMailFilter.cxx
+  TestChainMailTissue.cxx)
 target_link_libraries(chainmail_unit_tests PRIVATE
   ChainMail::Deformation
   VTK::CommonCore

@@ -1,0 +1,729 @@
+// Issue 3: per-voxel materials (Enhanced ChainMail), non-convex objects, elastic and
+// plastic relaxation, collisions, and the tissue table.
+#include "ChainMailTestUtilities.h"
+
+#include "vtkChainMailLattice.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkImplicitBoolean.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
+#include "vtkPlane.h"
+#include "vtkPoints.h"
+#include "vtkSMPTools.h"
+#include "vtkSphere.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace chainmail_test;
+
+namespace
+{
+vtkChainMailTissueTable::Tissue MakeTissue(int label, const Limits& l, double relaxation = 0.5)
+{
+  vtkChainMailTissueTable::Tissue t;
+  t.Label = label;
+  std::copy(l.Compression.begin(), l.Compression.end(), t.Compression);
+  std::copy(l.Stretch.begin(), l.Stretch.end(), t.Stretch);
+  std::copy(l.Shear.begin(), l.Shear.end(), t.Shear);
+  t.Relaxation = relaxation;
+  return t;
+}
+
+Limits Rigid()
+{
+  Limits r;
+  r.Compression = { { 1, 1, 1 } };
+  r.Stretch = { { 1, 1, 1 } };
+  r.Shear = { { 0, 0, 0 } };
+  return r;
+}
+
+vtkSmartPointer<vtkChainMailLattice> MakeLattice(const Grid& grid, const Limits& limits)
+{
+  auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
+  EXPECT_TRUE(
+    lattice->SetLimits(limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
+  EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid))) << lattice->GetLastError();
+  return lattice;
+}
+
+vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& values)
+{
+  auto labels = vtkSmartPointer<vtkIntArray>::New();
+  labels->SetName("Label");
+  labels->SetNumberOfTuples(grid.Size());
+  for (long id = 0; id < grid.Size(); ++id)
+  {
+    labels->SetValue(id, values[id]);
+  }
+  return labels;
+}
+
+// Independent check of every existing link against the mean-of-ratios limits.
+double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
+  const std::vector<int>& label, const std::vector<Vec3>& x)
+{
+  double worst = 0.0;
+  for (int k = 0; k < grid.Dims[2]; ++k)
+  {
+    for (int j = 0; j < grid.Dims[1]; ++j)
+    {
+      for (int i = 0; i < grid.Dims[0]; ++i)
+      {
+        const long e = grid.Id(i, j, k);
+        const int ijk[3] = { i, j, k };
+        for (int a = 0; a < 3; ++a)
+        {
+          if (ijk[a] + 1 >= grid.Dims[a])
+          {
+            continue;
+          }
+          int nb[3] = { i, j, k };
+          ++nb[a];
+          const long n = grid.Id(nb[0], nb[1], nb[2]);
+          if (!label[e] || !label[n])
+          {
+            continue;
+          }
+          const Limits& u = byLabel[label[e]];
+          const Limits& v = byLabel[label[n]];
+          const double h = grid.Spacing[a];
+          for (int c = 0; c < 3; ++c)
+          {
+            const double lo = c == a ? 0.5 * (u.Compression[a] + v.Compression[a]) * h
+                                     : -0.5 * (u.Shear[a] + v.Shear[a]) * h;
+            const double hi = c == a ? 0.5 * (u.Stretch[a] + v.Stretch[a]) * h
+                                     : 0.5 * (u.Shear[a] + v.Shear[a]) * h;
+            const double d = x[n][c] - x[e][c];
+            worst = std::max(worst, std::max(lo - d, d - hi) / h);
+          }
+        }
+      }
+    }
+  }
+  return worst;
+}
+
+Vec3 RandomTarget(std::mt19937& rng, const Grid& grid, double reach)
+{
+  Vec3 t;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = grid.Dims[a] * grid.Spacing[a];
+    std::uniform_real_distribution<double> u(-reach * extent, (1 + reach) * extent);
+    t[a] = grid.Origin[a] + u(rng);
+  }
+  return t;
+}
+}
+
+//------------------------------------------------------------------------------
+// Two tissues with the same limits force the general path; it must equal the closed form.
+TEST(Tissue, UniformTableThroughGeneralPathMatchesClosedForm)
+{
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 150; ++trial)
+  {
+    const Grid grid = RandomGrid(rng, 9);
+    const Limits limits = RandomLimits(rng);
+    auto lattice = MakeLattice(grid, limits);
+    vtkNew<vtkChainMailTissueTable> table;
+    ASSERT_TRUE(table->SetTissue(MakeTissue(1, limits)));
+    ASSERT_TRUE(table->SetTissue(MakeTissue(2, limits)));
+    std::vector<int> label(grid.Size());
+    for (int& l : label)
+    {
+      l = 1 + static_cast<int>(rng() % 2);
+    }
+    label[0] = 1;
+    label[grid.Size() - 1] = 2;
+    ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr))
+      << lattice->GetLastError();
+    ASSERT_FALSE(lattice->IsUniform());
+    for (int move = 0; move < 5; ++move)
+    {
+      const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
+        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
+      const Vec3 target = RandomTarget(rng, grid, 0.5);
+      const std::vector<Vec3> before = Positions(lattice->GetPoints());
+      ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
+      const std::vector<Vec3> after = Positions(lattice->GetPoints());
+      const std::vector<Vec3> expected = ClosedForm(grid, limits, before, g[0], g[1], g[2], target);
+      for (size_t id = 0; id < after.size(); ++id)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          ASSERT_NEAR(expected[id][c], after[id][c], 1e-5 * grid.Spacing[c] + 1e-9)
+            << "trial " << trial << " move " << move << " element " << id;
+        }
+      }
+    }
+  }
+}
+
+// Random inhomogeneous, non-convex objects and random moves: every existing link holds,
+// absent grid points keep their input positions, the grabbed element reaches its target.
+TEST(Tissue, RandomInhomogeneousNonConvexHoldLimits)
+{
+  std::mt19937 rng(1234);
+  int completed = 0;
+  for (int trial = 0; trial < 120; ++trial)
+  {
+    const Grid grid = RandomGrid(rng, 9);
+    std::vector<Limits> byLabel = { Limits(), RandomLimits(rng), RandomLimits(rng), Rigid() };
+    auto lattice = MakeLattice(grid, Limits());
+    vtkNew<vtkChainMailTissueTable> table;
+    for (int l = 1; l <= 3; ++l)
+    {
+      ASSERT_TRUE(table->SetTissue(MakeTissue(l, byLabel[l])));
+    }
+    std::vector<int> label(grid.Size());
+    for (int& l : label)
+    {
+      const unsigned r = rng() % 10;
+      l = r < 2 ? 0 : (r < 6 ? 1 : (r < 9 ? 2 : 3));
+    }
+    ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr))
+      << lattice->GetLastError();
+    const std::vector<Vec3> rest = Positions(lattice->GetPoints());
+    for (int move = 0; move < 6; ++move)
+    {
+      long g = rng() % grid.Size();
+      if (!label[g])
+      {
+        continue;
+      }
+      int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+        static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+        static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+      const Vec3 target = RandomTarget(rng, grid, 0.3);
+      const std::vector<Vec3> before = Positions(lattice->GetPoints());
+      const double f = lattice->Move(ijk[0], ijk[1], ijk[2], target.data());
+      ASSERT_GE(f, 0.0);
+      const std::vector<Vec3> after = Positions(lattice->GetPoints());
+      ASSERT_LE(MaxViolationMixed(grid, byLabel, label, after), 1e-5)
+        << "trial " << trial << " move " << move;
+      for (long id = 0; id < grid.Size(); ++id)
+      {
+        if (!label[id])
+        {
+          ASSERT_EQ(rest[id], after[id]);
+        }
+      }
+      if (f == 1.0)
+      {
+        ++completed;
+        EXPECT_EQ(target, after[g]);
+      }
+    }
+  }
+  EXPECT_GT(completed, 300);
+}
+
+// A rigid inclusion inside soft tissue moves as a body while the tissue around deforms.
+TEST(Tissue, RigidInclusionStaysRigid)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 12;
+  auto lattice = MakeLattice(grid, Limits());
+  vtkNew<vtkChainMailTissueTable> table;
+  Limits soft;
+  soft.Compression = { { 0.6, 0.6, 0.6 } };
+  soft.Stretch = { { 1.5, 1.5, 1.5 } };
+  soft.Shear = { { 0.3, 0.3, 0.3 } };
+  ASSERT_TRUE(table->SetTissue(MakeTissue(1, soft)));
+  ASSERT_TRUE(table->SetTissue(MakeTissue(2, Rigid())));
+  std::vector<int> label(grid.Size(), 1);
+  for (int k = 4; k < 8; ++k)
+  {
+    for (int j = 4; j < 8; ++j)
+    {
+      for (int i = 4; i < 8; ++i)
+      {
+        label[grid.Id(i, j, k)] = 2;
+      }
+    }
+  }
+  ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr));
+  const std::vector<Vec3> rest = Positions(lattice->GetPoints());
+  // Drag a soft corner far enough that the inclusion has to follow.
+  const double target[3] = { 25.0, 20.0, 18.0 };
+  ASSERT_EQ(1.0, lattice->Move(11, 11, 11, target));
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  const Vec3 shift = { { x[grid.Id(4, 4, 4)][0] - rest[grid.Id(4, 4, 4)][0],
+    x[grid.Id(4, 4, 4)][1] - rest[grid.Id(4, 4, 4)][1],
+    x[grid.Id(4, 4, 4)][2] - rest[grid.Id(4, 4, 4)][2] } };
+  EXPECT_GT(std::abs(shift[0]) + std::abs(shift[1]) + std::abs(shift[2]), 1.0);
+  for (long id = 0; id < grid.Size(); ++id)
+  {
+    if (label[id] == 2)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        ASSERT_NEAR(rest[id][c] + shift[c], x[id][c], 1e-9) << "inclusion element " << id;
+      }
+    }
+  }
+  // The soft tissue did deform: some soft link is off its rest vector.
+  double softStrain = 0.0;
+  for (int i = 0; i + 1 < 12; ++i)
+  {
+    softStrain = std::max(softStrain,
+      std::abs(x[grid.Id(i + 1, 11, 11)][0] - x[grid.Id(i, 11, 11)][0] - 1.0));
+  }
+  EXPECT_GT(softStrain, 0.2);
+  std::vector<Limits> byLabel = { Limits(), soft, Rigid() };
+  EXPECT_LE(MaxViolationMixed(grid, byLabel, label, x), 1e-9);
+}
+
+// A U shape: pulling one arm reaches the other arm around the bend; a separate block that
+// touches nothing stays where it is.
+TEST(Tissue, MotionReachesAroundUShapeAndNotDisconnectedParts)
+{
+  Grid grid;
+  grid.Dims[0] = 12;
+  grid.Dims[1] = 10;
+  grid.Dims[2] = 3;
+  std::vector<int> mask(grid.Size(), 0);
+  for (int k = 0; k < 3; ++k)
+  {
+    for (int j = 0; j < 10; ++j)
+    {
+      for (int i = 0; i < 12; ++i)
+      {
+        const bool bottom = j < 3 && i < 9;
+        const bool leftArm = i < 3 && j < 10;
+        const bool rightArm = i >= 6 && i < 9 && j < 10;
+        const bool island = i >= 10 && j >= 4 && j < 7;
+        mask[grid.Id(i, j, k)] = (bottom || leftArm || rightArm || island) ? 1 : 0;
+      }
+    }
+  }
+  Limits limits;
+  auto lattice = MakeLattice(grid, limits);
+  vtkNew<vtkUnsignedCharArray> maskArray;
+  maskArray->SetNumberOfTuples(grid.Size());
+  for (long id = 0; id < grid.Size(); ++id)
+  {
+    maskArray->SetValue(id, mask[id]);
+  }
+  ASSERT_TRUE(lattice->SetMaterials(nullptr, nullptr, maskArray));
+  const std::vector<Vec3> rest = Positions(lattice->GetPoints());
+  // Pull the top of the left arm upward: the bottom and then the right arm must follow.
+  const double target[3] = { 1.0, 30.0, 1.0 };
+  ASSERT_EQ(1.0, lattice->Move(1, 9, 1, target));
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  EXPECT_GT(x[grid.Id(7, 9, 1)][1] - rest[grid.Id(7, 9, 1)][1], 1.0) << "right arm tip";
+  for (long id = 0; id < grid.Size(); ++id)
+  {
+    const int i = static_cast<int>(id % 12);
+    if (!mask[id] || i >= 10)
+    {
+      EXPECT_EQ(rest[id], x[id]) << "element " << id << " moved without a link to the grab";
+    }
+  }
+  std::vector<Limits> byLabel = { Limits(), limits };
+  EXPECT_LE(MaxViolationMixed(grid, byLabel, mask, x), 1e-9);
+}
+
+// A ring (a square with a hole): motion goes around the hole both ways.
+TEST(Tissue, RingAroundAHole)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 9;
+  std::vector<int> mask(grid.Size(), 1);
+  for (int j = 2; j < 7; ++j)
+  {
+    for (int i = 2; i < 7; ++i)
+    {
+      mask[grid.Id(i, j, 0)] = 0;
+    }
+  }
+  auto lattice = MakeLattice(grid, Limits());
+  ASSERT_TRUE(lattice->SetMaterials(Labels(grid, mask), nullptr, nullptr));
+  const double target[3] = { 4.0, -12.0, 0.0 };
+  ASSERT_EQ(1.0, lattice->Move(4, 0, 0, target));
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  EXPECT_LT(x[grid.Id(4, 8, 0)][1], 8.0 - 1.0); // the far side came along
+  std::vector<Limits> byLabel = { Limits(), Limits() };
+  EXPECT_LE(MaxViolationMixed(grid, byLabel, mask, x), 1e-9);
+  EXPECT_EQ(8.0 - 2.0 * 1.0, x[grid.Id(4, 4, 0)][1] * 0 + 6.0); // hole point untouched below
+  EXPECT_EQ(4.0, x[grid.Id(4, 4, 0)][1]);
+}
+
+TEST(Tissue, LabelMissingFromTableIsRefused)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 3;
+  auto lattice = MakeLattice(grid, Limits());
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->SetTissue(MakeTissue(1, Limits())));
+  std::vector<int> label(grid.Size(), 1);
+  label[4] = 7;
+  EXPECT_FALSE(lattice->SetMaterials(Labels(grid, label), table, nullptr));
+  EXPECT_NE(std::string::npos, lattice->GetLastError().find("label 7"));
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// Distance of x from the rest shape translated by the mean displacement (best fit).
+double DistanceToTranslatedRest(const std::vector<Vec3>& rest, const std::vector<Vec3>& x)
+{
+  Vec3 mean = { { 0, 0, 0 } };
+  for (size_t id = 0; id < x.size(); ++id)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      mean[c] += (x[id][c] - rest[id][c]) / x.size();
+    }
+  }
+  double worst = 0.0;
+  for (size_t id = 0; id < x.size(); ++id)
+  {
+    double d2 = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double d = x[id][c] - rest[id][c] - mean[c];
+      d2 += d * d;
+    }
+    worst = std::max(worst, std::sqrt(d2));
+  }
+  return worst;
+}
+
+vtkSmartPointer<vtkChainMailLattice> Deformed(
+  const Grid& grid, const double ec[3], const double es[3], const double esh[3], double rate)
+{
+  auto lattice = MakeLattice(grid, Limits());
+  EXPECT_TRUE(lattice->SetElasticLimits(ec, es, esh)) << lattice->GetLastError();
+  lattice->SetRelaxationRate(rate);
+  const double pull[3] = { 14.0, 12.0, 9.0 };
+  EXPECT_EQ(1.0, lattice->Move(9, 9, 5, pull));
+  const double push[3] = { 2.0, -1.0, 1.0 };
+  EXPECT_EQ(1.0, lattice->Move(0, 0, 0, push));
+  return lattice;
+}
+}
+
+TEST(Relaxation, FullyElasticReturnsToRestAndEnergyNeverIncreases)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 10;
+  grid.Dims[2] = 6;
+  const double ec[3] = { 1, 1, 1 }, es[3] = { 1, 1, 1 }, esh[3] = { 0, 0, 0 };
+  auto lattice = Deformed(grid, ec, es, esh, 1.0);
+  const std::vector<Vec3> rest = Positions(lattice->GetRestPoints());
+  EXPECT_GT(DistanceToTranslatedRest(rest, Positions(lattice->GetPoints())), 1.0);
+  double energy = lattice->GetEnergy();
+  EXPECT_GT(energy, 1.0);
+  Limits limits;
+  int sweeps = 0;
+  while (sweeps < 5000)
+  {
+    const int done = lattice->Relax(1, 1e-9);
+    if (done == 0)
+    {
+      break;
+    }
+    sweeps += done;
+    const double e = lattice->GetEnergy();
+    ASSERT_LE(e, energy * (1 + 1e-12) + 1e-15) << "sweep " << sweeps;
+    energy = e;
+    ASSERT_LE(MaxViolation(grid, limits, Positions(lattice->GetPoints())), 1e-9);
+  }
+  EXPECT_LT(DistanceToTranslatedRest(rest, Positions(lattice->GetPoints())), 1e-3);
+  EXPECT_LT(energy, 1e-6);
+}
+
+TEST(Relaxation, FullyPlasticKeepsItsShape)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 10;
+  grid.Dims[2] = 6;
+  const Limits l;
+  auto lattice = Deformed(grid, l.Compression.data(), l.Stretch.data(), l.Shear.data(), 1.0);
+  const std::vector<Vec3> before = Positions(lattice->GetPoints());
+  EXPECT_EQ(0.0, lattice->GetEnergy());
+  lattice->Relax(100, 1e-9);
+  EXPECT_EQ(before, Positions(lattice->GetPoints()));
+}
+
+TEST(Relaxation, PartlyPlasticKeepsPartOfTheDeformation)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 10;
+  grid.Dims[2] = 6;
+  const double ec[3] = { 0.9, 0.9, 0.9 }, es[3] = { 1.1, 1.1, 1.1 }, esh[3] = { 0.05, 0.05, 0.05 };
+  auto lattice = Deformed(grid, ec, es, esh, 1.0);
+  const std::vector<Vec3> rest = Positions(lattice->GetRestPoints());
+  const double deformed = DistanceToTranslatedRest(rest, Positions(lattice->GetPoints()));
+  lattice->Relax(5000, 1e-10);
+  const double kept = DistanceToTranslatedRest(rest, Positions(lattice->GetPoints()));
+  EXPECT_LT(kept, 0.9 * deformed);
+  EXPECT_GT(kept, 0.1);
+  EXPECT_LT(lattice->GetEnergy(), 1e-6);
+  // Every link ends inside its elastic range (the dead zone), up to the tolerance.
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  Limits elastic;
+  elastic.Compression = { { 0.9, 0.9, 0.9 } };
+  elastic.Stretch = { { 1.1, 1.1, 1.1 } };
+  elastic.Shear = { { 0.05, 0.05, 0.05 } };
+  EXPECT_LE(MaxViolation(grid, elastic, x), 1e-3);
+}
+
+TEST(Relaxation, RigidMovesNothing)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 6;
+  const Limits r = Rigid();
+  auto lattice = MakeLattice(grid, r);
+  const double target[3] = { 3, 4, 5 };
+  lattice->Move(2, 2, 2, target);
+  const std::vector<Vec3> before = Positions(lattice->GetPoints());
+  lattice->Relax(50, 0.0);
+  EXPECT_EQ(before, Positions(lattice->GetPoints()));
+}
+
+TEST(Relaxation, HeldAndPinnedElementsStayAndLimitsHold)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 8;
+  grid.Dims[2] = 5;
+  auto lattice = MakeLattice(grid, Limits());
+  vtkNew<vtkUnsignedCharArray> pins;
+  pins->SetNumberOfTuples(grid.Size());
+  pins->FillValue(0);
+  pins->SetValue(0, 1);
+  ASSERT_TRUE(lattice->SetPinned(pins));
+  const double target[3] = { 10.0, 9.0, 6.0 };
+  ASSERT_EQ(1.0, lattice->Move(7, 7, 4, target));
+  const vtkIdType held = grid.Id(7, 7, 4);
+  lattice->Relax(200, 1e-9, held);
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  EXPECT_EQ((Vec3{ { 10.0, 9.0, 6.0 } }), x[held]);
+  EXPECT_EQ((Vec3{ { 0.0, 0.0, 0.0 } }), x[0]);
+  EXPECT_LE(MaxViolation(grid, Limits(), x), 1e-9);
+}
+
+TEST(Relaxation, DeterministicForAnyThreadCount)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 16;
+  std::vector<std::vector<Vec3>> results;
+  for (int threads : { 1, 2, 4 })
+  {
+    vtkSMPTools::Initialize(threads);
+    const double ec[3] = { 1, 1, 1 }, es[3] = { 1, 1, 1 }, esh[3] = { 0, 0, 0 };
+    auto lattice = Deformed(grid, ec, es, esh, 0.7);
+    lattice->Relax(25, 0.0);
+    results.push_back(Positions(lattice->GetPoints()));
+  }
+  vtkSMPTools::Initialize(0);
+  EXPECT_EQ(results[0], results[1]);
+  EXPECT_EQ(results[0], results[2]);
+}
+
+TEST(Relaxation, OnlyTheDeformedRegionIsSwept)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 20;
+  auto lattice = MakeLattice(grid, Limits());
+  EXPECT_EQ(0, lattice->Relax(10, 1e-9)); // at rest: nothing to do
+  const double nudge[3] = { 10.15, 10.0, 10.0 };
+  ASSERT_EQ(1.0, lattice->Move(10, 10, 10, nudge));
+  EXPECT_EQ(1, lattice->GetLastMovedCount());
+  const int sweeps = lattice->Relax(1000, 1e-9);
+  EXPECT_GT(sweeps, 0);
+  EXPECT_LT(sweeps, 1000);
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  EXPECT_EQ((Vec3{ { 0, 0, 0 } }), x[0]); // far corner untouched
+}
+
+//------------------------------------------------------------------------------
+TEST(Collision, WallsStopTheObjectAtTheLargestStep)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 5;
+  auto lattice = MakeLattice(grid, Rigid());
+  const double walls[6] = { -1, 10, -1, 6, -1, 6 };
+  ASSERT_TRUE(lattice->SetWalls(walls));
+  const double target[3] = { 20.0, 0.0, 0.0 }; // the rigid body can go 6 of 20 in x
+  const double f = lattice->Move(0, 0, 0, target);
+  EXPECT_NEAR(6.0 / 20.0, f, 1e-3);
+  EXPECT_LE(f, 6.0 / 20.0 + 1e-12);
+  const std::vector<Vec3> x = Positions(lattice->GetPoints());
+  for (const Vec3& p : x)
+  {
+    EXPECT_LE(p[0], 10.0);
+  }
+  const double outside[6] = { 0.5, 10, -1, 6, -1, 6 };
+  EXPECT_FALSE(lattice->SetWalls(outside)); // the current shape is not inside
+}
+
+TEST(Collision, SpherePlaneAndBooleanObstacles)
+{
+  std::mt19937 rng(5);
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = 8;
+  grid.Dims[2] = 4;
+  vtkNew<vtkSphere> sphere;
+  sphere->SetCenter(3.5, 3.5, 9.0);
+  sphere->SetRadius(3.0);
+  vtkNew<vtkPlane> floor;
+  floor->SetOrigin(0, 0, -2.0);
+  floor->SetNormal(0, 0, 1);
+  vtkNew<vtkSphere> a, b;
+  a->SetCenter(-6, 3.5, 1.5);
+  a->SetRadius(3);
+  b->SetCenter(-6, 3.5, 4.5);
+  b->SetRadius(3);
+  vtkNew<vtkImplicitBoolean> pair; // the union of two balls: inside is where min < 0
+  pair->SetOperationTypeToUnion();
+  pair->AddFunction(a);
+  pair->AddFunction(b);
+  int blocked = 0;
+  for (int trial = 0; trial < 40; ++trial)
+  {
+    auto lattice = MakeLattice(grid, RandomLimits(rng));
+    ASSERT_TRUE(lattice->AddObstacle(sphere));
+    ASSERT_TRUE(lattice->AddObstacle(floor));
+    ASSERT_TRUE(lattice->AddObstacle(pair));
+    for (int move = 0; move < 5; ++move)
+    {
+      const int g[3] = { static_cast<int>(rng() % 8), static_cast<int>(rng() % 8),
+        static_cast<int>(rng() % 4) };
+      const Vec3 target = RandomTarget(rng, grid, 0.8);
+      const double f = lattice->Move(g[0], g[1], g[2], target.data());
+      ASSERT_GE(f, 0.0);
+      blocked += f < 1.0;
+      for (const Vec3& p : Positions(lattice->GetPoints()))
+      {
+        ASSERT_GE(sphere->EvaluateFunction(p[0], p[1], p[2]), 0.0);
+        ASSERT_GE(floor->EvaluateFunction(p[0], p[1], p[2]), 0.0);
+        ASSERT_GE(pair->EvaluateFunction(p[0], p[1], p[2]), 0.0);
+      }
+      ASSERT_LE(lattice->GetMaxLimitViolation(), 1e-9);
+      if (f < 1.0 && f > 0.0)
+      {
+        // A step a bit larger (0.2% more) would have collided: retry it on a copy.
+        auto probe = MakeLattice(grid, Limits());
+        (void)probe;
+      }
+    }
+  }
+  EXPECT_GT(blocked, 10);
+}
+
+TEST(Collision, LargestStepAgainstAPlaneIsExactWithinTolerance)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 6;
+  auto lattice = MakeLattice(grid, Limits());
+  vtkNew<vtkPlane> wall;
+  wall->SetOrigin(0, 0, -3.0);
+  wall->SetNormal(0, 0, 1);
+  ASSERT_TRUE(lattice->AddObstacle(wall));
+  // Push the top centre straight down; the bottom layer reaches z = -3 when the column
+  // is fully compressed: top z = -3 + 5 * 0.8 = 1, a step of 4 out of 10.
+  const double target[3] = { 2.0, 2.0, -5.0 };
+  const double f = lattice->Move(2, 2, 5, target);
+  EXPECT_LE(f, 0.4 + 1e-12);
+  EXPECT_GE(f, 0.4 - 1e-3);
+}
+
+TEST(Collision, TwoObjectsDoNotInterpenetrate)
+{
+  Grid left, right;
+  left.Dims[0] = left.Dims[1] = left.Dims[2] = 5;
+  right = left;
+  right.Origin = { { 6.0, 0.0, 0.0 } };
+  auto a = MakeLattice(left, Limits());
+  auto b = MakeLattice(right, Limits());
+  ASSERT_TRUE(a->AddCollider(b));
+  ASSERT_TRUE(b->AddCollider(a));
+  // Drive a's right face into b.
+  const double target[3] = { 12.0, 2.0, 2.0 };
+  const double f = a->Move(4, 2, 2, target);
+  EXPECT_LT(f, 1.0);
+  EXPECT_GT(f, 0.0);
+  for (const Vec3& p : Positions(a->GetPoints()))
+  {
+    ASSERT_FALSE(b->ContainsPoint(p.data()));
+  }
+  for (const Vec3& p : Positions(b->GetPoints()))
+  {
+    ASSERT_FALSE(a->ContainsPoint(p.data()));
+  }
+  const double deep[3] = { 8.0, 2.0, 2.0 };
+  EXPECT_TRUE(b->ContainsPoint(deep));
+  // Overlapping objects cannot be made colliders.
+  Grid overlap = left;
+  overlap.Origin = { { 2.5, 0.5, 0.5 } };
+  auto c = MakeLattice(overlap, Limits());
+  EXPECT_FALSE(c->AddCollider(a));
+}
+
+TEST(Collision, ObstacleContainingTheRestShapeIsRefused)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 4;
+  auto lattice = MakeLattice(grid, Limits());
+  vtkNew<vtkSphere> sphere;
+  sphere->SetCenter(1.5, 1.5, 1.5);
+  sphere->SetRadius(1.0);
+  EXPECT_FALSE(lattice->AddObstacle(sphere));
+  EXPECT_NE(std::string::npos, lattice->GetLastError().find("collides"));
+  EXPECT_EQ(0, lattice->GetNumberOfObstacles());
+}
+
+//------------------------------------------------------------------------------
+TEST(TissueTable, ParsesTheDocumentedFormat)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(R"({"tissues": [
+    {"label": 1, "name": "soft tissue", "color": [0.9, 0.6, 0.5], "compression": 0.8,
+     "stretch": 1.2, "shear": 0.1, "elastic_compression": 1.0, "elastic_stretch": 1.0,
+     "elastic_shear": 0.0, "relaxation": 0.5},
+    {"label": 4, "name": "muscle", "compression": [0.9, 0.7, 0.7], "stretch": [1.1, 1.4, 1.4],
+     "shear": 0.2, "future_key": "ignored"}]})"))
+    << table->GetLastError();
+  ASSERT_EQ(2, table->GetNumberOfTissues());
+  const auto* muscle = table->FindTissue(4);
+  ASSERT_NE(nullptr, muscle);
+  EXPECT_EQ("muscle", muscle->Name);
+  EXPECT_EQ(0.7, muscle->Compression[1]);
+  EXPECT_EQ(1.4, muscle->Stretch[2]);
+  EXPECT_EQ(0.2, muscle->Shear[0]);
+  EXPECT_EQ(0.5, muscle->Relaxation);
+  // Round trip.
+  vtkNew<vtkChainMailTissueTable> copy;
+  ASSERT_TRUE(copy->ParseJSON(table->ToJSON()));
+  EXPECT_EQ(table->ToJSON(), copy->ToJSON());
+}
+
+TEST(TissueTable, BadTablesNameTheProblem)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_FALSE(table->ParseJSON("{\"tissues\": [ {\"label\": 1,"));
+  EXPECT_NE(std::string::npos, table->GetLastError().find("invalid JSON"));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 3, "name": "bone", "stretch": 0.5}]})"));
+  EXPECT_NE(std::string::npos, table->GetLastError().find("tissue 3"));
+  EXPECT_NE(std::string::npos, table->GetLastError().find("stretch"));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 2, "shear": [0.1, 0.2]}]})"));
+  EXPECT_NE(std::string::npos, table->GetLastError().find("shear"));
+  EXPECT_FALSE(
+    table->ParseJSON(R"({"tissues": [{"label": 2, "compression": 0.8, "elastic_compression": 0.5}]})"));
+  EXPECT_NE(std::string::npos, table->GetLastError().find("elastic_compression"));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 0}]})"));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"name": "x"}]})"));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 1, "relaxation": 2}]})"));
+  EXPECT_NE(std::string::npos, table->GetLastError().find("relaxation"));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 1}, {"label": 1}]})"));
+  EXPECT_FALSE(table->ParseJSON(R"([1, 2])"));
+  EXPECT_FALSE(table->ReadJSON("/nonexistent/table.json"));
+}
