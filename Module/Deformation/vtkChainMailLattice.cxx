@@ -822,6 +822,16 @@ int vtkChainMailLattice::Relax(int maxSweeps, double tolerance, vtkIdType held)
   return sweeps;
 }
 
+void vtkChainMailLattice::GetRelaxationRegion(int extent[6]) const
+{
+  const Box3 box = this->Internals ? this->Internals->RelaxBox : Box3::Empty();
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[2 * a] = box.IsEmpty() ? 0 : box.Min[a];
+    extent[2 * a + 1] = box.IsEmpty() ? -1 : box.Max[a];
+  }
+}
+
 double vtkChainMailLattice::GetEnergy() const
 {
   return this->Internals ? this->Internals->Energy() : 0.0;

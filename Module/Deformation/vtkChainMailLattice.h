@@ -133,6 +133,12 @@ public:
    */
   int Relax(int maxSweeps, double tolerance, vtkIdType held = -1);
 
+  /**
+   * The lattice-index region (imin, imax, jmin, jmax, kmin, kmax) that may be out of
+   * equilibrium; the next sweep covers it grown by one layer. Empty (imin > imax) at rest.
+   */
+  void GetRelaxationRegion(int extent[6]) const;
+
   /** The largest element move of the last relaxation sweep. */
   double GetLastRelaxationMove() const { return this->LastRelaxationMove; }
 

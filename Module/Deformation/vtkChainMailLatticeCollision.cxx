@@ -46,7 +46,8 @@ bool MayReach(vtkImplicitFunction* f, const double lo[3], const double hi[3])
   return true;
 }
 
-// Point in tetrahedron (a, b, c, d), strictly inside up to a relative margin.
+// Point in the closed tetrahedron (a, b, c, d): touching counts as inside, so objects keep
+// a gap and a point on a face shared by two cells is inside one of them.
 double Det(const double* a, const double* b, const double* c, const double* p)
 {
   const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
@@ -64,10 +65,10 @@ bool InTetrahedron(const double* a, const double* b, const double* c, const doub
   {
     return false;
   }
-  const double margin = 1e-9 * std::abs(vol);
+  const double margin = -1e-9 * std::abs(vol);
   const double s = vol > 0 ? 1.0 : -1.0;
-  return s * Det(p, b, c, d) > margin && s * Det(a, p, c, d) > margin &&
-    s * Det(a, b, p, d) > margin && s * Det(a, b, c, p) > margin;
+  return s * Det(p, b, c, d) >= margin && s * Det(a, p, c, d) >= margin &&
+    s * Det(a, b, p, d) >= margin && s * Det(a, b, c, p) >= margin;
 }
 }
 

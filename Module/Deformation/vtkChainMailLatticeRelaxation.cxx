@@ -30,7 +30,8 @@ inline void LinkPull(const Internals& in, const T* X, const T* R, vtkIdType e, v
     // The elastic box for the step toward -axis is the negated +axis box.
     const double lo = r - rest + (dir > 0 ? box.ElasticLo[c] : -box.ElasticHi[c]);
     const double hi = r - rest + (dir > 0 ? box.ElasticHi[c] : -box.ElasticLo[c]);
-    pull[c] = d < lo ? d - lo : (d > hi ? d - hi : 0.0);
+    // Rounding at a limit must not count as leaving the dead zone of a plastic material.
+    pull[c] = d < lo - in.Eps ? d - lo : (d > hi + in.Eps ? d - hi : 0.0);
   }
 }
 

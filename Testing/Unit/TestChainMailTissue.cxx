@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 
@@ -351,8 +352,7 @@ TEST(Tissue, RingAroundAHole)
   EXPECT_LT(x[grid.Id(4, 8, 0)][1], 8.0 - 1.0); // the far side came along
   std::vector<Limits> byLabel = { Limits(), Limits() };
   EXPECT_LE(MaxViolationMixed(grid, byLabel, mask, x), 1e-9);
-  EXPECT_EQ(8.0 - 2.0 * 1.0, x[grid.Id(4, 4, 0)][1] * 0 + 6.0); // hole point untouched below
-  EXPECT_EQ(4.0, x[grid.Id(4, 4, 0)][1]);
+  EXPECT_EQ(4.0, x[grid.Id(4, 4, 0)][1]); // a grid point in the hole keeps its position
 }
 
 TEST(Tissue, LabelMissingFromTableIsRefused)
@@ -500,12 +500,12 @@ TEST(Relaxation, HeldAndPinnedElementsStayAndLimitsHold)
   pins->FillValue(0);
   pins->SetValue(0, 1);
   ASSERT_TRUE(lattice->SetPinned(pins));
-  const double target[3] = { 10.0, 9.0, 6.0 };
+  const double target[3] = { 8.0, 8.0, 4.5 }; // within reach of the pinned corner
   ASSERT_EQ(1.0, lattice->Move(7, 7, 4, target));
   const vtkIdType held = grid.Id(7, 7, 4);
-  lattice->Relax(200, 1e-9, held);
+  EXPECT_GT(lattice->Relax(200, 1e-9, held), 0);
   const std::vector<Vec3> x = Positions(lattice->GetPoints());
-  EXPECT_EQ((Vec3{ { 10.0, 9.0, 6.0 } }), x[held]);
+  EXPECT_EQ((Vec3{ { 8.0, 8.0, 4.5 } }), x[held]);
   EXPECT_EQ((Vec3{ { 0.0, 0.0, 0.0 } }), x[0]);
   EXPECT_LE(MaxViolation(grid, Limits(), x), 1e-9);
 }
@@ -531,17 +531,31 @@ TEST(Relaxation, DeterministicForAnyThreadCount)
 TEST(Relaxation, OnlyTheDeformedRegionIsSwept)
 {
   Grid grid;
-  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 20;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 21;
   auto lattice = MakeLattice(grid, Limits());
   EXPECT_EQ(0, lattice->Relax(10, 1e-9)); // at rest: nothing to do
+  // A nudge beyond the shear slack moves the grabbed element and its four j/k neighbours.
   const double nudge[3] = { 10.15, 10.0, 10.0 };
   ASSERT_EQ(1.0, lattice->Move(10, 10, 10, nudge));
-  EXPECT_EQ(1, lattice->GetLastMovedCount());
-  const int sweeps = lattice->Relax(1000, 1e-9);
-  EXPECT_GT(sweeps, 0);
-  EXPECT_LT(sweeps, 1000);
+  EXPECT_EQ(5, lattice->GetLastMovedCount());
+  int region[6];
+  lattice->GetRelaxationRegion(region);
+  EXPECT_EQ((std::array<int, 6>{ { 10, 10, 9, 11, 9, 11 } }),
+    (std::array<int, 6>{ { region[0], region[1], region[2], region[3], region[4], region[5] } }));
+  const vtkIdType held = grid.Id(10, 10, 10);
+  for (int sweep = 1; sweep <= 4; ++sweep)
+  {
+    ASSERT_EQ(1, lattice->Relax(1, 1e-12, held));
+    lattice->GetRelaxationRegion(region);
+    // The region grows by at most one layer a sweep.
+    EXPECT_GE(region[0], 10 - sweep);
+    EXPECT_LE(region[1], 10 + sweep);
+    EXPECT_GE(region[2], 9 - sweep);
+    EXPECT_LE(region[5], 11 + sweep);
+  }
   const std::vector<Vec3> x = Positions(lattice->GetPoints());
-  EXPECT_EQ((Vec3{ { 0, 0, 0 } }), x[0]); // far corner untouched
+  EXPECT_EQ((Vec3{ { 0, 0, 0 } }), x[0]); // far corner untouched so far
+  EXPECT_LE(MaxViolation(grid, Limits(), x), 1e-9);
 }
 
 //------------------------------------------------------------------------------
@@ -561,8 +575,9 @@ TEST(Collision, WallsStopTheObjectAtTheLargestStep)
   {
     EXPECT_LE(p[0], 10.0);
   }
-  const double outside[6] = { 0.5, 10, -1, 6, -1, 6 };
-  EXPECT_FALSE(lattice->SetWalls(outside)); // the current shape is not inside
+  const double tight[6] = { -1, 8, -1, 6, -1, 6 };
+  EXPECT_FALSE(lattice->SetWalls(tight)); // the current shape is not inside
+  EXPECT_NE(std::string::npos, lattice->GetLastError().find("collides"));
 }
 
 TEST(Collision, SpherePlaneAndBooleanObstacles)
@@ -608,12 +623,6 @@ TEST(Collision, SpherePlaneAndBooleanObstacles)
         ASSERT_GE(pair->EvaluateFunction(p[0], p[1], p[2]), 0.0);
       }
       ASSERT_LE(lattice->GetMaxLimitViolation(), 1e-9);
-      if (f < 1.0 && f > 0.0)
-      {
-        // A step a bit larger (0.2% more) would have collided: retry it on a copy.
-        auto probe = MakeLattice(grid, Limits());
-        (void)probe;
-      }
     }
   }
   EXPECT_GT(blocked, 10);
