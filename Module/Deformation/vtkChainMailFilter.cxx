@@ -1,10 +1,12 @@
 #include "vtkChainMailFilter.h"
 
 #include "vtkCellData.h"
+#include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkImplicitFunction.h"
 #include "vtkIntArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -12,6 +14,7 @@
 #include "vtkStructuredGrid.h"
 
 #include <algorithm>
+#include <sstream>
 
 vtkStandardNewMacro(vtkChainMailFilter);
 
@@ -21,6 +24,74 @@ vtkChainMailFilter::vtkChainMailFilter() = default;
 vtkChainMailFilter::~vtkChainMailFilter()
 {
   this->SetPinnedArrayName(nullptr);
+  this->SetLabelArrayName(nullptr);
+  this->SetMaskArrayName(nullptr);
+  this->SetTissueTable(nullptr);
+}
+
+vtkCxxSetObjectMacro(vtkChainMailFilter, TissueTable, vtkChainMailTissueTable);
+
+bool vtkChainMailFilter::Fail(const std::string& message)
+{
+  this->LastError = message;
+  vtkErrorMacro(<< message);
+  return false;
+}
+
+void vtkChainMailFilter::SetElasticLimits(
+  const double compression[3], const double stretch[3], const double shear[3])
+{
+  vtkNew<vtkChainMailLattice> check;
+  if (!check->SetLimits(this->Compression, this->Stretch, this->Shear) ||
+    !check->SetElasticLimits(compression, stretch, shear))
+  {
+    vtkErrorMacro("Invalid elastic limits: " << check->GetLastError());
+    return;
+  }
+  std::copy_n(compression, 3, this->ElasticCompression);
+  std::copy_n(stretch, 3, this->ElasticStretch);
+  std::copy_n(shear, 3, this->ElasticShear);
+  this->Modified();
+}
+
+void vtkChainMailFilter::GetElasticLimits(
+  double compression[3], double stretch[3], double shear[3]) const
+{
+  std::copy_n(this->ElasticCompression, 3, compression);
+  std::copy_n(this->ElasticStretch, 3, stretch);
+  std::copy_n(this->ElasticShear, 3, shear);
+}
+
+void vtkChainMailFilter::AddObstacle(vtkImplicitFunction* obstacle)
+{
+  if (obstacle)
+  {
+    this->Obstacles.emplace_back(obstacle);
+    this->ConstraintTime.Modified();
+    this->Modified();
+  }
+}
+
+void vtkChainMailFilter::RemoveAllObstacles()
+{
+  this->Obstacles.clear();
+  this->ConstraintTime.Modified();
+  this->Modified();
+}
+
+void vtkChainMailFilter::SetWalls(const double bounds[6])
+{
+  std::copy_n(bounds, 6, this->Walls);
+  this->HasWalls = true;
+  this->ConstraintTime.Modified();
+  this->Modified();
+}
+
+void vtkChainMailFilter::RemoveWalls()
+{
+  this->HasWalls = false;
+  this->ConstraintTime.Modified();
+  this->Modified();
 }
 
 //------------------------------------------------------------------------------
@@ -67,28 +138,35 @@ bool vtkChainMailFilter::ApplyLimits()
 {
   double c[3], s[3], h[3];
   this->Lattice->GetLimits(c, s, h);
+  double ec[3], es[3], eh[3];
+  this->Lattice->GetElasticLimits(ec, es, eh);
   if (std::equal(c, c + 3, this->Compression) && std::equal(s, s + 3, this->Stretch) &&
-    std::equal(h, h + 3, this->Shear))
+    std::equal(h, h + 3, this->Shear) && std::equal(ec, ec + 3, this->ElasticCompression) &&
+    std::equal(es, es + 3, this->ElasticStretch) && std::equal(eh, eh + 3, this->ElasticShear))
   {
     return true;
   }
-  if (this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear))
+  if (this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear) &&
+    this->Lattice->SetElasticLimits(
+      this->ElasticCompression, this->ElasticStretch, this->ElasticShear))
   {
     return true;
   }
   // The deformed state breaks the tighter limits: start again from rest.
   vtkWarningMacro("Resetting to the rest shape: " << this->Lattice->GetLastError());
   this->Lattice->Reset();
-  if (!this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear))
+  if (!this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear) ||
+    !this->Lattice->SetElasticLimits(
+      this->ElasticCompression, this->ElasticStretch, this->ElasticShear))
   {
-    vtkErrorMacro("The rest shape violates the limits: " << this->Lattice->GetLastError());
-    return false;
+    return this->Fail("The rest shape violates the limits: " + this->Lattice->GetLastError());
   }
   return true;
 }
 
 bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
 {
+  this->LastError.clear();
   const std::string pinnedName = this->PinnedArrayName ? this->PinnedArrayName : "";
   int dims[3];
   input->GetDimensions(dims);
@@ -101,15 +179,23 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     // The limits go in first so that the rest shape is checked against them.
     this->Lattice->ReleaseState();
     if (!this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear) ||
+      !this->Lattice->SetElasticLimits(
+        this->ElasticCompression, this->ElasticStretch, this->ElasticShear) ||
       !this->Lattice->Initialize(dims, input->GetPoints()))
     {
-      vtkErrorMacro("Cannot deform this grid: " << this->Lattice->GetLastError());
-      return false;
+      return this->Fail("Cannot deform this grid: " + this->Lattice->GetLastError());
     }
-    this->AppliedPinnedName = "\x01"; // force the pins to be read
+    this->AppliedPinnedName = "\x01"; // force pins, materials and constraints to be read
+    this->AppliedMaterials = "\x01";
+    this->AppliedConstraintTime = vtkTimeStamp();
     this->BuildTime.Modified();
   }
   else if (!this->ApplyLimits())
+  {
+    return false;
+  }
+  this->Lattice->SetRelaxationRate(this->RelaxationRate);
+  if (!this->ApplyMaterials(input))
   {
     return false;
   }
@@ -122,24 +208,80 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
       mask = input->GetPointData()->GetArray(pinnedName.c_str());
       if (!mask)
       {
-        vtkErrorMacro("The input has no point-data array named \"" << pinnedName << "\".");
-        return false;
+        return this->Fail("The input has no point-data array named \"" + pinnedName + "\".");
       }
       const int type = mask->GetDataType();
       if (type == VTK_FLOAT || type == VTK_DOUBLE || mask->GetNumberOfComponents() != 1)
       {
-        vtkErrorMacro("The pinned array \"" << pinnedName
-                                            << "\" must be an integer array of one component.");
-        return false;
+        return this->Fail(
+          "The pinned array \"" + pinnedName + "\" must be an integer array of one component.");
       }
     }
     if (!this->Lattice->SetPinned(mask))
     {
-      vtkErrorMacro("Bad pinned array: " << this->Lattice->GetLastError());
-      return false;
+      return this->Fail("Bad pinned array: " + this->Lattice->GetLastError());
     }
     this->AppliedPinnedName = pinnedName;
   }
+  return this->ApplyConstraints();
+}
+
+bool vtkChainMailFilter::ApplyMaterials(vtkStructuredGrid* input)
+{
+  const std::string labelName = this->LabelArrayName ? this->LabelArrayName : "";
+  const std::string maskName = this->MaskArrayName ? this->MaskArrayName : "";
+  std::ostringstream key;
+  key << labelName << '\n' << maskName << '\n' << this->TissueTable << '\n'
+      << (this->TissueTable ? this->TissueTable->GetMTime() : 0);
+  if (key.str() == this->AppliedMaterials)
+  {
+    return true;
+  }
+  vtkDataArray* arrays[2] = { nullptr, nullptr };
+  const std::string* names[2] = { &labelName, &maskName };
+  for (int n = 0; n < 2; ++n)
+  {
+    if (names[n]->empty())
+    {
+      continue;
+    }
+    arrays[n] = input->GetPointData()->GetArray(names[n]->c_str());
+    if (!arrays[n])
+    {
+      return this->Fail("The input has no point-data array named \"" + *names[n] + "\".");
+    }
+  }
+  if (this->TissueTable && !arrays[0])
+  {
+    return this->Fail("A tissue table needs LabelArrayName.");
+  }
+  if (!this->Lattice->SetMaterials(arrays[0], this->TissueTable, arrays[1]))
+  {
+    return this->Fail("Bad tissue labels: " + this->Lattice->GetLastError());
+  }
+  this->AppliedMaterials = key.str();
+  return true;
+}
+
+bool vtkChainMailFilter::ApplyConstraints()
+{
+  if (this->AppliedConstraintTime > this->ConstraintTime)
+  {
+    return true;
+  }
+  this->Lattice->RemoveAllConstraints();
+  for (vtkImplicitFunction* obstacle : this->Obstacles)
+  {
+    if (!this->Lattice->AddObstacle(obstacle))
+    {
+      return this->Fail("Bad obstacle: " + this->Lattice->GetLastError());
+    }
+  }
+  if (this->HasWalls && !this->Lattice->SetWalls(this->Walls))
+  {
+    return this->Fail("Bad walls: " + this->Lattice->GetLastError());
+  }
+  this->AppliedConstraintTime.Modified();
   return true;
 }
 
@@ -156,7 +298,7 @@ int vtkChainMailFilter::RequestData(
   output->Initialize();
   if (input->GetNumberOfPoints() == 0)
   {
-    vtkErrorMacro("The input grid has no points.");
+    this->Fail("The input grid has no points.");
     return 1;
   }
 
@@ -199,13 +341,16 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, const double target[
   this->Update();
   if (!this->Lattice->IsInitialized())
   {
-    vtkErrorMacro("MoveElement: the filter has no usable input grid.");
+    if (this->LastError.empty())
+    {
+      this->Fail("MoveElement: the filter has no usable input grid.");
+    }
     return -1.0;
   }
   const double fraction = this->Lattice->Move(i, j, k, target);
   if (fraction < 0.0)
   {
-    vtkErrorMacro("MoveElement: " << this->Lattice->GetLastError());
+    this->Fail("MoveElement: " + this->Lattice->GetLastError());
   }
   else if (this->Lattice->GetLastMovedCount() > 0)
   {
@@ -257,6 +402,30 @@ vtkIdType vtkChainMailFilter::ApplyMoves(
   return applied;
 }
 
+int vtkChainMailFilter::Relax(int maxSweeps, double tolerance, int i, int j, int k)
+{
+  this->Update();
+  if (!this->Lattice->IsInitialized())
+  {
+    return -1;
+  }
+  const int* d = this->Lattice->GetDimensions();
+  const bool hold = i >= 0 && j >= 0 && k >= 0 && i < d[0] && j < d[1] && k < d[2];
+  const int sweeps =
+    this->Lattice->Relax(maxSweeps, tolerance, hold ? this->Lattice->ElementId(i, j, k) : -1);
+  if (sweeps > 0)
+  {
+    this->Modified();
+  }
+  return sweeps;
+}
+
+double vtkChainMailFilter::GetEnergy()
+{
+  this->Update();
+  return this->Lattice->GetEnergy();
+}
+
 void vtkChainMailFilter::Reset()
 {
   if (this->Lattice->IsInitialized())
@@ -283,6 +452,23 @@ void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "PinnedArrayName: " << (this->PinnedArrayName ? this->PinnedArrayName : "(none)")
      << "\n";
+  os << indent << "LabelArrayName: " << (this->LabelArrayName ? this->LabelArrayName : "(none)")
+     << "\n";
+  os << indent << "MaskArrayName: " << (this->MaskArrayName ? this->MaskArrayName : "(none)")
+     << "\n";
+  os << indent << "TissueTable: " << this->TissueTable << "\n";
+  os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
+  os << indent << "NumberOfObstacles: " << this->Obstacles.size() << "\n";
+  os << indent << "Walls: "
+     << (this->HasWalls ? "" : "(none)");
+  if (this->HasWalls)
+  {
+    for (double w : this->Walls)
+    {
+      os << w << " ";
+    }
+  }
+  os << "\n";
   os << indent << "Lattice:\n";
   this->Lattice->PrintSelf(os, indent.GetNextIndent());
 }

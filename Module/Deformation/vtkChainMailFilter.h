@@ -30,9 +30,12 @@
 #include "vtkStructuredGridAlgorithm.h"
 
 #include <string> // For std::string
+#include <vector> // For std::vector
 
+class vtkChainMailTissueTable;
 class vtkDataArray;
 class vtkDoubleArray;
+class vtkImplicitFunction;
 class vtkIntArray;
 
 class CHAINMAILDEFORMATION_EXPORT vtkChainMailFilter : public vtkStructuredGridAlgorithm
@@ -66,6 +69,60 @@ public:
   vtkSetStringMacro(PinnedArrayName);
   vtkGetStringMacro(PinnedArrayName);
   ///@}
+
+  ///@{
+  /**
+   * Per-voxel tissue and non-convex objects. LabelArrayName names an integer point-data
+   * array; label 0 is not part of the object. With a TissueTable each label takes its
+   * tissue's limits, elastic range and relaxation rate (a label missing from the table is
+   * an error); without one the labels only say where the object is and the limits above
+   * apply. MaskArrayName names a point-data array that also restricts the object to its
+   * non-zero entries. Links join existing neighbours only.
+   */
+  vtkSetStringMacro(LabelArrayName);
+  vtkGetStringMacro(LabelArrayName);
+  vtkSetStringMacro(MaskArrayName);
+  vtkGetStringMacro(MaskArrayName);
+  void SetTissueTable(vtkChainMailTissueTable* table);
+  vtkGetObjectMacro(TissueTable, vtkChainMailTissueTable);
+  ///@}
+
+  ///@{
+  /**
+   * Elastic range (dead zone of relaxation) and relaxation rate of the uniform material,
+   * used without a tissue table. Defaults: 1, 1, 0 (fully elastic) and 0.5.
+   */
+  void SetElasticLimits(const double compression[3], const double stretch[3], const double shear[3]);
+  void GetElasticLimits(double compression[3], double stretch[3], double shear[3]) const;
+  vtkSetClampMacro(RelaxationRate, double, 0.0, 1.0);
+  vtkGetMacro(RelaxationRate, double);
+  ///@}
+
+  ///@{
+  /**
+   * Collisions: the object stays where every obstacle's implicit function is >= 0, and
+   * inside the walls (xmin, xmax, ymin, ymax, zmin, zmax) when set. A move that would
+   * collide ends at the largest permissible step. An obstacle that already contains part of
+   * the object is an error.
+   */
+  void AddObstacle(vtkImplicitFunction* obstacle);
+  void RemoveAllObstacles();
+  void SetWalls(const double bounds[6]);
+  void RemoveWalls();
+  ///@}
+
+  /**
+   * Elastic relaxation after moves: at most `maxSweeps` sweeps, stopping once no element
+   * moves more than `tolerance` (world units). Element (i, j, k) is held (the grabbed one;
+   * -1 for none). Returns the sweeps done, or -1 when the filter has no usable input.
+   */
+  int Relax(int maxSweeps, double tolerance, int i = -1, int j = -1, int k = -1);
+
+  /** Elastic energy of the current state (see vtkChainMailLattice::GetEnergy). */
+  double GetEnergy();
+
+  /** The reason the last update or move failed; empty when it succeeded. */
+  const std::string& GetLastError() const { return this->LastError; }
 
   ///@{
   /**
@@ -104,17 +161,34 @@ protected:
   // Bring the lattice up to date with the input and parameters; false when unusable.
   bool UpdateLattice(vtkStructuredGrid* input);
   bool ApplyLimits();
+  bool ApplyMaterials(vtkStructuredGrid* input);
+  bool ApplyConstraints();
+  bool Fail(const std::string& message);
   void SetLimit(double* member, const char* name, double i, double j, double k);
 
   double Compression[3] = { 0.8, 0.8, 0.8 };
   double Stretch[3] = { 1.2, 1.2, 1.2 };
   double Shear[3] = { 0.1, 0.1, 0.1 };
   char* PinnedArrayName = nullptr;
+  char* LabelArrayName = nullptr;
+  char* MaskArrayName = nullptr;
+  vtkChainMailTissueTable* TissueTable = nullptr;
+  double ElasticCompression[3] = { 1, 1, 1 };
+  double ElasticStretch[3] = { 1, 1, 1 };
+  double ElasticShear[3] = { 0, 0, 0 };
+  double RelaxationRate = 0.5;
+  std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
+  bool HasWalls = false;
+  double Walls[6] = { 0, 0, 0, 0, 0, 0 };
 
   vtkNew<vtkChainMailLattice> Lattice;
   vtkSmartPointer<vtkDataArray> Displacement;
   vtkTimeStamp BuildTime;        // when the lattice was last built from the input
   std::string AppliedPinnedName; // the pins the lattice holds
+  std::string AppliedMaterials;  // labels, mask and table the lattice holds
+  vtkTimeStamp ConstraintTime;   // when obstacles or walls last changed
+  vtkTimeStamp AppliedConstraintTime;
+  std::string LastError;
 
 private:
   vtkChainMailFilter(const vtkChainMailFilter&) = delete;

@@ -452,6 +452,14 @@ bool vtkChainMailLattice::SetElasticLimits(
   return true;
 }
 
+void vtkChainMailLattice::GetElasticLimits(
+  double compression[3], double stretch[3], double shear[3]) const
+{
+  std::copy_n(this->ElasticCompression, 3, compression);
+  std::copy_n(this->ElasticStretch, 3, stretch);
+  std::copy_n(this->ElasticShear, 3, shear);
+}
+
 void vtkChainMailLattice::SetRelaxationRate(double rate)
 {
   rate = std::min(1.0, std::max(0.0, rate));

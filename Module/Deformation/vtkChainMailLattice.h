@@ -68,6 +68,7 @@ public:
    * fully elastic; equal to the limits is fully plastic. Relaxation rate in [0, 1].
    */
   bool SetElasticLimits(const double compression[3], const double stretch[3], const double shear[3]);
+  void GetElasticLimits(double compression[3], double stretch[3], double shear[3]) const;
   void SetRelaxationRate(double rate);
   double GetRelaxationRate() const { return this->RelaxationRate; }
   ///@}

@@ -315,6 +315,10 @@ bool Internals::PositionCollides(const double x[3]) const
   }
   for (vtkChainMailLattice* other : this->Colliders)
   {
+    if (!other->Internals)
+    {
+      continue; // the other object has no state (its input failed): nothing to hit
+    }
     vtkInternals& o = *other->Internals;
     o.BuildHash();
     if (InsideCells(o, x))
@@ -378,6 +382,10 @@ bool Internals::MovedCollide()
   }
   for (vtkChainMailLattice* other : this->Colliders)
   {
+    if (!other->Internals)
+    {
+      continue;
+    }
     vtkInternals& o = *other->Internals;
     o.BuildHash();
     const double* ol = o.HashOrigin;
@@ -414,7 +422,7 @@ bool Internals::RestCollides(std::string& why) const
     bool hit = this->PositionCollides(x);
     for (vtkChainMailLattice* other : this->Colliders)
     {
-      hit = hit || CellsAroundContainOther(*this, id, *other->Internals);
+      hit = hit || (other->Internals && CellsAroundContainOther(*this, id, *other->Internals));
     }
     if (hit)
     {
