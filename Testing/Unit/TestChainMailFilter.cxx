@@ -4,14 +4,17 @@
 
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailFilter.h"
+#include "vtkChainMailTissueTable.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkPlane.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
+#include "vtkSphere.h"
 #include "vtkStructuredGrid.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -299,4 +302,91 @@ TEST(Filter, PrintSelfNamesTheParameters)
   filter->Print(os);
   EXPECT_NE(std::string::npos, os.str().find("Shear: 0.1 0.2 0.3"));
   EXPECT_NE(std::string::npos, os.str().find("Lattice"));
+}
+
+//------------------------------------------------------------------------------
+TEST(Filter, TissueLabelsObstaclesAndRelaxation)
+{
+  auto input = Block(8, false);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("Label");
+  labels->SetNumberOfTuples(512);
+  for (vtkIdType id = 0; id < 512; ++id)
+  {
+    const int i = id % 8, j = (id / 8) % 8, k = static_cast<int>(id / 64);
+    labels->SetValue(id, i == 0 ? 0 : ((j >= 3 && j < 5 && k >= 3 && k < 5) ? 2 : 1));
+  }
+  input->GetPointData()->AddArray(labels);
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(R"({"tissues": [
+    {"label": 1, "compression": 0.7, "stretch": 1.4, "shear": 0.2, "relaxation": 1.0},
+    {"label": 2, "compression": 1, "stretch": 1, "shear": 0}]})"));
+  vtkNew<vtkChainMailFilter> filter;
+  MessageCatcher catcher(filter);
+  filter->SetInputData(input);
+  filter->SetLabelArrayName("Label");
+  filter->SetTissueTable(table);
+  vtkNew<vtkSphere> ball;
+  ball->SetCenter(20.0, 3.5, 3.5);
+  ball->SetRadius(5.0);
+  filter->AddObstacle(ball);
+
+  // Drag the rod's end into the ball: the move stops outside it.
+  const double fraction = filter->MoveElement(7, 3, 3, 30.0, 3.0, 3.0);
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  filter->Update();
+  vtkStructuredGrid* out = filter->GetOutput();
+  for (vtkIdType id = 0; id < 512; ++id)
+  {
+    double p[3];
+    out->GetPoint(id, p);
+    ASSERT_GE(ball->EvaluateFunction(p), 0.0);
+    if (labels->GetValue(id) == 0)
+    {
+      double p0[3];
+      input->GetPoint(id, p0);
+      ASSERT_EQ(p0[0], p[0]);
+    }
+  }
+  // The rigid rod (label 2, i = 1..7) keeps its rest link vectors.
+  double a[3], b[3];
+  out->GetPoint(1 + 8 * (3 + 8 * 3), a);
+  out->GetPoint(7 + 8 * (3 + 8 * 3), b);
+  EXPECT_NEAR(6.0, b[0] - a[0], 1e-9);
+  EXPECT_GT(filter->GetEnergy(), 0.0);
+
+  // Released, the fully elastic soft tissue relaxes and the energy falls.
+  const double before = filter->GetEnergy();
+  EXPECT_GT(filter->Relax(50, 1e-9), 0);
+  EXPECT_LT(filter->GetEnergy(), before);
+  EXPECT_TRUE(catcher.Errors.empty()) << catcher.Errors;
+
+  // A label missing from the table is an error naming it.
+  labels->SetValue(100, 9);
+  labels->Modified();
+  input->Modified();
+  filter->Update();
+  EXPECT_NE(std::string::npos, filter->GetLastError().find("label 9"));
+  EXPECT_EQ(0, filter->GetOutput()->GetNumberOfPoints());
+}
+
+TEST(Filter, ObstacleContainingTheObjectIsAnError)
+{
+  auto input = Block(4);
+  vtkNew<vtkChainMailFilter> filter;
+  MessageCatcher catcher(filter);
+  filter->SetInputData(input);
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(0, 0, 1.5);
+  plane->SetNormal(0, 0, 1); // half the block is below it
+  filter->AddObstacle(plane);
+  filter->Update();
+  EXPECT_NE(std::string::npos, filter->GetLastError().find("collides"));
+  filter->RemoveAllObstacles();
+  const double walls[6] = { -1, 5, -1, 5, -1, 5 };
+  filter->SetWalls(walls);
+  filter->Update();
+  EXPECT_TRUE(filter->GetLastError().empty()) << filter->GetLastError();
+  EXPECT_LT(filter->MoveElement(3, 3, 3, 10.0, 3.0, 3.0), 1.0);
 }
