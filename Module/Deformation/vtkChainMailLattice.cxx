@@ -173,6 +173,8 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     this->Stamp.assign(this->N, 0);
     this->VisitStamp.assign(this->N, 0);
     this->Bound.assign(this->N, 0.0);
+    this->RowReachA.assign(this->Dims[1], -1);
+    this->RowReachB.assign(this->Dims[1], -1);
     this->CurrentStamp = 0;
     this->Heap.reserve(this->N);
   }

@@ -204,6 +204,7 @@ public:
   std::vector<uint32_t> Stamp;
   std::vector<uint32_t> VisitStamp; // stamp of the bound search that set Bound
   std::vector<double> Bound;        // per-component reach bound of the current search
+  std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
   uint32_t CurrentStamp = 0;
   std::vector<chainmail::HeapEntry> Heap;
   vtkIdType MaxPops = 0;

@@ -365,6 +365,189 @@ Internals::Outcome GeneralSweep(
 }
 
 //------------------------------------------------------------------------------
+// The general path's first try: the paper's sweep generalised. The lattice is swept in the
+// eight octants around the grabbed element, outward, and every element whose predecessor
+// (its neighbour toward the grabbed element along i, j or k) moved is clamped into the
+// intersection of the link boxes of all its predecessors. That is the reach over every
+// lattice path that moves away from the grabbed element along each axis: with uniform
+// limits it is the closed form; with varying limits and holes it satisfies every link as
+// long as no intersection comes out empty. An empty one (a stiff conflict that only a path
+// turning back can resolve) returns Conflict, and the exact search takes over.
+enum class SweepResult
+{
+  Done,
+  Blocked,
+  Conflict
+};
+
+// Clamp element e (at i, j, k; di, dj, dk steps out in octant s) into the intersection of
+// its predecessors' link boxes.
+template <typename T>
+SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, int j, int k,
+  int di, int dj, int dk, const int s[3], uint32_t stamp)
+{
+  double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+  const int d[3] = { di, dj, dk };
+  for (int a = 0; a < 3; ++a)
+  {
+    const vtkIdType pr = e - s[a] * in.Stride[a];
+    if (d[a] == 0 || !in.Exists(pr))
+    {
+      continue;
+    }
+    double l[3], h[3];
+    LinkBounds(in, pr, e, a, s[a], l, h);
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::max(lo[c], X[3 * pr + c] + l[c]);
+      hi[c] = std::min(hi[c], X[3 * pr + c] + h[c]);
+    }
+  }
+  T n[3];
+  T* xe = X + 3 * e;
+  for (int c = 0; c < 3; ++c)
+  {
+    if (lo[c] > hi[c] + in.Eps)
+    {
+      return SweepResult::Conflict;
+    }
+    const T l = static_cast<T>(lo[c]), h = static_cast<T>(std::max(lo[c], hi[c]));
+    n[c] = xe[c] < l ? l : (xe[c] > h ? h : xe[c]);
+  }
+  if (n[0] == xe[0] && n[1] == xe[1] && n[2] == xe[2])
+  {
+    return SweepResult::Done;
+  }
+  if (in.Stamp[e] != stamp)
+  {
+    if (!in.Pinned.empty() && in.Pinned[e])
+    {
+      return SweepResult::Blocked;
+    }
+    in.Stamp[e] = stamp;
+    Record(in, X, e);
+    ++in.Moved;
+    in.AttemptBox.Add(i, j, k);
+  }
+  std::copy_n(n, 3, xe);
+  return SweepResult::Done;
+}
+
+template <typename T>
+SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
+{
+  const int* dims = in.Dims;
+  const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
+  const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
+    static_cast<T>(target[2]) };
+  T* x = X + 3 * g;
+  if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
+  {
+    return SweepResult::Done;
+  }
+  if (!in.Pinned.empty() && in.Pinned[g])
+  {
+    return SweepResult::Blocked;
+  }
+  if (++in.CurrentStamp == 0)
+  {
+    std::fill(in.Stamp.begin(), in.Stamp.end(), 0);
+    std::fill(in.VisitStamp.begin(), in.VisitStamp.end(), 0);
+    in.CurrentStamp = 1;
+  }
+  const uint32_t stamp = in.CurrentStamp;
+  in.Stamp[g] = stamp;
+  Record(in, X, g);
+  in.Moved = 1;
+  in.AttemptBox.Add(gi, gj, gk);
+  std::copy_n(p, 3, x);
+
+  // Per octant: how far from gi each row of the previous plane moved (-1: not at all).
+  std::vector<int>& prevReach = in.RowReachA;
+  std::vector<int>& curReach = in.RowReachB;
+  for (int oct = 0; oct < 8; ++oct)
+  {
+    const int s[3] = { oct & 1 ? -1 : 1, oct & 2 ? -1 : 1, oct & 4 ? -1 : 1 };
+    const int extent[3] = { s[0] > 0 ? dims[0] - gi : gi + 1, s[1] > 0 ? dims[1] - gj : gj + 1,
+      s[2] > 0 ? dims[2] - gk : gk + 1 };
+    std::fill_n(prevReach.begin(), extent[1], -1);
+    int prevRows = -1; // farthest row (from gj) of the previous plane that moved
+    for (int dk = 0; dk < extent[2]; ++dk)
+    {
+      const int k = gk + s[2] * dk;
+      int planeRows = -1;
+      int prevRowReach = -1; // the previous row of this plane
+      for (int dj = 0; dj < extent[1]; ++dj)
+      {
+        const int j = gj + s[1] * dj;
+        const int above = dk > 0 ? prevReach[dj] : -1;
+        if (dk > 0 && dj > prevRows && prevRowReach < 0 && !(dk == 0 && dj == 0))
+        {
+          // Nothing moved in the previous row nor in the previous plane from here on.
+          std::fill(curReach.begin() + dj, curReach.begin() + extent[1], -1);
+          break;
+        }
+        if (dk == 0 && dj > 0 && prevRowReach < 0)
+        {
+          std::fill(curReach.begin() + dj, curReach.begin() + extent[1], -1);
+          break;
+        }
+        const int limit = std::max(above, prevRowReach);
+        int reach = -1;
+        for (int di = 0; di < extent[0]; ++di)
+        {
+          const int i = gi + s[0] * di;
+          const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
+          if (e == g)
+          {
+            reach = 0;
+            continue;
+          }
+          const bool predMoved = (di > 0 && in.Stamp[e - s[0]] == stamp) ||
+            (dj > 0 && in.Stamp[e - s[1] * in.Stride[1]] == stamp) ||
+            (dk > 0 && in.Stamp[e - s[2] * in.Stride[2]] == stamp);
+          if (!predMoved)
+          {
+            if (di > limit)
+            {
+              break; // past what moved before, and the row walk stopped
+            }
+            continue;
+          }
+          if (in.Exists(e))
+          {
+            const SweepResult r = PlaceBetweenPredecessors(in, X, e, i, j, k, di, dj, dk, s, stamp);
+            if (r != SweepResult::Done)
+            {
+              return r;
+            }
+          }
+          // Moved in this attempt, here or in an octant swept before: its successors follow.
+          if (in.Stamp[e] == stamp)
+          {
+            reach = di;
+          }
+        }
+        curReach[dj] = reach;
+        prevRowReach = reach;
+        if (reach >= 0)
+        {
+          planeRows = dj;
+        }
+      }
+      std::swap(prevReach, curReach);
+      prevRows = planeRows;
+      if (planeRows < 0)
+      {
+        break; // the plane did not move: nothing further out in this octant will
+      }
+    }
+  }
+  return SweepResult::Done;
+}
+
+//------------------------------------------------------------------------------
 Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double target[3])
 {
   const bool checked = this->HasConstraints() || !this->Uniform;
@@ -394,6 +577,12 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
     }
     if (!this->Uniform)
     {
+      const SweepResult sweep = OctantSweep(*this, X, gi, gj, gk, target);
+      if (sweep != SweepResult::Conflict)
+      {
+        return sweep == SweepResult::Done ? Internals::Done : Internals::Blocked;
+      }
+      this->Restore();
       return GeneralSweep(*this, X, R, gi, gj, gk, target);
     }
     const bool done = checked ? FastSweep<T, true>(*this, X, off).Run(gi, gj, gk, target)
