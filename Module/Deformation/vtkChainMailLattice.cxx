@@ -323,6 +323,27 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
     return false;
   }
 
+  // A regular rest grid lets relaxation use constant rest offsets.
+  in->RestIsRegular = true;
+  for (vtkIdType id = 0; id < n && in->RestIsRegular; ++id)
+  {
+    for (int a = 0; a < 3 && in->RestIsRegular; ++a)
+    {
+      if ((id / in->Stride[a]) % dims[a] + 1 >= dims[a])
+      {
+        continue;
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        const double d = restData->GetComponent(id + in->Stride[a], c) - restData->GetComponent(id, c);
+        if (std::abs(d - (c == a ? in->RestLength[a] : 0.0)) > 1e-6 * in->RestLength[a])
+        {
+          in->RestIsRegular = false;
+        }
+      }
+    }
+  }
+
   std::copy_n(dims, 3, this->Dimensions);
   std::copy_n(in->RestLength, 3, this->RestLength);
   this->HasTissueTable = false;

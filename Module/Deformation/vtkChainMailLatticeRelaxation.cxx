@@ -144,6 +144,118 @@ struct HalfSweep
 };
 }
 
+// The common case in its own loop: a full lattice of one material on a regular rest grid,
+// where every link's elastic range and limits are constants per axis and direction.
+template <typename T>
+struct RegularHalfSweep
+{
+  Internals& In;
+  T* X;
+  Box3 Region;
+  int Colour;
+  vtkIdType Held;
+  double Alpha;
+  // [axis][dir][lo0 lo1 lo2 hi0 hi1 hi2] bounds on x(n) - x(e), elastic and limits.
+  T Elastic[3][2][6];
+  T Limit[3][2][6];
+  vtkSMPThreadLocal<double> MaxMove;
+  vtkSMPThreadLocal<Box3> Moved;
+
+  void Initialize()
+  {
+    this->MaxMove.Local() = 0.0;
+    this->Moved.Local().SetEmpty();
+  }
+
+  void operator()(vtkIdType k0, vtkIdType k1)
+  {
+    Internals& in = this->In;
+    double& maxMove = this->MaxMove.Local();
+    Box3& moved = this->Moved.Local();
+    const T eps = static_cast<T>(in.Eps);
+    const T alpha = static_cast<T>(this->Alpha);
+    for (int k = static_cast<int>(k0); k < k1; ++k)
+    {
+      for (int j = this->Region.Min[1]; j <= this->Region.Max[1]; ++j)
+      {
+        int i = this->Region.Min[0];
+        i += ((i + j + k) & 1) != this->Colour;
+        const bool interiorRow = j > 0 && j + 1 < in.Dims[1] && k > 0 && k + 1 < in.Dims[2];
+        for (; i <= this->Region.Max[0]; i += 2)
+        {
+          const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
+          if (e == this->Held || (!in.Pinned.empty() && in.Pinned[e]))
+          {
+            continue;
+          }
+          const bool interior = interiorRow && i > 0 && i + 1 < in.Dims[0];
+          const double move = interior ? this->Update<true>(e, i, j, k, eps, alpha)
+                                       : this->Update<false>(e, i, j, k, eps, alpha);
+          if (move > 0.0)
+          {
+            maxMove = std::max(maxMove, move);
+            moved.Add(i, j, k);
+          }
+        }
+      }
+    }
+  }
+
+  // One element; Interior: all six neighbours exist, so no bounds checks in the loop.
+  template <bool Interior>
+  double Update(vtkIdType e, int i, int j, int k, T eps, T alpha)
+  {
+    const Internals& in = this->In;
+    const int at[3] = { i, j, k };
+    T* x = this->X + 3 * e;
+    T sum[3] = { 0, 0, 0 };
+    T lo[3] = { std::numeric_limits<T>::lowest(), std::numeric_limits<T>::lowest(),
+      std::numeric_limits<T>::lowest() };
+    T hi[3] = { std::numeric_limits<T>::max(), std::numeric_limits<T>::max(),
+      std::numeric_limits<T>::max() };
+    int links = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      for (int dir = 0; dir < 2; ++dir)
+      {
+        const int step = dir == 0 ? 1 : -1;
+        if (!Interior && (at[a] + step < 0 || at[a] + step >= in.Dims[a]))
+        {
+          continue;
+        }
+        ++links;
+        const T* xn = this->X + 3 * (e + step * in.Stride[a]);
+        const T* el = this->Elastic[a][dir];
+        const T* li = this->Limit[a][dir];
+        for (int c = 0; c < 3; ++c)
+        {
+          const T d = xn[c] - x[c];
+          // Zero inside the dead zone (widened by rounding), the excess outside it.
+          sum[c] += d - std::min(std::max(d, el[c] - eps), el[3 + c] + eps);
+          lo[c] = std::max(lo[c], xn[c] - li[3 + c]);
+          hi[c] = std::min(hi[c], xn[c] - li[c]);
+        }
+      }
+    }
+    if (links == 0 || (sum[0] == 0 && sum[1] == 0 && sum[2] == 0))
+    {
+      return 0.0;
+    }
+    const T rate = alpha / static_cast<T>(links);
+    double move = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const T v = x[c] + rate * sum[c];
+      const T next = lo[c] <= hi[c] ? std::min(std::max(v, lo[c]), hi[c]) : x[c];
+      move = std::max(move, static_cast<double>(std::abs(next - x[c])));
+      x[c] = next;
+    }
+    return move;
+  }
+
+  void Reduce() {}
+};
+
 double Internals::RelaxSweep(vtkIdType held, int)
 {
   const Box3 region = this->RelaxBox.Dilated(1, this->Dims);
@@ -156,6 +268,52 @@ double Internals::RelaxSweep(vtkIdType held, int)
   Box3 moved = Box3::Empty();
   this->Dispatch([&](auto* X, const auto* R) {
     using T = std::remove_pointer_t<decltype(X)>;
+    if (this->Uniform && this->RestIsRegular && !collisions)
+    {
+      const LinkBox* box[3] = { &this->PairBox(1, 1, 0), &this->PairBox(1, 1, 1),
+        &this->PairBox(1, 1, 2) };
+      if (!this->MaterialOf.empty())
+      {
+        const int m = this->MaterialIndex(0);
+        for (int a = 0; a < 3; ++a)
+        {
+          box[a] = &this->PairBox(m, m, a);
+        }
+      }
+      const double alpha = this->Materials[this->MaterialIndex(0)].Relaxation;
+      if (alpha <= 0.0)
+      {
+        return;
+      }
+      for (int colour = 0; colour < 2; ++colour)
+      {
+        RegularHalfSweep<T> sweep{ *this, X, region, colour, held, alpha, {}, {}, {}, {} };
+        for (int a = 0; a < 3; ++a)
+        {
+          for (int c = 0; c < 3; ++c)
+          {
+            sweep.Elastic[a][0][c] = static_cast<T>(box[a]->ElasticLo[c]);
+            sweep.Elastic[a][0][3 + c] = static_cast<T>(box[a]->ElasticHi[c]);
+            sweep.Elastic[a][1][c] = static_cast<T>(-box[a]->ElasticHi[c]);
+            sweep.Elastic[a][1][3 + c] = static_cast<T>(-box[a]->ElasticLo[c]);
+            sweep.Limit[a][0][c] = static_cast<T>(box[a]->Lo[c]);
+            sweep.Limit[a][0][3 + c] = static_cast<T>(box[a]->Hi[c]);
+            sweep.Limit[a][1][c] = static_cast<T>(-box[a]->Hi[c]);
+            sweep.Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
+          }
+        }
+        vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
+        for (double m : sweep.MaxMove)
+        {
+          maxMove = std::max(maxMove, m);
+        }
+        for (const Box3& b : sweep.Moved)
+        {
+          moved.Add(b);
+        }
+      }
+      return;
+    }
     for (int colour = 0; colour < 2; ++colour)
     {
       HalfSweep<T> sweep{ *this, X, R, region, colour, held, collisions, {}, {} };
