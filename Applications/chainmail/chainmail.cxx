@@ -1,7 +1,10 @@
 // chainmail: deform a structured grid by scripted 3D ChainMail moves.
 //
 //   chainmail deform INPUT -o OUTPUT.vts --moves MOVES.txt
-//     [--compression C] [--stretch S] [--shear H] [--pinned ARRAYNAME] [--stats]
+//     [--compression C] [--stretch S] [--shear H] [--pinned ARRAYNAME]
+//     [--labels ARRAYNAME [--tissues TABLE.json]] [--relax N] [--release-relax N]
+//     [--walls xmin,xmax,ymin,ymax,zmin,zmax] [--sphere cx,cy,cz,r ...]
+//     [--plane ox,oy,oz,nx,ny,nz ...] [--stats]
 //
 // Exit status: 0 success, 1 bad input (one "chainmail: ..." line on stderr), 2 usage error.
 
@@ -12,17 +15,22 @@
 #include "vtkAbstractArray.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
+#include "vtkChainMailTissueTable.h"
 #include "vtkNew.h"
+#include "vtkPlane.h"
 #include "vtkPointData.h"
+#include "vtkSphere.h"
 #include "vtkStructuredGrid.h"
 #include "vtkType.h"
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -34,8 +42,19 @@ struct Options
   std::string Compression = "0.8";
   std::string Stretch = "1.2";
   std::string Shear = "0.1";
+  bool LimitsGiven = false; // any of --compression/--stretch/--shear on the command line
   std::string Pinned;
   bool UsePinned = false; // --pinned given, even as "" (which then names no array)
+  std::string Labels;
+  bool UseLabels = false;
+  std::string Tissues;
+  bool UseTissues = false;
+  std::string Relax = "0";
+  std::string ReleaseRelax = "0";
+  std::string Walls;
+  bool UseWalls = false;
+  std::vector<std::string> Spheres;
+  std::vector<std::string> Planes;
   bool Stats = false;
 };
 
@@ -74,19 +93,65 @@ bool IsIntegerType(int type)
   }
 }
 
-void CheckPinnedArray(vtkStructuredGrid* grid, const Options& opt)
+// --pinned and --labels name an integer point-data array of one component.
+void CheckIntegerArray(vtkStructuredGrid* grid,
+  const char* option,
+  const std::string& name,
+  const std::string& input)
 {
-  vtkAbstractArray* array = grid->GetPointData()->GetAbstractArray(opt.Pinned.c_str());
-  const std::string what = "--pinned " + Quote(opt.Pinned) + ": ";
+  vtkAbstractArray* array = grid->GetPointData()->GetAbstractArray(name.c_str());
+  const std::string what = std::string(option) + " " + Quote(name) + ": ";
   if (!array)
   {
-    throw Failure(what + "input " + Quote(opt.Input) + " has no point-data array of that name");
+    throw Failure(what + "input " + Quote(input) + " has no point-data array of that name");
   }
   if (!IsIntegerType(array->GetDataType()) || array->GetNumberOfComponents() != 1)
   {
     throw Failure(what + "the array is " + array->GetDataTypeAsString() + " with " +
       std::to_string(array->GetNumberOfComponents()) +
       " component(s); it must be an integer array of 1 component");
+  }
+}
+
+// A filter message as the tail of ours: "Bad walls: ... ." -> "bad walls: ...".
+std::string Reason(std::string why)
+{
+  while (!why.empty() && (why.back() == '.' || why.back() == ' '))
+  {
+    why.pop_back();
+  }
+  if (why.empty())
+  {
+    return "unknown error";
+  }
+  why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+  return why;
+}
+
+vtkSmartPointer<vtkChainMailTissueTable> ReadTissues(const std::string& path)
+{
+  chainmail::CheckReadableFile(path, "tissue table", /*allowEmpty=*/true);
+  auto table = vtkSmartPointer<vtkChainMailTissueTable>::New();
+  if (!table->ReadJSON(path))
+  {
+    // ReadJSON prefixes the path; ours is quoted instead.
+    std::string why = table->GetLastError();
+    if (why.compare(0, path.size() + 2, path + ": ") == 0)
+    {
+      why = why.substr(path.size() + 2);
+    }
+    throw Failure("tissue table " + Quote(path) + ": " + why);
+  }
+  return table;
+}
+
+// Update the filter after a new constraint; a rest shape that already breaks it fails.
+void ApplyConstraint(vtkChainMailFilter* filter, const char* option, const std::string& value)
+{
+  filter->Update();
+  if (!filter->GetLattice()->IsInitialized() || !filter->GetLastError().empty())
+  {
+    throw Failure(std::string(option) + " " + Quote(value) + ": " + Reason(filter->GetLastError()));
   }
 }
 
@@ -108,15 +173,46 @@ void CheckIndices(const std::vector<chainmail::Move>& moves, const Options& opt,
 
 int Deform(const Options& opt)
 {
+  // Contradictory options first: they fail whatever the files hold.
+  if (opt.UseTissues && !opt.UseLabels)
+  {
+    throw Failure("--tissues needs --labels (the point-data array of tissue labels)");
+  }
+  if (opt.UseTissues && opt.LimitsGiven)
+  {
+    throw Failure("the tissue table sets the limits; drop --compression/--stretch/--shear");
+  }
   using chainmail::LimitKind;
   double compression[3], stretch[3], shear[3];
   chainmail::ParseLimit("--compression", opt.Compression, LimitKind::Compression, compression);
   chainmail::ParseLimit("--stretch", opt.Stretch, LimitKind::Stretch, stretch);
   chainmail::ParseLimit("--shear", opt.Shear, LimitKind::Shear, shear);
+  const int relaxSweeps = chainmail::ParseSweeps("--relax", opt.Relax);
+  const int releaseSweeps = chainmail::ParseSweeps("--release-relax", opt.ReleaseRelax);
+  double walls[6];
+  if (opt.UseWalls)
+  {
+    chainmail::ParseWalls(opt.Walls, walls);
+  }
+  std::vector<chainmail::Sphere> spheres;
+  for (const std::string& text : opt.Spheres)
+  {
+    spheres.push_back(chainmail::ParseSphere(text));
+  }
+  std::vector<chainmail::Plane> planes;
+  for (const std::string& text : opt.Planes)
+  {
+    planes.push_back(chainmail::ParsePlane(text));
+  }
 
   // Cheap checks first, so that a typo fails before a large grid is read.
   chainmail::CheckGridFile(opt.Input);
   const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
+  vtkSmartPointer<vtkChainMailTissueTable> tissues;
+  if (opt.UseTissues)
+  {
+    tissues = ReadTissues(opt.Tissues);
+  }
   chainmail::OutputFile output(opt.Output);
 
   vtkSmartPointer<vtkStructuredGrid> grid = chainmail::ReadGrid(opt.Input);
@@ -125,53 +221,123 @@ int Deform(const Options& opt)
   CheckIndices(moves, opt, dims);
   if (opt.UsePinned)
   {
-    CheckPinnedArray(grid, opt);
+    CheckIntegerArray(grid, "--pinned", opt.Pinned, opt.Input);
+  }
+  if (opt.UseLabels)
+  {
+    // The filter would take a float array as labels; a fractional label is a mistake.
+    CheckIntegerArray(grid, "--labels", opt.Labels, opt.Input);
   }
 
   vtkNew<vtkChainMailFilter> filter;
   filter->SetInputData(grid);
-  filter->SetCompression(compression);
-  filter->SetStretch(stretch);
-  filter->SetShear(shear);
+  if (!tissues)
+  {
+    filter->SetCompression(compression);
+    filter->SetStretch(stretch);
+    filter->SetShear(shear);
+  }
   if (opt.UsePinned)
   {
     filter->SetPinnedArrayName(opt.Pinned.c_str());
   }
+  if (opt.UseLabels)
+  {
+    filter->SetLabelArrayName(opt.Labels.c_str());
+    filter->SetTissueTable(tissues);
+  }
   chainmail::TakeVTKError();
-  // Build the lattice outside the timed moves; this is where a bad rest shape shows up.
+  // Build the lattice outside the timed moves; this is where a bad rest shape or bad labels
+  // show up.
   filter->Update();
   vtkChainMailLattice* lattice = filter->GetLattice();
   if (!lattice->IsInitialized())
   {
-    std::string why = lattice->GetLastError();
-    if (why.empty())
-    {
-      why = chainmail::TakeVTKError();
-    }
-    throw Failure("cannot deform input " + Quote(opt.Input) + ": " + why);
+    throw Failure("input " + Quote(opt.Input) + ": " + Reason(filter->GetLastError()));
+  }
+  // Constraints one at a time, so that a failure names the option that caused it.
+  if (opt.UseWalls)
+  {
+    filter->SetWalls(walls);
+    ApplyConstraint(filter, "--walls", opt.Walls);
+  }
+  for (std::size_t n = 0; n < spheres.size(); ++n)
+  {
+    vtkNew<vtkSphere> sphere;
+    sphere->SetCenter(spheres[n].Center);
+    sphere->SetRadius(spheres[n].Radius);
+    filter->AddObstacle(sphere);
+    ApplyConstraint(filter, "--sphere", opt.Spheres[n]);
+  }
+  for (std::size_t n = 0; n < planes.size(); ++n)
+  {
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin(planes[n].Origin);
+    plane->SetNormal(planes[n].Normal);
+    filter->AddObstacle(plane);
+    ApplyConstraint(filter, "--plane", opt.Planes[n]);
   }
 
+  // Relaxation stops once a sweep moves no element further than this: far below anything
+  // visible, yet above float rounding of the coordinates.
+  double restLength = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] > 1)
+    {
+      const double h = lattice->GetRestLength(a);
+      restLength = restLength > 0.0 ? std::min(restLength, h) : h;
+    }
+  }
+  const double tolerance = 1e-6 * restLength;
+
   using Clock = std::chrono::steady_clock;
-  double totalMs = 0.0, maxMs = 0.0;
+  auto since = [](Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
+  auto relax = [&](int sweeps, const int* held, double& ms) {
+    const Clock::time_point start = Clock::now();
+    const int done = held ? filter->Relax(sweeps, tolerance, held[0], held[1], held[2])
+                          : filter->Relax(sweeps, tolerance);
+    ms += since(start);
+    if (done < 0)
+    {
+      throw Failure("the relaxation failed: " + Reason(filter->GetLastError()));
+    }
+  };
+  double totalMs = 0.0, maxMs = 0.0, relaxMs = 0.0;
   long long moved = 0;
   for (const chainmail::Move& m : moves)
   {
     const Clock::time_point start = Clock::now();
     const double fraction = filter->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target);
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    const double ms = since(start);
     if (fraction < 0.0)
     {
-      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": " + lattice->GetLastError());
+      // The lattice's message is the bare reason; the filter's adds its own prefix.
+      const std::string& why = lattice->GetLastError();
+      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": " +
+        (why.empty() ? Reason(filter->GetLastError()) : why));
     }
     totalMs += ms;
     maxMs = std::max(maxMs, ms);
     moved += lattice->GetLastMovedCount();
+    if (relaxSweeps > 0)
+    {
+      relax(relaxSweeps, m.Index, relaxMs);
+    }
+  }
+  if (releaseSweeps > 0)
+  {
+    relax(releaseSweeps, nullptr, relaxMs);
   }
   filter->Update();
   if (!lattice->IsInitialized())
   {
-    throw Failure("the deformation failed: " + chainmail::TakeVTKError());
+    throw Failure("the deformation failed: " + Reason(filter->GetLastError()));
   }
+  const bool relaxed = relaxSweeps > 0 || releaseSweeps > 0;
+  const double energy = relaxed ? filter->GetEnergy() : 0.0;
 
   chainmail::WriteGrid(filter->GetOutput(), output.TempPath(), opt.Output);
   output.Commit();
@@ -179,12 +345,17 @@ int Deform(const Options& opt)
   if (opt.Stats)
   {
     const double meanMs = moves.empty() ? 0.0 : totalMs / moves.size();
-    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f\n",
+    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f",
       moves.size(),
       moved,
       totalMs,
       meanMs,
       maxMs);
+    if (relaxed)
+    {
+      std::printf(" relax_ms=%.3f energy=%.6g", relaxMs, energy);
+    }
+    std::printf("\n");
   }
   return 0;
 }
@@ -201,6 +372,9 @@ int main(int argc, char** argv)
   deform->footer(
     "Applies the moves of MOVES.txt, in order, to the grid INPUT and writes the deformed grid "
     "(input point data plus a \"Displacement\" vector array) to OUTPUT.vts.\n"
+    "Relaxation (--relax, --release-relax) stops early once a sweep moves no element further "
+    "than 1e-6 of the smallest rest length (the mean spacing along a lattice axis). Obstacles "
+    "and walls that already contain part of the input are an error.\n"
     "Exit status: 0 success, 1 bad input (one \"chainmail: \" line on stderr), 2 usage error.");
   deform
     ->add_option(
@@ -217,31 +391,84 @@ int main(int argc, char** argv)
       "move it toward world position (x, y, z); '#' lines are comments")
     ->required()
     ->type_name("MOVES.txt");
-  deform
-    ->add_option("--compression",
-      opt.Compression,
-      "Compression limit in (0, 1]: one value, or three for lattice axes i,j,k")
-    ->capture_default_str()
-    ->type_name("C");
-  deform
-    ->add_option(
-      "--stretch", opt.Stretch, "Stretch limit >= 1: one value, or three for lattice axes i,j,k")
-    ->capture_default_str()
-    ->type_name("S");
-  deform
-    ->add_option(
-      "--shear", opt.Shear, "Shear limit >= 0: one value, or three for lattice axes i,j,k")
-    ->capture_default_str()
-    ->type_name("H");
+  CLI::Option* limits[3];
+  limits[0] = deform
+                ->add_option("--compression",
+                  opt.Compression,
+                  "Compression limit in (0, 1]: one value, or three for lattice axes i,j,k")
+                ->capture_default_str()
+                ->type_name("C");
+  limits[1] =
+    deform
+      ->add_option(
+        "--stretch", opt.Stretch, "Stretch limit >= 1: one value, or three for lattice axes i,j,k")
+      ->capture_default_str()
+      ->type_name("S");
+  limits[2] =
+    deform
+      ->add_option(
+        "--shear", opt.Shear, "Shear limit >= 0: one value, or three for lattice axes i,j,k")
+      ->capture_default_str()
+      ->type_name("H");
   CLI::Option* pinned =
     deform
       ->add_option("--pinned",
         opt.Pinned,
         "Integer point-data array of INPUT; elements where it is non-zero never move")
       ->type_name("ARRAYNAME");
+  CLI::Option* labels =
+    deform
+      ->add_option("--labels",
+        opt.Labels,
+        "Integer point-data array of INPUT with tissue labels; label 0 is not part of the "
+        "object (non-convex objects). Without --tissues the limits above apply everywhere")
+      ->type_name("ARRAYNAME");
+  CLI::Option* tissues =
+    deform
+      ->add_option("--tissues",
+        opt.Tissues,
+        "Tissue table (JSON, see Data/README.md): limits, elastic range and relaxation rate per "
+        "label of --labels; replaces --compression/--stretch/--shear")
+      ->type_name("TABLE.json");
+  deform
+    ->add_option("--relax",
+      opt.Relax,
+      "Relaxation sweeps after every move, the grabbed element held at its target")
+    ->capture_default_str()
+    ->type_name("N");
+  deform
+    ->add_option("--release-relax",
+      opt.ReleaseRelax,
+      "After the last move, release the grabbed element and relax up to N sweeps")
+    ->capture_default_str()
+    ->type_name("N");
+  CLI::Option* walls =
+    deform
+      ->add_option("--walls",
+        opt.Walls,
+        "Axis-aligned box (world units) that every element stays inside; min <= max per axis")
+      ->type_name("xmin,xmax,ymin,ymax,zmin,zmax");
+  // One value per occurrence (not CLI11's greedy vector default), so that a repeated flag adds
+  // an obstacle and never swallows INPUT.
+  deform
+    ->add_option("--sphere",
+      opt.Spheres,
+      "Spherical obstacle (center, radius > 0): every element stays outside the ball. "
+      "Repeat the flag for more spheres")
+    ->allow_extra_args(false)
+    ->type_name("cx,cy,cz,r");
+  deform
+    ->add_option("--plane",
+      opt.Planes,
+      "Plane obstacle through (ox,oy,oz) with normal (nx,ny,nz), any non-zero length: every "
+      "element stays on the side the normal points to. Repeat the flag for more planes")
+    ->allow_extra_args(false)
+    ->type_name("ox,oy,oz,nx,ny,nz");
   deform->add_flag("--stats",
     opt.Stats,
-    "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time)");
+    "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time of "
+    "the moves); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
+    "energy at the end)");
 
   try
   {
@@ -262,6 +489,10 @@ int main(int argc, char** argv)
   }
 
   opt.UsePinned = pinned->count() > 0;
+  opt.UseLabels = labels->count() > 0;
+  opt.UseTissues = tissues->count() > 0;
+  opt.UseWalls = walls->count() > 0;
+  opt.LimitsGiven = std::any_of(limits, limits + 3, [](CLI::Option* o) { return o->count() > 0; });
   try
   {
     return Deform(opt);

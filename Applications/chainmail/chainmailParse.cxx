@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -58,6 +59,31 @@ bool ToInt(const std::string& token, int& value)
   return true;
 }
 
+// Comma-separated pieces, each trimmed; "" gives one empty piece, "a," two.
+std::vector<std::string> SplitCommas(const std::string& text)
+{
+  std::vector<std::string> pieces;
+  std::size_t start = 0;
+  for (;;)
+  {
+    const std::size_t comma = text.find(',', start);
+    pieces.push_back(Trim(text.substr(start, comma - start)));
+    if (comma == std::string::npos)
+    {
+      return pieces;
+    }
+    start = comma + 1;
+  }
+}
+
+// %g rendering of a parsed value for messages.
+std::string Number(double v)
+{
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", v);
+  return buffer;
+}
+
 const char* RangeRule(LimitKind kind, double v)
 {
   switch (kind)
@@ -94,18 +120,7 @@ std::string Quote(const std::string& text)
 
 void ParseLimit(const std::string& option, const std::string& text, LimitKind kind, double out[3])
 {
-  std::vector<std::string> pieces;
-  std::size_t start = 0;
-  for (;;)
-  {
-    const std::size_t comma = text.find(',', start);
-    pieces.push_back(Trim(text.substr(start, comma - start)));
-    if (comma == std::string::npos)
-    {
-      break;
-    }
-    start = comma + 1;
-  }
+  const std::vector<std::string> pieces = SplitCommas(text);
   const std::string prefix = option + " " + Quote(text) + ": ";
   if (pieces.size() != 1 && pieces.size() != 3)
   {
@@ -141,6 +156,83 @@ void ParseLimit(const std::string& option, const std::string& text, LimitKind ki
   {
     out[a] = v[pieces.size() == 1 ? 0 : a];
   }
+}
+
+//------------------------------------------------------------------------------
+void ParseNumbers(
+  const std::string& option, const std::string& text, const std::string& layout, double* out)
+{
+  const std::vector<std::string> names = SplitCommas(layout);
+  const std::vector<std::string> pieces = SplitCommas(text);
+  const std::string prefix = option + " " + Quote(text) + ": ";
+  if (pieces.size() != names.size())
+  {
+    throw Failure(prefix + "expected " + std::to_string(names.size()) +
+      " comma-separated numbers (" + layout + "), got " + std::to_string(pieces.size()));
+  }
+  for (std::size_t n = 0; n < pieces.size(); ++n)
+  {
+    if (pieces[n].empty())
+    {
+      throw Failure(prefix + "empty value for " + names[n]);
+    }
+    if (!ToDouble(pieces[n], out[n]))
+    {
+      throw Failure(prefix + names[n] + " " + Quote(pieces[n]) + " is not a number");
+    }
+    if (!std::isfinite(out[n]))
+    {
+      throw Failure(prefix + names[n] + " " + Quote(pieces[n]) + " is not finite");
+    }
+  }
+}
+
+void ParseWalls(const std::string& text, double bounds[6])
+{
+  ParseNumbers("--walls", text, "xmin,xmax,ymin,ymax,zmin,zmax", bounds);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (bounds[2 * a] > bounds[2 * a + 1])
+    {
+      const std::string axis(1, "xyz"[a]);
+      throw Failure("--walls " + Quote(text) + ": " + axis + "min " + Number(bounds[2 * a]) +
+        " is greater than " + axis + "max " + Number(bounds[2 * a + 1]));
+    }
+  }
+}
+
+Sphere ParseSphere(const std::string& text)
+{
+  double v[4];
+  ParseNumbers("--sphere", text, "cx,cy,cz,r", v);
+  if (!(v[3] > 0.0))
+  {
+    throw Failure("--sphere " + Quote(text) + ": the radius r " + Number(v[3]) + " must be > 0");
+  }
+  return Sphere{ { v[0], v[1], v[2] }, v[3] };
+}
+
+Plane ParsePlane(const std::string& text)
+{
+  double v[6];
+  ParseNumbers("--plane", text, "ox,oy,oz,nx,ny,nz", v);
+  // hypot does not overflow for large finite components, so any non-zero normal normalises.
+  const double length = std::hypot(v[3], v[4], v[5]);
+  if (length == 0.0)
+  {
+    throw Failure("--plane " + Quote(text) + ": the normal (nx,ny,nz) must not be zero");
+  }
+  return Plane{ { v[0], v[1], v[2] }, { v[3] / length, v[4] / length, v[5] / length } };
+}
+
+int ParseSweeps(const std::string& option, const std::string& text)
+{
+  int n = 0;
+  if (!ToInt(Trim(text), n) || n < 0)
+  {
+    throw Failure(option + " " + Quote(text) + ": expected a number of sweeps, an integer >= 0");
+  }
+  return n;
 }
 
 //------------------------------------------------------------------------------

@@ -29,6 +29,33 @@ enum class LimitKind
 // option and the value for anything else or for a value out of range.
 void ParseLimit(const std::string& option, const std::string& text, LimitKind kind, double out[3]);
 
+// Parse exactly as many comma-separated finite numbers as `layout` names ("cx,cy,cz,r"):
+// the message names the option, its value and the wrong piece by its layout name.
+void ParseNumbers(
+  const std::string& option, const std::string& text, const std::string& layout, double* out);
+
+// --walls "xmin,xmax,ymin,ymax,zmin,zmax", min <= max on every axis.
+void ParseWalls(const std::string& text, double bounds[6]);
+
+struct Sphere
+{
+  double Center[3];
+  double Radius; // > 0
+};
+// --sphere "cx,cy,cz,r".
+Sphere ParseSphere(const std::string& text);
+
+struct Plane
+{
+  double Origin[3];
+  double Normal[3]; // unit length
+};
+// --plane "ox,oy,oz,nx,ny,nz": the normal must not be zero; it comes back normalised.
+Plane ParsePlane(const std::string& text);
+
+// A sweep count for `option` (--relax, --release-relax): an integer >= 0.
+int ParseSweeps(const std::string& option, const std::string& text);
+
 struct Move
 {
   int Index[3];

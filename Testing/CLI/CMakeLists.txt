@@ -24,3 +24,11 @@ target_link_libraries(chainmail_make_block PRIVATE
   VTK::CommonDataModel
   VTK::IOXML)
 target_compile_options(chainmail_make_block PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+
+# Generator of the shipped Data/phantom.vts (likewise built, not run).
+add_executable(chainmail_make_phantom make_phantom.cxx)
+target_link_libraries(chainmail_make_phantom PRIVATE
+  VTK::CommonCore
+  VTK::CommonDataModel
+  VTK::IOXML)
+target_compile_options(chainmail_make_phantom PRIVATE ${CHAINMAIL_WARNING_FLAGS})

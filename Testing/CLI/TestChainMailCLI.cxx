@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -260,6 +261,145 @@ void ExpectPoint(vtkStructuredGrid* grid, vtkIdType id, const double expected[3]
 const char* const GoodMove = "2 1 1 2.1 1.05 1.1\n";
 const std::regex StatsLine(
   "moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ max_ms=[0-9.]+\\n");
+// With relaxation: relax_ms (%.3f) and energy (%.6g) follow.
+const std::regex RelaxStatsLine("moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ "
+                                "max_ms=[0-9.]+ relax_ms=\\d+\\.\\d{3} energy=[0-9.e+-]+\\n");
+
+// The energy=E of a relaxation stats line, or -1.
+double StatsEnergy(const std::string& out)
+{
+  std::smatch m;
+  return std::regex_search(out, m, std::regex("energy=([0-9.e+-]+)")) ? std::stod(m[1].str())
+                                                                      : -1.0;
+}
+
+// An int point array `name` with label(i, j, k) on every point of `grid`.
+template <typename F>
+void AddLabels(vtkStructuredGrid* grid, F label, const char* name = "Label")
+{
+  int d[3];
+  grid->GetDimensions(d);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName(name);
+  for (int k = 0; k < d[2]; ++k)
+  {
+    for (int j = 0; j < d[1]; ++j)
+    {
+      for (int i = 0; i < d[0]; ++i)
+      {
+        labels->InsertNextValue(label(i, j, k));
+      }
+    }
+  }
+  grid->GetPointData()->AddArray(labels);
+}
+
+// A tissue table of `entries`, each the inside of one JSON object ("\"label\": 1, ...").
+std::string Table(const std::vector<std::string>& entries)
+{
+  std::string text = "{\"tissues\": [";
+  for (std::size_t n = 0; n < entries.size(); ++n)
+  {
+    text += (n ? ", {" : "{") + entries[n] + "}";
+  }
+  return text + "]}\n";
+}
+
+// Limits 0.8, 1.2, 0.1 (the defaults) with an explicit elastic range and relaxation rate.
+std::string SoftTissue(int label, const std::string& elastic, double relaxation = 0.5)
+{
+  return "\"label\": " + std::to_string(label) +
+    ", \"compression\": 0.8, \"stretch\": 1.2, \"shear\": 0.1, " + elastic +
+    ", \"relaxation\": " + std::to_string(relaxation);
+}
+const char* const FullyElastic =
+  "\"elastic_compression\": 1, \"elastic_stretch\": 1, \"elastic_shear\": 0";
+const char* const FullyPlastic =
+  "\"elastic_compression\": 0.8, \"elastic_stretch\": 1.2, \"elastic_shear\": 0.1";
+
+// The largest |(x(n) - x(e)) - (x0(n) - x0(e))| over the links whose two ends satisfy `both`:
+// 0 when those links kept their rest vectors.
+template <typename F>
+double MaxLinkChange(vtkStructuredGrid* out, vtkStructuredGrid* rest, F both)
+{
+  int d[3];
+  out->GetDimensions(d);
+  double worst = 0.0;
+  for (int k = 0; k < d[2]; ++k)
+  {
+    for (int j = 0; j < d[1]; ++j)
+    {
+      for (int i = 0; i < d[0]; ++i)
+      {
+        const int ijk[3] = { i, j, k };
+        for (int a = 0; a < 3; ++a)
+        {
+          int n[3] = { i, j, k };
+          if (++n[a] >= d[a] || !both(ijk, n))
+          {
+            continue;
+          }
+          double x[3], y[3], x0[3], y0[3];
+          out->GetPoint(Id(out, i, j, k), x);
+          out->GetPoint(Id(out, n[0], n[1], n[2]), y);
+          rest->GetPoint(Id(rest, i, j, k), x0);
+          rest->GetPoint(Id(rest, n[0], n[1], n[2]), y0);
+          for (int c = 0; c < 3; ++c)
+          {
+            worst = std::max(worst, std::abs((y[c] - x[c]) - (y0[c] - x0[c])));
+          }
+        }
+      }
+    }
+  }
+  return worst;
+}
+
+// The largest distance of a point of `out` from `rest` shifted by their mean displacement
+// (the best-fit translation).
+double MaxDeviationFromTranslation(vtkStructuredGrid* out, vtkStructuredGrid* rest)
+{
+  const vtkIdType n = out->GetNumberOfPoints();
+  double mean[3] = { 0, 0, 0 };
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    double x[3], x0[3];
+    out->GetPoint(id, x);
+    rest->GetPoint(id, x0);
+    for (int c = 0; c < 3; ++c)
+    {
+      mean[c] += (x[c] - x0[c]) / n;
+    }
+  }
+  double worst = 0.0;
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    double x[3], x0[3];
+    out->GetPoint(id, x);
+    rest->GetPoint(id, x0);
+    worst = std::max(worst,
+      std::sqrt(std::pow(x[0] - x0[0] - mean[0], 2) + std::pow(x[1] - x0[1] - mean[1], 2) +
+        std::pow(x[2] - x0[2] - mean[2], 2)));
+  }
+  return worst;
+}
+
+// The largest coordinate difference between two grids of the same size.
+double MaxDifference(vtkStructuredGrid* a, vtkStructuredGrid* b)
+{
+  double worst = 0.0;
+  for (vtkIdType id = 0; id < a->GetNumberOfPoints(); ++id)
+  {
+    double x[3], y[3];
+    a->GetPoint(id, x);
+    b->GetPoint(id, y);
+    for (int c = 0; c < 3; ++c)
+    {
+      worst = std::max(worst, std::abs(x[c] - y[c]));
+    }
+  }
+  return worst;
+}
 }
 
 //------------------------------------------------------------------------------
@@ -277,8 +417,10 @@ TEST_F(CLI, DeformHelpExitsZero)
 {
   const Result r = this->Run({ "deform", "--help" });
   EXPECT_EQ(r.Code, 0);
-  for (const char* option :
-    { "--output", "--moves", "--compression", "--stretch", "--shear", "--pinned", "--stats" })
+  for (const char* option : { "--output", "--moves", "--compression", "--stretch", "--shear",
+         "--pinned", "--stats", "--labels", "--tissues", "--relax", "--release-relax", "--walls",
+         "--sphere", "--plane", "relax_ms=R energy=E", "1e-6 of the smallest rest length",
+         "Repeat the flag" })
   {
     EXPECT_NE(r.Out.find(option), std::string::npos) << option;
   }
