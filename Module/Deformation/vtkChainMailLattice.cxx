@@ -820,6 +820,7 @@ void vtkChainMailLattice::Reset()
   in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
   in.RelaxBox.SetEmpty();
   in.HashTime = 0;
+  in.ObjectBoundsValid = false;
   in.State->Modified();
   this->Modified();
 }
@@ -847,6 +848,7 @@ int vtkChainMailLattice::Relax(int maxSweeps, double tolerance, vtkIdType held)
   if (sweeps > 0)
   {
     in.HashTime = 0;
+    in.ObjectBoundsValid = false;
     in.State->Modified();
     this->Modified();
   }

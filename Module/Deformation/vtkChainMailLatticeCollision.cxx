@@ -329,6 +329,73 @@ bool Internals::PositionCollides(const double x[3]) const
   return false;
 }
 
+void Internals::ComputeObjectBounds()
+{
+  double* b = this->ObjectBounds;
+  b[0] = b[2] = b[4] = HUGE_VAL;
+  b[1] = b[3] = b[5] = -HUGE_VAL;
+  this->Dispatch([&](const auto* X, const auto*) {
+    for (vtkIdType id = 0; id < this->N; ++id)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        b[2 * c] = std::min(b[2 * c], static_cast<double>(X[3 * id + c]));
+        b[2 * c + 1] = std::max(b[2 * c + 1], static_cast<double>(X[3 * id + c]));
+      }
+    }
+  });
+  this->ObjectBoundsValid = true;
+  this->ObjectBoundsInflated = false;
+}
+
+bool Internals::MayCollide(const double p[3], const int g[3])
+{
+  if (!this->Colliders.empty())
+  {
+    return true;
+  }
+  for (int attempt = 0; attempt < 2; ++attempt)
+  {
+    if (!this->ObjectBoundsValid)
+    {
+      this->ComputeObjectBounds();
+    }
+    // Where moved elements can end up: where they were, or within the object compressed to
+    // the limit around the target (the reach of the closed form, with the smallest
+    // compression of any material).
+    double* r = this->ReachBounds;
+    for (int c = 0; c < 3; ++c)
+    {
+      double compression = 1.0;
+      for (size_t m = 1; m < this->Materials.size(); ++m)
+      {
+        compression = std::min(compression, this->Materials[m].Compression[c]);
+      }
+      const double h = compression * this->RestLength[c];
+      r[2 * c] = std::min(this->ObjectBounds[2 * c], p[c] - g[c] * h);
+      r[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], p[c] + (this->Dims[c] - 1 - g[c]) * h);
+    }
+    const double lo[3] = { r[0], r[2], r[4] }, hi[3] = { r[1], r[3], r[5] };
+    bool may = false;
+    for (int c = 0; c < 3 && this->HasWalls; ++c)
+    {
+      may = may || lo[c] < this->Walls[2 * c] || hi[c] > this->Walls[2 * c + 1];
+    }
+    for (size_t f = 0; f < this->Obstacles.size() && !may; ++f)
+    {
+      may = MayReach(this->Obstacles[f], lo, hi);
+    }
+    if (!may || !this->ObjectBoundsInflated)
+    {
+      return may;
+    }
+    // The bounds grew from reach estimates: measure them again before giving up the skip.
+    this->ObjectBoundsValid = false;
+    this->ObjectBoundsInflated = false;
+  }
+  return true;
+}
+
 bool Internals::MovedCollide()
 {
   if (this->Obstacles.empty() && !this->HasWalls && this->Colliders.empty())
@@ -340,73 +407,80 @@ bool Internals::MovedCollide()
   {
     return false;
   }
-  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-  for (size_t m = 0; m < n; ++m)
-  {
-    double x[3];
-    this->GetPosition(this->MovedIds[m], x);
-    for (int c = 0; c < 3; ++c)
-    {
-      lo[c] = std::min(lo[c], x[c]);
-      hi[c] = std::max(hi[c], x[c]);
-    }
-  }
-  auto anyMoved = [&](auto&& test) {
+  return this->Dispatch([&](const auto* X, const auto*) {
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
     for (size_t m = 0; m < n; ++m)
     {
-      double x[3];
-      this->GetPosition(this->MovedIds[m], x);
-      if (test(x, this->MovedIds[m]))
+      const auto* x = X + 3 * this->MovedIds[m];
+      for (int c = 0; c < 3; ++c)
+      {
+        lo[c] = std::min(lo[c], static_cast<double>(x[c]));
+        hi[c] = std::max(hi[c], static_cast<double>(x[c]));
+      }
+    }
+    for (int c = 0; c < 3 && this->ObjectBoundsValid; ++c)
+    {
+      this->ObjectBounds[2 * c] = std::min(this->ObjectBounds[2 * c], lo[c]);
+      this->ObjectBounds[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], hi[c]);
+    }
+    auto anyMoved = [&](auto&& test) {
+      for (size_t m = 0; m < n; ++m)
+      {
+        const auto* xm = X + 3 * this->MovedIds[m];
+        const double x[3] = { static_cast<double>(xm[0]), static_cast<double>(xm[1]),
+          static_cast<double>(xm[2]) };
+        if (test(x, this->MovedIds[m]))
+        {
+          return true;
+        }
+      }
+      return false;
+    };
+    if (this->HasWalls)
+    {
+      const double* w = this->Walls;
+      if (lo[0] < w[0] || hi[0] > w[1] || lo[1] < w[2] || hi[1] > w[3] || lo[2] < w[4] ||
+        hi[2] > w[5])
+      {
+        return true; // the box of moved elements is exact: one of them is outside
+      }
+    }
+    for (const auto& f : this->Obstacles)
+    {
+      if (MayReach(f, lo, hi) &&
+        anyMoved([&](const double* x, vtkIdType) { return f->FunctionValue(x) < 0.0; }))
+      {
+        return true;
+      }
+    }
+    for (vtkChainMailLattice* other : this->Colliders)
+    {
+      if (!other->Internals)
+      {
+        continue;
+      }
+      vtkInternals& o = *other->Internals;
+      o.BuildHash();
+      const double* ol = o.HashOrigin;
+      bool apart = false;
+      for (int c = 0; c < 3; ++c)
+      {
+        const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
+        apart = apart || hi[c] + o.HashCell < ol[c] || lo[c] - o.HashCell > ohi;
+      }
+      if (apart)
+      {
+        continue;
+      }
+      if (anyMoved([&](const double* x, vtkIdType id) {
+            return InsideCells(o, x) || CellsAroundContainOther(*this, id, o);
+          }))
       {
         return true;
       }
     }
     return false;
-  };
-  if (this->HasWalls)
-  {
-    const double* w = this->Walls;
-    if (lo[0] < w[0] || hi[0] > w[1] || lo[1] < w[2] || hi[1] > w[3] || lo[2] < w[4] ||
-      hi[2] > w[5])
-    {
-      return true; // the box of moved elements is exact: one of them is outside
-    }
-  }
-  for (const auto& f : this->Obstacles)
-  {
-    if (MayReach(f, lo, hi) &&
-      anyMoved([&](const double* x, vtkIdType) { return f->FunctionValue(x) < 0.0; }))
-    {
-      return true;
-    }
-  }
-  for (vtkChainMailLattice* other : this->Colliders)
-  {
-    if (!other->Internals)
-    {
-      continue;
-    }
-    vtkInternals& o = *other->Internals;
-    o.BuildHash();
-    const double* ol = o.HashOrigin;
-    bool apart = false;
-    for (int c = 0; c < 3; ++c)
-    {
-      const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
-      apart = apart || hi[c] + o.HashCell < ol[c] || lo[c] - o.HashCell > ohi;
-    }
-    if (apart)
-    {
-      continue;
-    }
-    if (anyMoved([&](const double* x, vtkIdType id) {
-          return InsideCells(o, x) || CellsAroundContainOther(*this, id, o);
-        }))
-    {
-      return true;
-    }
-  }
-  return false;
+  });
 }
 
 bool Internals::RestCollides(std::string& why) const

@@ -182,6 +182,15 @@ public:
   bool HasWalls = false;
   double Walls[6] = { 0, 0, 0, 0, 0, 0 };
   std::vector<vtkChainMailLattice*> Colliders; // not owned: the scene keeps them
+  // World bounds of the object (xmin, xmax, ...), kept conservative across moves so that a
+  // move whose reach cannot meet any obstacle skips the moved list and the checks.
+  double ObjectBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  double ReachBounds[6] = { 0, -1, 0, -1, 0, -1 }; // of the last MayCollide query
+  bool ObjectBoundsValid = false;
+  bool ObjectBoundsInflated = false; // grown by reach bounds rather than exact moved bounds
+  void ComputeObjectBounds();
+  // Whether a move of the grabbed element to p could bring any element into a constraint.
+  bool MayCollide(const double p[3], const int g[3]);
   bool HasConstraints() const
   {
     return this->NumberOfPinned > 0 || !this->Obstacles.empty() || this->HasWalls ||

@@ -16,11 +16,14 @@ using Internals = vtkChainMailLattice::vtkInternals;
 namespace
 {
 template <typename T>
-void Record(Internals& in, T* X, vtkIdType id)
+inline void Record(Internals& in, T* X, vtkIdType id)
 {
+  // Capacity is reserved once (Propagate), so these never allocate.
   in.MovedIds.push_back(id);
   std::vector<T>& old = in.MovedOld(X);
-  old.insert(old.end(), X + 3 * id, X + 3 * id + 3);
+  const size_t n = old.size();
+  old.resize(n + 3);
+  std::copy_n(X + 3 * id, 3, old.data() + n);
 }
 
 //------------------------------------------------------------------------------
@@ -550,7 +553,11 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
 //------------------------------------------------------------------------------
 Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double target[3])
 {
-  const bool checked = this->HasConstraints() || !this->Uniform;
+  // Record the moved list only when something could make the move impermissible.
+  const int g[3] = { gi, gj, gk };
+  const bool collisions = !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
+  const bool mayCollide = collisions && this->MayCollide(target, g);
+  const bool checked = this->NumberOfPinned > 0 || mayCollide || !this->Uniform;
   this->Moved = 0;
   this->HitPin = false;
   this->MovedIds.clear();
@@ -593,7 +600,18 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
   {
     return outcome;
   }
-  return this->MovedCollide() ? Blocked : Done;
+  if (collisions && !mayCollide)
+  {
+    // No moved list to take exact bounds from: the reach bound stands in for them.
+    for (int c = 0; c < 3; ++c)
+    {
+      this->ObjectBounds[2 * c] = std::min(this->ObjectBounds[2 * c], this->ReachBounds[2 * c]);
+      this->ObjectBounds[2 * c + 1] =
+        std::max(this->ObjectBounds[2 * c + 1], this->ReachBounds[2 * c + 1]);
+    }
+    this->ObjectBoundsInflated = true;
+  }
+  return mayCollide && this->MovedCollide() ? Blocked : Done;
 }
 
 void Internals::Restore()
