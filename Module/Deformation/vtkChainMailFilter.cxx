@@ -4,9 +4,9 @@
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkImplicitFunction.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
-#include "vtkImplicitFunction.h"
 #include "vtkIntArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -38,8 +38,9 @@ bool vtkChainMailFilter::Fail(const std::string& message)
   return false;
 }
 
-void vtkChainMailFilter::SetElasticLimits(
-  const double compression[3], const double stretch[3], const double shear[3])
+void vtkChainMailFilter::SetElasticLimits(const double compression[3],
+  const double stretch[3],
+  const double shear[3])
 {
   vtkNew<vtkChainMailLattice> check;
   if (!check->SetLimits(this->Compression, this->Stretch, this->Shear) ||
@@ -54,8 +55,9 @@ void vtkChainMailFilter::SetElasticLimits(
   this->Modified();
 }
 
-void vtkChainMailFilter::GetElasticLimits(
-  double compression[3], double stretch[3], double shear[3]) const
+void vtkChainMailFilter::GetElasticLimits(double compression[3],
+  double stretch[3],
+  double shear[3]) const
 {
   std::copy_n(this->ElasticCompression, 3, compression);
   std::copy_n(this->ElasticStretch, 3, stretch);
@@ -231,7 +233,9 @@ bool vtkChainMailFilter::ApplyMaterials(vtkStructuredGrid* input)
   const std::string labelName = this->LabelArrayName ? this->LabelArrayName : "";
   const std::string maskName = this->MaskArrayName ? this->MaskArrayName : "";
   std::ostringstream key;
-  key << labelName << '\n' << maskName << '\n' << this->TissueTable << '\n'
+  key << labelName << '\n'
+      << maskName << '\n'
+      << this->TissueTable << '\n'
       << (this->TissueTable ? this->TissueTable->GetMTime() : 0);
   if (key.str() == this->AppliedMaterials)
   {
@@ -286,8 +290,9 @@ bool vtkChainMailFilter::ApplyConstraints()
 }
 
 //------------------------------------------------------------------------------
-int vtkChainMailFilter::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkChainMailFilter::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkStructuredGrid* input = vtkStructuredGrid::GetData(inputVector[0]);
   vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector);
@@ -365,8 +370,9 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, double x, double y, 
   return this->MoveElement(i, j, k, target);
 }
 
-vtkIdType vtkChainMailFilter::ApplyMoves(
-  vtkIntArray* indices, vtkDataArray* targets, vtkDoubleArray* fractions)
+vtkIdType vtkChainMailFilter::ApplyMoves(vtkIntArray* indices,
+  vtkDataArray* targets,
+  vtkDoubleArray* fractions)
 {
   if (!indices || !targets || indices->GetNumberOfComponents() != 3 ||
     targets->GetNumberOfComponents() != 3 ||
@@ -459,8 +465,7 @@ void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TissueTable: " << this->TissueTable << "\n";
   os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
   os << indent << "NumberOfObstacles: " << this->Obstacles.size() << "\n";
-  os << indent << "Walls: "
-     << (this->HasWalls ? "" : "(none)");
+  os << indent << "Walls: " << (this->HasWalls ? "" : "(none)");
   if (this->HasWalls)
   {
     for (double w : this->Walls)

@@ -92,12 +92,14 @@ vtkChainMailLattice::vtkInternals::vtkInternals(const int dims[3], vtkPoints* re
 
 void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) const
 {
-  this->Dispatch([&](const auto* X, const auto*) {
-    for (int c = 0; c < 3; ++c)
+  this->Dispatch(
+    [&](const auto* X, const auto*)
     {
-      x[c] = X[3 * id + c];
-    }
-  });
+      for (int c = 0; c < 3; ++c)
+      {
+        x[c] = X[3 * id + c];
+      }
+    });
 }
 
 void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
@@ -147,7 +149,8 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     single = single && (mat == first || mat == 0);
   }
   this->Uniform = full && single;
-  const LinkBox* uniform = this->Uniform ? &this->PairBox(first ? first : 1, first ? first : 1, 0) : nullptr;
+  const LinkBox* uniform =
+    this->Uniform ? &this->PairBox(first ? first : 1, first ? first : 1, 0) : nullptr;
   if (uniform)
   {
     const int mat = first ? first : 1;
@@ -335,7 +338,8 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
       }
       for (int c = 0; c < 3; ++c)
       {
-        const double d = restData->GetComponent(id + in->Stride[a], c) - restData->GetComponent(id, c);
+        const double d =
+          restData->GetComponent(id + in->Stride[a], c) - restData->GetComponent(id, c);
         if (std::abs(d - (c == a ? in->RestLength[a] : 0.0)) > 1e-6 * in->RestLength[a])
         {
           in->RestIsRegular = false;
@@ -366,7 +370,8 @@ namespace
 {
 // Swap in new materials; keep them only if the current state satisfies their limits.
 bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
-  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf,
+  std::vector<chainmail::Material>& materials,
+  std::vector<uint16_t>& materialOf,
   std::string& why)
 {
   std::swap(in.Materials, materials);
@@ -388,8 +393,9 @@ bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
 }
 }
 
-bool vtkChainMailLattice::SetLimits(
-  const double compression[3], const double stretch[3], const double shear[3])
+bool vtkChainMailLattice::SetLimits(const double compression[3],
+  const double stretch[3],
+  const double shear[3])
 {
   this->LastError.clear();
   if (!ValidLimits(compression, stretch, shear, this->LastError))
@@ -440,8 +446,9 @@ void vtkChainMailLattice::GetLimits(double compression[3], double stretch[3], do
   std::copy_n(this->Shear, 3, shear);
 }
 
-bool vtkChainMailLattice::SetElasticLimits(
-  const double compression[3], const double stretch[3], const double shear[3])
+bool vtkChainMailLattice::SetElasticLimits(const double compression[3],
+  const double stretch[3],
+  const double shear[3])
 {
   vtkChainMailTissueTable::Tissue t;
   t.Label = 1;
@@ -475,8 +482,9 @@ bool vtkChainMailLattice::SetElasticLimits(
   return true;
 }
 
-void vtkChainMailLattice::GetElasticLimits(
-  double compression[3], double stretch[3], double shear[3]) const
+void vtkChainMailLattice::GetElasticLimits(double compression[3],
+  double stretch[3],
+  double shear[3]) const
 {
   std::copy_n(this->ElasticCompression, 3, compression);
   std::copy_n(this->ElasticStretch, 3, stretch);
@@ -497,8 +505,9 @@ void vtkChainMailLattice::SetRelaxationRate(double rate)
   this->Modified();
 }
 
-bool vtkChainMailLattice::SetMaterials(
-  vtkDataArray* labels, vtkChainMailTissueTable* table, vtkDataArray* mask)
+bool vtkChainMailLattice::SetMaterials(vtkDataArray* labels,
+  vtkChainMailTissueTable* table,
+  vtkDataArray* mask)
 {
   this->LastError.clear();
   if (!this->Internals)
@@ -776,7 +785,8 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
     in.Restore();
     double start[3], trial[3];
     in.GetPosition(this->ElementId(i, j, k), start);
-    auto at = [&](double t) {
+    auto at = [&](double t)
+    {
       for (int c = 0; c < 3; ++c)
       {
         trial[c] = start[c] + t * (target[c] - start[c]);
@@ -892,21 +902,23 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
   const Box3 box = in.DirtyBox;
   if (!box.IsEmpty())
   {
-    in.Dispatch([&](const auto* X, const auto* R) {
-      using T = std::remove_const_t<std::remove_pointer_t<decltype(X)>>;
-      T* out = static_cast<T*>(displacement->GetVoidPointer(0));
-      for (int k = box.Min[2]; k <= box.Max[2]; ++k)
+    in.Dispatch(
+      [&](const auto* X, const auto* R)
       {
-        for (int j = box.Min[1]; j <= box.Max[1]; ++j)
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(X)>>;
+        T* out = static_cast<T*>(displacement->GetVoidPointer(0));
+        for (int k = box.Min[2]; k <= box.Max[2]; ++k)
         {
-          const vtkIdType row = 3 * (j * in.Stride[1] + k * in.Stride[2]);
-          for (vtkIdType c = row + 3 * box.Min[0]; c < row + 3 * (box.Max[0] + 1); ++c)
+          for (int j = box.Min[1]; j <= box.Max[1]; ++j)
           {
-            out[c] = X[c] - R[c];
+            const vtkIdType row = 3 * (j * in.Stride[1] + k * in.Stride[2]);
+            for (vtkIdType c = row + 3 * box.Min[0]; c < row + 3 * (box.Max[0] + 1); ++c)
+            {
+              out[c] = X[c] - R[c];
+            }
           }
         }
-      }
-    });
+      });
     displacement->Modified();
   }
   in.DirtyBox.SetEmpty();
@@ -916,9 +928,8 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
 void vtkChainMailLattice::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  auto print3 = [&](const char* name, const double* v) {
-    os << indent << name << ": " << v[0] << " " << v[1] << " " << v[2] << "\n";
-  };
+  auto print3 = [&](const char* name, const double* v)
+  { os << indent << name << ": " << v[0] << " " << v[1] << " " << v[2] << "\n"; };
   os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
      << this->Dimensions[2] << "\n";
   print3("RestLength", this->RestLength);

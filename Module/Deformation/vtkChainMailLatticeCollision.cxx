@@ -57,7 +57,10 @@ double Det(const double* a, const double* b, const double* c, const double* p)
     u[2] * (v[0] * w[1] - v[1] * w[0]);
 }
 
-bool InTetrahedron(const double* a, const double* b, const double* c, const double* d,
+bool InTetrahedron(const double* a,
+  const double* b,
+  const double* c,
+  const double* d,
   const double* p)
 {
   const double vol = Det(a, b, c, d);
@@ -84,8 +87,8 @@ bool Internals::CellContains(vtkIdType minCorner, const double p[3]) const
   double v[8][3];
   for (int b = 0; b < 8; ++b)
   {
-    const vtkIdType id = minCorner + (b & 1) + ((b >> 1) & 1) * this->Stride[1] +
-      ((b >> 2) & 1) * this->Stride[2];
+    const vtkIdType id =
+      minCorner + (b & 1) + ((b >> 1) & 1) * this->Stride[1] + ((b >> 2) & 1) * this->Stride[2];
     if (!this->Exists(id))
     {
       return false;
@@ -156,7 +159,8 @@ void Internals::BuildHash()
     buckets *= this->HashDims[c];
   }
   this->HashStart.assign(buckets + 1, 0);
-  auto bucketOf = [&](const double x[3]) {
+  auto bucketOf = [&](const double x[3])
+  {
     vtkIdType b = 0;
     for (int c = 2; c >= 0; --c)
     {
@@ -193,7 +197,7 @@ void Internals::BuildHash()
   this->HashTime = now;
 }
 
-template <typename F>
+template<typename F>
 void Internals::ForElementsNear(const double lo[3], const double hi[3], F&& f) const
 {
   int q0[3], q1[3];
@@ -214,7 +218,8 @@ void Internals::ForElementsNear(const double lo[3], const double hi[3], F&& f) c
     {
       for (int x = q0[0]; x <= q1[0]; ++x)
       {
-        const vtkIdType b = x + this->HashDims[0] * (y + static_cast<vtkIdType>(this->HashDims[1]) * z);
+        const vtkIdType b =
+          x + this->HashDims[0] * (y + static_cast<vtkIdType>(this->HashDims[1]) * z);
         for (vtkIdType n = this->HashStart[b]; n < this->HashStart[b + 1]; ++n)
         {
           if (f(this->HashIds[n]))
@@ -237,10 +242,13 @@ bool InsideCells(const Internals& other, const double p[3])
   const double lo[3] = { p[0] - other.HashCell, p[1] - other.HashCell, p[2] - other.HashCell };
   const double hi[3] = { p[0] + other.HashCell, p[1] + other.HashCell, p[2] + other.HashCell };
   bool inside = false;
-  other.ForElementsNear(lo, hi, [&](vtkIdType corner) {
-    inside = other.CellContains(corner, p);
-    return inside;
-  });
+  other.ForElementsNear(lo,
+    hi,
+    [&](vtkIdType corner)
+    {
+      inside = other.CellContains(corner, p);
+      return inside;
+    });
   return inside;
 }
 
@@ -252,8 +260,8 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
   for (int b = 0; b < 8; ++b)
   {
     const int c[3] = { ijk[0] - (b & 1), ijk[1] - ((b >> 1) & 1), ijk[2] - ((b >> 2) & 1) };
-    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] + 1 >= self.Dims[0] ||
-      c[1] + 1 >= self.Dims[1] || c[2] + 1 >= self.Dims[2])
+    if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] + 1 >= self.Dims[0] || c[1] + 1 >= self.Dims[1] ||
+      c[2] + 1 >= self.Dims[2])
     {
       continue;
     }
@@ -262,8 +270,8 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
     bool exists = true;
     for (int v = 0; v < 8 && exists; ++v)
     {
-      const vtkIdType vid = corner + (v & 1) + ((v >> 1) & 1) * self.Stride[1] +
-        ((v >> 2) & 1) * self.Stride[2];
+      const vtkIdType vid =
+        corner + (v & 1) + ((v >> 1) & 1) * self.Stride[1] + ((v >> 2) & 1) * self.Stride[2];
       exists = self.Exists(vid);
       double x[3];
       self.GetPosition(vid, x);
@@ -278,13 +286,16 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
       continue;
     }
     bool found = false;
-    other.ForElementsNear(lo, hi, [&](vtkIdType e) {
-      double p[3];
-      other.GetPosition(e, p);
-      found = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] &&
-        p[2] >= lo[2] && p[2] <= hi[2] && self.CellContains(corner, p);
-      return found;
-    });
+    other.ForElementsNear(lo,
+      hi,
+      [&](vtkIdType e)
+      {
+        double p[3];
+        other.GetPosition(e, p);
+        found = p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] &&
+          p[2] <= hi[2] && self.CellContains(corner, p);
+        return found;
+      });
     if (found)
     {
       return true;
@@ -334,16 +345,18 @@ void Internals::ComputeObjectBounds()
   double* b = this->ObjectBounds;
   b[0] = b[2] = b[4] = HUGE_VAL;
   b[1] = b[3] = b[5] = -HUGE_VAL;
-  this->Dispatch([&](const auto* X, const auto*) {
-    for (vtkIdType id = 0; id < this->N; ++id)
+  this->Dispatch(
+    [&](const auto* X, const auto*)
     {
-      for (int c = 0; c < 3; ++c)
+      for (vtkIdType id = 0; id < this->N; ++id)
       {
-        b[2 * c] = std::min(b[2 * c], static_cast<double>(X[3 * id + c]));
-        b[2 * c + 1] = std::max(b[2 * c + 1], static_cast<double>(X[3 * id + c]));
+        for (int c = 0; c < 3; ++c)
+        {
+          b[2 * c] = std::min(b[2 * c], static_cast<double>(X[3 * id + c]));
+          b[2 * c + 1] = std::max(b[2 * c + 1], static_cast<double>(X[3 * id + c]));
+        }
       }
-    }
-  });
+    });
   this->ObjectBoundsValid = true;
   this->ObjectBoundsInflated = false;
 }
@@ -407,80 +420,83 @@ bool Internals::MovedCollide()
   {
     return false;
   }
-  return this->Dispatch([&](const auto* X, const auto*) {
-    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-    for (size_t m = 0; m < n; ++m)
+  return this->Dispatch(
+    [&](const auto* X, const auto*)
     {
-      const auto* x = X + 3 * this->MovedIds[m];
-      for (int c = 0; c < 3; ++c)
-      {
-        lo[c] = std::min(lo[c], static_cast<double>(x[c]));
-        hi[c] = std::max(hi[c], static_cast<double>(x[c]));
-      }
-    }
-    for (int c = 0; c < 3 && this->ObjectBoundsValid; ++c)
-    {
-      this->ObjectBounds[2 * c] = std::min(this->ObjectBounds[2 * c], lo[c]);
-      this->ObjectBounds[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], hi[c]);
-    }
-    auto anyMoved = [&](auto&& test) {
+      double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
       for (size_t m = 0; m < n; ++m)
       {
-        const auto* xm = X + 3 * this->MovedIds[m];
-        const double x[3] = { static_cast<double>(xm[0]), static_cast<double>(xm[1]),
-          static_cast<double>(xm[2]) };
-        if (test(x, this->MovedIds[m]))
+        const auto* x = X + 3 * this->MovedIds[m];
+        for (int c = 0; c < 3; ++c)
+        {
+          lo[c] = std::min(lo[c], static_cast<double>(x[c]));
+          hi[c] = std::max(hi[c], static_cast<double>(x[c]));
+        }
+      }
+      for (int c = 0; c < 3 && this->ObjectBoundsValid; ++c)
+      {
+        this->ObjectBounds[2 * c] = std::min(this->ObjectBounds[2 * c], lo[c]);
+        this->ObjectBounds[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], hi[c]);
+      }
+      auto anyMoved = [&](auto&& test)
+      {
+        for (size_t m = 0; m < n; ++m)
+        {
+          const auto* xm = X + 3 * this->MovedIds[m];
+          const double x[3] = {
+            static_cast<double>(xm[0]), static_cast<double>(xm[1]), static_cast<double>(xm[2])
+          };
+          if (test(x, this->MovedIds[m]))
+          {
+            return true;
+          }
+        }
+        return false;
+      };
+      if (this->HasWalls)
+      {
+        const double* w = this->Walls;
+        if (lo[0] < w[0] || hi[0] > w[1] || lo[1] < w[2] || hi[1] > w[3] || lo[2] < w[4] ||
+          hi[2] > w[5])
+        {
+          return true; // the box of moved elements is exact: one of them is outside
+        }
+      }
+      for (const auto& f : this->Obstacles)
+      {
+        if (MayReach(f, lo, hi) &&
+          anyMoved([&](const double* x, vtkIdType) { return f->FunctionValue(x) < 0.0; }))
+        {
+          return true;
+        }
+      }
+      for (vtkChainMailLattice* other : this->Colliders)
+      {
+        if (!other->Internals)
+        {
+          continue;
+        }
+        vtkInternals& o = *other->Internals;
+        o.BuildHash();
+        const double* ol = o.HashOrigin;
+        bool apart = false;
+        for (int c = 0; c < 3; ++c)
+        {
+          const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
+          apart = apart || hi[c] + o.HashCell < ol[c] || lo[c] - o.HashCell > ohi;
+        }
+        if (apart)
+        {
+          continue;
+        }
+        if (anyMoved([&](const double* x, vtkIdType id)
+              { return InsideCells(o, x) || CellsAroundContainOther(*this, id, o); }))
         {
           return true;
         }
       }
       return false;
-    };
-    if (this->HasWalls)
-    {
-      const double* w = this->Walls;
-      if (lo[0] < w[0] || hi[0] > w[1] || lo[1] < w[2] || hi[1] > w[3] || lo[2] < w[4] ||
-        hi[2] > w[5])
-      {
-        return true; // the box of moved elements is exact: one of them is outside
-      }
-    }
-    for (const auto& f : this->Obstacles)
-    {
-      if (MayReach(f, lo, hi) &&
-        anyMoved([&](const double* x, vtkIdType) { return f->FunctionValue(x) < 0.0; }))
-      {
-        return true;
-      }
-    }
-    for (vtkChainMailLattice* other : this->Colliders)
-    {
-      if (!other->Internals)
-      {
-        continue;
-      }
-      vtkInternals& o = *other->Internals;
-      o.BuildHash();
-      const double* ol = o.HashOrigin;
-      bool apart = false;
-      for (int c = 0; c < 3; ++c)
-      {
-        const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
-        apart = apart || hi[c] + o.HashCell < ol[c] || lo[c] - o.HashCell > ohi;
-      }
-      if (apart)
-      {
-        continue;
-      }
-      if (anyMoved([&](const double* x, vtkIdType id) {
-            return InsideCells(o, x) || CellsAroundContainOther(*this, id, o);
-          }))
-      {
-        return true;
-      }
-    }
-    return false;
-  });
+    });
 }
 
 bool Internals::RestCollides(std::string& why) const
@@ -503,8 +519,8 @@ bool Internals::RestCollides(std::string& why) const
       int ijk[3];
       this->Ijk(id, ijk);
       std::ostringstream err;
-      err << "the object already collides at element (" << ijk[0] << "," << ijk[1] << ","
-          << ijk[2] << ") at (" << x[0] << ", " << x[1] << ", " << x[2] << ")";
+      err << "the object already collides at element (" << ijk[0] << "," << ijk[1] << "," << ijk[2]
+          << ") at (" << x[0] << ", " << x[1] << ", " << x[2] << ")";
       why = err.str();
       return true;
     }

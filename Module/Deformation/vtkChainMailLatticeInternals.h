@@ -126,7 +126,7 @@ public:
   const void* R;
 
   // Call f(X, R) with the state and rest coordinates in their own precision.
-  template <typename F>
+  template<typename F>
   decltype(auto) Dispatch(F&& f)
   {
     if (this->UseFloat)
@@ -135,7 +135,7 @@ public:
     }
     return f(static_cast<double*>(this->X), static_cast<const double*>(this->R));
   }
-  template <typename F>
+  template<typename F>
   decltype(auto) Dispatch(F&& f) const
   {
     if (this->UseFloat)
@@ -157,7 +157,10 @@ public:
   bool RestIsRegular = false;     // every rest link is exactly (h_a along a)
 
   bool Exists(vtkIdType id) const { return this->MaterialOf.empty() || this->MaterialOf[id]; }
-  int MaterialIndex(vtkIdType id) const { return this->MaterialOf.empty() ? 1 : this->MaterialOf[id]; }
+  int MaterialIndex(vtkIdType id) const
+  {
+    return this->MaterialOf.empty() ? 1 : this->MaterialOf[id];
+  }
   const LinkBox& PairBox(int mu, int mv, int axis) const
   {
     return this->PairBoxes[(mu * this->Materials.size() + mv) * 3 + axis];
@@ -211,8 +214,8 @@ public:
 
   // General propagation: stamps of the current attempt and the candidate heap.
   std::vector<uint32_t> Stamp;
-  std::vector<uint32_t> VisitStamp; // stamp of the bound search that set Bound
-  std::vector<double> Bound;        // per-component reach bound of the current search
+  std::vector<uint32_t> VisitStamp;      // stamp of the bound search that set Bound
+  std::vector<double> Bound;             // per-component reach bound of the current search
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
   uint32_t CurrentStamp = 0;
   std::vector<chainmail::HeapEntry> Heap;
@@ -254,7 +257,7 @@ public:
   bool MovedCollide();
   bool CellContains(vtkIdType minCorner, const double p[3]) const;
   void BuildHash();
-  template <typename F>
+  template<typename F>
   void ForElementsNear(const double lo[3], const double hi[3], F&& f) const;
   bool RestCollides(std::string& why) const;
 

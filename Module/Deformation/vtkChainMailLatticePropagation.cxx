@@ -15,7 +15,7 @@ using Internals = vtkChainMailLattice::vtkInternals;
 
 namespace
 {
-template <typename T>
+template<typename T>
 inline void Record(Internals& in, T* X, vtkIdType id)
 {
   // Capacity is reserved once (Propagate), so these never allocate.
@@ -30,7 +30,7 @@ inline void Record(Internals& in, T* X, vtkIdType id)
 // The homogeneous fast path. Each element's sponsor is its neighbour toward the grabbed
 // element along k, else along j, else along i (the paper's list order), so propagation is
 // a sweep: the grabbed row, the grabbed plane row by row, then plane after plane.
-template <typename T, bool Checked>
+template<typename T, bool Checked>
 class FastSweep
 {
 public:
@@ -91,8 +91,9 @@ public:
 
     const vtkIdType g = gi + gj * static_cast<vtkIdType>(ni) + gk * nij;
     T* x = this->X + 3 * g;
-    const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
-      static_cast<T>(target[2]) };
+    const T p[3] = {
+      static_cast<T>(target[0]), static_cast<T>(target[1]), static_cast<T>(target[2])
+    };
     if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
     {
       return true;
@@ -230,8 +231,13 @@ private:
 
 //------------------------------------------------------------------------------
 // Bounds on X[to] - X[from] for neighbours along `axis`, `to` on the `dir` side.
-inline void LinkBounds(
-  const Internals& in, vtkIdType from, vtkIdType to, int axis, int dir, double lo[3], double hi[3])
+inline void LinkBounds(const Internals& in,
+  vtkIdType from,
+  vtkIdType to,
+  int axis,
+  int dir,
+  double lo[3],
+  double hi[3])
 {
   const LinkBox& box = in.Link(from, to, axis); // pair boxes are symmetric in the materials
   for (int c = 0; c < 3; ++c)
@@ -242,7 +248,7 @@ inline void LinkBounds(
 }
 
 // Calls f(neighbour, axis, dir) for each existing lattice neighbour of `id`.
-template <typename F>
+template<typename F>
 inline void ForNeighbours(const Internals& in, vtkIdType id, F&& f)
 {
   int ijk[3];
@@ -272,13 +278,14 @@ inline void ForNeighbours(const Internals& in, vtkIdType id, F&& f)
 // wherever the old position already satisfies the bound, so it explores only what moves.
 // Every link holds afterwards: old, L and U positions each satisfy every link, and a
 // per-component median of three link-satisfying configurations satisfies it too.
-template <typename T>
-Internals::Outcome GeneralSweep(
-  Internals& in, T* X, const T* R, int gi, int gj, int gk, const double target[3])
+template<typename T>
+Internals::Outcome
+GeneralSweep(Internals& in, T* X, const T* R, int gi, int gj, int gk, const double target[3])
 {
   const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
-  const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
-    static_cast<T>(target[2]) };
+  const T p[3] = {
+    static_cast<T>(target[0]), static_cast<T>(target[1]), static_cast<T>(target[2])
+  };
   T* x = X + 3 * g;
   if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
   {
@@ -288,7 +295,8 @@ Internals::Outcome GeneralSweep(
   {
     return Internals::Blocked;
   }
-  auto nextStamp = [&]() {
+  auto nextStamp = [&]()
+  {
     if (++in.CurrentStamp == 0)
     {
       std::fill(in.Stamp.begin(), in.Stamp.end(), 0);
@@ -298,7 +306,8 @@ Internals::Outcome GeneralSweep(
     return in.CurrentStamp;
   };
   const uint32_t moveStamp = nextStamp();
-  auto touch = [&](vtkIdType id) {
+  auto touch = [&](vtkIdType id)
+  {
     if (in.Stamp[id] != moveStamp)
     {
       in.Stamp[id] = moveStamp;
@@ -348,18 +357,21 @@ Internals::Outcome GeneralSweep(
           touch(e);
           X[3 * e + c] = static_cast<T>(bound[e]);
         }
-        ForNeighbours(in, e, [&](vtkIdType v, int a, int dir) {
-          double lo[3], hi[3];
-          LinkBounds(in, e, v, a, dir, lo, hi);
-          const double candidate = bound[e] + (upper ? hi[c] : lo[c]);
-          if (in.VisitStamp[v] != run || sign * (candidate - bound[v]) < 0.0)
+        ForNeighbours(in,
+          e,
+          [&](vtkIdType v, int a, int dir)
           {
-            in.VisitStamp[v] = run;
-            bound[v] = candidate;
-            in.Heap.push_back(HeapEntry{ -sign * (candidate - R[3 * v + c]), v });
-            std::push_heap(in.Heap.begin(), in.Heap.end());
-          }
-        });
+            double lo[3], hi[3];
+            LinkBounds(in, e, v, a, dir, lo, hi);
+            const double candidate = bound[e] + (upper ? hi[c] : lo[c]);
+            if (in.VisitStamp[v] != run || sign * (candidate - bound[v]) < 0.0)
+            {
+              in.VisitStamp[v] = run;
+              bound[v] = candidate;
+              in.Heap.push_back(HeapEntry{ -sign * (candidate - R[3 * v + c]), v });
+              std::push_heap(in.Heap.begin(), in.Heap.end());
+            }
+          });
       }
     }
   }
@@ -385,9 +397,18 @@ enum class SweepResult
 
 // Clamp element e (at i, j, k; di, dj, dk steps out in octant s) into the intersection of
 // its predecessors' link boxes.
-template <typename T>
-SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, int j, int k,
-  int di, int dj, int dk, const int s[3], uint32_t stamp)
+template<typename T>
+SweepResult PlaceBetweenPredecessors(Internals& in,
+  T* X,
+  vtkIdType e,
+  int i,
+  int j,
+  int k,
+  int di,
+  int dj,
+  int dk,
+  const int s[3],
+  uint32_t stamp)
 {
   double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
@@ -437,13 +458,14 @@ SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, in
   return SweepResult::Done;
 }
 
-template <typename T>
+template<typename T>
 SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
 {
   const int* dims = in.Dims;
   const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
-  const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
-    static_cast<T>(target[2]) };
+  const T p[3] = {
+    static_cast<T>(target[0]), static_cast<T>(target[1]), static_cast<T>(target[2])
+  };
   T* x = X + 3 * g;
   if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
   {
@@ -472,7 +494,8 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
   for (int oct = 0; oct < 8; ++oct)
   {
     const int s[3] = { oct & 1 ? -1 : 1, oct & 2 ? -1 : 1, oct & 4 ? -1 : 1 };
-    const int extent[3] = { s[0] > 0 ? dims[0] - gi : gi + 1, s[1] > 0 ? dims[1] - gj : gj + 1,
+    const int extent[3] = { s[0] > 0 ? dims[0] - gi : gi + 1,
+      s[1] > 0 ? dims[1] - gj : gj + 1,
       s[2] > 0 ? dims[2] - gk : gk + 1 };
     std::fill_n(prevReach.begin(), extent[1], -1);
     int prevRows = -1; // farthest row (from gj) of the previous plane that moved
@@ -571,31 +594,33 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
     (this->UseFloat ? static_cast<void>(this->MovedOldF.reserve(3 * this->N))
                     : static_cast<void>(this->MovedOldD.reserve(3 * this->N)));
   }
-  const Outcome outcome = this->Dispatch([&](auto* X, const auto* R) {
-    using T = std::remove_pointer_t<decltype(X)>;
-    const T(*off)[2][6] = nullptr;
-    if constexpr (std::is_same<T, float>::value)
+  const Outcome outcome = this->Dispatch(
+    [&](auto* X, const auto* R)
     {
-      off = this->OffF;
-    }
-    else
-    {
-      off = this->OffD;
-    }
-    if (!this->Uniform)
-    {
-      const SweepResult sweep = OctantSweep(*this, X, gi, gj, gk, target);
-      if (sweep != SweepResult::Conflict)
+      using T = std::remove_pointer_t<decltype(X)>;
+      const T(*off)[2][6] = nullptr;
+      if constexpr (std::is_same<T, float>::value)
       {
-        return sweep == SweepResult::Done ? Internals::Done : Internals::Blocked;
+        off = this->OffF;
       }
-      this->Restore();
-      return GeneralSweep(*this, X, R, gi, gj, gk, target);
-    }
-    const bool done = checked ? FastSweep<T, true>(*this, X, off).Run(gi, gj, gk, target)
-                              : FastSweep<T, false>(*this, X, off).Run(gi, gj, gk, target);
-    return done ? Internals::Done : Internals::Blocked;
-  });
+      else
+      {
+        off = this->OffD;
+      }
+      if (!this->Uniform)
+      {
+        const SweepResult sweep = OctantSweep(*this, X, gi, gj, gk, target);
+        if (sweep != SweepResult::Conflict)
+        {
+          return sweep == SweepResult::Done ? Internals::Done : Internals::Blocked;
+        }
+        this->Restore();
+        return GeneralSweep(*this, X, R, gi, gj, gk, target);
+      }
+      const bool done = checked ? FastSweep<T, true>(*this, X, off).Run(gi, gj, gk, target)
+                                : FastSweep<T, false>(*this, X, off).Run(gi, gj, gk, target);
+      return done ? Internals::Done : Internals::Blocked;
+    });
   if (outcome != Done)
   {
     return outcome;
@@ -616,13 +641,15 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
 
 void Internals::Restore()
 {
-  this->Dispatch([&](auto* X, const auto*) {
-    const auto& old = this->MovedOld(X);
-    for (size_t n = this->MovedIds.size(); n-- > 0;)
+  this->Dispatch(
+    [&](auto* X, const auto*)
     {
-      std::copy_n(old.data() + 3 * n, 3, X + 3 * this->MovedIds[n]);
-    }
-  });
+      const auto& old = this->MovedOld(X);
+      for (size_t n = this->MovedIds.size(); n-- > 0;)
+      {
+        std::copy_n(old.data() + 3 * n, 3, X + 3 * this->MovedIds[n]);
+      }
+    });
   this->MovedIds.clear();
   this->MovedOldF.clear();
   this->MovedOldD.clear();
@@ -633,44 +660,47 @@ void Internals::Restore()
 Violation Internals::MaxViolation(bool elastic) const
 {
   Violation worst;
-  this->Dispatch([&](const auto* X, const auto* R) {
-    for (vtkIdType id = 0; id < this->N; ++id)
+  this->Dispatch(
+    [&](const auto* X, const auto* R)
     {
-      if (!this->Exists(id))
+      for (vtkIdType id = 0; id < this->N; ++id)
       {
-        continue;
-      }
-      int ijk[3];
-      this->Ijk(id, ijk);
-      for (int a = 0; a < 3; ++a)
-      {
-        const vtkIdType n = id + this->Stride[a];
-        if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
+        if (!this->Exists(id))
         {
           continue;
         }
-        const LinkBox& box = this->Link(id, n, a);
-        for (int c = 0; c < 3; ++c)
+        int ijk[3];
+        this->Ijk(id, ijk);
+        for (int a = 0; a < 3; ++a)
         {
-          const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * id + c]);
-          double lo = box.Lo[c], hi = box.Hi[c];
-          if (elastic) // the elastic range sits around the rest offset
+          const vtkIdType n = id + this->Stride[a];
+          if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
           {
-            const double r = static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * id + c]);
-            const double rest = c == a ? this->RestLength[a] : 0.0;
-            lo = r + box.ElasticLo[c] - rest;
-            hi = r + box.ElasticHi[c] - rest;
+            continue;
           }
-          const double v = std::max(lo - d, d - hi) / this->RestLength[a];
-          if (v > worst.Amount || std::isnan(d))
+          const LinkBox& box = this->Link(id, n, a);
+          for (int c = 0; c < 3; ++c)
           {
-            worst.Amount = std::isnan(d) ? HUGE_VAL : v;
-            worst.Element = id;
-            worst.Axis = a;
+            const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * id + c]);
+            double lo = box.Lo[c], hi = box.Hi[c];
+            if (elastic) // the elastic range sits around the rest offset
+            {
+              const double r =
+                static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * id + c]);
+              const double rest = c == a ? this->RestLength[a] : 0.0;
+              lo = r + box.ElasticLo[c] - rest;
+              hi = r + box.ElasticHi[c] - rest;
+            }
+            const double v = std::max(lo - d, d - hi) / this->RestLength[a];
+            if (v > worst.Amount || std::isnan(d))
+            {
+              worst.Amount = std::isnan(d) ? HUGE_VAL : v;
+              worst.Element = id;
+              worst.Axis = a;
+            }
           }
         }
       }
-    }
-  });
+    });
   return worst;
 }

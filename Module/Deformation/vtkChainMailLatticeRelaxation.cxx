@@ -18,9 +18,16 @@ namespace
 {
 // The force of one link on its element: how far the link vector d = x(n) - x(e) lies
 // outside its elastic range, a box around the rest offset (zero inside: plasticity).
-template <typename T>
-inline void LinkPull(const Internals& in, const T* X, const T* R, vtkIdType e, vtkIdType n,
-  int axis, int dir, const LinkBox& box, double pull[3])
+template<typename T>
+inline void LinkPull(const Internals& in,
+  const T* X,
+  const T* R,
+  vtkIdType e,
+  vtkIdType n,
+  int axis,
+  int dir,
+  const LinkBox& box,
+  double pull[3])
 {
   for (int c = 0; c < 3; ++c)
   {
@@ -35,7 +42,7 @@ inline void LinkPull(const Internals& in, const T* X, const T* R, vtkIdType e, v
   }
 }
 
-template <typename T>
+template<typename T>
 struct HalfSweep
 {
   Internals& In;
@@ -146,7 +153,7 @@ struct HalfSweep
 
 // The common case in its own loop: a full lattice of one material on a regular rest grid,
 // where every link's elastic range and limits are constants per axis and direction.
-template <typename T>
+template<typename T>
 struct RegularHalfSweep
 {
   Internals& In;
@@ -202,17 +209,19 @@ struct RegularHalfSweep
   }
 
   // One element; Interior: all six neighbours exist, so no bounds checks in the loop.
-  template <bool Interior>
+  template<bool Interior>
   double Update(vtkIdType e, int i, int j, int k, T eps, T alpha)
   {
     const Internals& in = this->In;
     const int at[3] = { i, j, k };
     T* x = this->X + 3 * e;
     T sum[3] = { 0, 0, 0 };
-    T lo[3] = { std::numeric_limits<T>::lowest(), std::numeric_limits<T>::lowest(),
+    T lo[3] = { std::numeric_limits<T>::lowest(),
+      std::numeric_limits<T>::lowest(),
       std::numeric_limits<T>::lowest() };
-    T hi[3] = { std::numeric_limits<T>::max(), std::numeric_limits<T>::max(),
-      std::numeric_limits<T>::max() };
+    T hi[3] = {
+      std::numeric_limits<T>::max(), std::numeric_limits<T>::max(), std::numeric_limits<T>::max()
+    };
     int links = 0;
     for (int a = 0; a < 3; ++a)
     {
@@ -266,42 +275,60 @@ double Internals::RelaxSweep(vtkIdType held, int)
   const bool collisions = !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
   double maxMove = 0.0;
   Box3 moved = Box3::Empty();
-  this->Dispatch([&](auto* X, const auto* R) {
-    using T = std::remove_pointer_t<decltype(X)>;
-    if (this->Uniform && this->RestIsRegular && !collisions)
+  this->Dispatch(
+    [&](auto* X, const auto* R)
     {
-      const LinkBox* box[3] = { &this->PairBox(1, 1, 0), &this->PairBox(1, 1, 1),
-        &this->PairBox(1, 1, 2) };
-      if (!this->MaterialOf.empty())
+      using T = std::remove_pointer_t<decltype(X)>;
+      if (this->Uniform && this->RestIsRegular && !collisions)
       {
-        const int m = this->MaterialIndex(0);
-        for (int a = 0; a < 3; ++a)
+        const LinkBox* box[3] = {
+          &this->PairBox(1, 1, 0), &this->PairBox(1, 1, 1), &this->PairBox(1, 1, 2)
+        };
+        if (!this->MaterialOf.empty())
         {
-          box[a] = &this->PairBox(m, m, a);
+          const int m = this->MaterialIndex(0);
+          for (int a = 0; a < 3; ++a)
+          {
+            box[a] = &this->PairBox(m, m, a);
+          }
         }
-      }
-      const double alpha = this->Materials[this->MaterialIndex(0)].Relaxation;
-      if (alpha <= 0.0)
-      {
+        const double alpha = this->Materials[this->MaterialIndex(0)].Relaxation;
+        if (alpha <= 0.0)
+        {
+          return;
+        }
+        for (int colour = 0; colour < 2; ++colour)
+        {
+          RegularHalfSweep<T> sweep{ *this, X, region, colour, held, alpha, {}, {}, {}, {} };
+          for (int a = 0; a < 3; ++a)
+          {
+            for (int c = 0; c < 3; ++c)
+            {
+              sweep.Elastic[a][0][c] = static_cast<T>(box[a]->ElasticLo[c]);
+              sweep.Elastic[a][0][3 + c] = static_cast<T>(box[a]->ElasticHi[c]);
+              sweep.Elastic[a][1][c] = static_cast<T>(-box[a]->ElasticHi[c]);
+              sweep.Elastic[a][1][3 + c] = static_cast<T>(-box[a]->ElasticLo[c]);
+              sweep.Limit[a][0][c] = static_cast<T>(box[a]->Lo[c]);
+              sweep.Limit[a][0][3 + c] = static_cast<T>(box[a]->Hi[c]);
+              sweep.Limit[a][1][c] = static_cast<T>(-box[a]->Hi[c]);
+              sweep.Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
+            }
+          }
+          vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
+          for (double m : sweep.MaxMove)
+          {
+            maxMove = std::max(maxMove, m);
+          }
+          for (const Box3& b : sweep.Moved)
+          {
+            moved.Add(b);
+          }
+        }
         return;
       }
       for (int colour = 0; colour < 2; ++colour)
       {
-        RegularHalfSweep<T> sweep{ *this, X, region, colour, held, alpha, {}, {}, {}, {} };
-        for (int a = 0; a < 3; ++a)
-        {
-          for (int c = 0; c < 3; ++c)
-          {
-            sweep.Elastic[a][0][c] = static_cast<T>(box[a]->ElasticLo[c]);
-            sweep.Elastic[a][0][3 + c] = static_cast<T>(box[a]->ElasticHi[c]);
-            sweep.Elastic[a][1][c] = static_cast<T>(-box[a]->ElasticHi[c]);
-            sweep.Elastic[a][1][3 + c] = static_cast<T>(-box[a]->ElasticLo[c]);
-            sweep.Limit[a][0][c] = static_cast<T>(box[a]->Lo[c]);
-            sweep.Limit[a][0][3 + c] = static_cast<T>(box[a]->Hi[c]);
-            sweep.Limit[a][1][c] = static_cast<T>(-box[a]->Hi[c]);
-            sweep.Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
-          }
-        }
+        HalfSweep<T> sweep{ *this, X, R, region, colour, held, collisions, {}, {} };
         vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
         for (double m : sweep.MaxMove)
         {
@@ -312,22 +339,7 @@ double Internals::RelaxSweep(vtkIdType held, int)
           moved.Add(b);
         }
       }
-      return;
-    }
-    for (int colour = 0; colour < 2; ++colour)
-    {
-      HalfSweep<T> sweep{ *this, X, R, region, colour, held, collisions, {}, {} };
-      vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
-      for (double m : sweep.MaxMove)
-      {
-        maxMove = std::max(maxMove, m);
-      }
-      for (const Box3& b : sweep.Moved)
-      {
-        moved.Add(b);
-      }
-    }
-  });
+    });
   this->RelaxBox = moved;
   this->DirtyBox.Add(moved);
   return maxMove;
@@ -336,27 +348,29 @@ double Internals::RelaxSweep(vtkIdType held, int)
 double Internals::Energy() const
 {
   double energy = 0.0;
-  this->Dispatch([&](const auto* X, const auto* R) {
-    for (vtkIdType e = 0; e < this->N; ++e)
+  this->Dispatch(
+    [&](const auto* X, const auto* R)
     {
-      if (!this->Exists(e))
+      for (vtkIdType e = 0; e < this->N; ++e)
       {
-        continue;
-      }
-      int ijk[3];
-      this->Ijk(e, ijk);
-      for (int a = 0; a < 3; ++a)
-      {
-        const vtkIdType n = e + this->Stride[a];
-        if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
+        if (!this->Exists(e))
         {
           continue;
         }
-        double pull[3];
-        LinkPull(*this, X, R, e, n, a, 1, this->Link(e, n, a), pull);
-        energy += pull[0] * pull[0] + pull[1] * pull[1] + pull[2] * pull[2];
+        int ijk[3];
+        this->Ijk(e, ijk);
+        for (int a = 0; a < 3; ++a)
+        {
+          const vtkIdType n = e + this->Stride[a];
+          if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
+          {
+            continue;
+          }
+          double pull[3];
+          LinkPull(*this, X, R, e, n, a, 1, this->Link(e, n, a), pull);
+          energy += pull[0] * pull[0] + pull[1] * pull[1] + pull[2] * pull[2];
+        }
       }
-    }
-  });
+    });
   return energy;
 }

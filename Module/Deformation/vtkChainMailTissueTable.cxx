@@ -136,7 +136,8 @@ bool vtkChainMailTissueTable::SetTissue(const Tissue& tissue)
   {
     return false;
   }
-  auto it = std::find_if(this->Tissues.begin(), this->Tissues.end(),
+  auto it = std::find_if(this->Tissues.begin(),
+    this->Tissues.end(),
     [&](const Tissue& t) { return t.Label == tissue.Label; });
   if (it != this->Tissues.end())
   {
@@ -152,8 +153,8 @@ bool vtkChainMailTissueTable::SetTissue(const Tissue& tissue)
 
 bool vtkChainMailTissueTable::RemoveTissue(int label)
 {
-  auto it = std::find_if(this->Tissues.begin(), this->Tissues.end(),
-    [&](const Tissue& t) { return t.Label == label; });
+  auto it = std::find_if(
+    this->Tissues.begin(), this->Tissues.end(), [&](const Tissue& t) { return t.Label == label; });
   if (it == this->Tissues.end())
   {
     return false;
@@ -181,8 +182,9 @@ const vtkChainMailTissueTable::Tissue* vtkChainMailTissueTable::FindTissue(int l
   return nullptr;
 }
 
-void vtkChainMailTissueTable::SetUniform(
-  const double compression[3], const double stretch[3], const double shear[3])
+void vtkChainMailTissueTable::SetUniform(const double compression[3],
+  const double stretch[3],
+  const double shear[3])
 {
   Tissue t;
   t.Name = "uniform";
@@ -292,11 +294,15 @@ std::string vtkChainMailTissueTable::ToJSON() const
   json tissues = json::array();
   for (const Tissue& t : this->Tissues)
   {
-    tissues.push_back({ { "label", t.Label }, { "name", t.Name },
+    tissues.push_back({ { "label", t.Label },
+      { "name", t.Name },
       { "color", json::array({ t.Color[0], t.Color[1], t.Color[2] }) },
-      { "compression", Ratio(t.Compression) }, { "stretch", Ratio(t.Stretch) },
-      { "shear", Ratio(t.Shear) }, { "elastic_compression", Ratio(t.ElasticCompression) },
-      { "elastic_stretch", Ratio(t.ElasticStretch) }, { "elastic_shear", Ratio(t.ElasticShear) },
+      { "compression", Ratio(t.Compression) },
+      { "stretch", Ratio(t.Stretch) },
+      { "shear", Ratio(t.Shear) },
+      { "elastic_compression", Ratio(t.ElasticCompression) },
+      { "elastic_stretch", Ratio(t.ElasticStretch) },
+      { "elastic_shear", Ratio(t.ElasticShear) },
       { "relaxation", t.Relaxation } });
   }
   return json{ { "tissues", tissues } }.dump(2) + "\n";
@@ -331,8 +337,7 @@ void vtkChainMailTissueTable::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfTissues: " << this->Tissues.size() << "\n";
   for (const Tissue& t : this->Tissues)
   {
-    os << indent.GetNextIndent() << Label(t) << ": compression " << t.Compression[0]
-       << ", stretch " << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation "
-       << t.Relaxation << "\n";
+    os << indent.GetNextIndent() << Label(t) << ": compression " << t.Compression[0] << ", stretch "
+       << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation " << t.Relaxation << "\n";
   }
 }

@@ -271,13 +271,15 @@ TEST(Filter, ApplyMovesReportsProgressAndHonoursAbort)
   int progressEvents = 0;
   vtkNew<vtkCallbackCommand> onProgress;
   onProgress->SetClientData(&progressEvents);
-  onProgress->SetCallback([](vtkObject* caller, unsigned long, void* data, void*) {
-    auto* count = static_cast<int*>(data);
-    if (++*count == 4)
+  onProgress->SetCallback(
+    [](vtkObject* caller, unsigned long, void* data, void*)
     {
-      static_cast<vtkChainMailFilter*>(caller)->SetAbortExecute(1);
-    }
-  });
+      auto* count = static_cast<int*>(data);
+      if (++*count == 4)
+      {
+        static_cast<vtkChainMailFilter*>(caller)->SetAbortExecute(1);
+      }
+    });
   vtkNew<vtkDoubleArray> fractions;
   vtkNew<vtkChainMailFilter> plain;
   plain->SetInputData(input);

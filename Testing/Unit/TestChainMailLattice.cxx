@@ -15,12 +15,13 @@ using namespace chainmail_test;
 
 namespace
 {
-vtkSmartPointer<vtkChainMailLattice> MakeLattice(
-  const Grid& grid, const Limits& limits, bool useFloat = false)
+vtkSmartPointer<vtkChainMailLattice> MakeLattice(const Grid& grid,
+  const Limits& limits,
+  bool useFloat = false)
 {
   auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
-  EXPECT_TRUE(lattice->SetLimits(
-    limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
+  EXPECT_TRUE(
+    lattice->SetLimits(limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
   EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid, useFloat)))
     << lattice->GetLastError();
   return lattice;
@@ -70,8 +71,9 @@ TEST(Lattice, RandomMovesHoldLimitsAndMatchClosedForm)
     std::uniform_int_distribution<int> pick(0, 1 << 20);
     for (int move = 0; move < 8; ++move)
     {
-      const int g[3] = { pick(rng) % grid.Dims[0], pick(rng) % grid.Dims[1],
-        pick(rng) % grid.Dims[2] };
+      const int g[3] = {
+        pick(rng) % grid.Dims[0], pick(rng) % grid.Dims[1], pick(rng) % grid.Dims[2]
+      };
       const Vec3 target = RandomTarget(rng, grid);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
@@ -80,8 +82,8 @@ TEST(Lattice, RandomMovesHoldLimitsAndMatchClosedForm)
       const Vec3& reached = after[grid.Id(g[0], g[1], g[2])];
       EXPECT_EQ(target, reached) << "trial " << trial << " move " << move;
       EXPECT_LE(MaxViolation(grid, limits, after), 1e-5) << "trial " << trial << " move " << move;
-      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], target), after,
-        1e-5 * MinSpacing(grid));
+      ExpectNear(
+        ClosedForm(grid, limits, before, g[0], g[1], g[2], target), after, 1e-5 * MinSpacing(grid));
 
       long changed = 0;
       for (size_t id = 0; id < after.size(); ++id)
@@ -107,14 +109,14 @@ TEST(Lattice, FloatPointsHoldLimits)
     for (int move = 0; move < 6; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
-        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
+        static_cast<int>(rng() % grid.Dims[1]),
+        static_cast<int>(rng() % grid.Dims[2]) };
       const Vec3 target = RandomTarget(rng, grid);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
       const std::vector<Vec3> after = Positions(lattice->GetPoints());
       EXPECT_LE(MaxViolation(grid, limits, after), 1e-5);
-      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], target), after,
-        1e-5 * 100.0);
+      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], target), after, 1e-5 * 100.0);
     }
   }
 }
@@ -279,7 +281,8 @@ TEST(Lattice, PinsBlockAndLargestStep)
     for (int move = 0; move < 6; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
-        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
+        static_cast<int>(rng() % grid.Dims[1]),
+        static_cast<int>(rng() % grid.Dims[2]) };
       const Vec3 target = RandomTarget(rng, grid);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       const double tmax =
@@ -306,7 +309,8 @@ TEST(Lattice, PinsBlockAndLargestStep)
         }
       }
       EXPECT_LE(MaxViolation(grid, limits, after), 1e-5);
-      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], reached), after,
+      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], reached),
+        after,
         1e-5 * MinSpacing(grid));
     }
   }

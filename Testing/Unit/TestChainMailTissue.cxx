@@ -65,8 +65,10 @@ vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& va
 }
 
 // Independent check of every existing link against the mean-of-ratios limits.
-double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
-  const std::vector<int>& label, const std::vector<Vec3>& x)
+double MaxViolationMixed(const Grid& grid,
+  const std::vector<Limits>& byLabel,
+  const std::vector<int>& label,
+  const std::vector<Vec3>& x)
 {
   double worst = 0.0;
   for (int k = 0; k < grid.Dims[2]; ++k)
@@ -148,7 +150,8 @@ TEST(Tissue, UniformTableThroughGeneralPathMatchesClosedForm)
     for (int move = 0; move < 5; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
-        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
+        static_cast<int>(rng() % grid.Dims[1]),
+        static_cast<int>(rng() % grid.Dims[2]) };
       const Vec3 target = RandomTarget(rng, grid, 0.5);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
@@ -273,8 +276,8 @@ TEST(Tissue, RigidInclusionStaysRigid)
   double softStrain = 0.0;
   for (int i = 0; i + 1 < 12; ++i)
   {
-    softStrain = std::max(softStrain,
-      std::abs(x[grid.Id(i + 1, 11, 11)][0] - x[grid.Id(i, 11, 11)][0] - 1.0));
+    softStrain =
+      std::max(softStrain, std::abs(x[grid.Id(i + 1, 11, 11)][0] - x[grid.Id(i, 11, 11)][0] - 1.0));
   }
   EXPECT_GT(softStrain, 0.2);
   std::vector<Limits> byLabel = { Limits(), soft, Rigid() };
@@ -396,8 +399,11 @@ double DistanceToTranslatedRest(const std::vector<Vec3>& rest, const std::vector
   return worst;
 }
 
-vtkSmartPointer<vtkChainMailLattice> Deformed(
-  const Grid& grid, const double ec[3], const double es[3], const double esh[3], double rate)
+vtkSmartPointer<vtkChainMailLattice> Deformed(const Grid& grid,
+  const double ec[3],
+  const double es[3],
+  const double esh[3],
+  double rate)
 {
   auto lattice = MakeLattice(grid, Limits());
   EXPECT_TRUE(lattice->SetElasticLimits(ec, es, esh)) << lattice->GetLastError();
@@ -610,8 +616,9 @@ TEST(Collision, SpherePlaneAndBooleanObstacles)
     ASSERT_TRUE(lattice->AddObstacle(pair));
     for (int move = 0; move < 5; ++move)
     {
-      const int g[3] = { static_cast<int>(rng() % 8), static_cast<int>(rng() % 8),
-        static_cast<int>(rng() % 4) };
+      const int g[3] = {
+        static_cast<int>(rng() % 8), static_cast<int>(rng() % 8), static_cast<int>(rng() % 4)
+      };
       const Vec3 target = RandomTarget(rng, grid, 0.8);
       const double f = lattice->Move(g[0], g[1], g[2], target.data());
       ASSERT_GE(f, 0.0);
@@ -725,8 +732,8 @@ TEST(TissueTable, BadTablesNameTheProblem)
   EXPECT_NE(std::string::npos, table->GetLastError().find("stretch"));
   EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 2, "shear": [0.1, 0.2]}]})"));
   EXPECT_NE(std::string::npos, table->GetLastError().find("shear"));
-  EXPECT_FALSE(
-    table->ParseJSON(R"({"tissues": [{"label": 2, "compression": 0.8, "elastic_compression": 0.5}]})"));
+  EXPECT_FALSE(table->ParseJSON(
+    R"({"tissues": [{"label": 2, "compression": 0.8, "elastic_compression": 0.5}]})"));
   EXPECT_NE(std::string::npos, table->GetLastError().find("elastic_compression"));
   EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 0}]})"));
   EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"name": "x"}]})"));
