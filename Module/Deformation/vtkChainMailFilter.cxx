@@ -38,9 +38,8 @@ bool vtkChainMailFilter::Fail(const std::string& message)
   return false;
 }
 
-void vtkChainMailFilter::SetElasticLimits(const double compression[3],
-  const double stretch[3],
-  const double shear[3])
+void vtkChainMailFilter::SetElasticLimits(
+  const double compression[3], const double stretch[3], const double shear[3])
 {
   vtkNew<vtkChainMailLattice> check;
   if (!check->SetLimits(this->Compression, this->Stretch, this->Shear) ||
@@ -55,9 +54,8 @@ void vtkChainMailFilter::SetElasticLimits(const double compression[3],
   this->Modified();
 }
 
-void vtkChainMailFilter::GetElasticLimits(double compression[3],
-  double stretch[3],
-  double shear[3]) const
+void vtkChainMailFilter::GetElasticLimits(
+  double compression[3], double stretch[3], double shear[3]) const
 {
   std::copy_n(this->ElasticCompression, 3, compression);
   std::copy_n(this->ElasticStretch, 3, stretch);
@@ -290,9 +288,8 @@ bool vtkChainMailFilter::ApplyConstraints()
 }
 
 //------------------------------------------------------------------------------
-int vtkChainMailFilter::RequestData(vtkInformation*,
-  vtkInformationVector** inputVector,
-  vtkInformationVector* outputVector)
+int vtkChainMailFilter::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkStructuredGrid* input = vtkStructuredGrid::GetData(inputVector[0]);
   vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector);
@@ -370,9 +367,8 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, double x, double y, 
   return this->MoveElement(i, j, k, target);
 }
 
-vtkIdType vtkChainMailFilter::ApplyMoves(vtkIntArray* indices,
-  vtkDataArray* targets,
-  vtkDoubleArray* fractions)
+vtkIdType vtkChainMailFilter::ApplyMoves(
+  vtkIntArray* indices, vtkDataArray* targets, vtkDoubleArray* fractions)
 {
   if (!indices || !targets || indices->GetNumberOfComponents() != 3 ||
     targets->GetNumberOfComponents() != 3 ||

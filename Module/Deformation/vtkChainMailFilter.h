@@ -92,9 +92,8 @@ public:
    * Elastic range (dead zone of relaxation) and relaxation rate of the uniform material,
    * used without a tissue table. Defaults: 1, 1, 0 (fully elastic) and 0.5.
    */
-  void SetElasticLimits(const double compression[3],
-    const double stretch[3],
-    const double shear[3]);
+  void SetElasticLimits(
+    const double compression[3], const double stretch[3], const double shear[3]);
   void GetElasticLimits(double compression[3], double stretch[3], double shear[3]) const;
   vtkSetClampMacro(RelaxationRate, double, 0.0, 1.0);
   vtkGetMacro(RelaxationRate, double);

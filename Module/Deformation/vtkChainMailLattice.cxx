@@ -370,9 +370,7 @@ namespace
 {
 // Swap in new materials; keep them only if the current state satisfies their limits.
 bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
-  std::vector<chainmail::Material>& materials,
-  std::vector<uint16_t>& materialOf,
-  std::string& why)
+  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf, std::string& why)
 {
   std::swap(in.Materials, materials);
   std::swap(in.MaterialOf, materialOf);
@@ -393,9 +391,8 @@ bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
 }
 }
 
-bool vtkChainMailLattice::SetLimits(const double compression[3],
-  const double stretch[3],
-  const double shear[3])
+bool vtkChainMailLattice::SetLimits(
+  const double compression[3], const double stretch[3], const double shear[3])
 {
   this->LastError.clear();
   if (!ValidLimits(compression, stretch, shear, this->LastError))
@@ -446,9 +443,8 @@ void vtkChainMailLattice::GetLimits(double compression[3], double stretch[3], do
   std::copy_n(this->Shear, 3, shear);
 }
 
-bool vtkChainMailLattice::SetElasticLimits(const double compression[3],
-  const double stretch[3],
-  const double shear[3])
+bool vtkChainMailLattice::SetElasticLimits(
+  const double compression[3], const double stretch[3], const double shear[3])
 {
   vtkChainMailTissueTable::Tissue t;
   t.Label = 1;
@@ -482,9 +478,8 @@ bool vtkChainMailLattice::SetElasticLimits(const double compression[3],
   return true;
 }
 
-void vtkChainMailLattice::GetElasticLimits(double compression[3],
-  double stretch[3],
-  double shear[3]) const
+void vtkChainMailLattice::GetElasticLimits(
+  double compression[3], double stretch[3], double shear[3]) const
 {
   std::copy_n(this->ElasticCompression, 3, compression);
   std::copy_n(this->ElasticStretch, 3, stretch);
@@ -505,9 +500,8 @@ void vtkChainMailLattice::SetRelaxationRate(double rate)
   this->Modified();
 }
 
-bool vtkChainMailLattice::SetMaterials(vtkDataArray* labels,
-  vtkChainMailTissueTable* table,
-  vtkDataArray* mask)
+bool vtkChainMailLattice::SetMaterials(
+  vtkDataArray* labels, vtkChainMailTissueTable* table, vtkDataArray* mask)
 {
   this->LastError.clear();
   if (!this->Internals)

@@ -67,9 +67,8 @@ public:
    * zone of relaxation, ratios like the limits and inside them. 1, 1, 0 (the default) is
    * fully elastic; equal to the limits is fully plastic. Relaxation rate in [0, 1].
    */
-  bool SetElasticLimits(const double compression[3],
-    const double stretch[3],
-    const double shear[3]);
+  bool SetElasticLimits(
+    const double compression[3], const double stretch[3], const double shear[3]);
   void GetElasticLimits(double compression[3], double stretch[3], double shear[3]) const;
   void SetRelaxationRate(double rate);
   double GetRelaxationRate() const { return this->RelaxationRate; }

@@ -57,11 +57,8 @@ double Det(const double* a, const double* b, const double* c, const double* p)
     u[2] * (v[0] * w[1] - v[1] * w[0]);
 }
 
-bool InTetrahedron(const double* a,
-  const double* b,
-  const double* c,
-  const double* d,
-  const double* p)
+bool InTetrahedron(
+  const double* a, const double* b, const double* c, const double* d, const double* p)
 {
   const double vol = Det(a, b, c, d);
   if (vol == 0.0)
@@ -197,7 +194,7 @@ void Internals::BuildHash()
   this->HashTime = now;
 }
 
-template<typename F>
+template <typename F>
 void Internals::ForElementsNear(const double lo[3], const double hi[3], F&& f) const
 {
   int q0[3], q1[3];
@@ -242,8 +239,7 @@ bool InsideCells(const Internals& other, const double p[3])
   const double lo[3] = { p[0] - other.HashCell, p[1] - other.HashCell, p[2] - other.HashCell };
   const double hi[3] = { p[0] + other.HashCell, p[1] + other.HashCell, p[2] + other.HashCell };
   bool inside = false;
-  other.ForElementsNear(lo,
-    hi,
+  other.ForElementsNear(lo, hi,
     [&](vtkIdType corner)
     {
       inside = other.CellContains(corner, p);
@@ -286,8 +282,7 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
       continue;
     }
     bool found = false;
-    other.ForElementsNear(lo,
-      hi,
+    other.ForElementsNear(lo, hi,
       [&](vtkIdType e)
       {
         double p[3];
@@ -443,9 +438,8 @@ bool Internals::MovedCollide()
         for (size_t m = 0; m < n; ++m)
         {
           const auto* xm = X + 3 * this->MovedIds[m];
-          const double x[3] = {
-            static_cast<double>(xm[0]), static_cast<double>(xm[1]), static_cast<double>(xm[2])
-          };
+          const double x[3] = { static_cast<double>(xm[0]), static_cast<double>(xm[1]),
+            static_cast<double>(xm[2]) };
           if (test(x, this->MovedIds[m]))
           {
             return true;

@@ -126,7 +126,7 @@ public:
   const void* R;
 
   // Call f(X, R) with the state and rest coordinates in their own precision.
-  template<typename F>
+  template <typename F>
   decltype(auto) Dispatch(F&& f)
   {
     if (this->UseFloat)
@@ -135,7 +135,7 @@ public:
     }
     return f(static_cast<double*>(this->X), static_cast<const double*>(this->R));
   }
-  template<typename F>
+  template <typename F>
   decltype(auto) Dispatch(F&& f) const
   {
     if (this->UseFloat)
@@ -257,7 +257,7 @@ public:
   bool MovedCollide();
   bool CellContains(vtkIdType minCorner, const double p[3]) const;
   void BuildHash();
-  template<typename F>
+  template <typename F>
   void ForElementsNear(const double lo[3], const double hi[3], F&& f) const;
   bool RestCollides(std::string& why) const;
 

@@ -15,7 +15,7 @@ using Internals = vtkChainMailLattice::vtkInternals;
 
 namespace
 {
-template<typename T>
+template <typename T>
 inline void Record(Internals& in, T* X, vtkIdType id)
 {
   // Capacity is reserved once (Propagate), so these never allocate.
@@ -30,7 +30,7 @@ inline void Record(Internals& in, T* X, vtkIdType id)
 // The homogeneous fast path. Each element's sponsor is its neighbour toward the grabbed
 // element along k, else along j, else along i (the paper's list order), so propagation is
 // a sweep: the grabbed row, the grabbed plane row by row, then plane after plane.
-template<typename T, bool Checked>
+template <typename T, bool Checked>
 class FastSweep
 {
 public:
@@ -91,9 +91,8 @@ public:
 
     const vtkIdType g = gi + gj * static_cast<vtkIdType>(ni) + gk * nij;
     T* x = this->X + 3 * g;
-    const T p[3] = {
-      static_cast<T>(target[0]), static_cast<T>(target[1]), static_cast<T>(target[2])
-    };
+    const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
+      static_cast<T>(target[2]) };
     if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
     {
       return true;
@@ -231,13 +230,8 @@ private:
 
 //------------------------------------------------------------------------------
 // Bounds on X[to] - X[from] for neighbours along `axis`, `to` on the `dir` side.
-inline void LinkBounds(const Internals& in,
-  vtkIdType from,
-  vtkIdType to,
-  int axis,
-  int dir,
-  double lo[3],
-  double hi[3])
+inline void LinkBounds(
+  const Internals& in, vtkIdType from, vtkIdType to, int axis, int dir, double lo[3], double hi[3])
 {
   const LinkBox& box = in.Link(from, to, axis); // pair boxes are symmetric in the materials
   for (int c = 0; c < 3; ++c)
@@ -248,7 +242,7 @@ inline void LinkBounds(const Internals& in,
 }
 
 // Calls f(neighbour, axis, dir) for each existing lattice neighbour of `id`.
-template<typename F>
+template <typename F>
 inline void ForNeighbours(const Internals& in, vtkIdType id, F&& f)
 {
   int ijk[3];
@@ -278,14 +272,13 @@ inline void ForNeighbours(const Internals& in, vtkIdType id, F&& f)
 // wherever the old position already satisfies the bound, so it explores only what moves.
 // Every link holds afterwards: old, L and U positions each satisfy every link, and a
 // per-component median of three link-satisfying configurations satisfies it too.
-template<typename T>
-Internals::Outcome
-GeneralSweep(Internals& in, T* X, const T* R, int gi, int gj, int gk, const double target[3])
+template <typename T>
+Internals::Outcome GeneralSweep(
+  Internals& in, T* X, const T* R, int gi, int gj, int gk, const double target[3])
 {
   const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
-  const T p[3] = {
-    static_cast<T>(target[0]), static_cast<T>(target[1]), static_cast<T>(target[2])
-  };
+  const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
+    static_cast<T>(target[2]) };
   T* x = X + 3 * g;
   if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
   {
@@ -357,8 +350,7 @@ GeneralSweep(Internals& in, T* X, const T* R, int gi, int gj, int gk, const doub
           touch(e);
           X[3 * e + c] = static_cast<T>(bound[e]);
         }
-        ForNeighbours(in,
-          e,
+        ForNeighbours(in, e,
           [&](vtkIdType v, int a, int dir)
           {
             double lo[3], hi[3];
@@ -397,18 +389,9 @@ enum class SweepResult
 
 // Clamp element e (at i, j, k; di, dj, dk steps out in octant s) into the intersection of
 // its predecessors' link boxes.
-template<typename T>
-SweepResult PlaceBetweenPredecessors(Internals& in,
-  T* X,
-  vtkIdType e,
-  int i,
-  int j,
-  int k,
-  int di,
-  int dj,
-  int dk,
-  const int s[3],
-  uint32_t stamp)
+template <typename T>
+SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, int j, int k, int di,
+  int dj, int dk, const int s[3], uint32_t stamp)
 {
   double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
@@ -458,14 +441,13 @@ SweepResult PlaceBetweenPredecessors(Internals& in,
   return SweepResult::Done;
 }
 
-template<typename T>
+template <typename T>
 SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
 {
   const int* dims = in.Dims;
   const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
-  const T p[3] = {
-    static_cast<T>(target[0]), static_cast<T>(target[1]), static_cast<T>(target[2])
-  };
+  const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
+    static_cast<T>(target[2]) };
   T* x = X + 3 * g;
   if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
   {
@@ -494,8 +476,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
   for (int oct = 0; oct < 8; ++oct)
   {
     const int s[3] = { oct & 1 ? -1 : 1, oct & 2 ? -1 : 1, oct & 4 ? -1 : 1 };
-    const int extent[3] = { s[0] > 0 ? dims[0] - gi : gi + 1,
-      s[1] > 0 ? dims[1] - gj : gj + 1,
+    const int extent[3] = { s[0] > 0 ? dims[0] - gi : gi + 1, s[1] > 0 ? dims[1] - gj : gj + 1,
       s[2] > 0 ? dims[2] - gk : gk + 1 };
     std::fill_n(prevReach.begin(), extent[1], -1);
     int prevRows = -1; // farthest row (from gj) of the previous plane that moved

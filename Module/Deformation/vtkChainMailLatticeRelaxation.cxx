@@ -18,16 +18,9 @@ namespace
 {
 // The force of one link on its element: how far the link vector d = x(n) - x(e) lies
 // outside its elastic range, a box around the rest offset (zero inside: plasticity).
-template<typename T>
-inline void LinkPull(const Internals& in,
-  const T* X,
-  const T* R,
-  vtkIdType e,
-  vtkIdType n,
-  int axis,
-  int dir,
-  const LinkBox& box,
-  double pull[3])
+template <typename T>
+inline void LinkPull(const Internals& in, const T* X, const T* R, vtkIdType e, vtkIdType n,
+  int axis, int dir, const LinkBox& box, double pull[3])
 {
   for (int c = 0; c < 3; ++c)
   {
@@ -42,9 +35,41 @@ inline void LinkPull(const Internals& in,
   }
 }
 
-template<typename T>
-struct HalfSweep
+// What a half-sweep reports, per thread: its largest element move and the box it moved.
+// (Exemplars, not Initialize(): vtkSMPTools does not see an inherited Initialize.)
+struct SweepTally
 {
+  vtkSMPThreadLocal<double> MaxMove{ 0.0 };
+  vtkSMPThreadLocal<Box3> Moved{ Box3::Empty() };
+
+  void Collect(double& maxMove, Box3& moved)
+  {
+    for (double m : this->MaxMove)
+    {
+      maxMove = std::max(maxMove, m);
+    }
+    for (const Box3& b : this->Moved)
+    {
+      moved.Add(b);
+    }
+  }
+};
+
+template <typename T>
+struct HalfSweep : SweepTally
+{
+  HalfSweep(Internals& in, T* x, const T* r, const Box3& region, int colour, vtkIdType held,
+    bool checkCollisions)
+    : In(in)
+    , X(x)
+    , R(r)
+    , Region(region)
+    , Colour(colour)
+    , Held(held)
+    , CheckCollisions(checkCollisions)
+  {
+  }
+
   Internals& In;
   T* X;
   const T* R;
@@ -52,14 +77,6 @@ struct HalfSweep
   int Colour;
   vtkIdType Held;
   bool CheckCollisions;
-  vtkSMPThreadLocal<double> MaxMove;
-  vtkSMPThreadLocal<Box3> Moved;
-
-  void Initialize()
-  {
-    this->MaxMove.Local() = 0.0;
-    this->Moved.Local().SetEmpty();
-  }
 
   void operator()(vtkIdType k0, vtkIdType k1)
   {
@@ -146,15 +163,13 @@ struct HalfSweep
       }
     }
   }
-
-  void Reduce() {}
 };
 }
 
 // The common case in its own loop: a full lattice of one material on a regular rest grid,
 // where every link's elastic range and limits are constants per axis and direction.
-template<typename T>
-struct RegularHalfSweep
+template <typename T>
+struct RegularHalfSweep : SweepTally
 {
   Internals& In;
   T* X;
@@ -165,13 +180,30 @@ struct RegularHalfSweep
   // [axis][dir][lo0 lo1 lo2 hi0 hi1 hi2] bounds on x(n) - x(e), elastic and limits.
   T Elastic[3][2][6];
   T Limit[3][2][6];
-  vtkSMPThreadLocal<double> MaxMove;
-  vtkSMPThreadLocal<Box3> Moved;
 
-  void Initialize()
+  RegularHalfSweep(Internals& in, T* x, const Box3& region, int colour, vtkIdType held,
+    double alpha, const LinkBox* const box[3])
+    : In(in)
+    , X(x)
+    , Region(region)
+    , Colour(colour)
+    , Held(held)
+    , Alpha(alpha)
   {
-    this->MaxMove.Local() = 0.0;
-    this->Moved.Local().SetEmpty();
+    for (int a = 0; a < 3; ++a)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        this->Elastic[a][0][c] = static_cast<T>(box[a]->ElasticLo[c]);
+        this->Elastic[a][0][3 + c] = static_cast<T>(box[a]->ElasticHi[c]);
+        this->Elastic[a][1][c] = static_cast<T>(-box[a]->ElasticHi[c]);
+        this->Elastic[a][1][3 + c] = static_cast<T>(-box[a]->ElasticLo[c]);
+        this->Limit[a][0][c] = static_cast<T>(box[a]->Lo[c]);
+        this->Limit[a][0][3 + c] = static_cast<T>(box[a]->Hi[c]);
+        this->Limit[a][1][c] = static_cast<T>(-box[a]->Hi[c]);
+        this->Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
+      }
+    }
   }
 
   void operator()(vtkIdType k0, vtkIdType k1)
@@ -209,19 +241,17 @@ struct RegularHalfSweep
   }
 
   // One element; Interior: all six neighbours exist, so no bounds checks in the loop.
-  template<bool Interior>
+  template <bool Interior>
   double Update(vtkIdType e, int i, int j, int k, T eps, T alpha)
   {
     const Internals& in = this->In;
     const int at[3] = { i, j, k };
     T* x = this->X + 3 * e;
     T sum[3] = { 0, 0, 0 };
-    T lo[3] = { std::numeric_limits<T>::lowest(),
-      std::numeric_limits<T>::lowest(),
+    T lo[3] = { std::numeric_limits<T>::lowest(), std::numeric_limits<T>::lowest(),
       std::numeric_limits<T>::lowest() };
-    T hi[3] = {
-      std::numeric_limits<T>::max(), std::numeric_limits<T>::max(), std::numeric_limits<T>::max()
-    };
+    T hi[3] = { std::numeric_limits<T>::max(), std::numeric_limits<T>::max(),
+      std::numeric_limits<T>::max() };
     int links = 0;
     for (int a = 0; a < 3; ++a)
     {
@@ -261,8 +291,6 @@ struct RegularHalfSweep
     }
     return move;
   }
-
-  void Reduce() {}
 };
 
 double Internals::RelaxSweep(vtkIdType held, int)
@@ -281,9 +309,8 @@ double Internals::RelaxSweep(vtkIdType held, int)
       using T = std::remove_pointer_t<decltype(X)>;
       if (this->Uniform && this->RestIsRegular && !collisions)
       {
-        const LinkBox* box[3] = {
-          &this->PairBox(1, 1, 0), &this->PairBox(1, 1, 1), &this->PairBox(1, 1, 2)
-        };
+        const LinkBox* box[3] = { &this->PairBox(1, 1, 0), &this->PairBox(1, 1, 1),
+          &this->PairBox(1, 1, 2) };
         if (!this->MaterialOf.empty())
         {
           const int m = this->MaterialIndex(0);
@@ -299,45 +326,17 @@ double Internals::RelaxSweep(vtkIdType held, int)
         }
         for (int colour = 0; colour < 2; ++colour)
         {
-          RegularHalfSweep<T> sweep{ *this, X, region, colour, held, alpha, {}, {}, {}, {} };
-          for (int a = 0; a < 3; ++a)
-          {
-            for (int c = 0; c < 3; ++c)
-            {
-              sweep.Elastic[a][0][c] = static_cast<T>(box[a]->ElasticLo[c]);
-              sweep.Elastic[a][0][3 + c] = static_cast<T>(box[a]->ElasticHi[c]);
-              sweep.Elastic[a][1][c] = static_cast<T>(-box[a]->ElasticHi[c]);
-              sweep.Elastic[a][1][3 + c] = static_cast<T>(-box[a]->ElasticLo[c]);
-              sweep.Limit[a][0][c] = static_cast<T>(box[a]->Lo[c]);
-              sweep.Limit[a][0][3 + c] = static_cast<T>(box[a]->Hi[c]);
-              sweep.Limit[a][1][c] = static_cast<T>(-box[a]->Hi[c]);
-              sweep.Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
-            }
-          }
+          RegularHalfSweep<T> sweep(*this, X, region, colour, held, alpha, box);
           vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
-          for (double m : sweep.MaxMove)
-          {
-            maxMove = std::max(maxMove, m);
-          }
-          for (const Box3& b : sweep.Moved)
-          {
-            moved.Add(b);
-          }
+          sweep.Collect(maxMove, moved);
         }
         return;
       }
       for (int colour = 0; colour < 2; ++colour)
       {
-        HalfSweep<T> sweep{ *this, X, R, region, colour, held, collisions, {}, {} };
+        HalfSweep<T> sweep(*this, X, R, region, colour, held, collisions);
         vtkSMPTools::For(region.Min[2], region.Max[2] + 1, sweep);
-        for (double m : sweep.MaxMove)
-        {
-          maxMove = std::max(maxMove, m);
-        }
-        for (const Box3& b : sweep.Moved)
-        {
-          moved.Add(b);
-        }
+        sweep.Collect(maxMove, moved);
       }
     });
   this->RelaxBox = moved;

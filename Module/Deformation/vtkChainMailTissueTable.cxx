@@ -136,8 +136,7 @@ bool vtkChainMailTissueTable::SetTissue(const Tissue& tissue)
   {
     return false;
   }
-  auto it = std::find_if(this->Tissues.begin(),
-    this->Tissues.end(),
+  auto it = std::find_if(this->Tissues.begin(), this->Tissues.end(),
     [&](const Tissue& t) { return t.Label == tissue.Label; });
   if (it != this->Tissues.end())
   {
@@ -182,9 +181,8 @@ const vtkChainMailTissueTable::Tissue* vtkChainMailTissueTable::FindTissue(int l
   return nullptr;
 }
 
-void vtkChainMailTissueTable::SetUniform(const double compression[3],
-  const double stretch[3],
-  const double shear[3])
+void vtkChainMailTissueTable::SetUniform(
+  const double compression[3], const double stretch[3], const double shear[3])
 {
   Tissue t;
   t.Name = "uniform";
@@ -294,15 +292,11 @@ std::string vtkChainMailTissueTable::ToJSON() const
   json tissues = json::array();
   for (const Tissue& t : this->Tissues)
   {
-    tissues.push_back({ { "label", t.Label },
-      { "name", t.Name },
+    tissues.push_back({ { "label", t.Label }, { "name", t.Name },
       { "color", json::array({ t.Color[0], t.Color[1], t.Color[2] }) },
-      { "compression", Ratio(t.Compression) },
-      { "stretch", Ratio(t.Stretch) },
-      { "shear", Ratio(t.Shear) },
-      { "elastic_compression", Ratio(t.ElasticCompression) },
-      { "elastic_stretch", Ratio(t.ElasticStretch) },
-      { "elastic_shear", Ratio(t.ElasticShear) },
+      { "compression", Ratio(t.Compression) }, { "stretch", Ratio(t.Stretch) },
+      { "shear", Ratio(t.Shear) }, { "elastic_compression", Ratio(t.ElasticCompression) },
+      { "elastic_stretch", Ratio(t.ElasticStretch) }, { "elastic_shear", Ratio(t.ElasticShear) },
       { "relaxation", t.Relaxation } });
   }
   return json{ { "tissues", tissues } }.dump(2) + "\n";

@@ -27,10 +27,8 @@ vtkSmartPointer<vtkPoints> MakePoints(const Grid& grid, bool useFloat)
     {
       for (int i = 0; i < grid.Dims[0]; ++i)
       {
-        points->SetPoint(grid.Id(i, j, k),
-          grid.Origin[0] + i * grid.Spacing[0],
-          grid.Origin[1] + j * grid.Spacing[1],
-          grid.Origin[2] + k * grid.Spacing[2]);
+        points->SetPoint(grid.Id(i, j, k), grid.Origin[0] + i * grid.Spacing[0],
+          grid.Origin[1] + j * grid.Spacing[1], grid.Origin[2] + k * grid.Spacing[2]);
       }
     }
   }
@@ -130,13 +128,8 @@ double MaxViolation(const Grid& grid, const Limits& limits, const std::vector<Ve
   return worst;
 }
 
-std::vector<Vec3> ClosedForm(const Grid& grid,
-  const Limits& limits,
-  const std::vector<Vec3>& old,
-  int gi,
-  int gj,
-  int gk,
-  const Vec3& target)
+std::vector<Vec3> ClosedForm(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
+  int gi, int gj, int gk, const Vec3& target)
 {
   std::vector<Vec3> x(old.size());
   for (int k = 0; k < grid.Dims[2]; ++k)
@@ -159,14 +152,8 @@ std::vector<Vec3> ClosedForm(const Grid& grid,
   return x;
 }
 
-double LargestPermissibleStep(const Grid& grid,
-  const Limits& limits,
-  const std::vector<Vec3>& old,
-  const std::vector<char>& pinned,
-  int gi,
-  int gj,
-  int gk,
-  const Vec3& target)
+double LargestPermissibleStep(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
+  const std::vector<char>& pinned, int gi, int gj, int gk, const Vec3& target)
 {
   const Vec3& start = old[grid.Id(gi, gj, gk)];
   double t = 1.0;

@@ -42,24 +42,13 @@ std::vector<Vec3> Positions(vtkPoints* points);
 double MaxViolation(const Grid& grid, const Limits& limits, const std::vector<Vec3>& x);
 
 // ALGORITHM.md section 2: every element ends at clamp(old, P + R(offset)).
-std::vector<Vec3> ClosedForm(const Grid& grid,
-  const Limits& limits,
-  const std::vector<Vec3>& old,
-  int gi,
-  int gj,
-  int gk,
-  const Vec3& target);
+std::vector<Vec3> ClosedForm(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
+  int gi, int gj, int gk, const Vec3& target);
 
 // Largest t in [0, 1] for which the grabbed element at `start` can go to
 // start + t (target - start) without moving any pinned element (closed form).
-double LargestPermissibleStep(const Grid& grid,
-  const Limits& limits,
-  const std::vector<Vec3>& old,
-  const std::vector<char>& pinned,
-  int gi,
-  int gj,
-  int gk,
-  const Vec3& target);
+double LargestPermissibleStep(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
+  const std::vector<char>& pinned, int gi, int gj, int gk, const Vec3& target);
 
 Grid RandomGrid(std::mt19937& rng, int maxPerAxis = 12);
 Limits RandomLimits(std::mt19937& rng);

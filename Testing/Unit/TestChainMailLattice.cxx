@@ -15,9 +15,8 @@ using namespace chainmail_test;
 
 namespace
 {
-vtkSmartPointer<vtkChainMailLattice> MakeLattice(const Grid& grid,
-  const Limits& limits,
-  bool useFloat = false)
+vtkSmartPointer<vtkChainMailLattice> MakeLattice(
+  const Grid& grid, const Limits& limits, bool useFloat = false)
 {
   auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
   EXPECT_TRUE(
@@ -71,9 +70,8 @@ TEST(Lattice, RandomMovesHoldLimitsAndMatchClosedForm)
     std::uniform_int_distribution<int> pick(0, 1 << 20);
     for (int move = 0; move < 8; ++move)
     {
-      const int g[3] = {
-        pick(rng) % grid.Dims[0], pick(rng) % grid.Dims[1], pick(rng) % grid.Dims[2]
-      };
+      const int g[3] = { pick(rng) % grid.Dims[0], pick(rng) % grid.Dims[1],
+        pick(rng) % grid.Dims[2] };
       const Vec3 target = RandomTarget(rng, grid);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
@@ -109,8 +107,7 @@ TEST(Lattice, FloatPointsHoldLimits)
     for (int move = 0; move < 6; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
-        static_cast<int>(rng() % grid.Dims[1]),
-        static_cast<int>(rng() % grid.Dims[2]) };
+        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
       const Vec3 target = RandomTarget(rng, grid);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
@@ -281,8 +278,7 @@ TEST(Lattice, PinsBlockAndLargestStep)
     for (int move = 0; move < 6; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
-        static_cast<int>(rng() % grid.Dims[1]),
-        static_cast<int>(rng() % grid.Dims[2]) };
+        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
       const Vec3 target = RandomTarget(rng, grid);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       const double tmax =
@@ -309,8 +305,7 @@ TEST(Lattice, PinsBlockAndLargestStep)
         }
       }
       EXPECT_LE(MaxViolation(grid, limits, after), 1e-5);
-      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], reached),
-        after,
+      ExpectNear(ClosedForm(grid, limits, before, g[0], g[1], g[2], reached), after,
         1e-5 * MinSpacing(grid));
     }
   }

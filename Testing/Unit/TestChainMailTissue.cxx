@@ -65,10 +65,8 @@ vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& va
 }
 
 // Independent check of every existing link against the mean-of-ratios limits.
-double MaxViolationMixed(const Grid& grid,
-  const std::vector<Limits>& byLabel,
-  const std::vector<int>& label,
-  const std::vector<Vec3>& x)
+double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
+  const std::vector<int>& label, const std::vector<Vec3>& x)
 {
   double worst = 0.0;
   for (int k = 0; k < grid.Dims[2]; ++k)
@@ -150,8 +148,7 @@ TEST(Tissue, UniformTableThroughGeneralPathMatchesClosedForm)
     for (int move = 0; move < 5; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
-        static_cast<int>(rng() % grid.Dims[1]),
-        static_cast<int>(rng() % grid.Dims[2]) };
+        static_cast<int>(rng() % grid.Dims[1]), static_cast<int>(rng() % grid.Dims[2]) };
       const Vec3 target = RandomTarget(rng, grid, 0.5);
       const std::vector<Vec3> before = Positions(lattice->GetPoints());
       ASSERT_EQ(1.0, lattice->Move(g[0], g[1], g[2], target.data()));
@@ -399,11 +396,8 @@ double DistanceToTranslatedRest(const std::vector<Vec3>& rest, const std::vector
   return worst;
 }
 
-vtkSmartPointer<vtkChainMailLattice> Deformed(const Grid& grid,
-  const double ec[3],
-  const double es[3],
-  const double esh[3],
-  double rate)
+vtkSmartPointer<vtkChainMailLattice> Deformed(
+  const Grid& grid, const double ec[3], const double es[3], const double esh[3], double rate)
 {
   auto lattice = MakeLattice(grid, Limits());
   EXPECT_TRUE(lattice->SetElasticLimits(ec, es, esh)) << lattice->GetLastError();
@@ -616,9 +610,8 @@ TEST(Collision, SpherePlaneAndBooleanObstacles)
     ASSERT_TRUE(lattice->AddObstacle(pair));
     for (int move = 0; move < 5; ++move)
     {
-      const int g[3] = {
-        static_cast<int>(rng() % 8), static_cast<int>(rng() % 8), static_cast<int>(rng() % 4)
-      };
+      const int g[3] = { static_cast<int>(rng() % 8), static_cast<int>(rng() % 8),
+        static_cast<int>(rng() % 4) };
       const Vec3 target = RandomTarget(rng, grid, 0.8);
       const double f = lattice->Move(g[0], g[1], g[2], target.data());
       ASSERT_GE(f, 0.0);
