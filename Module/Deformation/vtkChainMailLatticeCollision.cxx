@@ -410,7 +410,7 @@ bool Internals::MovedCollide()
   {
     return false;
   }
-  const size_t n = this->MovedIds.size();
+  const size_t n = this->MovedCount;
   if (n == 0)
   {
     return false;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 class vtkImplicitFunction;
@@ -201,11 +202,14 @@ public:
   }
 
   // The moved list of one propagation attempt: ids and old positions, for undo.
-  std::vector<vtkIdType> MovedIds;
-  std::vector<float> MovedOldF; // old positions in the points' precision
-  std::vector<double> MovedOldD;
-  std::vector<float>& MovedOld(float*) { return this->MovedOldF; }
-  std::vector<double>& MovedOld(double*) { return this->MovedOldD; }
+  // Allocated once for every element and left uninitialised, so that pages a move never
+  // reaches cost no memory; MovedCount entries are in use.
+  std::unique_ptr<vtkIdType[]> MovedIds;
+  std::unique_ptr<float[]> MovedOldF; // old positions in the points' precision
+  std::unique_ptr<double[]> MovedOldD;
+  size_t MovedCount = 0;
+  float* MovedOld(float*) { return this->MovedOldF.get(); }
+  double* MovedOld(double*) { return this->MovedOldD.get(); }
   vtkIdType Moved = 0;
   bool HitPin = false; // the fast sweep met a pinned element
   Box3 AttemptBox;

@@ -18,12 +18,10 @@ namespace
 template <typename T>
 inline void Record(Internals& in, T* X, vtkIdType id)
 {
-  // Capacity is reserved once (Propagate), so these never allocate.
-  in.MovedIds.push_back(id);
-  std::vector<T>& old = in.MovedOld(X);
-  const size_t n = old.size();
-  old.resize(n + 3);
-  std::copy_n(X + 3 * id, 3, old.data() + n);
+  // The arrays are sized once (Propagate), so a move never allocates.
+  const size_t n = in.MovedCount++;
+  in.MovedIds[n] = id;
+  std::copy_n(X + 3 * id, 3, in.MovedOld(X) + 3 * n);
 }
 
 //------------------------------------------------------------------------------
@@ -390,25 +388,35 @@ enum class SweepResult
 // Clamp element e (at i, j, k; di, dj, dk steps out in octant s) into the intersection of
 // its predecessors' link boxes.
 template <typename T>
-SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, int j, int k, int di,
-  int dj, int dk, const int s[3], uint32_t stamp)
+inline SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, int j, int k,
+  int di, int dj, int dk, const int s[3], uint32_t stamp)
 {
   double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
   const int d[3] = { di, dj, dk };
+  const size_t materials = in.Materials.size();
+  const int me = in.MaterialIndex(e);
   for (int a = 0; a < 3; ++a)
   {
-    const vtkIdType pr = e - s[a] * in.Stride[a];
-    if (d[a] == 0 || !in.Exists(pr))
+    if (d[a] == 0)
     {
       continue;
     }
-    double l[3], h[3];
-    LinkBounds(in, pr, e, a, s[a], l, h);
+    const vtkIdType pr = e - s[a] * in.Stride[a];
+    const int mp = in.MaterialIndex(pr);
+    if (mp == 0)
+    {
+      continue;
+    }
+    const LinkBox& box = in.PairBoxes[(mp * materials + me) * 3 + a];
+    const T* xp = X + 3 * pr;
     for (int c = 0; c < 3; ++c)
     {
-      lo[c] = std::max(lo[c], X[3 * pr + c] + l[c]);
-      hi[c] = std::min(hi[c], X[3 * pr + c] + h[c]);
+      // Bounds on x(e) - x(pr): the link box, negated when e lies on the -a side.
+      const double l = s[a] > 0 ? box.Lo[c] : -box.Hi[c];
+      const double h = s[a] > 0 ? box.Hi[c] : -box.Lo[c];
+      lo[c] = std::max(lo[c], xp[c] + l);
+      hi[c] = std::min(hi[c], xp[c] + h);
     }
   }
   T n[3];
@@ -564,16 +572,20 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
   const bool checked = this->NumberOfPinned > 0 || mayCollide || !this->Uniform;
   this->Moved = 0;
   this->HitPin = false;
-  this->MovedIds.clear();
-  this->MovedOldF.clear();
-  this->MovedOldD.clear();
+  this->MovedCount = 0;
   this->AttemptBox.SetEmpty();
-  if (checked && this->MovedIds.capacity() < static_cast<size_t>(this->N))
+  if (checked && !this->MovedIds)
   {
     // Once, so that moves do not allocate.
-    this->MovedIds.reserve(this->N);
-    (this->UseFloat ? static_cast<void>(this->MovedOldF.reserve(3 * this->N))
-                    : static_cast<void>(this->MovedOldD.reserve(3 * this->N)));
+    this->MovedIds.reset(new vtkIdType[this->N]);
+    if (this->UseFloat)
+    {
+      this->MovedOldF.reset(new float[3 * this->N]);
+    }
+    else
+    {
+      this->MovedOldD.reset(new double[3 * this->N]);
+    }
   }
   const Outcome outcome = this->Dispatch(
     [&](auto* X, const auto* R)
@@ -625,15 +637,13 @@ void Internals::Restore()
   this->Dispatch(
     [&](auto* X, const auto*)
     {
-      const auto& old = this->MovedOld(X);
-      for (size_t n = this->MovedIds.size(); n-- > 0;)
+      const auto* old = this->MovedOld(X);
+      for (size_t n = this->MovedCount; n-- > 0;)
       {
-        std::copy_n(old.data() + 3 * n, 3, X + 3 * this->MovedIds[n]);
+        std::copy_n(old + 3 * n, 3, X + 3 * this->MovedIds[n]);
       }
     });
-  this->MovedIds.clear();
-  this->MovedOldF.clear();
-  this->MovedOldD.clear();
+  this->MovedCount = 0;
   this->Moved = 0;
   this->AttemptBox.SetEmpty();
 }
