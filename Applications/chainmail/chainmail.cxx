@@ -94,10 +94,8 @@ bool IsIntegerType(int type)
 }
 
 // --pinned and --labels name an integer point-data array of one component.
-void CheckIntegerArray(vtkStructuredGrid* grid,
-  const char* option,
-  const std::string& name,
-  const std::string& input)
+void CheckIntegerArray(
+  vtkStructuredGrid* grid, const char* option, const std::string& name, const std::string& input)
 {
   vtkAbstractArray* array = grid->GetPointData()->GetAbstractArray(name.c_str());
   const std::string what = std::string(option) + " " + Quote(name) + ": ";
@@ -113,9 +111,14 @@ void CheckIntegerArray(vtkStructuredGrid* grid,
   }
 }
 
-// A filter message as the tail of ours: "Bad walls: ... ." -> "bad walls: ...".
+// A filter message as the tail of ours: "Bad walls: ... ." -> "bad walls: ...". The VTK
+// error stands in should the filter ever fail without a message.
 std::string Reason(std::string why)
 {
+  if (why.empty())
+  {
+    why = chainmail::TakeVTKError();
+  }
   while (!why.empty() && (why.back() == '.' || why.back() == ' '))
   {
     why.pop_back();
@@ -278,8 +281,8 @@ int Deform(const Options& opt)
     ApplyConstraint(filter, "--plane", opt.Planes[n]);
   }
 
-  // Relaxation stops once a sweep moves no element further than this: far below anything
-  // visible, yet above float rounding of the coordinates.
+  // Relaxation stops once a sweep moves no element further than this, far below anything
+  // visible and relative to the spacing, so N is only an upper bound on the work.
   double restLength = 0.0;
   for (int a = 0; a < 3; ++a)
   {
@@ -292,10 +295,10 @@ int Deform(const Options& opt)
   const double tolerance = 1e-6 * restLength;
 
   using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  };
-  auto relax = [&](int sweeps, const int* held, double& ms) {
+  auto since = [](Clock::time_point start)
+  { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); };
+  auto relax = [&](int sweeps, const int* held, double& ms)
+  {
     const Clock::time_point start = Clock::now();
     const int done = held ? filter->Relax(sweeps, tolerance, held[0], held[1], held[2])
                           : filter->Relax(sweeps, tolerance);
@@ -345,12 +348,8 @@ int Deform(const Options& opt)
   if (opt.Stats)
   {
     const double meanMs = moves.empty() ? 0.0 : totalMs / moves.size();
-    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f",
-      moves.size(),
-      moved,
-      totalMs,
-      meanMs,
-      maxMs);
+    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", moves.size(), moved,
+      totalMs, meanMs, maxMs);
     if (relaxed)
     {
       std::printf(" relax_ms=%.3f energy=%.6g", relaxMs, energy);
@@ -385,87 +384,74 @@ int main(int argc, char** argv)
     ->required()
     ->type_name("OUTPUT.vts");
   deform
-    ->add_option("--moves",
-      opt.Moves,
+    ->add_option("--moves", opt.Moves,
       "Moves, one \"i j k x y z\" per line: grab lattice element (i, j, k), 0-based, and "
       "move it toward world position (x, y, z); '#' lines are comments")
     ->required()
     ->type_name("MOVES.txt");
   CLI::Option* limits[3];
   limits[0] = deform
-                ->add_option("--compression",
-                  opt.Compression,
+                ->add_option("--compression", opt.Compression,
                   "Compression limit in (0, 1]: one value, or three for lattice axes i,j,k")
                 ->capture_default_str()
                 ->type_name("C");
-  limits[1] =
-    deform
-      ->add_option(
-        "--stretch", opt.Stretch, "Stretch limit >= 1: one value, or three for lattice axes i,j,k")
-      ->capture_default_str()
-      ->type_name("S");
-  limits[2] =
-    deform
-      ->add_option(
-        "--shear", opt.Shear, "Shear limit >= 0: one value, or three for lattice axes i,j,k")
-      ->capture_default_str()
-      ->type_name("H");
+  limits[1] = deform
+                ->add_option("--stretch", opt.Stretch,
+                  "Stretch limit >= 1: one value, or three for lattice axes i,j,k")
+                ->capture_default_str()
+                ->type_name("S");
+  limits[2] = deform
+                ->add_option("--shear", opt.Shear,
+                  "Shear limit >= 0: one value, or three for lattice axes i,j,k")
+                ->capture_default_str()
+                ->type_name("H");
   CLI::Option* pinned =
     deform
-      ->add_option("--pinned",
-        opt.Pinned,
+      ->add_option("--pinned", opt.Pinned,
         "Integer point-data array of INPUT; elements where it is non-zero never move")
       ->type_name("ARRAYNAME");
   CLI::Option* labels =
     deform
-      ->add_option("--labels",
-        opt.Labels,
+      ->add_option("--labels", opt.Labels,
         "Integer point-data array of INPUT with tissue labels; label 0 is not part of the "
         "object (non-convex objects). Without --tissues the limits above apply everywhere")
       ->type_name("ARRAYNAME");
   CLI::Option* tissues =
     deform
-      ->add_option("--tissues",
-        opt.Tissues,
+      ->add_option("--tissues", opt.Tissues,
         "Tissue table (JSON, see Data/README.md): limits, elastic range and relaxation rate per "
         "label of --labels; replaces --compression/--stretch/--shear")
       ->type_name("TABLE.json");
   deform
-    ->add_option("--relax",
-      opt.Relax,
+    ->add_option("--relax", opt.Relax,
       "Relaxation sweeps after every move, the grabbed element held at its target")
     ->capture_default_str()
     ->type_name("N");
   deform
-    ->add_option("--release-relax",
-      opt.ReleaseRelax,
+    ->add_option("--release-relax", opt.ReleaseRelax,
       "After the last move, release the grabbed element and relax up to N sweeps")
     ->capture_default_str()
     ->type_name("N");
   CLI::Option* walls =
     deform
-      ->add_option("--walls",
-        opt.Walls,
+      ->add_option("--walls", opt.Walls,
         "Axis-aligned box (world units) that every element stays inside; min <= max per axis")
       ->type_name("xmin,xmax,ymin,ymax,zmin,zmax");
   // One value per occurrence (not CLI11's greedy vector default), so that a repeated flag adds
   // an obstacle and never swallows INPUT.
   deform
-    ->add_option("--sphere",
-      opt.Spheres,
+    ->add_option("--sphere", opt.Spheres,
       "Spherical obstacle (center, radius > 0): every element stays outside the ball. "
       "Repeat the flag for more spheres")
     ->allow_extra_args(false)
     ->type_name("cx,cy,cz,r");
   deform
-    ->add_option("--plane",
-      opt.Planes,
+    ->add_option("--plane", opt.Planes,
       "Plane obstacle through (ox,oy,oz) with normal (nx,ny,nz), any non-zero length: every "
       "element stays on the side the normal points to. Repeat the flag for more planes")
     ->allow_extra_args(false)
     ->type_name("ox,oy,oz,nx,ny,nz");
-  deform->add_flag("--stats",
-    opt.Stats,
+  deform->add_flag("--stats", opt.Stats,
     "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time of "
     "the moves); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
     "energy at the end)");

@@ -54,11 +54,8 @@ std::string Slurp(const std::string& path)
 
 // A structured grid of dims points at origin + spacing * (i, j, k), with a passed-through
 // "Temperature" point array (value = point id).
-vtkSmartPointer<vtkStructuredGrid> MakeGrid(int ni,
-  int nj,
-  int nk,
-  double spacing = 1.0,
-  bool floatPoints = false)
+vtkSmartPointer<vtkStructuredGrid> MakeGrid(
+  int ni, int nj, int nk, double spacing = 1.0, bool floatPoints = false)
 {
   vtkNew<vtkPoints> points;
   if (floatPoints)
@@ -90,7 +87,7 @@ vtkSmartPointer<vtkStructuredGrid> MakeGrid(int ni,
 }
 
 // Pin the bottom face k = 0 with an array of type ArrayT.
-template<typename ArrayT>
+template <typename ArrayT>
 void AddBottomPins(vtkStructuredGrid* grid, const char* name)
 {
   int d[3];
@@ -194,8 +191,7 @@ protected:
   }
 
   // Run "chainmail deform INPUT -o <dir>/out.vts --moves MOVES extra...".
-  Result Deform(const std::string& input,
-    const std::string& moves,
+  Result Deform(const std::string& input, const std::string& moves,
     const std::vector<std::string>& extra = {}) const
   {
     std::vector<std::string> args{ "deform", input, "-o", this->Path("out.vts"), "--moves", moves };
@@ -417,10 +413,10 @@ TEST_F(CLI, DeformHelpExitsZero)
 {
   const Result r = this->Run({ "deform", "--help" });
   EXPECT_EQ(r.Code, 0);
-  for (const char* option : { "--output", "--moves", "--compression", "--stretch", "--shear",
-         "--pinned", "--stats", "--labels", "--tissues", "--relax", "--release-relax", "--walls",
-         "--sphere", "--plane", "relax_ms=R energy=E", "1e-6 of the smallest rest length",
-         "Repeat the flag" })
+  for (const char* option :
+    { "--output", "--moves", "--compression", "--stretch", "--shear", "--pinned", "--stats",
+      "--labels", "--tissues", "--relax", "--release-relax", "--walls", "--sphere", "--plane",
+      "relax_ms=R energy=E", "1e-6 of the smallest rest length", "Repeat the flag" })
   {
     EXPECT_NE(r.Out.find(option), std::string::npos) << option;
   }
@@ -458,8 +454,7 @@ TEST_F(CLI, MissingOutputOptionIsUsageError)
 TEST_F(CLI, MissingInputArgumentIsUsageError)
 {
   ExpectError(
-    this->Run({ "deform", "-o", this->Path("out.vts"), "--moves", this->Moves(GoodMove) }),
-    2,
+    this->Run({ "deform", "-o", this->Path("out.vts"), "--moves", this->Moves(GoodMove) }), 2,
     "INPUT");
   this->ExpectNoOutput();
 }
@@ -475,8 +470,7 @@ TEST_F(CLI, OptionWithoutValueIsUsageError)
 
 TEST_F(CLI, RigidGridTranslatesExactly)
 {
-  const Result r = this->Deform(this->Box(),
-    this->Moves("2 1 1 2.5 0.75 2.5\n"),
+  const Result r = this->Deform(this->Box(), this->Moves("2 1 1 2.5 0.75 2.5\n"),
     { "--compression", "1", "--stretch", "1", "--shear", "0" });
   ExpectSuccess(r);
   EXPECT_EQ(r.Out, "");
@@ -686,8 +680,7 @@ TEST_F(CLI, VtiInputUsesOriginAndSpacing)
   ASSERT_EQ(writer->Write(), 1);
 
   // Rigid move of voxel (0,0,0), at the origin, by (1, 1, 1).
-  ExpectSuccess(this->Deform(input,
-    this->Moves("0 0 0 11 21 31\n"),
+  ExpectSuccess(this->Deform(input, this->Moves("0 0 0 11 21 31\n"),
     { "--compression", "1", "--stretch", "1", "--shear", "0" }));
   auto out = this->ReadOutput();
   int dims[3];
@@ -715,13 +708,11 @@ TEST_F(CLI, VtiInputUsesOriginAndSpacing)
 
 TEST_F(CLI, PerAxisLimitsParse)
 {
-  ExpectSuccess(this->Deform(this->Box(),
-    this->Moves(GoodMove),
+  ExpectSuccess(this->Deform(this->Box(), this->Moves(GoodMove),
     { "--compression", "0.9,0.8,0.7", "--stretch", "1.1,1.2,1.3", "--shear", "0.1,0.2,0.3" }));
   EXPECT_TRUE(fs::exists(this->Path("out.vts")));
   // Three values reach the filter: "1,1,1 / 1,1,1 / 0,0,0" is rigid.
-  ExpectSuccess(this->Deform(this->Box(),
-    this->Moves("0 0 0 0.5 0 0\n"),
+  ExpectSuccess(this->Deform(this->Box(), this->Moves("0 0 0 0.5 0 0\n"),
     { "--compression", "1,1,1", "--stretch", "1, 1, 1", "--shear=0,0,0" }));
   auto out = this->ReadOutput();
   const double corner[3] = { 4.5, 3, 2 };
@@ -733,8 +724,7 @@ TEST_F(CLI, PerAxisLimitsAreAnisotropic)
   // Stretch along i only: pulling the end of a row along +x moves nobody when i may
   // stretch enough, but a pull along +z (k links, stiff) drags the whole column.
   const std::string input = this->WriteGrid(MakeGrid(3, 1, 3), "sheet.vts");
-  ExpectSuccess(this->Deform(input,
-    this->Moves("2 0 0 3 0 0\n"),
+  ExpectSuccess(this->Deform(input, this->Moves("2 0 0 3 0 0\n"),
     { "--stretch", "2,1,1", "--compression", "1", "--shear", "0" }));
   auto out = this->ReadOutput();
   double x[3];
@@ -785,15 +775,8 @@ TEST_F(CLI, OutputCanBeChainedAsInput)
 TEST_F(CLI, ShippedBlockDataRuns)
 {
   const std::string data = std::string(CHAINMAIL_SOURCE_DIR) + "/Data/";
-  const Result r = this->Run({ "deform",
-    data + "block.vts",
-    "-o",
-    this->Path("out.vts"),
-    "--moves",
-    data + "block_moves.txt",
-    "--pinned",
-    "Pinned",
-    "--stats" });
+  const Result r = this->Run({ "deform", data + "block.vts", "-o", this->Path("out.vts"), "--moves",
+    data + "block_moves.txt", "--pinned", "Pinned", "--stats" });
   ExpectSuccess(r);
   EXPECT_TRUE(std::regex_match(r.Out, StatsLine)) << r.Out;
   EXPECT_EQ(r.Out.rfind("moves=3 ", 0), 0u) << r.Out;
@@ -1140,12 +1123,8 @@ TEST_F(CLI, PinnedArrayWithThreeComponents)
 
 TEST_F(CLI, OutputDirectoryMissing)
 {
-  const Result r = this->Run({ "deform",
-    this->Box(),
-    "-o",
-    this->Path("no/such/out.vts"),
-    "--moves",
-    this->Moves(GoodMove) });
+  const Result r = this->Run({ "deform", this->Box(), "-o", this->Path("no/such/out.vts"),
+    "--moves", this->Moves(GoodMove) });
   ExpectError(r, 1, "does not exist");
   EXPECT_FALSE(fs::exists(this->Path("no")));
 }
@@ -1179,4 +1158,624 @@ TEST_F(CLI, FailureKeepsExistingOutput)
   const Result r = this->Deform(this->Box(), this->Moves("9 9 9 0 0 0\n"));
   ExpectError(r, 1, "outside the grid");
   EXPECT_EQ(Slurp(this->Path("out.vts")), "old contents");
+}
+
+//------------------------------------------------------------------------------
+// Labels and tissue tables: behaviour
+
+TEST_F(CLI, RigidTissueInsideSoftTissueKeepsItsShape)
+{
+  // A rigid 3x3x3 block (label 2) inside soft tissue (label 1); the drag of the top pulls it
+  // along. Links inside the block must keep their rest vectors, the soft links stretch.
+  auto grid = MakeGrid(8, 8, 8);
+  auto rigid = [](int i, int j, int k)
+  { return i >= 3 && i <= 5 && j >= 3 && j <= 5 && k >= 3 && k <= 5; };
+  AddLabels(grid, [&](int i, int j, int k) { return rigid(i, j, k) ? 2 : 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const std::string table = this->WriteText("table.json",
+    Table({ "\"label\": 1, \"name\": \"soft\"",
+      "\"label\": 2, \"name\": \"rigid\", \"compression\": 1, \"stretch\": 1, \"shear\": 0" }));
+  ExpectSuccess(this->Deform(input, this->Moves("4 4 7 4.3 4.2 8.5\n4 4 7 4.6 4.3 10\n"),
+    { "--labels", "Label", "--tissues", table }));
+  auto out = this->ReadOutput();
+
+  const double target[3] = { 4.6, 4.3, 10 };
+  ExpectPoint(out, Id(out, 4, 4, 7), target, 1e-9);
+  auto inBlock = [&](const int* a, const int* b)
+  { return rigid(a[0], a[1], a[2]) && rigid(b[0], b[1], b[2]); };
+  EXPECT_LT(MaxLinkChange(out, grid, inBlock), 1e-9);
+  EXPECT_GT(MaxLinkChange(out, grid, [](const int*, const int*) { return true; }), 0.1);
+  // The block did move (a translation), so the check above is not trivially true.
+  double x[3];
+  out->GetPoint(Id(out, 4, 4, 4), x);
+  EXPECT_GT(x[2], 4.5);
+}
+
+TEST_F(CLI, LabelZeroPointsKeepInputPositions)
+{
+  // A U-shaped object: label 0 in the notch i = 2..4, k >= 2. The notch points sit off the
+  // lattice a little, to show that they pass through as they are.
+  auto grid = MakeGrid(7, 5, 4);
+  auto notch = [](int i, int, int k) { return i >= 2 && i <= 4 && k >= 2; };
+  AddLabels(grid, [&](int i, int j, int k) { return notch(i, j, k) ? 0 : 1; });
+  for (int k = 2; k < 4; ++k)
+  {
+    for (int j = 0; j < 5; ++j)
+    {
+      for (int i = 2; i <= 4; ++i)
+      {
+        grid->GetPoints()->SetPoint(Id(grid, i, j, k), i + 0.05, j - 0.05, k + 0.05);
+      }
+    }
+  }
+  const std::string input = this->WriteGrid(grid, "u.vts");
+  // Push the top of the right arm into the notch.
+  const std::string moves = this->Moves("5 2 3 4.2 2 3\n");
+
+  // Without labels the notch is solid and gets pushed along.
+  ExpectSuccess(this->Deform(input, moves));
+  auto solid = this->ReadOutput();
+  double x[3];
+  solid->GetPoint(Id(solid, 4, 2, 3), x);
+  EXPECT_LT(x[0], 4.0);
+
+  ExpectSuccess(this->Deform(input, moves, { "--labels", "Label" }));
+  auto out = this->ReadOutput();
+  const double target[3] = { 4.2, 2, 3 };
+  ExpectPoint(out, Id(out, 5, 2, 3), target, 1e-9);
+  vtkDataArray* disp = out->GetPointData()->GetArray("Displacement");
+  ASSERT_NE(disp, nullptr);
+  ASSERT_NE(out->GetPointData()->GetArray("Label"), nullptr);
+  int movedObject = 0;
+  for (int k = 0; k < 4; ++k)
+  {
+    for (int j = 0; j < 5; ++j)
+    {
+      for (int i = 0; i < 7; ++i)
+      {
+        const vtkIdType id = Id(out, i, j, k);
+        double x0[3];
+        grid->GetPoint(id, x0);
+        if (notch(i, j, k))
+        {
+          ExpectPoint(out, id, x0, 0.0);
+          const double* d = disp->GetTuple3(id);
+          EXPECT_EQ(d[0] * d[0] + d[1] * d[1] + d[2] * d[2], 0.0) << "point " << id;
+        }
+        else
+        {
+          out->GetPoint(id, x);
+          movedObject += x[0] != x0[0] || x[1] != x0[1] || x[2] != x0[2];
+        }
+      }
+    }
+  }
+  EXPECT_GT(movedObject, 1);
+}
+
+TEST_F(CLI, LabelsWithoutTissuesUseTheLimitFlags)
+{
+  // Labels only mark the object; rigid flags then move all of it as one piece.
+  auto grid = MakeGrid(6, 4, 4);
+  auto outside = [](int i, int, int k) { return i >= 2 && i <= 3 && k >= 1; };
+  AddLabels(grid, [&](int i, int j, int k) { return outside(i, j, k) ? 0 : 7; });
+  const std::string input = this->WriteGrid(grid, "u.vts");
+  ExpectSuccess(this->Deform(input, this->Moves("0 0 3 0.5 -0.25 4\n"),
+    { "--labels", "Label", "--compression", "1", "--stretch", "1", "--shear", "0" }));
+  auto out = this->ReadOutput();
+  for (int k = 0; k < 4; ++k)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      for (int i = 0; i < 6; ++i)
+      {
+        const vtkIdType id = Id(out, i, j, k);
+        double x[3];
+        grid->GetPoint(id, x);
+        if (!outside(i, j, k))
+        {
+          x[0] += 0.5, x[1] -= 0.25, x[2] += 1;
+        }
+        ExpectPoint(out, id, x, 1e-9);
+      }
+    }
+  }
+}
+
+TEST_F(CLI, ShippedTissueTablesLoad)
+{
+  const std::string tissues = std::string(CHAINMAIL_SOURCE_DIR) + "/Data/tissues/";
+  auto grid = MakeGrid(5, 5, 5);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "ones.vts");
+  for (const char* name : { "soft_tissue.json", "muscle_anisotropic.json", "fat.json",
+         "rigid_bone.json", "abdomen.json" })
+  {
+    const Result r = this->Deform(input, this->Moves("2 2 4 2.1 2 4.1\n"),
+      { "--labels", "Label", "--tissues", tissues + name, "--release-relax", "10", "--stats" });
+    ExpectSuccess(r);
+    EXPECT_TRUE(std::regex_match(r.Out, RelaxStatsLine)) << name << ": " << r.Out;
+  }
+  // rigid_bone.json really is rigid: the whole object translates with the grabbed element.
+  ExpectSuccess(this->Deform(input, this->Moves("2 2 4 2.1 2 4.1\n"),
+    { "--labels", "Label", "--tissues", tissues + "rigid_bone.json" }));
+  auto out = this->ReadOutput();
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    double x[3];
+    grid->GetPoint(id, x);
+    x[0] += 0.1, x[2] += 0.1;
+    ExpectPoint(out, id, x, 1e-9);
+  }
+}
+
+TEST_F(CLI, ShippedPhantomRuns)
+{
+  // Exactly the command of Data/README.md.
+  const std::string data = std::string(CHAINMAIL_SOURCE_DIR) + "/Data/";
+  fs::create_directory(this->Path("out"));
+  const Result r = this->Run(
+    { "deform", data + "phantom.vts", "-o", this->Path("out/phantom_deformed.vts"), "--moves",
+      data + "phantom_moves.txt", "--labels", "Label", "--tissues", data + "tissues/abdomen.json",
+      "--pinned", "Pinned", "--relax", "2", "--release-relax", "200", "--stats" });
+  ExpectSuccess(r);
+  EXPECT_TRUE(std::regex_match(r.Out, RelaxStatsLine)) << r.Out;
+  EXPECT_EQ(r.Out.rfind("moves=3 ", 0), 0u) << r.Out;
+
+  vtkNew<vtkXMLStructuredGridReader> reader;
+  reader->SetFileName((data + "phantom.vts").c_str());
+  reader->Update();
+  vtkStructuredGrid* rest = reader->GetOutput();
+  auto out = this->ReadOutput("out/phantom_deformed.vts");
+  int dims[3];
+  out->GetDimensions(dims);
+  ASSERT_EQ(dims[0], 20);
+  ASSERT_EQ(dims[1], 20);
+  ASSERT_EQ(dims[2], 10);
+  EXPECT_EQ(out->GetPoints()->GetDataType(), VTK_FLOAT);
+  vtkDataArray* label = out->GetPointData()->GetArray("Label");
+  vtkDataArray* pinned = out->GetPointData()->GetArray("Pinned");
+  ASSERT_NE(label, nullptr);
+  ASSERT_NE(pinned, nullptr);
+  ASSERT_NE(out->GetPointData()->GetArray("Displacement"), nullptr);
+  int counts[5] = { 0, 0, 0, 0, 0 };
+  double lift = 0.0;
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    const int l = static_cast<int>(label->GetTuple1(id));
+    ASSERT_GE(l, 0);
+    ASSERT_LE(l, 4);
+    ++counts[l];
+    double x[3], x0[3];
+    out->GetPoint(id, x);
+    rest->GetPoint(id, x0);
+    if (l == 0 || pinned->GetTuple1(id) != 0)
+    {
+      ExpectPoint(out, id, x0, 0.0);
+    }
+    lift = std::max(lift, x[2] - x0[2]);
+  }
+  // Every tissue is present, and the drag left the top of the arm raised after release.
+  for (int l = 0; l <= 4; ++l)
+  {
+    EXPECT_GT(counts[l], 0) << "label " << l;
+  }
+  EXPECT_GT(lift, 0.1);
+  // The bone rod stayed rigid.
+  auto bone = [&](const int* a, const int* b)
+  {
+    return label->GetTuple1(Id(out, a[0], a[1], a[2])) == 4 &&
+      label->GetTuple1(Id(out, b[0], b[1], b[2])) == 4;
+  };
+  EXPECT_LT(MaxLinkChange(out, rest, bone), 1e-5);
+}
+
+TEST_F(CLI, MoveOfLabelZeroElementFails)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int i, int, int) { return i == 0 ? 0 : 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const std::string moves = this->Moves("2 1 1 2.1 1 1\n0 1 1 0.1 1 1\n");
+  this->ExpectBadInput(this->Deform(input, moves, { "--labels", "Label" }),
+    moves + ":2: element (0,1,1) is not part of the object");
+}
+
+//------------------------------------------------------------------------------
+// Obstacles and walls: behaviour
+
+TEST_F(CLI, SphereObstacleStopsTheDrag)
+{
+  const std::string input = this->WriteGrid(MakeGrid(5, 5, 5), "cube.vts");
+  const double c[3] = { 7, 2, 2 }, radius = 1.5;
+  const Result r =
+    this->Deform(input, this->Moves("4 2 2 8 2 2\n"), { "--sphere", "7,2,2,1.5", "--stats" });
+  ExpectSuccess(r);
+  EXPECT_TRUE(std::regex_match(r.Out, StatsLine)) << r.Out;
+  EXPECT_EQ(r.Out.rfind("moves=1 ", 0), 0u) << r.Out;
+  auto out = this->ReadOutput();
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    double x[3];
+    out->GetPoint(id, x);
+    const double d =
+      std::sqrt(std::pow(x[0] - c[0], 2) + std::pow(x[1] - c[1], 2) + std::pow(x[2] - c[2], 2));
+    EXPECT_GE(d, radius * (1 - 1e-12)) << "point " << id;
+  }
+  // It went as far as the ball allows: to x = 5.5, within the 0.1% step search.
+  double x[3];
+  out->GetPoint(Id(out, 4, 2, 2), x);
+  EXPECT_LE(x[0], 5.5);
+  EXPECT_GT(x[0], 5.49);
+}
+
+TEST_F(CLI, RepeatedSphereFlagsAllApply)
+{
+  // One sphere on each side; each move heads for one of them.
+  const std::string input = this->WriteGrid(MakeGrid(5, 5, 5), "cube.vts");
+  ExpectSuccess(this->Deform(input, this->Moves("4 2 2 8 2 2\n0 2 2 -4 2 2\n"),
+    { "--sphere=7,2,2,1.5", "--sphere", "-3,2,2,1" }));
+  auto out = this->ReadOutput();
+  double x[3];
+  out->GetPoint(Id(out, 4, 2, 2), x);
+  EXPECT_LE(x[0], 5.5);
+  out->GetPoint(Id(out, 0, 2, 2), x);
+  EXPECT_GE(x[0], -2.0);
+  EXPECT_LT(x[0], -1.9);
+}
+
+TEST_F(CLI, SphereTakesOneValuePerFlag)
+{
+  // A second value is not another sphere (that needs a second --sphere), nor does the flag
+  // swallow the INPUT that follows it.
+  const std::string moves = this->Moves(GoodMove);
+  ExpectError(
+    this->Deform(this->Box(), moves, { "--sphere", "20,20,20,1", "30,30,30,1" }), 2, "30,30,30,1");
+  this->ExpectNoOutput();
+  ExpectSuccess(this->Run({ "deform", "--sphere", "20,20,20,1", this->Box(), "-o",
+    this->Path("out.vts"), "--moves", moves }));
+}
+
+TEST_F(CLI, PlaneObstacleKeepsTheNormalSide)
+{
+  // A plane under the grid, tilted, with a normal of length != 1; pushing down stops on it.
+  const std::string input = this->WriteGrid(MakeGrid(5, 5, 3), "slab.vts");
+  ExpectSuccess(this->Deform(
+    input, this->Moves("2 2 0 2 2 -3\n4 4 0 4 4 -3\n"), { "--plane", "0,0,-1,0.6,0,2" }));
+  auto out = this->ReadOutput();
+  const double o[3] = { 0, 0, -1 };
+  const double len = std::sqrt(0.36 + 4.0);
+  const double n[3] = { 0.6 / len, 0, 2 / len };
+  double lowest = HUGE_VAL;
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    double x[3];
+    out->GetPoint(id, x);
+    const double side = (x[0] - o[0]) * n[0] + (x[1] - o[1]) * n[1] + (x[2] - o[2]) * n[2];
+    EXPECT_GE(side, -1e-12) << "point " << id;
+    lowest = std::min(lowest, side);
+  }
+  EXPECT_LT(lowest, 0.01); // the object reached the plane
+}
+
+TEST_F(CLI, WallsKeepEveryPointInside)
+{
+  const double w[6] = { -0.5, 4.5, -0.5, 3.5, -0.5, 2.5 };
+  ExpectSuccess(this->Deform(this->Box(), this->Moves("2 1 1 2 1 5\n0 0 0 -3 0 0\n"),
+    { "--walls", "-0.5,4.5,-0.5,3.5,-0.5,2.5" }));
+  auto out = this->ReadOutput();
+  double bounds[6];
+  out->GetBounds(bounds);
+  for (int a = 0; a < 3; ++a)
+  {
+    EXPECT_GE(bounds[2 * a], w[2 * a]);
+    EXPECT_LE(bounds[2 * a + 1], w[2 * a + 1]);
+  }
+  // Both moves went up to a wall.
+  EXPECT_GT(bounds[5], 2.49);
+  EXPECT_LT(bounds[0], -0.49);
+}
+
+//------------------------------------------------------------------------------
+// Relaxation: behaviour
+
+TEST_F(CLI, RelaxAfterEachMoveChangesTheResult)
+{
+  auto grid = MakeGrid(6, 6, 6);
+  AddBottomPins<vtkUnsignedCharArray>(grid, "Pinned");
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "cube.vts");
+  const std::string table = this->WriteText("elastic.json", Table({ SoftTissue(1, FullyElastic) }));
+  const std::string moves = this->Moves("3 3 5 3.2 3.1 5.5\n3 3 5 3.4 3.3 6\n");
+  const std::vector<std::string> base{ "--labels", "Label", "--tissues", table, "--pinned",
+    "Pinned", "--stats" };
+  auto with = [&](std::vector<std::string> extra)
+  {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    return extra;
+  };
+
+  const Result plain = this->Deform(input, moves, base);
+  ExpectSuccess(plain);
+  EXPECT_TRUE(std::regex_match(plain.Out, StatsLine)) << plain.Out; // no relax fields
+  fs::rename(this->Path("out.vts"), this->Path("plain.vts"));
+  const Result zero = this->Deform(input, moves, with({ "--relax", "0" }));
+  EXPECT_TRUE(std::regex_match(zero.Out, StatsLine)) << zero.Out;
+  const Result one = this->Deform(input, moves, with({ "--relax", "1" }));
+  ExpectSuccess(one);
+  EXPECT_TRUE(std::regex_match(one.Out, RelaxStatsLine)) << one.Out;
+  const Result many = this->Deform(input, moves, with({ "--relax", "30" }));
+  ExpectSuccess(many);
+  EXPECT_TRUE(std::regex_match(many.Out, RelaxStatsLine)) << many.Out;
+
+  auto relaxed = this->ReadOutput();
+  EXPECT_GT(MaxDifference(relaxed, this->ReadOutput("plain.vts")), 1e-3);
+  // The grabbed element was held at its target; the pins held; the energy went down.
+  const double target[3] = { 3.4, 3.3, 6 };
+  ExpectPoint(relaxed, Id(relaxed, 3, 3, 5), target, 1e-9);
+  for (vtkIdType id = 0; id < 36; ++id)
+  {
+    double x0[3];
+    grid->GetPoint(id, x0);
+    ExpectPoint(relaxed, id, x0, 0.0);
+  }
+  EXPECT_GT(StatsEnergy(many.Out), 0.0);
+  EXPECT_LT(StatsEnergy(many.Out), StatsEnergy(one.Out));
+}
+
+TEST_F(CLI, ReleaseRelaxReturnsElasticTissueToARestShape)
+{
+  // Free (unpinned) elastic cube: once released it relaxes to its rest shape, translated.
+  auto grid = MakeGrid(6, 6, 6);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "cube.vts");
+  const std::string table =
+    this->WriteText("elastic.json", Table({ SoftTissue(1, FullyElastic, 1.0) }));
+  const std::string moves = this->Moves("5 5 5 5.5 5.3 5.6\n0 0 5 -0.3 -0.2 5.4\n");
+
+  ExpectSuccess(this->Deform(input, moves, { "--labels", "Label", "--tissues", table }));
+  auto dragged = this->ReadOutput();
+  EXPECT_GT(MaxDeviationFromTranslation(dragged, grid), 0.2);
+
+  // One sweep is not enough to get there: the sweep count matters.
+  ExpectSuccess(this->Deform(
+    input, moves, { "--labels", "Label", "--tissues", table, "--release-relax", "1" }));
+  EXPECT_GT(MaxDeviationFromTranslation(this->ReadOutput(), grid), 0.05);
+
+  const Result r = this->Deform(input, moves,
+    { "--labels", "Label", "--tissues", table, "--release-relax", "3000", "--stats" });
+  ExpectSuccess(r);
+  EXPECT_TRUE(std::regex_match(r.Out, RelaxStatsLine)) << r.Out;
+  auto out = this->ReadOutput();
+  EXPECT_LT(MaxDeviationFromTranslation(out, grid), 1e-2); // spacing 1
+  EXPECT_LT(StatsEnergy(r.Out), 1e-4);
+}
+
+TEST_F(CLI, PlasticTissueKeepsItsShapeAfterRelease)
+{
+  auto grid = MakeGrid(6, 6, 6);
+  AddBottomPins<vtkUnsignedCharArray>(grid, "Pinned");
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "cube.vts");
+  const std::string table = this->WriteText("plastic.json", Table({ SoftTissue(1, FullyPlastic) }));
+  const std::string moves = this->Moves("3 3 5 3.4 3.3 6\n");
+  const std::vector<std::string> args{ "--labels", "Label", "--tissues", table, "--pinned",
+    "Pinned" };
+
+  ExpectSuccess(this->Deform(input, moves, args));
+  fs::rename(this->Path("out.vts"), this->Path("plain.vts"));
+  std::vector<std::string> relax = args;
+  relax.insert(relax.end(), { "--relax", "5", "--release-relax", "500", "--stats" });
+  const Result r = this->Deform(input, moves, relax);
+  ExpectSuccess(r);
+  EXPECT_TRUE(std::regex_match(r.Out, RelaxStatsLine)) << r.Out;
+  EXPECT_NE(r.Out.find(" energy=0\n"), std::string::npos) << r.Out;
+  auto out = this->ReadOutput();
+  EXPECT_EQ(MaxDifference(out, this->ReadOutput("plain.vts")), 0.0);
+  EXPECT_GT(MaxDeviationFromTranslation(out, grid), 0.1); // still deformed
+}
+
+//------------------------------------------------------------------------------
+// Labels and tissue tables: bad input
+
+TEST_F(CLI, TissuesWithoutLabels)
+{
+  const std::string table = this->WriteText("t.json", Table({ "\"label\": 1" }));
+  this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--tissues", table }),
+    "--tissues needs --labels");
+}
+
+TEST_F(CLI, TissuesWithLimitFlags)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const std::string table = this->WriteText("t.json", Table({ "\"label\": 1" }));
+  // Even a flag that repeats the default: the table, not the flag, sets the limits.
+  for (const auto& flag : std::vector<std::pair<std::string, std::string>>{
+         { "--compression", "0.8" }, { "--stretch", "1.2" }, { "--shear", "0.1" } })
+  {
+    this->ExpectBadInput(this->Deform(input, this->Moves(GoodMove),
+                           { "--labels", "Label", "--tissues", table, flag.first, flag.second }),
+      "the tissue table sets the limits; drop --compression/--stretch/--shear");
+  }
+}
+
+TEST_F(CLI, TissuesFileMissing)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const Result r = this->Deform(
+    input, this->Moves(GoodMove), { "--labels", "Label", "--tissues", this->Path("no.json") });
+  this->ExpectBadInput(r, "does not exist");
+  EXPECT_NE(r.Err.find("tissue table"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, TissuesInvalidJson)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  for (const char* text : { "{\"tissues\": [{\"label\": 1,]}", "", "not json" })
+  {
+    const std::string table = this->WriteText("bad.json", text);
+    this->ExpectBadInput(
+      this->Deform(input, this->Moves(GoodMove), { "--labels", "Label", "--tissues", table }),
+      "tissue table \"" + table + "\": invalid JSON");
+  }
+}
+
+TEST_F(CLI, TissuesNotATable)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const std::string table = this->WriteText("bad.json", "{\"tissue\": []}");
+  this->ExpectBadInput(
+    this->Deform(input, this->Moves(GoodMove), { "--labels", "Label", "--tissues", table }),
+    "\"tissues\" array");
+}
+
+TEST_F(CLI, LabelMissingFromTable)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int i, int, int) { return i == 3 ? 7 : 1; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const std::string table = this->WriteText("t.json", Table({ "\"label\": 1" }));
+  this->ExpectBadInput(
+    this->Deform(input, this->Moves(GoodMove), { "--labels", "Label", "--tissues", table }),
+    "label 7");
+}
+
+TEST_F(CLI, TissueValueOutOfRange)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  AddLabels(grid, [](int, int, int) { return 3; });
+  const std::string input = this->WriteGrid(grid, "labelled.vts");
+  const std::string table =
+    this->WriteText("t.json", Table({ "\"label\": 3, \"name\": \"bone\", \"stretch\": 0.9" }));
+  const Result r =
+    this->Deform(input, this->Moves(GoodMove), { "--labels", "Label", "--tissues", table });
+  this->ExpectBadInput(r, "tissue 3 (\"bone\"): stretch");
+  EXPECT_NE(r.Err.find("must be >= 1"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, LabelsArrayMissing)
+{
+  this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--labels", "Label" }),
+    "--labels \"Label\": input");
+}
+
+TEST_F(CLI, LabelsArrayIsFloat)
+{
+  auto grid = MakeGrid(5, 4, 3);
+  vtkNew<vtkFloatArray> labels;
+  labels->SetName("Label");
+  labels->SetNumberOfTuples(grid->GetNumberOfPoints());
+  labels->Fill(1.0);
+  grid->GetPointData()->AddArray(labels);
+  const std::string input = this->WriteGrid(grid, "float.vts");
+  const Result r = this->Deform(input, this->Moves(GoodMove), { "--labels", "Label" });
+  this->ExpectBadInput(r, "--labels \"Label\"");
+  EXPECT_NE(r.Err.find("must be an integer array"), std::string::npos) << r.Err;
+}
+
+//------------------------------------------------------------------------------
+// Obstacles and walls: bad input
+
+TEST_F(CLI, SphereAroundGridCentreCollides)
+{
+  const Result r = this->Deform(this->Box(), this->Moves(GoodMove), { "--sphere", "2,1.5,1,0.8" });
+  this->ExpectBadInput(r, "--sphere \"2,1.5,1,0.8\"");
+  EXPECT_NE(r.Err.find("collides"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, SecondSphereThatCollidesIsNamed)
+{
+  const Result r = this->Deform(
+    this->Box(), this->Moves(GoodMove), { "--sphere", "20,20,20,1", "--sphere", "0,0,0,0.5" });
+  this->ExpectBadInput(r, "--sphere \"0,0,0,0.5\"");
+  EXPECT_NE(r.Err.find("collides"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, PlaneNormalPointingAwayCollides)
+{
+  // The plane z = -1 with its normal down: the whole grid is on the wrong side.
+  const Result r = this->Deform(this->Box(), this->Moves(GoodMove), { "--plane", "0,0,-1,0,0,-1" });
+  this->ExpectBadInput(r, "--plane \"0,0,-1,0,0,-1\"");
+  EXPECT_NE(r.Err.find("collides"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, WallsSmallerThanGridCollide)
+{
+  const Result r = this->Deform(this->Box(), this->Moves(GoodMove), { "--walls", "0,3,0,3,0,2" });
+  this->ExpectBadInput(r, "--walls \"0,3,0,3,0,2\"");
+  EXPECT_NE(r.Err.find("collides"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, WallsMalformed)
+{
+  const std::vector<std::pair<std::string, std::string>> cases{
+    { "0,1,0,1,0", "expected 6 comma-separated numbers" },
+    { "0,1,0,1,0,1,2", "expected 6 comma-separated numbers" },
+    { "0,1,nan,1,0,1", "ymin \"nan\" is not finite" },
+    { "0,1,0,inf,0,1", "ymax \"inf\" is not finite" },
+    { "0,1,0,1,,1", "empty value for zmin" },
+    { "", "expected 6" },
+    { "0,1,0,1,0,x", "zmax \"x\" is not a number" },
+    { "5,4,0,1,0,1", "xmin 5 is greater than xmax 4" },
+  };
+  for (const auto& c : cases)
+  {
+    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--walls", c.first }),
+      "--walls \"" + c.first + "\": " + c.second);
+  }
+}
+
+TEST_F(CLI, SphereMalformed)
+{
+  const std::vector<std::pair<std::string, std::string>> cases{
+    { "1,2,3", "expected 4 comma-separated numbers (cx,cy,cz,r), got 3" },
+    { "1,2,3,4,5", "expected 4" },
+    { "nan,2,3,1", "cx \"nan\" is not finite" },
+    { "1,2,3,inf", "r \"inf\" is not finite" },
+    { "1,,3,1", "empty value for cy" },
+    { "1,2,3,0", "the radius r 0 must be > 0" },
+    { "1,2,3,-1", "the radius r -1 must be > 0" },
+    { "1,2,3,1x", "r \"1x\" is not a number" },
+  };
+  for (const auto& c : cases)
+  {
+    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--sphere", c.first }),
+      "--sphere \"" + c.first + "\": " + c.second);
+  }
+}
+
+TEST_F(CLI, PlaneMalformed)
+{
+  const std::vector<std::pair<std::string, std::string>> cases{
+    { "0,0,0,0,1", "expected 6 comma-separated numbers (ox,oy,oz,nx,ny,nz), got 5" },
+    { "0,0,0,0,0,-inf", "nz \"-inf\" is not finite" },
+    { "0,0,NaN,0,0,1", "oz \"NaN\" is not finite" },
+    { "0,0,0,,0,1", "empty value for nx" },
+    { "0,0,0,0,0,0", "the normal (nx,ny,nz) must not be zero" },
+    { "0,0,0,0,0,one", "nz \"one\" is not a number" },
+  };
+  for (const auto& c : cases)
+  {
+    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--plane", c.first }),
+      "--plane \"" + c.first + "\": " + c.second);
+  }
+}
+
+TEST_F(CLI, RelaxSweepsMalformed)
+{
+  for (const char* flag : { "--relax", "--release-relax" })
+  {
+    for (const char* bad : { "abc", "-1", "1.5", "", "1e3", "99999999999", "nan" })
+    {
+      this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { flag, bad }),
+        std::string(flag) + " \"" + bad + "\": expected a number of sweeps, an integer >= 0");
+    }
+  }
 }
