@@ -178,15 +178,21 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     this->Displacement = nullptr;
     // The limits go in first so that the rest shape is checked against them.
     this->Lattice->ReleaseState();
+    vtkDataArray* labels = nullptr;
+    vtkDataArray* mask = nullptr;
+    if (!this->FindMaterialArrays(input, labels, mask))
+    {
+      return false;
+    }
     if (!this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear) ||
       !this->Lattice->SetElasticLimits(
         this->ElasticCompression, this->ElasticStretch, this->ElasticShear) ||
-      !this->Lattice->Initialize(dims, input->GetPoints()))
+      !this->Lattice->Initialize(dims, input->GetPoints(), labels, this->TissueTable, mask))
     {
       return this->Fail("Cannot deform this grid: " + this->Lattice->GetLastError());
     }
-    this->AppliedPinnedName = "\x01"; // force pins, materials and constraints to be read
-    this->AppliedMaterials = "\x01";
+    this->AppliedPinnedName = "\x01"; // force pins and constraints to be read
+    this->AppliedMaterials = this->MaterialsKey();
     this->AppliedConstraintTime = vtkTimeStamp();
     this->BuildTime.Modified();
   }
@@ -226,42 +232,67 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
   return this->ApplyConstraints();
 }
 
-bool vtkChainMailFilter::ApplyMaterials(vtkStructuredGrid* input)
+std::string vtkChainMailFilter::MaterialsKey() const
 {
-  const std::string labelName = this->LabelArrayName ? this->LabelArrayName : "";
-  const std::string maskName = this->MaskArrayName ? this->MaskArrayName : "";
   std::ostringstream key;
-  key << labelName << '\n'
-      << maskName << '\n'
+  key << (this->LabelArrayName ? this->LabelArrayName : "") << '\n'
+      << (this->MaskArrayName ? this->MaskArrayName : "") << '\n'
       << this->TissueTable << '\n'
       << (this->TissueTable ? this->TissueTable->GetMTime() : 0);
-  if (key.str() == this->AppliedMaterials)
-  {
-    return true;
-  }
+  return key.str();
+}
+
+bool vtkChainMailFilter::FindMaterialArrays(
+  vtkStructuredGrid* input, vtkDataArray*& labels, vtkDataArray*& mask)
+{
+  const char* names[2] = { this->LabelArrayName, this->MaskArrayName };
   vtkDataArray* arrays[2] = { nullptr, nullptr };
-  const std::string* names[2] = { &labelName, &maskName };
   for (int n = 0; n < 2; ++n)
   {
-    if (names[n]->empty())
+    if (!names[n] || !*names[n])
     {
       continue;
     }
-    arrays[n] = input->GetPointData()->GetArray(names[n]->c_str());
+    arrays[n] = input->GetPointData()->GetArray(names[n]);
     if (!arrays[n])
     {
-      return this->Fail("The input has no point-data array named \"" + *names[n] + "\".");
+      return this->Fail(
+        std::string("The input has no point-data array named \"") + names[n] + "\".");
     }
+  }
+  const int type = arrays[0] ? arrays[0]->GetDataType() : VTK_INT;
+  if (type == VTK_FLOAT || type == VTK_DOUBLE)
+  {
+    return this->Fail(
+      std::string("The label array \"") + names[0] + "\" must be an integer array.");
   }
   if (this->TissueTable && !arrays[0])
   {
     return this->Fail("A tissue table needs LabelArrayName.");
   }
-  if (!this->Lattice->SetMaterials(arrays[0], this->TissueTable, arrays[1]))
+  labels = arrays[0];
+  mask = arrays[1];
+  return true;
+}
+
+bool vtkChainMailFilter::ApplyMaterials(vtkStructuredGrid* input)
+{
+  const std::string key = this->MaterialsKey();
+  if (key == this->AppliedMaterials)
+  {
+    return true;
+  }
+  vtkDataArray* labels = nullptr;
+  vtkDataArray* mask = nullptr;
+  if (!this->FindMaterialArrays(input, labels, mask))
+  {
+    return false;
+  }
+  if (!this->Lattice->SetMaterials(labels, this->TissueTable, mask))
   {
     return this->Fail("Bad tissue labels: " + this->Lattice->GetLastError());
   }
-  this->AppliedMaterials = key.str();
+  this->AppliedMaterials = key;
   return true;
 }
 
@@ -354,9 +385,13 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, const double target[
   {
     this->Fail("MoveElement: " + this->Lattice->GetLastError());
   }
-  else if (this->Lattice->GetLastMovedCount() > 0)
+  else
   {
-    this->Modified();
+    this->LastError.clear();
+    if (this->Lattice->GetLastMovedCount() > 0)
+    {
+      this->Modified();
+    }
   }
   return fraction;
 }
@@ -409,10 +444,20 @@ int vtkChainMailFilter::Relax(int maxSweeps, double tolerance, int i, int j, int
   this->Update();
   if (!this->Lattice->IsInitialized())
   {
+    if (this->LastError.empty())
+    {
+      this->Fail("Relax: the filter has no usable input grid.");
+    }
     return -1;
   }
   const int* d = this->Lattice->GetDimensions();
-  const bool hold = i >= 0 && j >= 0 && k >= 0 && i < d[0] && j < d[1] && k < d[2];
+  const bool hold = i >= 0 || j >= 0 || k >= 0;
+  if (hold && (i < 0 || j < 0 || k < 0 || i >= d[0] || j >= d[1] || k >= d[2]))
+  {
+    this->Fail("Relax: the held element is outside the lattice.");
+    return -1;
+  }
+  this->LastError.clear();
   const int sweeps =
     this->Lattice->Relax(maxSweeps, tolerance, hold ? this->Lattice->ElementId(i, j, k) : -1);
   if (sweeps > 0)

@@ -163,6 +163,8 @@ protected:
   bool UpdateLattice(vtkStructuredGrid* input);
   bool ApplyLimits();
   bool ApplyMaterials(vtkStructuredGrid* input);
+  bool FindMaterialArrays(vtkStructuredGrid* input, vtkDataArray*& labels, vtkDataArray*& mask);
+  std::string MaterialsKey() const;
   bool ApplyConstraints();
   bool Fail(const std::string& message);
   void SetLimit(double* member, const char* name, double i, double j, double k);

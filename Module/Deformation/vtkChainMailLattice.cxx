@@ -65,6 +65,14 @@ std::string ElementName(const vtkChainMailLattice::vtkInternals& in, vtkIdType i
 }
 }
 
+namespace
+{
+bool BuildMaterials(const vtkChainMailLattice::vtkInternals& in, vtkDataArray* labels,
+  vtkChainMailTissueTable* table, vtkDataArray* mask, const chainmail::Material& uniform,
+  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf,
+  std::string& why);
+}
+
 //------------------------------------------------------------------------------
 vtkChainMailLattice::vtkInternals::vtkInternals(const int dims[3], vtkPoints* rest)
   : N(static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2])
@@ -223,7 +231,8 @@ bool vtkChainMailLattice::IsUniform() const
 }
 
 //------------------------------------------------------------------------------
-bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
+bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkDataArray* labels,
+  vtkChainMailTissueTable* table, vtkDataArray* mask)
 {
   this->LastError.clear();
   this->ReleaseState();
@@ -257,8 +266,23 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
     restPoints->DeepCopy(rest);
   }
   vtkDataArray* restData = restPoints->GetData();
+  std::unique_ptr<vtkInternals> in(new vtkInternals(dims, restPoints));
+
+  // Materials first: points outside the object (label 0, mask 0) are not checked.
+  std::vector<chainmail::Material> materials;
+  if (!BuildMaterials(*in, labels, table, mask, this->UniformMaterial(), materials, in->MaterialOf,
+        this->LastError))
+  {
+    return false;
+  }
+  in->Materials = materials;
+  double extent = 0.0;
   for (vtkIdType id = 0; id < n; ++id)
   {
+    if (!in->Exists(id))
+    {
+      continue;
+    }
     double x[3];
     restData->GetTuple(id, x);
     if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
@@ -268,28 +292,36 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
       this->LastError = err.str();
       return false;
     }
+    extent = std::max({ extent, std::abs(x[0]), std::abs(x[1]), std::abs(x[2]) });
   }
 
-  std::unique_ptr<vtkInternals> in(new vtkInternals(dims, restPoints));
   // Rest length per axis: the mean along-axis extent of its links.
-  for (int a = 0; a < 3; ++a)
+  auto forLinks = [&](auto&& f)
   {
-    if (dims[a] < 2)
-    {
-      continue;
-    }
-    double sum = 0.0;
-    vtkIdType count = 0;
     for (vtkIdType id = 0; id < n; ++id)
     {
-      if ((id / in->Stride[a]) % dims[a] + 1 < dims[a])
+      for (int a = 0; a < 3; ++a)
       {
-        sum += restData->GetComponent(id + in->Stride[a], a) - restData->GetComponent(id, a);
-        ++count;
+        if ((id / in->Stride[a]) % dims[a] + 1 < dims[a] && in->Exists(id) &&
+          in->Exists(id + in->Stride[a]))
+        {
+          f(id, a);
+        }
       }
     }
-    in->RestLength[a] = sum / count;
-    if (!(in->RestLength[a] > 0.0))
+  };
+  double sum[3] = { 0, 0, 0 };
+  vtkIdType count[3] = { 0, 0, 0 };
+  forLinks(
+    [&](vtkIdType id, int a)
+    {
+      sum[a] += restData->GetComponent(id + in->Stride[a], a) - restData->GetComponent(id, a);
+      ++count[a];
+    });
+  for (int a = 0; a < 3; ++a)
+  {
+    in->RestLength[a] = count[a] ? sum[a] / count[a] : 0.0;
+    if (count[a] && !(in->RestLength[a] > 0.0))
     {
       err << "links along lattice axis " << AxisName[a] << " do not point along +"
           << static_cast<char>('x' + a) << " (mean extent " << in->RestLength[a]
@@ -298,26 +330,19 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
       return false;
     }
   }
-
-  vtkChainMailTissueTable::Tissue uniform;
-  std::copy_n(this->Compression, 3, uniform.Compression);
-  std::copy_n(this->Stretch, 3, uniform.Stretch);
-  std::copy_n(this->Shear, 3, uniform.Shear);
-  std::copy_n(this->ElasticCompression, 3, uniform.ElasticCompression);
-  std::copy_n(this->ElasticStretch, 3, uniform.ElasticStretch);
-  std::copy_n(this->ElasticShear, 3, uniform.ElasticShear);
-  uniform.Relaxation = this->RelaxationRate;
-  in->Materials.assign(2, MaterialFrom(uniform));
+  if (!count[0] && !count[1] && !count[2])
+  {
+    this->LastError = "the object has no links: no two neighbouring elements";
+    return false;
+  }
   in->BuildPairBoxes();
-  in->Eps = (in->UseFloat ? 4.0 * 1.2e-7 : 64.0 * 2.3e-16) *
-    (restData->GetMaxNorm() + in->RestLength[0] + in->RestLength[1] + in->RestLength[2]);
+  const double maxLength = std::max({ in->RestLength[0], in->RestLength[1], in->RestLength[2] });
+  in->Eps = (in->UseFloat ? 4.0 * 1.2e-7 : 64.0 * 2.3e-16) * (extent + 3.0 * maxLength);
 
   const Violation v = in->MaxViolation(false);
   // Rounding of the rest coordinates alone must not count as a violation.
   const double eps = in->UseFloat ? 1.2e-7 : 2.3e-16;
-  const double tolerance = 1e-6 +
-    8.0 * eps * restData->GetMaxNorm() /
-      std::max({ in->RestLength[0], in->RestLength[1], in->RestLength[2] });
+  const double tolerance = 1e-6 + 8.0 * eps * extent / maxLength;
   if (v.Amount > tolerance)
   {
     err << "the rest shape violates the limits: the link from " << ElementName(*in, v.Element)
@@ -328,14 +353,9 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
 
   // A regular rest grid lets relaxation use constant rest offsets.
   in->RestIsRegular = true;
-  for (vtkIdType id = 0; id < n && in->RestIsRegular; ++id)
-  {
-    for (int a = 0; a < 3 && in->RestIsRegular; ++a)
+  forLinks(
+    [&](vtkIdType id, int a)
     {
-      if ((id / in->Stride[a]) % dims[a] + 1 >= dims[a])
-      {
-        continue;
-      }
       for (int c = 0; c < 3; ++c)
       {
         const double d =
@@ -345,12 +365,11 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest)
           in->RestIsRegular = false;
         }
       }
-    }
-  }
+    });
 
   std::copy_n(dims, 3, this->Dimensions);
   std::copy_n(in->RestLength, 3, this->RestLength);
-  this->HasTissueTable = false;
+  this->HasTissueTable = table != nullptr;
   this->Internals = std::move(in);
   return true;
 }
@@ -500,6 +519,96 @@ void vtkChainMailLattice::SetRelaxationRate(double rate)
   this->Modified();
 }
 
+namespace
+{
+// Element existence and material index from labels, a tissue table and a mask; the uniform
+// material (index 1) where there is no table.
+bool BuildMaterials(const vtkChainMailLattice::vtkInternals& in, vtkDataArray* labels,
+  vtkChainMailTissueTable* table, vtkDataArray* mask, const chainmail::Material& uniform,
+  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf, std::string& why)
+{
+  std::ostringstream err;
+  for (vtkDataArray* array : { labels, mask })
+  {
+    if (array && (array->GetNumberOfTuples() != in.N || array->GetNumberOfComponents() != 1))
+    {
+      err << "array \"" << (array->GetName() ? array->GetName() : "") << "\" has "
+          << array->GetNumberOfTuples() << " tuples of " << array->GetNumberOfComponents()
+          << " components; it needs " << in.N << " of 1";
+      why = err.str();
+      return false;
+    }
+  }
+  if (table && !labels)
+  {
+    why = "a tissue table needs a label array";
+    return false;
+  }
+  materials.assign(1, uniform);
+  materialOf.clear();
+  std::map<long long, uint16_t> index; // label -> material index
+  if (table)
+  {
+    if (table->GetNumberOfTissues() > 4095)
+    {
+      why = "the tissue table has more than 4095 tissues";
+      return false;
+    }
+    for (int t = 0; t < table->GetNumberOfTissues(); ++t)
+    {
+      index[table->GetTissue(t).Label] = static_cast<uint16_t>(materials.size());
+      materials.push_back(MaterialFrom(table->GetTissue(t)));
+    }
+  }
+  else
+  {
+    materials.push_back(uniform);
+  }
+  if (!labels && !mask)
+  {
+    return true;
+  }
+  materialOf.assign(in.N, 1);
+  for (vtkIdType id = 0; id < in.N; ++id)
+  {
+    if (mask && mask->GetComponent(id, 0) == 0.0)
+    {
+      materialOf[id] = 0;
+      continue;
+    }
+    if (!labels)
+    {
+      continue;
+    }
+    const double value = labels->GetComponent(id, 0);
+    const long long label = static_cast<long long>(value);
+    if (value != static_cast<double>(label))
+    {
+      err << "label " << value << " (at " << ElementName(in, id) << ") is not an integer";
+      why = err.str();
+      return false;
+    }
+    if (label == 0)
+    {
+      materialOf[id] = 0;
+    }
+    else if (table)
+    {
+      auto it = index.find(label);
+      if (it == index.end())
+      {
+        err << "label " << value << " (at " << ElementName(in, id)
+            << ") is not in the tissue table";
+        why = err.str();
+        return false;
+      }
+      materialOf[id] = it->second;
+    }
+  }
+  return true;
+}
+}
+
 bool vtkChainMailLattice::SetMaterials(
   vtkDataArray* labels, vtkChainMailTissueTable* table, vtkDataArray* mask)
 {
@@ -510,77 +619,12 @@ bool vtkChainMailLattice::SetMaterials(
     return false;
   }
   vtkInternals& in = *this->Internals;
-  std::ostringstream err;
-  for (vtkDataArray* array : { labels, mask })
-  {
-    if (array && (array->GetNumberOfTuples() != in.N || array->GetNumberOfComponents() != 1))
-    {
-      err << "array \"" << (array->GetName() ? array->GetName() : "") << "\" has "
-          << array->GetNumberOfTuples() << " tuples of " << array->GetNumberOfComponents()
-          << " components; it needs " << in.N << " of 1";
-      this->LastError = err.str();
-      return false;
-    }
-  }
-  if (table && !labels)
-  {
-    this->LastError = "a tissue table needs a label array";
-    return false;
-  }
-
-  std::vector<chainmail::Material> materials(1);
+  std::vector<chainmail::Material> materials;
   std::vector<uint16_t> materialOf;
-  std::map<long long, uint16_t> index; // label -> material index
-  if (table)
+  if (!BuildMaterials(
+        in, labels, table, mask, this->UniformMaterial(), materials, materialOf, this->LastError))
   {
-    for (int t = 0; t < table->GetNumberOfTissues(); ++t)
-    {
-      index[table->GetTissue(t).Label] = static_cast<uint16_t>(materials.size());
-      materials.push_back(MaterialFrom(table->GetTissue(t)));
-      if (materials.size() > 4096)
-      {
-        this->LastError = "the tissue table has more than 4095 tissues";
-        return false;
-      }
-    }
-  }
-  else
-  {
-    materials.push_back(in.Materials[1]);
-  }
-  if (labels || mask)
-  {
-    materialOf.assign(in.N, 1);
-    for (vtkIdType id = 0; id < in.N; ++id)
-    {
-      if (mask && mask->GetComponent(id, 0) == 0.0)
-      {
-        materialOf[id] = 0;
-        continue;
-      }
-      if (!labels)
-      {
-        continue;
-      }
-      const double value = labels->GetComponent(id, 0);
-      const long long label = static_cast<long long>(value);
-      if (label == 0)
-      {
-        materialOf[id] = 0;
-      }
-      else if (table)
-      {
-        auto it = index.find(label);
-        if (it == index.end() || value != static_cast<double>(label))
-        {
-          err << "label " << value << " (at " << ElementName(in, id)
-              << ") is not in the tissue table";
-          this->LastError = err.str();
-          return false;
-        }
-        materialOf[id] = it->second;
-      }
-    }
+    return false;
   }
   if (!ReplaceMaterials(in, materials, materialOf, this->LastError))
   {
@@ -589,6 +633,19 @@ bool vtkChainMailLattice::SetMaterials(
   this->HasTissueTable = table != nullptr;
   this->Modified();
   return true;
+}
+
+chainmail::Material vtkChainMailLattice::UniformMaterial() const
+{
+  vtkChainMailTissueTable::Tissue uniform;
+  std::copy_n(this->Compression, 3, uniform.Compression);
+  std::copy_n(this->Stretch, 3, uniform.Stretch);
+  std::copy_n(this->Shear, 3, uniform.Shear);
+  std::copy_n(this->ElasticCompression, 3, uniform.ElasticCompression);
+  std::copy_n(this->ElasticStretch, 3, uniform.ElasticStretch);
+  std::copy_n(this->ElasticShear, 3, uniform.ElasticShear);
+  uniform.Relaxation = this->RelaxationRate;
+  return MaterialFrom(uniform);
 }
 
 double vtkChainMailLattice::GetMaxLimitViolation() const

@@ -32,6 +32,10 @@
 #include <memory> // For std::unique_ptr
 #include <string> // For std::string
 
+namespace chainmail
+{
+struct Material;
+}
 class vtkChainMailTissueTable;
 class vtkDataArray;
 class vtkImplicitFunction;
@@ -46,12 +50,15 @@ public:
 
   /**
    * Build the lattice with `rest` (dims[0]*dims[1]*dims[2] points, i fastest) as the rest
-   * shape and the current state. The points are copied; float points stay float.
-   * Returns false, with GetLastError() set, when the grid cannot be a ChainMail object
-   * (too few points, non-finite coordinates, an axis whose links do not point along +x, +y
-   * or +z, or a rest shape that violates the current limits).
+   * shape and the current state. The rest points are referenced, not copied; float points
+   * stay float. Labels, a tissue table and a mask (optional, see SetMaterials) say which
+   * points are elements and of what material; only elements are checked. Returns false,
+   * with GetLastError() set, when the grid cannot be a ChainMail object (too few points,
+   * non-finite coordinates, an axis whose links do not point along +x, +y or +z, or a rest
+   * shape that violates its limits).
    */
-  bool Initialize(const int dims[3], vtkPoints* rest);
+  bool Initialize(const int dims[3], vtkPoints* rest, vtkDataArray* labels = nullptr,
+    vtkChainMailTissueTable* table = nullptr, vtkDataArray* mask = nullptr);
 
   /**
    * Set the link limits, per lattice axis, as ratios of the rest length: compression in
@@ -81,7 +88,8 @@ public:
    * limits, elastic range and relaxation rate; a link between two tissues takes the mean of
    * each ratio. Without a table every element has the uniform limits. Returns false (and
    * keeps the previous materials) for a label missing from the table, arrays of the wrong
-   * size, or a current state that violates the new limits.
+   * size, or a current state that violates the new limits. Rest lengths stay those that
+   * Initialize() measured.
    */
   bool SetMaterials(vtkDataArray* labels, vtkChainMailTissueTable* table, vtkDataArray* mask);
   bool IsElement(vtkIdType id) const;
@@ -215,6 +223,7 @@ private:
 
   std::unique_ptr<vtkInternals> Internals;
   bool HasTissueTable = false;
+  chainmail::Material UniformMaterial() const;
 };
 
 #endif

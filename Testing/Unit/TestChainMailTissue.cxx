@@ -736,3 +736,43 @@ TEST(TissueTable, BadTablesNameTheProblem)
   EXPECT_FALSE(table->ParseJSON(R"([1, 2])"));
   EXPECT_FALSE(table->ReadJSON("/nonexistent/table.json"));
 }
+
+// Points outside the object (label 0) are not elements: their coordinates are not checked,
+// and the rest shape is checked against the table's limits, not the uniform ones.
+TEST(Tissue, OnlyElementsAreCheckedAgainstTheirOwnLimits)
+{
+  Grid grid;
+  grid.Dims[0] = 6;
+  grid.Dims[1] = grid.Dims[2] = 3;
+  auto points = MakePoints(grid);
+  std::vector<int> label(grid.Size(), 1);
+  for (int k = 0; k < 3; ++k)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      label[grid.Id(5, j, k)] = 0;
+      points->SetPoint(grid.Id(5, j, k), std::nan(""), 1e9, 0.0); // garbage outside
+    }
+  }
+  // A stretched rest shape along i (spacing 1, 1, 1, 1.35 ...): fine for a tissue that
+  // stretches 1.5, not for the uniform default 1.2.
+  for (int k = 0; k < 3; ++k)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      points->SetPoint(grid.Id(4, j, k), 4.35, j, k);
+    }
+  }
+  vtkNew<vtkChainMailTissueTable> table;
+  Limits stretchy;
+  stretchy.Stretch = { { 1.5, 1.5, 1.5 } };
+  ASSERT_TRUE(table->SetTissue(MakeTissue(1, stretchy)));
+  vtkNew<vtkChainMailLattice> lattice;
+  EXPECT_TRUE(lattice->Initialize(grid.Dims, points, Labels(grid, label), table, nullptr))
+    << lattice->GetLastError();
+  vtkNew<vtkChainMailLattice> uniform;
+  EXPECT_FALSE(uniform->Initialize(grid.Dims, points, Labels(grid, label), nullptr, nullptr));
+  EXPECT_NE(std::string::npos, uniform->GetLastError().find("violates"));
+  const double target[3] = { 1.0, 1.0, 4.0 };
+  EXPECT_EQ(1.0, lattice->Move(1, 1, 1, target));
+}
