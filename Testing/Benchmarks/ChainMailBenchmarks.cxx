@@ -120,12 +120,8 @@ bool CheckState(benchmark::State& state, vtkChainMailLattice* lattice)
   return true;
 }
 
-void SetTimeCounters(benchmark::State& state,
-  double seconds,
-  double moves,
-  double moved,
-  double minMoved,
-  double elements)
+void SetTimeCounters(benchmark::State& state, double seconds, double moves, double moved,
+  double minMoved, double elements)
 {
   state.counters["moved"] = moved / moves;
   state.counters["min_moved"] = minMoved;
@@ -183,12 +179,8 @@ void BM_LatticeWorstCase(benchmark::State& state)
         .c_str());
     return;
   }
-  SetTimeCounters(state,
-    seconds,
-    static_cast<double>(state.iterations()),
-    moved,
-    static_cast<double>(minMoved),
-    static_cast<double>(elements));
+  SetTimeCounters(state, seconds, static_cast<double>(state.iterations()), moved,
+    static_cast<double>(minMoved), static_cast<double>(elements));
   state.SetItemsProcessed(static_cast<int64_t>(moved));
 }
 BENCHMARK(BM_LatticeWorstCase)
@@ -250,12 +242,8 @@ void BM_LatticeLocal(benchmark::State& state)
   {
     return;
   }
-  SetTimeCounters(state,
-    seconds,
-    static_cast<double>(state.iterations()),
-    moved,
-    static_cast<double>(minMoved),
-    static_cast<double>(lattice->GetNumberOfElements()));
+  SetTimeCounters(state, seconds, static_cast<double>(state.iterations()), moved,
+    static_cast<double>(minMoved), static_cast<double>(lattice->GetNumberOfElements()));
   state.SetItemsProcessed(static_cast<int64_t>(moved));
 }
 void LocalArgs(benchmark::internal::Benchmark* b)
@@ -329,11 +317,7 @@ void BM_LatticeBlocked(benchmark::State& state)
     lattice->Reset();
   }
   const double moves = static_cast<double>(state.iterations());
-  SetTimeCounters(state,
-    seconds,
-    moves,
-    moved,
-    static_cast<double>(minMoved),
+  SetTimeCounters(state, seconds, moves, moved, static_cast<double>(minMoved),
     static_cast<double>(lattice->GetNumberOfElements()));
   state.counters["attempts"] = attempts / moves;
   state.counters["fraction"] = fraction;
@@ -389,12 +373,8 @@ void BM_FilterMoveElement(benchmark::State& state)
   {
     return;
   }
-  SetTimeCounters(state,
-    seconds,
-    static_cast<double>(state.iterations()),
-    moved,
-    static_cast<double>(minMoved),
-    elements);
+  SetTimeCounters(state, seconds, static_cast<double>(state.iterations()), moved,
+    static_cast<double>(minMoved), elements);
   state.SetItemsProcessed(static_cast<int64_t>(moved));
 }
 BENCHMARK(BM_FilterMoveElement)
