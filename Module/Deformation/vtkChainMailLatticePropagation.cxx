@@ -72,6 +72,44 @@ public:
     return true;
   }
 
+  // The unchecked inner loop of the plane sweep, kept in registers: the flag stores
+  // (unsigned char, which may alias anything) would otherwise force reloads of every
+  // member and offset on each element.
+  void SweepRow(vtkIdType rowId, vtkIdType back, int i0, int i1, const unsigned char* pf,
+    unsigned char* cf, const T* off, int& rowLo, int& rowHi)
+  {
+    const T lo0 = off[0], lo1 = off[1], lo2 = off[2], hi0 = off[3], hi1 = off[4], hi2 = off[5];
+    T* c = this->X + 3 * (rowId + i0);
+    const T* sp = c - 3 * back;
+    vtkIdType moved = 0;
+    int first = std::numeric_limits<int>::max(), last = -1;
+    for (int i = i0; i <= i1; ++i, c += 3, sp += 3)
+    {
+      unsigned char m = 0;
+      if (pf[i])
+      {
+        const T c0 = c[0], c1 = c[1], c2 = c[2];
+        const T n0 = std::min(std::max(c0, sp[0] + lo0), sp[0] + hi0);
+        const T n1 = std::min(std::max(c1, sp[1] + lo1), sp[1] + hi1);
+        const T n2 = std::min(std::max(c2, sp[2] + lo2), sp[2] + hi2);
+        if (n0 != c0 || n1 != c1 || n2 != c2)
+        {
+          c[0] = n0;
+          c[1] = n1;
+          c[2] = n2;
+          m = 1;
+          ++moved;
+          first = std::min(first, i);
+          last = i;
+        }
+      }
+      cf[i] = m;
+    }
+    this->In.Moved += moved;
+    rowLo = first;
+    rowHi = last;
+  }
+
   bool Run(int gi, int gj, int gk, const double target[3])
   {
     Internals& in = this->In;
@@ -185,15 +223,22 @@ public:
           const unsigned char* pf = prev + j * ni;
           unsigned char* cf = cur + j * ni;
           int rowLo = std::numeric_limits<int>::max(), rowHi = -1;
-          for (int i = box[0]; i <= box[1]; ++i)
+          if (Checked)
           {
-            const bool m = pf[i] && this->Step(rowId + i, rowId - back + i, off);
-            cf[i] = m;
-            if (m)
+            for (int i = box[0]; i <= box[1]; ++i)
             {
-              rowLo = std::min(rowLo, i);
-              rowHi = i;
+              const bool m = pf[i] && this->Step(rowId + i, rowId - back + i, off);
+              cf[i] = m;
+              if (m)
+              {
+                rowLo = std::min(rowLo, i);
+                rowHi = i;
+              }
             }
+          }
+          else
+          {
+            this->SweepRow(rowId, back, box[0], box[1], pf, cf, off, rowLo, rowHi);
           }
           if (rowHi >= 0)
           {
