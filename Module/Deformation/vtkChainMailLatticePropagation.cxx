@@ -5,7 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
+
+#ifdef __SSE2__
+#include <emmintrin.h> // the float fast path's row kernel
+#endif
 
 using chainmail::Box3;
 using chainmail::HeapEntry;
@@ -78,12 +84,20 @@ public:
   void SweepRow(vtkIdType rowId, vtkIdType back, int i0, int i1, const unsigned char* pf,
     unsigned char* cf, const T* off, int& rowLo, int& rowHi)
   {
-    const T lo0 = off[0], lo1 = off[1], lo2 = off[2], hi0 = off[3], hi1 = off[4], hi2 = off[5];
-    T* c = this->X + 3 * (rowId + i0);
-    const T* sp = c - 3 * back;
     vtkIdType moved = 0;
     int first = std::numeric_limits<int>::max(), last = -1;
-    for (int i = i0; i <= i1; ++i, c += 3, sp += 3)
+    int i = i0;
+#ifdef __SSE2__
+    if constexpr (std::is_same<T, float>::value)
+    {
+      i = SweepRowSSE2(
+        this->X + 3 * rowId, this->X + 3 * (rowId - back), pf, cf, i0, i1, off, moved, first, last);
+    }
+#endif
+    const T lo0 = off[0], lo1 = off[1], lo2 = off[2], hi0 = off[3], hi1 = off[4], hi2 = off[5];
+    T* c = this->X + 3 * (rowId + i);
+    const T* sp = c - 3 * back;
+    for (; i <= i1; ++i, c += 3, sp += 3)
     {
       unsigned char m = 0;
       if (pf[i])
@@ -109,6 +123,100 @@ public:
     rowLo = first;
     rowHi = last;
   }
+
+#ifdef __SSE2__
+  // Four elements (twelve floats, three vectors) a step; returns where the scalar tail
+  // starts. Lanes hold x y z x | y z x y | z x y z, so the offsets come in three rotations.
+  static int SweepRowSSE2(float* cx, const float* sx, const unsigned char* pf, unsigned char* cf,
+    int i0, int i1, const float* off, vtkIdType& moved, int& first, int& last)
+  {
+    struct Tables
+    {
+      unsigned char ElementsOf[4096]; // 12 changed-lane bits -> 4 changed-element bits
+      uint32_t FlagBytes[16];         // 4 element bits -> 4 flag bytes
+      __m128 Keep[16][3];             // lanes of the flagged elements
+      Tables()
+      {
+        for (int lanes = 0; lanes < 4096; ++lanes)
+        {
+          int e4 = 0;
+          for (int e = 0; e < 4; ++e)
+          {
+            e4 |= ((lanes >> (3 * e)) & 7) ? 1 << e : 0;
+          }
+          this->ElementsOf[lanes] = static_cast<unsigned char>(e4);
+        }
+        for (int f = 0; f < 16; ++f)
+        {
+          uint32_t bytes = 0;
+          alignas(16) uint32_t bits[12];
+          for (int e = 0; e < 4; ++e)
+          {
+            bytes |= (f >> e & 1) ? 1u << (8 * e) : 0u;
+          }
+          for (int q = 0; q < 12; ++q)
+          {
+            bits[q] = (f >> (q / 3) & 1) ? 0xffffffffu : 0u;
+          }
+          this->FlagBytes[f] = bytes;
+          for (int v = 0; v < 3; ++v)
+          {
+            this->Keep[f][v] = _mm_load_ps(reinterpret_cast<const float*>(bits + 4 * v));
+          }
+        }
+      }
+    };
+    static const Tables tables;
+    const __m128 lo[3] = { _mm_setr_ps(off[0], off[1], off[2], off[0]),
+      _mm_setr_ps(off[1], off[2], off[0], off[1]), _mm_setr_ps(off[2], off[0], off[1], off[2]) };
+    const __m128 hi[3] = { _mm_setr_ps(off[3], off[4], off[5], off[3]),
+      _mm_setr_ps(off[4], off[5], off[3], off[4]), _mm_setr_ps(off[5], off[3], off[4], off[5]) };
+    int i = i0;
+    for (; i + 3 <= i1; i += 4)
+    {
+      uint32_t flags;
+      std::memcpy(&flags, pf + i, 4);
+      if (flags == 0)
+      {
+        std::memcpy(cf + i, &flags, 4);
+        continue;
+      }
+      const int flagged = (_mm_movemask_epi8(_mm_cmpeq_epi8(
+                             _mm_cvtsi32_si128(static_cast<int>(flags)), _mm_setzero_si128())) &
+                            0xF) ^
+        0xF;
+      float* c = cx + 3 * i;
+      const float* sp = sx + 3 * i;
+      __m128 old[3], next[3];
+      int changed = 0;
+      for (int v = 0; v < 3; ++v)
+      {
+        old[v] = _mm_loadu_ps(c + 4 * v);
+        const __m128 s4 = _mm_loadu_ps(sp + 4 * v);
+        next[v] = _mm_min_ps(_mm_max_ps(old[v], _mm_add_ps(s4, lo[v])), _mm_add_ps(s4, hi[v]));
+        if (flagged != 0xF) // elements whose sponsor did not move stay
+        {
+          next[v] = _mm_or_ps(_mm_and_ps(tables.Keep[flagged][v], next[v]),
+            _mm_andnot_ps(tables.Keep[flagged][v], old[v]));
+        }
+        changed |= _mm_movemask_ps(_mm_cmpneq_ps(next[v], old[v])) << (4 * v);
+      }
+      const int elements = tables.ElementsOf[changed];
+      std::memcpy(cf + i, &tables.FlagBytes[elements], 4);
+      if (elements)
+      {
+        for (int v = 0; v < 3; ++v)
+        {
+          _mm_storeu_ps(c + 4 * v, next[v]);
+        }
+        moved += __builtin_popcount(elements);
+        first = std::min(first, i + __builtin_ctz(elements));
+        last = i + 31 - __builtin_clz(elements);
+      }
+    }
+    return i;
+  }
+#endif
 
   bool Run(int gi, int gj, int gk, const double target[3])
   {
