@@ -395,7 +395,15 @@ bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
   std::swap(in.MaterialOf, materialOf);
   in.BuildPairBoxes();
   const Violation v = in.MaxViolation(false);
-  if (v.Amount > 1e-5)
+  // Links at a limit are off by rounding of the coordinates: allow for it, as Initialize does.
+  double shortest = HUGE_VAL;
+  for (double h : in.RestLength)
+  {
+    shortest = h > 0.0 ? std::min(shortest, h) : shortest;
+  }
+  const double eps = in.UseFloat ? 1.2e-7 : 2.3e-16;
+  const double tolerance = 1e-5 + 8.0 * eps * in.State->GetData()->GetMaxNorm() / shortest;
+  if (v.Amount > tolerance)
   {
     std::ostringstream err;
     err << "the current shape violates the limits: the link from " << ElementName(in, v.Element)
