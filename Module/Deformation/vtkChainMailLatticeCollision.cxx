@@ -3,7 +3,9 @@
 // cannot reach the moved elements' bounding box are skipped without evaluating them.
 #include "vtkChainMailLatticeInternals.h"
 
+#include "vtkImplicitBoolean.h"
 #include "vtkImplicitFunction.h"
+#include "vtkImplicitFunctionCollection.h"
 #include "vtkPlane.h"
 #include "vtkSphere.h"
 
@@ -32,6 +34,31 @@ bool MayReach(vtkImplicitFunction* f, const double lo[3], const double hi[3])
       d2 += e * e;
     }
     return d2 < sphere->GetRadius() * sphere->GetRadius();
+  }
+  if (auto* boolean = vtkImplicitBoolean::SafeDownCast(f))
+  {
+    // Union: any part may reach; intersection: every part must; difference: the first must.
+    vtkImplicitFunctionCollection* parts = boolean->GetFunction();
+    const int op = boolean->GetOperationType();
+    if (op == vtkImplicitBoolean::VTK_UNION_OF_MAGNITUDES || parts->GetNumberOfItems() == 0)
+    {
+      return true;
+    }
+    vtkCollectionSimpleIterator it;
+    parts->InitTraversal(it);
+    bool any = false, all = true;
+    int index = 0;
+    while (vtkImplicitFunction* part = parts->GetNextImplicitFunction(it))
+    {
+      const bool may = MayReach(part, lo, hi);
+      if (op == vtkImplicitBoolean::VTK_DIFFERENCE && index++ == 0)
+      {
+        return may;
+      }
+      any = any || may;
+      all = all && may;
+    }
+    return op == vtkImplicitBoolean::VTK_UNION ? any : all;
   }
   if (auto* plane = vtkPlane::SafeDownCast(f))
   {
