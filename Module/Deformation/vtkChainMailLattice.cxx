@@ -69,8 +69,7 @@ namespace
 {
 bool BuildMaterials(const vtkChainMailLattice::vtkInternals& in, vtkDataArray* labels,
   vtkChainMailTissueTable* table, vtkDataArray* mask, const chainmail::Material& uniform,
-  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf,
-  std::string& why);
+  std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf, std::string& why);
 }
 
 //------------------------------------------------------------------------------
@@ -674,6 +673,7 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
   if (!mask)
   {
     in.Pinned.clear();
+    in.PinnedIds.clear();
     in.NumberOfPinned = 0;
     this->Modified();
     return true;
@@ -687,6 +687,7 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
     return false;
   }
   in.Pinned.assign(in.N, 0);
+  in.PinnedIds.clear();
   in.NumberOfPinned = 0;
   for (vtkIdType id = 0; id < in.N; ++id)
   {
@@ -694,6 +695,7 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
     {
       in.Pinned[id] = 1;
       ++in.NumberOfPinned;
+      in.PinnedIds.push_back(id);
     }
   }
   this->Modified();
@@ -837,9 +839,26 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   }
 
   double fraction = 1.0;
-  ++this->LastAttemptCount;
-  if (in.Propagate(i, j, k, target) != vtkInternals::Done)
+  double step[3] = { target[0], target[1], target[2] };
+  const double exact = in.LargestPinnedStep(i, j, k, target);
+  in.Moved = 0;
+  in.AttemptBox.SetEmpty();
+  if (exact < 1.0)
   {
+    // Pins alone limit this move and the closed form says how far: go there, short by 0.01%
+    // of the step so that rounding along the sponsor chain cannot reach the pin.
+    double start[3];
+    in.GetPosition(this->ElementId(i, j, k), start);
+    fraction = std::max(0.0, exact - 1e-4);
+    for (int c = 0; c < 3; ++c)
+    {
+      step[c] = start[c] + fraction * (target[c] - start[c]);
+    }
+  }
+  ++this->LastAttemptCount;
+  if (fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done)
+  {
+    fraction = 1.0;
     // Blocked: bisect the step toward the target, undoing each trial from the moved list.
     in.Restore();
     double start[3], trial[3];

@@ -179,7 +179,12 @@ public:
 
   // Pins and the element held by relaxation.
   std::vector<unsigned char> Pinned;
+  std::vector<vtkIdType> PinnedIds;
   vtkIdType NumberOfPinned = 0;
+  // The largest t in [0, 1] for which moving element g to start + t (target - start) moves
+  // no pinned element, from the closed form: each pin allows a box of targets. Only where
+  // the closed form holds (fast path, nothing but pins constraining); 1 otherwise.
+  double LargestPinnedStep(int gi, int gj, int gk, const double target[3]) const;
 
   // Obstacles: the object stays where each function is >= 0, and inside the walls.
   std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;

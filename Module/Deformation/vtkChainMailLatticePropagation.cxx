@@ -716,6 +716,56 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
 }
 
 //------------------------------------------------------------------------------
+double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[3]) const
+{
+  if (!this->Uniform || this->PinnedIds.empty() || !this->Obstacles.empty() || this->HasWalls ||
+    !this->Colliders.empty())
+  {
+    return 1.0;
+  }
+  const int g[3] = { gi, gj, gk };
+  const vtkIdType gid = gi + gj * this->Stride[1] + gk * this->Stride[2];
+  double start[3];
+  this->GetPosition(gid, start);
+  double t = 1.0;
+  for (vtkIdType q : this->PinnedIds)
+  {
+    int o[3];
+    this->Ijk(q, o);
+    double x[3];
+    this->GetPosition(q, x);
+    double lo[3] = { 0, 0, 0 }, hi[3] = { 0, 0, 0 }; // R(offset): the reach box of q from g
+    for (int a = 0; a < 3; ++a)
+    {
+      const int d = o[a] - g[a];
+      const double* off = this->OffD[a][d > 0 ? 0 : 1];
+      for (int c = 0; c < 3; ++c)
+      {
+        lo[c] += std::abs(d) * off[c];
+        hi[c] += std::abs(d) * off[3 + c];
+      }
+    }
+    if (q == gid)
+    {
+      return 0.0;
+    }
+    // q stays iff the target lies in [x - hi, x - lo]; the start does.
+    for (int c = 0; c < 3; ++c)
+    {
+      const double d = target[c] - start[c];
+      if (d > 0.0)
+      {
+        t = std::min(t, (x[c] - lo[c] - start[c]) / d);
+      }
+      else if (d < 0.0)
+      {
+        t = std::min(t, (x[c] - hi[c] - start[c]) / d);
+      }
+    }
+  }
+  return std::max(0.0, t);
+}
+
 Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double target[3])
 {
   // Record the moved list only when something could make the move impermissible.

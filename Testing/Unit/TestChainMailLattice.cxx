@@ -3,6 +3,8 @@
 #include "ChainMailTestUtilities.h"
 
 #include "vtkChainMailLattice.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkIntArray.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkUnsignedCharArray.h"
@@ -256,7 +258,9 @@ TEST(Lattice, ResetReturnsToRest)
 
 //------------------------------------------------------------------------------
 // Pins: pinned elements never move, limits always hold, and a blocked move ends at the
-// largest permissible step (closed form) within 0.1% of the step.
+// largest permissible step (closed form) within 0.1% of the step. Odd trials give the same
+// limits to two labels, which takes the general path and its bisection instead of the
+// fast path's exact step.
 TEST(Lattice, PinsBlockAndLargestStep)
 {
   std::mt19937 rng(42);
@@ -266,6 +270,27 @@ TEST(Lattice, PinsBlockAndLargestStep)
     const Grid grid = RandomGrid(rng, 8);
     const Limits limits = RandomLimits(rng);
     auto lattice = MakeLattice(grid, limits);
+    if (trial % 2 && grid.Size() > 1)
+    {
+      vtkNew<vtkChainMailTissueTable> table;
+      for (int label = 1; label <= 2; ++label)
+      {
+        vtkChainMailTissueTable::Tissue t;
+        t.Label = label;
+        std::copy(limits.Compression.begin(), limits.Compression.end(), t.Compression);
+        std::copy(limits.Stretch.begin(), limits.Stretch.end(), t.Stretch);
+        std::copy(limits.Shear.begin(), limits.Shear.end(), t.Shear);
+        ASSERT_TRUE(table->SetTissue(t));
+      }
+      vtkNew<vtkIntArray> labels;
+      labels->SetNumberOfTuples(grid.Size());
+      for (long id = 0; id < grid.Size(); ++id)
+      {
+        labels->SetValue(id, 1 + id % 2);
+      }
+      ASSERT_TRUE(lattice->SetMaterials(labels, table, nullptr)) << lattice->GetLastError();
+      ASSERT_FALSE(lattice->IsUniform());
+    }
     std::vector<char> pinned(grid.Size(), 0);
     vtkNew<vtkUnsignedCharArray> mask;
     mask->SetNumberOfTuples(grid.Size());
@@ -338,7 +363,7 @@ TEST(Lattice, PinnedBottomFaceStopsDrag)
   EXPECT_LE(reachedZ, 7 * 1.2 + 1e-9);
   EXPECT_GE(reachedZ, 7 * 1.2 - 1e-3 * (100.0 - 7.0));
   EXPECT_NEAR(7.0 + fraction * 93.0, reachedZ, 1e-9);
-  EXPECT_GT(lattice->GetLastAttemptCount(), 5);
+  EXPECT_EQ(1, lattice->GetLastAttemptCount()); // the closed form gives the step directly
 
   // A pinned element cannot be grabbed away.
   const double away[3] = { 0.0, 0.0, -5.0 };
