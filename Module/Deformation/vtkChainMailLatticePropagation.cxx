@@ -538,11 +538,11 @@ enum class SweepResult
   Conflict
 };
 
-// Clamp element e (at i, j, k; di, dj, dk steps out in octant s) into the intersection of
+// Clamp element e (di, dj, dk steps out in octant s) into the intersection of
 // its predecessors' link boxes.
 template <typename T>
-inline SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, int i, int j, int k,
-  int di, int dj, int dk, const int s[3], uint32_t stamp)
+inline SweepResult PlaceBetweenPredecessors(
+  Internals& in, T* X, vtkIdType e, int di, int dj, int dk, const int s[3], uint32_t stamp)
 {
   double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
@@ -596,7 +596,6 @@ inline SweepResult PlaceBetweenPredecessors(Internals& in, T* X, vtkIdType e, in
     in.Stamp[e] = stamp;
     Record(in, X, e);
     ++in.Moved;
-    in.AttemptBox.Add(i, j, k);
   }
   std::copy_n(n, 3, xe);
   return SweepResult::Done;
@@ -685,7 +684,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
           }
           if (in.Exists(e))
           {
-            const SweepResult r = PlaceBetweenPredecessors(in, X, e, i, j, k, di, dj, dk, s, stamp);
+            const SweepResult r = PlaceBetweenPredecessors(in, X, e, di, dj, dk, s, stamp);
             if (r != SweepResult::Done)
             {
               return r;
@@ -702,6 +701,10 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
         if (reach >= 0)
         {
           planeRows = dj;
+          // The row's moved span (elements placed here or by an earlier octant): from the
+          // grabbed element's column out to the reach.
+          in.AttemptBox.Add(gi, j, k);
+          in.AttemptBox.Add(gi + s[0] * reach, j, k);
         }
       }
       std::swap(prevReach, curReach);
