@@ -369,6 +369,10 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
   std::copy_n(dims, 3, this->Dimensions);
   std::copy_n(in->RestLength, 3, this->RestLength);
   this->HasTissueTable = table != nullptr;
+  if (!in->Uniform)
+  {
+    in->ReserveMoveLog();
+  }
   this->Internals = std::move(in);
   return true;
 }
@@ -638,6 +642,10 @@ bool vtkChainMailLattice::SetMaterials(
     return false;
   }
   this->HasTissueTable = table != nullptr;
+  if (!in.Uniform)
+  {
+    in.ReserveMoveLog();
+  }
   this->Modified();
   return true;
 }
@@ -698,6 +706,10 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
       in.PinnedIds.push_back(id);
     }
   }
+  if (in.NumberOfPinned > 0)
+  {
+    in.ReserveMoveLog();
+  }
   this->Modified();
   return true;
 }
@@ -727,6 +739,7 @@ bool vtkChainMailLattice::AddObstacle(vtkImplicitFunction* obstacle)
     this->Internals->Obstacles.pop_back();
     return false;
   }
+  this->Internals->ReserveMoveLog();
   this->Modified();
   return true;
 }
@@ -760,6 +773,7 @@ bool vtkChainMailLattice::SetWalls(const double bounds[6])
     std::copy_n(old, 6, in.Walls);
     return false;
   }
+  in.ReserveMoveLog();
   this->Modified();
   return true;
 }
@@ -784,6 +798,7 @@ bool vtkChainMailLattice::AddCollider(vtkChainMailLattice* other)
     this->Internals->Colliders.pop_back();
     return false;
   }
+  this->Internals->ReserveMoveLog();
   this->Modified();
   return true;
 }

@@ -213,6 +213,7 @@ public:
   std::unique_ptr<float[]> MovedOldF; // old positions in the points' precision
   std::unique_ptr<double[]> MovedOldD;
   size_t MovedCount = 0;
+  void ReserveMoveLog(); // once, when something can first block a move
   float* MovedOld(float*) { return this->MovedOldF.get(); }
   double* MovedOld(double*) { return this->MovedOldD.get(); }
   vtkIdType Moved = 0;

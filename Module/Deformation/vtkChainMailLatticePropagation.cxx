@@ -780,18 +780,9 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
   this->HitPin = false;
   this->MovedCount = 0;
   this->AttemptBox.SetEmpty();
-  if (checked && !this->MovedIds)
+  if (checked)
   {
-    // Once, so that moves do not allocate.
-    this->MovedIds.reset(new vtkIdType[this->N]);
-    if (this->UseFloat)
-    {
-      this->MovedOldF.reset(new float[3 * this->N]);
-    }
-    else
-    {
-      this->MovedOldD.reset(new double[3 * this->N]);
-    }
+    this->ReserveMoveLog(); // normally done already, when the constraint was set
   }
   const Outcome outcome = this->Dispatch(
     [&](auto* X, const auto* R)
@@ -836,6 +827,23 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
     this->ObjectBoundsInflated = true;
   }
   return mayCollide && this->MovedCollide() ? Blocked : Done;
+}
+
+void Internals::ReserveMoveLog()
+{
+  if (this->MovedIds)
+  {
+    return;
+  }
+  this->MovedIds.reset(new vtkIdType[this->N]);
+  if (this->UseFloat)
+  {
+    this->MovedOldF.reset(new float[3 * this->N]);
+  }
+  else
+  {
+    this->MovedOldD.reset(new double[3 * this->N]);
+  }
 }
 
 void Internals::Restore()
