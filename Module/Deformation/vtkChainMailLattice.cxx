@@ -295,24 +295,10 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
   }
 
   // Rest length per axis: the mean along-axis extent of its links.
-  auto forLinks = [&](auto&& f)
-  {
-    for (vtkIdType id = 0; id < n; ++id)
-    {
-      for (int a = 0; a < 3; ++a)
-      {
-        if ((id / in->Stride[a]) % dims[a] + 1 < dims[a] && in->Exists(id) &&
-          in->Exists(id + in->Stride[a]))
-        {
-          f(id, a);
-        }
-      }
-    }
-  };
   double sum[3] = { 0, 0, 0 };
   vtkIdType count[3] = { 0, 0, 0 };
-  forLinks(
-    [&](vtkIdType id, int a)
+  in->ForEachLink(
+    [&](vtkIdType id, vtkIdType, int a)
     {
       sum[a] += restData->GetComponent(id + in->Stride[a], a) - restData->GetComponent(id, a);
       ++count[a];
@@ -352,8 +338,8 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
 
   // A regular rest grid lets relaxation use constant rest offsets.
   in->RestIsRegular = true;
-  forLinks(
-    [&](vtkIdType id, int a)
+  in->ForEachLink(
+    [&](vtkIdType id, vtkIdType, int a)
     {
       for (int c = 0; c < 3; ++c)
       {

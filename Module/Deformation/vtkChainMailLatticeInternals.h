@@ -250,6 +250,46 @@ public:
   }
   void GetPosition(vtkIdType id, double x[3]) const;
 
+  // Calls f(e, n, axis) for every link between existing elements e and n = e + axis.
+  template <typename F>
+  void ForEachLink(F&& f) const
+  {
+    for (int k = 0; k < this->Dims[2]; ++k)
+    {
+      for (int j = 0; j < this->Dims[1]; ++j)
+      {
+        for (int i = 0; i < this->Dims[0]; ++i)
+        {
+          const vtkIdType e = i + j * this->Stride[1] + k * this->Stride[2];
+          if (!this->Exists(e))
+          {
+            continue;
+          }
+          const int ijk[3] = { i, j, k };
+          for (int a = 0; a < 3; ++a)
+          {
+            if (ijk[a] + 1 < this->Dims[a] && this->Exists(e + this->Stride[a]))
+            {
+              f(e, e + this->Stride[a], a);
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // A fresh stamp for "touched in this pass" marks, clearing them when the counter wraps.
+  uint32_t NextStamp()
+  {
+    if (++this->CurrentStamp == 0)
+    {
+      std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
+      std::fill(this->VisitStamp.begin(), this->VisitStamp.end(), 0);
+      this->CurrentStamp = 1;
+    }
+    return this->CurrentStamp;
+  }
+
   // Propagation (vtkChainMailLatticePropagation.cxx).
   // Done: every link and constraint holds. Blocked: a pinned element would move or
   // something would collide.

@@ -439,17 +439,7 @@ Internals::Outcome GeneralSweep(
   {
     return Internals::Blocked;
   }
-  auto nextStamp = [&]()
-  {
-    if (++in.CurrentStamp == 0)
-    {
-      std::fill(in.Stamp.begin(), in.Stamp.end(), 0);
-      std::fill(in.VisitStamp.begin(), in.VisitStamp.end(), 0);
-      in.CurrentStamp = 1;
-    }
-    return in.CurrentStamp;
-  };
-  const uint32_t moveStamp = nextStamp();
+  const uint32_t moveStamp = in.NextStamp();
   auto touch = [&](vtkIdType id)
   {
     if (in.Stamp[id] != moveStamp)
@@ -471,7 +461,7 @@ Internals::Outcome GeneralSweep(
     for (int upper = 0; upper < 2; ++upper)
     {
       // Keys are reduced: (bound - rest coordinate) for U, its negative for L; smallest first.
-      const uint32_t run = nextStamp();
+      const uint32_t run = in.NextStamp();
       const double sign = upper ? 1.0 : -1.0;
       in.Heap.clear();
       bound[g] = p[c];
@@ -617,13 +607,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
   {
     return SweepResult::Blocked;
   }
-  if (++in.CurrentStamp == 0)
-  {
-    std::fill(in.Stamp.begin(), in.Stamp.end(), 0);
-    std::fill(in.VisitStamp.begin(), in.VisitStamp.end(), 0);
-    in.CurrentStamp = 1;
-  }
-  const uint32_t stamp = in.CurrentStamp;
+  const uint32_t stamp = in.NextStamp();
   in.Stamp[g] = stamp;
   Record(in, X, g);
   in.Moved = 1;
@@ -868,30 +852,18 @@ Violation Internals::MaxViolation(bool elastic) const
   this->Dispatch(
     [&](const auto* X, const auto* R)
     {
-      for (vtkIdType id = 0; id < this->N; ++id)
-      {
-        if (!this->Exists(id))
+      this->ForEachLink(
+        [&](vtkIdType e, vtkIdType n, int a)
         {
-          continue;
-        }
-        int ijk[3];
-        this->Ijk(id, ijk);
-        for (int a = 0; a < 3; ++a)
-        {
-          const vtkIdType n = id + this->Stride[a];
-          if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
-          {
-            continue;
-          }
-          const LinkBox& box = this->Link(id, n, a);
+          const LinkBox& box = this->Link(e, n, a);
           for (int c = 0; c < 3; ++c)
           {
-            const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * id + c]);
+            const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * e + c]);
             double lo = box.Lo[c], hi = box.Hi[c];
             if (elastic) // the elastic range sits around the rest offset
             {
               const double r =
-                static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * id + c]);
+                static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * e + c]);
               const double rest = c == a ? this->RestLength[a] : 0.0;
               lo = r + box.ElasticLo[c] - rest;
               hi = r + box.ElasticHi[c] - rest;
@@ -900,12 +872,11 @@ Violation Internals::MaxViolation(bool elastic) const
             if (v > worst.Amount || std::isnan(d))
             {
               worst.Amount = std::isnan(d) ? HUGE_VAL : v;
-              worst.Element = id;
+              worst.Element = e;
               worst.Axis = a;
             }
           }
-        }
-      }
+        });
     });
   return worst;
 }

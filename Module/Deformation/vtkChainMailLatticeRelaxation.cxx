@@ -350,26 +350,13 @@ double Internals::Energy() const
   this->Dispatch(
     [&](const auto* X, const auto* R)
     {
-      for (vtkIdType e = 0; e < this->N; ++e)
-      {
-        if (!this->Exists(e))
+      this->ForEachLink(
+        [&](vtkIdType e, vtkIdType n, int a)
         {
-          continue;
-        }
-        int ijk[3];
-        this->Ijk(e, ijk);
-        for (int a = 0; a < 3; ++a)
-        {
-          const vtkIdType n = e + this->Stride[a];
-          if (ijk[a] + 1 >= this->Dims[a] || !this->Exists(n))
-          {
-            continue;
-          }
           double pull[3];
           LinkPull(*this, X, R, e, n, a, 1, this->Link(e, n, a), pull);
           energy += pull[0] * pull[0] + pull[1] * pull[1] + pull[2] * pull[2];
-        }
-      }
+        });
     });
   return energy;
 }

@@ -16,6 +16,7 @@
 //   attempts       propagation attempts per Move() (bisection steps of a blocked move)
 //   fraction       fraction of the step a blocked move reached
 
+#include "ChainMailBenchmarkGrid.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 
@@ -48,28 +49,6 @@ const double Shear[3] = { 0.1, 0.1, 0.1 };
 double ViolationTolerance(int n)
 {
   return 1e-5 + 8.0 * std::numeric_limits<float>::epsilon() * 1.5 * n;
-}
-
-vtkSmartPointer<vtkPoints> MakeGridPoints(int n)
-{
-  const vtkIdType count = static_cast<vtkIdType>(n) * n * n;
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(count);
-  float* x = static_cast<vtkFloatArray*>(points->GetData())->GetPointer(0);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        *x++ = static_cast<float>(i);
-        *x++ = static_cast<float>(j);
-        *x++ = static_cast<float>(k);
-      }
-    }
-  }
-  return points;
 }
 
 // One lattice is kept between benchmark runs (Google Benchmark calls a benchmark function

@@ -7,6 +7,7 @@
 // Usage: chainmail_memory_probe [n] [moves]   (defaults 256 and 4)
 // Prints one line of key=value pairs, including the process's own peak RSS (VmHWM).
 
+#include "ChainMailBenchmarkGrid.h"
 #include "vtkChainMailFilter.h"
 
 #include "vtkDataArray.h"
@@ -54,22 +55,7 @@ int main(int argc, char* argv[])
   const auto t0 = std::chrono::steady_clock::now();
 
   const vtkIdType count = static_cast<vtkIdType>(n) * n * n;
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(count);
-  float* x = static_cast<vtkFloatArray*>(points->GetData())->GetPointer(0);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        *x++ = static_cast<float>(i);
-        *x++ = static_cast<float>(j);
-        *x++ = static_cast<float>(k);
-      }
-    }
-  }
+  vtkSmartPointer<vtkPoints> points = MakeGridPoints(n);
   vtkNew<vtkStructuredGrid> grid;
   grid->SetDimensions(n, n, n);
   grid->SetPoints(points);

@@ -2,6 +2,7 @@
 // sweeps with vtkSMPTools, and the cost of collision checks. Each times the call it names
 // only, from a valid state, and checks the limits after the timed loop.
 
+#include "ChainMailBenchmarkGrid.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
 
@@ -25,32 +26,11 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-vtkSmartPointer<vtkPoints> GridPoints(int n)
-{
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToFloat();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(n) * n * n);
-  float* x = static_cast<vtkFloatArray*>(points->GetData())->GetPointer(0);
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        *x++ = static_cast<float>(i);
-        *x++ = static_cast<float>(j);
-        *x++ = static_cast<float>(k);
-      }
-    }
-  }
-  return points;
-}
-
 vtkSmartPointer<vtkChainMailLattice> UniformLattice(int n)
 {
   auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
   const int dims[3] = { n, n, n };
-  lattice->Initialize(dims, GridPoints(n));
+  lattice->Initialize(dims, MakeGridPoints(n));
   return lattice;
 }
 
