@@ -142,6 +142,32 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     }
   }
 
+  this->OrientedF.resize(2 * m * m * 3 * 6);
+  this->OrientedD.resize(2 * m * m * 3 * 6);
+  for (int dir = 0; dir < 2; ++dir)
+  {
+    for (size_t u = 0; u < m; ++u)
+    {
+      for (size_t v = 0; v < m; ++v)
+      {
+        for (int axis = 0; axis < 3; ++axis)
+        {
+          const size_t at = (((dir * m + u) * m + v) * 3 + axis) * 6;
+          const LinkBox& box = this->PairBoxes[(u * m + v) * 3 + axis];
+          for (int c = 0; c < 3; ++c)
+          {
+            const double lo = (u && v) ? (dir == 0 ? box.Lo[c] : -box.Hi[c]) : 0.0;
+            const double hi = (u && v) ? (dir == 0 ? box.Hi[c] : -box.Lo[c]) : 0.0;
+            this->OrientedD[at + c] = lo;
+            this->OrientedD[at + 3 + c] = hi;
+            this->OrientedF[at + c] = static_cast<float>(lo);
+            this->OrientedF[at + 3 + c] = static_cast<float>(hi);
+          }
+        }
+      }
+    }
+  }
+
   // The fast path applies to a full lattice whose links all have the same limits.
   bool full = true, single = true;
   int first = 0;

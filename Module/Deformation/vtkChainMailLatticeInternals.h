@@ -172,6 +172,20 @@ public:
     return this->PairBox(this->MaterialIndex(from), this->MaterialIndex(to), axis);
   }
   void BuildPairBoxes();
+  // The pair boxes as bounds on x(e) - x(p) for e one step from p along +axis (dir 0) or
+  // -axis (dir 1), lo[3] then hi[3], in the points' precision: the octant sweep's table.
+  std::vector<float> OrientedF;
+  std::vector<double> OrientedD;
+  const float* Oriented(const float*, int dir, int mp, int me, int axis) const
+  {
+    const size_t m = this->Materials.size();
+    return this->OrientedF.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
+  }
+  const double* Oriented(const double*, int dir, int mp, int me, int axis) const
+  {
+    const size_t m = this->Materials.size();
+    return this->OrientedD.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
+  }
 
   // Fast-path offsets, [axis][dir][lo0 lo1 lo2 hi0 hi1 hi2] (dir 1 walks toward -axis).
   float OffF[3][2][6];

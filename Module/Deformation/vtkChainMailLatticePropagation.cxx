@@ -27,7 +27,10 @@ inline void Record(Internals& in, T* X, vtkIdType id)
   // The arrays are sized once (Propagate), so a move never allocates.
   const size_t n = in.MovedCount++;
   in.MovedIds[n] = id;
-  std::copy_n(X + 3 * id, 3, in.MovedOld(X) + 3 * n);
+  T* old = in.MovedOld(X) + 3 * n;
+  old[0] = X[3 * id];
+  old[1] = X[3 * id + 1];
+  old[2] = X[3 * id + 2];
 }
 
 //------------------------------------------------------------------------------
@@ -534,11 +537,14 @@ template <typename T>
 inline SweepResult PlaceBetweenPredecessors(
   Internals& in, T* X, vtkIdType e, int di, int dj, int dk, const int s[3], uint32_t stamp)
 {
-  double lo[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-  double hi[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL };
+  T lo[3] = { std::numeric_limits<T>::lowest(), std::numeric_limits<T>::lowest(),
+    std::numeric_limits<T>::lowest() };
+  T hi[3] = { std::numeric_limits<T>::max(), std::numeric_limits<T>::max(),
+    std::numeric_limits<T>::max() };
   const int d[3] = { di, dj, dk };
-  const size_t materials = in.Materials.size();
-  const int me = in.MaterialIndex(e);
+  // The general path always has per-element materials (a full lattice of one is uniform).
+  const uint16_t* material = in.MaterialOf.data();
+  const int me = material[e];
   for (int a = 0; a < 3; ++a)
   {
     if (d[a] == 0)
@@ -546,32 +552,29 @@ inline SweepResult PlaceBetweenPredecessors(
       continue;
     }
     const vtkIdType pr = e - s[a] * in.Stride[a];
-    const int mp = in.MaterialIndex(pr);
+    const int mp = material[pr];
     if (mp == 0)
     {
       continue;
     }
-    const LinkBox& box = in.PairBoxes[(mp * materials + me) * 3 + a];
+    const T* box = in.Oriented(X, s[a] > 0 ? 0 : 1, mp, me, a);
     const T* xp = X + 3 * pr;
     for (int c = 0; c < 3; ++c)
     {
-      // Bounds on x(e) - x(pr): the link box, negated when e lies on the -a side.
-      const double l = s[a] > 0 ? box.Lo[c] : -box.Hi[c];
-      const double h = s[a] > 0 ? box.Hi[c] : -box.Lo[c];
-      lo[c] = std::max(lo[c], xp[c] + l);
-      hi[c] = std::min(hi[c], xp[c] + h);
+      lo[c] = std::max(lo[c], xp[c] + box[c]);
+      hi[c] = std::min(hi[c], xp[c] + box[3 + c]);
     }
   }
   T n[3];
   T* xe = X + 3 * e;
   for (int c = 0; c < 3; ++c)
   {
-    if (lo[c] > hi[c] + in.Eps)
+    if (lo[c] > hi[c] + static_cast<T>(in.Eps))
     {
       return SweepResult::Conflict;
     }
-    const T l = static_cast<T>(lo[c]), h = static_cast<T>(std::max(lo[c], hi[c]));
-    n[c] = xe[c] < l ? l : (xe[c] > h ? h : xe[c]);
+    const T h = std::max(lo[c], hi[c]);
+    n[c] = xe[c] < lo[c] ? lo[c] : (xe[c] > h ? h : xe[c]);
   }
   if (n[0] == xe[0] && n[1] == xe[1] && n[2] == xe[2])
   {
@@ -622,6 +625,19 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
     const int s[3] = { oct & 1 ? -1 : 1, oct & 2 ? -1 : 1, oct & 4 ? -1 : 1 };
     const int extent[3] = { s[0] > 0 ? dims[0] - gi : gi + 1, s[1] > 0 ? dims[1] - gj : gj + 1,
       s[2] > 0 ? dims[2] - gk : gk + 1 };
+    // An octant one layer thick along an axis is the plane it shares with its mirror octant,
+    // with the same predecessors there: sweep that plane once.
+    const int g3[3] = { gi, gj, gk };
+    bool duplicate = false;
+    for (int a = 0; a < 3; ++a)
+    {
+      const int mirror = s[a] > 0 ? g3[a] + 1 : dims[a] - g3[a];
+      duplicate = duplicate || (extent[a] == 1 && (s[a] < 0 || mirror > 1));
+    }
+    if (duplicate)
+    {
+      continue;
+    }
     std::fill_n(prevReach.begin(), extent[1], -1);
     int prevRows = -1; // farthest row (from gj) of the previous plane that moved
     for (int dk = 0; dk < extent[2]; ++dk)
@@ -666,7 +682,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
             }
             continue;
           }
-          if (in.Exists(e))
+          if (in.MaterialOf[e])
           {
             const SweepResult r = PlaceBetweenPredecessors(in, X, e, di, dj, dk, s, stamp);
             if (r != SweepResult::Done)
