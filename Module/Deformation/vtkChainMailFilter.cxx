@@ -79,6 +79,23 @@ void vtkChainMailFilter::RemoveAllObstacles()
   this->Modified();
 }
 
+void vtkChainMailFilter::AddCollider(vtkChainMailFilter* other)
+{
+  if (other && other != this)
+  {
+    this->Colliders.push_back(other);
+    this->ConstraintTime.Modified();
+    this->Modified();
+  }
+}
+
+void vtkChainMailFilter::RemoveAllColliders()
+{
+  this->Colliders.clear();
+  this->ConstraintTime.Modified();
+  this->Modified();
+}
+
 void vtkChainMailFilter::SetWalls(const double bounds[6])
 {
   std::copy_n(bounds, 6, this->Walls);
@@ -313,6 +330,14 @@ bool vtkChainMailFilter::ApplyConstraints()
   if (this->HasWalls && !this->Lattice->SetWalls(this->Walls))
   {
     return this->Fail("Bad walls: " + this->Lattice->GetLastError());
+  }
+  for (vtkChainMailFilter* other : this->Colliders)
+  {
+    // The other object's lattice as it stands; update it first to include its input.
+    if (other->GetLattice()->IsInitialized() && !this->Lattice->AddCollider(other->GetLattice()))
+    {
+      return this->Fail("Bad collider: " + this->Lattice->GetLastError());
+    }
   }
   this->AppliedConstraintTime.Modified();
   return true;

@@ -112,6 +112,16 @@ public:
   void RemoveWalls();
   ///@}
 
+  ///@{
+  /**
+   * Another ChainMail object in the scene (3D grids): this object's elements stay out of its
+   * cells and its elements out of this object's cells. Not owned: remove it (or delete both)
+   * before it is deleted. Give each filter the other to make the check both ways.
+   */
+  void AddCollider(vtkChainMailFilter* other);
+  void RemoveAllColliders();
+  ///@}
+
   /**
    * Elastic relaxation after moves: at most `maxSweeps` sweeps, stopping once no element
    * moves more than `tolerance` (world units). Element (i, j, k) is held (the grabbed one;
@@ -181,6 +191,7 @@ protected:
   double ElasticShear[3] = { 0, 0, 0 };
   double RelaxationRate = 0.5;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
+  std::vector<vtkChainMailFilter*> Colliders;
   bool HasWalls = false;
   double Walls[6] = { 0, 0, 0, 0, 0, 0 };
 

@@ -392,3 +392,36 @@ TEST(Filter, ObstacleContainingTheObjectIsAnError)
   EXPECT_TRUE(filter->GetLastError().empty()) << filter->GetLastError();
   EXPECT_LT(filter->MoveElement(3, 3, 3, 10.0, 3.0, 3.0), 1.0);
 }
+
+TEST(Filter, TwoObjectsThroughTheirFilters)
+{
+  auto left = Block(4);
+  auto right = Block(4);
+  for (vtkIdType id = 0; id < 64; ++id)
+  {
+    double p[3];
+    right->GetPoint(id, p);
+    right->GetPoints()->SetPoint(id, p[0] + 5.0, p[1], p[2]);
+  }
+  vtkNew<vtkChainMailFilter> a, b;
+  a->SetInputData(left);
+  b->SetInputData(right);
+  b->Update();
+  a->AddCollider(b);
+  b->AddCollider(a);
+  a->Update();
+  // Pushing a's right face into b stops short of it.
+  const double fraction = a->MoveElement(3, 2, 2, 12.0, 2.0, 2.0);
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  a->Update();
+  for (vtkIdType id = 0; id < 64; ++id)
+  {
+    double p[3];
+    a->GetOutput()->GetPoint(id, p);
+    EXPECT_FALSE(b->GetLattice()->ContainsPoint(p));
+  }
+  // A rebuilt input keeps the collider.
+  left->Modified();
+  EXPECT_LT(a->MoveElement(3, 2, 2, 12.0, 2.0, 2.0), 1.0);
+}
