@@ -87,9 +87,7 @@ std::string Extension(const std::string& path)
     return std::string();
   }
   std::string ext = path.substr(dot);
-  std::transform(ext.begin(),
-    ext.end(),
-    ext.begin(),
+  std::transform(ext.begin(), ext.end(), ext.begin(),
     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }

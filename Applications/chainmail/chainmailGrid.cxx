@@ -127,7 +127,7 @@ vtkSmartPointer<vtkStructuredGrid> ImageToGrid(vtkImageData* image)
   return grid;
 }
 
-template<typename Reader>
+template <typename Reader>
 vtkSmartPointer<Reader> Read(const std::string& path, const char* kind)
 {
   auto reader = vtkSmartPointer<Reader>::New();

@@ -1,4 +1,4 @@
-// The benchmarks' input: an n^3 float lattice with unit spacing, point (i, j, k) at (i, j, k).
+// The benchmarks' input grid (no Google Benchmark here: the memory probe uses it too).
 #ifndef ChainMailBenchmarkGrid_h
 #define ChainMailBenchmarkGrid_h
 
@@ -6,6 +6,7 @@
 #include "vtkPoints.h"
 #include "vtkSmartPointer.h"
 
+// An n^3 float lattice with unit spacing, point (i, j, k) at (i, j, k).
 inline vtkSmartPointer<vtkPoints> MakeGridPoints(int n)
 {
   auto points = vtkSmartPointer<vtkPoints>::New();

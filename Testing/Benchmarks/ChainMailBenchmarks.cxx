@@ -16,7 +16,7 @@
 //   attempts       propagation attempts per Move() (bisection steps of a blocked move)
 //   fraction       fraction of the step a blocked move reached
 
-#include "ChainMailBenchmarkGrid.h"
+#include "ChainMailBenchmarkCommon.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 
@@ -38,18 +38,11 @@
 
 namespace
 {
-using Clock = std::chrono::steady_clock;
 
 // The limits of the worst case (also the defaults): soft tissue.
 const double Compression[3] = { 0.8, 0.8, 0.8 };
 const double Stretch[3] = { 1.2, 1.2, 1.2 };
 const double Shear[3] = { 0.1, 0.1, 0.1 };
-// A float state rounds every clamp: a link at its limit may be off by a few ulps of the
-// coordinates (up to about 1.5 n here). Anything beyond this is a real violation.
-double ViolationTolerance(int n)
-{
-  return 1e-5 + 8.0 * std::numeric_limits<float>::epsilon() * 1.5 * n;
-}
 
 // One lattice is kept between benchmark runs (Google Benchmark calls a benchmark function
 // once per repetition and per iteration-count trial; building 256^3 takes seconds). It is
@@ -76,27 +69,6 @@ vtkChainMailLattice* GetLattice(int n, std::string& error)
   cached->SetPinned(nullptr);
   cached->Reset();
   return cached;
-}
-
-double Seconds(Clock::time_point t0, Clock::time_point t1)
-{
-  return std::chrono::duration<double>(t1 - t0).count();
-}
-
-// Check the state after the timed loop; false (and the benchmark skipped with an error)
-// when a link is violated.
-bool CheckState(benchmark::State& state, vtkChainMailLattice* lattice)
-{
-  const double violation = lattice->GetMaxLimitViolation();
-  state.counters["violation"] = violation;
-  if (violation > ViolationTolerance(lattice->GetDimensions()[0]))
-  {
-    state.SkipWithError(
-      ("the state violates the limits by " + std::to_string(violation) + " of a rest length")
-        .c_str());
-    return false;
-  }
-  return true;
 }
 
 void SetTimeCounters(benchmark::State& state, double seconds, double moves, double moved,

@@ -2,7 +2,7 @@
 // sweeps with vtkSMPTools, and the cost of collision checks. Each times the call it names
 // only, from a valid state, and checks the limits after the timed loop.
 
-#include "ChainMailBenchmarkGrid.h"
+#include "ChainMailBenchmarkCommon.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
 
@@ -24,7 +24,6 @@
 
 namespace
 {
-using Clock = std::chrono::steady_clock;
 
 vtkSmartPointer<vtkChainMailLattice> UniformLattice(int n)
 {
@@ -32,25 +31,6 @@ vtkSmartPointer<vtkChainMailLattice> UniformLattice(int n)
   const int dims[3] = { n, n, n };
   lattice->Initialize(dims, MakeGridPoints(n));
   return lattice;
-}
-
-double Seconds(Clock::time_point t0, Clock::time_point t1)
-{
-  return std::chrono::duration<double>(t1 - t0).count();
-}
-
-bool LimitsHold(benchmark::State& state, vtkChainMailLattice* lattice)
-{
-  const double violation = lattice->GetMaxLimitViolation();
-  state.counters["violation"] = violation;
-  const double tolerance =
-    1e-5 + 8.0 * std::numeric_limits<float>::epsilon() * 1.5 * lattice->GetDimensions()[0];
-  if (violation > tolerance)
-  {
-    state.SkipWithError(("limits violated by " + std::to_string(violation)).c_str());
-    return false;
-  }
-  return true;
 }
 
 // Worst-case alternating moves of the corner: every element moves every time.
@@ -74,7 +54,7 @@ void WorstCaseMoves(benchmark::State& state, vtkChainMailLattice* lattice, int n
     fractions += fraction;
     which ^= 1;
   }
-  if (!LimitsHold(state, lattice))
+  if (!CheckState(state, lattice))
   {
     return;
   }
@@ -154,7 +134,7 @@ void BM_RelaxSweep(benchmark::State& state)
   state.counters["ms_per_sweep"] = 1e3 * seconds / static_cast<double>(state.iterations());
   state.counters["ns_per_elem"] =
     1e9 * seconds / (static_cast<double>(state.iterations()) * n * n * n);
-  LimitsHold(state, lattice); // (no Initialize(0) here: TBB ignores a later, smaller count)
+  CheckState(state, lattice); // (no Initialize(0) here: TBB ignores a later, smaller count)
 }
 BENCHMARK(BM_RelaxSweep)
   ->ArgNames({ "n", "threads" })
@@ -200,7 +180,7 @@ void BM_RelaxLocal(benchmark::State& state)
   state.counters["us_per_sweep"] =
     1e6 * seconds / (static_cast<double>(state.iterations()) * sweepsPerRun);
   state.counters["final_region_elements"] = regionSum / static_cast<double>(state.iterations());
-  LimitsHold(state, lattice);
+  CheckState(state, lattice);
 }
 BENCHMARK(BM_RelaxLocal)
   ->ArgName("sweeps")

@@ -34,9 +34,6 @@ int main()
   double p[3];
   chainmail->GetOutput()->GetPoint(63, p);
   std::printf("moved %lld elements; grabbed element at %g %g %g\n",
-    static_cast<long long>(chainmail->GetLastMovedCount()),
-    p[0],
-    p[1],
-    p[2]);
+    static_cast<long long>(chainmail->GetLastMovedCount()), p[0], p[1], p[2]);
   return p[0] == 6.0 ? 0 : 1;
 }
