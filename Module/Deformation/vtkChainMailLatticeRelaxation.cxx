@@ -10,6 +10,10 @@
 #include <algorithm>
 #include <cmath>
 
+#ifdef __SSE2__
+#include <emmintrin.h> // the float relaxation kernel for interior rows
+#endif
+
 using chainmail::Box3;
 using chainmail::LinkBox;
 using Internals = vtkChainMailLattice::vtkInternals;
@@ -220,6 +224,15 @@ struct RegularHalfSweep : SweepTally
         int i = this->Region.Min[0];
         i += ((i + j + k) & 1) != this->Colour;
         const bool interiorRow = j > 0 && j + 1 < in.Dims[1] && k > 0 && k + 1 < in.Dims[2];
+#ifdef __SSE2__
+        if constexpr (std::is_same<T, float>::value)
+        {
+          if (interiorRow && in.Pinned.empty())
+          {
+            i = this->InteriorRowSSE2(i, j, k, alpha, maxMove, moved);
+          }
+        }
+#endif
         for (; i <= this->Region.Max[0]; i += 2)
         {
           const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
@@ -239,6 +252,133 @@ struct RegularHalfSweep : SweepTally
       }
     }
   }
+
+#ifdef __SSE2__
+  // Four elements (twelve floats, three vectors) a step along an interior row, both colours
+  // computed and the other colour's lanes left as they were: every link is separable by
+  // component, so the update is the same per lane with per-component constants (three
+  // rotations of x y z). Starts at the row's first element of this colour (`i`), stops
+  // before the last interior block; returns where the scalar loop goes on (this colour).
+  int InteriorRowSSE2(int i, int j, int k, float alpha, double& maxMove, Box3& moved)
+  {
+    const Internals& in = this->In;
+    const int last = std::min(this->Region.Max[0], in.Dims[0] - 2);
+    const float eps = static_cast<float>(in.Eps);
+    // One element the scalar way (it has no -i link, or it is held).
+    auto scalar = [&](int at)
+    {
+      const vtkIdType e = at + j * in.Stride[1] + k * in.Stride[2];
+      if (e == this->Held)
+      {
+        return;
+      }
+      const double move = at > 0 && at + 1 < in.Dims[0]
+        ? this->Update<true>(e, at, j, k, eps, alpha)
+        : this->Update<false>(e, at, j, k, eps, alpha);
+      if (move > 0.0)
+      {
+        maxMove = std::max(maxMove, move);
+        moved.Add(at, j, k);
+      }
+    };
+    if (i == 0)
+    {
+      scalar(0);
+      i = 2;
+    }
+    const vtkIdType offsets[6] = { 3, -3, 3 * in.Stride[1], -3 * in.Stride[1], 3 * in.Stride[2],
+      -3 * in.Stride[2] };
+    __m128 elasticLo[6][3], elasticHi[6][3], limitLo[6][3], limitHi[6][3];
+    for (int d = 0; d < 6; ++d)
+    {
+      const float* el = this->Elastic[d / 2][d % 2];
+      const float* li = this->Limit[d / 2][d % 2];
+      for (int v = 0; v < 3; ++v)
+      {
+        float r[4][4];
+        for (int q = 0; q < 4; ++q)
+        {
+          const int c = (4 * v + q) % 3;
+          r[0][q] = el[c] - eps;
+          r[1][q] = el[3 + c] + eps;
+          r[2][q] = li[c];
+          r[3][q] = li[3 + c];
+        }
+        elasticLo[d][v] = _mm_loadu_ps(r[0]);
+        elasticHi[d][v] = _mm_loadu_ps(r[1]);
+        limitLo[d][v] = _mm_loadu_ps(r[2]);
+        limitHi[d][v] = _mm_loadu_ps(r[3]);
+      }
+    }
+    // Lanes of this colour: elements 0 and 2 of a block that starts on this colour.
+    __m128 mine[3];
+    for (int v = 0; v < 3; ++v)
+    {
+      alignas(16) uint32_t bits[4];
+      for (int q = 0; q < 4; ++q)
+      {
+        bits[q] = ((4 * v + q) / 3) % 2 == 0 ? 0xffffffffu : 0u;
+      }
+      mine[v] = _mm_load_ps(reinterpret_cast<const float*>(bits));
+    }
+    const __m128 rate = _mm_set1_ps(alpha / 6.0f);
+    const __m128 signBits = _mm_set1_ps(-0.0f);
+    for (; i + 3 <= last; i += 4)
+    {
+      const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
+      if (this->Held >= e && this->Held < e + 4)
+      {
+        scalar(i); // the held element stays; its block goes the scalar way
+        scalar(i + 2);
+        continue;
+      }
+      float* x = this->X + 3 * e;
+      __m128 old[3], sum[3], lo[3], hi[3];
+      for (int v = 0; v < 3; ++v)
+      {
+        old[v] = _mm_loadu_ps(x + 4 * v);
+        sum[v] = _mm_setzero_ps();
+        lo[v] = _mm_set1_ps(-std::numeric_limits<float>::max());
+        hi[v] = _mm_set1_ps(std::numeric_limits<float>::max());
+      }
+      for (int d = 0; d < 6; ++d)
+      {
+        for (int v = 0; v < 3; ++v)
+        {
+          const __m128 n = _mm_loadu_ps(x + offsets[d] + 4 * v);
+          const __m128 dd = _mm_sub_ps(n, old[v]);
+          const __m128 inside = _mm_min_ps(_mm_max_ps(dd, elasticLo[d][v]), elasticHi[d][v]);
+          sum[v] = _mm_add_ps(sum[v], _mm_sub_ps(dd, inside));
+          lo[v] = _mm_max_ps(lo[v], _mm_sub_ps(n, limitHi[d][v]));
+          hi[v] = _mm_min_ps(hi[v], _mm_sub_ps(n, limitLo[d][v]));
+        }
+      }
+      __m128 change = _mm_setzero_ps();
+      for (int v = 0; v < 3; ++v)
+      {
+        const __m128 step = _mm_add_ps(old[v], _mm_mul_ps(rate, sum[v]));
+        const __m128 clamped = _mm_min_ps(_mm_max_ps(step, lo[v]), hi[v]);
+        // Keep a lane where its limits leave no room, where nothing pulls, or of the other
+        // colour.
+        const __m128 take = _mm_and_ps(
+          _mm_and_ps(_mm_cmple_ps(lo[v], hi[v]), _mm_cmpneq_ps(sum[v], _mm_setzero_ps())), mine[v]);
+        const __m128 next = _mm_or_ps(_mm_and_ps(take, clamped), _mm_andnot_ps(take, old[v]));
+        change = _mm_max_ps(change, _mm_andnot_ps(signBits, _mm_sub_ps(next, old[v])));
+        _mm_storeu_ps(x + 4 * v, next);
+      }
+      alignas(16) float lanes[4];
+      _mm_store_ps(lanes, change);
+      const double most = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+      if (most > 0.0)
+      {
+        maxMove = std::max(maxMove, most);
+        moved.Add(i, j, k);
+        moved.Add(i + 2, j, k);
+      }
+    }
+    return i;
+  }
+#endif
 
   // One element; Interior: all six neighbours exist, so no bounds checks in the loop.
   template <bool Interior>

@@ -43,12 +43,14 @@ Limits Rigid()
   return r;
 }
 
-vtkSmartPointer<vtkChainMailLattice> MakeLattice(const Grid& grid, const Limits& limits)
+vtkSmartPointer<vtkChainMailLattice> MakeLattice(
+  const Grid& grid, const Limits& limits, bool useFloat = false)
 {
   auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
   EXPECT_TRUE(
     lattice->SetLimits(limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
-  EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid))) << lattice->GetLastError();
+  EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid, useFloat)))
+    << lattice->GetLastError();
   return lattice;
 }
 
@@ -396,10 +398,10 @@ double DistanceToTranslatedRest(const std::vector<Vec3>& rest, const std::vector
   return worst;
 }
 
-vtkSmartPointer<vtkChainMailLattice> Deformed(
-  const Grid& grid, const double ec[3], const double es[3], const double esh[3], double rate)
+vtkSmartPointer<vtkChainMailLattice> Deformed(const Grid& grid, const double ec[3],
+  const double es[3], const double esh[3], double rate, bool useFloat = false)
 {
-  auto lattice = MakeLattice(grid, Limits());
+  auto lattice = MakeLattice(grid, Limits(), useFloat);
   EXPECT_TRUE(lattice->SetElasticLimits(ec, es, esh)) << lattice->GetLastError();
   lattice->SetRelaxationRate(rate);
   const double pull[3] = { 14.0, 12.0, 9.0 };
@@ -438,6 +440,66 @@ TEST(Relaxation, FullyElasticReturnsToRestAndEnergyNeverIncreases)
   }
   EXPECT_LT(DistanceToTranslatedRest(rest, Positions(lattice->GetPoints())), 1e-3);
   EXPECT_LT(energy, 1e-6);
+}
+
+// Float lattices relax through the vectorised interior-row kernel: the same properties, and
+// the same result as the double (scalar) kernel up to float rounding.
+TEST(Relaxation, FloatKernelMatchesDoubleAndKeepsTheProperties)
+{
+  Grid grid;
+  grid.Dims[0] = 17; // odd and even rows, blocks and tails
+  grid.Dims[1] = 10;
+  grid.Dims[2] = 7;
+  const double ec[3] = { 0.95, 1, 1 }, es[3] = { 1.05, 1, 1 }, esh[3] = { 0.02, 0, 0 };
+  auto single = Deformed(grid, ec, es, esh, 0.8, true);
+  auto twice = Deformed(grid, ec, es, esh, 0.8, false);
+  double energy = single->GetEnergy();
+  const Vec3 heldAt = Positions(single->GetPoints())[grid.Id(9, 9, 5)];
+  for (int sweep = 0; sweep < 60; ++sweep)
+  {
+    single->Relax(1, 0.0, grid.Id(9, 9, 5));
+    twice->Relax(1, 0.0, grid.Id(9, 9, 5));
+    const double e = single->GetEnergy();
+    ASSERT_LE(e, energy * (1 + 1e-5) + 1e-9) << "sweep " << sweep;
+    energy = e;
+    ASSERT_LE(single->GetMaxLimitViolation(), 1e-4);
+  }
+  const std::vector<Vec3> a = Positions(single->GetPoints());
+  const std::vector<Vec3> b = Positions(twice->GetPoints());
+  const std::vector<Vec3> start = Positions(Deformed(grid, ec, es, esh, 0.8, true)->GetPoints());
+  auto worstChange = [&](const std::vector<Vec3>& x)
+  {
+    double most = 0.0;
+    for (size_t id = 0; id < x.size(); ++id)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        most = std::max(most, std::abs(x[id][c] - start[id][c]));
+      }
+    }
+    return most;
+  };
+  double worst = 0.0;
+  for (size_t id = 0; id < a.size(); ++id)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      worst = std::max(worst, std::abs(a[id][c] - b[id][c]));
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_EQ(heldAt, a[grid.Id(9, 9, 5)]); // the held element stays
+  EXPECT_GT(worstChange(a), 0.1);
+  // Deterministic for any number of threads, also in float.
+  std::vector<std::vector<Vec3>> runs;
+  for (int threads : { 1, 2 })
+  {
+    vtkSMPTools::Initialize(threads);
+    auto lattice = Deformed(grid, ec, es, esh, 0.8, true);
+    lattice->Relax(20, 0.0);
+    runs.push_back(Positions(lattice->GetPoints()));
+  }
+  EXPECT_EQ(runs[0], runs[1]);
 }
 
 TEST(Relaxation, FullyPlasticKeepsItsShape)
