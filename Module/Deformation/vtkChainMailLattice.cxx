@@ -6,7 +6,6 @@
 #include "vtkImplicitFunction.h"
 #include "vtkObjectFactory.h"
 #include "vtkPoints.h"
-#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
@@ -350,7 +349,7 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
   const double maxLength = std::max({ in->RestLength[0], in->RestLength[1], in->RestLength[2] });
   in->Eps = (in->UseFloat ? 4.0 * 1.2e-7 : 64.0 * 2.3e-16) * (extent + 3.0 * maxLength);
 
-  const Violation v = in->MaxViolation(false);
+  const Violation v = in->MaxViolation();
   // Rounding of the rest coordinates alone must not count as a violation.
   const double eps = in->UseFloat ? 1.2e-7 : 2.3e-16;
   const double tolerance = 1e-6 + 8.0 * eps * extent / maxLength;
@@ -409,7 +408,7 @@ bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
   std::swap(in.Materials, materials);
   std::swap(in.MaterialOf, materialOf);
   in.BuildPairBoxes();
-  const Violation v = in.MaxViolation(false);
+  const Violation v = in.MaxViolation();
   // Links at a limit are off by rounding of the coordinates: allow for it, as Initialize does.
   double shortest = HUGE_VAL;
   for (double h : in.RestLength)
@@ -677,7 +676,7 @@ chainmail::Material vtkChainMailLattice::UniformMaterial() const
 
 double vtkChainMailLattice::GetMaxLimitViolation() const
 {
-  return this->Internals ? std::max(0.0, this->Internals->MaxViolation(false).Amount) : 0.0;
+  return this->Internals ? std::max(0.0, this->Internals->MaxViolation().Amount) : 0.0;
 }
 
 //------------------------------------------------------------------------------
@@ -950,10 +949,9 @@ int vtkChainMailLattice::Relax(int maxSweeps, double tolerance, vtkIdType held)
   }
   vtkInternals& in = *this->Internals;
   int sweeps = 0;
-  const int threads = vtkSMPTools::GetEstimatedNumberOfThreads();
   while (sweeps < maxSweeps && !in.RelaxBox.IsEmpty())
   {
-    this->LastRelaxationMove = in.RelaxSweep(held, threads);
+    this->LastRelaxationMove = in.RelaxSweep(held);
     ++sweeps;
     if (this->LastRelaxationMove < tolerance)
     {

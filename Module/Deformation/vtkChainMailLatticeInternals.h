@@ -243,7 +243,6 @@ public:
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
   uint32_t CurrentStamp = 0;
   std::vector<chainmail::HeapEntry> Heap;
-  vtkIdType MaxPops = 0;
 
   // Flags of the fast path's plane sweep.
   std::vector<unsigned char> Base, Ping, Pong;
@@ -314,7 +313,7 @@ public:
   };
   Outcome Propagate(int gi, int gj, int gk, const double target[3]);
   void Restore();
-  chainmail::Violation MaxViolation(bool elastic) const;
+  chainmail::Violation MaxViolation() const;
 
   // Collisions (vtkChainMailLatticeCollision.cxx).
   bool PositionCollides(const double x[3]) const;
@@ -326,7 +325,7 @@ public:
   bool RestCollides(std::string& why) const;
 
   // Relaxation (vtkChainMailLatticeRelaxation.cxx).
-  double RelaxSweep(vtkIdType held, int threads);
+  double RelaxSweep(vtkIdType held);
   double Energy() const;
 };
 

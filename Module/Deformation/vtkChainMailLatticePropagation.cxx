@@ -862,11 +862,11 @@ void Internals::Restore()
   this->AttemptBox.SetEmpty();
 }
 
-Violation Internals::MaxViolation(bool elastic) const
+Violation Internals::MaxViolation() const
 {
   Violation worst;
   this->Dispatch(
-    [&](const auto* X, const auto* R)
+    [&](const auto* X, const auto*)
     {
       this->ForEachLink(
         [&](vtkIdType e, vtkIdType n, int a)
@@ -875,15 +875,7 @@ Violation Internals::MaxViolation(bool elastic) const
           for (int c = 0; c < 3; ++c)
           {
             const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * e + c]);
-            double lo = box.Lo[c], hi = box.Hi[c];
-            if (elastic) // the elastic range sits around the rest offset
-            {
-              const double r =
-                static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * e + c]);
-              const double rest = c == a ? this->RestLength[a] : 0.0;
-              lo = r + box.ElasticLo[c] - rest;
-              hi = r + box.ElasticHi[c] - rest;
-            }
+            const double lo = box.Lo[c], hi = box.Hi[c];
             const double v = std::max(lo - d, d - hi) / this->RestLength[a];
             if (v > worst.Amount || std::isnan(d))
             {

@@ -433,7 +433,7 @@ struct RegularHalfSweep : SweepTally
   }
 };
 
-double Internals::RelaxSweep(vtkIdType held, int)
+double Internals::RelaxSweep(vtkIdType held)
 {
   const Box3 region = this->RelaxBox.Dilated(1, this->Dims);
   if (region.IsEmpty())
