@@ -131,6 +131,13 @@ void vtkChainMailFilter::SetLimit(double* member, const char* name, double i, do
   if (!std::equal(v, v + 3, member))
   {
     std::copy_n(v, 3, member);
+    // The elastic range stays inside the limits, as the lattice keeps it.
+    for (int a = 0; a < 3; ++a)
+    {
+      this->ElasticCompression[a] = std::max(this->ElasticCompression[a], this->Compression[a]);
+      this->ElasticStretch[a] = std::min(this->ElasticStretch[a], this->Stretch[a]);
+      this->ElasticShear[a] = std::min(this->ElasticShear[a], this->Shear[a]);
+    }
     this->Modified();
   }
 }
@@ -331,15 +338,25 @@ bool vtkChainMailFilter::ApplyConstraints()
   {
     return this->Fail("Bad walls: " + this->Lattice->GetLastError());
   }
+  bool complete = true;
   for (vtkChainMailFilter* other : this->Colliders)
   {
-    // The other object's lattice as it stands; update it first to include its input.
-    if (other->GetLattice()->IsInitialized() && !this->Lattice->AddCollider(other->GetLattice()))
+    // The other object's lattice as it stands; one not built yet is added once it is.
+    if (!other->GetLattice()->IsInitialized())
+    {
+      complete = false;
+      continue;
+    }
+    if (!this->Lattice->AddCollider(other->GetLattice()))
     {
       return this->Fail("Bad collider: " + this->Lattice->GetLastError());
     }
   }
-  this->AppliedConstraintTime.Modified();
+  this->CollidersPending = !complete;
+  if (complete)
+  {
+    this->AppliedConstraintTime.Modified();
+  }
   return true;
 }
 
@@ -403,6 +420,10 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, const double target[
     {
       this->Fail("MoveElement: the filter has no usable input grid.");
     }
+    return -1.0;
+  }
+  if (this->CollidersPending && !this->ApplyConstraints())
+  {
     return -1.0;
   }
   const double fraction = this->Lattice->Move(i, j, k, target);

@@ -202,6 +202,7 @@ protected:
   std::string AppliedMaterials;  // labels, mask and table the lattice holds
   vtkTimeStamp ConstraintTime;   // when obstacles or walls last changed
   vtkTimeStamp AppliedConstraintTime;
+  bool CollidersPending = false; // a collider had no lattice yet: add it before moving
   std::string LastError;
 
 private:

@@ -246,7 +246,7 @@ vtkPoints* vtkChainMailLattice::GetRestPoints()
 
 bool vtkChainMailLattice::IsElement(vtkIdType id) const
 {
-  return this->Internals && this->Internals->Exists(id);
+  return this->Internals && id >= 0 && id < this->Internals->N && this->Internals->Exists(id);
 }
 
 bool vtkChainMailLattice::IsUniform() const
@@ -281,9 +281,11 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
     return false;
   }
 
-  // Keep float and double points as they are (no copy); convert anything else to double.
+  // Keep float and double points as they are (no copy); convert anything else, and arrays
+  // not laid out as xyz tuples (whose GetVoidPointer is a temporary copy), to double.
   vtkSmartPointer<vtkPoints> restPoints = rest;
-  if (rest->GetDataType() != VTK_FLOAT && rest->GetDataType() != VTK_DOUBLE)
+  if ((rest->GetDataType() != VTK_FLOAT && rest->GetDataType() != VTK_DOUBLE) ||
+    !rest->GetData()->HasStandardMemoryLayout())
   {
     restPoints = vtkSmartPointer<vtkPoints>::New();
     restPoints->SetDataTypeToDouble();
@@ -571,9 +573,10 @@ bool BuildMaterials(const vtkChainMailLattice::vtkInternals& in, vtkDataArray* l
   std::map<long long, uint16_t> index; // label -> material index
   if (table)
   {
-    if (table->GetNumberOfTissues() > 4095)
+    if (table->GetNumberOfTissues() > 255)
     {
-      why = "the tissue table has more than 4095 tissues";
+      // Link limits are tabulated per tissue pair: 255 tissues take about 50 MB.
+      why = "the tissue table has more than 255 tissues";
       return false;
     }
     for (int t = 0; t < table->GetNumberOfTissues(); ++t)
@@ -727,7 +730,8 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
 
 bool vtkChainMailLattice::IsPinned(vtkIdType id) const
 {
-  return this->Internals && !this->Internals->Pinned.empty() && this->Internals->Pinned[id];
+  return this->Internals && !this->Internals->Pinned.empty() && id >= 0 &&
+    id < this->Internals->N && this->Internals->Pinned[id];
 }
 
 vtkIdType vtkChainMailLattice::GetNumberOfPinned() const
@@ -751,6 +755,7 @@ bool vtkChainMailLattice::AddObstacle(vtkImplicitFunction* obstacle)
     return false;
   }
   this->Internals->ReserveMoveLog();
+  this->Internals->ObjectBoundsValid = false;
   this->Modified();
   return true;
 }
@@ -785,6 +790,7 @@ bool vtkChainMailLattice::SetWalls(const double bounds[6])
     return false;
   }
   in.ReserveMoveLog();
+  in.ObjectBoundsValid = false;
   this->Modified();
   return true;
 }
@@ -810,6 +816,7 @@ bool vtkChainMailLattice::AddCollider(vtkChainMailLattice* other)
     return false;
   }
   this->Internals->ReserveMoveLog();
+  this->Internals->ObjectBoundsValid = false;
   this->Modified();
   return true;
 }
@@ -821,6 +828,7 @@ void vtkChainMailLattice::RemoveAllConstraints()
     this->Internals->Obstacles.clear();
     this->Internals->Colliders.clear();
     this->Internals->HasWalls = false;
+    this->Internals->ObjectBoundsValid = false; // not kept while nothing needed them
     this->Modified();
   }
 }

@@ -180,7 +180,10 @@ public:
   bool IsInitialized() const;
 
   /** Rest length h_a of lattice axis a (0 for an axis with a single layer). */
-  double GetRestLength(int axis) const { return this->RestLength[axis]; }
+  double GetRestLength(int axis) const
+  {
+    return axis >= 0 && axis < 3 ? this->RestLength[axis] : 0.0;
+  }
 
   /**
    * The largest link-limit violation over all links of the current state, relative to the

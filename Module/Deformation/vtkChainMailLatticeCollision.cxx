@@ -395,18 +395,14 @@ bool Internals::MayCollide(const double p[3], const int g[3])
     {
       this->ComputeObjectBounds();
     }
-    // Where moved elements can end up: where they were, or within the object compressed to
-    // the limit around the target (the reach of the closed form, with the smallest
-    // compression of any material).
+    // Where moved elements can end up: where they were, or within the reach of the target
+    // along lattice paths. A path's lower bounds along c add up to at most its net offset
+    // times h (compression <= 1 <= stretch), for any tissue and any path, so the object laid
+    // out at its rest spacing around the target bounds the reach.
     double* r = this->ReachBounds;
     for (int c = 0; c < 3; ++c)
     {
-      double compression = 1.0;
-      for (size_t m = 1; m < this->Materials.size(); ++m)
-      {
-        compression = std::min(compression, this->Materials[m].Compression[c]);
-      }
-      const double h = compression * this->RestLength[c];
+      const double h = this->RestLength[c];
       r[2 * c] = std::min(this->ObjectBounds[2 * c], p[c] - g[c] * h);
       r[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], p[c] + (this->Dims[c] - 1 - g[c]) * h);
     }
@@ -501,10 +497,21 @@ bool Internals::MovedCollide()
         o.BuildHash();
         const double* ol = o.HashOrigin;
         bool apart = false;
+        // Pad by both objects' cell sizes: a moved element's cells reach that far from it.
+        double cell = 0.0;
+        for (size_t m = 1; m < this->Materials.size(); ++m)
+        {
+          for (int a = 0; a < 3; ++a)
+          {
+            const chainmail::Material& mat = this->Materials[m];
+            cell = std::max(cell, (mat.Stretch[a] + 2.0 * mat.Shear[a]) * this->RestLength[a]);
+          }
+        }
+        const double pad = o.HashCell + 3.0 * cell;
         for (int c = 0; c < 3; ++c)
         {
           const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
-          apart = apart || hi[c] + o.HashCell < ol[c] || lo[c] - o.HashCell > ohi;
+          apart = apart || hi[c] + pad < ol[c] || lo[c] - pad > ohi;
         }
         if (apart)
         {

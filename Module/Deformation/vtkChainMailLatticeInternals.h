@@ -292,15 +292,16 @@ public:
   }
 
   // A fresh stamp for "touched in this pass" marks, clearing them when the counter wraps.
+  // (It wraps early, so that the seven stamps of one general-path move never straddle it.)
   uint32_t NextStamp()
   {
-    if (++this->CurrentStamp == 0)
+    if (this->CurrentStamp >= 0xFFFFFFF0u)
     {
       std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
       std::fill(this->VisitStamp.begin(), this->VisitStamp.end(), 0);
-      this->CurrentStamp = 1;
+      this->CurrentStamp = 0;
     }
-    return this->CurrentStamp;
+    return ++this->CurrentStamp;
   }
 
   // Propagation (vtkChainMailLatticePropagation.cxx).

@@ -425,3 +425,31 @@ TEST(Filter, TwoObjectsThroughTheirFilters)
   left->Modified();
   EXPECT_LT(a->MoveElement(3, 2, 2, 12.0, 2.0, 2.0), 1.0);
 }
+
+// Colliders given before the other object was ever updated are added once it is.
+TEST(Filter, CollidersGivenBeforeTheOtherIsBuilt)
+{
+  auto left = Block(4);
+  auto right = Block(4);
+  for (vtkIdType id = 0; id < 64; ++id)
+  {
+    double p[3];
+    right->GetPoint(id, p);
+    right->GetPoints()->SetPoint(id, p[0] + 5.0, p[1], p[2]);
+  }
+  vtkNew<vtkChainMailFilter> a, b;
+  a->SetInputData(left);
+  b->SetInputData(right);
+  a->AddCollider(b);
+  b->AddCollider(a);
+  a->Update(); // b has no lattice yet
+  b->Update();
+  EXPECT_LT(a->MoveElement(3, 2, 2, 8.0, 2.0, 2.0), 1.0);
+  a->Update();
+  for (vtkIdType id = 0; id < 64; ++id)
+  {
+    double p[3];
+    a->GetOutput()->GetPoint(id, p);
+    EXPECT_FALSE(b->GetLattice()->ContainsPoint(p));
+  }
+}

@@ -10,6 +10,7 @@
 #include "vtkPlane.h"
 #include "vtkPoints.h"
 #include "vtkSMPTools.h"
+#include "vtkSOADataArrayTemplate.h"
 #include "vtkSphere.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -837,4 +838,102 @@ TEST(Tissue, OnlyElementsAreCheckedAgainstTheirOwnLimits)
   EXPECT_NE(std::string::npos, uniform->GetLastError().find("violates"));
   const double target[3] = { 1.0, 1.0, 4.0 };
   EXPECT_EQ(1.0, lattice->Move(1, 1, 1, target));
+}
+
+//------------------------------------------------------------------------------
+// Regressions found in review: each case once let an element through a constraint.
+
+// The pre-move reach bound must hold for the stiffest tissue present, whatever else the
+// table lists.
+TEST(Collision, UnusedSoftTissueDoesNotWeakenTheWalls)
+{
+  Grid grid;
+  grid.Dims[0] = 11;
+  auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(
+    R"({"tissues": [{"label": 1, "compression": 0.5}, {"label": 2, "compression": 0.95}]})"));
+  ASSERT_TRUE(lattice->Initialize(
+    grid.Dims, MakePoints(grid), Labels(grid, std::vector<int>(11, 2)), table, nullptr));
+  const double walls[6] = { -100, 11, -1, 1, -1, 1 };
+  ASSERT_TRUE(lattice->SetWalls(walls));
+  const double push[3] = { 2.0, 0.0, 0.0 };
+  lattice->Move(0, 0, 0, push);
+  for (const Vec3& p : Positions(lattice->GetPoints()))
+  {
+    EXPECT_LE(p[0], 11.0);
+  }
+}
+
+// Object bounds are not kept while nothing needs them; a later obstacle must not trust them.
+TEST(Collision, ObstacleAddedAfterUnconstrainedMoves)
+{
+  Grid grid;
+  grid.Dims[0] = 11;
+  auto lattice = MakeLattice(grid, Limits());
+  vtkNew<vtkSphere> far;
+  far->SetCenter(1000, 0, 0);
+  far->SetRadius(1);
+  ASSERT_TRUE(lattice->AddObstacle(far));
+  const double still[3] = { 0, 0, 0 };
+  lattice->Move(0, 0, 0, still);
+  lattice->RemoveAllConstraints();
+  const double away[3] = { -100, 0, 0 };
+  lattice->Move(0, 0, 0, away);
+  vtkNew<vtkSphere> ball;
+  ball->SetCenter(-92, 0, 0);
+  ball->SetRadius(0.1);
+  ASSERT_TRUE(lattice->AddObstacle(ball)) << lattice->GetLastError();
+  const double back[3] = { -80, 0, 0 };
+  lattice->Move(10, 0, 0, back);
+  for (const Vec3& p : Positions(lattice->GetPoints()))
+  {
+    EXPECT_GE(ball->EvaluateFunction(p[0], p[1], p[2]), 0.0);
+  }
+}
+
+// A coarse object moving onto a much finer one: its big cells must not swallow the other's
+// elements.
+TEST(Collision, CoarseCellsDoNotSwallowAFineObject)
+{
+  Grid coarse, fine;
+  coarse.Dims[0] = coarse.Dims[1] = coarse.Dims[2] = 2;
+  coarse.Spacing = { { 10, 10, 10 } };
+  fine = coarse;
+  fine.Spacing = { { 0.05, 0.05, 0.05 } };
+  fine.Origin = { { 10.24, 8.99, 5.0 } };
+  auto a = MakeLattice(coarse, Limits());
+  auto b = MakeLattice(fine, Limits());
+  ASSERT_TRUE(a->AddCollider(b));
+  const double target[3] = { 10.5, 10, 10 };
+  EXPECT_LT(a->Move(1, 1, 1, target), 1.0);
+  for (const Vec3& p : Positions(b->GetPoints()))
+  {
+    EXPECT_FALSE(a->ContainsPoint(p.data()));
+  }
+}
+
+// Points not stored as xyz tuples (struct of arrays) still move.
+TEST(Lattice, StructOfArraysPointsMove)
+{
+  Grid grid;
+  grid.Dims[0] = 5;
+  vtkNew<vtkSOADataArrayTemplate<double>> soa;
+  soa->SetNumberOfComponents(3);
+  soa->SetNumberOfTuples(5);
+  for (int i = 0; i < 5; ++i)
+  {
+    soa->SetTuple3(i, i, 0, 0);
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(soa);
+  auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
+  ASSERT_TRUE(lattice->Initialize(grid.Dims, points)) << lattice->GetLastError();
+  const double target[3] = { -3, 0, 0 };
+  ASSERT_EQ(1.0, lattice->Move(0, 0, 0, target));
+  double p[3];
+  lattice->GetPoints()->GetPoint(0, p);
+  EXPECT_EQ(-3.0, p[0]);
+  lattice->GetPoints()->GetPoint(1, p);
+  EXPECT_NEAR(-3.0 + 1.2, p[0], 1e-12);
 }
