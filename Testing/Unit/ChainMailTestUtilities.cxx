@@ -1,7 +1,10 @@
 #include "ChainMailTestUtilities.h"
 
+#include "vtkChainMailLattice.h"
 #include "vtkPoints.h"
+
 #include "vtkStructuredGrid.h"
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +12,17 @@
 
 namespace chainmail_test
 {
+vtkSmartPointer<vtkChainMailLattice> MakeLattice(
+  const Grid& grid, const Limits& limits, bool useFloat)
+{
+  auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
+  EXPECT_TRUE(
+    lattice->SetLimits(limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
+  EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid, useFloat)))
+    << lattice->GetLastError();
+  return lattice;
+}
+
 vtkSmartPointer<vtkPoints> MakePoints(const Grid& grid, bool useFloat)
 {
   auto points = vtkSmartPointer<vtkPoints>::New();

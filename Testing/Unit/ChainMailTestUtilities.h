@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+class vtkChainMailLattice;
 class vtkPoints;
 class vtkStructuredGrid;
 
@@ -31,6 +32,11 @@ struct Grid
   long Id(int i, int j, int k) const { return i + Dims[0] * (j + static_cast<long>(Dims[1]) * k); }
   long Size() const { return static_cast<long>(Dims[0]) * Dims[1] * Dims[2]; }
 };
+
+// A lattice with these limits and the regular rest points of `grid` (the test fails if the
+// lattice refuses them).
+vtkSmartPointer<vtkChainMailLattice> MakeLattice(
+  const Grid& grid, const Limits& limits, bool useFloat = false);
 
 // Regular rest points of `grid`, float or double.
 vtkSmartPointer<vtkPoints> MakePoints(const Grid& grid, bool useFloat = false);

@@ -50,10 +50,11 @@ private:
   vtkNew<vtkCallbackCommand> Callback;
 };
 
-vtkSmartPointer<vtkStructuredGrid> Block(int n, bool useFloat = true)
+vtkSmartPointer<vtkStructuredGrid> Block(int n, bool useFloat = true, double x0 = 0.0)
 {
   Grid grid;
   grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = n;
+  grid.Origin[0] = x0;
   auto sg = MakeStructuredGrid(grid, useFloat);
   vtkNew<vtkFloatArray> scalars;
   scalars->SetName("Density");
@@ -396,13 +397,7 @@ TEST(Filter, ObstacleContainingTheObjectIsAnError)
 TEST(Filter, TwoObjectsThroughTheirFilters)
 {
   auto left = Block(4);
-  auto right = Block(4);
-  for (vtkIdType id = 0; id < 64; ++id)
-  {
-    double p[3];
-    right->GetPoint(id, p);
-    right->GetPoints()->SetPoint(id, p[0] + 5.0, p[1], p[2]);
-  }
+  auto right = Block(4, true, 5.0);
   vtkNew<vtkChainMailFilter> a, b;
   a->SetInputData(left);
   b->SetInputData(right);
@@ -430,13 +425,7 @@ TEST(Filter, TwoObjectsThroughTheirFilters)
 TEST(Filter, CollidersGivenBeforeTheOtherIsBuilt)
 {
   auto left = Block(4);
-  auto right = Block(4);
-  for (vtkIdType id = 0; id < 64; ++id)
-  {
-    double p[3];
-    right->GetPoint(id, p);
-    right->GetPoints()->SetPoint(id, p[0] + 5.0, p[1], p[2]);
-  }
+  auto right = Block(4, true, 5.0);
   vtkNew<vtkChainMailFilter> a, b;
   a->SetInputData(left);
   b->SetInputData(right);

@@ -17,16 +17,6 @@ using namespace chainmail_test;
 
 namespace
 {
-vtkSmartPointer<vtkChainMailLattice> MakeLattice(
-  const Grid& grid, const Limits& limits, bool useFloat = false)
-{
-  auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
-  EXPECT_TRUE(
-    lattice->SetLimits(limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
-  EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid, useFloat)))
-    << lattice->GetLastError();
-  return lattice;
-}
 
 Vec3 RandomTarget(std::mt19937& rng, const Grid& grid)
 {

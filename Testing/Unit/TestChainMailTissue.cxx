@@ -44,17 +44,6 @@ Limits Rigid()
   return r;
 }
 
-vtkSmartPointer<vtkChainMailLattice> MakeLattice(
-  const Grid& grid, const Limits& limits, bool useFloat = false)
-{
-  auto lattice = vtkSmartPointer<vtkChainMailLattice>::New();
-  EXPECT_TRUE(
-    lattice->SetLimits(limits.Compression.data(), limits.Stretch.data(), limits.Shear.data()));
-  EXPECT_TRUE(lattice->Initialize(grid.Dims, MakePoints(grid, useFloat)))
-    << lattice->GetLastError();
-  return lattice;
-}
-
 vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& values)
 {
   auto labels = vtkSmartPointer<vtkIntArray>::New();
