@@ -181,28 +181,7 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     single = single && (mat == first || mat == 0);
   }
   this->Uniform = full && single;
-  const LinkBox* uniform =
-    this->Uniform ? &this->PairBox(first ? first : 1, first ? first : 1, 0) : nullptr;
-  if (uniform)
-  {
-    const int mat = first ? first : 1;
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      const LinkBox& box = this->PairBox(mat, mat, axis);
-      for (int c = 0; c < 3; ++c)
-      {
-        this->OffD[axis][0][c] = box.Lo[c];
-        this->OffD[axis][0][3 + c] = box.Hi[c];
-        this->OffD[axis][1][c] = -box.Hi[c];
-        this->OffD[axis][1][3 + c] = -box.Lo[c];
-      }
-      for (int c = 0; c < 6; ++c)
-      {
-        this->OffF[axis][0][c] = static_cast<float>(this->OffD[axis][0][c]);
-        this->OffF[axis][1][c] = static_cast<float>(this->OffD[axis][1][c]);
-      }
-    }
-  }
+  this->UniformMaterial = first ? first : 1;
   if (!this->Uniform && this->Stamp.size() != static_cast<size_t>(this->N))
   {
     this->Stamp.assign(this->N, 0);
@@ -442,77 +421,57 @@ bool vtkChainMailLattice::SetLimits(
   {
     return false;
   }
-  // The elastic range must stay inside the limits: clip it.
-  double ec[3], es[3], esh[3];
-  for (int a = 0; a < 3; ++a)
+  vtkChainMailTissueTable::Tissue candidate = this->Uniform;
+  std::copy_n(compression, 3, candidate.Compression);
+  std::copy_n(stretch, 3, candidate.Stretch);
+  std::copy_n(shear, 3, candidate.Shear);
+  for (int a = 0; a < 3; ++a) // the elastic range must stay inside the limits: clip it
   {
-    ec[a] = std::max(this->ElasticCompression[a], compression[a]);
-    es[a] = std::min(this->ElasticStretch[a], stretch[a]);
-    esh[a] = std::min(this->ElasticShear[a], shear[a]);
+    candidate.ElasticCompression[a] = std::max(candidate.ElasticCompression[a], compression[a]);
+    candidate.ElasticStretch[a] = std::min(candidate.ElasticStretch[a], stretch[a]);
+    candidate.ElasticShear[a] = std::min(candidate.ElasticShear[a], shear[a]);
   }
   if (this->Internals && !this->HasTissueTable)
   {
-    std::vector<chainmail::Material> materials = this->Internals->Materials;
+    std::vector<chainmail::Material> materials(
+      this->Internals->Materials.size(), MaterialFrom(candidate));
     std::vector<uint16_t> materialOf = this->Internals->MaterialOf;
-    for (size_t m = 1; m < materials.size(); ++m)
-    {
-      std::copy_n(compression, 3, materials[m].Compression);
-      std::copy_n(stretch, 3, materials[m].Stretch);
-      std::copy_n(shear, 3, materials[m].Shear);
-      std::copy_n(ec, 3, materials[m].ElasticCompression);
-      std::copy_n(es, 3, materials[m].ElasticStretch);
-      std::copy_n(esh, 3, materials[m].ElasticShear);
-    }
     if (!ReplaceMaterials(*this->Internals, materials, materialOf, this->LastError))
     {
       this->LastError += " (Reset() first)";
       return false;
     }
   }
-  std::copy_n(compression, 3, this->Compression);
-  std::copy_n(stretch, 3, this->Stretch);
-  std::copy_n(shear, 3, this->Shear);
-  std::copy_n(ec, 3, this->ElasticCompression);
-  std::copy_n(es, 3, this->ElasticStretch);
-  std::copy_n(esh, 3, this->ElasticShear);
+  this->Uniform = candidate;
   this->Modified();
   return true;
 }
 
 void vtkChainMailLattice::GetLimits(double compression[3], double stretch[3], double shear[3]) const
 {
-  std::copy_n(this->Compression, 3, compression);
-  std::copy_n(this->Stretch, 3, stretch);
-  std::copy_n(this->Shear, 3, shear);
+  std::copy_n(this->Uniform.Compression, 3, compression);
+  std::copy_n(this->Uniform.Stretch, 3, stretch);
+  std::copy_n(this->Uniform.Shear, 3, shear);
 }
 
 bool vtkChainMailLattice::SetElasticLimits(
   const double compression[3], const double stretch[3], const double shear[3])
 {
-  vtkChainMailTissueTable::Tissue t;
-  t.Label = 1;
-  std::copy_n(this->Compression, 3, t.Compression);
-  std::copy_n(this->Stretch, 3, t.Stretch);
-  std::copy_n(this->Shear, 3, t.Shear);
-  std::copy_n(compression, 3, t.ElasticCompression);
-  std::copy_n(stretch, 3, t.ElasticStretch);
-  std::copy_n(shear, 3, t.ElasticShear);
-  if (!vtkChainMailTissueTable::Validate(t, this->LastError))
+  vtkChainMailTissueTable::Tissue candidate = this->Uniform;
+  std::copy_n(compression, 3, candidate.ElasticCompression);
+  std::copy_n(stretch, 3, candidate.ElasticStretch);
+  std::copy_n(shear, 3, candidate.ElasticShear);
+  if (!vtkChainMailTissueTable::Validate(candidate, this->LastError))
   {
     this->LastError = this->LastError.substr(this->LastError.find(": ") + 2);
     return false;
   }
-  std::copy_n(compression, 3, this->ElasticCompression);
-  std::copy_n(stretch, 3, this->ElasticStretch);
-  std::copy_n(shear, 3, this->ElasticShear);
+  this->Uniform = candidate;
   if (this->Internals && !this->HasTissueTable)
   {
-    for (size_t m = 1; m < this->Internals->Materials.size(); ++m)
-    {
-      std::copy_n(compression, 3, this->Internals->Materials[m].ElasticCompression);
-      std::copy_n(stretch, 3, this->Internals->Materials[m].ElasticStretch);
-      std::copy_n(shear, 3, this->Internals->Materials[m].ElasticShear);
-    }
+    // Elastic ranges do not constrain the state: no check, just a new equilibrium.
+    std::fill(this->Internals->Materials.begin() + 1, this->Internals->Materials.end(),
+      MaterialFrom(candidate));
     this->Internals->BuildPairBoxes();
     this->Internals->RelaxBox = Box3{ { 0, 0, 0 },
       { this->Dimensions[0] - 1, this->Dimensions[1] - 1, this->Dimensions[2] - 1 } };
@@ -524,15 +483,15 @@ bool vtkChainMailLattice::SetElasticLimits(
 void vtkChainMailLattice::GetElasticLimits(
   double compression[3], double stretch[3], double shear[3]) const
 {
-  std::copy_n(this->ElasticCompression, 3, compression);
-  std::copy_n(this->ElasticStretch, 3, stretch);
-  std::copy_n(this->ElasticShear, 3, shear);
+  std::copy_n(this->Uniform.ElasticCompression, 3, compression);
+  std::copy_n(this->Uniform.ElasticStretch, 3, stretch);
+  std::copy_n(this->Uniform.ElasticShear, 3, shear);
 }
 
 void vtkChainMailLattice::SetRelaxationRate(double rate)
 {
   rate = std::min(1.0, std::max(0.0, rate));
-  this->RelaxationRate = rate;
+  this->Uniform.Relaxation = rate;
   if (this->Internals && !this->HasTissueTable)
   {
     for (size_t m = 1; m < this->Internals->Materials.size(); ++m)
@@ -666,15 +625,7 @@ bool vtkChainMailLattice::SetMaterials(
 
 chainmail::Material vtkChainMailLattice::UniformMaterial() const
 {
-  vtkChainMailTissueTable::Tissue uniform;
-  std::copy_n(this->Compression, 3, uniform.Compression);
-  std::copy_n(this->Stretch, 3, uniform.Stretch);
-  std::copy_n(this->Shear, 3, uniform.Shear);
-  std::copy_n(this->ElasticCompression, 3, uniform.ElasticCompression);
-  std::copy_n(this->ElasticStretch, 3, uniform.ElasticStretch);
-  std::copy_n(this->ElasticShear, 3, uniform.ElasticShear);
-  uniform.Relaxation = this->RelaxationRate;
-  return MaterialFrom(uniform);
+  return MaterialFrom(this->Uniform);
 }
 
 double vtkChainMailLattice::GetMaxLimitViolation() const
@@ -1044,13 +995,13 @@ void vtkChainMailLattice::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
      << this->Dimensions[2] << "\n";
   print3("RestLength", this->RestLength);
-  print3("Compression", this->Compression);
-  print3("Stretch", this->Stretch);
-  print3("Shear", this->Shear);
-  print3("ElasticCompression", this->ElasticCompression);
-  print3("ElasticStretch", this->ElasticStretch);
-  print3("ElasticShear", this->ElasticShear);
-  os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
+  print3("Compression", this->Uniform.Compression);
+  print3("Stretch", this->Uniform.Stretch);
+  print3("Shear", this->Uniform.Shear);
+  print3("ElasticCompression", this->Uniform.ElasticCompression);
+  print3("ElasticStretch", this->Uniform.ElasticStretch);
+  print3("ElasticShear", this->Uniform.ElasticShear);
+  os << indent << "RelaxationRate: " << this->Uniform.Relaxation << "\n";
   os << indent << "TissueTable: " << (this->HasTissueTable ? "yes" : "no") << "\n";
   os << indent << "Uniform: " << (this->IsUniform() ? "yes" : "no") << "\n";
   os << indent << "NumberOfPinned: " << this->GetNumberOfPinned() << "\n";

@@ -27,6 +27,7 @@
 #define vtkChainMailLattice_h
 
 #include "ChainMailDeformationModule.h" // For export macro
+#include "vtkChainMailTissueTable.h"    // For the uniform material
 #include "vtkObject.h"
 
 #include <memory> // For std::unique_ptr
@@ -36,7 +37,6 @@ namespace chainmail
 {
 struct Material;
 }
-class vtkChainMailTissueTable;
 class vtkDataArray;
 class vtkImplicitFunction;
 class vtkPoints;
@@ -78,7 +78,7 @@ public:
     const double compression[3], const double stretch[3], const double shear[3]);
   void GetElasticLimits(double compression[3], double stretch[3], double shear[3]) const;
   void SetRelaxationRate(double rate);
-  double GetRelaxationRate() const { return this->RelaxationRate; }
+  double GetRelaxationRate() const { return this->Uniform.Relaxation; }
   ///@}
 
   /**
@@ -207,13 +207,8 @@ protected:
   ~vtkChainMailLattice() override;
 
   int Dimensions[3] = { 0, 0, 0 };
-  double Compression[3] = { 0.8, 0.8, 0.8 };
-  double Stretch[3] = { 1.2, 1.2, 1.2 };
-  double Shear[3] = { 0.1, 0.1, 0.1 };
-  double ElasticCompression[3] = { 1, 1, 1 };
-  double ElasticStretch[3] = { 1, 1, 1 };
-  double ElasticShear[3] = { 0, 0, 0 };
-  double RelaxationRate = 0.5;
+  // The material of every element when no tissue table is set (the Tissue defaults).
+  vtkChainMailTissueTable::Tissue Uniform;
   double RestLength[3] = { 0, 0, 0 };
   double LastRelaxationMove = 0.0;
   vtkIdType LastMovedCount = 0;

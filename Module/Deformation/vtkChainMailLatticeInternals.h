@@ -187,9 +187,7 @@ public:
     return this->OrientedD.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
   }
 
-  // Fast-path offsets, [axis][dir][lo0 lo1 lo2 hi0 hi1 hi2] (dir 1 walks toward -axis).
-  float OffF[3][2][6];
-  double OffD[3][2][6];
+  int UniformMaterial = 1; // the material of every element when Uniform
 
   // Pins and the element held by relaxation.
   std::vector<unsigned char> Pinned;

@@ -41,7 +41,7 @@ template <typename T, bool Checked>
 class FastSweep
 {
 public:
-  FastSweep(Internals& in, T* x, const T (*off)[2][6])
+  FastSweep(Internals& in, T* x, const T* const (*off)[2])
     : In(in)
     , X(x)
     , Off(off)
@@ -379,7 +379,7 @@ public:
 private:
   Internals& In;
   T* X;
-  const T (*Off)[2][6];
+  const T* const (*Off)[2]; // [axis][dir]: bounds on child - sponsor, lo[3] then hi[3]
 };
 
 //------------------------------------------------------------------------------
@@ -741,7 +741,8 @@ double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[
     for (int a = 0; a < 3; ++a)
     {
       const int d = o[a] - g[a];
-      const double* off = this->OffD[a][d > 0 ? 0 : 1];
+      const double* off = this->Oriented(static_cast<const double*>(nullptr), d > 0 ? 0 : 1,
+        this->UniformMaterial, this->UniformMaterial, a);
       for (int c = 0; c < 3; ++c)
       {
         lo[c] += std::abs(d) * off[c];
@@ -788,15 +789,10 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
     [&](auto* X, const auto* R)
     {
       using T = std::remove_pointer_t<decltype(X)>;
-      const T(*off)[2][6] = nullptr;
-      if constexpr (std::is_same<T, float>::value)
-      {
-        off = this->OffF;
-      }
-      else
-      {
-        off = this->OffD;
-      }
+      const int m = this->UniformMaterial;
+      const T* const off[3][2] = { { this->Oriented(X, 0, m, m, 0), this->Oriented(X, 1, m, m, 0) },
+        { this->Oriented(X, 0, m, m, 1), this->Oriented(X, 1, m, m, 1) },
+        { this->Oriented(X, 0, m, m, 2), this->Oriented(X, 1, m, m, 2) } };
       if (!this->Uniform)
       {
         const SweepResult sweep = OctantSweep(*this, X, gi, gj, gk, target);
