@@ -1,0 +1,735 @@
+#include "vtkChainMailGeometryFilter.h"
+
+#include "vtkCellArray.h"
+#include "vtkChainMailFilter.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFloatArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkStructuredGrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+vtkStandardNewMacro(vtkChainMailGeometryFilter);
+
+namespace
+{
+const char* const DisplacementName = "Displacement";
+
+// A cell array of `n` cells of `size` points each, from flat connectivity.
+vtkSmartPointer<vtkCellArray> MakeCells(const std::vector<vtkIdType>& connectivity, int size)
+{
+  vtkNew<vtkIdTypeArray> conn;
+  conn->SetNumberOfValues(static_cast<vtkIdType>(connectivity.size()));
+  std::copy(connectivity.begin(), connectivity.end(), conn->GetPointer(0));
+  const vtkIdType n = static_cast<vtkIdType>(connectivity.size()) / size;
+  vtkNew<vtkIdTypeArray> offsets;
+  offsets->SetNumberOfValues(n + 1);
+  for (vtkIdType c = 0; c <= n; ++c)
+  {
+    offsets->SetValue(c, c * size);
+  }
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->SetData(offsets, conn);
+  return cells;
+}
+
+// Copy the shown elements' coordinates into `out`, recording the output points that changed.
+template <typename T>
+void Gather(const T* x, const std::vector<vtkIdType>& elements, float* out, bool all,
+  std::vector<vtkIdType>& changed)
+{
+  const vtkIdType n = static_cast<vtkIdType>(elements.size());
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    const T* src = x + 3 * elements[p];
+    float* dst = out + 3 * p;
+    const float v[3] = { static_cast<float>(src[0]), static_cast<float>(src[1]),
+      static_cast<float>(src[2]) };
+    if (all || v[0] != dst[0] || v[1] != dst[1] || v[2] != dst[2])
+    {
+      std::copy_n(v, 3, dst);
+      changed.push_back(p);
+    }
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+vtkChainMailGeometryFilter::vtkChainMailGeometryFilter() = default;
+
+vtkChainMailGeometryFilter::~vtkChainMailGeometryFilter()
+{
+  this->SetLabelArrayName(nullptr);
+  this->SetMaskArrayName(nullptr);
+}
+
+const char* vtkChainMailGeometryFilter::GetModeAsString(int mode)
+{
+  switch (mode)
+  {
+    case Points:
+      return "Points";
+    case SurfacePoints:
+      return "SurfacePoints";
+    case Links:
+      return "Links";
+    case Surface:
+      return "Surface";
+    case Cells2D:
+      return "Cells2D";
+    default:
+      return "Unknown";
+  }
+}
+
+int vtkChainMailGeometryFilter::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkStructuredGrid");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailGeometryFilter::TopologyIsCurrent(
+  vtkStructuredGrid* input, vtkDataArray* labels, vtkDataArray* mask)
+{
+  int dims[3];
+  input->GetDimensions(dims);
+  const vtkMTimeType labelsTime = labels ? labels->GetMTime() : 0;
+  const vtkMTimeType maskTime = mask ? mask->GetMTime() : 0;
+  if (this->BuiltMode == this->Mode && std::equal(dims, dims + 3, this->BuiltDims) &&
+    this->BuiltLabels == labels && this->BuiltLabelsTime == labelsTime && this->BuiltMask == mask &&
+    this->BuiltMaskTime == maskTime)
+  {
+    return true;
+  }
+  this->BuiltMode = this->Mode;
+  std::copy_n(dims, 3, this->BuiltDims);
+  this->BuiltLabels = labels;
+  this->BuiltLabelsTime = labelsTime;
+  this->BuiltMask = mask;
+  this->BuiltMaskTime = maskTime;
+  return false;
+}
+
+void vtkChainMailGeometryFilter::BuildQuads(const int dims[3],
+  const std::vector<unsigned char>& exists, bool flat, vtkPoints* points,
+  std::vector<vtkIdType>& corners)
+{
+  const vtkIdType sj = dims[0];
+  const vtkIdType sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+  const vtkIdType stride[3] = { 1, sj, sk };
+  auto id = [&](int i, int j, int k) { return i + sj * j + sk * k; };
+  corners.clear();
+  if (flat)
+  {
+    // One quad per cell of the two axes with more than one layer.
+    int axes[2], n = 0;
+    for (int a = 0; a < 3 && n < 2; ++a)
+    {
+      if (dims[a] > 1)
+      {
+        axes[n++] = a;
+      }
+    }
+    if (n < 2)
+    {
+      return;
+    }
+    const int b = axes[0], c = axes[1];
+    for (int v = 0; v + 1 < dims[c]; ++v)
+    {
+      for (int u = 0; u + 1 < dims[b]; ++u)
+      {
+        const vtkIdType p0 = u * stride[b] + v * stride[c];
+        const vtkIdType q[4] = { p0, p0 + stride[b], p0 + stride[b] + stride[c], p0 + stride[c] };
+        if (exists[q[0]] && exists[q[1]] && exists[q[2]] && exists[q[3]])
+        {
+          corners.insert(corners.end(), q, q + 4);
+        }
+      }
+    }
+    return;
+  }
+
+  // A cell exists when its 8 corners do; a face of an existing cell is on the boundary when
+  // the cell across it does not exist.
+  const int cd[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  const vtkIdType ncells = static_cast<vtkIdType>(cd[0]) * cd[1] * cd[2];
+  std::vector<unsigned char> cell(ncells, 0);
+  int first[3] = { -1, -1, -1 };
+  for (int k = 0; k < cd[2]; ++k)
+  {
+    for (int j = 0; j < cd[1]; ++j)
+    {
+      for (int i = 0; i < cd[0]; ++i)
+      {
+        const vtkIdType p = id(i, j, k);
+        bool all = true;
+        for (int c = 0; c < 8 && all; ++c)
+        {
+          all = exists[p + (c & 1) + ((c >> 1) & 1) * sj + ((c >> 2) & 1) * sk] != 0;
+        }
+        cell[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)] = all;
+        if (all && first[0] < 0)
+        {
+          first[0] = i;
+          first[1] = j;
+          first[2] = k;
+        }
+      }
+    }
+  }
+  if (first[0] < 0)
+  {
+    return;
+  }
+  // The lattice axes map onto +x, +y, +z in some order; cells never invert, so one cell
+  // says whether (i, j, k) is right-handed, and that fixes every face's outward winding.
+  double p0[3], e[3][3];
+  const vtkIdType origin = id(first[0], first[1], first[2]);
+  points->GetPoint(origin, p0);
+  for (int a = 0; a < 3; ++a)
+  {
+    points->GetPoint(origin + stride[a], e[a]);
+    for (int c = 0; c < 3; ++c)
+    {
+      e[a][c] -= p0[c];
+    }
+  }
+  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+    e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+    e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+  const bool rightHanded = det >= 0.0;
+
+  auto cellExists = [&](int i, int j, int k)
+  {
+    return i >= 0 && j >= 0 && k >= 0 && i < cd[0] && j < cd[1] && k < cd[2] &&
+      cell[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)];
+  };
+  for (int k = 0; k < cd[2]; ++k)
+  {
+    for (int j = 0; j < cd[1]; ++j)
+    {
+      for (int i = 0; i < cd[0]; ++i)
+      {
+        if (!cell[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)])
+        {
+          continue;
+        }
+        const int ijk[3] = { i, j, k };
+        for (int a = 0; a < 3; ++a)
+        {
+          for (int s = 0; s < 2; ++s)
+          {
+            int n[3] = { i, j, k };
+            n[a] += s ? 1 : -1;
+            if (cellExists(n[0], n[1], n[2]))
+            {
+              continue;
+            }
+            const int b = (a + 1) % 3, c = (a + 2) % 3;
+            const vtkIdType base = id(ijk[0], ijk[1], ijk[2]) + s * stride[a];
+            vtkIdType q[4] = { base, base + stride[b], base + stride[b] + stride[c],
+              base + stride[c] };
+            // (b, c) order winds toward +a: reverse it for the -a face, and for a
+            // left-handed lattice.
+            if ((s == 0) == rightHanded)
+            {
+              std::swap(q[1], q[3]);
+            }
+            corners.insert(corners.end(), q, q + 4);
+          }
+        }
+      }
+    }
+  }
+}
+
+bool vtkChainMailGeometryFilter::BuildTopology(
+  vtkStructuredGrid* input, const std::vector<unsigned char>& exists)
+{
+  ++this->TopologyBuildCount;
+  int dims[3];
+  input->GetDimensions(dims);
+  const vtkIdType sj = dims[0];
+  const vtkIdType sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+  const vtkIdType n = input->GetNumberOfPoints();
+  const vtkIdType stride[3] = { 1, sj, sk };
+  const bool flat = dims[0] == 1 || dims[1] == 1 || dims[2] == 1;
+
+  this->Verts = nullptr;
+  this->Lines = nullptr;
+  this->Polys = nullptr;
+  this->Normals = nullptr;
+  this->OutPoints = nullptr;
+  this->OutDisplacement = nullptr;
+  this->Gathered.clear();
+  this->Elements.clear();
+  this->QuadCorners.clear();
+  this->FaceNormals.clear();
+  this->PointQuadStart.clear();
+  this->PointQuads.clear();
+  this->ElementIds = vtkSmartPointer<vtkIdTypeArray>::New();
+  this->ElementIds->SetName("ElementId");
+  this->SharesPoints = this->Mode == Points || this->Mode == Links;
+
+  if (this->SharesPoints)
+  {
+    this->ElementIds->SetNumberOfValues(n);
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      this->ElementIds->SetValue(id, id);
+    }
+    std::vector<vtkIdType> conn;
+    if (this->Mode == Points)
+    {
+      for (vtkIdType id = 0; id < n; ++id)
+      {
+        if (exists[id])
+        {
+          conn.push_back(id);
+        }
+      }
+      this->Verts = MakeCells(conn, 1);
+    }
+    else
+    {
+      for (int k = 0; k < dims[2]; ++k)
+      {
+        for (int j = 0; j < dims[1]; ++j)
+        {
+          for (int i = 0; i < dims[0]; ++i)
+          {
+            const int ijk[3] = { i, j, k };
+            const vtkIdType id = i + sj * j + sk * k;
+            for (int a = 0; a < 3; ++a)
+            {
+              if (exists[id] && ijk[a] + 1 < dims[a] && exists[id + stride[a]])
+              {
+                conn.push_back(id);
+                conn.push_back(id + stride[a]);
+              }
+            }
+          }
+        }
+      }
+      this->Lines = MakeCells(conn, 2);
+    }
+    return true;
+  }
+
+  // Compact modes: choose the shown elements, in element id order.
+  std::vector<vtkIdType> map(n, -1);
+  if (this->Mode == SurfacePoints)
+  {
+    for (int k = 0; k < dims[2]; ++k)
+    {
+      for (int j = 0; j < dims[1]; ++j)
+      {
+        for (int i = 0; i < dims[0]; ++i)
+        {
+          const vtkIdType id = i + sj * j + sk * k;
+          if (!exists[id])
+          {
+            continue;
+          }
+          const int ijk[3] = { i, j, k };
+          bool surface = false;
+          for (int a = 0; a < 3 && !surface; ++a)
+          {
+            surface = ijk[a] == 0 || ijk[a] + 1 >= dims[a] || !exists[id - stride[a]] ||
+              !exists[id + stride[a]];
+          }
+          if (surface)
+          {
+            map[id] = 0;
+          }
+        }
+      }
+    }
+  }
+  else
+  {
+    if (this->Mode == Cells2D && !flat)
+    {
+      vtkErrorMacro("Cells2D needs a single-layer grid; this one is " << dims[0] << "x" << dims[1]
+                                                                      << "x" << dims[2] << ".");
+      return false;
+    }
+    this->BuildQuads(dims, exists, flat, input->GetPoints(), this->QuadCorners);
+    for (vtkIdType e : this->QuadCorners)
+    {
+      map[e] = 0;
+    }
+  }
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    if (map[id] == 0)
+    {
+      map[id] = static_cast<vtkIdType>(this->Elements.size());
+      this->Elements.push_back(id);
+    }
+  }
+  const vtkIdType np = static_cast<vtkIdType>(this->Elements.size());
+  this->ElementIds->SetNumberOfValues(np);
+  std::copy(this->Elements.begin(), this->Elements.end(), this->ElementIds->GetPointer(0));
+  this->OutPoints = vtkSmartPointer<vtkPoints>::New();
+  this->OutPoints->SetDataTypeToFloat();
+  this->OutPoints->SetNumberOfPoints(np);
+
+  if (this->Mode == SurfacePoints)
+  {
+    std::vector<vtkIdType> conn(np);
+    for (vtkIdType p = 0; p < np; ++p)
+    {
+      conn[p] = p;
+    }
+    this->Verts = MakeCells(conn, 1);
+    return true;
+  }
+
+  for (vtkIdType& e : this->QuadCorners)
+  {
+    e = map[e];
+  }
+  this->Polys = MakeCells(this->QuadCorners, 4);
+  const vtkIdType nq = static_cast<vtkIdType>(this->QuadCorners.size()) / 4;
+  this->FaceNormals.assign(3 * nq, 0.0f);
+  this->PointQuadStart.assign(np + 1, 0);
+  for (vtkIdType v : this->QuadCorners)
+  {
+    ++this->PointQuadStart[v + 1];
+  }
+  for (vtkIdType p = 0; p < np; ++p)
+  {
+    this->PointQuadStart[p + 1] += this->PointQuadStart[p];
+  }
+  this->PointQuads.resize(this->QuadCorners.size());
+  std::vector<vtkIdType> fill(this->PointQuadStart.begin(), this->PointQuadStart.end() - 1);
+  for (vtkIdType q = 0; q < nq; ++q)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      this->PointQuads[fill[this->QuadCorners[4 * q + c]]++] = q;
+    }
+  }
+  this->Normals = vtkSmartPointer<vtkFloatArray>::New();
+  this->Normals->SetName("Normals");
+  this->Normals->SetNumberOfComponents(3);
+  this->Normals->SetNumberOfTuples(np);
+  this->QuadStamp.assign(nq, 0);
+  this->PointStamp.assign(np, 0);
+  this->Stamp = 0;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailGeometryFilter::GatherStaticArrays(vtkStructuredGrid* input, bool force)
+{
+  vtkPointData* pd = input->GetPointData();
+  std::vector<GatheredArray> kept;
+  const vtkIdType np = static_cast<vtkIdType>(this->Elements.size());
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray* source = pd->GetArray(a);
+    if (!source || !source->GetName() || !std::strcmp(source->GetName(), DisplacementName) ||
+      source->GetNumberOfTuples() != input->GetNumberOfPoints())
+    {
+      continue;
+    }
+    auto previous = std::find_if(this->Gathered.begin(), this->Gathered.end(),
+      [&](const GatheredArray& g) { return g.Source == source; });
+    if (!force && previous != this->Gathered.end() && previous->SourceTime == source->GetMTime())
+    {
+      kept.push_back(*previous);
+      continue;
+    }
+    GatheredArray g{ source, source->GetMTime(), nullptr };
+    g.Output.TakeReference(source->NewInstance());
+    g.Output->SetName(source->GetName());
+    g.Output->SetNumberOfComponents(source->GetNumberOfComponents());
+    g.Output->SetNumberOfTuples(np);
+    for (vtkIdType p = 0; p < np; ++p)
+    {
+      g.Output->SetTuple(p, this->Elements[p], source);
+    }
+    kept.push_back(g);
+  }
+  this->Gathered.swap(kept);
+}
+
+void vtkChainMailGeometryFilter::UpdatePoints(vtkStructuredGrid* input, bool all)
+{
+  this->ChangedPoints.clear();
+  vtkDataArray* x = input->GetPoints()->GetData();
+  float* out = vtkFloatArray::FastDownCast(this->OutPoints->GetData())->GetPointer(0);
+  if (auto* f = vtkFloatArray::FastDownCast(x))
+  {
+    Gather(f->GetPointer(0), this->Elements, out, all, this->ChangedPoints);
+  }
+  else if (auto* d = vtkDoubleArray::FastDownCast(x))
+  {
+    Gather(d->GetPointer(0), this->Elements, out, all, this->ChangedPoints);
+  }
+  else
+  {
+    // Points of another type: copy them to double first (rare; not the solver's state).
+    vtkNew<vtkDoubleArray> copy;
+    copy->DeepCopy(x);
+    Gather(copy->GetPointer(0), this->Elements, out, all, this->ChangedPoints);
+  }
+  this->LastUpdatedPointCount = static_cast<vtkIdType>(this->ChangedPoints.size());
+  if (this->ChangedPoints.empty())
+  {
+    return;
+  }
+  this->OutPoints->Modified();
+
+  vtkDataArray* disp = input->GetPointData()->GetArray(DisplacementName);
+  if (!disp || disp->GetNumberOfComponents() != 3 ||
+    disp->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    this->OutDisplacement = nullptr;
+    return;
+  }
+  if (!this->OutDisplacement)
+  {
+    this->OutDisplacement = vtkSmartPointer<vtkFloatArray>::New();
+    this->OutDisplacement->SetName(DisplacementName);
+    this->OutDisplacement->SetNumberOfComponents(3);
+    this->OutDisplacement->SetNumberOfTuples(static_cast<vtkIdType>(this->Elements.size()));
+    all = true;
+  }
+  if (all)
+  {
+    for (vtkIdType p = 0; p < static_cast<vtkIdType>(this->Elements.size()); ++p)
+    {
+      this->OutDisplacement->SetTuple(p, disp->GetTuple(this->Elements[p]));
+    }
+  }
+  else
+  {
+    for (vtkIdType p : this->ChangedPoints)
+    {
+      this->OutDisplacement->SetTuple(p, disp->GetTuple(this->Elements[p]));
+    }
+  }
+  this->OutDisplacement->Modified();
+}
+
+void vtkChainMailGeometryFilter::UpdateNormals(bool all)
+{
+  if (!this->Normals || (!all && this->ChangedPoints.empty()))
+  {
+    return;
+  }
+  const float* x = vtkFloatArray::FastDownCast(this->OutPoints->GetData())->GetPointer(0);
+  float* normals = this->Normals->GetPointer(0);
+  const vtkIdType nq = static_cast<vtkIdType>(this->QuadCorners.size()) / 4;
+  const vtkIdType np = static_cast<vtkIdType>(this->Elements.size());
+
+  // Area-weighted: the cross product of the diagonals is twice the quad's vector area.
+  auto faceNormal = [&](vtkIdType q)
+  {
+    const vtkIdType* v = &this->QuadCorners[4 * q];
+    double d1[3], d2[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      d1[c] = static_cast<double>(x[3 * v[2] + c]) - x[3 * v[0] + c];
+      d2[c] = static_cast<double>(x[3 * v[3] + c]) - x[3 * v[1] + c];
+    }
+    float* n = &this->FaceNormals[3 * q];
+    n[0] = static_cast<float>(d1[1] * d2[2] - d1[2] * d2[1]);
+    n[1] = static_cast<float>(d1[2] * d2[0] - d1[0] * d2[2]);
+    n[2] = static_cast<float>(d1[0] * d2[1] - d1[1] * d2[0]);
+  };
+  auto pointNormal = [&](vtkIdType p)
+  {
+    double s[3] = { 0, 0, 0 };
+    for (vtkIdType e = this->PointQuadStart[p]; e < this->PointQuadStart[p + 1]; ++e)
+    {
+      const float* n = &this->FaceNormals[3 * this->PointQuads[e]];
+      s[0] += n[0];
+      s[1] += n[1];
+      s[2] += n[2];
+    }
+    const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    float* out = normals + 3 * p;
+    if (len > 0.0)
+    {
+      out[0] = static_cast<float>(s[0] / len);
+      out[1] = static_cast<float>(s[1] / len);
+      out[2] = static_cast<float>(s[2] / len);
+    }
+    else
+    {
+      out[0] = out[1] = 0.0f;
+      out[2] = 1.0f;
+    }
+  };
+
+  // A move that changed most of the surface is cheaper to redo in one pass.
+  if (all || 4 * static_cast<vtkIdType>(this->ChangedPoints.size()) > np)
+  {
+    for (vtkIdType q = 0; q < nq; ++q)
+    {
+      faceNormal(q);
+    }
+    for (vtkIdType p = 0; p < np; ++p)
+    {
+      pointNormal(p);
+    }
+    this->Normals->Modified();
+    return;
+  }
+
+  if (++this->Stamp == 0)
+  {
+    std::fill(this->QuadStamp.begin(), this->QuadStamp.end(), 0u);
+    std::fill(this->PointStamp.begin(), this->PointStamp.end(), 0u);
+    this->Stamp = 1;
+  }
+  const unsigned int stamp = this->Stamp;
+  this->DirtyQuads.clear();
+  for (vtkIdType p : this->ChangedPoints)
+  {
+    for (vtkIdType e = this->PointQuadStart[p]; e < this->PointQuadStart[p + 1]; ++e)
+    {
+      const vtkIdType q = this->PointQuads[e];
+      if (this->QuadStamp[q] != stamp)
+      {
+        this->QuadStamp[q] = stamp;
+        this->DirtyQuads.push_back(q);
+        faceNormal(q);
+      }
+    }
+  }
+  for (vtkIdType q : this->DirtyQuads)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      const vtkIdType p = this->QuadCorners[4 * q + c];
+      if (this->PointStamp[p] != stamp)
+      {
+        this->PointStamp[p] = stamp;
+        pointNormal(p);
+      }
+    }
+  }
+  this->Normals->Modified();
+}
+
+//------------------------------------------------------------------------------
+int vtkChainMailGeometryFilter::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkStructuredGrid* input = vtkStructuredGrid::GetData(inputVector[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector);
+  if (!input || !output)
+  {
+    return 0;
+  }
+  this->LastUpdatedPointCount = 0;
+  const vtkIdType n = input->GetNumberOfPoints();
+  if (n == 0 || !input->GetPoints())
+  {
+    this->BuiltMode = -1;
+    return 1;
+  }
+
+  // The existence rule and array names of the producing vtkChainMailFilter, when there is one.
+  const char* labelName = this->LabelArrayName;
+  const char* maskName = this->MaskArrayName;
+  if (auto* chainmail = vtkChainMailFilter::SafeDownCast(this->GetInputAlgorithm(0, 0)))
+  {
+    labelName = chainmail->GetLabelArrayName();
+    maskName = chainmail->GetMaskArrayName();
+  }
+  vtkPointData* pd = input->GetPointData();
+  vtkDataArray* labels = labelName && *labelName ? pd->GetArray(labelName) : nullptr;
+  vtkDataArray* mask = maskName && *maskName ? pd->GetArray(maskName) : nullptr;
+  if ((labels && labels->GetNumberOfTuples() != n) || (mask && mask->GetNumberOfTuples() != n))
+  {
+    vtkErrorMacro("The label or mask array does not have one tuple per point.");
+    this->BuiltMode = -1;
+    return 1;
+  }
+
+  const bool build = !this->TopologyIsCurrent(input, labels, mask);
+  if (build)
+  {
+    std::vector<unsigned char> exists(n, 1);
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      exists[id] = (!labels || labels->GetComponent(id, 0) != 0.0) &&
+        (!mask || mask->GetComponent(id, 0) != 0.0);
+    }
+    if (!this->BuildTopology(input, exists))
+    {
+      this->BuiltMode = -1;
+      return 1;
+    }
+  }
+
+  if (this->SharesPoints)
+  {
+    this->LastUpdatedPointCount = build ? n : 0;
+    output->SetPoints(input->GetPoints());
+    output->GetPointData()->PassData(pd);
+  }
+  else
+  {
+    this->GatherStaticArrays(input, build);
+    this->UpdatePoints(input, build);
+    this->UpdateNormals(build);
+    output->SetPoints(this->OutPoints);
+    for (const GatheredArray& g : this->Gathered)
+    {
+      output->GetPointData()->AddArray(g.Output);
+    }
+    if (this->OutDisplacement)
+    {
+      output->GetPointData()->AddArray(this->OutDisplacement);
+    }
+    if (this->Normals)
+    {
+      output->GetPointData()->SetNormals(this->Normals);
+    }
+  }
+  output->GetPointData()->AddArray(this->ElementIds);
+  if (this->Verts)
+  {
+    output->SetVerts(this->Verts);
+  }
+  if (this->Lines)
+  {
+    output->SetLines(this->Lines);
+  }
+  if (this->Polys)
+  {
+    output->SetPolys(this->Polys);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailGeometryFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Mode: " << GetModeAsString(this->Mode) << "\n";
+  os << indent << "LabelArrayName: " << (this->LabelArrayName ? this->LabelArrayName : "(none)")
+     << "\n";
+  os << indent << "MaskArrayName: " << (this->MaskArrayName ? this->MaskArrayName : "(none)")
+     << "\n";
+  os << indent << "TopologyBuildCount: " << this->TopologyBuildCount << "\n";
+  os << indent << "LastUpdatedPointCount: " << this->LastUpdatedPointCount << "\n";
+}

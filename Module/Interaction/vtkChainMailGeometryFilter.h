@@ -1,0 +1,160 @@
+/**
+ * @class   vtkChainMailGeometryFilter
+ * @brief   renderable geometry of a ChainMail object, updated incrementally after moves
+ *
+ * Input: a vtkStructuredGrid whose points are elements, normally the output of a
+ * vtkChainMailFilter. Output: a vtkPolyData in one of these modes:
+ *
+ * - Points: every element as a vertex.
+ * - SurfacePoints: the elements with a missing face neighbour (outside the grid or not part
+ *   of the object), as vertices: the paper's 3D view.
+ * - Links: a line per link between existing neighbours (the grid lines).
+ * - Surface: the outer boundary as quads, with point normals: every face of a cell whose 8
+ *   corners exist and whose neighbour cell across that face does not (or lies outside the
+ *   grid). This is the boundary of non-convex objects too, holes included. On a
+ *   single-layer grid Surface is the same as Cells2D.
+ * - Cells2D: a single-layer object (one dimension of 1) as one quad per cell whose 4 corners
+ *   exist, with point normals (the paper's Figure 6).
+ *
+ * Which elements exist follows vtkChainMailFilter: label != 0 and mask != 0 for the arrays
+ * named LabelArrayName and MaskArrayName. When the input is produced by a
+ * vtkChainMailFilter its names are used; otherwise this filter's own.
+ *
+ * Every output point carries "ElementId" (a vtkIdTypeArray): the point id of its element in
+ * the input, so that a pick maps back to (i, j, k). Points and Links share the input's
+ * vtkPoints (no copy: a vtkChainMailFilter's output points are its solver state). The other
+ * modes hold their own float points (only the elements they show) and gather the input's
+ * point arrays; "Displacement" is gathered again wherever a point moved.
+ *
+ * Incremental updates: the topology (cells, element ids, the point-to-quad links) is built
+ * once and reused while the dimensions, the mode and the label and mask arrays stay the
+ * same. Later executions only compare the shown elements with their previous positions and
+ * update the points that moved, the face normals of the quads around them and the point
+ * normals of those quads' corners. The comparison is over the shown elements, not the
+ * volume: the lattice's dirty region is consumed by vtkChainMailFilter for its displacement,
+ * and the surface is what the mapper uploads anyway. Points and Links have nothing to update.
+ */
+
+#ifndef vtkChainMailGeometryFilter_h
+#define vtkChainMailGeometryFilter_h
+
+#include "ChainMailInteractionModule.h" // For export macro
+#include "vtkPolyDataAlgorithm.h"
+#include "vtkSmartPointer.h" // For vtkSmartPointer members
+
+#include <vector> // For std::vector
+
+class vtkCellArray;
+class vtkDataArray;
+class vtkFloatArray;
+class vtkIdTypeArray;
+class vtkPoints;
+class vtkStructuredGrid;
+
+class CHAINMAILINTERACTION_EXPORT vtkChainMailGeometryFilter : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkChainMailGeometryFilter* New();
+  vtkTypeMacro(vtkChainMailGeometryFilter, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum Modes
+  {
+    Points = 0,
+    SurfacePoints,
+    Links,
+    Surface,
+    Cells2D
+  };
+
+  ///@{
+  /** What to draw (default Surface). */
+  vtkSetClampMacro(Mode, int, Points, Cells2D);
+  vtkGetMacro(Mode, int);
+  void SetModeToPoints() { this->SetMode(Points); }
+  void SetModeToSurfacePoints() { this->SetMode(SurfacePoints); }
+  void SetModeToLinks() { this->SetMode(Links); }
+  void SetModeToSurface() { this->SetMode(Surface); }
+  void SetModeToCells2D() { this->SetMode(Cells2D); }
+  static const char* GetModeAsString(int mode);
+  ///@}
+
+  ///@{
+  /** Existence arrays for an input that is not a vtkChainMailFilter's output. */
+  vtkSetStringMacro(LabelArrayName);
+  vtkGetStringMacro(LabelArrayName);
+  vtkSetStringMacro(MaskArrayName);
+  vtkGetStringMacro(MaskArrayName);
+  ///@}
+
+  /** How many times the topology was built (for tests and profiling). */
+  vtkGetMacro(TopologyBuildCount, int);
+
+  /** Output points whose position changed in the last execution (all of them after a build). */
+  vtkGetMacro(LastUpdatedPointCount, vtkIdType);
+
+protected:
+  vtkChainMailGeometryFilter();
+  ~vtkChainMailGeometryFilter() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  // Whether the cached topology was built for this input; updates the key otherwise.
+  bool TopologyIsCurrent(vtkStructuredGrid* input, vtkDataArray* labels, vtkDataArray* mask);
+  bool BuildTopology(vtkStructuredGrid* input, const std::vector<unsigned char>& exists);
+  void BuildQuads(const int dims[3], const std::vector<unsigned char>& exists, bool flat,
+    vtkPoints* points, std::vector<vtkIdType>& corners);
+  void GatherStaticArrays(vtkStructuredGrid* input, bool force);
+  void UpdatePoints(vtkStructuredGrid* input, bool all);
+  void UpdateNormals(bool all);
+
+  int Mode = Surface;
+  char* LabelArrayName = nullptr;
+  char* MaskArrayName = nullptr;
+  int TopologyBuildCount = 0;
+  vtkIdType LastUpdatedPointCount = 0;
+
+  // The topology key: what the cached cells were built from.
+  int BuiltMode = -1;
+  int BuiltDims[3] = { 0, 0, 0 };
+  vtkDataArray* BuiltLabels = nullptr; // compared by address and time, never dereferenced
+  vtkDataArray* BuiltMask = nullptr;
+  vtkMTimeType BuiltLabelsTime = 0;
+  vtkMTimeType BuiltMaskTime = 0;
+
+  // The cached output.
+  bool SharesPoints = false;            // Points and Links show the input's points
+  std::vector<vtkIdType> Elements;      // output point -> input point (compact modes)
+  vtkSmartPointer<vtkPoints> OutPoints; // compact modes: float copies of the shown elements
+  vtkSmartPointer<vtkCellArray> Verts;
+  vtkSmartPointer<vtkCellArray> Lines;
+  vtkSmartPointer<vtkCellArray> Polys;
+  vtkSmartPointer<vtkIdTypeArray> ElementIds;
+  vtkSmartPointer<vtkFloatArray> Normals;
+  vtkSmartPointer<vtkDataArray> OutDisplacement;
+  struct GatheredArray
+  {
+    vtkDataArray* Source; // compared by address and time, never dereferenced
+    vtkMTimeType SourceTime;
+    vtkSmartPointer<vtkDataArray> Output;
+  };
+  std::vector<GatheredArray> Gathered;
+
+  // Quads (4 output point ids each), their area-weighted normals, and point -> quads.
+  std::vector<vtkIdType> QuadCorners;
+  std::vector<float> FaceNormals;
+  std::vector<vtkIdType> PointQuadStart; // CSR offsets, one per output point + 1
+  std::vector<vtkIdType> PointQuads;
+  // Scratch of an incremental update: changed points, dirty quads, stamps.
+  std::vector<vtkIdType> ChangedPoints;
+  std::vector<vtkIdType> DirtyQuads;
+  std::vector<unsigned int> QuadStamp, PointStamp;
+  unsigned int Stamp = 0;
+
+private:
+  vtkChainMailGeometryFilter(const vtkChainMailGeometryFilter&) = delete;
+  void operator=(const vtkChainMailGeometryFilter&) = delete;
+};
+
+#endif
