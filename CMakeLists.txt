@@ -13,6 +13,8 @@ include(CTest)
 
 option(CHAINMAIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CHAINMAIL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CHAINMAIL_ENABLE_IMAGEIO "Build ChainMail::ImageIO (needs ITK 5)" ON)
+option(CHAINMAIL_ENABLE_INTERACTION "Build ChainMail::Interaction (needs VTK rendering)" ON)
 set(CHAINMAIL_WARNING_FLAGS -Wall -Wextra)
 if (CHAINMAIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
@@ -27,6 +29,17 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonMath
   IOXML
   IOLegacy)
+set(chainmail_request ChainMail::Deformation)
+if (CHAINMAIL_ENABLE_IMAGEIO)
+  find_package(VTK 9.1 REQUIRED COMPONENTS IOCore)
+  list(APPEND chainmail_request ChainMail::ImageIO)
+endif ()
+if (CHAINMAIL_ENABLE_INTERACTION)
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    RenderingCore RenderingOpenGL2 RenderingAnnotation InteractionStyle InteractionWidgets
+    FiltersCore FiltersGeometry FiltersSources TestingRendering RenderingFreeType)
+  list(APPEND chainmail_request ChainMail::Interaction)
+endif ()
 
 # Header-only, used privately by the tissue table: no target to export.
 find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
@@ -39,7 +52,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 vtk_module_find_modules(chainmail_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Module")
 vtk_module_scan(
   MODULE_FILES      ${chainmail_module_files}
-  REQUEST_MODULES   ChainMail::Deformation
+  REQUEST_MODULES   ${chainmail_request}
   PROVIDES_MODULES  chainmail_modules
   ENABLE_TESTS      OFF)
 vtk_module_build(

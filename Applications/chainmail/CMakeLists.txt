@@ -2,9 +2,11 @@ add_executable(chainmail
   chainmail.cxx
   chainmailFiles.cxx
   chainmailGrid.cxx
-  chainmailParse.cxx)
+  chainmailParse.cxx
+  chainmailScan.cxx)
 target_link_libraries(chainmail PRIVATE
   ChainMail::Deformation
+  ChainMail::ImageIO
   VTK::CommonCore
   VTK::CommonDataModel
   VTK::CommonExecutionModel

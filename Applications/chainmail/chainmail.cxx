@@ -11,6 +11,7 @@
 #include "chainmailFiles.h"
 #include "chainmailGrid.h"
 #include "chainmailParse.h"
+#include "chainmailScan.h"
 
 #include "vtkAbstractArray.h"
 #include "vtkChainMailFilter.h"
@@ -56,6 +57,11 @@ struct Options
   std::vector<std::string> Spheres;
   std::vector<std::string> Planes;
   bool Stats = false;
+  // Scan inputs only.
+  std::string Series;
+  std::string Stride;
+  std::string Crop;
+  bool ResampleLabels = false;
 };
 
 using chainmail::Failure;
@@ -209,7 +215,43 @@ int Deform(const Options& opt)
   }
 
   // Cheap checks first, so that a typo fails before a large grid is read.
-  chainmail::CheckGridFile(opt.Input);
+  const bool scanInput = chainmail::IsScanPath(opt.Input);
+  chainmail::ScanGridOptions scanOptions;
+  if (scanInput)
+  {
+    if (opt.UsePinned)
+    {
+      throw Failure("--pinned names a point-data array of a .vts or .vti input; a scan has none");
+    }
+    scanOptions.Scan = opt.Input;
+    scanOptions.Series = opt.Series;
+    scanOptions.Labels = opt.UseLabels ? opt.Labels : std::string();
+    scanOptions.Stride = opt.Stride;
+    scanOptions.Crop = opt.Crop;
+    scanOptions.ResampleLabels = opt.ResampleLabels;
+    chainmail::CheckScanGridOptions(scanOptions);
+    if (opt.UseLabels && opt.Labels.empty())
+    {
+      throw Failure("--labels needs a label-map file for a scan input");
+    }
+  }
+  else
+  {
+    for (const auto& scanOnly : { std::make_pair("--stride", &opt.Stride),
+           std::make_pair("--crop", &opt.Crop), std::make_pair("--series", &opt.Series) })
+    {
+      if (!scanOnly.second->empty())
+      {
+        throw Failure(std::string(scanOnly.first) + " applies to scan inputs (NRRD, MetaImage, "
+                                                    "NIfTI, DICOM), not to " + Quote(opt.Input));
+      }
+    }
+    if (opt.ResampleLabels)
+    {
+      throw Failure("--resample-labels applies to scan inputs with a label-map file");
+    }
+    chainmail::CheckGridFile(opt.Input);
+  }
   const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
   vtkSmartPointer<vtkChainMailTissueTable> tissues;
   if (opt.UseTissues)
@@ -218,7 +260,19 @@ int Deform(const Options& opt)
   }
   chainmail::OutputFile output(opt.Output);
 
-  vtkSmartPointer<vtkStructuredGrid> grid = chainmail::ReadGrid(opt.Input);
+  vtkSmartPointer<vtkStructuredGrid> grid;
+  double buildMs = 0.0;
+  std::string labelArray = opt.Labels;
+  if (scanInput)
+  {
+    scanOptions.Tissues = tissues;
+    grid = chainmail::BuildScanGrid(scanOptions, buildMs);
+    labelArray = "Label";
+  }
+  else
+  {
+    grid = chainmail::ReadGrid(opt.Input);
+  }
   int dims[3];
   grid->GetDimensions(dims);
   CheckIndices(moves, opt, dims);
@@ -226,7 +280,7 @@ int Deform(const Options& opt)
   {
     CheckIntegerArray(grid, "--pinned", opt.Pinned, opt.Input);
   }
-  if (opt.UseLabels)
+  if (opt.UseLabels && !scanInput)
   {
     // The filter would take a float array as labels; a fractional label is a mistake.
     CheckIntegerArray(grid, "--labels", opt.Labels, opt.Input);
@@ -246,7 +300,7 @@ int Deform(const Options& opt)
   }
   if (opt.UseLabels)
   {
-    filter->SetLabelArrayName(opt.Labels.c_str());
+    filter->SetLabelArrayName(labelArray.c_str());
     filter->SetTissueTable(tissues);
   }
   chainmail::TakeVTKError();
@@ -354,6 +408,10 @@ int Deform(const Options& opt)
     {
       std::printf(" relax_ms=%.3f energy=%.6g", relaxMs, energy);
     }
+    if (scanInput)
+    {
+      std::printf(" build_ms=%.3f", buildMs);
+    }
     std::printf("\n");
   }
   return 0;
@@ -451,10 +509,82 @@ int main(int argc, char** argv)
       "element stays on the side the normal points to. Repeat the flag for more planes")
     ->allow_extra_args(false)
     ->type_name("ox,oy,oz,nx,ny,nz");
+  deform
+    ->add_option("--series", opt.Series,
+      "Scan input that is a DICOM directory of several series: the series, by index (as "
+      "'chainmail info' lists them) or by UID (or a unique prefix of one)")
+    ->type_name("INDEX|UID");
+  deform
+    ->add_option("--stride", opt.Stride,
+      "Scan input: keep every s-th voxel (0, s, 2s, ...), one value or one per axis; MOVES "
+      "indices refer to the kept voxels")
+    ->type_name("s|si,sj,sk");
+  deform
+    ->add_option("--crop", opt.Crop,
+      "Scan input: build the grid from the voxels i0..i1, j0..j1, k0..k1 (inclusive) only; "
+      "MOVES indices are relative to (i0, j0, k0)")
+    ->type_name("i0,i1,j0,j1,k0,k1");
+  deform->add_flag("--resample-labels", opt.ResampleLabels,
+    "Scan input: resample a label map of another geometry onto the scan (nearest neighbour) "
+    "instead of failing");
   deform->add_flag("--stats", opt.Stats,
     "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time of "
     "the moves); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
-    "energy at the end)");
+    "energy at the end); for a scan input, \" build_ms=B\" ends the line (reading the scan and "
+    "building its grid)");
+
+  chainmail::InfoOptions info;
+  CLI::App* infoCommand = app.add_subcommand("info", "Describe a scan (and its label map)");
+  infoCommand->footer("Prints dimensions, spacing, origin, direction, voxel type and value range; "
+                      "with --labels, whether the label map has the scan's geometry and the "
+                      "voxel count of every label. A DICOM directory lists its series first.");
+  infoCommand
+    ->add_option("SCAN", info.Scan,
+      "Scan: .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, or a directory of DICOM files")
+    ->required()
+    ->type_name("SCAN");
+  CLI::Option* infoLabels =
+    infoCommand->add_option("--labels", info.Labels, "Label map file")->type_name("LABELS");
+  infoCommand->add_option("--series", info.Series, "DICOM series, by index or UID")
+    ->type_name("INDEX|UID");
+
+  chainmail::SegmentOptions seg;
+  CLI::App* segment = app.add_subcommand("segment", "Segment a scan into a label map");
+  segment->footer("Exactly one method. --threshold rules give lo <= value < hi the label; later "
+                  "rules win. --ct-preset (Hounsfield units): air < -400 stays 0, fat "
+                  "[-400, -30) is 1, soft tissue [-30, 300) is 2, bone >= 300 is 3. --otsu N: N "
+                  "Otsu thresholds, labels 0 (darkest) to N. --seed grows the region of "
+                  "lo <= value <= hi connected to voxel (i, j, k) as label 1; --seed-confidence "
+                  "grows it by the region's mean +- multiplier x standard deviation. The output "
+                  "format follows its extension.");
+  segment
+    ->add_option("SCAN", seg.Scan,
+      "Scan: .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, or a directory of DICOM files")
+    ->required()
+    ->type_name("SCAN");
+  segment->add_option("-o,--output", seg.Output, "Label map (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)")
+    ->required()
+    ->type_name("LABELS");
+  segment
+    ->add_option("--threshold", seg.Thresholds, "Rule: lo <= value < hi gets label (repeatable)")
+    ->allow_extra_args(false)
+    ->type_name("lo,hi,label");
+  segment->add_flag("--ct-preset", seg.CTPreset, "Hounsfield presets: air, fat, soft tissue, bone");
+  segment->add_option("--otsu", seg.Otsu, "Otsu's method with N thresholds (MR)")->type_name("N");
+  segment->add_option("--seed", seg.Seed, "Region growing by connected threshold")
+    ->type_name("i,j,k,lo,hi");
+  segment
+    ->add_option("--seed-confidence", seg.SeedConfidence, "Region growing by confidence connected")
+    ->type_name("i,j,k,multiplier");
+  segment
+    ->add_option("--smooth", seg.Smooth,
+      "Gaussian smoothing before segmenting: standard deviation in the scan's units (mm)")
+    ->type_name("SIGMA");
+  segment->add_flag("--fill-holes", seg.FillHoles,
+    "Fill background voxels enclosed by the object with the nearest label");
+  segment->add_flag("--largest", seg.Largest, "Keep only the largest connected part of the object");
+  segment->add_option("--series", seg.Series, "DICOM series, by index or UID")
+    ->type_name("INDEX|UID");
 
   try
   {
@@ -467,7 +597,9 @@ int main(int argc, char** argv)
       return app.exit(e); // --help
     }
     // CLI11 reports a mistyped subcommand as a missing one; name it instead.
-    const std::string what = argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "deform"
+    const std::string first = argc > 1 ? argv[1] : "";
+    const bool known = first == "deform" || first == "info" || first == "segment";
+    const std::string what = argc > 1 && argv[1][0] != '-' && !known
       ? "unknown subcommand " + Quote(argv[1])
       : OneLine(e.what());
     std::fprintf(stderr, "chainmail: %s (see 'chainmail --help')\n", what.c_str());
@@ -481,6 +613,15 @@ int main(int argc, char** argv)
   opt.LimitsGiven = std::any_of(limits, limits + 3, [](CLI::Option* o) { return o->count() > 0; });
   try
   {
+    if (infoCommand->parsed())
+    {
+      info.UseLabels = infoLabels->count() > 0;
+      return chainmail::Info(info);
+    }
+    if (segment->parsed())
+    {
+      return chainmail::Segment(seg);
+    }
     return Deform(opt);
   }
   catch (const Failure& e)

@@ -1,0 +1,454 @@
+#include "chainmailScan.h"
+
+#include "chainmailGrid.h"
+#include "chainmailParse.h"
+
+#include "vtkChainMailImageToGrid.h"
+#include "vtkChainMailScanReader.h"
+#include "vtkChainMailScanSegmentation.h"
+#include "vtkChainMailScanWriter.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
+#include "vtkNew.h"
+#include "vtkPointData.h"
+#include "vtkStructuredGrid.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sys/stat.h>
+
+namespace chainmail
+{
+namespace
+{
+bool EndsWith(std::string text, const char* suffix)
+{
+  for (char& c : text)
+  {
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+  const std::string s(suffix);
+  return text.size() > s.size() && text.compare(text.size() - s.size(), s.size(), s) == 0;
+}
+
+bool IsFileFormat(const std::string& path)
+{
+  for (const char* ext : { ".nrrd", ".nhdr", ".mha", ".mhd", ".nii", ".nii.gz" })
+  {
+    if (EndsWith(path, ext))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+// "3" or "3,3,3"-style lists of integers for `option`, each within [lo, hi].
+std::vector<int> ParseInts(const std::string& option, const std::string& text,
+  const std::string& layout, int count, int lo)
+{
+  std::vector<double> values(count);
+  ParseNumbers(option, text, layout, values.data());
+  std::vector<int> out(count);
+  for (int n = 0; n < count; ++n)
+  {
+    if (values[n] != std::floor(values[n]) || values[n] < lo || values[n] > 1e9)
+    {
+      throw Failure(option + " " + Quote(text) + ": " + (values[n] < lo ? "values must be >= " + std::to_string(lo) : std::string("values must be integers")));
+    }
+    out[n] = static_cast<int>(values[n]);
+  }
+  return out;
+}
+
+// The leading "i,j,k" of an already parsed list: non-negative integers.
+void SeedIndex(const std::string& option, const std::string& text, const double* v, int ijk[3])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (v[a] != std::floor(v[a]) || v[a] < 0 || v[a] > 1e9)
+    {
+      throw Failure(option + " " + Quote(text) + ": i,j,k must be voxel indices (integers >= 0)");
+    }
+    ijk[a] = static_cast<int>(v[a]);
+  }
+}
+
+std::vector<int> ParseStride(const std::string& text)
+{
+  if (text.find(',') == std::string::npos)
+  {
+    const int s = ParseInts("--stride", text, "s", 1, 1)[0];
+    return { s, s, s };
+  }
+  return ParseInts("--stride", text, "si,sj,sk", 3, 1);
+}
+
+std::string Joined(const double* v, int n)
+{
+  std::string text;
+  char number[64];
+  for (int c = 0; c < n; ++c)
+  {
+    std::snprintf(number, sizeof(number), "%.9g", v[c] == 0 ? 0.0 : v[c]); // no "-0"
+    text += (c ? " " : "") + std::string(number);
+  }
+  return text;
+}
+
+// The counts of each label value.
+std::map<long long, long long> CountLabels(vtkDataArray* labels)
+{
+  std::map<long long, long long> counts;
+  const vtkIdType n = labels->GetNumberOfTuples();
+  long long last = 0, run = 0;
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    const long long v = static_cast<long long>(labels->GetComponent(p, 0));
+    if (run && v == last)
+    {
+      ++run;
+      continue;
+    }
+    if (run)
+    {
+      counts[last] += run;
+    }
+    last = v;
+    run = 1;
+  }
+  if (run)
+  {
+    counts[last] += run;
+  }
+  return counts;
+}
+
+void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
+{
+  vtkDataArray* scalars = labels->GetPointData()->GetScalars();
+  if (scalars->GetDataType() == VTK_FLOAT || scalars->GetDataType() == VTK_DOUBLE)
+  {
+    throw Failure("label map " + Quote(path) + " holds " + scalars->GetDataTypeAsString() +
+      " voxels; labels must be integers");
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+bool IsScanPath(const std::string& path)
+{
+  struct stat info;
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))
+  {
+    return true;
+  }
+  return IsFileFormat(path);
+}
+
+vtkSmartPointer<vtkImageData> ReadScan(
+  const std::string& path, const std::string& series, const char* role, std::string* format)
+{
+  vtkNew<vtkChainMailScanReader> reader;
+  reader->SetFileName(path.c_str());
+  if (!series.empty())
+  {
+    if (series.find_first_not_of("0123456789") == std::string::npos && series.size() < 6)
+    {
+      reader->SetSeriesIndex(std::stoi(series));
+    }
+    else
+    {
+      reader->SetSeriesIdentifier(series.c_str());
+    }
+  }
+  TakeVTKError();
+  reader->Update();
+  TakeVTKError();
+  if (!reader->GetLastError().empty())
+  {
+    std::string why = reader->GetLastError();
+    if (why.compare(0, path.size(), path) == 0)
+    {
+      why = why.substr(path.size());
+    }
+    throw Failure(std::string(role) + " " + Quote(path) + why);
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->ShallowCopy(reader->GetOutput());
+  if (format)
+  {
+    *format = reader->GetFormat();
+    if (!reader->GetSeriesRead().empty())
+    {
+      *format += " series " + reader->GetSeriesRead();
+    }
+  }
+  return image;
+}
+
+//------------------------------------------------------------------------------
+int Info(const InfoOptions& opt)
+{
+  struct stat st;
+  if (::stat(opt.Scan.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  {
+    vtkNew<vtkChainMailScanReader> reader;
+    reader->SetFileName(opt.Scan.c_str());
+    std::vector<vtkChainMailScanReader::SeriesInfo> series;
+    if (!reader->GetSeries(series))
+    {
+      throw Failure("scan " + Quote(opt.Scan) + reader->GetLastError().substr(opt.Scan.size()));
+    }
+    std::printf("series: %zu\n", series.size());
+    for (std::size_t s = 0; s < series.size(); ++s)
+    {
+      std::printf("series %zu: %s (%zu files%s%s%s%s)\n", s, series[s].Identifier.c_str(),
+        series[s].Files, series[s].Modality.empty() ? "" : ", ", series[s].Modality.c_str(),
+        series[s].Description.empty() ? "" : ", ", series[s].Description.c_str());
+    }
+    if (series.size() > 1 && opt.Series.empty())
+    {
+      std::printf("pick a series with --series INDEX|UID for its details\n");
+      return 0;
+    }
+  }
+  std::string format;
+  vtkSmartPointer<vtkImageData> scan = ReadScan(opt.Scan, opt.Series, "scan", &format);
+  vtkSmartPointer<vtkImageData> labels;
+  if (opt.UseLabels)
+  {
+    labels = ReadScan(opt.Labels, "", "label map");
+    CheckIntegerLabels(labels, opt.Labels);
+  }
+  int dims[3];
+  scan->GetDimensions(dims);
+  vtkDataArray* scalars = scan->GetPointData()->GetScalars();
+  double range[2];
+  scalars->GetRange(range, 0);
+  std::printf("file: %s\n", opt.Scan.c_str());
+  std::printf("format: %s\n", format.c_str());
+  std::printf("dimensions: %d %d %d\n", dims[0], dims[1], dims[2]);
+  std::printf("spacing: %s\n", Joined(scan->GetSpacing(), 3).c_str());
+  std::printf("origin: %s\n", Joined(scan->GetOrigin(), 3).c_str());
+  std::printf("direction: %s\n", Joined(scan->GetDirectionMatrix()->GetData(), 9).c_str());
+  std::printf("voxel type: %s\n", scalars->GetDataTypeAsString());
+  std::printf("value range: %s\n", Joined(range, 2).c_str());
+  if (labels)
+  {
+    std::string why;
+    const bool same = vtkChainMailImageToGrid::SameGeometry(scan, labels, 1e-3, why);
+    std::printf("labels: %s\n", opt.Labels.c_str());
+    std::printf("labels geometry: %s\n", same ? "same as the scan" : ("differs: its " + why).c_str());
+    const std::map<long long, long long> counts =
+      CountLabels(labels->GetPointData()->GetScalars());
+    std::printf("label values: %zu\n", counts.size());
+    for (const auto& c : counts)
+    {
+      std::printf("label %lld: %lld voxels\n", c.first, c.second);
+    }
+  }
+  return 0;
+}
+
+//------------------------------------------------------------------------------
+int Segment(const SegmentOptions& opt)
+{
+  const int methods = (opt.Thresholds.empty() ? 0 : 1) + (opt.CTPreset ? 1 : 0) +
+    (opt.Otsu.empty() ? 0 : 1) + (opt.Seed.empty() ? 0 : 1) + (opt.SeedConfidence.empty() ? 0 : 1);
+  if (methods != 1)
+  {
+    throw Failure(std::string(methods ? "choose one" : "choose a") +
+      " segmentation method: --threshold lo,hi,label (repeatable), --ct-preset, --otsu N, "
+      "--seed i,j,k,lo,hi or --seed-confidence i,j,k,multiplier");
+  }
+  if (!IsFileFormat(opt.Output))
+  {
+    throw Failure("output " + Quote(opt.Output) +
+      " has an unsupported type; expected .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz");
+  }
+  vtkNew<vtkChainMailScanSegmentation> segmentation;
+  for (const std::string& rule : opt.Thresholds)
+  {
+    double v[3];
+    ParseNumbers("--threshold", rule, "lo,hi,label", v);
+    if (!(v[0] < v[1]))
+    {
+      throw Failure("--threshold " + Quote(rule) + ": lo must be less than hi");
+    }
+    if (v[2] != std::floor(v[2]) || v[2] < 1 || v[2] > 65535)
+    {
+      throw Failure("--threshold " + Quote(rule) + ": the label must be an integer in 1..65535");
+    }
+    segmentation->AddThreshold(v[0], v[1], static_cast<int>(v[2]));
+  }
+  if (opt.CTPreset)
+  {
+    segmentation->SetMethodToCTPreset();
+  }
+  if (!opt.Otsu.empty())
+  {
+    const int n = ParseInts("--otsu", opt.Otsu, "N", 1, 1)[0];
+    if (n > 32)
+    {
+      throw Failure("--otsu " + Quote(opt.Otsu) + ": at most 32 thresholds");
+    }
+    segmentation->SetMethodToOtsu();
+    segmentation->SetNumberOfOtsuThresholds(n);
+  }
+  if (!opt.Seed.empty())
+  {
+    double v[5];
+    ParseNumbers("--seed", opt.Seed, "i,j,k,lo,hi", v);
+    int ijk[3];
+    SeedIndex("--seed", opt.Seed, v, ijk);
+    if (!(v[3] <= v[4]))
+    {
+      throw Failure("--seed " + Quote(opt.Seed) + ": lo must not exceed hi");
+    }
+    segmentation->SetMethodToConnectedThreshold();
+    segmentation->SetSeed(ijk[0], ijk[1], ijk[2]);
+    segmentation->SetSeedLower(v[3]);
+    segmentation->SetSeedUpper(v[4]);
+  }
+  if (!opt.SeedConfidence.empty())
+  {
+    double v[4];
+    ParseNumbers("--seed-confidence", opt.SeedConfidence, "i,j,k,multiplier", v);
+    const std::string& s = opt.SeedConfidence;
+    int ijk[3];
+    SeedIndex("--seed-confidence", s, v, ijk);
+    if (!(v[3] > 0))
+    {
+      throw Failure("--seed-confidence " + Quote(s) + ": the multiplier must be positive");
+    }
+    segmentation->SetMethodToConfidenceConnected();
+    segmentation->SetSeed(ijk[0], ijk[1], ijk[2]);
+    segmentation->SetConfidenceMultiplier(v[3]);
+  }
+  if (!opt.Smooth.empty())
+  {
+    double sigma;
+    ParseNumbers("--smooth", opt.Smooth, "sigma", &sigma);
+    if (sigma < 0)
+    {
+      throw Failure("--smooth " + Quote(opt.Smooth) + ": sigma must be >= 0");
+    }
+    segmentation->SetSmoothingSigma(sigma);
+  }
+  segmentation->SetFillHoles(opt.FillHoles);
+  segmentation->SetKeepLargestComponent(opt.Largest);
+
+  vtkSmartPointer<vtkImageData> scan = ReadScan(opt.Scan, opt.Series, "scan");
+  segmentation->SetInputData(scan);
+  TakeVTKError();
+  segmentation->Update();
+  TakeVTKError();
+  if (!segmentation->GetLastError().empty())
+  {
+    std::string why = segmentation->GetLastError();
+    while (!why.empty() && why.back() == '.')
+    {
+      why.pop_back();
+    }
+    why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+    throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + why);
+  }
+  vtkNew<vtkChainMailScanWriter> writer;
+  writer->SetInputConnection(segmentation->GetOutputPort());
+  writer->SetFileName(opt.Output.c_str());
+  writer->Write();
+  TakeVTKError();
+  if (!writer->GetLastError().empty())
+  {
+    throw Failure(writer->GetLastError());
+  }
+  return 0;
+}
+
+//------------------------------------------------------------------------------
+void CheckScanGridOptions(const ScanGridOptions& opt)
+{
+  if (!opt.Stride.empty())
+  {
+    ParseStride(opt.Stride);
+  }
+  if (!opt.Crop.empty())
+  {
+    const std::vector<int> c = ParseInts("--crop", opt.Crop, "i0,i1,j0,j1,k0,k1", 6, 0);
+    for (int a = 0; a < 3; ++a)
+    {
+      if (c[2 * a] > c[2 * a + 1])
+      {
+        throw Failure("--crop " + Quote(opt.Crop) + ": the range along axis " + std::to_string(a) +
+          " is empty (its first index is past its last)");
+      }
+    }
+  }
+}
+
+vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(const ScanGridOptions& opt, double& ms)
+{
+  CheckScanGridOptions(opt);
+  const auto start = std::chrono::steady_clock::now();
+  vtkSmartPointer<vtkImageData> scan = ReadScan(opt.Scan, opt.Series, "scan");
+  int dims[3];
+  scan->GetDimensions(dims);
+  if (dims[2] < 2 || dims[1] < 2 || dims[0] < 2)
+  {
+    throw Failure("scan " + Quote(opt.Scan) + " is a 2D image (" + std::to_string(dims[0]) + "x" +
+      std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+      "); deform needs a 3D volume");
+  }
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(scan);
+  vtkSmartPointer<vtkImageData> labels;
+  if (!opt.Labels.empty())
+  {
+    labels = ReadScan(opt.Labels, "", "label map");
+    CheckIntegerLabels(labels, opt.Labels);
+    build->SetLabelsData(labels);
+  }
+  if (!opt.Stride.empty())
+  {
+    const std::vector<int> s = ParseStride(opt.Stride);
+    build->SetStride(s[0], s[1], s[2]);
+  }
+  if (!opt.Crop.empty())
+  {
+    const std::vector<int> c = ParseInts("--crop", opt.Crop, "i0,i1,j0,j1,k0,k1", 6, 0);
+    build->SetVOI(c.data());
+  }
+  build->SetResampleLabels(opt.ResampleLabels);
+  build->SetTissueTable(opt.Tissues);
+  TakeVTKError();
+  build->Update();
+  TakeVTKError();
+  if (!build->GetLastError().empty())
+  {
+    std::string why = build->GetLastError();
+    while (!why.empty() && why.back() == '.')
+    {
+      why.pop_back();
+    }
+    why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+    // The option that caused it, when one did.
+    if (why.compare(0, 4, "crop") == 0)
+    {
+      why = "--crop " + Quote(opt.Crop) + ": " + why;
+    }
+    else if (why.compare(0, 6, "stride") == 0)
+    {
+      why = "--stride " + Quote(opt.Stride) + ": " + why;
+    }
+    throw Failure("scan " + Quote(opt.Scan) + ": " + why);
+  }
+  auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
+  grid->ShallowCopy(build->GetOutput());
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return grid;
+}
+}

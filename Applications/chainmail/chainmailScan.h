@@ -1,0 +1,71 @@
+// Scans for the chainmail tool: read them (ChainMail::ImageIO), describe them (info), segment
+// them (segment), and build the grid that deform moves.
+
+#ifndef chainmailScan_h
+#define chainmailScan_h
+
+#include "vtkSmartPointer.h"
+
+#include <string>
+#include <vector>
+
+class vtkChainMailTissueTable;
+class vtkImageData;
+class vtkStructuredGrid;
+
+namespace chainmail
+{
+// A directory (DICOM series) or a file with a scan extension (.nrrd, .nhdr, .mha, .mhd, .nii,
+// .nii.gz).
+bool IsScanPath(const std::string& path);
+
+// Read a scan; `series` picks a DICOM series (an index, or a UID or its prefix; empty: the
+// only one). `role` names it in messages ("scan", "label map"); `format` receives the format
+// read. Throws Failure.
+vtkSmartPointer<vtkImageData> ReadScan(const std::string& path, const std::string& series,
+  const char* role, std::string* format = nullptr);
+
+struct InfoOptions
+{
+  std::string Scan;
+  std::string Series;
+  std::string Labels;
+  bool UseLabels = false;
+};
+// chainmail info: print the scan's geometry, voxel type, value range (and label counts).
+int Info(const InfoOptions& opt);
+
+struct SegmentOptions
+{
+  std::string Scan;
+  std::string Series;
+  std::string Output;
+  std::vector<std::string> Thresholds;
+  bool CTPreset = false;
+  std::string Otsu;
+  std::string Seed;
+  std::string SeedConfidence;
+  std::string Smooth;
+  bool FillHoles = false;
+  bool Largest = false;
+};
+// chainmail segment: write a label map.
+int Segment(const SegmentOptions& opt);
+
+struct ScanGridOptions
+{
+  std::string Scan;
+  std::string Series;
+  std::string Labels; // a label-map file; empty: none
+  std::string Stride; // "s" or "si,sj,sk"; empty: 1
+  std::string Crop;   // "i0,i1,j0,j1,k0,k1"; empty: the whole scan
+  bool ResampleLabels = false;
+  vtkChainMailTissueTable* Tissues = nullptr;
+};
+// Parse --stride / --crop (throws Failure), so that they fail before anything is read.
+void CheckScanGridOptions(const ScanGridOptions& opt);
+// Read the scan (and labels) and build the grid; `ms` receives the time taken.
+vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(const ScanGridOptions& opt, double& ms);
+}
+
+#endif

@@ -1,0 +1,544 @@
+#include "vtkChainMailDeformedImage.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationDoubleVectorKey.h"
+#include "vtkInformationIntegerVectorKey.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredGrid.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+vtkStandardNewMacro(vtkChainMailDeformedImage);
+
+namespace
+{
+using Vec = std::array<double, 3>;
+using Hex = std::array<Vec, 8>; // corner (r, s, t) is bit 0, 1, 2 of the index
+
+Vec Trilinear(const Hex& h, double r, double s, double t)
+{
+  Vec x{ 0, 0, 0 };
+  for (int k = 0; k < 8; ++k)
+  {
+    const double w = ((k & 1) ? r : 1 - r) * ((k & 2) ? s : 1 - s) * ((k & 4) ? t : 1 - t);
+    for (int c = 0; c < 3; ++c)
+    {
+      x[c] += w * h[k][c];
+    }
+  }
+  return x;
+}
+
+// Parametric coordinates of x in the hexahedron h by Newton's method; false when x is
+// outside it (or the cell is degenerate there).
+bool Invert(const Hex& h, const Vec& x, Vec& rst)
+{
+  rst = { 0.5, 0.5, 0.5 };
+  for (int iteration = 0; iteration < 16; ++iteration)
+  {
+    const double r = rst[0], s = rst[1], t = rst[2];
+    const Vec f = Trilinear(h, r, s, t);
+    double j[3][3] = { { 0 } }; // j[c][p] = d x_c / d p
+    for (int k = 0; k < 8; ++k)
+    {
+      const double wr = (k & 1) ? 1 : -1, ws = (k & 2) ? 1 : -1, wt = (k & 4) ? 1 : -1;
+      const double fr = (k & 1) ? r : 1 - r, fs = (k & 2) ? s : 1 - s, ft = (k & 4) ? t : 1 - t;
+      for (int c = 0; c < 3; ++c)
+      {
+        j[c][0] += wr * fs * ft * h[k][c];
+        j[c][1] += fr * ws * ft * h[k][c];
+        j[c][2] += fr * fs * wt * h[k][c];
+      }
+    }
+    const double det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1]) -
+      j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0]) +
+      j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
+    if (std::abs(det) < 1e-12)
+    {
+      return false;
+    }
+    const Vec e{ x[0] - f[0], x[1] - f[1], x[2] - f[2] };
+    // Cramer's rule: J d = e.
+    Vec d;
+    for (int p = 0; p < 3; ++p)
+    {
+      double m[3][3];
+      for (int c = 0; c < 3; ++c)
+      {
+        for (int q = 0; q < 3; ++q)
+        {
+          m[c][q] = q == p ? e[c] : j[c][q];
+        }
+      }
+      d[p] = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+               m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+               m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) /
+        det;
+    }
+    for (int p = 0; p < 3; ++p)
+    {
+      rst[p] += d[p];
+    }
+    if (std::abs(d[0]) + std::abs(d[1]) + std::abs(d[2]) < 1e-9)
+    {
+      break;
+    }
+    if (std::abs(rst[0] - 0.5) > 4 || std::abs(rst[1] - 0.5) > 4 || std::abs(rst[2] - 0.5) > 4)
+    {
+      return false;
+    }
+  }
+  const double eps = 1e-6;
+  return rst[0] >= -eps && rst[0] <= 1 + eps && rst[1] >= -eps && rst[1] <= 1 + eps &&
+    rst[2] >= -eps && rst[2] <= 1 + eps;
+}
+
+bool IsIntegral(int type)
+{
+  return type != VTK_FLOAT && type != VTK_DOUBLE;
+}
+}
+
+//------------------------------------------------------------------------------
+vtkChainMailDeformedImage::vtkChainMailDeformedImage()
+{
+  this->SetNumberOfInputPorts(2);
+}
+
+vtkChainMailDeformedImage::~vtkChainMailDeformedImage() = default;
+
+void vtkChainMailDeformedImage::SetScanData(vtkImageData* scan)
+{
+  this->SetInputData(1, scan);
+}
+
+void vtkChainMailDeformedImage::SetBackgroundValue(double value)
+{
+  if (this->BackgroundFromScan || this->BackgroundValue != value)
+  {
+    this->BackgroundValue = value;
+    this->BackgroundFromScan = false;
+    this->Modified();
+  }
+}
+
+void vtkChainMailDeformedImage::UseScanMinimumAsBackground()
+{
+  if (!this->BackgroundFromScan)
+  {
+    this->BackgroundFromScan = true;
+    this->Modified();
+  }
+}
+
+int vtkChainMailDeformedImage::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkStructuredGrid" : "vtkImageData");
+  return 1;
+}
+
+int vtkChainMailDeformedImage::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The output is the scan's grid.
+  vtkInformation* scanInfo = inputVector[1]->GetInformationObject(0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  if (!scanInfo)
+  {
+    return 1;
+  }
+  outInfo->CopyEntry(scanInfo, vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
+  outInfo->CopyEntry(scanInfo, vtkDataObject::SPACING());
+  outInfo->CopyEntry(scanInfo, vtkDataObject::ORIGIN());
+  outInfo->CopyEntry(scanInfo, vtkDataObject::DIRECTION());
+  vtkInformation* scalarInfo = vtkDataObject::GetActiveFieldInformation(
+    scanInfo, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+  if (scalarInfo)
+  {
+    vtkDataObject::SetPointDataActiveScalarInfo(
+      outInfo, scalarInfo->Get(vtkDataObject::FIELD_ARRAY_TYPE()), 1);
+  }
+  return 1;
+}
+
+int vtkChainMailDeformedImage::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  for (int port = 0; port < 2; ++port)
+  {
+    if (vtkInformation* info = inputVector[port]->GetInformationObject(0))
+    {
+      int whole[6];
+      info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
+      info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
+    }
+  }
+  return 1;
+}
+
+int vtkChainMailDeformedImage::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkStructuredGrid* grid = vtkStructuredGrid::GetData(inputVector[0]);
+  vtkImageData* scan = vtkImageData::GetData(inputVector[1]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  this->LastError.clear();
+  if (!this->Execute(grid, scan))
+  {
+    vtkErrorMacro(<< this->LastError);
+    this->Image->Initialize();
+    this->DisplacedIds.clear();
+    this->DisplacedBy.clear();
+    this->GridPoints = -1;
+    output->Initialize();
+    return 1;
+  }
+  output->ShallowCopy(this->Image);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* scan)
+{
+  vtkDataArray* values = scan ? scan->GetPointData()->GetScalars() : nullptr;
+  if (!values || values->GetNumberOfComponents() != 1)
+  {
+    this->LastError = "The scan (input 1) has no scalars of one component.";
+    return false;
+  }
+  int gd[3];
+  grid->GetDimensions(gd);
+  if (!grid->GetPoints() || gd[0] < 2 || gd[1] < 2 || gd[2] < 2)
+  {
+    this->LastError = "The deformed image needs a 3D grid (at least 2 points per axis).";
+    return false;
+  }
+  vtkDataArray* displacement = grid->GetPointData()->GetArray("Displacement");
+  if (displacement && displacement->GetNumberOfComponents() != 3)
+  {
+    this->LastError = "The grid's \"Displacement\" array must have 3 components.";
+    return false;
+  }
+  const vtkIdType n = grid->GetNumberOfPoints();
+  int dims[3];
+  scan->GetDimensions(dims);
+
+  double background = this->BackgroundValue;
+  if (this->BackgroundFromScan)
+  {
+    background = values->GetRange(0)[0];
+  }
+  const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scan->GetMTime() ||
+    this->GridPoints != n || this->AppliedBackground != background;
+  if (full)
+  {
+    this->Image->DeepCopy(scan);
+    this->DisplacedIds.clear();
+    this->DisplacedBy.clear();
+    this->ScanTime = scan->GetMTime();
+    this->GridPoints = n;
+    this->AppliedBackground = background;
+  }
+  vtkDataArray* out = this->Image->GetPointData()->GetScalars();
+  const bool integral = IsIntegral(out->GetDataType());
+
+  // Displaced points now, in id order.
+  std::vector<vtkIdType> ids;
+  std::vector<double> by;
+  if (displacement)
+  {
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      double d[3];
+      displacement->GetTuple(p, d);
+      if (d[0] != 0 || d[1] != 0 || d[2] != 0)
+      {
+        ids.push_back(p);
+        by.insert(by.end(), d, d + 3);
+      }
+    }
+  }
+  // Points whose displacement changed since the last update (merge of both sorted lists).
+  std::vector<vtkIdType> changed;
+  {
+    std::size_t a = 0, b = 0;
+    const std::vector<vtkIdType>& old = this->DisplacedIds;
+    while (a < old.size() || b < ids.size())
+    {
+      if (b == ids.size() || (a < old.size() && old[a] < ids[b]))
+      {
+        changed.push_back(old[a++]);
+      }
+      else if (a == old.size() || ids[b] < old[a])
+      {
+        changed.push_back(ids[b++]);
+      }
+      else
+      {
+        if (!std::equal(by.begin() + 3 * b, by.begin() + 3 * b + 3,
+              this->DisplacedBy.begin() + 3 * a))
+        {
+          changed.push_back(ids[b]);
+        }
+        ++a;
+        ++b;
+      }
+    }
+  }
+  this->LastUpdatedVoxels = 0;
+  if (changed.empty())
+  {
+    return true;
+  }
+
+  vtkMatrix4x4* m = scan->GetPhysicalToIndexMatrix();
+  double toIndex[12];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      toIndex[4 * r + c] = m->GetElement(r, c);
+    }
+  }
+  vtkPoints* points = grid->GetPoints();
+  auto index = [&toIndex](const double x[3])
+  {
+    Vec v;
+    for (int r = 0; r < 3; ++r)
+    {
+      v[r] = toIndex[4 * r] * x[0] + toIndex[4 * r + 1] * x[1] + toIndex[4 * r + 2] * x[2] +
+        toIndex[4 * r + 3];
+    }
+    return v;
+  };
+  auto lookup = [](const std::vector<vtkIdType>& list, const std::vector<double>& d, vtkIdType p,
+                  double out3[3])
+  {
+    auto it = std::lower_bound(list.begin(), list.end(), p);
+    if (it != list.end() && *it == p)
+    {
+      std::copy_n(d.begin() + 3 * (it - list.begin()), 3, out3);
+    }
+    else
+    {
+      out3[0] = out3[1] = out3[2] = 0;
+    }
+  };
+  // Positions of point p: now, at rest, and at the last update (index space).
+  auto positions = [&](vtkIdType p, Vec& now, Vec& rest, Vec& before)
+  {
+    double x[3], d[3], r[3], o[3];
+    points->GetPoint(p, x);
+    lookup(ids, by, p, d);
+    for (int c = 0; c < 3; ++c)
+    {
+      r[c] = x[c] - d[c];
+    }
+    double od[3];
+    lookup(this->DisplacedIds, this->DisplacedBy, p, od);
+    for (int c = 0; c < 3; ++c)
+    {
+      o[c] = r[c] + od[c];
+    }
+    now = index(x);
+    rest = index(r);
+    before = index(o);
+  };
+  const vtkIdType gx = gd[0], gxy = static_cast<vtkIdType>(gd[0]) * gd[1];
+  // Cells (by their lowest corner's id) touching any of `list`.
+  auto cellsOf = [&](const std::vector<vtkIdType>& list)
+  {
+    std::vector<vtkIdType> cells;
+    for (vtkIdType p : list)
+    {
+      const int i = static_cast<int>(p % gx), j = static_cast<int>((p / gx) % gd[1]),
+                k = static_cast<int>(p / gxy);
+      for (int dk = -1; dk <= 0; ++dk)
+      {
+        for (int dj = -1; dj <= 0; ++dj)
+        {
+          for (int di = -1; di <= 0; ++di)
+          {
+            const int a = i + di, b = j + dj, c = k + dk;
+            if (a >= 0 && b >= 0 && c >= 0 && a < gd[0] - 1 && b < gd[1] - 1 && c < gd[2] - 1)
+            {
+              cells.push_back(a + b * gx + c * gxy);
+            }
+          }
+        }
+      }
+    }
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    return cells;
+  };
+  auto corners = [&](vtkIdType cell, Hex& now, Hex& rest, Hex& before)
+  {
+    for (int k = 0; k < 8; ++k)
+    {
+      const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
+      positions(p, now[k], rest[k], before[k]);
+    }
+  };
+
+  // The box of voxels to recompute: every position the changed cells had or have.
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  for (vtkIdType cell : cellsOf(changed))
+  {
+    Hex now, rest, before;
+    corners(cell, now, rest, before);
+    for (const Hex* h : { &now, &rest, &before })
+    {
+      for (const Vec& v : *h)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          lo[c] = std::min(lo[c], v[c]);
+          hi[c] = std::max(hi[c], v[c]);
+        }
+      }
+    }
+  }
+  int box[6];
+  for (int c = 0; c < 3; ++c)
+  {
+    box[2 * c] = std::max(0, static_cast<int>(std::ceil(lo[c] - 1e-6)));
+    box[2 * c + 1] = std::min(dims[c] - 1, static_cast<int>(std::floor(hi[c] + 1e-6)));
+    if (box[2 * c] > box[2 * c + 1])
+    {
+      this->DisplacedIds.swap(ids);
+      this->DisplacedBy.swap(by);
+      return true; // everything that changed lies outside the image
+    }
+  }
+  const vtkIdType sx = dims[0], sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
+  for (int k = box[4]; k <= box[5]; ++k)
+  {
+    for (int j = box[2]; j <= box[3]; ++j)
+    {
+      for (int i = box[0]; i <= box[1]; ++i)
+      {
+        const vtkIdType v = i + j * sx + k * sxy;
+        out->SetComponent(v, 0, values->GetComponent(v, 0));
+      }
+    }
+  }
+  this->LastUpdatedVoxels = static_cast<vtkIdType>(box[1] - box[0] + 1) *
+    (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
+
+  auto sample = [&](const Vec& x)
+  {
+    double f[3];
+    int i0[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      const double clamped = std::min<double>(dims[c] - 1, std::max(0.0, x[c]));
+      i0[c] = std::min(dims[c] - 2, static_cast<int>(std::floor(clamped)));
+      i0[c] = std::max(0, i0[c]);
+      f[c] = dims[c] > 1 ? clamped - i0[c] : 0.0;
+    }
+    double value = 0;
+    for (int k = 0; k < 8; ++k)
+    {
+      const int o[3] = { (k & 1) ? 1 : 0, (k & 2) ? 1 : 0, (k & 4) ? 1 : 0 };
+      double w = 1;
+      vtkIdType v = 0;
+      const vtkIdType step[3] = { 1, sx, sxy };
+      for (int c = 0; c < 3; ++c)
+      {
+        const int at = std::min(dims[c] - 1, i0[c] + o[c]);
+        w *= o[c] ? f[c] : 1 - f[c];
+        v += at * step[c];
+      }
+      if (w != 0)
+      {
+        value += w * values->GetComponent(v, 0);
+      }
+    }
+    return value;
+  };
+  // Visit the voxels of `box` inside hexahedron h with their parametric coordinates.
+  auto rasterize = [&](const Hex& h, auto&& visit)
+  {
+    int b[6];
+    for (int c = 0; c < 3; ++c)
+    {
+      double l = VTK_DOUBLE_MAX, u = VTK_DOUBLE_MIN;
+      for (const Vec& v : h)
+      {
+        l = std::min(l, v[c]);
+        u = std::max(u, v[c]);
+      }
+      b[2 * c] = std::max(box[2 * c], static_cast<int>(std::ceil(l - 1e-6)));
+      b[2 * c + 1] = std::min(box[2 * c + 1], static_cast<int>(std::floor(u + 1e-6)));
+      if (b[2 * c] > b[2 * c + 1])
+      {
+        return;
+      }
+    }
+    for (int k = b[4]; k <= b[5]; ++k)
+    {
+      for (int j = b[2]; j <= b[3]; ++j)
+      {
+        for (int i = b[0]; i <= b[1]; ++i)
+        {
+          Vec rst;
+          if (Invert(h, Vec{ double(i), double(j), double(k) }, rst))
+          {
+            visit(i + j * sx + k * sxy, rst);
+          }
+        }
+      }
+    }
+  };
+  // Vacate the rest places of deformed cells, then draw the deformed cells over them.
+  const std::vector<vtkIdType> deformed = cellsOf(ids);
+  std::vector<Hex> nowHex(deformed.size()), restHex(deformed.size());
+  for (std::size_t c = 0; c < deformed.size(); ++c)
+  {
+    Hex before;
+    corners(deformed[c], nowHex[c], restHex[c], before);
+  }
+  const double fill = integral ? std::round(background) : background;
+  for (const Hex& rest : restHex)
+  {
+    rasterize(rest, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
+  }
+  for (std::size_t c = 0; c < deformed.size(); ++c)
+  {
+    const Hex& rest = restHex[c];
+    rasterize(nowHex[c],
+      [&](vtkIdType v, const Vec& rst)
+      {
+        const double value = sample(Trilinear(rest, rst[0], rst[1], rst[2]));
+        out->SetComponent(v, 0, integral ? std::round(value) : value);
+      });
+  }
+  out->Modified();
+  this->DisplacedIds.swap(ids);
+  this->DisplacedBy.swap(by);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailDeformedImage::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BackgroundValue: "
+     << (this->BackgroundFromScan ? std::string("(scan minimum)")
+                                  : std::to_string(this->BackgroundValue))
+     << "\n";
+  os << indent << "LastUpdatedVoxels: " << this->LastUpdatedVoxels << "\n";
+}

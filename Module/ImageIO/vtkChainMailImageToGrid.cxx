@@ -1,0 +1,616 @@
+#include "vtkChainMailImageToGrid.h"
+
+#include "vtkChainMailScanITK.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+vtkStandardNewMacro(vtkChainMailImageToGrid);
+vtkCxxSetObjectMacro(vtkChainMailImageToGrid, TissueTable, vtkChainMailTissueTable);
+
+namespace
+{
+std::string Triple(const double v[3])
+{
+  std::ostringstream text;
+  text << v[0] << "," << v[1] << "," << v[2];
+  return text.str();
+}
+
+// Elements kept along an axis of `n` voxels with stride `s`: voxels 0, s, 2s, ...
+vtkIdType Kept(int n, int s)
+{
+  return n <= 0 ? 0 : (n - 1) / s + 1;
+}
+}
+
+//------------------------------------------------------------------------------
+vtkChainMailImageToGrid::vtkChainMailImageToGrid()
+{
+  this->SetNumberOfInputPorts(2);
+}
+
+vtkChainMailImageToGrid::~vtkChainMailImageToGrid()
+{
+  this->SetTissueTable(nullptr);
+}
+
+void vtkChainMailImageToGrid::SetLabelsData(vtkImageData* labels)
+{
+  this->SetInputData(1, labels);
+}
+
+void vtkChainMailImageToGrid::SetVOI(int i0, int i1, int j0, int j1, int k0, int k1)
+{
+  const int voi[6] = { i0, i1, j0, j1, k0, k1 };
+  if (!this->UseVOI || !std::equal(voi, voi + 6, this->VOI))
+  {
+    std::copy(voi, voi + 6, this->VOI);
+    this->UseVOI = true;
+    this->Modified();
+  }
+}
+
+void vtkChainMailImageToGrid::RemoveVOI()
+{
+  if (this->UseVOI)
+  {
+    this->UseVOI = false;
+    this->Modified();
+  }
+}
+
+int vtkChainMailImageToGrid::FillInputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailImageToGrid::SameGeometry(
+  vtkImageData* a, vtkImageData* b, double tolerance, std::string& why)
+{
+  int da[3], db[3];
+  a->GetDimensions(da);
+  b->GetDimensions(db);
+  if (!std::equal(da, da + 3, db))
+  {
+    why = "size " + std::to_string(db[0]) + "x" + std::to_string(db[1]) + "x" +
+      std::to_string(db[2]) + " differs from " + std::to_string(da[0]) + "x" +
+      std::to_string(da[1]) + "x" + std::to_string(da[2]);
+    return false;
+  }
+  const double* sa = a->GetSpacing();
+  const double* sb = b->GetSpacing();
+  const double h = std::min({ std::abs(sa[0]), std::abs(sa[1]), std::abs(sa[2]) });
+  for (int c = 0; c < 3; ++c)
+  {
+    if (std::abs(sa[c] - sb[c]) > tolerance * std::abs(sa[c]))
+    {
+      why = "spacing " + Triple(sb) + " differs from " + Triple(sa);
+      return false;
+    }
+  }
+  const double* oa = a->GetOrigin();
+  const double* ob = b->GetOrigin();
+  for (int c = 0; c < 3; ++c)
+  {
+    if (std::abs(oa[c] - ob[c]) > tolerance * h)
+    {
+      why = "origin " + Triple(ob) + " differs from " + Triple(oa);
+      return false;
+    }
+  }
+  const double* ma = a->GetDirectionMatrix()->GetData();
+  const double* mb = b->GetDirectionMatrix()->GetData();
+  for (int c = 0; c < 9; ++c)
+  {
+    if (std::abs(ma[c] - mb[c]) > tolerance)
+    {
+      why = "direction " + Triple(mb) + "," + Triple(mb + 3) + "," + Triple(mb + 6) +
+        " differs from " + Triple(ma) + "," + Triple(ma + 3) + "," + Triple(ma + 6);
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+int vtkChainMailImageToGrid::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The extent is known for sure only after RequestData (CropToLabels looks at the labels,
+  // AlignAxes at the direction); this estimate in image order RequestData corrects.
+  int whole[6];
+  inputVector[0]->GetInformationObject(0)->Get(
+    vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  int extent[6] = { 0, 0, 0, 0, 0, 0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    int lo = whole[2 * a], hi = whole[2 * a + 1];
+    if (this->UseVOI)
+    {
+      lo = std::max(lo, this->VOI[2 * a]);
+      hi = std::min(hi, this->VOI[2 * a + 1]);
+    }
+    const vtkIdType kept = Kept(hi - lo + 1, std::max(1, this->Stride[a]));
+    extent[2 * a + 1] = static_cast<int>(std::max<vtkIdType>(kept, 1)) - 1;
+  }
+  outputVector->GetInformationObject(0)->Set(
+    vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  return 1;
+}
+
+int vtkChainMailImageToGrid::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // Both images are needed whole: their extents have nothing to do with the grid's.
+  for (int port = 0; port < 2; ++port)
+  {
+    if (vtkInformation* info = inputVector[port]->GetInformationObject(0))
+    {
+      int whole[6];
+      info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
+      info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
+    }
+  }
+  return 1;
+}
+
+int vtkChainMailImageToGrid::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* scan = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* labels =
+    inputVector[1]->GetNumberOfInformationObjects() ? vtkImageData::GetData(inputVector[1]) : nullptr;
+  vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector);
+  this->LastError.clear();
+  output->Initialize();
+  if (!this->Build(scan, labels, output))
+  {
+    output->Initialize();
+    vtkErrorMacro(<< this->LastError);
+  }
+  int extent[6];
+  output->GetExtent(extent);
+  outputVector->GetInformationObject(0)->Set(
+    vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailImageToGrid::Build(
+  vtkImageData* scan, vtkImageData* labelMap, vtkStructuredGrid* output)
+{
+  auto fail = [this](const std::string& why)
+  {
+    this->LastError = why;
+    return false;
+  };
+  vtkDataArray* intensity = scan ? scan->GetPointData()->GetScalars() : nullptr;
+  if (!intensity || scan->GetNumberOfPoints() == 0)
+  {
+    return fail("The scan has no scalars.");
+  }
+  if (intensity->GetNumberOfComponents() != 1)
+  {
+    return fail("The scan has " + std::to_string(intensity->GetNumberOfComponents()) +
+      " components per voxel; one is needed.");
+  }
+  vtkDataArray* labels = nullptr;
+  if (labelMap)
+  {
+    labels = labelMap->GetPointData()->GetScalars();
+    if (!labels || labels->GetNumberOfComponents() != 1 || labelMap->GetNumberOfPoints() == 0)
+    {
+      return fail("The label map has no scalars of one component.");
+    }
+    if (labels->GetDataType() == VTK_FLOAT || labels->GetDataType() == VTK_DOUBLE)
+    {
+      return fail(std::string("The label map holds ") + labels->GetDataTypeAsString() +
+        " values; labels must be integers.");
+    }
+  }
+  int dims[3];
+  scan->GetDimensions(dims);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (this->Stride[a] < 1)
+    {
+      return fail("Stride " + std::to_string(this->Stride[a]) + " along axis " +
+        std::to_string(a) + " must be at least 1.");
+    }
+  }
+  int region[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+  if (this->UseVOI)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const int lo = this->VOI[2 * a], hi = this->VOI[2 * a + 1];
+      if (lo < 0 || hi >= dims[a] || lo > hi)
+      {
+        return fail("Crop " + std::to_string(lo) + ".." + std::to_string(hi) + " along axis " +
+          std::to_string(a) + " is outside the image's 0.." + std::to_string(dims[a] - 1) + ".");
+      }
+      region[2 * a] = lo;
+      region[2 * a + 1] = hi;
+    }
+  }
+
+  // Labels per scan voxel: the map's own voxel, or the one nearest in world space.
+  const vtkIdType sx = dims[0], sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
+  bool resample = false;
+  double toLabel[12] = { 0 }; // scan voxel index -> label continuous index
+  int labelDims[3] = { 0, 0, 0 };
+  if (labels)
+  {
+    std::string why;
+    if (!SameGeometry(scan, labelMap, this->GeometryTolerance, why))
+    {
+      if (!this->ResampleLabels)
+      {
+        return fail("The label map does not match the scan: its " + why +
+          " (resample the labels to use it anyway).");
+      }
+      resample = true;
+      labelMap->GetDimensions(labelDims);
+      vtkMatrix4x4* a = scan->GetIndexToPhysicalMatrix();
+      vtkMatrix4x4* b = labelMap->GetPhysicalToIndexMatrix();
+      vtkNew<vtkMatrix4x4> m;
+      vtkMatrix4x4::Multiply4x4(b, a, m);
+      for (int r = 0; r < 3; ++r)
+      {
+        for (int c = 0; c < 4; ++c)
+        {
+          toLabel[4 * r + c] = m->GetElement(r, c);
+        }
+      }
+    }
+  }
+  const vtkIdType lx = labelDims[0], lxy = static_cast<vtkIdType>(labelDims[0]) * labelDims[1];
+  // Label-map tuple of scan voxel (i, j, k); -1 outside a resampled map (label 0).
+  auto labelTuple = [&](int i, int j, int k) -> vtkIdType
+  {
+    if (!resample)
+    {
+      return i + j * sx + k * sxy;
+    }
+    vtkIdType idx[3];
+    for (int r = 0; r < 3; ++r)
+    {
+      const double c = toLabel[4 * r] * i + toLabel[4 * r + 1] * j + toLabel[4 * r + 2] * k +
+        toLabel[4 * r + 3];
+      idx[r] = static_cast<vtkIdType>(std::floor(c + 0.5));
+      if (idx[r] < 0 || idx[r] >= labelDims[r])
+      {
+        return -1;
+      }
+    }
+    return idx[0] + idx[1] * lx + idx[2] * lxy;
+  };
+
+  if (this->CropToLabels && labels)
+  {
+    int box[6] = { VTK_INT_MAX, VTK_INT_MIN, VTK_INT_MAX, VTK_INT_MIN, VTK_INT_MAX, VTK_INT_MIN };
+    for (int k = region[4]; k <= region[5]; ++k)
+    {
+      for (int j = region[2]; j <= region[3]; ++j)
+      {
+        for (int i = region[0]; i <= region[1]; ++i)
+        {
+          const vtkIdType t = labelTuple(i, j, k);
+          if (t >= 0 && labels->GetComponent(t, 0) != 0)
+          {
+            const int ijk[3] = { i, j, k };
+            for (int a = 0; a < 3; ++a)
+            {
+              box[2 * a] = std::min(box[2 * a], ijk[a]);
+              box[2 * a + 1] = std::max(box[2 * a + 1], ijk[a]);
+            }
+          }
+        }
+      }
+    }
+    if (box[0] > box[1])
+    {
+      return fail("The label map has no non-zero label in the region: nothing to crop to.");
+    }
+    std::copy(box, box + 6, region);
+  }
+
+  int stride[3] = { this->Stride[0], this->Stride[1], this->Stride[2] };
+  auto count = [&region](const int s[3])
+  {
+    double n = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      n *= static_cast<double>(Kept(region[2 * a + 1] - region[2 * a] + 1, s[a]));
+    }
+    return n;
+  };
+  if (this->TargetElementCount > 0)
+  {
+    int s = 1;
+    int uniform[3] = { 1, 1, 1 };
+    while (count(uniform) > static_cast<double>(this->TargetElementCount))
+    {
+      ++s;
+      std::fill(uniform, uniform + 3, s);
+    }
+    std::copy(uniform, uniform + 3, stride);
+  }
+  int kept[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    kept[a] = static_cast<int>(Kept(region[2 * a + 1] - region[2 * a] + 1, stride[a]));
+  }
+  // Grid axis perm[a] (world x, y or z) runs along image axis a, reversed when flip[a].
+  int perm[3] = { 0, 1, 2 };
+  bool flip[3] = { false, false, false };
+  if (this->AlignAxes)
+  {
+    const double* d = scan->GetDirectionMatrix()->GetData();
+    int taken = 0;
+    int candidate[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      int best = 0;
+      for (int w = 1; w < 3; ++w)
+      {
+        if (std::abs(d[3 * w + a]) > std::abs(d[3 * best + a]))
+        {
+          best = w;
+        }
+      }
+      candidate[a] = best;
+      taken |= 1 << best;
+    }
+    if (taken == 7) // a permutation: oblique images at 45 degrees keep the image's order
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        perm[a] = candidate[a];
+        flip[a] = d[3 * perm[a] + a] < 0;
+      }
+    }
+  }
+  const bool imageOrder = perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] &&
+    !flip[2];
+  int gdims[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    gdims[perm[a]] = kept[a];
+  }
+  const double elements = count(stride);
+  const double perElement = 3.0 * sizeof(float) + intensity->GetDataTypeSize() + 3 +
+    (labels ? labels->GetDataTypeSize() + 1 : 0);
+  const double maxBytes =
+    this->MaximumBytes > 0 ? this->MaximumBytes : vtkChainMailScanITK::PhysicalMemoryBytes();
+  if (elements * perElement > maxBytes)
+  {
+    return fail("A grid of " + std::to_string(gdims[0]) + "x" + std::to_string(gdims[1]) + "x" +
+      std::to_string(gdims[2]) + " elements needs " +
+      vtkChainMailScanITK::FormatBytes(elements * perElement) + ", more than the " +
+      vtkChainMailScanITK::FormatBytes(maxBytes) + " allowed; use a stride or a crop.");
+  }
+  const vtkIdType n = static_cast<vtkIdType>(elements);
+  const bool whole = n == scan->GetNumberOfPoints() && imageOrder;
+
+  try
+  {
+    // Points at the voxels' world positions.
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToFloat();
+    points->SetNumberOfPoints(n);
+    float* x = static_cast<vtkFloatArray*>(points->GetData())->GetPointer(0);
+    vtkMatrix4x4* m = scan->GetIndexToPhysicalMatrix();
+    double a[12];
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        a[4 * r + c] = m->GetElement(r, c);
+      }
+    }
+    const vtkIdType gx = gdims[0], gxy = static_cast<vtkIdType>(gdims[0]) * gdims[1];
+    // The voxel of grid point p.
+    auto voxel = [&](vtkIdType p, int ijk[3])
+    {
+      const int g[3] = { static_cast<int>(p % gx), static_cast<int>((p / gx) % gdims[1]),
+        static_cast<int>(p / gxy) };
+      for (int a = 0; a < 3; ++a)
+      {
+        const int t = flip[a] ? kept[a] - 1 - g[perm[a]] : g[perm[a]];
+        ijk[a] = region[2 * a] + t * stride[a];
+      }
+    };
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType p = begin; p < end; ++p)
+        {
+          int ijk[3];
+          voxel(p, ijk);
+          for (int r = 0; r < 3; ++r)
+          {
+            x[3 * p + r] = static_cast<float>(
+              a[4 * r] * ijk[0] + a[4 * r + 1] * ijk[1] + a[4 * r + 2] * ijk[2] + a[4 * r + 3]);
+          }
+        }
+      });
+    output->SetExtent(0, gdims[0] - 1, 0, gdims[1] - 1, 0, gdims[2] - 1);
+    output->SetPoints(points);
+
+    // Intensity (shared with the scan at full resolution), labels, mask.
+    vtkSmartPointer<vtkDataArray> outIntensity =
+      vtkSmartPointer<vtkDataArray>::Take(intensity->NewInstance());
+    if (whole)
+    {
+      outIntensity->ShallowCopy(intensity);
+    }
+    else
+    {
+      outIntensity->SetNumberOfTuples(n);
+      vtkSMPTools::For(0, n,
+        [&](vtkIdType begin, vtkIdType end)
+        {
+          for (vtkIdType p = begin; p < end; ++p)
+          {
+            int ijk[3];
+            voxel(p, ijk);
+            outIntensity->SetTuple(p, ijk[0] + ijk[1] * sx + ijk[2] * sxy, intensity);
+          }
+        });
+    }
+    outIntensity->SetName("Intensity");
+    output->GetPointData()->AddArray(outIntensity);
+
+    vtkSmartPointer<vtkDataArray> outLabels;
+    if (labels)
+    {
+      outLabels = vtkSmartPointer<vtkDataArray>::Take(labels->NewInstance());
+      if (whole && !resample)
+      {
+        outLabels->ShallowCopy(labels);
+      }
+      else
+      {
+        outLabels->SetNumberOfTuples(n);
+        vtkSMPTools::For(0, n,
+          [&](vtkIdType begin, vtkIdType end)
+          {
+            for (vtkIdType p = begin; p < end; ++p)
+            {
+              int ijk[3];
+              voxel(p, ijk);
+              const vtkIdType t = labelTuple(ijk[0], ijk[1], ijk[2]);
+              if (t >= 0)
+              {
+                outLabels->SetTuple(p, t, labels);
+              }
+              else
+              {
+                outLabels->SetComponent(p, 0, 0.0);
+              }
+            }
+          });
+      }
+      outLabels->SetName("Label");
+      output->GetPointData()->AddArray(outLabels);
+    }
+
+    // Element colours: tissue colour, or the intensity as grey over the scan's range.
+    double range[2];
+    intensity->GetRange(range, 0);
+    const double scale = range[1] > range[0] ? 255.0 / (range[1] - range[0]) : 0.0;
+    std::unordered_map<long long, std::array<unsigned char, 3>> palette;
+    if (this->TissueTable && outLabels)
+    {
+      for (int t = 0; t < this->TissueTable->GetNumberOfTissues(); ++t)
+      {
+        const vtkChainMailTissueTable::Tissue& tissue = this->TissueTable->GetTissue(t);
+        std::array<unsigned char, 3> rgb;
+        for (int c = 0; c < 3; ++c)
+        {
+          rgb[c] = static_cast<unsigned char>(
+            std::lround(255.0 * std::min(1.0, std::max(0.0, tissue.Color[c]))));
+        }
+        palette[tissue.Label] = rgb;
+      }
+    }
+    vtkNew<vtkUnsignedCharArray> color;
+    color->SetName("Color");
+    color->SetNumberOfComponents(3);
+    color->SetNumberOfTuples(n);
+    vtkNew<vtkUnsignedCharArray> mask;
+    if (outLabels)
+    {
+      mask->SetName("Mask");
+      mask->SetNumberOfTuples(n);
+    }
+    unsigned char* rgb = color->GetPointer(0);
+    unsigned char* inside = outLabels ? mask->GetPointer(0) : nullptr;
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType p = begin; p < end; ++p)
+        {
+          const long long label =
+            outLabels ? static_cast<long long>(outLabels->GetComponent(p, 0)) : 0;
+          if (inside)
+          {
+            inside[p] = label != 0;
+          }
+          auto found = palette.empty() ? palette.end() : palette.find(label);
+          if (found != palette.end())
+          {
+            std::copy(found->second.begin(), found->second.end(), rgb + 3 * p);
+          }
+          else
+          {
+            const double v = (outIntensity->GetComponent(p, 0) - range[0]) * scale;
+            std::fill(rgb + 3 * p, rgb + 3 * p + 3,
+              static_cast<unsigned char>(std::min(255.0, std::max(0.0, std::round(v)))));
+          }
+        }
+      });
+    output->GetPointData()->AddArray(color);
+    if (outLabels)
+    {
+      output->GetPointData()->AddArray(mask);
+    }
+  }
+  catch (const std::bad_alloc&)
+  {
+    return fail("The grid does not fit in memory.");
+  }
+  std::copy(region, region + 6, this->Region);
+  std::copy(stride, stride + 3, this->StrideUsed);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->GridAxis[a] = flip[a] ? -(perm[a] + 1) : perm[a] + 1;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailImageToGrid::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Stride: " << this->Stride[0] << " " << this->Stride[1] << " "
+     << this->Stride[2] << "\n";
+  os << indent << "TargetElementCount: " << this->TargetElementCount << "\n";
+  os << indent << "UseVOI: " << this->UseVOI << "\n";
+  os << indent << "VOI: " << this->VOI[0] << " " << this->VOI[1] << " " << this->VOI[2] << " "
+     << this->VOI[3] << " " << this->VOI[4] << " " << this->VOI[5] << "\n";
+  os << indent << "CropToLabels: " << this->CropToLabels << "\n";
+  os << indent << "AlignAxes: " << this->AlignAxes << "\n";
+  os << indent << "ResampleLabels: " << this->ResampleLabels << "\n";
+  os << indent << "GeometryTolerance: " << this->GeometryTolerance << "\n";
+  os << indent << "TissueTable: " << this->TissueTable << "\n";
+  os << indent << "MaximumBytes: " << this->MaximumBytes << "\n";
+}

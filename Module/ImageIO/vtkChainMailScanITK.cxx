@@ -1,0 +1,787 @@
+#include "vtkChainMailScanITK.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix3x3.h"
+#include "vtkPointData.h"
+#include "vtkSmartPointer.h"
+#include "vtkTypeTraits.h"
+
+// itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE generates.
+#include "itkGDCMImageIO.h"
+#include "itkGDCMSeriesFileNames.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOFactory.h"
+#include "itkImageSeriesReader.h"
+#include "itkMetaDataObject.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace vtkChainMailScanITK
+{
+namespace
+{
+using itk::IOComponentEnum;
+
+int VTKType(IOComponentEnum type)
+{
+  switch (type)
+  {
+    case IOComponentEnum::UCHAR:
+      return VTK_UNSIGNED_CHAR;
+    case IOComponentEnum::CHAR:
+      return VTK_SIGNED_CHAR;
+    case IOComponentEnum::USHORT:
+      return VTK_UNSIGNED_SHORT;
+    case IOComponentEnum::SHORT:
+      return VTK_SHORT;
+    case IOComponentEnum::UINT:
+      return VTK_UNSIGNED_INT;
+    case IOComponentEnum::INT:
+      return VTK_INT;
+    case IOComponentEnum::ULONG:
+      return VTK_UNSIGNED_LONG;
+    case IOComponentEnum::LONG:
+      return VTK_LONG;
+    case IOComponentEnum::ULONGLONG:
+      return VTK_UNSIGNED_LONG_LONG;
+    case IOComponentEnum::LONGLONG:
+      return VTK_LONG_LONG;
+    case IOComponentEnum::FLOAT:
+      return VTK_FLOAT;
+    case IOComponentEnum::DOUBLE:
+      return VTK_DOUBLE;
+    default:
+      return -1;
+  }
+}
+
+IOComponentEnum ITKType(int type)
+{
+  switch (type)
+  {
+    case VTK_UNSIGNED_CHAR:
+      return IOComponentEnum::UCHAR;
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      return IOComponentEnum::CHAR;
+    case VTK_UNSIGNED_SHORT:
+      return IOComponentEnum::USHORT;
+    case VTK_SHORT:
+      return IOComponentEnum::SHORT;
+    case VTK_UNSIGNED_INT:
+      return IOComponentEnum::UINT;
+    case VTK_INT:
+      return IOComponentEnum::INT;
+    case VTK_UNSIGNED_LONG:
+      return IOComponentEnum::ULONG;
+    case VTK_LONG:
+      return IOComponentEnum::LONG;
+    case VTK_UNSIGNED_LONG_LONG:
+      return IOComponentEnum::ULONGLONG;
+    case VTK_LONG_LONG:
+    case VTK_ID_TYPE:
+      return IOComponentEnum::LONGLONG;
+    case VTK_FLOAT:
+      return IOComponentEnum::FLOAT;
+    case VTK_DOUBLE:
+      return IOComponentEnum::DOUBLE;
+    default:
+      return IOComponentEnum::UNKNOWNCOMPONENTTYPE;
+  }
+}
+
+// ITK's exception text without the file/line preamble: the description is what users need.
+std::string Describe(const itk::ExceptionObject& e)
+{
+  std::string what = e.GetDescription();
+  while (!what.empty() && std::isspace(static_cast<unsigned char>(what.back())))
+  {
+    what.pop_back();
+  }
+  std::replace(what.begin(), what.end(), '\n', ' ');
+  return what.empty() ? std::string("ITK could not read it") : what;
+}
+
+std::string Dims(const std::vector<std::size_t>& dims)
+{
+  std::string text;
+  for (std::size_t d = 0; d < dims.size(); ++d)
+  {
+    text += (d ? "x" : "") + std::to_string(dims[d]);
+  }
+  return text;
+}
+
+// Geometry of an image of up to 3 dimensions, padded to 3 (a 2D image is one slice).
+struct Geometry
+{
+  int Dimensions[3] = { 1, 1, 1 };
+  double Spacing[3] = { 1, 1, 1 };
+  double Origin[3] = { 0, 0, 0 };
+  double Direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+};
+
+void Apply(const Geometry& g, int vtkType, vtkDataArray* scalars, vtkImageData* image)
+{
+  image->Initialize();
+  image->SetDimensions(g.Dimensions);
+  image->SetSpacing(g.Spacing);
+  image->SetOrigin(g.Origin);
+  image->SetDirectionMatrix(g.Direction);
+  scalars->SetName("Scalars");
+  image->GetPointData()->SetScalars(scalars);
+  (void)vtkType;
+}
+
+// Bytes needed for n voxels of `componentBytes`, refused above `maxBytes`.
+bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
+  std::size_t componentBytes, double maxBytes, std::string& error)
+{
+  double voxels = 1.0;
+  for (std::size_t d : dims)
+  {
+    voxels *= static_cast<double>(d);
+  }
+  const double bytes = voxels * static_cast<double>(componentBytes);
+  if (bytes > maxBytes)
+  {
+    error = what + " of " + Dims(dims) + " voxels needs " + FormatBytes(bytes) +
+      ", more than the " + FormatBytes(maxBytes) + " allowed (physical memory by default)";
+    return false;
+  }
+  if (voxels > static_cast<double>(VTK_ID_MAX) || (!dims.empty() && voxels < 1))
+  {
+    error = what + " has " + Dims(dims) + " voxels";
+    return false;
+  }
+  return true;
+}
+
+std::string UniqueSuffix()
+{
+  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+  return std::to_string(::getpid()) + "-" + std::to_string(now % 1000000007);
+}
+
+// A directory beside `final` for files written before they are renamed into place.
+fs::path MakeStaging(const fs::path& final, std::string& error)
+{
+  const fs::path parent = final.has_parent_path() ? final.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec))
+  {
+    error = "directory " + parent.string() + " does not exist";
+    return fs::path();
+  }
+  fs::path staging = parent / ("." + final.filename().string() + ".tmp-" + UniqueSuffix());
+  if (!fs::create_directory(staging, ec))
+  {
+    error = "cannot create a file in " + parent.string() + " (" + ec.message() + ")";
+    return fs::path();
+  }
+  return staging;
+}
+
+// Move every file of `staging` into `destination`, then remove `staging`.
+bool Publish(const fs::path& staging, const fs::path& destination, std::string& error)
+{
+  std::error_code ec;
+  bool ok = true;
+  for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec))
+  {
+    fs::rename(entry.path(), destination / entry.path().filename(), ec);
+    if (ec)
+    {
+      error = "cannot rename into " + destination.string() + " (" + ec.message() + ")";
+      ok = false;
+      break;
+    }
+  }
+  fs::remove_all(staging, ec);
+  return ok;
+}
+
+template <typename T>
+bool ReadSeriesAs(const std::vector<std::string>& files, double maxBytes, vtkImageData* image,
+  std::string& error)
+{
+  using ImageType = itk::Image<T, 3>;
+  auto reader = itk::ImageSeriesReader<ImageType>::New();
+  auto io = itk::GDCMImageIO::New();
+  reader->SetImageIO(io);
+  reader->SetFileNames(files);
+  reader->UpdateOutputInformation();
+  const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+  if (!CheckSize("the DICOM series", { size[0], size[1], size[2] }, sizeof(T), maxBytes, error))
+  {
+    return false;
+  }
+  reader->Update();
+  ImageType* itkImage = reader->GetOutput();
+  Geometry g;
+  for (int a = 0; a < 3; ++a)
+  {
+    g.Dimensions[a] = static_cast<int>(size[a]);
+    g.Spacing[a] = itkImage->GetSpacing()[a];
+    g.Origin[a] = itkImage->GetOrigin()[a];
+    for (int b = 0; b < 3; ++b)
+    {
+      g.Direction[3 * a + b] = itkImage->GetDirection()[a][b];
+    }
+  }
+  // Adopt ITK's buffer (allocated with new[]) instead of copying it.
+  const vtkIdType n = static_cast<vtkIdType>(size[0] * size[1] * size[2]);
+  itkImage->GetPixelContainer()->SetContainerManageMemory(false);
+  vtkSmartPointer<vtkDataArray> scalars =
+    vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(vtkTypeTraits<T>::VTKTypeID()));
+  scalars->SetVoidArray(itkImage->GetBufferPointer(), n, 0, vtkAbstractArray::VTK_DATA_ARRAY_DELETE);
+  Apply(g, scalars->GetDataType(), scalars, image);
+  return true;
+}
+
+template <typename T>
+bool WriteSeriesAs(vtkImageData* image, const fs::path& staging, const std::string& prefix,
+  const std::string& modality, const std::string& description, std::string& error)
+{
+  using SliceType = itk::Image<T, 2>;
+  int dims[3];
+  image->GetDimensions(dims);
+  double spacing[3], origin[3];
+  image->GetSpacing(spacing);
+  image->GetOrigin(origin);
+  const double* d = image->GetDirectionMatrix()->GetData();
+  const std::string stamp = std::to_string(
+    std::chrono::system_clock::now().time_since_epoch().count() / 1000 % 100000000000LL);
+  // The 2.25 root is for UUID-derived UIDs; a pid and a clock make these unique enough for
+  // files written here.
+  const std::string root = "2.25." + std::to_string(::getpid()) + stamp;
+  const std::string study = root + ".1", series = root + ".2";
+  const T* voxels = static_cast<const T*>(image->GetScalarPointer());
+  const std::size_t sliceSize = static_cast<std::size_t>(dims[0]) * dims[1];
+  auto io = itk::GDCMImageIO::New();
+  io->KeepOriginalUIDOn();
+  for (int z = 0; z < dims[2]; ++z)
+  {
+    auto slice = SliceType::New();
+    typename SliceType::RegionType region;
+    region.SetSize(0, dims[0]);
+    region.SetSize(1, dims[1]);
+    slice->SetRegions(region);
+    typename SliceType::SpacingType s;
+    s[0] = spacing[0];
+    s[1] = spacing[1];
+    slice->SetSpacing(s);
+    slice->Allocate();
+    std::copy(voxels + z * sliceSize, voxels + (z + 1) * sliceSize, slice->GetBufferPointer());
+
+    itk::MetaDataDictionary& dict = slice->GetMetaDataDictionary();
+    auto put = [&dict](const char* tag, const std::string& value)
+    { itk::EncapsulateMetaData<std::string>(dict, tag, value); };
+    std::ostringstream text;
+    text.precision(17);
+    // Image Position (Patient) of voxel (0, 0, z); GDCM writes it only for CT, MR and RT.
+    double p[3];
+    for (int r = 0; r < 3; ++r)
+    {
+      p[r] = origin[r] + d[3 * r + 2] * z * spacing[2];
+    }
+    text << p[0] << "\\" << p[1] << "\\" << p[2];
+    put("0020|0032", text.str());
+    text.str("");
+    text << d[0] << "\\" << d[3] << "\\" << d[6] << "\\" << d[1] << "\\" << d[4] << "\\" << d[7];
+    put("0020|0037", text.str());
+    text.str("");
+    text << spacing[2];
+    put("0018|0050", text.str());
+    put("0018|0088", text.str());
+    put("0008|0060", modality);
+    put("0008|0008", "DERIVED\\SECONDARY");
+    put("0008|103e", description);
+    put("0010|0010", "ChainMail^Phantom");
+    put("0020|000d", study);
+    put("0020|000e", series);
+    put("0020|0052", root + ".3");
+    put("0008|0018", root + ".4." + std::to_string(z + 1));
+    put("0020|0013", std::to_string(z + 1));
+    put("0028|1052", "0");
+    put("0028|1053", "1");
+
+    char name[32];
+    std::snprintf(name, sizeof(name), "%04d.dcm", z + 1);
+    auto writer = itk::ImageFileWriter<SliceType>::New();
+    writer->SetImageIO(io);
+    writer->SetInput(slice);
+    writer->SetFileName((staging / (prefix + name)).string());
+    writer->Update();
+  }
+  (void)error;
+  return true;
+}
+}
+
+//------------------------------------------------------------------------------
+std::string FormatOfPath(const std::string& path)
+{
+  std::string lower = path;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  auto ends = [&lower](const char* suffix)
+  {
+    const std::size_t n = std::char_traits<char>::length(suffix);
+    return lower.size() > n && lower.compare(lower.size() - n, n, suffix) == 0;
+  };
+  if (ends(".nrrd") || ends(".nhdr"))
+  {
+    return "NRRD";
+  }
+  if (ends(".mha") || ends(".mhd"))
+  {
+    return "MetaImage";
+  }
+  if (ends(".nii") || ends(".nii.gz"))
+  {
+    return "NIfTI";
+  }
+  return std::string();
+}
+
+double PhysicalMemoryBytes()
+{
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long pageSize = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && pageSize > 0 ? static_cast<double>(pages) * pageSize : 1e18;
+}
+
+std::string FormatBytes(double bytes)
+{
+  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB" };
+  int u = 0;
+  while (bytes >= 1024.0 && u < 5)
+  {
+    bytes /= 1024.0;
+    ++u;
+  }
+  char text[64];
+  std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+  return text;
+}
+
+//------------------------------------------------------------------------------
+bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std::string& error)
+{
+  const std::string format = FormatOfPath(path);
+  if (format.empty())
+  {
+    error = "unsupported file type; expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz or a "
+            "DICOM directory";
+    return false;
+  }
+  try
+  {
+    itk::ImageIOBase::Pointer io =
+      itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
+    if (!io)
+    {
+      error = "not a readable " + format + " file (corrupt or truncated header)";
+      return false;
+    }
+    io->SetFileName(path);
+    io->ReadImageInformation();
+    const unsigned int nd = io->GetNumberOfDimensions();
+    std::vector<std::size_t> dims(nd);
+    for (unsigned int a = 0; a < nd; ++a)
+    {
+      dims[a] = io->GetDimensions(a);
+    }
+    if (nd < 2)
+    {
+      error = "is a " + std::to_string(nd) + "D image; a 2D or 3D image is needed";
+      return false;
+    }
+    for (unsigned int a = 3; a < nd; ++a)
+    {
+      if (dims[a] > 1)
+      {
+        error = "is a " + std::to_string(nd) + "D image (" + Dims(dims) +
+          "); a 3D volume is needed";
+        return false;
+      }
+    }
+    if (io->GetNumberOfComponents() != 1)
+    {
+      error = "has " + std::to_string(io->GetNumberOfComponents()) + " components per voxel (" +
+        itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType()) +
+        "); a scalar image is needed";
+      return false;
+    }
+    const int vtkType = VTKType(io->GetComponentType());
+    if (vtkType < 0)
+    {
+      error = "has voxels of type " +
+        itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType()) +
+        ", which VTK cannot hold";
+      return false;
+    }
+    if (!CheckSize("the image", dims, io->GetComponentSize(), maxBytes, error))
+    {
+      return false;
+    }
+    Geometry g;
+    const unsigned int used = std::min(nd, 3u);
+    for (unsigned int a = 0; a < used; ++a)
+    {
+      g.Dimensions[a] = static_cast<int>(dims[a]);
+      g.Spacing[a] = io->GetSpacing(a);
+      g.Origin[a] = io->GetOrigin(a);
+      const std::vector<double> axis = io->GetDirection(a);
+      for (unsigned int r = 0; r < used; ++r)
+      {
+        g.Direction[3 * r + a] = axis[r];
+      }
+    }
+    vtkSmartPointer<vtkDataArray> scalars =
+      vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(vtkType));
+    vtkIdType voxels = 1;
+    for (std::size_t n : dims)
+    {
+      voxels *= static_cast<vtkIdType>(n);
+    }
+    scalars->SetNumberOfTuples(voxels);
+    itk::ImageIORegion region(nd);
+    for (unsigned int a = 0; a < nd; ++a)
+    {
+      region.SetIndex(a, 0);
+      region.SetSize(a, dims[a]);
+    }
+    io->SetIORegion(region);
+    io->Read(scalars->GetVoidPointer(0));
+    Apply(g, vtkType, scalars, image);
+    return true;
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = "cannot be read as " + format + ": " + Describe(e);
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "does not fit in memory";
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error)
+{
+  series.clear();
+  std::error_code ec;
+  std::size_t files = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec))
+  {
+    files += entry.is_regular_file(ec) ? 1 : 0;
+  }
+  if (ec)
+  {
+    error = "cannot list the directory (" + ec.message() + ")";
+    return false;
+  }
+  if (files == 0)
+  {
+    error = "is an empty directory; expected a DICOM series";
+    return false;
+  }
+  try
+  {
+    auto names = itk::GDCMSeriesFileNames::New();
+    names->SetGlobalWarningDisplay(false);
+    names->SetUseSeriesDetails(true);
+    names->SetDirectory(directory);
+    for (const std::string& uid : names->GetSeriesUIDs())
+    {
+      Series s;
+      s.Identifier = uid;
+      const std::vector<std::string>& list = names->GetFileNames(uid);
+      s.Files = list.size();
+      if (!list.empty())
+      {
+        auto io = itk::GDCMImageIO::New();
+        io->SetFileName(list.front());
+        io->ReadImageInformation();
+        io->GetValueFromTag("0008|103e", s.Description);
+        io->GetValueFromTag("0008|0060", s.Modality);
+        auto trim = [](std::string& t)
+        {
+          while (!t.empty() && (t.back() == ' ' || t.back() == '\0'))
+          {
+            t.pop_back();
+          }
+        };
+        trim(s.Description);
+        trim(s.Modality);
+      }
+      series.push_back(s);
+    }
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = "cannot read its DICOM files: " + Describe(e);
+    return false;
+  }
+  if (series.empty())
+  {
+    error = "holds no DICOM series (" + std::to_string(files) + " file(s), none of them DICOM)";
+    return false;
+  }
+  return true;
+}
+
+bool ReadSeries(const std::string& directory, const std::string& uid, int index, double maxBytes,
+  vtkImageData* image, std::string& seriesIdentifier, std::string& error)
+{
+  std::vector<Series> series;
+  if (!ListSeries(directory, series, error))
+  {
+    return false;
+  }
+  auto listing = [&series]()
+  {
+    std::string text;
+    for (std::size_t s = 0; s < series.size(); ++s)
+    {
+      text += (s ? "; " : "") + std::to_string(s) + ": " + series[s].Identifier + " (" +
+        std::to_string(series[s].Files) + " files" +
+        (series[s].Description.empty() ? "" : ", " + series[s].Description) + ")";
+    }
+    return text;
+  };
+  std::size_t pick = series.size();
+  if (!uid.empty())
+  {
+    std::vector<std::size_t> matches;
+    for (std::size_t s = 0; s < series.size(); ++s)
+    {
+      const std::string& id = series[s].Identifier;
+      if (id == uid || id.compare(0, uid.size(), uid) == 0)
+      {
+        matches.push_back(s);
+      }
+    }
+    if (matches.size() != 1)
+    {
+      error = std::string(matches.empty() ? "has no DICOM series " : "has several series match ") +
+        uid + "; its series are " + listing();
+      return false;
+    }
+    pick = matches.front();
+  }
+  else if (index >= 0)
+  {
+    if (static_cast<std::size_t>(index) >= series.size())
+    {
+      error = "has " + std::to_string(series.size()) + " DICOM series, no series " +
+        std::to_string(index) + "; its series are " + listing();
+      return false;
+    }
+    pick = static_cast<std::size_t>(index);
+  }
+  else if (series.size() == 1)
+  {
+    pick = 0;
+  }
+  else
+  {
+    error = "holds " + std::to_string(series.size()) +
+      " DICOM series; pick one by index or UID: " + listing();
+    return false;
+  }
+  seriesIdentifier = series[pick].Identifier;
+  try
+  {
+    auto names = itk::GDCMSeriesFileNames::New();
+    names->SetGlobalWarningDisplay(false);
+    names->SetUseSeriesDetails(true);
+    names->SetDirectory(directory);
+    const std::vector<std::string> files = names->GetFileNames(seriesIdentifier);
+    auto io = itk::GDCMImageIO::New();
+    io->SetFileName(files.front());
+    io->ReadImageInformation();
+    if (io->GetNumberOfComponents() != 1)
+    {
+      error = "series " + seriesIdentifier + " has " +
+        std::to_string(io->GetNumberOfComponents()) +
+        " components per voxel; a scalar image is needed";
+      return false;
+    }
+    switch (io->GetComponentType())
+    {
+      case IOComponentEnum::UCHAR:
+        return ReadSeriesAs<unsigned char>(files, maxBytes, image, error);
+      case IOComponentEnum::CHAR:
+        return ReadSeriesAs<signed char>(files, maxBytes, image, error);
+      case IOComponentEnum::USHORT:
+        return ReadSeriesAs<unsigned short>(files, maxBytes, image, error);
+      case IOComponentEnum::SHORT:
+        return ReadSeriesAs<short>(files, maxBytes, image, error);
+      case IOComponentEnum::UINT:
+        return ReadSeriesAs<unsigned int>(files, maxBytes, image, error);
+      case IOComponentEnum::INT:
+        return ReadSeriesAs<int>(files, maxBytes, image, error);
+      case IOComponentEnum::DOUBLE:
+        return ReadSeriesAs<double>(files, maxBytes, image, error);
+      default:
+        return ReadSeriesAs<float>(files, maxBytes, image, error);
+    }
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = "cannot read DICOM series " + seriesIdentifier + ": " + Describe(e);
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "series " + seriesIdentifier + " does not fit in memory";
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std::string& error)
+{
+  const std::string format = FormatOfPath(path);
+  vtkDataArray* scalars = image ? image->GetPointData()->GetScalars() : nullptr;
+  if (format.empty())
+  {
+    error = "unsupported file type; expected .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz";
+    return false;
+  }
+  if (!scalars || scalars->GetNumberOfComponents() != 1)
+  {
+    error = "the image has no scalars of one component to write";
+    return false;
+  }
+  const IOComponentEnum type = ITKType(scalars->GetDataType());
+  if (type == IOComponentEnum::UNKNOWNCOMPONENTTYPE)
+  {
+    error = std::string("cannot write voxels of type ") + scalars->GetDataTypeAsString();
+    return false;
+  }
+  const fs::path final(path);
+  fs::path staging = MakeStaging(final, error);
+  if (staging.empty())
+  {
+    return false;
+  }
+  try
+  {
+    const fs::path target = staging / final.filename();
+    itk::ImageIOBase::Pointer io =
+      itk::ImageIOFactory::CreateImageIO(target.c_str(), itk::IOFileModeEnum::WriteMode);
+    if (!io)
+    {
+      error = "no ITK writer for " + format;
+      std::error_code ec;
+      fs::remove_all(staging, ec);
+      return false;
+    }
+    int dims[3];
+    double spacing[3], origin[3];
+    image->GetDimensions(dims);
+    image->GetSpacing(spacing);
+    image->GetOrigin(origin);
+    const double* d = image->GetDirectionMatrix()->GetData();
+    io->SetNumberOfDimensions(3);
+    itk::ImageIORegion region(3);
+    for (int a = 0; a < 3; ++a)
+    {
+      io->SetDimensions(a, dims[a]);
+      io->SetSpacing(a, spacing[a]);
+      io->SetOrigin(a, origin[a]);
+      io->SetDirection(a, std::vector<double>{ d[a], d[3 + a], d[6 + a] });
+      region.SetIndex(a, 0);
+      region.SetSize(a, dims[a]);
+    }
+    io->SetPixelType(itk::IOPixelEnum::SCALAR);
+    io->SetNumberOfComponents(1);
+    io->SetComponentType(type);
+    io->SetUseCompression(compress);
+    io->SetFileName(target.string());
+    io->SetIORegion(region);
+    io->Write(scalars->GetVoidPointer(0));
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = Describe(e);
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    return false;
+  }
+  return Publish(staging, final.has_parent_path() ? final.parent_path() : fs::path("."), error);
+}
+
+bool WriteSeries(vtkImageData* image, const std::string& directory, const std::string& prefix,
+  const std::string& modality, const std::string& description, std::string& error)
+{
+  vtkDataArray* scalars = image ? image->GetPointData()->GetScalars() : nullptr;
+  if (!scalars || scalars->GetNumberOfComponents() != 1)
+  {
+    error = "the image has no scalars of one component to write";
+    return false;
+  }
+  const int type = scalars->GetDataType();
+  if (type != VTK_UNSIGNED_CHAR && type != VTK_SHORT && type != VTK_UNSIGNED_SHORT)
+  {
+    error = std::string("a DICOM series holds 8- or 16-bit integer voxels, not ") +
+      scalars->GetDataTypeAsString();
+    return false;
+  }
+  std::error_code ec;
+  fs::path final(directory);
+  if (!fs::exists(final, ec) && !fs::create_directory(final, ec))
+  {
+    error = "cannot create directory " + directory + " (" + ec.message() + ")";
+    return false;
+  }
+  fs::path staging = MakeStaging(final / "series", error);
+  if (staging.empty())
+  {
+    return false;
+  }
+  try
+  {
+    bool ok = false;
+    switch (type)
+    {
+      case VTK_UNSIGNED_CHAR:
+        ok = WriteSeriesAs<unsigned char>(image, staging, prefix, modality, description, error);
+        break;
+      case VTK_SHORT:
+        ok = WriteSeriesAs<short>(image, staging, prefix, modality, description, error);
+        break;
+      default:
+        ok = WriteSeriesAs<unsigned short>(image, staging, prefix, modality, description, error);
+    }
+    if (!ok)
+    {
+      fs::remove_all(staging, ec);
+      return false;
+    }
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    error = Describe(e);
+    fs::remove_all(staging, ec);
+    return false;
+  }
+  return Publish(staging, final, error);
+}
+}

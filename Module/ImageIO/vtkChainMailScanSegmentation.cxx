@@ -1,0 +1,465 @@
+#include "vtkChainMailScanSegmentation.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkSMPTools.h"
+#include "vtkSmartPointer.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnsignedShortArray.h"
+
+#include "itkBinaryFillholeImageFilter.h"
+#include "itkConfidenceConnectedImageFilter.h"
+#include "itkConnectedComponentImageFilter.h"
+#include "itkConnectedThresholdImageFilter.h"
+#include "itkDiscreteGaussianImageFilter.h"
+#include "itkImage.h"
+#include "itkOtsuMultipleThresholdsImageFilter.h"
+#include "itkRelabelComponentImageFilter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+vtkStandardNewMacro(vtkChainMailScanSegmentation);
+
+namespace
+{
+using FloatImage = itk::Image<float, 3>;
+using LabelImage = itk::Image<unsigned short, 3>;
+using MaskImage = itk::Image<unsigned char, 3>;
+
+template <typename TImage>
+typename TImage::Pointer MakeImage(vtkImageData* like)
+{
+  auto image = TImage::New();
+  int dims[3];
+  like->GetDimensions(dims);
+  typename TImage::RegionType region;
+  typename TImage::SpacingType spacing;
+  typename TImage::PointType origin;
+  typename TImage::DirectionType direction;
+  const double* d = like->GetDirectionMatrix()->GetData();
+  for (int a = 0; a < 3; ++a)
+  {
+    region.SetSize(a, dims[a]);
+    spacing[a] = like->GetSpacing()[a];
+    origin[a] = like->GetOrigin()[a];
+    for (int b = 0; b < 3; ++b)
+    {
+      direction[a][b] = d[3 * a + b];
+    }
+  }
+  image->SetRegions(region);
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  return image;
+}
+
+// The grown region (non-zero voxels of `grown`) gets `label`.
+void CopyRegion(const LabelImage* grown, unsigned short* labels, vtkIdType n)
+{
+  const unsigned short* g = grown->GetBufferPointer();
+  std::copy(g, g + n, labels);
+}
+
+// Enclosed background voxels take the label of a labelled 6-neighbour, breadth first from
+// the hole's rim, so each hole voxel gets the label of the nearest labelled voxel.
+void FillHoles(LabelImage* labelImage, vtkIdType n)
+{
+  unsigned short* labels = labelImage->GetBufferPointer();
+  auto mask = MaskImage::New();
+  mask->CopyInformation(labelImage);
+  mask->SetRegions(labelImage->GetLargestPossibleRegion());
+  mask->Allocate();
+  unsigned char* m = mask->GetBufferPointer();
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    m[p] = labels[p] != 0;
+  }
+  auto fill = itk::BinaryFillholeImageFilter<MaskImage>::New();
+  fill->SetInput(mask);
+  fill->SetForegroundValue(1);
+  fill->SetFullyConnected(false);
+  fill->Update();
+  const unsigned char* filled = fill->GetOutput()->GetBufferPointer();
+  const auto size = labelImage->GetLargestPossibleRegion().GetSize();
+  const vtkIdType nx = size[0], ny = size[1], nz = size[2];
+  const vtkIdType step[3] = { 1, nx, nx * ny };
+  std::vector<vtkIdType> front, next;
+  auto neighbours = [&](vtkIdType p, auto&& visit)
+  {
+    const vtkIdType idx[3] = { p % nx, (p / nx) % ny, p / (nx * ny) };
+    const vtkIdType dim[3] = { nx, ny, nz };
+    for (int a = 0; a < 3; ++a)
+    {
+      if (idx[a] > 0)
+      {
+        visit(p - step[a]);
+      }
+      if (idx[a] + 1 < dim[a])
+      {
+        visit(p + step[a]);
+      }
+    }
+  };
+  // Hole voxels: filled but not labelled. Seed the front with those touching a label.
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    if (filled[p] && !labels[p])
+    {
+      unsigned short found = 0;
+      neighbours(p,
+        [&](vtkIdType q)
+        {
+          if (!found && labels[q])
+          {
+            found = labels[q];
+          }
+        });
+      if (found)
+      {
+        front.push_back(p);
+      }
+    }
+  }
+  while (!front.empty())
+  {
+    // Assign the whole front from the previous layer before growing, so the result does not
+    // depend on the order within a layer beyond the deterministic scan order.
+    std::vector<unsigned short> assigned(front.size(), 0);
+    for (std::size_t f = 0; f < front.size(); ++f)
+    {
+      neighbours(front[f],
+        [&](vtkIdType q)
+        {
+          if (!assigned[f] && labels[q])
+          {
+            assigned[f] = labels[q];
+          }
+        });
+    }
+    next.clear();
+    for (std::size_t f = 0; f < front.size(); ++f)
+    {
+      labels[front[f]] = assigned[f];
+    }
+    for (vtkIdType p : front)
+    {
+      neighbours(p,
+        [&](vtkIdType q)
+        {
+          if (filled[q] && !labels[q])
+          {
+            next.push_back(q);
+          }
+        });
+    }
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    front.swap(next);
+  }
+}
+
+void KeepLargest(LabelImage* labelImage, vtkIdType n)
+{
+  unsigned short* labels = labelImage->GetBufferPointer();
+  auto mask = MaskImage::New();
+  mask->CopyInformation(labelImage);
+  mask->SetRegions(labelImage->GetLargestPossibleRegion());
+  mask->Allocate();
+  unsigned char* m = mask->GetBufferPointer();
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    m[p] = labels[p] != 0;
+  }
+  using ComponentImage = itk::Image<unsigned int, 3>;
+  auto components = itk::ConnectedComponentImageFilter<MaskImage, ComponentImage>::New();
+  components->SetInput(mask);
+  components->SetFullyConnected(false);
+  auto relabel = itk::RelabelComponentImageFilter<ComponentImage, ComponentImage>::New();
+  relabel->SetInput(components->GetOutput());
+  relabel->Update();
+  const unsigned int* c = relabel->GetOutput()->GetBufferPointer();
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    if (c[p] != 1)
+    {
+      labels[p] = 0;
+    }
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+vtkChainMailScanSegmentation::vtkChainMailScanSegmentation() = default;
+
+void vtkChainMailScanSegmentation::AddThreshold(double lo, double hi, int label)
+{
+  if (!(lo < hi) || label < 1 || label > 65535)
+  {
+    vtkErrorMacro(<< "Bad threshold rule " << lo << "," << hi << "," << label
+                  << ": need lo < hi and a label in 1..65535.");
+    return;
+  }
+  this->Rules.push_back(Rule{ lo, hi, label });
+  this->Modified();
+}
+
+void vtkChainMailScanSegmentation::RemoveAllThresholds()
+{
+  if (!this->Rules.empty())
+  {
+    this->Rules.clear();
+    this->Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkChainMailScanSegmentation::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  int maxLabel = 0;
+  switch (this->Method)
+  {
+    case THRESHOLDS:
+      for (const Rule& r : this->Rules)
+      {
+        maxLabel = std::max(maxLabel, r.Label);
+      }
+      break;
+    case CT_PRESET:
+      maxLabel = 3;
+      break;
+    case OTSU:
+      maxLabel = this->NumberOfOtsuThresholds;
+      break;
+    default:
+      maxLabel = this->SeedLabel;
+  }
+  vtkDataObject::SetPointDataActiveScalarInfo(outputVector->GetInformationObject(0),
+    maxLabel > 255 ? VTK_UNSIGNED_SHORT : VTK_UNSIGNED_CHAR, 1);
+  return 1;
+}
+
+int vtkChainMailScanSegmentation::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* input = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* output = vtkImageData::GetData(outputVector);
+  output->Initialize();
+  this->LastError.clear();
+  auto fail = [this](const std::string& why)
+  {
+    this->LastError = why;
+    vtkErrorMacro(<< why);
+    return 1;
+  };
+  vtkDataArray* scalars = input ? input->GetPointData()->GetScalars() : nullptr;
+  if (!scalars || input->GetNumberOfPoints() == 0)
+  {
+    return fail("The input image has no scalars.");
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    return fail("The input image has " + std::to_string(scalars->GetNumberOfComponents()) +
+      " components per voxel; segmentation needs one.");
+  }
+  if (this->Method == THRESHOLDS && this->Rules.empty())
+  {
+    return fail("No threshold rules: add at least one (AddThreshold).");
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  const bool growing = this->Method == CONNECTED_THRESHOLD || this->Method == CONFIDENCE_CONNECTED;
+  if (growing)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (this->Seed[a] < 0 || this->Seed[a] >= dims[a])
+      {
+        return fail("Seed (" + std::to_string(this->Seed[0]) + "," +
+          std::to_string(this->Seed[1]) + "," + std::to_string(this->Seed[2]) +
+          ") is outside the image of " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) +
+          "x" + std::to_string(dims[2]) + " voxels.");
+      }
+    }
+  }
+  const vtkIdType n = input->GetNumberOfPoints();
+  try
+  {
+    FloatImage::Pointer intensity = MakeImage<FloatImage>(input);
+    float* f = intensity->GetBufferPointer();
+    vtkSMPTools::For(0, n,
+      [&](vtkIdType begin, vtkIdType end)
+      {
+        for (vtkIdType p = begin; p < end; ++p)
+        {
+          f[p] = static_cast<float>(scalars->GetComponent(p, 0));
+        }
+      });
+    if (this->SmoothingSigma > 0)
+    {
+      auto smooth = itk::DiscreteGaussianImageFilter<FloatImage, FloatImage>::New();
+      smooth->SetInput(intensity);
+      smooth->SetVariance(this->SmoothingSigma * this->SmoothingSigma);
+      smooth->SetUseImageSpacing(true);
+      smooth->SetMaximumKernelWidth(64);
+      smooth->Update();
+      intensity = smooth->GetOutput();
+      f = intensity->GetBufferPointer();
+    }
+
+    LabelImage::Pointer labelImage = MakeImage<LabelImage>(input);
+    unsigned short* labels = labelImage->GetBufferPointer();
+    std::vector<Rule> rules = this->Rules;
+    if (this->Method == CT_PRESET)
+    {
+      const double inf = std::numeric_limits<double>::infinity();
+      rules = { { -400, -30, 1 }, { -30, 300, 2 }, { 300, inf, 3 } };
+    }
+    switch (this->Method)
+    {
+      case THRESHOLDS:
+      case CT_PRESET:
+        vtkSMPTools::For(0, n,
+          [&](vtkIdType begin, vtkIdType end)
+          {
+            for (vtkIdType p = begin; p < end; ++p)
+            {
+              unsigned short label = 0;
+              for (const Rule& r : rules)
+              {
+                if (f[p] >= r.Lo && f[p] < r.Hi)
+                {
+                  label = static_cast<unsigned short>(r.Label);
+                }
+              }
+              labels[p] = label;
+            }
+          });
+        break;
+      case OTSU:
+      {
+        auto otsu = itk::OtsuMultipleThresholdsImageFilter<FloatImage, LabelImage>::New();
+        otsu->SetInput(intensity);
+        otsu->SetNumberOfThresholds(this->NumberOfOtsuThresholds);
+        otsu->SetNumberOfHistogramBins(this->NumberOfHistogramBins);
+        otsu->SetLabelOffset(0);
+        otsu->Update();
+        CopyRegion(otsu->GetOutput(), labels, n);
+        break;
+      }
+      default:
+      {
+        LabelImage::IndexType seed;
+        for (int a = 0; a < 3; ++a)
+        {
+          seed[a] = this->Seed[a];
+        }
+        const auto label = static_cast<unsigned short>(this->SeedLabel);
+        if (this->Method == CONNECTED_THRESHOLD)
+        {
+          auto grow = itk::ConnectedThresholdImageFilter<FloatImage, LabelImage>::New();
+          grow->SetInput(intensity);
+          grow->SetLower(static_cast<float>(this->SeedLower));
+          grow->SetUpper(static_cast<float>(this->SeedUpper));
+          grow->SetReplaceValue(label);
+          grow->AddSeed(seed);
+          grow->Update();
+          CopyRegion(grow->GetOutput(), labels, n);
+        }
+        else
+        {
+          auto grow = itk::ConfidenceConnectedImageFilter<FloatImage, LabelImage>::New();
+          grow->SetInput(intensity);
+          grow->SetMultiplier(this->ConfidenceMultiplier);
+          grow->SetNumberOfIterations(this->ConfidenceIterations);
+          grow->SetInitialNeighborhoodRadius(1);
+          grow->SetReplaceValue(label);
+          grow->AddSeed(seed);
+          grow->Update();
+          CopyRegion(grow->GetOutput(), labels, n);
+        }
+      }
+    }
+    intensity = nullptr;
+    if (this->FillHoles)
+    {
+      ::FillHoles(labelImage, n);
+    }
+    if (this->KeepLargestComponent)
+    {
+      KeepLargest(labelImage, n);
+    }
+
+    unsigned short maxLabel = 0;
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      maxLabel = std::max(maxLabel, labels[p]);
+    }
+    vtkSmartPointer<vtkDataArray> out;
+    if (maxLabel > 255)
+    {
+      auto wide = vtkSmartPointer<vtkUnsignedShortArray>::New();
+      wide->SetNumberOfTuples(n);
+      std::copy(labels, labels + n, wide->GetPointer(0));
+      out = wide;
+    }
+    else
+    {
+      auto narrow = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      narrow->SetNumberOfTuples(n);
+      unsigned char* o = narrow->GetPointer(0);
+      for (vtkIdType p = 0; p < n; ++p)
+      {
+        o[p] = static_cast<unsigned char>(labels[p]);
+      }
+      out = narrow;
+    }
+    out->SetName("Label");
+    output->CopyStructure(input);
+    output->GetPointData()->SetScalars(out);
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    output->Initialize();
+    return fail(std::string("ITK failed: ") + e.GetDescription());
+  }
+  catch (const std::bad_alloc&)
+  {
+    output->Initialize();
+    return fail("The segmentation does not fit in memory.");
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailScanSegmentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Method: " << this->Method << "\n";
+  os << indent << "Thresholds: " << this->Rules.size() << "\n";
+  for (const Rule& r : this->Rules)
+  {
+    os << indent.GetNextIndent() << r.Lo << " <= v < " << r.Hi << " -> " << r.Label << "\n";
+  }
+  os << indent << "NumberOfOtsuThresholds: " << this->NumberOfOtsuThresholds << "\n";
+  os << indent << "NumberOfHistogramBins: " << this->NumberOfHistogramBins << "\n";
+  os << indent << "Seed: " << this->Seed[0] << " " << this->Seed[1] << " " << this->Seed[2]
+     << "\n";
+  os << indent << "SeedLower: " << this->SeedLower << "\n";
+  os << indent << "SeedUpper: " << this->SeedUpper << "\n";
+  os << indent << "SeedLabel: " << this->SeedLabel << "\n";
+  os << indent << "ConfidenceMultiplier: " << this->ConfidenceMultiplier << "\n";
+  os << indent << "ConfidenceIterations: " << this->ConfidenceIterations << "\n";
+  os << indent << "SmoothingSigma: " << this->SmoothingSigma << "\n";
+  os << indent << "FillHoles: " << this->FillHoles << "\n";
+  os << indent << "KeepLargestComponent: " << this->KeepLargestComponent << "\n";
+}

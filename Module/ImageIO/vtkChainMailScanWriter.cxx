@@ -1,0 +1,83 @@
+#include "vtkChainMailScanWriter.h"
+
+#include "vtkChainMailScanITK.h"
+#include "vtkErrorCode.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkObjectFactory.h"
+
+vtkStandardNewMacro(vtkChainMailScanWriter);
+
+//------------------------------------------------------------------------------
+vtkChainMailScanWriter::vtkChainMailScanWriter()
+{
+  this->SetFilePrefix("IM");
+  this->SetModality("CT");
+  this->SetSeriesDescription("ChainMail");
+}
+
+vtkChainMailScanWriter::~vtkChainMailScanWriter()
+{
+  this->SetFileName(nullptr);
+  this->SetFilePrefix(nullptr);
+  this->SetModality(nullptr);
+  this->SetSeriesDescription(nullptr);
+}
+
+vtkImageData* vtkChainMailScanWriter::GetInput()
+{
+  return vtkImageData::SafeDownCast(this->Superclass::GetInput());
+}
+
+int vtkChainMailScanWriter::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailScanWriter::WriteData()
+{
+  this->LastError.clear();
+  vtkImageData* image = this->GetInput();
+  std::string why;
+  bool ok = false;
+  if (!this->FileName || !*this->FileName)
+  {
+    why = "no file name";
+  }
+  else if (!image || image->GetNumberOfPoints() == 0)
+  {
+    why = "the input image is empty";
+  }
+  else if (this->DICOMSeries)
+  {
+    ok = vtkChainMailScanITK::WriteSeries(image, this->FileName, this->FilePrefix ? this->FilePrefix : "",
+      this->Modality ? this->Modality : "", this->SeriesDescription ? this->SeriesDescription : "",
+      why);
+  }
+  else
+  {
+    ok = vtkChainMailScanITK::WriteFile(image, this->FileName, this->Compress, why);
+  }
+  if (!ok)
+  {
+    this->LastError = std::string("cannot write ") + (this->FileName ? this->FileName : "") +
+      ": " + why;
+    this->SetErrorCode(vtkErrorCode::CannotOpenFileError);
+    vtkErrorMacro(<< this->LastError);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailScanWriter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
+  os << indent << "DICOMSeries: " << this->DICOMSeries << "\n";
+  os << indent << "FilePrefix: " << (this->FilePrefix ? this->FilePrefix : "(none)") << "\n";
+  os << indent << "Modality: " << (this->Modality ? this->Modality : "(none)") << "\n";
+  os << indent << "SeriesDescription: "
+     << (this->SeriesDescription ? this->SeriesDescription : "(none)") << "\n";
+  os << indent << "Compress: " << this->Compress << "\n";
+}
