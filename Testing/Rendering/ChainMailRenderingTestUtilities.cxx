@@ -51,6 +51,30 @@ void AddPinnedBottom(vtkStructuredGrid* grid)
   grid->GetPointData()->AddArray(pinned);
 }
 
+void AddPinnedBorder(vtkStructuredGrid* grid)
+{
+  int d[3];
+  grid->GetDimensions(d);
+  vtkNew<vtkUnsignedCharArray> pinned;
+  pinned->SetName("Pinned");
+  pinned->SetNumberOfValues(grid->GetNumberOfPoints());
+  for (vtkIdType id = 0; id < grid->GetNumberOfPoints(); ++id)
+  {
+    const int i = static_cast<int>(id % d[0]);
+    const int j = static_cast<int>((id / d[0]) % d[1]);
+    pinned->SetValue(id, i == 0 || j == 0 || i == d[0] - 1 || j == d[1] - 1 ? 1 : 0);
+  }
+  grid->GetPointData()->AddArray(pinned);
+}
+
+void SetSoftMaterial(vtkChainMailFilter* filter)
+{
+  filter->SetCompression(0.7);
+  filter->SetStretch(1.3);
+  filter->SetShear(0.3);
+  filter->Update();
+}
+
 void AddULabels(vtkStructuredGrid* grid)
 {
   int d[3];

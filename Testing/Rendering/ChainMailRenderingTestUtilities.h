@@ -19,6 +19,11 @@ vtkSmartPointer<vtkStructuredGrid> MakeGrid(int nx, int ny, int nz, double spaci
 // Point arrays: "Pinned" (1 on the k = 0 layer), "Label" (1 in a U: the middle columns
 // of the upper part are 0) and "Color" (an RGB checkerboard of 2x2 elements).
 void AddPinnedBottom(vtkStructuredGrid* grid);
+// "Pinned" on the outer ring of a single-layer grid (i or j at its first or last value).
+void AddPinnedBorder(vtkStructuredGrid* grid);
+// Softer than the defaults (compression 0.7, stretch 1.3, shear 0.3), so that a pull makes
+// a local bump instead of lifting the whole object.
+void SetSoftMaterial(vtkChainMailFilter* filter);
 void AddULabels(vtkStructuredGrid* grid);
 void AddCheckerColors(vtkStructuredGrid* grid);
 
