@@ -26,3 +26,24 @@ set_tests_properties(chainmail_benchmarks_smoke PROPERTIES
   LABELS benchmark)
 add_test(NAME chainmail_memory_probe_smoke COMMAND chainmail_memory_probe 16 4)
 set_tests_properties(chainmail_memory_probe_smoke PROPERTIES LABELS benchmark)
+
+# Frames while dragging with the grab widget's calls (renders: runs under Xvfb).
+if (CHAINMAIL_ENABLE_INTERACTION)
+  set(chainmail_interaction_bench_modules VTK::InteractionStyle VTK::RenderingOpenGL2
+    VTK::RenderingFreeType)
+  add_executable(chainmail_interaction_benchmark ChainMailInteractionBenchmarks.cxx)
+  target_link_libraries(chainmail_interaction_benchmark PRIVATE
+    ChainMail::Interaction
+    ChainMail::Deformation
+    VTK::CommonCore
+    VTK::CommonDataModel
+    VTK::RenderingCore
+    ${chainmail_interaction_bench_modules})
+  vtk_module_autoinit(TARGETS chainmail_interaction_benchmark
+    MODULES ${chainmail_interaction_bench_modules})
+  target_compile_options(chainmail_interaction_benchmark PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+  add_test(NAME chainmail_interaction_benchmark_smoke
+    COMMAND chainmail_interaction_benchmark 16 10)
+  set_tests_properties(chainmail_interaction_benchmark_smoke PROPERTIES
+    LABELS "benchmark;render")
+endif ()
