@@ -45,10 +45,15 @@ struct Scene
   // Render and compare with the baseline named after the running test.
   int Compare(double threshold = 10.0)
   {
+    return this->Compare(
+      std::string("ChainMail") + ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+      threshold);
+  }
+
+  int Compare(const std::string& name, double threshold)
+  {
     this->Renderer->ResetCameraClippingRange();
     this->Window->Render();
-    const std::string name =
-      std::string("ChainMail") + ::testing::UnitTest::GetInstance()->current_test_info()->name();
     const std::string baseline = std::string(CHAINMAIL_BASELINE_DIR) + "/" + name + ".png";
     vtkNew<vtkTesting> testing;
     testing->AddArgument("-T");

@@ -45,14 +45,14 @@ struct WidgetScene
   vtkNew<vtkCallbackCommand> Counter;
   std::map<unsigned long, int> Events;
 
-  WidgetScene()
+  explicit WidgetScene(int mode = vtkChainMailGeometryFilter::Surface)
   {
     auto grid = MakeGrid(9, 9, 6);
     AddPinnedBottom(grid);
     this->Filter = MakeFilter(grid, "Pinned");
     SetSoftMaterial(this->Filter);
     this->Helper->SetInputConnection(this->Filter->GetOutputPort());
-    this->Helper->SetMode(vtkChainMailGeometryFilter::Surface);
+    this->Helper->SetMode(mode);
     this->Helper->SetColorMode(vtkChainMailRenderHelper::Solid);
     this->Helper->AddToRenderer(this->View3D.Renderer);
     this->View3D.SetCamera(Bounds, View);
@@ -216,4 +216,29 @@ TEST(Render, GrabWidgetShiftKeepsToOneAxis)
     EXPECT_EQ(after[c], before[c]);
   }
   EXPECT_FALSE(lattice->IsPinned(centreId));
+}
+
+TEST(Render, GrabWidgetPicksInEveryMode)
+{
+  for (int mode = vtkChainMailGeometryFilter::Points; mode <= vtkChainMailGeometryFilter::Surface;
+       ++mode)
+  {
+    WidgetScene scene(mode);
+    double d[3];
+    scene.Display(4, 4, 5, d);
+    EXPECT_EQ(scene.Representation->PickElement(
+                static_cast<int>(std::lround(d[0])), static_cast<int>(std::lround(d[1]))),
+      scene.Filter->GetLattice()->ElementId(4, 4, 5))
+      << vtkChainMailGeometryFilter::GetModeAsString(mode);
+    // Off the object: nothing.
+    EXPECT_EQ(scene.Representation->PickElement(5, 5), -1);
+  }
+}
+
+TEST(Render, MissingBaselineFails)
+{
+  // vtkTesting returns NOT_RUN without -V; the scene always passes -V, so a baseline that is
+  // not there is a failure (and the candidate image lands in Testing/Temporary).
+  WidgetScene scene;
+  EXPECT_EQ(scene.View3D.Compare("ChainMailNoSuchBaseline", 10.0), vtkTesting::FAILED);
 }
