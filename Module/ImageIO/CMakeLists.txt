@@ -7,6 +7,7 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKIOMeta
   ITKIONIFTI
   ITKIOGDCM
+  ITKGDCM
   ITKImageFilterBase
   ITKThresholding
   ITKRegionGrowing

@@ -8,6 +8,8 @@
 #include "vtkTypeTraits.h"
 
 // itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE generates.
+#include "gdcmReader.h"
+#include "gdcmTrace.h"
 #include "itkGDCMImageIO.h"
 #include "itkGDCMSeriesFileNames.h"
 #include "itkImageFileReader.h"
@@ -21,7 +23,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <iostream>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <system_error>
 #include <unistd.h>
@@ -101,6 +107,24 @@ IOComponentEnum ITKType(int type)
       return IOComponentEnum::UNKNOWNCOMPONENTTYPE;
   }
 }
+
+// MetaIO and NIfTI print their complaints straight to std::cerr; while a scan is read or
+// written they go here instead, so that callers see one message: ours.
+class QuietStderr
+{
+public:
+  QuietStderr()
+    : Saved(std::cerr.rdbuf(this->Text.rdbuf()))
+  {
+  }
+  ~QuietStderr() { std::cerr.rdbuf(this->Saved); }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+private:
+  std::ostringstream Text;
+  std::streambuf* Saved;
+};
 
 // ITK's exception text without the file/line preamble: the description is what users need.
 std::string Describe(const itk::ExceptionObject& e)
@@ -213,6 +237,181 @@ bool Publish(const fs::path& staging, const fs::path& destination, std::string& 
   return ok;
 }
 
+
+// Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
+// NIfTI readers print a warning and return a partly filled image for a truncated file;
+// NRRD throws by itself.
+bool DataComplete(const std::string& path, const std::string& format, double bytes,
+  std::string& error)
+{
+  std::error_code ec;
+  const double fileSize = static_cast<double>(fs::file_size(path, ec));
+  if (ec)
+  {
+    return true; // the reader itself reports unreadable files
+  }
+  auto shortBy = [&](double have, double need)
+  {
+    if (have >= need)
+    {
+      return false;
+    }
+    error = "is truncated: " + FormatBytes(have) + " of voxel data where the header promises " +
+      FormatBytes(need);
+    return true;
+  };
+  std::ifstream in(path, std::ios::binary);
+  if (format == "MetaImage")
+  {
+    // Keys are "Name = value" lines up to ElementDataFile, which comes last.
+    std::string line, dataFile;
+    bool compressed = false;
+    double compressedSize = -1;
+    while (std::getline(in, line))
+    {
+      const std::size_t eq = line.find('=');
+      if (eq == std::string::npos)
+      {
+        continue;
+      }
+      auto trim = [](std::string t)
+      {
+        const std::size_t b = t.find_first_not_of(" \t\r");
+        const std::size_t e = t.find_last_not_of(" \t\r");
+        return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+      };
+      const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
+      if (key == "CompressedData")
+      {
+        compressed = value == "True" || value == "true";
+      }
+      else if (key == "CompressedDataSize")
+      {
+        compressedSize = std::atof(value.c_str());
+      }
+      else if (key == "ElementDataFile")
+      {
+        dataFile = value;
+        break;
+      }
+    }
+    const double need = compressed ? compressedSize : bytes;
+    if (need < 0 || dataFile.empty() || dataFile == "LIST" || dataFile.find('%') != std::string::npos)
+    {
+      return true;
+    }
+    if (dataFile == "LOCAL")
+    {
+      const std::streamoff offset = in.tellg();
+      return offset < 0 || !shortBy(fileSize - static_cast<double>(offset), need);
+    }
+    const fs::path data = fs::path(path).parent_path() / dataFile;
+    const double have = static_cast<double>(fs::file_size(data, ec));
+    return ec || !shortBy(have, need);
+  }
+  if (format == "NIfTI")
+  {
+    unsigned char head[176] = { 0 };
+    in.read(reinterpret_cast<char*>(head), sizeof(head));
+    const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
+    if (gz)
+    {
+      // A complete gzip stream ends with the uncompressed size modulo 2^32; a cut one ends
+      // with compressed data instead. Headers and extensions come before the voxels.
+      unsigned char tail[4];
+      in.seekg(-4, std::ios::end);
+      if (!in.read(reinterpret_cast<char*>(tail), 4))
+      {
+        return true;
+      }
+      const std::uint32_t isize = tail[0] | (tail[1] << 8) | (tail[2] << 16) |
+        (static_cast<std::uint32_t>(tail[3]) << 24);
+      const std::uint32_t least = static_cast<std::uint32_t>(std::fmod(bytes + 348.0, 4294967296.0));
+      if (static_cast<std::uint32_t>(isize - least) > (1u << 24))
+      {
+        error = "is truncated or corrupt: its gzip stream does not end where " +
+          FormatBytes(bytes) + " of voxel data would";
+        return false;
+      }
+      return true;
+    }
+    std::int32_t sizeofHeader;
+    std::memcpy(&sizeofHeader, head, 4);
+    const bool swapped = sizeofHeader != 348 && sizeofHeader != 540;
+    auto swap = [](unsigned char* b, int n) { std::reverse(b, b + n); };
+    double offset = -1;
+    if (swapped)
+    {
+      swap(head, 4);
+      std::memcpy(&sizeofHeader, head, 4);
+    }
+    if (sizeofHeader == 348)
+    {
+      if (swapped)
+      {
+        swap(head + 108, 4);
+      }
+      float voxOffset;
+      std::memcpy(&voxOffset, head + 108, 4);
+      offset = voxOffset;
+    }
+    else if (sizeofHeader == 540)
+    {
+      if (swapped)
+      {
+        swap(head + 168, 8);
+      }
+      std::int64_t voxOffset;
+      std::memcpy(&voxOffset, head + 168, 8);
+      offset = static_cast<double>(voxOffset);
+    }
+    return offset < 0 || !shortBy(fileSize - offset, bytes);
+  }
+  return true;
+}
+
+// Whether a DICOM file holds all `sliceBytes` of its pixel data. GDCM reads what there is of
+// a cut file (with a warning on std::cerr) and ITK keeps the partial slice, so look for the
+// Pixel Data element's header in the file and count the bytes after it.
+bool WholePixelData(const std::string& file, double sliceBytes)
+{
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  const gdcm::Tag tag(0x7fe0, 0x0010);
+  if (!reader.ReadUpToTag(tag) || !reader.GetFile().GetDataSet().FindDataElement(tag))
+  {
+    return false;
+  }
+  const gdcm::DataElement& element = reader.GetFile().GetDataSet().GetDataElement(tag);
+  if (!element.GetByteValue())
+  {
+    return true; // encapsulated (compressed) pixel data: GDCM checks its fragments
+  }
+  const std::uint32_t length = element.GetVL();
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key("\xE0\x7F\x10\x00", 4);
+  for (std::size_t at = bytes.find(key); at != std::string::npos; at = bytes.find(key, at + 1))
+  {
+    // Explicit VR: tag, "OW"/"OB", 2 reserved bytes, 4-byte length; implicit: tag, length.
+    for (std::size_t header : { std::size_t(12), std::size_t(8) })
+    {
+      if (at + header > bytes.size())
+      {
+        continue;
+      }
+      std::uint32_t vl;
+      std::memcpy(&vl, bytes.data() + at + header - 4, 4);
+      if (vl == length)
+      {
+        const double available = static_cast<double>(bytes.size() - (at + header));
+        return available >= std::min<double>(length, sliceBytes);
+      }
+    }
+  }
+  return false;
+}
+
 template <typename T>
 bool ReadSeriesAs(const std::vector<std::string>& files, double maxBytes, vtkImageData* image,
   std::string& error)
@@ -307,6 +506,7 @@ bool WriteSeriesAs(vtkImageData* image, const fs::path& staging, const std::stri
     put("0018|0050", text.str());
     put("0018|0088", text.str());
     put("0008|0060", modality);
+    put("0028|0004", "MONOCHROME2");
     put("0008|0008", "DERIVED\\SECONDARY");
     put("0008|103e", description);
     put("0010|0010", "ChainMail^Phantom");
@@ -381,6 +581,7 @@ std::string FormatBytes(double bytes)
 //------------------------------------------------------------------------------
 bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std::string& error)
 {
+  QuietStderr quiet;
   const std::string format = FormatOfPath(path);
   if (format.empty())
   {
@@ -438,6 +639,15 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
     {
       return false;
     }
+    double bytes = static_cast<double>(io->GetComponentSize());
+    for (std::size_t n : dims)
+    {
+      bytes *= static_cast<double>(n);
+    }
+    if (!DataComplete(path, format, bytes, error))
+    {
+      return false;
+    }
     Geometry g;
     const unsigned int used = std::min(nd, 3u);
     for (unsigned int a = 0; a < used; ++a)
@@ -484,7 +694,9 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
 //------------------------------------------------------------------------------
 bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error)
 {
+  QuietStderr quiet;
   series.clear();
+  gdcm::Trace::WarningOff(); // GDCM's warnings go to std::cerr; ours are the messages
   std::error_code ec;
   std::size_t files = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec))
@@ -606,6 +818,7 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
     return false;
   }
   seriesIdentifier = series[pick].Identifier;
+  QuietStderr quiet;
   try
   {
     auto names = itk::GDCMSeriesFileNames::New();
@@ -616,6 +829,20 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
     auto io = itk::GDCMImageIO::New();
     io->SetFileName(files.front());
     io->ReadImageInformation();
+    // GDCM reads what it can of a cut file and ITK keeps the partial slice: check that every
+    // file holds a whole slice of pixel data.
+    std::string bitsText;
+    io->GetValueFromTag("0028|0100", bitsText);
+    const double sliceBytes = static_cast<double>(io->GetDimensions(0)) * io->GetDimensions(1) *
+      std::max(1, std::atoi(bitsText.c_str()) / 8) * io->GetNumberOfComponents();
+    for (const std::string& file : files)
+    {
+      if (!WholePixelData(file, sliceBytes))
+      {
+        error = "has a truncated or corrupt DICOM file: " + fs::path(file).filename().string();
+        return false;
+      }
+    }
     if (io->GetNumberOfComponents() != 1)
     {
       error = "series " + seriesIdentifier + " has " +
@@ -657,6 +884,7 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
 //------------------------------------------------------------------------------
 bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std::string& error)
 {
+  QuietStderr quiet;
   const std::string format = FormatOfPath(path);
   vtkDataArray* scalars = image ? image->GetPointData()->GetScalars() : nullptr;
   if (format.empty())
