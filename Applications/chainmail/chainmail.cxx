@@ -521,9 +521,9 @@ int main(int argc, char** argv)
     ->type_name("s|si,sj,sk");
   deform
     ->add_option("--crop", opt.Crop,
-      "Scan input: build the grid from the voxels i0..i1, j0..j1, k0..k1 (inclusive) only; "
-      "MOVES indices are relative to (i0, j0, k0)")
-    ->type_name("i0,i1,j0,j1,k0,k1");
+      "Scan input: build the grid from the voxels i0..i1, j0..j1, k0..k1 (inclusive, voxel "
+      "indices of the scan) only, or from the bounding box of the non-zero labels ('labels')")
+    ->type_name("i0,i1,j0,j1,k0,k1|labels");
   deform->add_flag("--resample-labels", opt.ResampleLabels,
     "Scan input: resample a label map of another geometry onto the scan (nearest neighbour) "
     "instead of failing");

@@ -376,7 +376,11 @@ void CheckScanGridOptions(const ScanGridOptions& opt)
   {
     ParseStride(opt.Stride);
   }
-  if (!opt.Crop.empty())
+  if (opt.Crop == "labels" && opt.Labels.empty())
+  {
+    throw Failure("--crop labels needs --labels (the label map whose bounding box to crop to)");
+  }
+  if (!opt.Crop.empty() && opt.Crop != "labels")
   {
     const std::vector<int> c = ParseInts("--crop", opt.Crop, "i0,i1,j0,j1,k0,k1", 6, 0);
     for (int a = 0; a < 3; ++a)
@@ -417,7 +421,11 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(const ScanGridOptions& opt, dou
     const std::vector<int> s = ParseStride(opt.Stride);
     build->SetStride(s[0], s[1], s[2]);
   }
-  if (!opt.Crop.empty())
+  if (opt.Crop == "labels")
+  {
+    build->CropToLabelsOn();
+  }
+  else if (!opt.Crop.empty())
   {
     const std::vector<int> c = ParseInts("--crop", opt.Crop, "i0,i1,j0,j1,k0,k1", 6, 0);
     build->SetVOI(c.data());

@@ -9,7 +9,8 @@ target_include_directories(chainmail_scan_test_utilities PUBLIC ${CMAKE_CURRENT_
 target_compile_options(chainmail_scan_test_utilities PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 
 add_executable(chainmail_imageio_tests
-  TestChainMailScanIO.cxx)
+  TestChainMailScanIO.cxx
+  TestChainMailScanPipeline.cxx)
 target_link_libraries(chainmail_imageio_tests PRIVATE
   chainmail_scan_test_utilities
   ChainMail::Deformation
