@@ -93,7 +93,8 @@ std::string Joined(const double* v, int n)
   char number[64];
   for (int c = 0; c < n; ++c)
   {
-    std::snprintf(number, sizeof(number), "%.9g", v[c] == 0 ? 0.0 : v[c]); // no "-0"
+    // 7 digits: NIfTI keeps geometry in single precision. No "-0".
+    std::snprintf(number, sizeof(number), "%.7g", v[c] == 0 ? 0.0 : v[c]);
     text += (c ? " " : "") + std::string(number);
   }
   return text;

@@ -1,8 +1,9 @@
 # End-to-end tests of the chainmail tool: each test writes its inputs into a temporary
 # directory, runs the built binary and checks exit status, stdout, stderr and the output.
 
-add_executable(TestChainMailCLI TestChainMailCLI.cxx)
+add_executable(TestChainMailCLI TestChainMailCLI.cxx TestChainMailScanCLI.cxx)
 target_link_libraries(TestChainMailCLI PRIVATE
+  chainmail_scan_test_utilities
   GTest::gtest_main
   VTK::CommonCore
   VTK::CommonDataModel
