@@ -27,6 +27,19 @@ set_tests_properties(chainmail_benchmarks_smoke PROPERTIES
 add_test(NAME chainmail_memory_probe_smoke COMMAND chainmail_memory_probe 16 4)
 set_tests_properties(chainmail_memory_probe_smoke PROPERTIES LABELS benchmark)
 
+# Scan to grid: time and peak memory (see the probe's header).
+if (CHAINMAIL_ENABLE_IMAGEIO)
+  add_executable(chainmail_scan_probe ChainMailScanProbe.cxx)
+  target_link_libraries(chainmail_scan_probe PRIVATE
+    ChainMail::ImageIO
+    VTK::CommonCore
+    VTK::CommonDataModel)
+  target_compile_options(chainmail_scan_probe PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+  add_test(NAME chainmail_scan_probe_smoke
+    COMMAND sh -c "mkdir -p scan-probe && $<TARGET_FILE:chainmail_scan_probe> write scan-probe 24 20 8 && $<TARGET_FILE:chainmail_scan_probe> build scan-probe/ct.dcm")
+  set_tests_properties(chainmail_scan_probe_smoke PROPERTIES LABELS benchmark)
+endif ()
+
 # Frames while dragging with the grab widget's calls (renders: runs under Xvfb).
 if (CHAINMAIL_ENABLE_INTERACTION)
   set(chainmail_interaction_bench_modules VTK::InteractionStyle VTK::RenderingOpenGL2
