@@ -17,6 +17,7 @@
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPlane.h"
 #include "vtkPointData.h"
@@ -62,6 +63,7 @@ struct Options
   std::string Stride;
   std::string Crop;
   bool ResampleLabels = false;
+  std::string DeformedImage;
 };
 
 using chainmail::Failure;
@@ -230,6 +232,10 @@ int Deform(const Options& opt)
     scanOptions.Crop = opt.Crop;
     scanOptions.ResampleLabels = opt.ResampleLabels;
     chainmail::CheckScanGridOptions(scanOptions);
+    if (!opt.DeformedImage.empty())
+    {
+      chainmail::CheckScanOutput("--deformed-image", opt.DeformedImage);
+    }
     if (opt.UseLabels && opt.Labels.empty())
     {
       throw Failure("--labels needs a label-map file for a scan input");
@@ -250,6 +256,10 @@ int Deform(const Options& opt)
     {
       throw Failure("--resample-labels applies to scan inputs with a label-map file");
     }
+    if (!opt.DeformedImage.empty())
+    {
+      throw Failure("--deformed-image applies to scan inputs (it resamples the scan)");
+    }
     chainmail::CheckGridFile(opt.Input);
   }
   const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
@@ -261,12 +271,13 @@ int Deform(const Options& opt)
   chainmail::OutputFile output(opt.Output);
 
   vtkSmartPointer<vtkStructuredGrid> grid;
+  vtkSmartPointer<vtkImageData> scan;
   double buildMs = 0.0;
   std::string labelArray = opt.Labels;
   if (scanInput)
   {
     scanOptions.Tissues = tissues;
-    grid = chainmail::BuildScanGrid(scanOptions, buildMs);
+    grid = chainmail::BuildScanGrid(scanOptions, buildMs, scan);
     labelArray = "Label";
   }
   else
@@ -397,6 +408,10 @@ int Deform(const Options& opt)
   const double energy = relaxed ? filter->GetEnergy() : 0.0;
 
   chainmail::WriteGrid(filter->GetOutput(), output.TempPath(), opt.Output);
+  if (!opt.DeformedImage.empty())
+  {
+    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage);
+  }
   output.Commit();
 
   if (opt.Stats)
@@ -524,6 +539,11 @@ int main(int argc, char** argv)
       "Scan input: build the grid from the voxels i0..i1, j0..j1, k0..k1 (inclusive, voxel "
       "indices of the scan) only, or from the bounding box of the non-zero labels ('labels')")
     ->type_name("i0,i1,j0,j1,k0,k1|labels");
+  deform
+    ->add_option("--deformed-image", opt.DeformedImage,
+      "Scan input: also write the scan resampled through the deformation (same geometry and "
+      "voxel type; voxels the object left take the scan's minimum), format by extension")
+    ->type_name("IMAGE");
   deform->add_flag("--resample-labels", opt.ResampleLabels,
     "Scan input: resample a label map of another geometry onto the scan (nearest neighbour) "
     "instead of failing");

@@ -3,6 +3,7 @@
 #include "chainmailGrid.h"
 #include "chainmailParse.h"
 
+#include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailImageToGrid.h"
 #include "vtkChainMailScanReader.h"
 #include "vtkChainMailScanSegmentation.h"
@@ -266,11 +267,7 @@ int Segment(const SegmentOptions& opt)
       " segmentation method: --threshold lo,hi,label (repeatable), --ct-preset, --otsu N, "
       "--seed i,j,k,lo,hi or --seed-confidence i,j,k,multiplier");
   }
-  if (!IsFileFormat(opt.Output))
-  {
-    throw Failure("output " + Quote(opt.Output) +
-      " has an unsupported type; expected .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz");
-  }
+  CheckScanOutput("output", opt.Output);
   vtkNew<vtkChainMailScanSegmentation> segmentation;
   for (const std::string& rule : opt.Thresholds)
   {
@@ -371,6 +368,39 @@ int Segment(const SegmentOptions& opt)
 }
 
 //------------------------------------------------------------------------------
+void CheckScanOutput(const std::string& option, const std::string& path)
+{
+  if (!IsFileFormat(path))
+  {
+    throw Failure(option + " " + Quote(path) +
+      " has an unsupported type; expected .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz");
+  }
+}
+
+void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path)
+{
+  vtkNew<vtkChainMailDeformedImage> image;
+  image->SetInputData(deformed);
+  image->SetScanData(scan);
+  TakeVTKError();
+  image->Update();
+  TakeVTKError();
+  if (!image->GetLastError().empty())
+  {
+    throw Failure("--deformed-image " + Quote(path) + ": " + image->GetLastError());
+  }
+  vtkNew<vtkChainMailScanWriter> writer;
+  writer->SetInputConnection(image->GetOutputPort());
+  writer->SetFileName(path.c_str());
+  writer->Write();
+  TakeVTKError();
+  if (!writer->GetLastError().empty())
+  {
+    throw Failure(writer->GetLastError());
+  }
+}
+
+//------------------------------------------------------------------------------
 void CheckScanGridOptions(const ScanGridOptions& opt)
 {
   if (!opt.Stride.empty())
@@ -395,11 +425,12 @@ void CheckScanGridOptions(const ScanGridOptions& opt)
   }
 }
 
-vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(const ScanGridOptions& opt, double& ms)
+vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
+  const ScanGridOptions& opt, double& ms, vtkSmartPointer<vtkImageData>& scan)
 {
   CheckScanGridOptions(opt);
   const auto start = std::chrono::steady_clock::now();
-  vtkSmartPointer<vtkImageData> scan = ReadScan(opt.Scan, opt.Series, "scan");
+  scan = ReadScan(opt.Scan, opt.Series, "scan");
   int dims[3];
   scan->GetDimensions(dims);
   if (dims[2] < 2 || dims[1] < 2 || dims[0] < 2)

@@ -64,8 +64,15 @@ struct ScanGridOptions
 };
 // Parse --stride / --crop (throws Failure), so that they fail before anything is read.
 void CheckScanGridOptions(const ScanGridOptions& opt);
-// Read the scan (and labels) and build the grid; `ms` receives the time taken.
-vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(const ScanGridOptions& opt, double& ms);
+// Read the scan (and labels) and build the grid; `ms` receives the time taken, `scan` the scan.
+vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
+  const ScanGridOptions& opt, double& ms, vtkSmartPointer<vtkImageData>& scan);
+
+// Throw Failure unless `path` names a scan file format that can be written.
+void CheckScanOutput(const std::string& option, const std::string& path);
+
+// Write the scan resampled through the deformed grid (vtkChainMailDeformedImage) to `path`.
+void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path);
 }
 
 #endif

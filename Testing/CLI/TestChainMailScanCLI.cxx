@@ -348,3 +348,44 @@ TEST_F(ScanCLI, RealColinBrainWithTheAALAtlas)
   // Segmenting the MR brain with Otsu works on the real scan too.
   ExpectSuccess(this->Run({ "segment", scan, "-o", this->Path("otsu.nii.gz"), "--otsu", "3" }));
 }
+
+TEST_F(ScanCLI, DeformWritesTheDeformedImage)
+{
+  // A rigid object of the voxels 2..12 along i, dragged 3 voxels along +x.
+  PhantomGeometry g;
+  g.Dims[0] = 20;
+  g.Dims[1] = 6;
+  g.Dims[2] = 5;
+  g.Spacing[0] = g.Spacing[1] = g.Spacing[2] = 1.0;
+  g.Origin[0] = g.Origin[1] = g.Origin[2] = 0.0;
+  vtkSmartPointer<vtkImageData> ramp = MakeRamp(VTK_SHORT, g);
+  WriteScan(ramp, this->Path("ramp.nrrd"));
+  const Result r = this->Deform(this->Path("ramp.nrrd"), this->Moves("0 0 0 5 0 0\n"),
+    { "--crop", "2,12,0,5,0,4", "--compression", "1", "--stretch", "1", "--shear", "0",
+      "--deformed-image", this->Path("moved.nii.gz") });
+  ExpectSuccess(r);
+  vtkSmartPointer<vtkImageData> moved = ReadScan(this->Path("moved.nii.gz"));
+  ASSERT_NE(moved, nullptr);
+  vtkDataArray* in = ramp->GetPointData()->GetScalars();
+  vtkDataArray* out = moved->GetPointData()->GetScalars();
+  EXPECT_EQ(out->GetDataType(), VTK_SHORT);
+  double range[2];
+  in->GetRange(range);
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 20; ++i)
+      {
+        const vtkIdType v = i + 20 * (j + 6 * k);
+        const double expected = i >= 5 && i <= 15 ? in->GetComponent(v - 3, 0)
+          : i >= 2 && i <= 4                    ? range[0]
+                                                : in->GetComponent(v, 0);
+        ASSERT_EQ(out->GetComponent(v, 0), expected) << i << " " << j << " " << k;
+      }
+  fs::remove(this->Path("out.vts"));
+  this->ExpectBadInput(this->Deform(this->Path("ramp.nrrd"), this->Moves("0 0 0 5 0 0\n"),
+                         { "--deformed-image", this->Path("moved.png") }),
+    "--deformed-image");
+  this->ExpectBadInput(
+    this->Deform(this->Box(), this->Moves("2 1 1 2.1 1.05 1.1\n"), { "--deformed-image", this->Path("x.nrrd") }),
+    "--deformed-image applies to scan inputs");
+}
