@@ -22,23 +22,22 @@ if (CHAINMAIL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif ()
 
-find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore
-  CommonDataModel
-  CommonExecutionModel
-  CommonMath
-  IOXML
-  IOLegacy)
+# The VTK modules the installed package needs too (ChainMailConfig.cmake finds them).
+set(chainmail_vtk_components CommonCore CommonDataModel CommonExecutionModel CommonMath)
 set(chainmail_request ChainMail::Deformation)
 if (CHAINMAIL_ENABLE_IMAGEIO)
-  find_package(VTK 9.1 REQUIRED COMPONENTS IOCore)
+  list(APPEND chainmail_vtk_components IOCore)
   list(APPEND chainmail_request ChainMail::ImageIO)
 endif ()
 if (CHAINMAIL_ENABLE_INTERACTION)
-  find_package(VTK 9.1 REQUIRED COMPONENTS
+  list(APPEND chainmail_vtk_components
     RenderingCore RenderingOpenGL2 RenderingAnnotation InteractionStyle InteractionWidgets
-    FiltersCore FiltersGeometry FiltersSources TestingRendering RenderingFreeType)
+    FiltersCore FiltersGeometry FiltersSources RenderingFreeType)
   list(APPEND chainmail_request ChainMail::Interaction)
+endif ()
+find_package(VTK 9.1 REQUIRED COMPONENTS ${chainmail_vtk_components} IOXML IOLegacy)
+if (CHAINMAIL_ENABLE_INTERACTION)
+  find_package(VTK 9.1 REQUIRED COMPONENTS TestingRendering)
 endif ()
 
 # Header-only, used privately by the tissue table: no target to export.
@@ -66,6 +65,7 @@ vtk_module_build(
 
 # The CMake package: find_package(ChainMail) gives ChainMail::Deformation.
 include(CMakePackageConfigHelpers)
+get_property(chainmail_itk_components GLOBAL PROPERTY CHAINMAIL_ITK_COMPONENTS)
 configure_package_config_file(CMake/ChainMailConfig.cmake.in
   "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail/ChainMailConfig.cmake"
   INSTALL_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail")

@@ -1,6 +1,6 @@
 # ITK stays private to this module: no public header includes it, and the IO factories are
 # registered here (ITK_USE_FILE) so that readers find NRRD, MetaImage, NIfTI and GDCM.
-find_package(ITK 5.2 REQUIRED COMPONENTS
+set(chainmail_itk_components
   ITKCommon
   ITKIOImageBase
   ITKIONRRD
@@ -11,9 +11,10 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKImageFilterBase
   ITKThresholding
   ITKRegionGrowing
-  ITKSmoothing
-  ITKLabelMap
-  ITKConnectedComponents)
+  ITKSmoothing)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${chainmail_itk_components})
+# The installed package links ITK privately; ChainMailConfig.cmake finds the same components.
+set_property(GLOBAL PROPERTY CHAINMAIL_ITK_COMPONENTS "${chainmail_itk_components}")
 include(${ITK_USE_FILE})
 
 set(classes

@@ -12,14 +12,11 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnsignedShortArray.h"
 
-#include "itkBinaryFillholeImageFilter.h"
 #include "itkConfidenceConnectedImageFilter.h"
-#include "itkConnectedComponentImageFilter.h"
 #include "itkConnectedThresholdImageFilter.h"
 #include "itkDiscreteGaussianImageFilter.h"
 #include "itkImage.h"
 #include "itkOtsuMultipleThresholdsImageFilter.h"
-#include "itkRelabelComponentImageFilter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -31,7 +28,6 @@ namespace
 {
 using FloatImage = itk::Image<float, 3>;
 using LabelImage = itk::Image<unsigned short, 3>;
-using MaskImage = itk::Image<unsigned char, 3>;
 
 template <typename TImage>
 typename TImage::Pointer MakeImage(vtkImageData* like)
@@ -69,95 +65,111 @@ void CopyRegion(const LabelImage* grown, unsigned short* labels, vtkIdType n)
   std::copy(g, g + n, labels);
 }
 
-// Enclosed background voxels take the label of a labelled 6-neighbour, breadth first from
-// the hole's rim, so each hole voxel gets the label of the nearest labelled voxel.
-void FillHoles(LabelImage* labelImage, vtkIdType n)
+// 6-neighbours of voxel p of an nx x ny x nz image.
+struct Neighbours
 {
-  unsigned short* labels = labelImage->GetBufferPointer();
-  auto mask = MaskImage::New();
-  mask->CopyInformation(labelImage);
-  mask->SetRegions(labelImage->GetLargestPossibleRegion());
-  mask->Allocate();
-  unsigned char* m = mask->GetBufferPointer();
-  for (vtkIdType p = 0; p < n; ++p)
+  vtkIdType Dims[3];
+  template <typename Visit>
+  void operator()(vtkIdType p, Visit&& visit) const
   {
-    m[p] = labels[p] != 0;
-  }
-  auto fill = itk::BinaryFillholeImageFilter<MaskImage>::New();
-  fill->SetInput(mask);
-  fill->SetForegroundValue(1);
-  fill->SetFullyConnected(false);
-  fill->Update();
-  const unsigned char* filled = fill->GetOutput()->GetBufferPointer();
-  const auto size = labelImage->GetLargestPossibleRegion().GetSize();
-  const vtkIdType nx = size[0], ny = size[1], nz = size[2];
-  const vtkIdType step[3] = { 1, nx, nx * ny };
-  std::vector<vtkIdType> front, next;
-  auto neighbours = [&](vtkIdType p, auto&& visit)
-  {
-    const vtkIdType idx[3] = { p % nx, (p / nx) % ny, p / (nx * ny) };
-    const vtkIdType dim[3] = { nx, ny, nz };
+    const vtkIdType nx = this->Dims[0], nxy = this->Dims[0] * this->Dims[1];
+    const vtkIdType idx[3] = { p % nx, (p / nx) % this->Dims[1], p / nxy };
+    const vtkIdType step[3] = { 1, nx, nxy };
     for (int a = 0; a < 3; ++a)
     {
       if (idx[a] > 0)
       {
         visit(p - step[a]);
       }
-      if (idx[a] + 1 < dim[a])
+      if (idx[a] + 1 < this->Dims[a])
       {
         visit(p + step[a]);
       }
     }
-  };
-  // Hole voxels: filled but not labelled. Seed the front with those touching a label.
+  }
+};
+
+Neighbours NeighboursOf(const LabelImage* image)
+{
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  return Neighbours{ { static_cast<vtkIdType>(size[0]), static_cast<vtkIdType>(size[1]),
+    static_cast<vtkIdType>(size[2]) } };
+}
+
+// Enclosed background (not 6-connected to the image's border) takes the label of the nearest
+// labelled voxel, breadth first from the hole's rim, one layer at a time.
+void FillHoles(LabelImage* labelImage, vtkIdType n)
+{
+  unsigned short* labels = labelImage->GetBufferPointer();
+  const Neighbours neighbours = NeighboursOf(labelImage);
+  const vtkIdType* d = neighbours.Dims;
+  // Background reachable from the border.
+  std::vector<unsigned char> outside(n, 0);
+  std::vector<vtkIdType> queue;
   for (vtkIdType p = 0; p < n; ++p)
   {
-    if (filled[p] && !labels[p])
+    const vtkIdType i = p % d[0], j = (p / d[0]) % d[1], k = p / (d[0] * d[1]);
+    const bool border = i == 0 || j == 0 || k == 0 || i == d[0] - 1 || j == d[1] - 1 || k == d[2] - 1;
+    if (border && !labels[p])
     {
-      unsigned short found = 0;
-      neighbours(p,
-        [&](vtkIdType q)
+      outside[p] = 1;
+      queue.push_back(p);
+    }
+  }
+  for (std::size_t q = 0; q < queue.size(); ++q)
+  {
+    neighbours(queue[q],
+      [&](vtkIdType r)
+      {
+        if (!labels[r] && !outside[r])
         {
-          if (!found && labels[q])
-          {
-            found = labels[q];
-          }
-        });
-      if (found)
+          outside[r] = 1;
+          queue.push_back(r);
+        }
+      });
+  }
+  // Layers of hole voxels, each taking the first labelled neighbour of the previous layers.
+  std::vector<vtkIdType> front, next;
+  for (vtkIdType p = 0; p < n; ++p)
+  {
+    if (!labels[p] && !outside[p])
+    {
+      bool rim = false;
+      neighbours(p, [&](vtkIdType r) { rim = rim || labels[r] != 0; });
+      if (rim)
       {
         front.push_back(p);
       }
     }
   }
+  std::vector<unsigned short> assigned;
   while (!front.empty())
   {
-    // Assign the whole front from the previous layer before growing, so the result does not
-    // depend on the order within a layer beyond the deterministic scan order.
-    std::vector<unsigned short> assigned(front.size(), 0);
+    assigned.assign(front.size(), 0);
     for (std::size_t f = 0; f < front.size(); ++f)
     {
       neighbours(front[f],
-        [&](vtkIdType q)
+        [&](vtkIdType r)
         {
-          if (!assigned[f] && labels[q])
+          if (!assigned[f] && labels[r])
           {
-            assigned[f] = labels[q];
+            assigned[f] = labels[r];
           }
         });
     }
-    next.clear();
     for (std::size_t f = 0; f < front.size(); ++f)
     {
       labels[front[f]] = assigned[f];
     }
+    next.clear();
     for (vtkIdType p : front)
     {
       neighbours(p,
-        [&](vtkIdType q)
+        [&](vtkIdType r)
         {
-          if (filled[q] && !labels[q])
+          if (!labels[r] && !outside[r])
           {
-            next.push_back(q);
+            next.push_back(r);
           }
         });
     }
@@ -167,29 +179,45 @@ void FillHoles(LabelImage* labelImage, vtkIdType n)
   }
 }
 
+// Keep the largest 6-connected part of the object (label != 0); the first found wins ties.
 void KeepLargest(LabelImage* labelImage, vtkIdType n)
 {
   unsigned short* labels = labelImage->GetBufferPointer();
-  auto mask = MaskImage::New();
-  mask->CopyInformation(labelImage);
-  mask->SetRegions(labelImage->GetLargestPossibleRegion());
-  mask->Allocate();
-  unsigned char* m = mask->GetBufferPointer();
+  const Neighbours neighbours = NeighboursOf(labelImage);
+  std::vector<unsigned int> component(n, 0);
+  std::vector<vtkIdType> queue;
+  unsigned int count = 0, best = 0;
+  std::size_t bestSize = 0;
   for (vtkIdType p = 0; p < n; ++p)
   {
-    m[p] = labels[p] != 0;
+    if (!labels[p] || component[p])
+    {
+      continue;
+    }
+    ++count;
+    queue.assign(1, p);
+    component[p] = count;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+    {
+      neighbours(queue[q],
+        [&](vtkIdType r)
+        {
+          if (labels[r] && !component[r])
+          {
+            component[r] = count;
+            queue.push_back(r);
+          }
+        });
+    }
+    if (queue.size() > bestSize)
+    {
+      bestSize = queue.size();
+      best = count;
+    }
   }
-  using ComponentImage = itk::Image<unsigned int, 3>;
-  auto components = itk::ConnectedComponentImageFilter<MaskImage, ComponentImage>::New();
-  components->SetInput(mask);
-  components->SetFullyConnected(false);
-  auto relabel = itk::RelabelComponentImageFilter<ComponentImage, ComponentImage>::New();
-  relabel->SetInput(components->GetOutput());
-  relabel->Update();
-  const unsigned int* c = relabel->GetOutput()->GetBufferPointer();
   for (vtkIdType p = 0; p < n; ++p)
   {
-    if (c[p] != 1)
+    if (component[p] != best)
     {
       labels[p] = 0;
     }

@@ -7,4 +7,4 @@ find_package(ChainMail 0.1 REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel)
 
 add_executable(chainmail_downstream_example main.cxx)
-target_link_libraries(chainmail_downstream_example PRIVATE ChainMail::Deformation)
+target_link_libraries(chainmail_downstream_example PRIVATE ChainMail::Deformation ChainMail::ImageIO)

@@ -1,5 +1,8 @@
-// Deform a small grid through the installed ChainMail::Deformation package.
+// Deform a small grid through the installed ChainMail::Deformation package, and build one
+// from an image with ChainMail::ImageIO.
 #include <vtkChainMailFilter.h>
+#include <vtkChainMailImageToGrid.h>
+#include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkStructuredGrid.h>
@@ -35,5 +38,13 @@ int main()
   chainmail->GetOutput()->GetPoint(63, p);
   std::printf("moved %lld elements; grabbed element at %g %g %g\n",
     static_cast<long long>(chainmail->GetLastMovedCount()), p[0], p[1], p[2]);
-  return p[0] == 6.0 ? 0 : 1;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(3, 3, 3);
+  image->AllocateScalars(VTK_SHORT, 1);
+  vtkNew<vtkChainMailImageToGrid> fromImage;
+  fromImage->SetInputData(image);
+  fromImage->Update();
+  std::printf("grid from an image: %lld points\n",
+    static_cast<long long>(fromImage->GetOutput()->GetNumberOfPoints()));
+  return p[0] == 6.0 && fromImage->GetOutput()->GetNumberOfPoints() == 27 ? 0 : 1;
 }
