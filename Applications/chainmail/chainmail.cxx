@@ -248,8 +248,10 @@ int Deform(const Options& opt)
     {
       if (!scanOnly.second->empty())
       {
-        throw Failure(std::string(scanOnly.first) + " applies to scan inputs (NRRD, MetaImage, "
-                                                    "NIfTI, DICOM), not to " + Quote(opt.Input));
+        throw Failure(std::string(scanOnly.first) +
+          " applies to scan inputs (NRRD, MetaImage, "
+          "NIfTI, DICOM), not to " +
+          Quote(opt.Input));
       }
     }
     if (opt.ResampleLabels)
@@ -582,7 +584,8 @@ int main(int argc, char** argv)
       "Scan: .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, or a directory of DICOM files")
     ->required()
     ->type_name("SCAN");
-  segment->add_option("-o,--output", seg.Output, "Label map (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)")
+  segment
+    ->add_option("-o,--output", seg.Output, "Label map (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)")
     ->required()
     ->type_name("LABELS");
   segment

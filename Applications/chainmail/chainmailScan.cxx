@@ -48,8 +48,8 @@ bool IsFileFormat(const std::string& path)
 }
 
 // "3" or "3,3,3"-style lists of integers for `option`, each within [lo, hi].
-std::vector<int> ParseInts(const std::string& option, const std::string& text,
-  const std::string& layout, int count, int lo)
+std::vector<int> ParseInts(
+  const std::string& option, const std::string& text, const std::string& layout, int count, int lo)
 {
   std::vector<double> values(count);
   ParseNumbers(option, text, layout, values.data());
@@ -58,7 +58,9 @@ std::vector<int> ParseInts(const std::string& option, const std::string& text,
   {
     if (values[n] != std::floor(values[n]) || values[n] < lo || values[n] > 1e9)
     {
-      throw Failure(option + " " + Quote(text) + ": " + (values[n] < lo ? "values must be >= " + std::to_string(lo) : std::string("values must be integers")));
+      throw Failure(option + " " + Quote(text) + ": " +
+        (values[n] < lo ? "values must be >= " + std::to_string(lo)
+                        : std::string("values must be integers")));
     }
     out[n] = static_cast<int>(values[n]);
   }
@@ -127,6 +129,20 @@ std::map<long long, long long> CountLabels(vtkDataArray* labels)
     counts[last] += run;
   }
   return counts;
+}
+
+// A filter's sentence as the tail of ours: "Crop 0..30 ... ." -> "crop 0..30 ...".
+std::string AsTail(std::string why)
+{
+  while (!why.empty() && (why.back() == '.' || why.back() == ' '))
+  {
+    why.pop_back();
+  }
+  if (!why.empty())
+  {
+    why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+  }
+  return why;
 }
 
 void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
@@ -244,9 +260,9 @@ int Info(const InfoOptions& opt)
     std::string why;
     const bool same = vtkChainMailImageToGrid::SameGeometry(scan, labels, 1e-3, why);
     std::printf("labels: %s\n", opt.Labels.c_str());
-    std::printf("labels geometry: %s\n", same ? "same as the scan" : ("differs: its " + why).c_str());
-    const std::map<long long, long long> counts =
-      CountLabels(labels->GetPointData()->GetScalars());
+    std::printf(
+      "labels geometry: %s\n", same ? "same as the scan" : ("differs: its " + why).c_str());
+    const std::map<long long, long long> counts = CountLabels(labels->GetPointData()->GetScalars());
     std::printf("label values: %zu\n", counts.size());
     for (const auto& c : counts)
     {
@@ -347,12 +363,7 @@ int Segment(const SegmentOptions& opt)
   TakeVTKError();
   if (!segmentation->GetLastError().empty())
   {
-    std::string why = segmentation->GetLastError();
-    while (!why.empty() && why.back() == '.')
-    {
-      why.pop_back();
-    }
-    why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+    const std::string why = AsTail(segmentation->GetLastError());
     throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + why);
   }
   vtkNew<vtkChainMailScanWriter> writer;
@@ -387,7 +398,7 @@ void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const s
   TakeVTKError();
   if (!image->GetLastError().empty())
   {
-    throw Failure("--deformed-image " + Quote(path) + ": " + image->GetLastError());
+    throw Failure("--deformed-image " + Quote(path) + ": " + AsTail(image->GetLastError()));
   }
   vtkNew<vtkChainMailScanWriter> writer;
   writer->SetInputConnection(image->GetOutputPort());
@@ -436,8 +447,7 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   if (dims[2] < 2 || dims[1] < 2 || dims[0] < 2)
   {
     throw Failure("scan " + Quote(opt.Scan) + " is a 2D image (" + std::to_string(dims[0]) + "x" +
-      std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
-      "); deform needs a 3D volume");
+      std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + "); deform needs a 3D volume");
   }
   vtkNew<vtkChainMailImageToGrid> build;
   build->SetInputData(scan);
@@ -469,12 +479,7 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   TakeVTKError();
   if (!build->GetLastError().empty())
   {
-    std::string why = build->GetLastError();
-    while (!why.empty() && why.back() == '.')
-    {
-      why.pop_back();
-    }
-    why[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(why[0])));
+    std::string why = AsTail(build->GetLastError());
     // The option that caused it, when one did.
     if (why.compare(0, 4, "crop") == 0)
     {

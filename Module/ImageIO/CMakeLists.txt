@@ -25,8 +25,10 @@ set(classes
   vtkChainMailScanWriter)
 
 set(sources
+  vtkChainMailImageIOPipeline.cxx
   vtkChainMailScanITK.cxx)
 set(private_headers
+  vtkChainMailImageIOPipeline.h
   vtkChainMailScanITK.h)
 
 vtk_module_add_module(ChainMail::ImageIO

@@ -1,5 +1,6 @@
 #include "vtkChainMailDeformedImage.h"
 
+#include "vtkChainMailImageIOPipeline.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -143,7 +144,8 @@ void vtkChainMailDeformedImage::UseScanMinimumAsBackground()
 
 int vtkChainMailDeformedImage::FillInputPortInformation(int port, vtkInformation* info)
 {
-  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkStructuredGrid" : "vtkImageData");
+  info->Set(
+    vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkStructuredGrid" : "vtkImageData");
   return 1;
 }
 
@@ -174,16 +176,7 @@ int vtkChainMailDeformedImage::RequestInformation(
 int vtkChainMailDeformedImage::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  for (int port = 0; port < 2; ++port)
-  {
-    if (vtkInformation* info = inputVector[port]->GetInformationObject(0))
-    {
-      int whole[6];
-      info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
-      info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
-    }
-  }
+  vtkChainMailImageIOPipeline::RequestWholeInputs(inputVector, 2);
   return 1;
 }
 
@@ -286,8 +279,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       }
       else
       {
-        if (!std::equal(by.begin() + 3 * b, by.begin() + 3 * b + 3,
-              this->DisplacedBy.begin() + 3 * a))
+        if (!std::equal(
+              by.begin() + 3 * b, by.begin() + 3 * b + 3, this->DisplacedBy.begin() + 3 * a))
         {
           changed.push_back(ids[b]);
         }
@@ -435,8 +428,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       }
     }
   }
-  this->LastUpdatedVoxels = static_cast<vtkIdType>(box[1] - box[0] + 1) *
-    (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
+  this->LastUpdatedVoxels =
+    static_cast<vtkIdType>(box[1] - box[0] + 1) * (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
 
   auto sample = [&](const Vec& x)
   {

@@ -1,5 +1,6 @@
 #include "vtkChainMailImageToGrid.h"
 
+#include "vtkChainMailImageIOPipeline.h"
 #include "vtkChainMailScanITK.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
@@ -167,17 +168,7 @@ int vtkChainMailImageToGrid::RequestInformation(
 int vtkChainMailImageToGrid::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  // Both images are needed whole: their extents have nothing to do with the grid's.
-  for (int port = 0; port < 2; ++port)
-  {
-    if (vtkInformation* info = inputVector[port]->GetInformationObject(0))
-    {
-      int whole[6];
-      info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-      info->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
-      info->Set(vtkStreamingDemandDrivenPipeline::EXACT_EXTENT(), 1);
-    }
-  }
+  vtkChainMailImageIOPipeline::RequestWholeInputs(inputVector, 2);
   return 1;
 }
 
@@ -185,8 +176,9 @@ int vtkChainMailImageToGrid::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkImageData* scan = vtkImageData::GetData(inputVector[0]);
-  vtkImageData* labels =
-    inputVector[1]->GetNumberOfInformationObjects() ? vtkImageData::GetData(inputVector[1]) : nullptr;
+  vtkImageData* labels = inputVector[1]->GetNumberOfInformationObjects()
+    ? vtkImageData::GetData(inputVector[1])
+    : nullptr;
   vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector);
   this->LastError.clear();
   output->Initialize();
@@ -241,8 +233,8 @@ bool vtkChainMailImageToGrid::Build(
   {
     if (this->Stride[a] < 1)
     {
-      return fail("Stride " + std::to_string(this->Stride[a]) + " along axis " +
-        std::to_string(a) + " must be at least 1.");
+      return fail("Stride " + std::to_string(this->Stride[a]) + " along axis " + std::to_string(a) +
+        " must be at least 1.");
     }
   }
   int region[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
@@ -302,8 +294,8 @@ bool vtkChainMailImageToGrid::Build(
     vtkIdType idx[3];
     for (int r = 0; r < 3; ++r)
     {
-      const double c = toLabel[4 * r] * i + toLabel[4 * r + 1] * j + toLabel[4 * r + 2] * k +
-        toLabel[4 * r + 3];
+      const double c =
+        toLabel[4 * r] * i + toLabel[4 * r + 1] * j + toLabel[4 * r + 2] * k + toLabel[4 * r + 3];
       idx[r] = static_cast<vtkIdType>(std::floor(c + 0.5));
       if (idx[r] < 0 || idx[r] >= labelDims[r])
       {
@@ -398,8 +390,8 @@ bool vtkChainMailImageToGrid::Build(
       }
     }
   }
-  const bool imageOrder = perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] &&
-    !flip[2];
+  const bool imageOrder =
+    perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] && !flip[2];
   int gdims[3];
   for (int a = 0; a < 3; ++a)
   {
@@ -601,8 +593,8 @@ bool vtkChainMailImageToGrid::Build(
 void vtkChainMailImageToGrid::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Stride: " << this->Stride[0] << " " << this->Stride[1] << " "
-     << this->Stride[2] << "\n";
+  os << indent << "Stride: " << this->Stride[0] << " " << this->Stride[1] << " " << this->Stride[2]
+     << "\n";
   os << indent << "TargetElementCount: " << this->TargetElementCount << "\n";
   os << indent << "UseVOI: " << this->UseVOI << "\n";
   os << indent << "VOI: " << this->VOI[0] << " " << this->VOI[1] << " " << this->VOI[2] << " "

@@ -11,12 +11,13 @@
  * - "Color": 3 unsigned chars, the element colour: the tissue's colour when a TissueTable
  *   has the label, else the intensity as a grey level over the scan's range.
  *
- * Grid axes follow world +x, +y, +z (see AlignAxes). Voxels are kept with a Stride per axis (voxels 0, s, 2s, ... of the region), or the
- * smallest uniform stride that keeps at most TargetElementCount elements; the region is the
- * VOI (voxel index bounds, inclusive), or the bounding box of the non-zero labels with
- * CropToLabels. The label map must have the scan's geometry (size, spacing, origin,
- * direction, within GeometryTolerance relative to the spacing) unless ResampleLabels is on:
- * then each voxel takes the label nearest to it in world space (0 outside the map).
+ * Grid axes follow world +x, +y, +z (see AlignAxes). Voxels are kept with a Stride per axis (voxels
+ * 0, s, 2s, ... of the region), or the smallest uniform stride that keeps at most
+ * TargetElementCount elements; the region is the VOI (voxel index bounds, inclusive), or the
+ * bounding box of the non-zero labels with CropToLabels. The label map must have the scan's
+ * geometry (size, spacing, origin, direction, within GeometryTolerance relative to the spacing)
+ * unless ResampleLabels is on: then each voxel takes the label nearest to it in world space (0
+ * outside the map).
  *
  * A grid of more than MaximumBytes (physical memory when 0) is refused before anything is
  * allocated. At full resolution the arrays share the images' memory. Errors leave an empty

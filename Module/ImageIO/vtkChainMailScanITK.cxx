@@ -25,8 +25,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 #include <system_error>
@@ -135,6 +135,14 @@ std::string Describe(const itk::ExceptionObject& e)
     what.pop_back();
   }
   std::replace(what.begin(), what.end(), '\n', ' ');
+  // "ITK ERROR: NrrdImageIO(0x55d0...): Read: ..." -> "Read: ...": the object's address
+  // means nothing to a user.
+  const std::string prefix = "ITK ERROR: ";
+  if (what.compare(0, prefix.size(), prefix) == 0)
+  {
+    const std::size_t end = what.find("): ");
+    what = end == std::string::npos ? what.substr(prefix.size()) : what.substr(end + 3);
+  }
   return what.empty() ? std::string("ITK could not read it") : what;
 }
 
@@ -157,7 +165,7 @@ struct Geometry
   double Direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
 };
 
-void Apply(const Geometry& g, int vtkType, vtkDataArray* scalars, vtkImageData* image)
+void Apply(const Geometry& g, vtkDataArray* scalars, vtkImageData* image)
 {
   image->Initialize();
   image->SetDimensions(g.Dimensions);
@@ -166,7 +174,6 @@ void Apply(const Geometry& g, int vtkType, vtkDataArray* scalars, vtkImageData* 
   image->SetDirectionMatrix(g.Direction);
   scalars->SetName("Scalars");
   image->GetPointData()->SetScalars(scalars);
-  (void)vtkType;
 }
 
 // Bytes needed for n voxels of `componentBytes`, refused above `maxBytes`.
@@ -237,12 +244,11 @@ bool Publish(const fs::path& staging, const fs::path& destination, std::string& 
   return ok;
 }
 
-
 // Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
 // NIfTI readers print a warning and return a partly filled image for a truncated file;
 // NRRD throws by itself.
-bool DataComplete(const std::string& path, const std::string& format, double bytes,
-  std::string& error)
+bool DataComplete(
+  const std::string& path, const std::string& format, double bytes, std::string& error)
 {
   std::error_code ec;
   const double fileSize = static_cast<double>(fs::file_size(path, ec));
@@ -296,7 +302,8 @@ bool DataComplete(const std::string& path, const std::string& format, double byt
       }
     }
     const double need = compressed ? compressedSize : bytes;
-    if (need < 0 || dataFile.empty() || dataFile == "LIST" || dataFile.find('%') != std::string::npos)
+    if (need < 0 || dataFile.empty() || dataFile == "LIST" ||
+      dataFile.find('%') != std::string::npos)
     {
       return true;
     }
@@ -324,9 +331,10 @@ bool DataComplete(const std::string& path, const std::string& format, double byt
       {
         return true;
       }
-      const std::uint32_t isize = tail[0] | (tail[1] << 8) | (tail[2] << 16) |
-        (static_cast<std::uint32_t>(tail[3]) << 24);
-      const std::uint32_t least = static_cast<std::uint32_t>(std::fmod(bytes + 348.0, 4294967296.0));
+      const std::uint32_t isize =
+        tail[0] | (tail[1] << 8) | (tail[2] << 16) | (static_cast<std::uint32_t>(tail[3]) << 24);
+      const std::uint32_t least =
+        static_cast<std::uint32_t>(std::fmod(bytes + 348.0, 4294967296.0));
       if (static_cast<std::uint32_t>(isize - least) > (1u << 24))
       {
         error = "is truncated or corrupt: its gzip stream does not end where " +
@@ -413,8 +421,8 @@ bool WholePixelData(const std::string& file, double sliceBytes)
 }
 
 template <typename T>
-bool ReadSeriesAs(const std::vector<std::string>& files, double maxBytes, vtkImageData* image,
-  std::string& error)
+bool ReadSeriesAs(
+  const std::vector<std::string>& files, double maxBytes, vtkImageData* image, std::string& error)
 {
   using ImageType = itk::Image<T, 3>;
   auto reader = itk::ImageSeriesReader<ImageType>::New();
@@ -443,16 +451,17 @@ bool ReadSeriesAs(const std::vector<std::string>& files, double maxBytes, vtkIma
   // Adopt ITK's buffer (allocated with new[]) instead of copying it.
   const vtkIdType n = static_cast<vtkIdType>(size[0] * size[1] * size[2]);
   itkImage->GetPixelContainer()->SetContainerManageMemory(false);
-  vtkSmartPointer<vtkDataArray> scalars =
-    vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(vtkTypeTraits<T>::VTKTypeID()));
-  scalars->SetVoidArray(itkImage->GetBufferPointer(), n, 0, vtkAbstractArray::VTK_DATA_ARRAY_DELETE);
-  Apply(g, scalars->GetDataType(), scalars, image);
+  vtkSmartPointer<vtkDataArray> scalars = vtkSmartPointer<vtkDataArray>::Take(
+    vtkDataArray::CreateDataArray(vtkTypeTraits<T>::VTKTypeID()));
+  scalars->SetVoidArray(
+    itkImage->GetBufferPointer(), n, 0, vtkAbstractArray::VTK_DATA_ARRAY_DELETE);
+  Apply(g, scalars, image);
   return true;
 }
 
 template <typename T>
-bool WriteSeriesAs(vtkImageData* image, const fs::path& staging, const std::string& prefix,
-  const std::string& modality, const std::string& description, std::string& error)
+void WriteSeriesAs(vtkImageData* image, const fs::path& staging, const std::string& prefix,
+  const std::string& modality, const std::string& description)
 {
   using SliceType = itk::Image<T, 2>;
   int dims[3];
@@ -526,8 +535,6 @@ bool WriteSeriesAs(vtkImageData* image, const fs::path& staging, const std::stri
     writer->SetFileName((staging / (prefix + name)).string());
     writer->Update();
   }
-  (void)error;
-  return true;
 }
 }
 
@@ -615,16 +622,15 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
     {
       if (dims[a] > 1)
       {
-        error = "is a " + std::to_string(nd) + "D image (" + Dims(dims) +
-          "); a 3D volume is needed";
+        error =
+          "is a " + std::to_string(nd) + "D image (" + Dims(dims) + "); a 3D volume is needed";
         return false;
       }
     }
     if (io->GetNumberOfComponents() != 1)
     {
       error = "has " + std::to_string(io->GetNumberOfComponents()) + " components per voxel (" +
-        itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType()) +
-        "); a scalar image is needed";
+        itk::ImageIOBase::GetPixelTypeAsString(io->GetPixelType()) + "); a scalar image is needed";
       return false;
     }
     const int vtkType = VTKType(io->GetComponentType());
@@ -677,7 +683,7 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
     }
     io->SetIORegion(region);
     io->Read(scalars->GetVoidPointer(0));
-    Apply(g, vtkType, scalars, image);
+    Apply(g, scalars, image);
     return true;
   }
   catch (const itk::ExceptionObject& e)
@@ -845,8 +851,7 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
     }
     if (io->GetNumberOfComponents() != 1)
     {
-      error = "series " + seriesIdentifier + " has " +
-        std::to_string(io->GetNumberOfComponents()) +
+      error = "series " + seriesIdentifier + " has " + std::to_string(io->GetNumberOfComponents()) +
         " components per voxel; a scalar image is needed";
       return false;
     }
@@ -986,22 +991,16 @@ bool WriteSeries(vtkImageData* image, const std::string& directory, const std::s
   }
   try
   {
-    bool ok = false;
     switch (type)
     {
       case VTK_UNSIGNED_CHAR:
-        ok = WriteSeriesAs<unsigned char>(image, staging, prefix, modality, description, error);
+        WriteSeriesAs<unsigned char>(image, staging, prefix, modality, description);
         break;
       case VTK_SHORT:
-        ok = WriteSeriesAs<short>(image, staging, prefix, modality, description, error);
+        WriteSeriesAs<short>(image, staging, prefix, modality, description);
         break;
       default:
-        ok = WriteSeriesAs<unsigned short>(image, staging, prefix, modality, description, error);
-    }
-    if (!ok)
-    {
-      fs::remove_all(staging, ec);
-      return false;
+        WriteSeriesAs<unsigned short>(image, staging, prefix, modality, description);
     }
   }
   catch (const itk::ExceptionObject& e)

@@ -74,9 +74,8 @@ bool vtkChainMailScanReader::Read()
   bool ok = false;
   if (S_ISDIR(info.st_mode))
   {
-    ok = vtkChainMailScanITK::ReadSeries(path,
-      this->SeriesIdentifier ? this->SeriesIdentifier : "", this->SeriesIndex, maxBytes,
-      this->Scan, this->SeriesRead, why);
+    ok = vtkChainMailScanITK::ReadSeries(path, this->SeriesIdentifier ? this->SeriesIdentifier : "",
+      this->SeriesIndex, maxBytes, this->Scan, this->SeriesRead, why);
     this->Format = "DICOM";
   }
   else if (info.st_size == 0)
@@ -143,8 +142,9 @@ void vtkChainMailScanReader::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
-  os << indent << "SeriesIdentifier: "
-     << (this->SeriesIdentifier ? this->SeriesIdentifier : "(none)") << "\n";
+  os << indent
+     << "SeriesIdentifier: " << (this->SeriesIdentifier ? this->SeriesIdentifier : "(none)")
+     << "\n";
   os << indent << "SeriesIndex: " << this->SeriesIndex << "\n";
   os << indent << "MaximumBytes: " << this->MaximumBytes << "\n";
   os << indent << "Format: " << this->Format << "\n";

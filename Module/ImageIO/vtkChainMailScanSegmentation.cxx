@@ -109,7 +109,8 @@ void FillHoles(LabelImage* labelImage, vtkIdType n)
   for (vtkIdType p = 0; p < n; ++p)
   {
     const vtkIdType i = p % d[0], j = (p / d[0]) % d[1], k = p / (d[0] * d[1]);
-    const bool border = i == 0 || j == 0 || k == 0 || i == d[0] - 1 || j == d[1] - 1 || k == d[2] - 1;
+    const bool border =
+      i == 0 || j == 0 || k == 0 || i == d[0] - 1 || j == d[1] - 1 || k == d[2] - 1;
     if (border && !labels[p])
     {
       outside[p] = 1;
@@ -312,10 +313,10 @@ int vtkChainMailScanSegmentation::RequestData(
     {
       if (this->Seed[a] < 0 || this->Seed[a] >= dims[a])
       {
-        return fail("Seed (" + std::to_string(this->Seed[0]) + "," +
-          std::to_string(this->Seed[1]) + "," + std::to_string(this->Seed[2]) +
-          ") is outside the image of " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) +
-          "x" + std::to_string(dims[2]) + " voxels.");
+        return fail("Seed (" + std::to_string(this->Seed[0]) + "," + std::to_string(this->Seed[1]) +
+          "," + std::to_string(this->Seed[2]) + ") is outside the image of " +
+          std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+          " voxels.");
       }
     }
   }
@@ -480,8 +481,7 @@ void vtkChainMailScanSegmentation::PrintSelf(ostream& os, vtkIndent indent)
   }
   os << indent << "NumberOfOtsuThresholds: " << this->NumberOfOtsuThresholds << "\n";
   os << indent << "NumberOfHistogramBins: " << this->NumberOfHistogramBins << "\n";
-  os << indent << "Seed: " << this->Seed[0] << " " << this->Seed[1] << " " << this->Seed[2]
-     << "\n";
+  os << indent << "Seed: " << this->Seed[0] << " " << this->Seed[1] << " " << this->Seed[2] << "\n";
   os << indent << "SeedLower: " << this->SeedLower << "\n";
   os << indent << "SeedUpper: " << this->SeedUpper << "\n";
   os << indent << "SeedLabel: " << this->SeedLabel << "\n";

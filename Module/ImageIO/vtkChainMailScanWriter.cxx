@@ -52,9 +52,9 @@ void vtkChainMailScanWriter::WriteData()
   }
   else if (this->DICOMSeries)
   {
-    ok = vtkChainMailScanITK::WriteSeries(image, this->FileName, this->FilePrefix ? this->FilePrefix : "",
-      this->Modality ? this->Modality : "", this->SeriesDescription ? this->SeriesDescription : "",
-      why);
+    ok = vtkChainMailScanITK::WriteSeries(image, this->FileName,
+      this->FilePrefix ? this->FilePrefix : "", this->Modality ? this->Modality : "",
+      this->SeriesDescription ? this->SeriesDescription : "", why);
   }
   else
   {
@@ -62,8 +62,8 @@ void vtkChainMailScanWriter::WriteData()
   }
   if (!ok)
   {
-    this->LastError = std::string("cannot write ") + (this->FileName ? this->FileName : "") +
-      ": " + why;
+    this->LastError =
+      std::string("cannot write ") + (this->FileName ? this->FileName : "") + ": " + why;
     this->SetErrorCode(vtkErrorCode::CannotOpenFileError);
     vtkErrorMacro(<< this->LastError);
   }
@@ -77,7 +77,8 @@ void vtkChainMailScanWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DICOMSeries: " << this->DICOMSeries << "\n";
   os << indent << "FilePrefix: " << (this->FilePrefix ? this->FilePrefix : "(none)") << "\n";
   os << indent << "Modality: " << (this->Modality ? this->Modality : "(none)") << "\n";
-  os << indent << "SeriesDescription: "
-     << (this->SeriesDescription ? this->SeriesDescription : "(none)") << "\n";
+  os << indent
+     << "SeriesDescription: " << (this->SeriesDescription ? this->SeriesDescription : "(none)")
+     << "\n";
   os << indent << "Compress: " << this->Compress << "\n";
 }

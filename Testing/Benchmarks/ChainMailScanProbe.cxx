@@ -136,8 +136,9 @@ int Build(const std::string& scanPath, const char* labelsPath)
   const double gridMiB = ArraysMiB(grid) +
     grid->GetPoints()->GetData()->GetDataSize() * 4 / (1024.0 * 1024.0) -
     (grid->GetPointData()->GetArray("Intensity")->GetVoidPointer(0) ==
-        reader->GetOutput()->GetPointData()->GetScalars()->GetVoidPointer(0)
-      ? ArraysMiB(reader->GetOutput()) : 0.0); // shared with the scan
+          reader->GetOutput()->GetPointData()->GetScalars()->GetVoidPointer(0)
+        ? ArraysMiB(reader->GetOutput())
+        : 0.0); // shared with the scan
   const double added = PeakMiB() - baseline;
   int dims[3];
   grid->GetDimensions(dims);

@@ -55,8 +55,8 @@ protected:
   // A move of the phantom's grid element (i, j, k) by a small step.
   std::string PhantomMove(int i, int j, int k) const
   {
-    return this->Moves(std::to_string(i) + " " + std::to_string(j) + " " + std::to_string(k) +
-      " 0.5 13.5 14\n");
+    return this->Moves(
+      std::to_string(i) + " " + std::to_string(j) + " " + std::to_string(k) + " 0.5 13.5 14\n");
   }
 };
 
@@ -78,10 +78,10 @@ TEST_F(ScanCLI, InfoDescribesEveryFormat)
     EXPECT_NE(r.Out.find("voxel type: short\n"), std::string::npos) << r.Out;
     EXPECT_NE(r.Out.find("value range: -1000 700\n"), std::string::npos) << r.Out;
   }
-  EXPECT_NE(this->Run({ "info", this->Path("g.dcm") }).Out.find("format: DICOM series"),
-    std::string::npos);
-  EXPECT_NE(this->Run({ "info", this->Path("f.nii.gz") }).Out.find("format: NIfTI\n"),
-    std::string::npos);
+  EXPECT_NE(
+    this->Run({ "info", this->Path("g.dcm") }).Out.find("format: DICOM series"), std::string::npos);
+  EXPECT_NE(
+    this->Run({ "info", this->Path("f.nii.gz") }).Out.find("format: NIfTI\n"), std::string::npos);
 }
 
 TEST_F(ScanCLI, InfoCountsLabels)
@@ -111,8 +111,11 @@ TEST_F(ScanCLI, InfoListsDICOMSeries)
   EXPECT_NE(list.Out.find("series: 2\n"), std::string::npos) << list.Out;
   EXPECT_NE(list.Out.find("files, CT, first)"), std::string::npos) << list.Out;
   EXPECT_NE(list.Out.find("pick a series with --series"), std::string::npos) << list.Out;
-  const Result one = this->Run({ "info", dir, "--series", list.Out.find("series 1: ") <
-        list.Out.find("second") && list.Out.find("series 0: ") < list.Out.find("first") ? "1" : "0" });
+  const Result one = this->Run({ "info", dir, "--series",
+    list.Out.find("series 1: ") < list.Out.find("second") &&
+        list.Out.find("series 0: ") < list.Out.find("first")
+      ? "1"
+      : "0" });
   ExpectSuccess(one);
   EXPECT_NE(one.Out.find("dimensions: 24 20 5\n"), std::string::npos) << one.Out;
 }
@@ -135,22 +138,23 @@ TEST_F(ScanCLI, SegmentWritesTheLabelMapInTheOutputsFormat)
     }
   }
   // Threshold rules: later rules win.
-  ExpectSuccess(this->Run({ "segment", ct, "-o", this->Path("t.nrrd"), "--threshold",
-    "-500,2000,1", "--threshold", "0,100,2" }));
+  ExpectSuccess(this->Run({ "segment", ct, "-o", this->Path("t.nrrd"), "--threshold", "-500,2000,1",
+    "--threshold", "0,100,2" }));
   vtkSmartPointer<vtkImageData> t = ReadScan(this->Path("t.nrrd"));
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(CountOf(t->GetPointData()->GetScalars(), 2),
     CountOf(expected->GetPointData()->GetScalars(), 2));
   // Otsu and region growing run and label something.
-  ExpectSuccess(this->Run({ "segment", ct, "-o", this->Path("o.nrrd"), "--otsu", "2", "--fill-holes" }));
+  ExpectSuccess(
+    this->Run({ "segment", ct, "-o", this->Path("o.nrrd"), "--otsu", "2", "--fill-holes" }));
   ExpectSuccess(this->Run(
     { "segment", ct, "-o", this->Path("s.nrrd"), "--seed", "12,4,8,-50,100", "--largest" }));
   vtkSmartPointer<vtkImageData> grown = ReadScan(this->Path("s.nrrd"));
   ASSERT_NE(grown, nullptr);
   EXPECT_EQ(CountOf(grown->GetPointData()->GetScalars(), 1),
     CountOf(expected->GetPointData()->GetScalars(), 2));
-  ExpectSuccess(this->Run(
-    { "segment", ct, "-o", this->Path("c.nrrd"), "--seed-confidence", "12,4,8,2.5", "--smooth", "0.5" }));
+  ExpectSuccess(this->Run({ "segment", ct, "-o", this->Path("c.nrrd"), "--seed-confidence",
+    "12,4,8,2.5", "--smooth", "0.5" }));
 }
 
 TEST_F(ScanCLI, SegmentRejectsBadOptions)
@@ -185,8 +189,8 @@ TEST_F(ScanCLI, DeformBuildsTheGridFromScanAndLabels)
   const std::string labels = this->Labels("labels.nii.gz");
   // Element (6, 4, 3) of the grid of voxels 2, 4, ... is voxel (14, 10, 7): soft tissue.
   const Result r = this->Deform(ct, this->Moves("6 4 3 2 14 13\n"),
-    { "--labels", labels, "--tissues", this->Table("ct.json"), "--stride", "2",
-      "--crop", "2,21,2,17,1,14", "--stats" });
+    { "--labels", labels, "--tissues", this->Table("ct.json"), "--stride", "2", "--crop",
+      "2,21,2,17,1,14", "--stats" });
   ExpectSuccess(r);
   EXPECT_TRUE(std::regex_match(r.Out, ScanStats)) << r.Out;
   vtkSmartPointer<vtkStructuredGrid> grid = this->ReadOutput();
@@ -209,7 +213,10 @@ TEST_F(ScanCLI, DeformBuildsTheGridFromScanAndLabels)
         const double hu = phantom->GetPointData()->GetScalars()->GetComponent(v, 0);
         ASSERT_EQ(intensity->GetComponent(Id(grid, i, j, k), 0), hu);
         ASSERT_EQ(label->GetComponent(Id(grid, i, j, k), 0),
-          hu < -400 ? 0 : hu < -30 ? 1 : hu < 300 ? 2 : 3);
+          hu < -400    ? 0
+            : hu < -30 ? 1
+            : hu < 300 ? 2
+                       : 3);
       }
   double grabbed[3];
   grid->GetPoint(Id(grid, 6, 4, 3), grabbed);
@@ -237,17 +244,17 @@ TEST_F(ScanCLI, DeformResamplesLabelsOnlyWhenAsked)
   labels->SetOrigin(-9.5, 5, 2);
   WriteScan(labels, this->Path("shifted.nrrd"));
   const std::string moves = this->Moves("12 10 8 -0.4 14.5 14.5\n");
-  this->ExpectBadInput(
-    this->Deform(ct, moves, { "--labels", this->Path("shifted.nrrd") }),
+  this->ExpectBadInput(this->Deform(ct, moves, { "--labels", this->Path("shifted.nrrd") }),
     "label map does not match the scan: its origin -9.5,5,2 differs from -10,5,2");
-  ExpectSuccess(this->Deform(ct, moves, { "--labels", this->Path("shifted.nrrd"), "--resample-labels" }));
+  ExpectSuccess(
+    this->Deform(ct, moves, { "--labels", this->Path("shifted.nrrd"), "--resample-labels" }));
 }
 
 TEST_F(ScanCLI, DeformRejectsBadScans)
 {
   const std::string moves = this->Moves("1 1 1 0 0 0\n");
-  auto bad = [&](const std::string& input, const std::vector<std::string>& extra,
-               const std::string& phrase)
+  auto bad =
+    [&](const std::string& input, const std::vector<std::string>& extra, const std::string& phrase)
   {
     SCOPED_TRACE(input);
     this->ExpectBadInput(this->Deform(input, moves, extra), phrase);
@@ -268,22 +275,27 @@ TEST_F(ScanCLI, DeformRejectsBadScans)
   Truncate(cut + "/IM0003.dcm", FileSize(cut + "/IM0003.dcm") - 100);
   bad(cut, {}, "truncated or corrupt DICOM file: IM0003.dcm");
 
-  this->WriteText("flat.mha", "ObjectType = Image\nNDims = 2\nDimSize = 4 3\nElementType = "
-                                    "MET_UCHAR\nElementDataFile = LOCAL\n" + std::string(12, '\1'));
+  this->WriteText("flat.mha",
+    "ObjectType = Image\nNDims = 2\nDimSize = 4 3\nElementType = "
+    "MET_UCHAR\nElementDataFile = LOCAL\n" +
+      std::string(12, '\1'));
   bad(this->Path("flat.mha"), {}, "is a 2D image (4x3x1); deform needs a 3D volume");
-  this->WriteText("time.mha", "ObjectType = Image\nNDims = 4\nDimSize = 2 2 2 3\n"
-                                    "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+  this->WriteText("time.mha",
+    "ObjectType = Image\nNDims = 4\nDimSize = 2 2 2 3\n"
+    "ElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
       std::string(24, '\1'));
   bad(this->Path("time.mha"), {}, "is a 4D image (2x2x2x3); a 3D volume is needed");
-  this->WriteText("huge.mha", "ObjectType = Image\nNDims = 3\nDimSize = 40000 40000 "
-                                    "40000\nElementType = MET_SHORT\nElementDataFile = LOCAL\n" +
+  this->WriteText("huge.mha",
+    "ObjectType = Image\nNDims = 3\nDimSize = 40000 40000 "
+    "40000\nElementType = MET_SHORT\nElementDataFile = LOCAL\n" +
       std::string(64, '\0'));
   bad(this->Path("huge.mha"), {}, "needs 116.4 TiB, more than the");
 
   const std::string ct = this->CT("ct.nrrd");
   bad(ct, { "--stride", "0" }, "--stride \"0\": values must be >= 1");
   bad(ct, { "--stride", "1,2" }, "--stride");
-  bad(ct, { "--crop", "0,30,0,5,0,5" }, "--crop \"0,30,0,5,0,5\": crop 0..30 along axis 0 is outside the image's 0..23");
+  bad(ct, { "--crop", "0,30,0,5,0,5" },
+    "--crop \"0,30,0,5,0,5\": crop 0..30 along axis 0 is outside the image's 0..23");
   bad(ct, { "--crop", "5,2,0,5,0,5" }, "is empty");
   bad(ct, { "--crop", "labels" }, "--crop labels needs --labels");
   bad(ct, { "--pinned", "P" }, "a scan has none");
@@ -377,15 +389,15 @@ TEST_F(ScanCLI, DeformWritesTheDeformedImage)
       {
         const vtkIdType v = i + 20 * (j + 6 * k);
         const double expected = i >= 5 && i <= 15 ? in->GetComponent(v - 3, 0)
-          : i >= 2 && i <= 4                    ? range[0]
-                                                : in->GetComponent(v, 0);
+          : i >= 2 && i <= 4                      ? range[0]
+                                                  : in->GetComponent(v, 0);
         ASSERT_EQ(out->GetComponent(v, 0), expected) << i << " " << j << " " << k;
       }
   fs::remove(this->Path("out.vts"));
   this->ExpectBadInput(this->Deform(this->Path("ramp.nrrd"), this->Moves("0 0 0 5 0 0\n"),
                          { "--deformed-image", this->Path("moved.png") }),
     "--deformed-image");
-  this->ExpectBadInput(
-    this->Deform(this->Box(), this->Moves("2 1 1 2.1 1.05 1.1\n"), { "--deformed-image", this->Path("x.nrrd") }),
+  this->ExpectBadInput(this->Deform(this->Box(), this->Moves("2 1 1 2.1 1.05 1.1\n"),
+                         { "--deformed-image", this->Path("x.nrrd") }),
     "--deformed-image applies to scan inputs");
 }

@@ -118,8 +118,8 @@ vtkSmartPointer<vtkImageData> MakeRamp(int type, const PhantomGeometry& g)
   return image;
 }
 
-void WriteScan(
-  vtkImageData* image, const std::string& path, const std::string& prefix, const std::string& description)
+void WriteScan(vtkImageData* image, const std::string& path, const std::string& prefix,
+  const std::string& description)
 {
   vtkNew<vtkChainMailScanWriter> writer;
   writer->SetInputData(image);

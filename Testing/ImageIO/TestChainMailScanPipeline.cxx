@@ -282,8 +282,10 @@ TEST(ImageToGrid, StrideCropAndTargetCount)
         const vtkIdType p = i + dims[0] * (j + dims[1] * k);
         const int voxel[3] = { 3 + 2 * i, 2 + 3 * j, 4 + k };
         const vtkIdType v = ct->ComputePointId(const_cast<int*>(voxel));
-        ASSERT_EQ(intensity->GetComponent(p, 0), ct->GetPointData()->GetScalars()->GetComponent(v, 0));
-        ASSERT_EQ(label->GetComponent(p, 0), labels->GetPointData()->GetScalars()->GetComponent(v, 0));
+        ASSERT_EQ(
+          intensity->GetComponent(p, 0), ct->GetPointData()->GetScalars()->GetComponent(v, 0));
+        ASSERT_EQ(
+          label->GetComponent(p, 0), labels->GetPointData()->GetScalars()->GetComponent(v, 0));
         ASSERT_EQ(mask->GetComponent(p, 0), label->GetComponent(p, 0) != 0 ? 1 : 0);
         double expected[3], actual[3];
         ct->TransformIndexToPhysicalPoint(voxel[0], voxel[1], voxel[2], expected);
@@ -394,7 +396,8 @@ TEST(ImageToGrid, ResampledLabelsAreNearestNeighbour)
   for (int k = 0; k < 8; ++k)
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 12; ++i)
-        l->SetValue(i + 12 * (j + 10 * k), static_cast<unsigned char>(Label(full, 2 * i, 2 * j, 2 * k)));
+        l->SetValue(
+          i + 12 * (j + 10 * k), static_cast<unsigned char>(Label(full, 2 * i, 2 * j, 2 * k)));
   half->GetPointData()->SetScalars(l);
   vtkNew<vtkChainMailImageToGrid> build;
   build->SetInputData(ct);
@@ -415,7 +418,8 @@ TEST(ImageToGrid, ResampledLabelsAreNearestNeighbour)
         const double expected = (i + 1) / 2 > 11 || (j + 1) / 2 > 9 || (k + 1) / 2 > 7
           ? 0
           : l->GetValue(li + 12 * (lj + 10 * lk));
-        ASSERT_EQ(label->GetComponent(i + 24 * (j + 20 * k), 0), expected) << i << " " << j << " " << k;
+        ASSERT_EQ(label->GetComponent(i + 24 * (j + 20 * k), 0), expected)
+          << i << " " << j << " " << k;
       }
 }
 
@@ -446,7 +450,8 @@ TEST(ImageToGrid, TissueColoursAndDeformation)
 {
   vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
   vtkNew<vtkChainMailTissueTable> table;
-  ASSERT_TRUE(table->ReadJSON(CHAINMAIL_SOURCE_DIR "/Data/tissues/ct.json")) << table->GetLastError();
+  ASSERT_TRUE(table->ReadJSON(CHAINMAIL_SOURCE_DIR "/Data/tissues/ct.json"))
+    << table->GetLastError();
   vtkNew<vtkChainMailScanSegmentation> segment;
   segment->SetMethodToCTPreset();
   segment->SetInputData(ct);
@@ -466,7 +471,8 @@ TEST(ImageToGrid, TissueColoursAndDeformation)
   vtkDataArray* label = grid->GetPointData()->GetArray("Label");
   for (vtkIdType p = 0; p < grid->GetNumberOfPoints(); ++p)
   {
-    if (const vtkChainMailTissueTable::Tissue* t = table->FindTissue(static_cast<int>(label->GetComponent(p, 0))))
+    if (const vtkChainMailTissueTable::Tissue* t =
+          table->FindTissue(static_cast<int>(label->GetComponent(p, 0))))
     {
       ASSERT_EQ(color->GetComponent(p, 0), std::lround(255 * t->Color[0]));
     }
@@ -522,7 +528,8 @@ TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
   ASSERT_EQ(chainmail->MoveElement(0, 0, 0, x[0] + 3, x[1], x[2]), 1.0);
   deformed->Update();
   out = deformed->GetOutput()->GetPointData()->GetScalars();
-  auto at = [&](vtkDataArray* a, int i, int j, int k) { return a->GetComponent(i + 20 * (j + 10 * k), 0); };
+  auto at = [&](vtkDataArray* a, int i, int j, int k)
+  { return a->GetComponent(i + 20 * (j + 10 * k), 0); };
   for (int k = 0; k < 8; ++k)
     for (int j = 0; j < 10; ++j)
       for (int i = 0; i < 20; ++i)
