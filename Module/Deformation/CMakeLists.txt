@@ -6,9 +6,13 @@ set(classes
 set(sources
   vtkChainMailLatticeCollision.cxx
   vtkChainMailLatticePropagation.cxx
-  vtkChainMailLatticeRelaxation.cxx)
+  vtkChainMailLatticeRelaxation.cxx
+  vtkChainMailLatticeRelaxationAVX.cxx)
 set(private_headers
-  vtkChainMailLatticeInternals.h)
+  vtkChainMailLatticeInternals.h
+  vtkChainMailLatticeRelaxationAVX.h)
+# The 8-lane relaxation kernel, called only where the CPU has AVX (checked at run time).
+set_source_files_properties(vtkChainMailLatticeRelaxationAVX.cxx PROPERTIES COMPILE_OPTIONS -mavx)
 
 vtk_module_add_module(ChainMail::Deformation
   CLASSES ${classes}

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #ifdef __SSE2__
+#include "vtkChainMailLatticeRelaxationAVX.h"
 #include <emmintrin.h> // the float relaxation kernel for interior rows
 #endif
 
@@ -20,6 +22,15 @@ using Internals = vtkChainMailLattice::vtkInternals;
 
 namespace
 {
+#ifdef __SSE2__
+// CHAINMAIL_NO_AVX (set to anything) keeps the SSE2 kernel, for tests and comparisons.
+bool HaveAVX()
+{
+  static const bool have = __builtin_cpu_supports("avx");
+  return have && !std::getenv("CHAINMAIL_NO_AVX");
+}
+#endif
+
 // The force of one link on its element: how far the link vector d = x(n) - x(e) lies
 // outside its elastic range, a box around the rest offset (zero inside: plasticity).
 template <typename T>
@@ -184,6 +195,10 @@ struct RegularHalfSweep : SweepTally
   // [axis][dir][lo0 lo1 lo2 hi0 hi1 hi2] bounds on x(n) - x(e), elastic and limits.
   T Elastic[3][2][6];
   T Limit[3][2][6];
+#ifdef __SSE2__
+  bool UseAVX = false;
+  chainmail::RelaxRowAVXConstants AVX;
+#endif
 
   RegularHalfSweep(Internals& in, T* x, const Box3& region, int colour, vtkIdType held,
     double alpha, const LinkBox* const box[3])
@@ -208,6 +223,18 @@ struct RegularHalfSweep : SweepTally
         this->Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
       }
     }
+#ifdef __SSE2__
+    if constexpr (std::is_same<T, float>::value)
+    {
+      this->UseAVX = HaveAVX();
+      if (this->UseAVX)
+      {
+        chainmail::PrepareRelaxRowAVX(reinterpret_cast<const float(*)[6]>(this->Elastic),
+          reinterpret_cast<const float(*)[6]>(this->Limit), static_cast<float>(in.Eps),
+          static_cast<float>(alpha), in.Stride[1], in.Stride[2], this->AVX);
+      }
+    }
+#endif
   }
 
   void operator()(vtkIdType k0, vtkIdType k1)
@@ -285,6 +312,21 @@ struct RegularHalfSweep : SweepTally
     {
       scalar(0);
       i = 2;
+    }
+    if (this->UseAVX)
+    {
+      // Eight lanes at a time while they fit; this kernel takes the rest (and a held block).
+      const vtkIdType rowStart = j * in.Stride[1] + k * in.Stride[2];
+      const vtkIdType heldInRow = this->Held - rowStart;
+      int movedMin = std::numeric_limits<int>::max(), movedMax = -1;
+      i = chainmail::RelaxRowAVX(this->X, rowStart, i, last,
+        heldInRow >= 0 && heldInRow < in.Dims[0] ? static_cast<int>(heldInRow) : -1, this->AVX,
+        &maxMove, &movedMin, &movedMax);
+      if (movedMax >= 0)
+      {
+        moved.Add(movedMin, j, k);
+        moved.Add(movedMax, j, k);
+      }
     }
     const vtkIdType offsets[6] = { 3, -3, 3 * in.Stride[1], -3 * in.Stride[1], 3 * in.Stride[2],
       -3 * in.Stride[2] };
