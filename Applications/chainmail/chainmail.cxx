@@ -409,6 +409,8 @@ int Deform(const Options& opt)
   const bool relaxed = relaxSweeps > 0 || releaseSweeps > 0;
   const double energy = relaxed ? filter->GetEnergy() : 0.0;
 
+  // Each output is written whole or not at all, and the grid is committed last: a failed
+  // deformed image leaves no grid behind.
   chainmail::WriteGrid(filter->GetOutput(), output.TempPath(), opt.Output);
   if (!opt.DeformedImage.empty())
   {

@@ -36,4 +36,6 @@ vtk_module_add_module(ChainMail::ImageIO
   SOURCES ${sources}
   PRIVATE_HEADERS ${private_headers})
 vtk_module_compile_options(ChainMail::ImageIO PRIVATE ${CHAINMAIL_WARNING_FLAGS})
-vtk_module_link(ChainMail::ImageIO PRIVATE ${ITK_LIBRARIES})
+# zlib: the truncation check of .nii.gz files reads their header and counts their bytes.
+find_package(ZLIB REQUIRED)
+vtk_module_link(ChainMail::ImageIO PRIVATE ${ITK_LIBRARIES} ZLIB::ZLIB)

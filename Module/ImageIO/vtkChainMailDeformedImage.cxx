@@ -104,6 +104,20 @@ bool Invert(const Hex& h, const Vec& x, Vec& rst)
     rst[2] >= -eps && rst[2] <= 1 + eps;
 }
 
+// The first voxel index >= v and the last <= v (with rounding slack), clamped to [-1, dim]
+// before the conversion so that far-away (or non-finite) coordinates cannot overflow an int.
+int VoxelAtOrAbove(double v, int dim)
+{
+  const double c = std::ceil(v - 1e-6);
+  return c > dim ? dim : (c >= -1 ? static_cast<int>(c) : -1);
+}
+
+int VoxelAtOrBelow(double v, int dim)
+{
+  const double f = std::floor(v + 1e-6);
+  return f < -1 ? -1 : (f <= dim ? static_cast<int>(f) : dim);
+}
+
 bool IsIntegral(int type)
 {
   return type != VTK_FLOAT && type != VTK_DOUBLE;
@@ -163,6 +177,7 @@ int vtkChainMailDeformedImage::RequestInformation(
   outInfo->CopyEntry(scanInfo, vtkDataObject::SPACING());
   outInfo->CopyEntry(scanInfo, vtkDataObject::ORIGIN());
   outInfo->CopyEntry(scanInfo, vtkDataObject::DIRECTION());
+  vtkChainMailImageIOPipeline::ZeroBasedInformation(outInfo); // as RequestData indexes it
   vtkInformation* scalarInfo = vtkDataObject::GetActiveFieldInformation(
     scanInfo, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
   if (scalarInfo)
@@ -184,16 +199,18 @@ int vtkChainMailDeformedImage::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkStructuredGrid* grid = vtkStructuredGrid::GetData(inputVector[0]);
-  vtkImageData* scan = vtkImageData::GetData(inputVector[1]);
+  vtkImageData* scanInput = vtkImageData::GetData(inputVector[1]);
+  vtkSmartPointer<vtkImageData> scan =
+    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
   vtkImageData* output = vtkImageData::GetData(outputVector);
   this->LastError.clear();
-  if (!this->Execute(grid, scan))
+  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0))
   {
     vtkErrorMacro(<< this->LastError);
     this->Image->Initialize();
     this->DisplacedIds.clear();
     this->DisplacedBy.clear();
-    this->GridPoints = -1;
+    this->RestSample.clear();
     output->Initialize();
     return 1;
   }
@@ -202,7 +219,8 @@ int vtkChainMailDeformedImage::RequestData(
 }
 
 //------------------------------------------------------------------------------
-bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* scan)
+bool vtkChainMailDeformedImage::Execute(
+  vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime)
 {
   vtkDataArray* values = scan ? scan->GetPointData()->GetScalars() : nullptr;
   if (!values || values->GetNumberOfComponents() != 1)
@@ -232,16 +250,43 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   {
     background = values->GetRange(0)[0];
   }
-  const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scan->GetMTime() ||
-    this->GridPoints != n || this->AppliedBackground != background;
+  // The last update's state is reusable only for the same scan and the same rest grid: a
+  // rebuilt grid (another stride, crop, input) may keep its point count, so compare its
+  // dimensions and a sample of its rest positions too.
+  std::vector<double> restSample;
+  const vtkIdType sampleStep = std::max<vtkIdType>(1, n / 61);
+  for (vtkIdType p = 0; p < n; p += sampleStep)
+  {
+    double x[3], d[3] = { 0, 0, 0 };
+    grid->GetPoint(p, x);
+    if (displacement)
+    {
+      displacement->GetTuple(p, d);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      restSample.push_back(x[c] - d[c]);
+    }
+  }
+  bool sameRest =
+    restSample.size() == this->RestSample.size() && std::equal(gd, gd + 3, this->GridDims);
+  for (std::size_t c = 0; sameRest && c < restSample.size(); ++c)
+  {
+    // Rest = point - displacement is rounded anew each time: compare with a tolerance.
+    sameRest =
+      std::abs(restSample[c] - this->RestSample[c]) <= 1e-5 * (1.0 + std::abs(restSample[c]));
+  }
+  const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scanTime ||
+    !sameRest || this->AppliedBackground != background;
   if (full)
   {
     this->Image->DeepCopy(scan);
     this->DisplacedIds.clear();
     this->DisplacedBy.clear();
-    this->ScanTime = scan->GetMTime();
-    this->GridPoints = n;
+    this->ScanTime = scanTime;
     this->AppliedBackground = background;
+    std::copy(gd, gd + 3, this->GridDims);
+    this->RestSample.swap(restSample);
   }
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
   const bool integral = IsIntegral(out->GetDataType());
@@ -407,8 +452,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   int box[6];
   for (int c = 0; c < 3; ++c)
   {
-    box[2 * c] = std::max(0, static_cast<int>(std::ceil(lo[c] - 1e-6)));
-    box[2 * c + 1] = std::min(dims[c] - 1, static_cast<int>(std::floor(hi[c] + 1e-6)));
+    box[2 * c] = std::max(0, VoxelAtOrAbove(lo[c], dims[c]));
+    box[2 * c + 1] = std::min(dims[c] - 1, VoxelAtOrBelow(hi[c], dims[c]));
     if (box[2 * c] > box[2 * c + 1])
     {
       this->DisplacedIds.swap(ids);
@@ -474,8 +519,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
         l = std::min(l, v[c]);
         u = std::max(u, v[c]);
       }
-      b[2 * c] = std::max(box[2 * c], static_cast<int>(std::ceil(l - 1e-6)));
-      b[2 * c + 1] = std::min(box[2 * c + 1], static_cast<int>(std::floor(u + 1e-6)));
+      b[2 * c] = std::max(box[2 * c], VoxelAtOrAbove(l, dims[c]));
+      b[2 * c + 1] = std::min(box[2 * c + 1], VoxelAtOrBelow(u, dims[c]));
       if (b[2 * c] > b[2 * c + 1])
       {
         return;
@@ -504,7 +549,9 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     Hex before;
     corners(deformed[c], nowHex[c], restHex[c], before);
   }
-  const double fill = integral ? std::round(background) : background;
+  // Within the voxel type's range (a CT background of -1000 in an unsigned image is 0).
+  const double fill = std::min(out->GetDataTypeMax(),
+    std::max(out->GetDataTypeMin(), integral ? std::round(background) : background));
   for (const Hex& rest : restHex)
   {
     rasterize(rest, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });

@@ -12,7 +12,8 @@
  *
  * Updates are incremental: only the box of voxels around the cells whose points moved since
  * the last update (old and new positions) is recomputed; a new scan or grid structure
- * recomputes everything. 3D grids only.
+ * recomputes everything. The grid must be vtkChainMailFilter's output (its points move only
+ * with its Displacement); 3D grids only.
  */
 
 #ifndef vtkChainMailDeformedImage_h
@@ -61,7 +62,7 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  bool Execute(vtkStructuredGrid* grid, vtkImageData* scan);
+  bool Execute(vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime);
 
   double BackgroundValue = 0.0;
   bool BackgroundFromScan = true;
@@ -74,7 +75,8 @@ protected:
   std::vector<vtkIdType> DisplacedIds;
   std::vector<double> DisplacedBy;
   vtkMTimeType ScanTime = 0;
-  vtkIdType GridPoints = -1;
+  int GridDims[3] = { 0, 0, 0 };
+  std::vector<double> RestSample; // rest positions of every (n / 61)-th point
   double AppliedBackground = 0.0;
 
 private:

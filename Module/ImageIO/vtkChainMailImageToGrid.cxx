@@ -1,5 +1,6 @@
 #include "vtkChainMailImageToGrid.h"
 
+#include "vtkAlgorithmOutput.h"
 #include "vtkChainMailImageIOPipeline.h"
 #include "vtkChainMailScanITK.h"
 #include "vtkChainMailTissueTable.h"
@@ -143,22 +144,41 @@ bool vtkChainMailImageToGrid::SameGeometry(
 int vtkChainMailImageToGrid::RequestInformation(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  // The extent is known for sure only after RequestData (CropToLabels looks at the labels,
-  // AlignAxes at the direction); this estimate in image order RequestData corrects.
-  int whole[6];
-  inputVector[0]->GetInformationObject(0)->Get(
-    vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
-  int extent[6] = { 0, 0, 0, 0, 0, 0 };
-  for (int a = 0; a < 3; ++a)
+  // The grid's extent depends on the data (the labels' bounding box, the direction's axis
+  // order, the target count), so the grid is built here, with the inputs brought up to date,
+  // and RequestData hands it out: the whole extent announced is the one delivered.
+  this->LastError.clear();
+  this->Grid->Initialize();
+  vtkImageData* scanInput = nullptr;
+  vtkImageData* labelInput = nullptr;
+  for (int port = 0; port < 2; ++port)
   {
-    int lo = whole[2 * a], hi = whole[2 * a + 1];
-    if (this->UseVOI)
+    if (inputVector[port]->GetNumberOfInformationObjects() == 0)
     {
-      lo = std::max(lo, this->VOI[2 * a]);
-      hi = std::min(hi, this->VOI[2 * a + 1]);
+      continue;
     }
-    const vtkIdType kept = Kept(hi - lo + 1, std::max(1, this->Stride[a]));
-    extent[2 * a + 1] = static_cast<int>(std::max<vtkIdType>(kept, 1)) - 1;
+    vtkAlgorithmOutput* connection = this->GetInputConnection(port, 0);
+    if (connection && connection->GetProducer())
+    {
+      connection->GetProducer()->Update(connection->GetIndex());
+    }
+    vtkImageData* image = vtkImageData::GetData(inputVector[port]);
+    (port == 0 ? scanInput : labelInput) = image;
+  }
+  // Voxel arithmetic indexes from 0: images with other extents are re-indexed.
+  vtkSmartPointer<vtkImageData> scan =
+    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
+  vtkSmartPointer<vtkImageData> labels =
+    labelInput ? vtkChainMailImageIOPipeline::ZeroBased(labelInput) : nullptr;
+  if (!this->Build(scan, labels, this->Grid))
+  {
+    this->Grid->Initialize();
+    vtkErrorMacro(<< this->LastError);
+  }
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (this->Grid->GetNumberOfPoints() > 0)
+  {
+    this->Grid->GetExtent(extent);
   }
   outputVector->GetInformationObject(0)->Set(
     vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
@@ -173,24 +193,10 @@ int vtkChainMailImageToGrid::RequestUpdateExtent(
 }
 
 int vtkChainMailImageToGrid::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
-  vtkImageData* scan = vtkImageData::GetData(inputVector[0]);
-  vtkImageData* labels = inputVector[1]->GetNumberOfInformationObjects()
-    ? vtkImageData::GetData(inputVector[1])
-    : nullptr;
   vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector);
-  this->LastError.clear();
-  output->Initialize();
-  if (!this->Build(scan, labels, output))
-  {
-    output->Initialize();
-    vtkErrorMacro(<< this->LastError);
-  }
-  int extent[6];
-  output->GetExtent(extent);
-  outputVector->GetInformationObject(0)->Set(
-    vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  output->ShallowCopy(this->Grid);
   return 1;
 }
 

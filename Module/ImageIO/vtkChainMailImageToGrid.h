@@ -28,6 +28,8 @@
 #define vtkChainMailImageToGrid_h
 
 #include "ChainMailImageIOModule.h" // For export macro
+#include "vtkNew.h"                 // For vtkNew
+#include "vtkStructuredGrid.h"      // For vtkNew member
 #include "vtkStructuredGridAlgorithm.h"
 
 #include <string> // For std::string
@@ -149,6 +151,7 @@ protected:
   double GeometryTolerance = 1e-3;
   vtkChainMailTissueTable* TissueTable = nullptr;
   double MaximumBytes = 0.0;
+  vtkNew<vtkStructuredGrid> Grid; // built in RequestInformation (its extent needs the data)
   int Region[6] = { 0, -1, 0, -1, 0, -1 };
   int StrideUsed[3] = { 1, 1, 1 };
   std::string LastError;

@@ -31,6 +31,7 @@
 #include <sstream>
 #include <system_error>
 #include <unistd.h>
+#include <zlib.h>
 
 namespace fs = std::filesystem;
 
@@ -192,6 +193,14 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
       ", more than the " + FormatBytes(maxBytes) + " allowed (physical memory by default)";
     return false;
   }
+  for (std::size_t d : dims)
+  {
+    if (d > static_cast<std::size_t>(VTK_INT_MAX))
+    {
+      error = what + " has " + Dims(dims) + " voxels, more than VTK holds along an axis";
+      return false;
+    }
+  }
   if (voxels > static_cast<double>(VTK_ID_MAX) || (!dims.empty() && voxels < 1))
   {
     error = what + " has " + Dims(dims) + " voxels";
@@ -226,13 +235,37 @@ fs::path MakeStaging(const fs::path& final, std::string& error)
 }
 
 // Move every file of `staging` into `destination`, then remove `staging`.
-bool Publish(const fs::path& staging, const fs::path& destination, std::string& error)
+bool Publish(const fs::path& staging, const fs::path& destination, std::string& error,
+  const std::string& replacedPrefix = std::string())
 {
   std::error_code ec;
-  bool ok = true;
+  std::vector<fs::path> files;
   for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec))
   {
-    fs::rename(entry.path(), destination / entry.path().filename(), ec);
+    files.push_back(entry.path());
+  }
+  // Headers (.mhd, .nhdr) last, so that a header never points at data not yet in place.
+  std::stable_partition(files.begin(), files.end(),
+    [](const fs::path& f) { return f.extension() != ".mhd" && f.extension() != ".nhdr"; });
+  // A series written again under the same prefix replaces the old files, or a shorter one
+  // would leave the old tail behind as a second series.
+  if (!replacedPrefix.empty())
+  {
+    for (const fs::directory_entry& entry : fs::directory_iterator(destination, ec))
+    {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file(ec) &&
+        name.compare(0, replacedPrefix.size(), replacedPrefix) == 0 &&
+        entry.path().extension() == ".dcm")
+      {
+        fs::remove(entry.path(), ec);
+      }
+    }
+  }
+  bool ok = true;
+  for (const fs::path& file : files)
+  {
+    fs::rename(file, destination / file.filename(), ec);
     if (ec)
     {
       error = "cannot rename into " + destination.string() + " (" + ec.message() + ")";
@@ -247,9 +280,10 @@ bool Publish(const fs::path& staging, const fs::path& destination, std::string& 
 // Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
 // NIfTI readers print a warning and return a partly filled image for a truncated file;
 // NRRD throws by itself.
-bool DataComplete(
-  const std::string& path, const std::string& format, double bytes, std::string& error)
+bool DataComplete(const std::string& path, const std::string& format, double voxels,
+  double componentBytes, std::string& error)
 {
+  const double bytes = voxels * componentBytes;
   std::error_code ec;
   const double fileSize = static_cast<double>(fs::file_size(path, ec));
   if (ec)
@@ -318,62 +352,87 @@ bool DataComplete(
   }
   if (format == "NIfTI")
   {
-    unsigned char head[176] = { 0 };
-    in.read(reinterpret_cast<char*>(head), sizeof(head));
-    const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
-    if (gz)
+    // The header gives what the file stores: bitpix and vox_offset. (ITK reports the voxels
+    // after scl_slope/scl_inter, often float where the file holds int16.) zlib reads plain
+    // and gzip files alike.
+    in.close();
+    gzFile gz = gzopen(path.c_str(), "rb");
+    if (!gz)
     {
-      // A complete gzip stream ends with the uncompressed size modulo 2^32; a cut one ends
-      // with compressed data instead. Headers and extensions come before the voxels.
-      unsigned char tail[4];
-      in.seekg(-4, std::ios::end);
-      if (!in.read(reinterpret_cast<char*>(tail), 4))
-      {
-        return true;
-      }
-      const std::uint32_t isize =
-        tail[0] | (tail[1] << 8) | (tail[2] << 16) | (static_cast<std::uint32_t>(tail[3]) << 24);
-      const std::uint32_t least =
-        static_cast<std::uint32_t>(std::fmod(bytes + 348.0, 4294967296.0));
-      if (static_cast<std::uint32_t>(isize - least) > (1u << 24))
-      {
-        error = "is truncated or corrupt: its gzip stream does not end where " +
-          FormatBytes(bytes) + " of voxel data would";
-        return false;
-      }
       return true;
     }
-    std::int32_t sizeofHeader;
+    unsigned char head[552] = { 0 };
+    const int got = gzread(gz, head, sizeof(head));
+    std::int32_t sizeofHeader = 0;
     std::memcpy(&sizeofHeader, head, 4);
     const bool swapped = sizeofHeader != 348 && sizeofHeader != 540;
-    auto swap = [](unsigned char* b, int n) { std::reverse(b, b + n); };
-    double offset = -1;
-    if (swapped)
+    auto field = [&](int at, int n, void* out)
     {
-      swap(head, 4);
-      std::memcpy(&sizeofHeader, head, 4);
-    }
-    if (sizeofHeader == 348)
-    {
+      unsigned char b[8];
+      std::memcpy(b, head + at, n);
       if (swapped)
       {
-        swap(head + 108, 4);
+        std::reverse(b, b + n);
       }
+      std::memcpy(out, b, n);
+    };
+    field(0, 4, &sizeofHeader);
+    std::int16_t bitpix = 0;
+    double offset = -1;
+    if (got >= 348 && sizeofHeader == 348)
+    {
       float voxOffset;
-      std::memcpy(&voxOffset, head + 108, 4);
+      field(72, 2, &bitpix);
+      field(108, 4, &voxOffset);
       offset = voxOffset;
     }
-    else if (sizeofHeader == 540)
+    else if (got >= 540 && sizeofHeader == 540)
     {
-      if (swapped)
-      {
-        swap(head + 168, 8);
-      }
       std::int64_t voxOffset;
-      std::memcpy(&voxOffset, head + 168, 8);
+      field(14, 2, &bitpix);
+      field(168, 8, &voxOffset);
       offset = static_cast<double>(voxOffset);
     }
-    return offset < 0 || !shortBy(fileSize - offset, bytes);
+    if (offset < 0 || bitpix <= 0)
+    {
+      gzclose(gz);
+      return true; // ITK has judged the header
+    }
+    const double need = std::max(offset, static_cast<double>(sizeofHeader)) + voxels * bitpix / 8.0;
+    const bool compressed = !gzdirect(gz);
+    if (!compressed)
+    {
+      gzclose(gz);
+      return !shortBy(fileSize - offset, voxels * bitpix / 8.0);
+    }
+    // A complete gzip stream ends with its uncompressed size modulo 2^32. When that does not
+    // match (several gzip members, or a cut file), count what decompresses.
+    unsigned char tail[4] = { 0, 0, 0, 0 };
+    std::ifstream raw(path, std::ios::binary);
+    raw.seekg(-4, std::ios::end);
+    raw.read(reinterpret_cast<char*>(tail), 4);
+    const std::uint32_t isize =
+      tail[0] | (tail[1] << 8) | (tail[2] << 16) | (static_cast<std::uint32_t>(tail[3]) << 24);
+    if (raw && isize == static_cast<std::uint32_t>(std::fmod(need, 4294967296.0)))
+    {
+      gzclose(gz);
+      return true;
+    }
+    double total = got > 0 ? got : 0;
+    std::vector<unsigned char> chunk(1 << 20);
+    for (int n; (n = gzread(gz, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0;)
+    {
+      total += n;
+    }
+    int zerr = Z_OK;
+    gzerror(gz, &zerr);
+    gzclose(gz);
+    if (zerr != Z_OK && zerr != Z_STREAM_END && zerr != Z_BUF_ERROR)
+    {
+      error = "is corrupt: its gzip stream cannot be decompressed";
+      return false;
+    }
+    return !shortBy(total - offset, voxels * bitpix / 8.0);
   }
   return true;
 }
@@ -645,12 +704,12 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
     {
       return false;
     }
-    double bytes = static_cast<double>(io->GetComponentSize());
+    double voxelCount = 1;
     for (std::size_t n : dims)
     {
-      bytes *= static_cast<double>(n);
+      voxelCount *= static_cast<double>(n);
     }
-    if (!DataComplete(path, format, bytes, error))
+    if (!DataComplete(path, format, voxelCount, io->GetComponentSize(), error))
     {
       return false;
     }
@@ -835,6 +894,12 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
     auto io = itk::GDCMImageIO::New();
     io->SetFileName(files.front());
     io->ReadImageInformation();
+    const std::vector<std::size_t> seriesDims = { io->GetDimensions(0), io->GetDimensions(1),
+      files.size() };
+    if (!CheckSize("the DICOM series", seriesDims, io->GetComponentSize(), maxBytes, error))
+    {
+      return false;
+    }
     // GDCM reads what it can of a cut file and ITK keeps the partial slice: check that every
     // file holds a whole slice of pixel data.
     std::string bitsText;
@@ -1009,6 +1074,6 @@ bool WriteSeries(vtkImageData* image, const std::string& directory, const std::s
     fs::remove_all(staging, ec);
     return false;
   }
-  return Publish(staging, final, error);
+  return Publish(staging, final, error, prefix);
 }
 }

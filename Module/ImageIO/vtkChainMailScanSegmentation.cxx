@@ -251,8 +251,7 @@ void vtkChainMailScanSegmentation::RemoveAllThresholds()
 }
 
 //------------------------------------------------------------------------------
-int vtkChainMailScanSegmentation::RequestInformation(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+int vtkChainMailScanSegmentation::LargestLabel() const
 {
   int maxLabel = 0;
   switch (this->Method)
@@ -272,8 +271,14 @@ int vtkChainMailScanSegmentation::RequestInformation(
     default:
       maxLabel = this->SeedLabel;
   }
+  return maxLabel;
+}
+
+int vtkChainMailScanSegmentation::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
   vtkDataObject::SetPointDataActiveScalarInfo(outputVector->GetInformationObject(0),
-    maxLabel > 255 ? VTK_UNSIGNED_SHORT : VTK_UNSIGNED_CHAR, 1);
+    this->LargestLabel() > 255 ? VTK_UNSIGNED_SHORT : VTK_UNSIGNED_CHAR, 1);
   return 1;
 }
 
@@ -428,13 +433,9 @@ int vtkChainMailScanSegmentation::RequestData(
       KeepLargest(labelImage, n);
     }
 
-    unsigned short maxLabel = 0;
-    for (vtkIdType p = 0; p < n; ++p)
-    {
-      maxLabel = std::max(maxLabel, labels[p]);
-    }
+    // The type RequestInformation announced: from the labels the method can give.
     vtkSmartPointer<vtkDataArray> out;
-    if (maxLabel > 255)
+    if (this->LargestLabel() > 255)
     {
       auto wide = vtkSmartPointer<vtkUnsignedShortArray>::New();
       wide->SetNumberOfTuples(n);

@@ -113,6 +113,8 @@ protected:
   ~vtkChainMailScanSegmentation() override = default;
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  // The largest label the method can give: decides the output's type.
+  int LargestLabel() const;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   struct Rule

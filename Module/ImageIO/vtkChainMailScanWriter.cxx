@@ -1,5 +1,6 @@
 #include "vtkChainMailScanWriter.h"
 
+#include "vtkChainMailImageIOPipeline.h"
 #include "vtkChainMailScanITK.h"
 #include "vtkErrorCode.h"
 #include "vtkImageData.h"
@@ -39,7 +40,9 @@ int vtkChainMailScanWriter::FillInputPortInformation(int, vtkInformation* info)
 void vtkChainMailScanWriter::WriteData()
 {
   this->LastError.clear();
-  vtkImageData* image = this->GetInput();
+  // The ITK layer indexes voxels from 0.
+  vtkSmartPointer<vtkImageData> image =
+    this->GetInput() ? vtkChainMailImageIOPipeline::ZeroBased(this->GetInput()) : nullptr;
   std::string why;
   bool ok = false;
   if (!this->FileName || !*this->FileName)

@@ -12,7 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 using namespace chainmail_test;
 namespace fs = std::filesystem;
@@ -110,6 +112,17 @@ TEST(ScanIO, DICOMSeriesRoundTrips)
   ExpectSameImage(ct, reader->GetOutput(), 1e-4);
 }
 
+TEST(ScanIO, DICOMSeriesWrittenAgainReplacesTheOldFiles)
+{
+  const std::string dir = TempDirectory("rewrite") + "/ct.dcm";
+  WriteScan(MakeCTPhantom(), dir);
+  PhantomGeometry shorter;
+  shorter.Dims[2] = 5;
+  vtkSmartPointer<vtkImageData> second = MakeCTPhantom(shorter);
+  WriteScan(second, dir);
+  ExpectSameImage(second, ReadScan(dir), 1e-4);
+}
+
 TEST(ScanIO, DirectoryWithSeveralSeriesNeedsAPick)
 {
   const std::string dir = TempDirectory("series") + "/two.dcm";
@@ -148,6 +161,42 @@ TEST(ScanIO, DirectoryWithSeveralSeriesNeedsAPick)
   EXPECT_EQ(ReadScan(dir, &error2, -1, "9.9.9"), nullptr);
   EXPECT_NE(error2.find("has no DICOM series 9.9.9"), std::string::npos) << error2;
   (void)uid;
+}
+
+TEST(ScanIO, NIfTIWithRescaleIsNotTruncated)
+{
+  // CT in NIfTI often stores int16 with scl_inter = -1024: ITK then reports float voxels,
+  // twice the bytes the file holds.
+  const std::string dir = TempDirectory("rescale");
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
+  const std::string path = dir + "/ct.nii";
+  WriteScan(ct, path);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    const float slope = 1.0f, inter = -1024.0f;
+    f.seekp(112);
+    f.write(reinterpret_cast<const char*>(&slope), 4);
+    f.write(reinterpret_cast<const char*>(&inter), 4);
+  }
+  ASSERT_EQ(std::system(("gzip -k -f " + path).c_str()), 0);
+  for (const std::string& name : { path, path + ".gz" })
+  {
+    SCOPED_TRACE(name);
+    std::string error;
+    vtkSmartPointer<vtkImageData> image = ReadScan(name, &error);
+    ASSERT_NE(image, nullptr) << error;
+    vtkDataArray* a = image->GetPointData()->GetScalars();
+    vtkDataArray* e = ct->GetPointData()->GetScalars();
+    for (vtkIdType p = 0; p < e->GetNumberOfTuples(); p += 97)
+    {
+      ASSERT_EQ(a->GetComponent(p, 0), e->GetComponent(p, 0) - 1024);
+    }
+  }
+  // Cut short, both still fail.
+  Truncate(path, FileSize(path) - 100);
+  ReadError(path);
+  Truncate(path + ".gz", FileSize(path + ".gz") - 100);
+  ReadError(path + ".gz");
 }
 
 TEST(ScanIO, VoxelTypesAreKept)

@@ -10,10 +10,14 @@
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
 #include "vtkMatrix3x3.h"
 #include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkOutputWindow.h"
 #include "vtkPointData.h"
 #include "vtkShortArray.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStructuredGrid.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -602,4 +606,134 @@ TEST(DeformedImage, IncrementalUpdateEqualsFullRecompute)
   chainmail->Modified();
   incremental->Update();
   EXPECT_EQ(incremental->GetLastUpdatedVoxels(), 0);
+}
+
+TEST(DeformedImage, RebuiltGridOfTheSameSizeRecomputesEverything)
+{
+  // Strides (2, 1, 1) and (1, 2, 1) give grids of the same point count over other voxels.
+  PhantomGeometry g;
+  g.Dims[0] = g.Dims[1] = 20;
+  g.Dims[2] = 12;
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom(g);
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->SetStride(2, 1, 1);
+  vtkNew<vtkChainMailFilter> chainmail;
+  chainmail->SetInputConnection(build->GetOutputPort());
+  vtkNew<vtkChainMailDeformedImage> incremental;
+  incremental->SetInputConnection(chainmail->GetOutputPort());
+  incremental->SetScanData(ct);
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    chainmail->Update();
+    double x[3];
+    chainmail->GetOutput()->GetPoint(0, x);
+    ASSERT_GT(chainmail->MoveElement(4, 4, 4, x[0] + 4, x[1] + 4, x[2] + 5), 0.0);
+    incremental->Update();
+    vtkNew<vtkChainMailDeformedImage> fresh;
+    fresh->SetInputConnection(chainmail->GetOutputPort());
+    fresh->SetScanData(ct);
+    fresh->Update();
+    vtkDataArray* a = incremental->GetOutput()->GetPointData()->GetScalars();
+    vtkDataArray* b = fresh->GetOutput()->GetPointData()->GetScalars();
+    long differ = 0;
+    for (vtkIdType p = 0; p < a->GetNumberOfTuples(); ++p)
+    {
+      differ += a->GetComponent(p, 0) != b->GetComponent(p, 0);
+    }
+    EXPECT_EQ(differ, 0) << "pass " << pass;
+    build->SetStride(1, 2, 1);
+  }
+}
+
+TEST(ImageToGrid, ExtentsNotStartingAtZero)
+{
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
+  // The same voxels at the same places, indexed from (5, -3, 2).
+  auto shifted = vtkSmartPointer<vtkImageData>::New();
+  shifted->ShallowCopy(ct);
+  shifted->SetExtent(5, 28, -3, 16, 2, 17);
+  double origin[3];
+  ct->GetOrigin(origin);
+  const double* s = ct->GetSpacing();
+  shifted->SetOrigin(origin[0] - 5 * s[0], origin[1] + 3 * s[1], origin[2] - 2 * s[2]);
+  vtkNew<vtkChainMailImageToGrid> a, b;
+  a->SetInputData(ct);
+  b->SetInputData(shifted);
+  a->Update();
+  b->Update();
+  ASSERT_EQ(b->GetLastError(), "");
+  ASSERT_EQ(a->GetOutput()->GetNumberOfPoints(), b->GetOutput()->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < a->GetOutput()->GetNumberOfPoints(); p += 7)
+  {
+    double xa[3], xb[3];
+    a->GetOutput()->GetPoint(p, xa);
+    b->GetOutput()->GetPoint(p, xb);
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_NEAR(xa[c], xb[c], 1e-5);
+    }
+  }
+  // Written and read back, the image keeps its voxels' places.
+  const std::string path = TempDirectory("extent") + "/shifted.nrrd";
+  WriteScan(shifted, path);
+  vtkSmartPointer<vtkImageData> back = ReadScan(path);
+  ASSERT_NE(back, nullptr);
+  double first[3], expected[3];
+  back->TransformIndexToPhysicalPoint(0, 0, 0, first);
+  shifted->TransformIndexToPhysicalPoint(5, -3, 2, expected);
+  for (int c = 0; c < 3; ++c)
+  {
+    EXPECT_NEAR(first[c], expected[c], 1e-9);
+  }
+}
+
+namespace
+{
+// Collects what VTK reports (errors and warnings), for tests that require silence.
+class RecordingOutputWindow : public vtkOutputWindow
+{
+public:
+  static RecordingOutputWindow* New();
+  vtkTypeMacro(RecordingOutputWindow, vtkOutputWindow);
+  void DisplayText(const char* text) override { this->Text += text; }
+  std::string Text;
+};
+vtkStandardNewMacro(RecordingOutputWindow);
+}
+
+TEST(ImageToGrid, AnnouncedExtentIsTheDeliveredOne)
+{
+  // Cropped to the labels and reordered along the world axes: the extent depends on the data.
+  PhantomGeometry g;
+  const double d[9] = { -1, 0, 0, 0, 0, 1, 0, -1, 0 };
+  std::copy(d, d + 9, g.Direction);
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom(g);
+  vtkNew<vtkChainMailScanSegmentation> segment;
+  segment->SetInputData(ct);
+  segment->SetMethodToCTPreset();
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->SetLabelsConnection(segment->GetOutputPort());
+  build->CropToLabelsOn();
+  build->SetStride(2, 1, 1);
+  vtkNew<vtkChainMailFilter> chainmail;
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetLabelArrayName("Label");
+  vtkNew<RecordingOutputWindow> window;
+  vtkSmartPointer<vtkOutputWindow> previous = vtkOutputWindow::GetInstance();
+  vtkOutputWindow::SetInstance(window);
+  chainmail->Update();
+  build->Modified();
+  chainmail->Update();
+  vtkOutputWindow::SetInstance(previous);
+  EXPECT_EQ(window->Text, "");
+  int whole[6], extent[6];
+  build->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  build->GetOutput()->GetExtent(extent);
+  for (int c = 0; c < 6; ++c)
+  {
+    EXPECT_EQ(whole[c], extent[c]) << c;
+  }
+  EXPECT_TRUE(chainmail->GetLattice()->IsInitialized()) << chainmail->GetLastError();
 }
