@@ -161,7 +161,12 @@ vtkIdType vtkChainMailGrabRepresentation::PickElement(int X, int Y)
     return -1;
   }
   auto* ids = vtkIdTypeArray::SafeDownCast(data->GetPointData()->GetArray("ElementId"));
-  const vtkIdType element = ids ? ids->GetValue(point) : point;
+  // Without ids the picked geometry is not a ChainMail rendering: no element.
+  if (!ids)
+  {
+    return -1;
+  }
+  const vtkIdType element = ids->GetValue(point);
   vtkChainMailLattice* lattice = this->ChainMailFilter->GetLattice();
   if (!lattice->IsInitialized() || element < 0 || element >= lattice->GetNumberOfElements() ||
     !lattice->IsElement(element))

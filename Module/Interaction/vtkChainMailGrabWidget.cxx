@@ -125,6 +125,23 @@ void vtkChainMailGrabWidget::EndSelectAction(vtkAbstractWidget* w)
   self->Render();
 }
 
+void vtkChainMailGrabWidget::SetEnabled(int enabling)
+{
+  // Disabled mid-drag: end the drag, so that a later enable starts from hovering.
+  if (!enabling && this->WidgetState == Active)
+  {
+    if (auto* rep = this->GetChainMailGrabRepresentation())
+    {
+      rep->EndWidgetInteraction(nullptr);
+    }
+    this->WidgetState = Start;
+    this->ReleaseFocus();
+    this->EndInteraction();
+    this->InvokeEvent(vtkCommand::EndInteractionEvent, nullptr);
+  }
+  this->Superclass::SetEnabled(enabling);
+}
+
 void vtkChainMailGrabWidget::TogglePinAction(vtkAbstractWidget* w)
 {
   auto* self = static_cast<vtkChainMailGrabWidget*>(w);

@@ -42,6 +42,9 @@ public:
   /** Whether a drag is in progress. */
   bool IsGrabbing() const { return this->WidgetState == Active; }
 
+  /** Disabling during a drag ends it (EndInteractionEvent) before the widget goes. */
+  void SetEnabled(int enabling) override;
+
 protected:
   vtkChainMailGrabWidget();
   ~vtkChainMailGrabWidget() override;

@@ -108,6 +108,8 @@ void vtkChainMailRenderHelper::Update()
   property->SetLineWidth(this->LineWidth);
   property->SetLighting(!points && !lines);
   property->SetRepresentationToSurface();
+  // The colour bar is in the renderer from AddToRenderer on; it shows when it means something.
+  this->ScalarBar->SetVisibility(this->ColorMode == DisplacementMagnitude);
 
   this->Geometry->Update();
   vtkPointData* pd = this->Geometry->GetOutput()->GetPointData();
@@ -170,10 +172,7 @@ void vtkChainMailRenderHelper::AddToRenderer(vtkRenderer* renderer)
   }
   this->Update();
   renderer->AddActor(this->Actor);
-  if (this->ColorMode == DisplacementMagnitude)
-  {
-    renderer->AddViewProp(this->ScalarBar);
-  }
+  renderer->AddViewProp(this->ScalarBar); // visible in DisplacementMagnitude mode only
 }
 
 //------------------------------------------------------------------------------
