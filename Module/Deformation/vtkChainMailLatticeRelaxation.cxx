@@ -23,11 +23,18 @@ using Internals = vtkChainMailLattice::vtkInternals;
 namespace
 {
 #ifdef __SSE2__
-// CHAINMAIL_NO_AVX (set to anything) keeps the SSE2 kernel, for tests and comparisons.
+// CHAINMAIL_NO_AVX (set to anything) keeps the SSE2 kernel, CHAINMAIL_NO_AVX512 the 8-lane
+// one at most, for tests and comparisons.
 bool HaveAVX()
 {
   static const bool have = __builtin_cpu_supports("avx");
   return have && !std::getenv("CHAINMAIL_NO_AVX");
+}
+
+bool HaveAVX512()
+{
+  static const bool have = __builtin_cpu_supports("avx512f");
+  return have && HaveAVX() && !std::getenv("CHAINMAIL_NO_AVX512");
 }
 #endif
 
@@ -197,7 +204,9 @@ struct RegularHalfSweep : SweepTally
   T Limit[3][2][6];
 #ifdef __SSE2__
   bool UseAVX = false;
+  bool UseAVX512 = false;
   chainmail::RelaxRowAVXConstants AVX;
+  chainmail::RelaxRowAVX512Constants AVX512;
 #endif
 
   RegularHalfSweep(Internals& in, T* x, const Box3& region, int colour, vtkIdType held,
@@ -227,6 +236,13 @@ struct RegularHalfSweep : SweepTally
     if constexpr (std::is_same<T, float>::value)
     {
       this->UseAVX = HaveAVX();
+      this->UseAVX512 = HaveAVX512();
+      if (this->UseAVX512)
+      {
+        chainmail::PrepareRelaxRowAVX512(reinterpret_cast<const float(*)[6]>(this->Elastic),
+          reinterpret_cast<const float(*)[6]>(this->Limit), static_cast<float>(in.Eps),
+          static_cast<float>(alpha), in.Stride[1], in.Stride[2], this->AVX512);
+      }
       if (this->UseAVX)
       {
         chainmail::PrepareRelaxRowAVX(reinterpret_cast<const float(*)[6]>(this->Elastic),
@@ -315,13 +331,19 @@ struct RegularHalfSweep : SweepTally
     }
     if (this->UseAVX)
     {
-      // Eight lanes at a time while they fit; this kernel takes the rest (and a held block).
+      // Sixteen, then eight lanes at a time while they fit; this kernel takes the rest (and a
+      // held block).
       const vtkIdType rowStart = j * in.Stride[1] + k * in.Stride[2];
       const vtkIdType heldInRow = this->Held - rowStart;
+      const int held = heldInRow >= 0 && heldInRow < in.Dims[0] ? static_cast<int>(heldInRow) : -1;
       int movedMin = std::numeric_limits<int>::max(), movedMax = -1;
-      i = chainmail::RelaxRowAVX(this->X, rowStart, i, last,
-        heldInRow >= 0 && heldInRow < in.Dims[0] ? static_cast<int>(heldInRow) : -1, this->AVX,
-        &maxMove, &movedMin, &movedMax);
+      if (this->UseAVX512)
+      {
+        i = chainmail::RelaxRowAVX512(
+          this->X, rowStart, i, last, held, this->AVX512, &maxMove, &movedMin, &movedMax);
+      }
+      i = chainmail::RelaxRowAVX(
+        this->X, rowStart, i, last, held, this->AVX, &maxMove, &movedMin, &movedMax);
       if (movedMax >= 0)
       {
         moved.Add(movedMin, j, k);

@@ -1,7 +1,7 @@
-// The float relaxation kernel for interior rows, 8 lanes wide (AVX). Its own translation unit
-// is compiled with -mavx and holds nothing else, so no AVX code reaches a machine without AVX:
-// callers check HaveAVX() first. The arithmetic is the SSE2 kernel's, lane for lane, so
-// results do not depend on which kernel ran.
+// The float relaxation kernel for interior rows, 8 lanes wide (AVX) and 16 lanes wide
+// (AVX-512). Each lives in its own translation unit compiled with -mavx or -mavx512f that holds
+// nothing else, so no such code reaches a machine without it: callers check the CPU first. The
+// arithmetic is the SSE2 kernel's, lane for lane, so results do not depend on which kernel ran.
 #ifndef vtkChainMailLatticeRelaxationAVX_h
 #define vtkChainMailLatticeRelaxationAVX_h
 
@@ -20,6 +20,25 @@ struct alignas(32) RelaxRowAVXConstants
   long long Offsets[6]; // in floats
   float Rate;           // alpha / 6
 };
+
+// The same for blocks of sixteen elements (48 floats), AVX-512 (AVX512F).
+struct alignas(64) RelaxRowAVX512Constants
+{
+  float ElasticLo[6][3][16];
+  float ElasticHi[6][3][16];
+  float LimitLo[6][3][16];
+  float LimitHi[6][3][16];
+  unsigned short Mine[3]; // lane masks
+  long long Offsets[6];
+  float Rate;
+};
+
+void PrepareRelaxRowAVX512(const float elastic[6][6], const float limit[6][6], float eps,
+  float alpha, long long strideJ, long long strideK, RelaxRowAVX512Constants& out);
+
+// As RelaxRowAVX, sixteen elements a block, while i + 15 <= last.
+int RelaxRowAVX512(float* x, long long rowStart, int i, int last, int held,
+  const RelaxRowAVX512Constants& c, double* maxMove, int* movedMin, int* movedMax);
 
 // elastic[d][0..5] = lo x, y, z, hi x, y, z of the dead zone for direction d; limit likewise.
 void PrepareRelaxRowAVX(const float elastic[6][6], const float limit[6][6], float eps, float alpha,

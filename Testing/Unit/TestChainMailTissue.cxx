@@ -494,29 +494,33 @@ TEST(Relaxation, FloatKernelMatchesDoubleAndKeepsTheProperties)
   EXPECT_EQ(runs[0], runs[1]);
 }
 
-TEST(Relaxation, EightLaneKernelEqualsFourLaneKernel)
+TEST(Relaxation, WideKernelsEqualTheFourLaneKernel)
 {
-  // Long interior rows (8-lane blocks, 4-lane blocks, scalar tails) and a held element in
-  // the middle of one; with CHAINMAIL_NO_AVX only the 4-lane kernel runs.
+  // Long interior rows (16-, 8- and 4-lane blocks, scalar tails) and a held element in the
+  // middle of one; CHAINMAIL_NO_AVX512 stops at 8 lanes, CHAINMAIL_NO_AVX at 4.
   Grid grid;
-  grid.Dims[0] = 41;
+  grid.Dims[0] = 61;
   grid.Dims[1] = 10;
   grid.Dims[2] = 8;
   const double ec[3] = { 0.95, 1, 1 }, es[3] = { 1.05, 1, 1 }, esh[3] = { 0.02, 0, 0 };
-  const vtkIdType held = grid.Id(20, 4, 4);
+  const vtkIdType held = grid.Id(30, 4, 4);
   std::vector<std::vector<Vec3>> runs;
-  for (bool avx : { true, false })
+  for (const char* disable : { "", "CHAINMAIL_NO_AVX512", "CHAINMAIL_NO_AVX" })
   {
-    if (!avx)
+    if (*disable)
     {
-      ::setenv("CHAINMAIL_NO_AVX", "1", 1);
+      ::setenv(disable, "1", 1);
     }
     auto lattice = Deformed(grid, ec, es, esh, 0.8, true);
     lattice->Relax(25, 0.0, held);
     runs.push_back(Positions(lattice->GetPoints()));
-    ::unsetenv("CHAINMAIL_NO_AVX");
+    if (*disable)
+    {
+      ::unsetenv(disable);
+    }
   }
-  EXPECT_EQ(runs[0], runs[1]);
+  EXPECT_EQ(runs[0], runs[2]);
+  EXPECT_EQ(runs[1], runs[2]);
   EXPECT_EQ(runs[0][held], Positions(Deformed(grid, ec, es, esh, 0.8, true)->GetPoints())[held]);
 }
 
