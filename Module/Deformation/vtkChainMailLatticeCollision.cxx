@@ -3,10 +3,15 @@
 // cannot reach the moved elements' bounding box are skipped without evaluating them.
 #include "vtkChainMailLatticeInternals.h"
 
+#include "vtkBox.h"
+#include "vtkCylinder.h"
 #include "vtkImplicitBoolean.h"
 #include "vtkImplicitFunction.h"
 #include "vtkImplicitFunctionCollection.h"
+#include "vtkNew.h"
 #include "vtkPlane.h"
+#include "vtkPlanes.h"
+#include "vtkQuadric.h"
 #include "vtkSphere.h"
 
 #include <algorithm>
@@ -17,6 +22,41 @@ using Internals = vtkChainMailLattice::vtkInternals;
 
 namespace
 {
+// A lower bound of the quadric a0 x^2 + a1 y^2 + a2 z^2 + a3 xy + a4 yz + a5 xz + a6 x + a7 y +
+// a8 z + a9 over the box [lo, hi], by interval arithmetic term by term.
+double QuadricLowerBound(const double a[10], const double lo[3], const double hi[3])
+{
+  auto square = [&](int c, double& l, double& h)
+  {
+    const double p = lo[c] * lo[c], q = hi[c] * hi[c];
+    l = lo[c] >= 0 || hi[c] <= 0 ? std::min(p, q) : 0.0;
+    h = std::max(p, q);
+  };
+  auto product = [&](int c, int d, double& l, double& h)
+  {
+    const double v[4] = { lo[c] * lo[d], lo[c] * hi[d], hi[c] * lo[d], hi[c] * hi[d] };
+    l = std::min(std::min(v[0], v[1]), std::min(v[2], v[3]));
+    h = std::max(std::max(v[0], v[1]), std::max(v[2], v[3]));
+  };
+  auto least = [](double coefficient, double l, double h)
+  { return coefficient >= 0 ? coefficient * l : coefficient * h; };
+  double bound = a[9];
+  double l, h;
+  for (int c = 0; c < 3; ++c)
+  {
+    square(c, l, h);
+    bound += least(a[c], l, h);
+    bound += least(a[6 + c], lo[c], hi[c]);
+  }
+  const int pairs[3][2] = { { 0, 1 }, { 1, 2 }, { 0, 2 } }; // a3 xy, a4 yz, a5 xz
+  for (int t = 0; t < 3; ++t)
+  {
+    product(pairs[t][0], pairs[t][1], l, h);
+    bound += least(a[3 + t], l, h);
+  }
+  return bound;
+}
+
 // Whether an obstacle's region (f < 0) can meet the box [lo, hi]; false only when sure.
 bool MayReach(vtkImplicitFunction* f, const double lo[3], const double hi[3])
 {
@@ -69,6 +109,60 @@ bool MayReach(vtkImplicitFunction* f, const double lo[3], const double hi[3])
       corner[c] = plane->GetNormal()[c] >= 0.0 ? lo[c] : hi[c];
     }
     return plane->EvaluateFunction(corner) < 0.0;
+  }
+  if (auto* box = vtkBox::SafeDownCast(f))
+  {
+    // Negative inside its bounds only.
+    const double* b = box->GetBounds();
+    for (int c = 0; c < 3; ++c)
+    {
+      if (hi[c] < b[2 * c] || lo[c] > b[2 * c + 1])
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+  if (auto* planes = vtkPlanes::SafeDownCast(f))
+  {
+    // The inside of every plane: a box outside one of them is outside the region.
+    const int n = planes->GetNumberOfPlanes();
+    vtkNew<vtkPlane> one;
+    for (int i = 0; i < n; ++i)
+    {
+      planes->GetPlane(i, one);
+      if (!MayReach(one, lo, hi))
+      {
+        return false;
+      }
+    }
+    return n > 0;
+  }
+  if (auto* quadric = vtkQuadric::SafeDownCast(f))
+  {
+    return QuadricLowerBound(quadric->GetCoefficients(), lo, hi) < 0.0;
+  }
+  if (auto* cylinder = vtkCylinder::SafeDownCast(f))
+  {
+    // F = |u|^2 - (a.u)^2 / (a.a) - R^2 with u = x - center: a quadric in u over the box
+    // shifted by the center.
+    const double* a = cylinder->GetAxis();
+    const double aa = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    if (std::abs(aa - 1.0) > 1e-9)
+    {
+      return true; // vtkCylinder keeps a unit axis; anything else is not the bounded form
+    }
+    const double* center = cylinder->GetCenter();
+    double ulo[3], uhi[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      ulo[c] = lo[c] - center[c];
+      uhi[c] = hi[c] - center[c];
+    }
+    const double r = cylinder->GetRadius();
+    const double q[10] = { 1 - a[0] * a[0] / aa, 1 - a[1] * a[1] / aa, 1 - a[2] * a[2] / aa,
+      -2 * a[0] * a[1] / aa, -2 * a[1] * a[2] / aa, -2 * a[0] * a[2] / aa, 0, 0, 0, -r * r };
+    return QuadricLowerBound(q, ulo, uhi) < 0.0;
   }
   return true;
 }

@@ -193,8 +193,27 @@ BENCHMARK(BM_RelaxLocal)
 // The worst-case move of 50^3 with 10 obstacles around the object. kind 0: none (the
 // baseline); 1: ten spheres out of the object's reach, culled by its reach bounds;
 // 2: the same spheres, each wrapped in a vtkImplicitBoolean (culled through its parts);
-// 3: ten vtkQuadric half-spaces far away, which no bound can exclude, so every move records
-// its moved list and evaluates every moved element against all ten.
+// 3: ten vtkQuadric half-spaces far away (culled by interval bounds of the quadric);
+// 4: the same half-spaces behind a function type the bounds do not know, which nothing can
+// exclude, so every move records its moved list and evaluates every moved element against
+// all ten.
+// An implicit function of a type the reach bounds cannot see into (as a user's own subclass).
+class OpaqueFunction : public vtkImplicitFunction
+{
+public:
+  static OpaqueFunction* New()
+  {
+    auto* f = new OpaqueFunction;
+    f->InitializeObjectBase();
+    return f;
+  }
+  vtkTypeMacro(OpaqueFunction, vtkImplicitFunction);
+  using vtkImplicitFunction::EvaluateFunction;
+  double EvaluateFunction(double x[3]) override { return this->Inner->EvaluateFunction(x); }
+  void EvaluateGradient(double x[3], double g[3]) override { this->Inner->EvaluateGradient(x, g); }
+  vtkSmartPointer<vtkImplicitFunction> Inner;
+};
+
 void BM_CollisionWorstCase(benchmark::State& state)
 {
   const int n = 50;
@@ -212,11 +231,17 @@ void BM_CollisionWorstCase(benchmark::State& state)
       wrapped->AddFunction(sphere);
       obstacle = wrapped;
     }
-    else if (kind == 3)
+    else if (kind >= 3)
     {
       auto quadric = vtkSmartPointer<vtkQuadric>::New(); // f = x + 1000 + 10 o >= 0
       quadric->SetCoefficients(0, 0, 0, 0, 0, 0, 1, 0, 0, 1000.0 + 10.0 * o);
       obstacle = quadric;
+      if (kind == 4)
+      {
+        auto opaque = vtkSmartPointer<OpaqueFunction>::New();
+        opaque->Inner = quadric;
+        obstacle = opaque;
+      }
     }
     if (!lattice->AddObstacle(obstacle))
     {
@@ -232,6 +257,7 @@ BENCHMARK(BM_CollisionWorstCase)
   ->Arg(1)
   ->Arg(2)
   ->Arg(3)
+  ->Arg(4)
   ->UseManualTime()
   ->Unit(benchmark::kMillisecond);
 }

@@ -2,13 +2,19 @@
 // plastic relaxation, collisions, and the tissue table.
 #include "ChainMailTestUtilities.h"
 
+#include "vtkBox.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkCylinder.h"
+#include "vtkDoubleArray.h"
 #include "vtkImplicitBoolean.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkObjectFactory.h"
 #include "vtkPlane.h"
+#include "vtkPlanes.h"
 #include "vtkPoints.h"
+#include "vtkQuadric.h"
 #include "vtkSMPTools.h"
 #include "vtkSOADataArrayTemplate.h"
 #include "vtkSphere.h"
@@ -710,6 +716,114 @@ TEST(Collision, SpherePlaneAndBooleanObstacles)
     }
   }
   EXPECT_GT(blocked, 10);
+}
+
+namespace
+{
+// Counts its evaluations: an obstacle the reach bound culls is never evaluated during a move.
+template <typename Base>
+class Counting : public Base
+{
+public:
+  static Counting* New()
+  {
+    auto* f = new Counting;
+    f->InitializeObjectBase();
+    return f;
+  }
+  using Base::EvaluateFunction;
+  double EvaluateFunction(double x[3]) override
+  {
+    ++this->Calls;
+    return this->Base::EvaluateFunction(x);
+  }
+  long Calls = 0;
+};
+
+vtkSmartPointer<vtkPlanes> Slab(double x0, double x1)
+{
+  // x0 <= x <= x1, as inward-pointing... vtkPlanes' inside is where every plane is negative.
+  vtkNew<vtkPoints> points;
+  points->InsertNextPoint(x0, 0, 0);
+  points->InsertNextPoint(x1, 0, 0);
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetNumberOfComponents(3);
+  normals->InsertNextTuple3(-1, 0, 0);
+  normals->InsertNextTuple3(1, 0, 0);
+  auto planes = vtkSmartPointer<vtkPlanes>::New();
+  planes->SetPoints(points);
+  planes->SetNormals(normals);
+  return planes;
+}
+}
+
+TEST(Collision, BoxPlanesQuadricCylinderObstacles)
+{
+  // Each stops the object when it lies in the way, and is never evaluated during a move when
+  // the reach bound rules it out.
+  std::mt19937 rng(11);
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 6;
+  auto box = vtkSmartPointer<Counting<vtkBox>>::New();
+  auto planes = vtkSmartPointer<Counting<vtkPlanes>>::New();
+  auto quadric = vtkSmartPointer<Counting<vtkQuadric>>::New();
+  auto cylinder = vtkSmartPointer<Counting<vtkCylinder>>::New();
+  auto place = [&](double shift)
+  {
+    box->SetBounds(7 + shift, 9 + shift, -10, 20, -10, 20);           // a wall of a box at +x
+    vtkSmartPointer<vtkPlanes> slab = Slab(-4 - shift, -2.5 - shift); // a slab at -x
+    planes->SetPoints(slab->GetPoints());
+    planes->SetNormals(slab->GetNormals());
+    // Inside a ball at +y as a quadric: (x-2.5)^2 + (y-9-s)^2 + (z-2.5)^2 - 9.
+    const double cy = 9 + shift;
+    quadric->SetCoefficients(1, 1, 1, 0, 0, 0, -5, -2 * cy, -5, 2.5 * 2.5 * 2 + cy * cy - 9);
+    cylinder->SetCenter(2.5, -4 - shift, 2.5); // a cylinder along z at -y
+    cylinder->SetAxis(0, 0, 1);
+    cylinder->SetRadius(2.0);
+  };
+  for (double shift : { 0.0, 1000.0 })
+  {
+    place(shift);
+    int blocked = 0;
+    for (int trial = 0; trial < 20; ++trial)
+    {
+      auto lattice = MakeLattice(grid, RandomLimits(rng));
+      for (vtkImplicitFunction* f :
+        std::initializer_list<vtkImplicitFunction*>{ box, planes, quadric, cylinder })
+      {
+        ASSERT_TRUE(lattice->AddObstacle(f))
+          << f->GetClassName() << ": " << lattice->GetLastError();
+      }
+      box->Calls = planes->Calls = quadric->Calls = cylinder->Calls = 0;
+      for (int move = 0; move < 4; ++move)
+      {
+        const int g[3] = { static_cast<int>(rng() % 6), static_cast<int>(rng() % 6),
+          static_cast<int>(rng() % 6) };
+        const Vec3 target = RandomTarget(rng, grid, 1.2);
+        const double f = lattice->Move(g[0], g[1], g[2], target.data());
+        ASSERT_GE(f, 0.0);
+        blocked += f < 1.0;
+        for (const Vec3& p : Positions(lattice->GetPoints()))
+        {
+          for (vtkImplicitFunction* o :
+            std::initializer_list<vtkImplicitFunction*>{ box, planes, quadric, cylinder })
+          {
+            ASSERT_GE(o->FunctionValue(p[0], p[1], p[2]), 0.0) << o->GetClassName();
+          }
+        }
+      }
+      if (shift > 0)
+      {
+        // FunctionValue above counts too: only the moves' evaluations matter here.
+        EXPECT_EQ(box->Calls + planes->Calls + quadric->Calls + cylinder->Calls,
+          4L * 4 * static_cast<long>(grid.Size()));
+      }
+    }
+    if (shift == 0)
+    {
+      EXPECT_GT(blocked, 5);
+    }
+  }
 }
 
 TEST(Collision, LargestStepAgainstAPlaneIsExactWithinTolerance)
