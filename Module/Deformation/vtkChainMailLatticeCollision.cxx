@@ -8,6 +8,7 @@
 #include "vtkImplicitBoolean.h"
 #include "vtkImplicitFunction.h"
 #include "vtkImplicitFunctionCollection.h"
+#include "vtkLinearTransform.h"
 #include "vtkNew.h"
 #include "vtkPlane.h"
 #include "vtkPlanes.h"
@@ -57,13 +58,42 @@ double QuadricLowerBound(const double a[10], const double lo[3], const double hi
   return bound;
 }
 
+bool MayReachUntransformed(vtkImplicitFunction* f, const double lo[3], const double hi[3]);
+
 // Whether an obstacle's region (f < 0) can meet the box [lo, hi]; false only when sure.
+// vtkImplicitFunction::FunctionValue evaluates f at T(x): an affine T maps the box onto a
+// parallelepiped, bounded by the box of its eight transformed corners.
 bool MayReach(vtkImplicitFunction* f, const double lo[3], const double hi[3])
 {
-  if (f->GetTransform())
+  vtkAbstractTransform* transform = f->GetTransform();
+  if (!transform)
+  {
+    return MayReachUntransformed(f, lo, hi);
+  }
+  auto* affine = vtkLinearTransform::SafeDownCast(transform);
+  if (!affine)
   {
     return true;
   }
+  double tlo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double thi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    double p[3] = { (corner & 1) ? hi[0] : lo[0], (corner & 2) ? hi[1] : lo[1],
+      (corner & 4) ? hi[2] : lo[2] };
+    affine->TransformPoint(p, p);
+    for (int c = 0; c < 3; ++c)
+    {
+      tlo[c] = std::min(tlo[c], p[c]);
+      thi[c] = std::max(thi[c], p[c]);
+    }
+  }
+  return MayReachUntransformed(f, tlo, thi);
+}
+
+// MayReach for f's own coordinates (its transform, if any, already applied to the box).
+bool MayReachUntransformed(vtkImplicitFunction* f, const double lo[3], const double hi[3])
+{
   if (auto* sphere = vtkSphere::SafeDownCast(f))
   {
     double d2 = 0.0;

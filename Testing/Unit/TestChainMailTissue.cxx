@@ -18,6 +18,7 @@
 #include "vtkSMPTools.h"
 #include "vtkSOADataArrayTemplate.h"
 #include "vtkSphere.h"
+#include "vtkTransform.h"
 #include "vtkUnsignedCharArray.h"
 
 #include <gtest/gtest.h>
@@ -820,6 +821,53 @@ TEST(Collision, BoxPlanesQuadricCylinderObstacles)
       }
     }
     if (shift == 0)
+    {
+      EXPECT_GT(blocked, 5);
+    }
+  }
+}
+
+TEST(Collision, TransformedObstaclesAreCulledThroughTheirTransform)
+{
+  // A box turned 30 degrees about z: in the way it stops the object; moved far off by its
+  // transform it is never evaluated during a move.
+  std::mt19937 rng(13);
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 6;
+  auto box = vtkSmartPointer<Counting<vtkBox>>::New();
+  box->SetBounds(-1, 1, -1, 1, -20, 20);
+  for (double far : { 0.0, 500.0 })
+  {
+    vtkNew<vtkTransform> transform; // world -> box coordinates
+    transform->RotateZ(30);
+    transform->Translate(-8.5 - far, -2.5, 0);
+    box->SetTransform(transform);
+    int blocked = 0;
+    for (int trial = 0; trial < 20; ++trial)
+    {
+      auto lattice = MakeLattice(grid, RandomLimits(rng));
+      ASSERT_TRUE(lattice->AddObstacle(box)) << lattice->GetLastError();
+      box->Calls = 0;
+      for (int move = 0; move < 4; ++move)
+      {
+        const int g[3] = { static_cast<int>(rng() % 6), static_cast<int>(rng() % 6),
+          static_cast<int>(rng() % 6) };
+        Vec3 target = RandomTarget(rng, grid, 1.2);
+        target[0] += 2.0;
+        const double f = lattice->Move(g[0], g[1], g[2], target.data());
+        ASSERT_GE(f, 0.0);
+        blocked += f < 1.0;
+      }
+      if (far > 0)
+      {
+        EXPECT_EQ(box->Calls, 0);
+      }
+      for (const Vec3& p : Positions(lattice->GetPoints()))
+      {
+        ASSERT_GE(box->FunctionValue(p[0], p[1], p[2]), 0.0);
+      }
+    }
+    if (far == 0)
     {
       EXPECT_GT(blocked, 5);
     }
