@@ -25,29 +25,12 @@ namespace chainmail
 {
 namespace
 {
-bool EndsWith(std::string text, const char* suffix)
-{
-  for (char& c : text)
-  {
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  const std::string s(suffix);
-  return text.size() > s.size() && text.compare(text.size() - s.size(), s.size(), s) == 0;
-}
-
 bool IsFileFormat(const std::string& path)
 {
-  for (const char* ext : { ".nrrd", ".nhdr", ".mha", ".mhd", ".nii", ".nii.gz" })
-  {
-    if (EndsWith(path, ext))
-    {
-      return true;
-    }
-  }
-  return false;
+  return !vtkChainMailScanReader::GetFileFormat(path).empty();
 }
 
-// "3" or "3,3,3"-style lists of integers for `option`, each within [lo, hi].
+// A list of `count` integers for `option` ("3" or "3,3,3" style), each >= lo.
 std::vector<int> ParseInts(
   const std::string& option, const std::string& text, const std::string& layout, int count, int lo)
 {

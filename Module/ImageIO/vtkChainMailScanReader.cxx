@@ -27,6 +27,12 @@ vtkChainMailScanReader::~vtkChainMailScanReader()
 }
 
 //------------------------------------------------------------------------------
+std::string vtkChainMailScanReader::GetFileFormat(const std::string& fileName)
+{
+  return vtkChainMailScanITK::FormatOfPath(fileName);
+}
+
+//------------------------------------------------------------------------------
 bool vtkChainMailScanReader::GetSeries(std::vector<SeriesInfo>& series)
 {
   series.clear();

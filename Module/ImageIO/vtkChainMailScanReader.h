@@ -70,6 +70,12 @@ public:
    */
   bool GetSeries(std::vector<SeriesInfo>& series);
 
+  /**
+   * The file format a name's extension stands for: "NRRD" (.nrrd, .nhdr), "MetaImage" (.mha,
+   * .mhd), "NIfTI" (.nii, .nii.gz), or empty for anything else. Also what the writer uses.
+   */
+  static std::string GetFileFormat(const std::string& fileName);
+
   /** "NRRD", "MetaImage", "NIfTI" or "DICOM" after a successful update. */
   const std::string& GetFormat() const { return this->Format; }
 
