@@ -207,6 +207,9 @@ void WriteGrid(vtkStructuredGrid* grid, const std::string& path, const std::stri
   writer->SetFileName(path.c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
+  // LZ4, not VTK's default zlib: a 7 M-element grid writes in about 1.5 s instead of 9 s, for
+  // a file 1.7 times larger.
+  writer->SetCompressorTypeToLZ4();
   TakeVTKError();
   const int ok = writer->Write();
   const std::string why = TakeVTKError();

@@ -29,7 +29,8 @@ void CheckGridFile(const std::string& path);
 // world positions, point data copied). Throws Failure with the reason.
 vtkSmartPointer<vtkStructuredGrid> ReadGrid(const std::string& path);
 
-// Write `grid` as a binary (appended, raw) VTK XML structured grid. Throws Failure.
+// Write `grid` as a binary (appended, raw, LZ4-compressed) VTK XML structured grid. Throws
+// Failure.
 void WriteGrid(vtkStructuredGrid* grid, const std::string& path, const std::string& shownPath);
 }
 
