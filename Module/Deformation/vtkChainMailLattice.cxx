@@ -272,6 +272,7 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
   }
   vtkDataArray* restData = restPoints->GetData();
   std::unique_ptr<vtkInternals> in(new vtkInternals(dims, restPoints));
+  in->PinnedTime.Modified(); // a new lattice: whatever was shown of the old pins is stale
 
   // Materials first: points outside the object (label 0, mask 0) are not checked.
   std::vector<chainmail::Material> materials;
@@ -648,6 +649,7 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
     in.Pinned.clear();
     in.PinnedIds.clear();
     in.NumberOfPinned = 0;
+    in.PinnedTime.Modified();
     this->Modified();
     return true;
   }
@@ -675,6 +677,7 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
   {
     in.ReserveMoveLog();
   }
+  in.PinnedTime.Modified();
   this->Modified();
   return true;
 }
@@ -688,6 +691,11 @@ bool vtkChainMailLattice::IsPinned(vtkIdType id) const
 vtkIdType vtkChainMailLattice::GetNumberOfPinned() const
 {
   return this->Internals ? this->Internals->NumberOfPinned : 0;
+}
+
+vtkMTimeType vtkChainMailLattice::GetPinnedTime() const
+{
+  return this->Internals ? this->Internals->PinnedTime.GetMTime() : 0;
 }
 
 //------------------------------------------------------------------------------

@@ -103,6 +103,8 @@ public:
   bool SetPinned(vtkDataArray* mask);
   bool IsPinned(vtkIdType id) const;
   vtkIdType GetNumberOfPinned() const;
+  /** When the pins last changed (SetPinned, or a new lattice): for displays of them. */
+  vtkMTimeType GetPinnedTime() const;
 
   ///@{
   /**

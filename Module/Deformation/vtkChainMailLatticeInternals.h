@@ -7,6 +7,7 @@
 
 #include "vtkPoints.h"
 #include "vtkSmartPointer.h"
+#include "vtkTimeStamp.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -193,6 +194,7 @@ public:
   std::vector<unsigned char> Pinned;
   std::vector<vtkIdType> PinnedIds;
   vtkIdType NumberOfPinned = 0;
+  vtkTimeStamp PinnedTime; // set by SetPinned and at construction
   // The largest t in [0, 1] for which moving element g to start + t (target - start) moves
   // no pinned element, from the closed form: each pin allows a box of targets. Only where
   // the closed form holds (fast path, nothing but pins constraining); 1 otherwise.

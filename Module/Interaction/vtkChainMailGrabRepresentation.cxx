@@ -313,7 +313,7 @@ int vtkChainMailGrabRepresentation::ToggleHoveredPin()
     vtkErrorMacro("Cannot pin: " << lattice->GetLastError());
     return -1;
   }
-  this->PinnedMarkerCount = -1;
+  this->PinnedMarkerTime = 0;
   this->BuildRepresentation();
   return pinned;
 }
@@ -322,12 +322,14 @@ void vtkChainMailGrabRepresentation::UpdatePinnedMarkers()
 {
   vtkChainMailLattice* lattice =
     this->ChainMailFilter ? this->ChainMailFilter->GetLattice() : nullptr;
-  const vtkIdType count = lattice && lattice->IsInitialized() ? lattice->GetNumberOfPinned() : 0;
-  if (count == this->PinnedMarkerCount)
+  const bool ready = lattice && lattice->IsInitialized();
+  const vtkMTimeType time = ready ? lattice->GetPinnedTime() : 0;
+  if (time == this->PinnedMarkerTime)
   {
     return;
   }
-  this->PinnedMarkerCount = count;
+  this->PinnedMarkerTime = time;
+  const vtkIdType count = ready ? lattice->GetNumberOfPinned() : 0;
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> verts;
   if (count > 0)

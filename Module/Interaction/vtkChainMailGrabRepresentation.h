@@ -168,7 +168,7 @@ protected:
   vtkNew<vtkPolyData> Pinned;
   vtkNew<vtkPolyDataMapper> PinnedMapper;
   vtkNew<vtkActor> PinnedActor;
-  vtkIdType PinnedMarkerCount = -1; // the lattice's pin count when the markers were built
+  vtkMTimeType PinnedMarkerTime = 0; // the lattice's GetPinnedTime() when the markers were built
 
 private:
   vtkChainMailGrabRepresentation(const vtkChainMailGrabRepresentation&) = delete;
