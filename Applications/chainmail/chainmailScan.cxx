@@ -237,6 +237,16 @@ int Info(const InfoOptions& opt)
   std::printf("origin: %s\n", Joined(scan->GetOrigin(), 3).c_str());
   std::printf("direction: %s\n", Joined(scan->GetDirectionMatrix()->GetData(), 9).c_str());
   std::printf("voxel type: %s\n", scalars->GetDataTypeAsString());
+  // How deform orders its grid (its axes follow world +x, +y, +z), for writing MOVES.
+  int gridAxis[3];
+  vtkChainMailImageToGrid::GridAxesOf(scan->GetDirectionMatrix()->GetData(), gridAxis);
+  std::string order;
+  for (int a = 0; a < 3; ++a)
+  {
+    order += std::string(a ? ", " : "") + "image axis " + std::to_string(a) + " -> grid " +
+      "ijk"[std::abs(gridAxis[a]) - 1] + (gridAxis[a] < 0 ? " (reversed)" : "");
+  }
+  std::printf("grid axes: %s\n", order.c_str());
   std::printf("value range: %s\n", Joined(range, 2).c_str());
   if (labels)
   {

@@ -92,6 +92,33 @@ int vtkChainMailImageToGrid::FillInputPortInformation(int port, vtkInformation* 
 }
 
 //------------------------------------------------------------------------------
+void vtkChainMailImageToGrid::GridAxesOf(const double direction[9], int gridAxis[3])
+{
+  // Each image axis goes to the world axis its direction is nearest to, when that makes a
+  // permutation; oblique images at 45 degrees keep the image's order.
+  int taken = 0;
+  int candidate[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    int best = 0;
+    for (int w = 1; w < 3; ++w)
+    {
+      if (std::abs(direction[3 * w + a]) > std::abs(direction[3 * best + a]))
+      {
+        best = w;
+      }
+    }
+    candidate[a] = best;
+    taken |= 1 << best;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    const int w = taken == 7 ? candidate[a] : a;
+    gridAxis[a] = direction[3 * w + a] < 0 && taken == 7 ? -(w + 1) : w + 1;
+  }
+}
+
+//------------------------------------------------------------------------------
 bool vtkChainMailImageToGrid::SameGeometry(
   vtkImageData* a, vtkImageData* b, double tolerance, std::string& why)
 {
@@ -371,29 +398,12 @@ bool vtkChainMailImageToGrid::Build(
   bool flip[3] = { false, false, false };
   if (this->AlignAxes)
   {
-    const double* d = scan->GetDirectionMatrix()->GetData();
-    int taken = 0;
-    int candidate[3];
+    int gridAxis[3];
+    GridAxesOf(scan->GetDirectionMatrix()->GetData(), gridAxis);
     for (int a = 0; a < 3; ++a)
     {
-      int best = 0;
-      for (int w = 1; w < 3; ++w)
-      {
-        if (std::abs(d[3 * w + a]) > std::abs(d[3 * best + a]))
-        {
-          best = w;
-        }
-      }
-      candidate[a] = best;
-      taken |= 1 << best;
-    }
-    if (taken == 7) // a permutation: oblique images at 45 degrees keep the image's order
-    {
-      for (int a = 0; a < 3; ++a)
-      {
-        perm[a] = candidate[a];
-        flip[a] = d[3 * perm[a] + a] < 0;
-      }
+      perm[a] = std::abs(gridAxis[a]) - 1;
+      flip[a] = gridAxis[a] < 0;
     }
   }
   const bool imageOrder =

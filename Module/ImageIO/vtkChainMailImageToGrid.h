@@ -94,6 +94,9 @@ public:
    */
   vtkGetVector3Macro(GridAxis, int);
 
+  /** The GridAxis that AlignAxes gives an image of this direction matrix (row-major). */
+  static void GridAxesOf(const double direction[9], int gridAxis[3]);
+
   ///@{
   /** Resample a label map of another geometry (nearest neighbour) instead of failing. */
   vtkSetMacro(ResampleLabels, bool);

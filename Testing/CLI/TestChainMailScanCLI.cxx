@@ -325,6 +325,10 @@ TEST_F(ScanCLI, RealMRHeadWithItsKmeansSegmentation)
   EXPECT_NE(info.Out.find("dimensions: 128 128 62\n"), std::string::npos) << info.Out;
   EXPECT_NE(info.Out.find("spacing: 2 2 3\n"), std::string::npos) << info.Out;
   EXPECT_NE(info.Out.find("label values: 7\n"), std::string::npos) << info.Out;
+  EXPECT_NE(info.Out.find("grid axes: image axis 0 -> grid i, image axis 1 -> grid k, image "
+                          "axis 2 -> grid j (reversed)\n"),
+    std::string::npos)
+    << info.Out;
   // The grid's axes follow +x, +y, +z: the image's k axis (along -y) becomes j, reversed.
   const Result r = this->Deform(scan, this->Moves("32 15 32 66 60 70\n"),
     { "--labels", labels, "--tissues", this->Table("mr_head_kmeans.json"), "--stride", "2",
