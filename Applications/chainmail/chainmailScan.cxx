@@ -3,6 +3,7 @@
 #include "chainmailGrid.h"
 #include "chainmailParse.h"
 
+#include "vtkAlgorithmOutput.h"
 #include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailImageToGrid.h"
 #include "vtkChainMailScanReader.h"
@@ -128,6 +129,31 @@ std::string AsTail(std::string why)
   return why;
 }
 
+// Update `filter` with VTK's own messages dropped (the filters keep their reason); returns
+// the filter's GetLastError(), empty when it succeeded.
+template <typename Filter>
+std::string UpdateQuietly(Filter* filter)
+{
+  TakeVTKError();
+  filter->Update();
+  TakeVTKError();
+  return filter->GetLastError();
+}
+
+// Write the image of `image` with vtkChainMailScanWriter (format by extension). Throws Failure.
+void WriteImage(vtkAlgorithmOutput* image, const std::string& path)
+{
+  vtkNew<vtkChainMailScanWriter> writer;
+  writer->SetInputConnection(image);
+  writer->SetFileName(path.c_str());
+  writer->Write();
+  TakeVTKError();
+  if (!writer->GetLastError().empty())
+  {
+    throw Failure(writer->GetLastError());
+  }
+}
+
 void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
 {
   vtkDataArray* scalars = labels->GetPointData()->GetScalars();
@@ -166,12 +192,9 @@ vtkSmartPointer<vtkImageData> ReadScan(
       reader->SetSeriesIdentifier(series.c_str());
     }
   }
-  TakeVTKError();
-  reader->Update();
-  TakeVTKError();
-  if (!reader->GetLastError().empty())
+  std::string why = UpdateQuietly(reader.Get());
+  if (!why.empty())
   {
-    std::string why = reader->GetLastError();
     if (why.compare(0, path.size(), path) == 0)
     {
       why = why.substr(path.size());
@@ -351,23 +374,12 @@ int Segment(const SegmentOptions& opt)
 
   vtkSmartPointer<vtkImageData> scan = ReadScan(opt.Scan, opt.Series, "scan");
   segmentation->SetInputData(scan);
-  TakeVTKError();
-  segmentation->Update();
-  TakeVTKError();
-  if (!segmentation->GetLastError().empty())
+  const std::string why = UpdateQuietly(segmentation.Get());
+  if (!why.empty())
   {
-    const std::string why = AsTail(segmentation->GetLastError());
-    throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + why);
+    throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + AsTail(why));
   }
-  vtkNew<vtkChainMailScanWriter> writer;
-  writer->SetInputConnection(segmentation->GetOutputPort());
-  writer->SetFileName(opt.Output.c_str());
-  writer->Write();
-  TakeVTKError();
-  if (!writer->GetLastError().empty())
-  {
-    throw Failure(writer->GetLastError());
-  }
+  WriteImage(segmentation->GetOutputPort(), opt.Output);
   return 0;
 }
 
@@ -386,22 +398,12 @@ void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const s
   vtkNew<vtkChainMailDeformedImage> image;
   image->SetInputData(deformed);
   image->SetScanData(scan);
-  TakeVTKError();
-  image->Update();
-  TakeVTKError();
-  if (!image->GetLastError().empty())
+  const std::string why = UpdateQuietly(image.Get());
+  if (!why.empty())
   {
-    throw Failure("--deformed-image " + Quote(path) + ": " + AsTail(image->GetLastError()));
+    throw Failure("--deformed-image " + Quote(path) + ": " + AsTail(why));
   }
-  vtkNew<vtkChainMailScanWriter> writer;
-  writer->SetInputConnection(image->GetOutputPort());
-  writer->SetFileName(path.c_str());
-  writer->Write();
-  TakeVTKError();
-  if (!writer->GetLastError().empty())
-  {
-    throw Failure(writer->GetLastError());
-  }
+  WriteImage(image->GetOutputPort(), path);
 }
 
 //------------------------------------------------------------------------------
@@ -467,12 +469,9 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   }
   build->SetResampleLabels(opt.ResampleLabels);
   build->SetTissueTable(opt.Tissues);
-  TakeVTKError();
-  build->Update();
-  TakeVTKError();
-  if (!build->GetLastError().empty())
+  std::string why = AsTail(UpdateQuietly(build.Get()));
+  if (!why.empty())
   {
-    std::string why = AsTail(build->GetLastError());
     // The option that caused it, when one did.
     if (why.compare(0, 4, "crop") == 0)
     {

@@ -956,15 +956,10 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
 {
   QuietStderr quiet;
   const std::string format = FormatOfPath(path);
-  vtkDataArray* scalars = image ? image->GetPointData()->GetScalars() : nullptr;
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
   if (format.empty())
   {
     error = "unsupported file type; expected .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz";
-    return false;
-  }
-  if (!scalars || scalars->GetNumberOfComponents() != 1)
-  {
-    error = "the image has no scalars of one component to write";
     return false;
   }
   const IOComponentEnum type = ITKType(scalars->GetDataType());
@@ -1029,12 +1024,7 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
 bool WriteSeries(vtkImageData* image, const std::string& directory, const std::string& prefix,
   const std::string& modality, const std::string& description, std::string& error)
 {
-  vtkDataArray* scalars = image ? image->GetPointData()->GetScalars() : nullptr;
-  if (!scalars || scalars->GetNumberOfComponents() != 1)
-  {
-    error = "the image has no scalars of one component to write";
-    return false;
-  }
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
   const int type = scalars->GetDataType();
   if (type != VTK_UNSIGNED_CHAR && type != VTK_SHORT && type != VTK_UNSIGNED_SHORT)
   {

@@ -48,6 +48,8 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
 bool ReadSeries(const std::string& directory, const std::string& uid, int index, double maxBytes,
   vtkImageData* image, std::string& seriesIdentifier, std::string& error);
 
+// The writers take an image whose point scalars have one component (the caller checks).
+
 /** Write `image`'s scalars to a NRRD, MetaImage or NIfTI file (format from the extension). */
 bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std::string& error);
 

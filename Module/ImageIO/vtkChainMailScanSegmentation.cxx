@@ -58,7 +58,7 @@ typename TImage::Pointer MakeImage(vtkImageData* like)
   return image;
 }
 
-// The grown region (non-zero voxels of `grown`) gets `label`.
+// The labels an ITK filter wrote into `grown`, into our buffer.
 void CopyRegion(const LabelImage* grown, unsigned short* labels, vtkIdType n)
 {
   const unsigned short* g = grown->GetBufferPointer();

@@ -2,10 +2,12 @@
 
 #include "vtkChainMailImageIOPipeline.h"
 #include "vtkChainMailScanITK.h"
+#include "vtkDataArray.h"
 #include "vtkErrorCode.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
 
 vtkStandardNewMacro(vtkChainMailScanWriter);
 
@@ -52,6 +54,11 @@ void vtkChainMailScanWriter::WriteData()
   else if (!image || image->GetNumberOfPoints() == 0)
   {
     why = "the input image is empty";
+  }
+  else if (!image->GetPointData()->GetScalars() ||
+    image->GetPointData()->GetScalars()->GetNumberOfComponents() != 1)
+  {
+    why = "the image has no scalars of one component to write";
   }
   else if (this->DICOMSeries)
   {
