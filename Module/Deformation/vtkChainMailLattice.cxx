@@ -190,7 +190,6 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     this->RowReachA.assign(this->Dims[1], -1);
     this->RowReachB.assign(this->Dims[1], -1);
     this->CurrentStamp = 0;
-    this->Heap.reserve(this->N);
   }
 }
 

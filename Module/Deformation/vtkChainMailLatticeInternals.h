@@ -101,11 +101,13 @@ struct Violation
   int Axis = -1;
 };
 
-struct HeapEntry
+// An element waiting in the exact search's bucket queue: the bound it was queued with
+// (stale once the element's bound tightens) and its reduced key, which orders the queue.
+struct QueueEntry
 {
-  double Priority;
+  double Value;
+  double Key;
   vtkIdType Id;
-  bool operator<(const HeapEntry& o) const { return this->Priority < o.Priority; }
 };
 }
 
@@ -242,7 +244,15 @@ public:
   std::vector<double> Bound;             // per-component reach bound of the current search
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
   uint32_t CurrentStamp = 0;
-  std::vector<chainmail::HeapEntry> Heap;
+  // The exact search's bucket queue (Dial's, over reduced keys): circular buckets, the
+  // elements found at the current key, and the per-run weights of one component and side.
+  // They keep their capacity between moves, so a move allocates only while they first grow.
+  std::vector<std::vector<chainmail::QueueEntry>> Buckets;
+  std::vector<chainmail::QueueEntry> Now;
+  std::vector<double> RunWeights;
+  // Moves left before the octant sweep is tried again after it met a conflict (the exact
+  // search gives the same result; the sweep is only the cheaper way when it succeeds).
+  int SkipOctantSweep = 0;
 
   // Flags of the fast path's plane sweep.
   std::vector<unsigned char> Base, Ping, Pong;

@@ -14,7 +14,6 @@
 #endif
 
 using chainmail::Box3;
-using chainmail::HeapEntry;
 using chainmail::LinkBox;
 using chainmail::Violation;
 using Internals = vtkChainMailLattice::vtkInternals;
@@ -383,49 +382,245 @@ private:
 };
 
 //------------------------------------------------------------------------------
-// Bounds on X[to] - X[from] for neighbours along `axis`, `to` on the `dir` side.
-inline void LinkBounds(
-  const Internals& in, vtkIdType from, vtkIdType to, int axis, int dir, double lo[3], double hi[3])
+// The exact search of one component c and one side: with sign +1 the upper bounds
+// U = P + (least sum of link upper bounds over the lattice paths from the grabbed element
+// g), with sign -1 the lower bounds L (largest sum of lower bounds), as V = sign * bound:
+// V(n) = min over links (e, n) of V(e) + w, w = hi (sign +1) or -lo (sign -1). An element
+// whose old coordinate lies past its bound (sign * x > V) moves onto it. Each bound is a
+// shortest path, searched in the order of Dijkstra with the rest coordinates as
+// potentials: the reduced key V - sign * rest only grows along a link, because the rest
+// shape is valid. The reduced weights take few values (one per material pair, axis and
+// direction), so the queue is Dial's: buckets a fraction of the least positive reduced
+// weight wide, each sorted when its turn comes; a link of zero reduced weight (rigid tissue)
+// hands on the same key, so its far end is settled at once (the Now list) and a rigid
+// cluster is swept as one front. The keys only order the search (they come from the
+// tabulated weights, exact on a regular rest grid); the bounds are the exact sums. Any key
+// that lands at or before the current bucket is settled from the Now list, and an element
+// is searched again whenever its bound tightens (label correcting), so the result is the
+// exact shortest path whatever the order; the order only decides how rarely an element is
+// searched twice. The search stops wherever the old position already satisfies the bound:
+// the old state satisfies every link, so everything past that element does too.
+template <typename T, typename Touch>
+bool BoundSearch(
+  Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run, Touch&& touch)
 {
-  const LinkBox& box = in.Link(from, to, axis); // pair boxes are symmetric in the materials
-  for (int c = 0; c < 3; ++c)
+  const size_t m = in.Materials.size();
+  // Weights and reduced weights, [((dir * m + mp) * m + me) * 3 + axis] * 2 (+ 1).
+  std::vector<double>& w = in.RunWeights;
+  w.resize(2 * m * m * 3 * 2);
+  double least = HUGE_VAL, most = 0.0;
+  for (int dir = 0; dir < 2; ++dir)
   {
-    lo[c] = dir > 0 ? box.Lo[c] : -box.Hi[c];
-    hi[c] = dir > 0 ? box.Hi[c] : -box.Lo[c];
+    for (size_t mp = 0; mp < m; ++mp)
+    {
+      for (size_t me = 0; me < m; ++me)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          const size_t at = (((dir * m + mp) * m + me) * 3 + a) * 2;
+          const double* box = in.Oriented(static_cast<const double*>(nullptr), dir,
+            static_cast<int>(mp), static_cast<int>(me), a);
+          w[at] = sign > 0 ? box[3 + c] : -box[c];
+          // The rest offset's component c: +-h along the link's own axis, 0 across it.
+          const double rest = c == a ? (dir == 0 ? 1.0 : -1.0) * in.RestLength[a] : 0.0;
+          const double reduced = std::max(0.0, w[at] - sign * rest);
+          w[at + 1] = reduced;
+          if (mp == 0 || me == 0)
+          {
+            continue;
+          }
+          if (reduced > 1e-9 * in.RestLength[a])
+          {
+            least = std::min(least, reduced);
+          }
+          most = std::max(most, reduced);
+        }
+      }
+    }
   }
-}
+  // Buckets an eighth of the least positive reduced weight wide: a positive link always
+  // reaches a later bucket, and a bucket holds few entries to sort.
+  constexpr long MaxBuckets = 4096;
+  double delta = least == HUGE_VAL ? 1.0 : std::max(least / 8, most / (MaxBuckets - 2));
+  if (!(delta > 0.0))
+  {
+    delta = 1.0;
+  }
+  const double inverse = 1.0 / delta;
+  const long nb = std::min<long>(MaxBuckets, static_cast<long>(std::ceil(most * inverse)) + 2);
+  if (static_cast<long>(in.Buckets.size()) < nb)
+  {
+    in.Buckets.resize(nb);
+  }
+  for (long b = 0; b < nb; ++b)
+  {
+    in.Buckets[b].clear();
+  }
+  in.Now.clear();
 
-// Calls f(neighbour, axis, dir) for each existing lattice neighbour of `id`.
-template <typename F>
-inline void ForNeighbours(const Internals& in, vtkIdType id, F&& f)
-{
-  int ijk[3];
-  in.Ijk(id, ijk);
-  for (int a = 0; a < 3; ++a)
+  double* bound = in.Bound.data();
+  uint32_t* visit = in.VisitStamp.data();
+  const uint16_t* material = in.MaterialOf.data();
+  const unsigned char* pinned = in.Pinned.empty() ? nullptr : in.Pinned.data();
+  const vtkIdType s1 = in.Stride[1], s2 = in.Stride[2];
+  const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
+  const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
+
+  const double key0 = sign * static_cast<double>(X[3 * g + c]) - sign * R[3 * g + c];
+  bound[g] = sign * static_cast<double>(X[3 * g + c]);
+  visit[g] = run;
+  long cur = 0;
+  size_t pending = 0;
+  in.Now.push_back(chainmail::QueueEntry{ bound[g], key0, g });
+
+  // Settle one element: move it onto its bound, then offer the bound on to its neighbours.
+  // False: a pinned element would move.
+  auto settle = [&](const chainmail::QueueEntry& entry) -> bool
   {
-    if (ijk[a] + 1 < in.Dims[a] && in.Exists(id + in.Stride[a]))
+    const vtkIdType e = entry.Id;
+    const double v = entry.Value;
+    if (v != bound[e])
     {
-      f(id + in.Stride[a], a, 1);
+      return true; // stale: a tighter path reached e since
     }
-    if (ijk[a] > 0 && in.Exists(id - in.Stride[a]))
+    int i, j, k;
+    if (small)
     {
-      f(id - in.Stride[a], a, -1);
+      const uint32_t id = static_cast<uint32_t>(e), row = id / static_cast<uint32_t>(ni);
+      i = static_cast<int>(id - row * static_cast<uint32_t>(ni));
+      k = static_cast<int>(row / static_cast<uint32_t>(nj));
+      j = static_cast<int>(row - static_cast<uint32_t>(k) * static_cast<uint32_t>(nj));
     }
+    else
+    {
+      const vtkIdType row = e / ni;
+      i = static_cast<int>(e - row * ni);
+      k = static_cast<int>(row / nj);
+      j = static_cast<int>(row - static_cast<vtkIdType>(k) * nj);
+    }
+    if (e != g)
+    {
+      T& xe = X[3 * e + c];
+      if (sign * static_cast<double>(xe) <= v)
+      {
+        return true; // the old position satisfies the bound: so will everything past it
+      }
+      if (pinned && pinned[e])
+      {
+        return false;
+      }
+      touch(e, i, j, k);
+      xe = static_cast<T>(sign * v);
+    }
+    const int me = material[e];
+    const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
+    const double key = entry.Key;
+    auto offer = [&](vtkIdType n, int dir, int a)
+    {
+      const int mn = material[n];
+      if (!mn)
+      {
+        return;
+      }
+      const double* wn = we[dir] + (mn * 3 + a) * 2;
+      const double candidate = v + wn[0];
+      if (visit[n] != run || candidate < bound[n])
+      {
+        visit[n] = run;
+        bound[n] = candidate;
+        const double nkey = key + wn[1];
+        const double b = (nkey - key0) * inverse;
+        if (!(b >= static_cast<double>(cur + 1)))
+        {
+          in.Now.push_back(chainmail::QueueEntry{ candidate, nkey, n });
+          return;
+        }
+        const long at = b < static_cast<double>(cur + nb - 1) ? static_cast<long>(b) : cur + nb - 1;
+        in.Buckets[at % nb].push_back(chainmail::QueueEntry{ candidate, nkey, n });
+        ++pending;
+      }
+    };
+    if (i + 1 < ni)
+    {
+      offer(e + 1, 0, 0);
+    }
+    if (i > 0)
+    {
+      offer(e - 1, 1, 0);
+    }
+    if (j + 1 < nj)
+    {
+      offer(e + s1, 0, 1);
+    }
+    if (j > 0)
+    {
+      offer(e - s1, 1, 1);
+    }
+    if (k + 1 < nk)
+    {
+      offer(e + s2, 0, 2);
+    }
+    if (k > 0)
+    {
+      offer(e - s2, 1, 2);
+    }
+    return true;
+  };
+  auto drainNow = [&]() -> bool
+  {
+    while (!in.Now.empty())
+    {
+      const chainmail::QueueEntry entry = in.Now.back();
+      in.Now.pop_back();
+      if (!settle(entry))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (!drainNow())
+  {
+    return false;
   }
+  while (pending > 0)
+  {
+    std::vector<chainmail::QueueEntry>& bucket = in.Buckets[cur % nb];
+    if (bucket.empty())
+    {
+      ++cur;
+      continue;
+    }
+    // Nothing lands in this bucket while it is settled (later keys go further on, equal or
+    // earlier ones to the Now list), so it is sorted once.
+    if (bucket.size() > 1)
+    {
+      std::sort(bucket.begin(), bucket.end(),
+        [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b)
+        { return a.Key < b.Key; });
+    }
+    pending -= bucket.size();
+    for (size_t n = 0; n < bucket.size(); ++n)
+    {
+      if (!settle(bucket[n]) || !drainNow())
+      {
+        return false;
+      }
+    }
+    bucket.clear();
+    ++cur;
+  }
+  return true;
 }
 
 // The general path: varying limits and non-convex objects. The homogeneous closed form
-// clamp(x, P + R(offset)) generalises exactly: per component, an element can be no higher
-// than U = P + the least sum of link upper bounds over the lattice paths from the grabbed
-// element, and no lower than L = P + the largest sum of lower bounds; it moves to the
-// nearest point of [L, U]. Each bound is a shortest path, found by Dijkstra with the rest
-// coordinates as potentials (which makes every reduced link weight >= 0 because the rest
-// shape is valid): candidates leave the queue tightest first, the stiff material before
-// the soft material around it, and an element is revisited whenever a later path tightens
-// its bound (Enhanced ChainMail, done as an exact shortest-path problem). The search stops
-// wherever the old position already satisfies the bound, so it explores only what moves.
-// Every link holds afterwards: old, L and U positions each satisfy every link, and a
-// per-component median of three link-satisfying configurations satisfies it too.
+// clamp(x, P + R(offset)) generalises exactly: per component, every element of the grabbed
+// element's connected component goes to clamp(old, L, U), L and U the longest and shortest
+// constraint paths from it (BoundSearch). Only one side can bind per component: moving
+// the grabbed element up (P > old) gives U >= old everywhere, since the old state
+// satisfies every link, so only L moves anything; moving it down, only U; and a component
+// it does not change moves nothing. Every link holds afterwards: the old state and the
+// bound each satisfy every link, and so does their per-component maximum (minimum).
 template <typename T>
 Internals::Outcome GeneralSweep(
   Internals& in, T* X, const T* R, int gi, int gj, int gk, const double target[3])
@@ -443,72 +638,29 @@ Internals::Outcome GeneralSweep(
     return Internals::Blocked;
   }
   const uint32_t moveStamp = in.NextStamp();
-  auto touch = [&](vtkIdType id)
+  auto touch = [&](vtkIdType id, int i, int j, int k)
   {
     if (in.Stamp[id] != moveStamp)
     {
       in.Stamp[id] = moveStamp;
       Record(in, X, id);
       ++in.Moved;
-      int ijk[3];
-      in.Ijk(id, ijk);
-      in.AttemptBox.Add(ijk[0], ijk[1], ijk[2]);
+      in.AttemptBox.Add(i, j, k);
     }
   };
-  touch(g);
-  std::copy_n(p, 3, x);
-
-  std::vector<double>& bound = in.Bound;
+  touch(g, gi, gj, gk);
+  const T start[3] = { x[0], x[1], x[2] };
   for (int c = 0; c < 3; ++c)
   {
-    for (int upper = 0; upper < 2; ++upper)
+    if (p[c] == start[c])
     {
-      // Keys are reduced: (bound - rest coordinate) for U, its negative for L; smallest first.
-      const uint32_t run = in.NextStamp();
-      const double sign = upper ? 1.0 : -1.0;
-      in.Heap.clear();
-      bound[g] = p[c];
-      in.VisitStamp[g] = run;
-      in.Heap.push_back(HeapEntry{ -sign * (bound[g] - R[3 * g + c]), g });
-      while (!in.Heap.empty())
-      {
-        std::pop_heap(in.Heap.begin(), in.Heap.end());
-        const HeapEntry top = in.Heap.back();
-        in.Heap.pop_back();
-        const vtkIdType e = top.Id;
-        if (-top.Priority != sign * (bound[e] - R[3 * e + c]))
-        {
-          continue; // stale: e was reached by a tighter path since
-        }
-        if (e != g)
-        {
-          const double xe = X[3 * e + c];
-          if (sign * (xe - bound[e]) <= 0.0)
-          {
-            continue; // the old position satisfies the bound: so will everything past it
-          }
-          if (!in.Pinned.empty() && in.Pinned[e])
-          {
-            return Internals::Blocked;
-          }
-          touch(e);
-          X[3 * e + c] = static_cast<T>(bound[e]);
-        }
-        ForNeighbours(in, e,
-          [&](vtkIdType v, int a, int dir)
-          {
-            double lo[3], hi[3];
-            LinkBounds(in, e, v, a, dir, lo, hi);
-            const double candidate = bound[e] + (upper ? hi[c] : lo[c]);
-            if (in.VisitStamp[v] != run || sign * (candidate - bound[v]) < 0.0)
-            {
-              in.VisitStamp[v] = run;
-              bound[v] = candidate;
-              in.Heap.push_back(HeapEntry{ -sign * (candidate - R[3 * v + c]), v });
-              std::push_heap(in.Heap.begin(), in.Heap.end());
-            }
-          });
-      }
+      continue;
+    }
+    x[c] = p[c];
+    const double sign = p[c] < start[c] ? 1.0 : -1.0;
+    if (!BoundSearch(in, X, R, g, c, sign, in.NextStamp(), touch))
+    {
+      return Internals::Blocked;
     }
   }
   return Internals::Done;
@@ -795,11 +947,18 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
         { this->Oriented(X, 0, m, m, 2), this->Oriented(X, 1, m, m, 2) } };
       if (!this->Uniform)
       {
+        if (this->SkipOctantSweep > 0)
+        {
+          --this->SkipOctantSweep;
+          return GeneralSweep(*this, X, R, gi, gj, gk, target);
+        }
         const SweepResult sweep = OctantSweep(*this, X, gi, gj, gk, target);
         if (sweep != SweepResult::Conflict)
         {
           return sweep == SweepResult::Done ? Internals::Done : Internals::Blocked;
         }
+        // Conflicts come from the object's shape, so the next moves likely meet them too.
+        this->SkipOctantSweep = 15;
         this->Restore();
         return GeneralSweep(*this, X, R, gi, gj, gk, target);
       }

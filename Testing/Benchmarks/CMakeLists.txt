@@ -2,7 +2,8 @@
 # probe. Testing/Scripts/benchmark.sh builds and runs them (see Documentation/Performance.md).
 find_package(benchmark REQUIRED)
 
-add_executable(chainmail_benchmarks ChainMailBenchmarks.cxx ChainMailTissueBenchmarks.cxx)
+add_executable(chainmail_benchmarks ChainMailBenchmarks.cxx ChainMailTissueBenchmarks.cxx
+  ChainMailScanBenchmarks.cxx)
 target_link_libraries(chainmail_benchmarks PRIVATE
   ChainMail::Deformation
   VTK::CommonCore

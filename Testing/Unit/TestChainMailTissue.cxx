@@ -27,7 +27,9 @@
 
 #include <array>
 #include <cmath>
+#include <deque>
 #include <fstream>
+#include <random>
 
 using namespace chainmail_test;
 
@@ -224,6 +226,291 @@ TEST(Tissue, RandomInhomogeneousNonConvexHoldLimits)
     }
   }
   EXPECT_GT(completed, 300);
+}
+
+// The exact per-component definition (ALGORITHM.md 4b), computed independently: every
+// coordinate of x(n) - x(e) over a link lies in [lo, hi], so per component the grabbed
+// element's connected component goes to clamp(old, t + L, t + U), L and U the longest and
+// shortest constraint paths from g (Bellman-Ford with a FIFO queue, in double); every other
+// element stays.
+std::vector<Vec3> ExactDefinition(const Grid& grid, const std::vector<Limits>& byLabel,
+  const std::vector<int>& label, const std::vector<Vec3>& x, long g, const Vec3& t)
+{
+  const long n = grid.Size();
+  std::vector<Vec3> out = x;
+  struct Link
+  {
+    long To;
+    int Axis;
+    int Dir;
+  };
+  auto links = [&](long e, std::vector<Link>& nb)
+  {
+    nb.clear();
+    const int ijk[3] = { static_cast<int>(e % grid.Dims[0]),
+      static_cast<int>((e / grid.Dims[0]) % grid.Dims[1]),
+      static_cast<int>(e / (static_cast<long>(grid.Dims[0]) * grid.Dims[1])) };
+    const long stride[3] = { 1, grid.Dims[0], static_cast<long>(grid.Dims[0]) * grid.Dims[1] };
+    for (int a = 0; a < 3; ++a)
+    {
+      if (ijk[a] + 1 < grid.Dims[a] && label[e + stride[a]])
+      {
+        nb.push_back(Link{ e + stride[a], a, 1 });
+      }
+      if (ijk[a] > 0 && label[e - stride[a]])
+      {
+        nb.push_back(Link{ e - stride[a], a, -1 });
+      }
+    }
+  };
+  // Bounds on x(to) - x(from) for a link along `axis` with `to` on the `dir` side.
+  auto range = [&](long from, long to, int axis, int dir, int c, double& lo, double& hi)
+  {
+    const Limits& u = byLabel[label[from]];
+    const Limits& v = byLabel[label[to]];
+    const double h = grid.Spacing[axis];
+    const double l = c == axis ? 0.5 * (u.Compression[axis] + v.Compression[axis]) * h
+                               : -0.5 * (u.Shear[axis] + v.Shear[axis]) * h;
+    const double m = c == axis ? 0.5 * (u.Stretch[axis] + v.Stretch[axis]) * h
+                               : 0.5 * (u.Shear[axis] + v.Shear[axis]) * h;
+    lo = dir > 0 ? l : -m;
+    hi = dir > 0 ? m : -l;
+  };
+  std::vector<Link> nb;
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int upper = 0; upper < 2; ++upper)
+    {
+      const double sign = upper ? 1.0 : -1.0; // minimise sign * bound
+      std::vector<double> b(n, HUGE_VAL);
+      std::vector<char> queued(n, 0);
+      std::deque<long> queue;
+      b[g] = sign * t[c];
+      queue.push_back(g);
+      queued[g] = 1;
+      while (!queue.empty())
+      {
+        const long e = queue.front();
+        queue.pop_front();
+        queued[e] = 0;
+        links(e, nb);
+        for (const Link& l : nb)
+        {
+          double lo, hi;
+          range(e, l.To, l.Axis, l.Dir, c, lo, hi);
+          const double candidate = b[e] + (upper ? hi : -lo);
+          if (candidate < b[l.To])
+          {
+            b[l.To] = candidate;
+            if (!queued[l.To])
+            {
+              queued[l.To] = 1;
+              queue.push_back(l.To);
+            }
+          }
+        }
+      }
+      for (long e = 0; e < n; ++e)
+      {
+        if (b[e] == HUGE_VAL)
+        {
+          continue;
+        }
+        const double bound = sign * b[e];
+        out[e][c] = upper ? std::min(out[e][c], bound) : std::max(out[e][c], bound);
+      }
+    }
+  }
+  out[g] = t;
+  return out;
+}
+
+double MaxDifference(const std::vector<Vec3>& a, const std::vector<Vec3>& b, long& where)
+{
+  double worst = 0.0;
+  where = -1;
+  for (size_t id = 0; id < a.size(); ++id)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const double d = std::abs(a[id][c] - b[id][c]);
+      if (d > worst)
+      {
+        worst = d;
+        where = static_cast<long>(id);
+      }
+    }
+  }
+  return worst;
+}
+
+// Random inhomogeneous non-convex objects: two random tissues and rigid tissue, holes
+// (label 0) that cut the object into several components; double and float points. Every
+// move must give the exact definition: double to 1e-9 of a rest length, float to a few ulps
+// of the coordinates along a path.
+TEST(Tissue, RandomObjectsEqualTheExactDefinition)
+{
+  std::mt19937 rng(4321);
+  int compared = 0, moved = 0;
+  for (int trial = 0; trial < 160; ++trial)
+  {
+    const bool useFloat = trial % 2 == 1;
+    const Grid grid = RandomGrid(rng, 10);
+    std::vector<Limits> byLabel = { Limits(), RandomLimits(rng), RandomLimits(rng), Rigid() };
+    auto lattice = MakeLattice(grid, Limits(), useFloat);
+    vtkNew<vtkChainMailTissueTable> table;
+    for (int l = 1; l <= 3; ++l)
+    {
+      ASSERT_TRUE(table->SetTissue(MakeTissue(l, byLabel[l])));
+    }
+    std::vector<int> label(grid.Size());
+    for (int& l : label)
+    {
+      const unsigned r = rng() % 10;
+      l = r < 2 ? 0 : (r < 6 ? 1 : (r < 8 ? 2 : 3));
+    }
+    ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr))
+      << lattice->GetLastError();
+    double h = 0.0, extent = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      h = std::max(h, grid.Spacing[a]);
+      extent += std::abs(grid.Origin[a]) + grid.Dims[a] * grid.Spacing[a] * 3.0;
+    }
+    const double tolerance = useFloat ? 64 * 1.2e-7 * extent : 1e-9 * h;
+    for (int move = 0; move < 8; ++move)
+    {
+      const long g = rng() % grid.Size();
+      if (!label[g])
+      {
+        continue;
+      }
+      const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+        static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+        static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+      Vec3 target = RandomTarget(rng, grid, 0.3);
+      if (useFloat)
+      {
+        for (double& v : target)
+        {
+          v = static_cast<float>(v);
+        }
+      }
+      const std::vector<Vec3> before = Positions(lattice->GetPoints());
+      ASSERT_EQ(1.0, lattice->Move(ijk[0], ijk[1], ijk[2], target.data()));
+      const std::vector<Vec3> after = Positions(lattice->GetPoints());
+      const std::vector<Vec3> expected = ExactDefinition(grid, byLabel, label, before, g, target);
+      long where = -1;
+      ASSERT_LE(MaxDifference(after, expected, where), tolerance)
+        << "trial " << trial << " move " << move << " element " << where;
+      ++compared;
+      moved += lattice->GetLastMovedCount() > 1;
+    }
+  }
+  EXPECT_GT(compared, 800);
+  EXPECT_GT(moved, 400);
+}
+
+// The skull's geometry: a thin rigid shell around a soft core inside a soft layer, in air,
+// on an anisotropic grid; drags of scalp, shell and core elements far enough to carry the
+// shell, and back, each equal to the exact definition.
+TEST(Tissue, ThinRigidShellAroundSoftCoreEqualsTheExactDefinition)
+{
+  std::mt19937 rng(77);
+  for (int variant = 0; variant < 4; ++variant)
+  {
+    const bool useFloat = variant % 2 == 1;
+    Grid grid;
+    grid.Dims[0] = 17;
+    grid.Dims[1] = 15;
+    grid.Dims[2] = 11;
+    grid.Spacing = { { 0.96, 0.96, 1.5 } };
+    Limits soft;
+    soft.Compression = { { 0.7, 0.7, 0.7 } };
+    soft.Stretch = { { 1.4, 1.4, 1.4 } };
+    soft.Shear = { { 0.25, 0.25, 0.25 } };
+    Limits core = variant < 2 ? soft : RandomLimits(rng);
+    std::vector<Limits> byLabel = { Limits(), soft, core, Rigid() };
+    auto lattice = MakeLattice(grid, Limits(), useFloat);
+    vtkNew<vtkChainMailTissueTable> table;
+    for (int l = 1; l <= 3; ++l)
+    {
+      ASSERT_TRUE(table->SetTissue(MakeTissue(l, byLabel[l])));
+    }
+    // Ellipsoid depth in voxels: scalp 2 layers, shell 1 (variant 0, 1) or 2 layers, core.
+    const int shell = variant < 2 ? 1 : 2;
+    std::vector<int> label(grid.Size(), 0);
+    for (int k = 0; k < grid.Dims[2]; ++k)
+    {
+      for (int j = 0; j < grid.Dims[1]; ++j)
+      {
+        for (int i = 0; i < grid.Dims[0]; ++i)
+        {
+          const double q[3] = { (i - 8.0) / 8.0, (j - 7.0) / 7.0, (k - 5.0) / 5.0 };
+          const double depth = (1.0 - std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2])) * 7.0;
+          label[grid.Id(i, j, k)] = depth < 0 ? 0 : (depth < 2 ? 1 : (depth < 2 + shell ? 3 : 2));
+        }
+      }
+    }
+    ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr))
+      << lattice->GetLastError();
+    const std::vector<Vec3> rest = Positions(lattice->GetPoints());
+    const double tolerance = useFloat ? 64 * 1.2e-7 * 40.0 : 1e-9;
+    // The outermost element of the middle row dragged out 16 half-millimetre steps, then
+    // random drags of random elements.
+    int gi = 0;
+    while (!label[grid.Id(gi, 7, 5)])
+    {
+      ++gi;
+    }
+    bool shellMoved = false;
+    for (int step = 0; step < 40; ++step)
+    {
+      long g = grid.Id(gi, 7, 5);
+      Vec3 target;
+      if (step < 16)
+      {
+        target = Positions(lattice->GetPoints())[g];
+        target[0] -= 0.5;
+      }
+      else
+      {
+        do
+        {
+          g = rng() % grid.Size();
+        } while (!label[g]);
+        target = Positions(lattice->GetPoints())[g];
+        std::uniform_real_distribution<double> d(-4.0, 4.0);
+        for (double& v : target)
+        {
+          v += d(rng);
+        }
+      }
+      if (useFloat)
+      {
+        for (double& v : target)
+        {
+          v = static_cast<float>(v);
+        }
+      }
+      const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+        static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+        static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+      const std::vector<Vec3> before = Positions(lattice->GetPoints());
+      ASSERT_EQ(1.0, lattice->Move(ijk[0], ijk[1], ijk[2], target.data()));
+      const std::vector<Vec3> after = Positions(lattice->GetPoints());
+      const std::vector<Vec3> expected = ExactDefinition(grid, byLabel, label, before, g, target);
+      long where = -1;
+      ASSERT_LE(MaxDifference(after, expected, where), tolerance)
+        << "variant " << variant << " step " << step << " element " << where;
+      ASSERT_LE(MaxViolationMixed(grid, byLabel, label, after), useFloat ? 1e-5 : 1e-9);
+      for (long id = 0; id < grid.Size(); ++id)
+      {
+        shellMoved = shellMoved || (label[id] == 3 && after[id] != rest[id]);
+      }
+    }
+    EXPECT_TRUE(shellMoved) << "variant " << variant;
+  }
 }
 
 // A rigid inclusion inside soft tissue moves as a body while the tissue around deforms.
