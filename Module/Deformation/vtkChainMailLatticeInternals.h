@@ -229,6 +229,9 @@ public:
   std::unique_ptr<float[]> MovedOldF; // old positions in the points' precision
   std::unique_ptr<double[]> MovedOldD;
   size_t MovedCount = 0;
+  // Whether the exact search must log what it moves: only a pin or a collision check can
+  // undo it (the octant sweep always logs, since a conflict undoes it).
+  bool LogExactSearch = true;
   void ReserveMoveLog(); // once, when something can first block a move
   float* MovedOld(float*) { return this->MovedOldF.get(); }
   double* MovedOld(double*) { return this->MovedOldD.get(); }
@@ -240,8 +243,14 @@ public:
 
   // General propagation: stamps of the current attempt and the candidate heap.
   std::vector<uint32_t> Stamp;
-  std::vector<uint32_t> VisitStamp;      // stamp of the bound search that set Bound
-  std::vector<double> Bound;             // per-component reach bound of the current search
+  // Per element, the exact search's bound and the stamp of the search that set it: one
+  // cache line per neighbour looked at.
+  struct SearchSlot
+  {
+    double Bound;
+    uint32_t Visit;
+  };
+  std::vector<SearchSlot> Search;
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
   uint32_t CurrentStamp = 0;
   // The exact search's bucket queue (Dial's, over reduced keys): circular buckets, the
@@ -250,6 +259,7 @@ public:
   std::vector<std::vector<chainmail::QueueEntry>> Buckets;
   std::vector<chainmail::QueueEntry> Now;
   std::vector<double> RunWeights;
+  std::vector<unsigned char> BucketSorts, RunFloods;
   // Moves left before the octant sweep is tried again after it met a conflict (the exact
   // search gives the same result; the sweep is only the cheaper way when it succeeds).
   int SkipOctantSweep = 0;
@@ -308,7 +318,7 @@ public:
     if (this->CurrentStamp >= 0xFFFFFFF0u)
     {
       std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
-      std::fill(this->VisitStamp.begin(), this->VisitStamp.end(), 0);
+      std::fill(this->Search.begin(), this->Search.end(), SearchSlot{ 0.0, 0 });
       this->CurrentStamp = 0;
     }
     return ++this->CurrentStamp;

@@ -447,19 +447,47 @@ bool BoundSearch(
     delta = 1.0;
   }
   const double inverse = 1.0 / delta;
-  const long nb = std::min<long>(MaxBuckets, static_cast<long>(std::ceil(most * inverse)) + 2);
+  // A power of two, so that the circular index is a mask.
+  const long span = std::min<long>(MaxBuckets, static_cast<long>(std::ceil(most * inverse)) + 2);
+  long nb = 1;
+  while (nb < span)
+  {
+    nb *= 2;
+  }
+  const long mask = nb - 1;
   if (static_cast<long>(in.Buckets.size()) < nb)
   {
     in.Buckets.resize(nb);
+    in.BucketSorts.resize(nb);
   }
   for (long b = 0; b < nb; ++b)
   {
     in.Buckets[b].clear();
+    in.BucketSorts[b] = 0;
+  }
+  // Materials with a link of zero reduced weight: an element of one can start a rigid
+  // flood, and only a bucket holding such an element needs its keys in order.
+  in.RunFloods.assign(m, 0);
+  unsigned char* floods = in.RunFloods.data();
+  for (int dir = 0; dir < 2; ++dir)
+  {
+    for (size_t mp = 1; mp < m; ++mp)
+    {
+      for (size_t me = 1; me < m; ++me)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          if (!(w[(((dir * m + mp) * m + me) * 3 + a) * 2 + 1] > 1e-9 * in.RestLength[a]))
+          {
+            floods[mp] = 1;
+          }
+        }
+      }
+    }
   }
   in.Now.clear();
 
-  double* bound = in.Bound.data();
-  uint32_t* visit = in.VisitStamp.data();
+  Internals::SearchSlot* slot = in.Search.data();
   const uint16_t* material = in.MaterialOf.data();
   const unsigned char* pinned = in.Pinned.empty() ? nullptr : in.Pinned.data();
   const vtkIdType s1 = in.Stride[1], s2 = in.Stride[2];
@@ -467,11 +495,11 @@ bool BoundSearch(
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
   const double key0 = sign * static_cast<double>(X[3 * g + c]) - sign * R[3 * g + c];
-  bound[g] = sign * static_cast<double>(X[3 * g + c]);
-  visit[g] = run;
+  slot[g].Bound = sign * static_cast<double>(X[3 * g + c]);
+  slot[g].Visit = run;
   long cur = 0;
   size_t pending = 0;
-  in.Now.push_back(chainmail::QueueEntry{ bound[g], key0, g });
+  in.Now.push_back(chainmail::QueueEntry{ slot[g].Bound, key0, g });
 
   // Settle one element: move it onto its bound, then offer the bound on to its neighbours.
   // False: a pinned element would move.
@@ -479,7 +507,7 @@ bool BoundSearch(
   {
     const vtkIdType e = entry.Id;
     const double v = entry.Value;
-    if (v != bound[e])
+    if (v != slot[e].Bound)
     {
       return true; // stale: a tighter path reached e since
     }
@@ -524,10 +552,11 @@ bool BoundSearch(
       }
       const double* wn = we[dir] + (mn * 3 + a) * 2;
       const double candidate = v + wn[0];
-      if (visit[n] != run || candidate < bound[n])
+      Internals::SearchSlot& sn = slot[n];
+      if (sn.Visit != run || candidate < sn.Bound)
       {
-        visit[n] = run;
-        bound[n] = candidate;
+        sn.Visit = run;
+        sn.Bound = candidate;
         const double nkey = key + wn[1];
         const double b = (nkey - key0) * inverse;
         if (!(b >= static_cast<double>(cur + 1)))
@@ -535,8 +564,10 @@ bool BoundSearch(
           in.Now.push_back(chainmail::QueueEntry{ candidate, nkey, n });
           return;
         }
-        const long at = b < static_cast<double>(cur + nb - 1) ? static_cast<long>(b) : cur + nb - 1;
-        in.Buckets[at % nb].push_back(chainmail::QueueEntry{ candidate, nkey, n });
+        const long at =
+          (b < static_cast<double>(cur + nb - 1) ? static_cast<long>(b) : cur + nb - 1) & mask;
+        in.Buckets[at].push_back(chainmail::QueueEntry{ candidate, nkey, n });
+        in.BucketSorts[at] |= floods[mn];
         ++pending;
       }
     };
@@ -585,15 +616,16 @@ bool BoundSearch(
   }
   while (pending > 0)
   {
-    std::vector<chainmail::QueueEntry>& bucket = in.Buckets[cur % nb];
+    std::vector<chainmail::QueueEntry>& bucket = in.Buckets[cur & mask];
     if (bucket.empty())
     {
       ++cur;
       continue;
     }
     // Nothing lands in this bucket while it is settled (later keys go further on, equal or
-    // earlier ones to the Now list), so it is sorted once.
-    if (bucket.size() > 1)
+    // earlier ones to the Now list), so it is sorted once, and only where the order
+    // matters: without rigid floods, entries of one bucket cannot tighten each other.
+    if (bucket.size() > 1 && in.BucketSorts[cur & mask])
     {
       std::sort(bucket.begin(), bucket.end(),
         [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b)
@@ -608,6 +640,7 @@ bool BoundSearch(
       }
     }
     bucket.clear();
+    in.BucketSorts[cur & mask] = 0;
     ++cur;
   }
   return true;
@@ -643,7 +676,10 @@ Internals::Outcome GeneralSweep(
     if (in.Stamp[id] != moveStamp)
     {
       in.Stamp[id] = moveStamp;
-      Record(in, X, id);
+      if (in.LogExactSearch)
+      {
+        Record(in, X, id);
+      }
       ++in.Moved;
       in.AttemptBox.Add(i, j, k);
     }
@@ -933,6 +969,7 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
   this->HitPin = false;
   this->MovedCount = 0;
   this->AttemptBox.SetEmpty();
+  this->LogExactSearch = this->NumberOfPinned > 0 || mayCollide;
   if (checked)
   {
     this->ReserveMoveLog(); // normally done already, when the constraint was set
