@@ -846,8 +846,48 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
       step[c] = start[c] + fraction * (target[c] - start[c]);
     }
   }
+  // On the general path, walls that the move may reach are checked only after a whole
+  // propagation: a dry run of the exact search first says how far the move may go.
+  bool dry = false;
+  const int g[3] = { i, j, k };
+  if (!in.Uniform && in.HasWalls && in.Obstacles.empty() && in.Colliders.empty() &&
+    in.MayCollide(target, g))
+  {
+    dry = true;
+    const double largest = in.LargestExactStep(i, j, k, target);
+    if (largest < 1.0)
+    {
+      double start[3];
+      in.GetPosition(this->ElementId(i, j, k), start);
+      fraction = std::max(0.0, largest - 1e-4); // short of the wall, as above
+      for (int c = 0; c < 3; ++c)
+      {
+        step[c] = start[c] + fraction * (target[c] - start[c]);
+      }
+    }
+  }
   ++this->LastAttemptCount;
-  if (fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done)
+  bool blocked = fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done;
+  if (blocked && !in.Uniform && !dry)
+  {
+    // The general path blocked by pins or walls: a dry run of the exact search says how far
+    // the move may go (1 where obstacles or other objects constrain: those bisect below).
+    in.Restore();
+    const double largest = in.LargestExactStep(i, j, k, target);
+    if (largest < 1.0)
+    {
+      double start[3];
+      in.GetPosition(this->ElementId(i, j, k), start);
+      fraction = std::max(0.0, largest - 1e-4); // short of the wall or pin, as above
+      for (int c = 0; c < 3; ++c)
+      {
+        step[c] = start[c] + fraction * (target[c] - start[c]);
+      }
+      ++this->LastAttemptCount;
+      blocked = fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done;
+    }
+  }
+  if (blocked)
   {
     fraction = 1.0;
     // Blocked: bisect the step toward the target, undoing each trial from the moved list.

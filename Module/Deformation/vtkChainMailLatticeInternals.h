@@ -201,6 +201,9 @@ public:
   // no pinned element, from the closed form: each pin allows a box of targets. Only where
   // the closed form holds (fast path, nothing but pins constraining); 1 otherwise.
   double LargestPinnedStep(int gi, int gj, int gk, const double target[3]) const;
+  // The same on the general path, for pins and walls, from a dry run of the exact search;
+  // 1 where obstacles or other objects constrain (those bisect).
+  double LargestExactStep(int gi, int gj, int gk, const double target[3]);
 
   // Obstacles: the object stays where each function is >= 0, and inside the walls.
   std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;

@@ -400,9 +400,23 @@ private:
 // exact shortest path whatever the order; the order only decides how rarely an element is
 // searched twice. The search stops wherever the old position already satisfies the bound:
 // the old state satisfies every link, so everything past that element does too.
+//
+// A dry run (`dry` set) moves nothing. It finds how far along the step the move may go:
+// the bounds at a fraction s of the step are those of the whole step shifted back by
+// (1 - s) * dry->Delta (the step's length in this component), so each element that would
+// move limits s by what keeps it inside the walls and each pinned element by what keeps it
+// where it is; dry->Step keeps the least. (The elements that move at any s <= 1 are among
+// those that move at s = 1, so one search sees them all.)
+struct DryRun
+{
+  double Delta; // |target - start| in this component
+  double Wall;  // the wall the bound moves toward, as sign * coordinate; -inf for none
+  double Step;  // the largest fraction found so far
+};
+
 template <typename T, typename Touch>
-bool BoundSearch(
-  Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run, Touch&& touch)
+bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
+  double grabbed, Touch&& touch, DryRun* dry = nullptr)
 {
   const size_t m = in.Materials.size();
   // Weights and reduced weights, [((dir * m + mp) * m + me) * 3 + axis] * 2 (+ 1).
@@ -494,8 +508,8 @@ bool BoundSearch(
   const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
-  const double key0 = sign * static_cast<double>(X[3 * g + c]) - sign * R[3 * g + c];
-  slot[g].Bound = sign * static_cast<double>(X[3 * g + c]);
+  const double key0 = sign * grabbed - sign * R[3 * g + c];
+  slot[g].Bound = sign * grabbed;
   slot[g].Visit = run;
   long cur = 0;
   size_t pending = 0;
@@ -526,7 +540,22 @@ bool BoundSearch(
       k = static_cast<int>(row / nj);
       j = static_cast<int>(row - static_cast<vtkIdType>(k) * nj);
     }
-    if (e != g)
+    if (dry)
+    {
+      const double old = sign * static_cast<double>(X[3 * e + c]);
+      if (e != g && old <= v)
+      {
+        return true;
+      }
+      // At fraction s the bound is v + (1 - s) * Delta; it must stay at or above the wall
+      // (and a pinned element's bound at or above its position).
+      const double limit = pinned && pinned[e] ? old : dry->Wall;
+      if (v < limit)
+      {
+        dry->Step = std::min(dry->Step, 1.0 - (limit - v) / dry->Delta);
+      }
+    }
+    else if (e != g)
     {
       T& xe = X[3 * e + c];
       if (sign * static_cast<double>(xe) <= v)
@@ -694,7 +723,7 @@ Internals::Outcome GeneralSweep(
     }
     x[c] = p[c];
     const double sign = p[c] < start[c] ? 1.0 : -1.0;
-    if (!BoundSearch(in, X, R, g, c, sign, in.NextStamp(), touch))
+    if (!BoundSearch(in, X, R, g, c, sign, in.NextStamp(), static_cast<double>(p[c]), touch))
     {
       return Internals::Blocked;
     }
@@ -956,6 +985,47 @@ double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[
     }
   }
   return std::max(0.0, t);
+}
+
+// The general path's counterpart of LargestPinnedStep, for pins and walls (ALGORITHM.md
+// 4b): one dry run of the exact search per component the step changes, so that a blocked
+// move costs about two searches instead of a bisection of them.
+double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3])
+{
+  if (this->Uniform || !this->Obstacles.empty() || !this->Colliders.empty() ||
+    (this->NumberOfPinned == 0 && !this->HasWalls))
+  {
+    return 1.0;
+  }
+  const vtkIdType g = gi + gj * this->Stride[1] + gk * this->Stride[2];
+  if (!this->Pinned.empty() && this->Pinned[g])
+  {
+    return 0.0;
+  }
+  return this->Dispatch(
+    [&](auto* X, const auto* R)
+    {
+      using T = std::remove_pointer_t<decltype(X)>;
+      const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
+        static_cast<T>(target[2]) };
+      DryRun dry{ 0.0, 0.0, 1.0 };
+      auto none = [](vtkIdType, int, int, int) {};
+      for (int c = 0; c < 3; ++c)
+      {
+        const double start = X[3 * g + c];
+        if (static_cast<double>(p[c]) == start)
+        {
+          continue;
+        }
+        const double sign = p[c] < start ? 1.0 : -1.0;
+        dry.Delta = std::abs(static_cast<double>(p[c]) - start);
+        dry.Wall =
+          !this->HasWalls ? -HUGE_VAL : (sign > 0 ? this->Walls[2 * c] : -this->Walls[2 * c + 1]);
+        BoundSearch(
+          *this, X, R, g, c, sign, this->NextStamp(), static_cast<double>(p[c]), none, &dry);
+      }
+      return std::max(0.0, dry.Step);
+    });
 }
 
 Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double target[3])

@@ -958,6 +958,105 @@ TEST(Collision, WallsStopTheObjectAtTheLargestStep)
   EXPECT_NE(std::string::npos, lattice->GetLastError().find("collides"));
 }
 
+// The general path against walls and pins (two tissues, a hole): the move goes the largest
+// permissible step (from a dry run of the exact search, not a bisection), and what it does
+// is the exact definition at that step; 1% further is blocked.
+TEST(Collision, GeneralPathWallsAndPinsGoTheLargestStep)
+{
+  std::mt19937 rng(99);
+  Grid grid;
+  grid.Dims[0] = 9;
+  grid.Dims[1] = 8;
+  grid.Dims[2] = 7;
+  std::vector<Limits> byLabel = { Limits(), Limits(), RandomLimits(rng), Rigid() };
+  std::vector<int> label(grid.Size());
+  for (int& l : label)
+  {
+    const unsigned r = rng() % 10;
+    l = r < 1 ? 0 : (r < 6 ? 1 : (r < 9 ? 2 : 3));
+  }
+  auto make = [&]()
+  {
+    auto lattice = MakeLattice(grid, Limits());
+    vtkNew<vtkChainMailTissueTable> table;
+    for (int l = 1; l <= 3; ++l)
+    {
+      EXPECT_TRUE(table->SetTissue(MakeTissue(l, byLabel[l])));
+    }
+    EXPECT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr));
+    const double walls[6] = { -2, 10, -2, 9, -1.5, 7.5 };
+    EXPECT_TRUE(lattice->SetWalls(walls));
+    vtkNew<vtkUnsignedCharArray> pins;
+    pins->SetNumberOfTuples(grid.Size());
+    pins->FillValue(0);
+    pins->SetValue(grid.Id(0, 7, 6), 1);
+    EXPECT_TRUE(lattice->SetPinned(pins));
+    return lattice;
+  };
+  auto lattice = make();
+  std::vector<std::pair<std::array<int, 3>, Vec3>> history; // the steps taken
+  int blocked = 0;
+  for (int move = 0; move < 60; ++move)
+  {
+    long g;
+    do
+    {
+      g = rng() % grid.Size();
+    } while (!label[g] || g == grid.Id(0, 7, 6));
+    const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+      static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+      static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+    const std::vector<Vec3> before = Positions(lattice->GetPoints());
+    Vec3 target = before[g];
+    std::uniform_real_distribution<double> d(-6.0, 6.0);
+    for (double& v : target)
+    {
+      v += d(rng);
+    }
+    const double f = lattice->Move(ijk[0], ijk[1], ijk[2], target.data());
+    ASSERT_GE(f, 0.0);
+    const std::vector<Vec3> after = Positions(lattice->GetPoints());
+    Vec3 reached;
+    for (int c = 0; c < 3; ++c)
+    {
+      reached[c] = before[g][c] + f * (target[c] - before[g][c]);
+    }
+    if (f > 0.0)
+    {
+      const std::vector<Vec3> expected = ExactDefinition(grid, byLabel, label, before, g, reached);
+      long where = -1;
+      ASSERT_LE(MaxDifference(after, expected, where), 1e-9) << "move " << move << " at " << where;
+    }
+    ASSERT_EQ(before[grid.Id(0, 7, 6)], after[grid.Id(0, 7, 6)]);
+    for (long id = 0; id < grid.Size(); ++id)
+    {
+      ASSERT_TRUE(!label[id] ||
+        (after[id][0] >= -2 && after[id][0] <= 10 && after[id][1] >= -2 && after[id][1] <= 9 &&
+          after[id][2] >= -1.5 && after[id][2] <= 7.5));
+    }
+    if (f < 1.0)
+    {
+      ++blocked;
+      EXPECT_LE(lattice->GetLastAttemptCount(), 2) << "move " << move;
+      Vec3 further;
+      for (int c = 0; c < 3; ++c)
+      {
+        further[c] = before[g][c] + std::min(1.0, f + 0.01) * (target[c] - before[g][c]);
+      }
+      // A fresh object replays the steps taken so far, then tries 1% further.
+      auto probe = make();
+      for (const auto& h : history)
+      {
+        ASSERT_EQ(1.0, probe->Move(h.first[0], h.first[1], h.first[2], h.second.data()));
+      }
+      ASSERT_EQ(before, Positions(probe->GetPoints()));
+      EXPECT_LT(probe->Move(ijk[0], ijk[1], ijk[2], further.data()), 1.0) << "move " << move;
+    }
+    history.push_back({ { ijk[0], ijk[1], ijk[2] }, reached });
+  }
+  EXPECT_GT(blocked, 10);
+}
+
 TEST(Collision, SpherePlaneAndBooleanObstacles)
 {
   std::mt19937 rng(5);
