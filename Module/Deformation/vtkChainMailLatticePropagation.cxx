@@ -600,29 +600,31 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         ++pending;
       }
     };
-    if (i + 1 < ni)
+    // Along k first and i last: the Now list is a stack, so a rigid flood then runs along
+    // rows, through memory in order, instead of jumping a plane per step.
+    if (k > 0)
     {
-      offer(e + 1, 0, 0);
-    }
-    if (i > 0)
-    {
-      offer(e - 1, 1, 0);
-    }
-    if (j + 1 < nj)
-    {
-      offer(e + s1, 0, 1);
-    }
-    if (j > 0)
-    {
-      offer(e - s1, 1, 1);
+      offer(e - s2, 1, 2);
     }
     if (k + 1 < nk)
     {
       offer(e + s2, 0, 2);
     }
-    if (k > 0)
+    if (j > 0)
     {
-      offer(e - s2, 1, 2);
+      offer(e - s1, 1, 1);
+    }
+    if (j + 1 < nj)
+    {
+      offer(e + s1, 0, 1);
+    }
+    if (i > 0)
+    {
+      offer(e - 1, 1, 0);
+    }
+    if (i + 1 < ni)
+    {
+      offer(e + 1, 0, 0);
     }
     return true;
   };
