@@ -185,7 +185,7 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
   if (!this->Uniform && this->Stamp.size() != static_cast<size_t>(this->N))
   {
     this->Stamp.assign(this->N, 0);
-    this->Search.assign(this->N, SearchSlot{ 0.0, 0 });
+    this->Search.assign(this->N, SearchSlot{ { 0, 0 }, 0 });
     this->RowReachA.assign(this->Dims[1], -1);
     this->RowReachB.assign(this->Dims[1], -1);
     this->CurrentStamp = 0;

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -246,12 +247,20 @@ public:
 
   // General propagation: stamps of the current attempt and the candidate heap.
   std::vector<uint32_t> Stamp;
-  // Per element, the exact search's bound and the stamp of the search that set it: one
-  // cache line per neighbour looked at.
+  // Per element, the exact search's bound and the stamp of the search that set it, packed
+  // in 12 bytes (the double kept as bits, so the slot needs only 4-byte alignment): one
+  // cache line per neighbour looked at, and 4 bytes per element less than 16.
   struct SearchSlot
   {
-    double Bound;
+    uint32_t BoundBits[2];
     uint32_t Visit;
+    double GetBound() const
+    {
+      double b;
+      std::memcpy(&b, this->BoundBits, sizeof(b));
+      return b;
+    }
+    void SetBound(double b) { std::memcpy(this->BoundBits, &b, sizeof(b)); }
   };
   std::vector<SearchSlot> Search;
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
@@ -321,7 +330,7 @@ public:
     if (this->CurrentStamp >= 0xFFFFFFF0u)
     {
       std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
-      std::fill(this->Search.begin(), this->Search.end(), SearchSlot{ 0.0, 0 });
+      std::fill(this->Search.begin(), this->Search.end(), SearchSlot{ { 0, 0 }, 0 });
       this->CurrentStamp = 0;
     }
     return ++this->CurrentStamp;

@@ -509,11 +509,11 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
   const double key0 = sign * grabbed - sign * R[3 * g + c];
-  slot[g].Bound = sign * grabbed;
+  slot[g].SetBound(sign * grabbed);
   slot[g].Visit = run;
   long cur = 0;
   size_t pending = 0;
-  in.Now.push_back(chainmail::QueueEntry{ slot[g].Bound, key0, g });
+  in.Now.push_back(chainmail::QueueEntry{ sign * grabbed, key0, g });
 
   // Settle one element: move it onto its bound, then offer the bound on to its neighbours.
   // False: a pinned element would move.
@@ -521,7 +521,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   {
     const vtkIdType e = entry.Id;
     const double v = entry.Value;
-    if (v != slot[e].Bound)
+    if (v != slot[e].GetBound())
     {
       return true; // stale: a tighter path reached e since
     }
@@ -582,10 +582,10 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       const double* wn = we[dir] + (mn * 3 + a) * 2;
       const double candidate = v + wn[0];
       Internals::SearchSlot& sn = slot[n];
-      if (sn.Visit != run || candidate < sn.Bound)
+      if (sn.Visit != run || candidate < sn.GetBound())
       {
         sn.Visit = run;
-        sn.Bound = candidate;
+        sn.SetBound(candidate);
         const double nkey = key + wn[1];
         const double b = (nkey - key0) * inverse;
         if (!(b >= static_cast<double>(cur + 1)))

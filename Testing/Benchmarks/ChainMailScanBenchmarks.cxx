@@ -18,11 +18,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace
 {
+// This thread's CPU time: on a shared machine the wall clock also counts the time the
+// thread waited for a core, which says nothing about the code. Both are reported.
+double ThreadSeconds()
+{
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 constexpr int SoftLabel = 1, BoneLabel = 3;
 
 // The CT tissues: soft tissue 0.7/1.4/0.25, bone rigid.
@@ -99,6 +112,21 @@ void MakeHeadPhantom(Phantom& ph, int stride)
   }
 }
 
+// Resident set size of this process in bytes (/proc/self/status VmRSS), -1 if unknown.
+double ResidentBytes()
+{
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+  {
+    if (line.compare(0, 6, "VmRSS:") == 0)
+    {
+      return 1024.0 * std::strtod(line.c_str() + 6, nullptr);
+    }
+  }
+  return -1.0;
+}
+
 // The drag: 16 steps of 0.5 mm of the outermost soft element of the middle row
 // (smallest i), outward (-x).
 void BM_HeadPhantomDrag(benchmark::State& state)
@@ -106,6 +134,7 @@ void BM_HeadPhantomDrag(benchmark::State& state)
   const int stride = static_cast<int>(state.range(0));
   Phantom ph;
   MakeHeadPhantom(ph, stride);
+  const double before = ResidentBytes();
   vtkNew<vtkChainMailLattice> lattice;
   if (!lattice->Initialize(ph.Dims, ph.Points, ph.Labels, CtTable(), nullptr))
   {
@@ -118,7 +147,7 @@ void BM_HeadPhantomDrag(benchmark::State& state)
   {
     ++gi;
   }
-  double seconds = 0.0, worst = 0.0, moved = 0.0;
+  double seconds = 0.0, worst = 0.0, moved = 0.0, cpu = 0.0, cpuWorst = 0.0;
   int steps = 0;
   for (auto _ : state)
   {
@@ -131,9 +160,13 @@ void BM_HeadPhantomDrag(benchmark::State& state)
     for (int s = 0; s < 16; ++s)
     {
       x[0] -= 0.5;
+      const double c0 = ThreadSeconds();
       const auto t0 = Clock::now();
       lattice->Move(gi, j, k, x);
       const auto t1 = Clock::now();
+      const double dc = ThreadSeconds() - c0;
+      cpu += dc;
+      cpuWorst = std::max(cpuWorst, dc);
       const double dt = Seconds(t0, t1);
       dragSeconds += dt;
       worst = std::max(worst, dt);
@@ -147,9 +180,15 @@ void BM_HeadPhantomDrag(benchmark::State& state)
   {
     return;
   }
-  state.counters["elements"] = static_cast<double>(lattice->GetNumberOfElements());
+  // What the lattice adds to its input (rest points and labels, which it does not copy),
+  // after the drags: state, materials, the general path's arrays, the touched undo log.
+  const double elements = static_cast<double>(lattice->GetNumberOfElements());
+  state.counters["lattice_bytes_per_element"] = (ResidentBytes() - before) / elements;
+  state.counters["elements"] = elements;
   state.counters["ms_per_step"] = 1e3 * seconds / steps;
   state.counters["max_ms_step"] = 1e3 * worst;
+  state.counters["cpu_ms_per_step"] = 1e3 * cpu / steps;
+  state.counters["cpu_max_ms_step"] = 1e3 * cpuWorst;
   state.counters["moved_per_step"] = moved / steps;
   state.counters["ns_per_moved"] = moved > 0 ? 1e9 * seconds / moved : 0.0;
 }
@@ -170,13 +209,15 @@ void CornerAlternation(benchmark::State& state, vtkChainMailLattice* lattice, in
   const double targets[2][3] = { { a, a, a }, { -a, -a, -a } };
   lattice->Move(0, 0, 0, targets[0]);
   lattice->Move(0, 0, 0, targets[1]);
-  double seconds = 0.0, moved = 0.0;
+  double seconds = 0.0, moved = 0.0, cpu = 0.0;
   int which = 0;
   for (auto _ : state)
   {
+    const double c0 = ThreadSeconds();
     const auto t0 = Clock::now();
     lattice->Move(0, 0, 0, targets[which]);
     const auto t1 = Clock::now();
+    cpu += ThreadSeconds() - c0;
     state.SetIterationTime(Seconds(t0, t1));
     seconds += Seconds(t0, t1);
     moved += lattice->GetLastMovedCount();
@@ -188,6 +229,7 @@ void CornerAlternation(benchmark::State& state, vtkChainMailLattice* lattice, in
   }
   state.counters["moved"] = moved / state.iterations();
   state.counters["ns_per_moved"] = moved > 0 ? 1e9 * seconds / moved : 0.0;
+  state.counters["cpu_ns_per_moved"] = moved > 0 ? 1e9 * cpu / moved : 0.0;
 }
 
 void BM_PerMovedUniform(benchmark::State& state)
@@ -279,7 +321,10 @@ void BM_TwoTissueSoak(benchmark::State& state)
   lattice->SetWalls(walls);
   std::uniform_int_distribution<int> cell(0, n - 1);
   std::uniform_real_distribution<double> delta(-3.0, 3.0);
-  double seconds = 0.0, worst = 0.0, attempts = 0.0;
+  double seconds = 0.0, worst = 0.0, attempts = 0.0, cpu = 0.0, cpuWorst = 0.0;
+  double blockedCpu = 0.0, freeCpu = 0.0;
+  int blocked = 0;
+  std::vector<double> times;
   for (auto _ : state)
   {
     const int i = cell(rng), j = cell(rng), k = cell(rng);
@@ -289,9 +334,16 @@ void BM_TwoTissueSoak(benchmark::State& state)
     {
       c += delta(rng);
     }
+    const double c0 = ThreadSeconds();
     const auto t0 = Clock::now();
-    lattice->Move(i, j, k, x);
+    const double fraction = lattice->Move(i, j, k, x);
     const auto t1 = Clock::now();
+    const double dc = ThreadSeconds() - c0;
+    cpu += dc;
+    cpuWorst = std::max(cpuWorst, dc);
+    times.push_back(dc);
+    (fraction < 1.0 ? blockedCpu : freeCpu) += dc;
+    blocked += fraction < 1.0;
     state.SetIterationTime(Seconds(t0, t1));
     seconds += Seconds(t0, t1);
     worst = std::max(worst, Seconds(t0, t1));
@@ -304,9 +356,17 @@ void BM_TwoTissueSoak(benchmark::State& state)
   {
     return;
   }
-  state.counters["ms_per_move"] = 1e3 * seconds / state.iterations();
+  const double moves = static_cast<double>(state.iterations());
+  std::sort(times.begin(), times.end());
+  state.counters["ms_per_move"] = 1e3 * seconds / moves;
   state.counters["max_ms_move"] = 1e3 * worst;
-  state.counters["attempts"] = attempts / state.iterations();
+  state.counters["cpu_ms_per_move"] = 1e3 * cpu / moves;
+  state.counters["cpu_max_ms_move"] = 1e3 * cpuWorst;
+  state.counters["cpu_p99_ms_move"] = 1e3 * times[static_cast<size_t>(0.99 * (times.size() - 1))];
+  state.counters["blocked"] = blocked / moves;
+  state.counters["cpu_ms_blocked"] = blocked ? 1e3 * blockedCpu / blocked : 0.0;
+  state.counters["cpu_ms_free"] = blocked < moves ? 1e3 * freeCpu / (moves - blocked) : 0.0;
+  state.counters["attempts"] = attempts / moves;
 }
 BENCHMARK(BM_TwoTissueSoak)->Iterations(3000)->UseManualTime()->Unit(benchmark::kMillisecond);
 }
