@@ -11,6 +11,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStructuredGrid.h"
 
 #include <algorithm>
@@ -87,6 +88,31 @@ void vtkChainMailFilter::AddCollider(vtkChainMailFilter* other)
     this->ConstraintTime.Modified();
     this->Modified();
   }
+}
+
+int vtkChainMailFilter::GetNumberOfColliders() const
+{
+  return static_cast<int>(std::count_if(this->Colliders.begin(), this->Colliders.end(),
+    [](const vtkWeakPointer<vtkChainMailFilter>& other) { return other != nullptr; }));
+}
+
+vtkMTimeType vtkChainMailFilter::GetMTime()
+{
+  // Like vtkCutter with its implicit function: what the filter refers to is part of it. A
+  // collider's moves are read live at the next move; only its rebuilds count here.
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->TissueTable)
+  {
+    t = std::max(t, this->TissueTable->GetMTime());
+  }
+  for (const auto& other : this->Colliders)
+  {
+    if (other)
+    {
+      t = std::max(t, other->BuildTime.GetMTime());
+    }
+  }
+  return t;
 }
 
 void vtkChainMailFilter::RemoveAllColliders()
@@ -339,9 +365,13 @@ bool vtkChainMailFilter::ApplyConstraints()
     return this->Fail("Bad walls: " + this->Lattice->GetLastError());
   }
   bool complete = true;
-  for (vtkChainMailFilter* other : this->Colliders)
+  for (const auto& other : this->Colliders)
   {
     // The other object's lattice as it stands; one not built yet is added once it is.
+    if (!other)
+    {
+      continue;
+    }
     if (!other->GetLattice()->IsInitialized())
     {
       complete = false;
@@ -360,7 +390,66 @@ bool vtkChainMailFilter::ApplyConstraints()
   return true;
 }
 
+bool vtkChainMailFilter::RefreshColliders()
+{
+  // A deleted collider's lattice is gone with it: the lattice must forget it before it
+  // moves or relaxes again.
+  const size_t before = this->Colliders.size();
+  this->Colliders.erase(
+    std::remove(this->Colliders.begin(), this->Colliders.end(), nullptr), this->Colliders.end());
+  bool stale = this->Colliders.size() != before || this->CollidersPending;
+  for (const auto& other : this->Colliders)
+  {
+    stale = stale || other->BuildTime > this->AppliedConstraintTime;
+  }
+  if (!stale)
+  {
+    return true;
+  }
+  this->ConstraintTime.Modified();
+  return this->ApplyConstraints();
+}
+
+void vtkChainMailFilter::SyncDisplacement(bool full)
+{
+  vtkPoints* state = this->Lattice->GetPoints();
+  if (!state)
+  {
+    return;
+  }
+  if (!this->Displacement)
+  {
+    this->Displacement.TakeReference(state->GetData()->NewInstance());
+    this->Displacement->SetName("Displacement");
+    this->Displacement->SetNumberOfComponents(3);
+    this->Displacement->SetNumberOfTuples(state->GetNumberOfPoints());
+    full = true;
+  }
+  this->Lattice->UpdateDisplacement(this->Displacement, full);
+}
+
 //------------------------------------------------------------------------------
+int vtkChainMailFilter::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // The object deforms as a whole: whatever downstream asks for, read all of it.
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (!inInfo)
+  {
+    return 1;
+  }
+  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    int whole[6];
+    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), whole, 6);
+  }
+  inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+  inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+  inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  return 1;
+}
+
 int vtkChainMailFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -389,19 +478,11 @@ int vtkChainMailFilter::RequestData(
   }
   this->UpdateProgress(0.5);
 
-  vtkPoints* state = this->Lattice->GetPoints();
-  const bool full = !this->Displacement;
-  if (full)
-  {
-    this->Displacement.TakeReference(state->GetData()->NewInstance());
-    this->Displacement->SetName("Displacement");
-    this->Displacement->SetNumberOfComponents(3);
-    this->Displacement->SetNumberOfTuples(state->GetNumberOfPoints());
-  }
-  this->Lattice->UpdateDisplacement(this->Displacement, full);
+  // Moves wrote their displacement already; a rebuild or a reset writes it here.
+  this->SyncDisplacement(false);
 
   output->SetDimensions(input->GetDimensions());
-  output->SetPoints(state);
+  output->SetPoints(this->Lattice->GetPoints());
   output->GetPointData()->PassData(input->GetPointData());
   output->GetPointData()->AddArray(this->Displacement);
   output->GetCellData()->PassData(input->GetCellData());
@@ -422,7 +503,7 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, const double target[
     }
     return -1.0;
   }
-  if (this->CollidersPending && !this->ApplyConstraints())
+  if (!this->RefreshColliders())
   {
     return -1.0;
   }
@@ -436,6 +517,7 @@ double vtkChainMailFilter::MoveElement(int i, int j, int k, const double target[
     this->LastError.clear();
     if (this->Lattice->GetLastMovedCount() > 0)
     {
+      this->SyncDisplacement(false);
       this->Modified();
     }
   }
@@ -503,11 +585,16 @@ int vtkChainMailFilter::Relax(int maxSweeps, double tolerance, int i, int j, int
     this->Fail("Relax: the held element is outside the lattice.");
     return -1;
   }
+  if (!this->RefreshColliders())
+  {
+    return -1;
+  }
   this->LastError.clear();
   const int sweeps =
     this->Lattice->Relax(maxSweeps, tolerance, hold ? this->Lattice->ElementId(i, j, k) : -1);
   if (sweeps > 0)
   {
+    this->SyncDisplacement(false);
     this->Modified();
   }
   return sweeps;
@@ -524,6 +611,7 @@ void vtkChainMailFilter::Reset()
   if (this->Lattice->IsInitialized())
   {
     this->Lattice->Reset();
+    this->SyncDisplacement(false);
     this->Modified();
   }
 }
@@ -552,6 +640,7 @@ void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TissueTable: " << this->TissueTable << "\n";
   os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
   os << indent << "NumberOfObstacles: " << this->Obstacles.size() << "\n";
+  os << indent << "NumberOfColliders: " << this->GetNumberOfColliders() << "\n";
   os << indent << "Walls: " << (this->HasWalls ? "" : "(none)");
   if (this->HasWalls)
   {

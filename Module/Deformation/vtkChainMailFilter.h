@@ -8,7 +8,20 @@
  * shears within the limits, and the filter keeps that state across moves until Reset() or
  * until the input changes. The output has the input's dimensions and point data, the
  * deformed points (sharing memory with the solver state) and a "Displacement" vector array
- * (deformed - rest), updated only where elements moved.
+ * (deformed - rest), updated only where elements moved. Because the points are shared, every
+ * call that moves elements (MoveElement, ApplyMoves, Relax, Reset) brings Displacement up to
+ * date before it returns: a consumer never sees points and Displacement disagree, with or
+ * without an Update() in between.
+ *
+ * GetMTime() includes the tissue table's, so a table edited in place (ParseJSON on the same
+ * object) applies from the next MoveElement() or Update(). Obstacles are evaluated live at
+ * every move (an obstacle changed in place stops the next move) and do not modify the output.
+ *
+ * Pipeline requests: the object is deformed as a whole, so the filter always asks its input
+ * for the whole extent (piece 0 of 1, no ghost levels) and keeps its state whatever
+ * downstream asks for. Downstream sub-extent requests (vtkExtractGrid) get the deformed
+ * state of that extent; the output always holds the whole grid, for every piece and ghost
+ * level requested (the filter does not split the object into pieces).
  *
  * Limits are ratios of each axis' rest length, one value or one per lattice axis
  * (anisotropic material): Compression in (0, 1], Stretch >= 1, Shear >= 0. Defaults 0.8,
@@ -28,6 +41,7 @@
 #include "vtkNew.h"                     // For vtkNew
 #include "vtkSmartPointer.h"            // For vtkSmartPointer
 #include "vtkStructuredGridAlgorithm.h"
+#include "vtkWeakPointer.h" // For vtkWeakPointer
 
 #include <string> // For std::string
 #include <vector> // For std::vector
@@ -115,8 +129,9 @@ public:
   ///@{
   /**
    * Another ChainMail object in the scene (3D grids): this object's elements stay out of its
-   * cells and its elements out of this object's cells. Not owned: remove it (or delete both)
-   * before it is deleted. Give each filter the other to make the check both ways.
+   * cells and its elements out of this object's cells. Held by a weak pointer: a collider
+   * that is deleted is dropped at the next move. Give each filter the other to make the check
+   * both ways.
    */
   void AddCollider(vtkChainMailFilter* other);
   void RemoveAllColliders();
@@ -163,10 +178,17 @@ public:
   /** The solver, for embedding code that needs more than moves (limit checks, ...). */
   vtkChainMailLattice* GetLattice() { return this->Lattice; }
 
+  /** Number of colliders still alive (deleted ones are not counted). */
+  int GetNumberOfColliders() const;
+
+  /** Includes the tissue table's and the colliders' rebuilds (see the class comment). */
+  vtkMTimeType GetMTime() override;
+
 protected:
   vtkChainMailFilter();
   ~vtkChainMailFilter() override;
 
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   // Bring the lattice up to date with the input and parameters; false when unusable.
@@ -176,6 +198,10 @@ protected:
   bool FindMaterialArrays(vtkStructuredGrid* input, vtkDataArray*& labels, vtkDataArray*& mask);
   std::string MaterialsKey() const;
   bool ApplyConstraints();
+  // Drop colliders that were deleted; true when the lattice's constraints are current.
+  bool RefreshColliders();
+  // Write the displacement of what moved since the last call (all of it when `full`).
+  void SyncDisplacement(bool full);
   bool Fail(const std::string& message);
   void SetLimit(double* member, const char* name, double i, double j, double k);
 
@@ -191,7 +217,7 @@ protected:
   double ElasticShear[3] = { 0, 0, 0 };
   double RelaxationRate = 0.5;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
-  std::vector<vtkChainMailFilter*> Colliders;
+  std::vector<vtkWeakPointer<vtkChainMailFilter>> Colliders;
   bool HasWalls = false;
   double Walls[6] = { 0, 0, 0, 0, 0, 0 };
 

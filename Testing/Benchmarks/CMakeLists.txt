@@ -60,3 +60,17 @@ if (CHAINMAIL_ENABLE_INTERACTION)
   set_tests_properties(chainmail_interaction_benchmark_smoke PROPERTIES
     LABELS "benchmark;render")
 endif ()
+
+# MoveElement + Update through vtkChainMailFilter against the bare lattice (issue 10 target 3).
+add_executable(chainmail_filter_benchmarks ChainMailFilterBenchmarks.cxx)
+target_link_libraries(chainmail_filter_benchmarks PRIVATE
+  ChainMail::Deformation
+  VTK::CommonCore
+  VTK::CommonDataModel
+  benchmark::benchmark)
+target_compile_options(chainmail_filter_benchmarks PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+add_test(NAME chainmail_filter_benchmarks_smoke
+  COMMAND chainmail_filter_benchmarks "--benchmark_filter=WorstCase" --benchmark_min_time=0.01)
+set_tests_properties(chainmail_filter_benchmarks_smoke PROPERTIES
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+  LABELS benchmark)

@@ -1,3 +1,6 @@
+# vtkExtractGrid, downstream of the filter in the pipeline tests.
+find_package(VTK 9.1 REQUIRED COMPONENTS FiltersExtraction)
+
 add_executable(chainmail_unit_tests
   ChainMailTestUtilities.cxx
   TestChainMailLattice.cxx
@@ -8,6 +11,7 @@ target_link_libraries(chainmail_unit_tests PRIVATE
   VTK::CommonCore
   VTK::CommonDataModel
   VTK::CommonExecutionModel
+  VTK::FiltersExtraction
   GTest::gtest_main)
 target_compile_options(chainmail_unit_tests PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 gtest_discover_tests(chainmail_unit_tests

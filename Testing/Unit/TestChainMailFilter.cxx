@@ -8,6 +8,7 @@
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkExtractGrid.h"
 #include "vtkFloatArray.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
@@ -441,4 +442,228 @@ TEST(Filter, CollidersGivenBeforeTheOtherIsBuilt)
     a->GetOutput()->GetPoint(id, p);
     EXPECT_FALSE(b->GetLattice()->ContainsPoint(p));
   }
+}
+
+//------------------------------------------------------------------------------
+// Pipeline correctness (issue 11): what the filter refers to, downstream requests, output
+// consistency.
+namespace
+{
+vtkSmartPointer<vtkStructuredGrid> LabelledBlock(int n)
+{
+  auto input = Block(n, false);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("Label");
+  labels->SetNumberOfTuples(input->GetNumberOfPoints());
+  labels->Fill(1);
+  input->GetPointData()->AddArray(labels);
+  return input;
+}
+
+const char* SoftTable = R"({"tissues": [
+  {"label": 1, "compression": 0.8, "stretch": 1.2, "shear": 0.1}]})";
+const char* StiffTable = R"({"tissues": [
+  {"label": 1, "compression": 1, "stretch": 1, "shear": 0}]})";
+
+vtkIdType MovedByCentreDrag(vtkChainMailFilter* filter)
+{
+  EXPECT_EQ(1.0, filter->MoveElement(4, 4, 4, 5.5, 4.0, 4.0));
+  return filter->GetLastMovedCount();
+}
+}
+
+TEST(FilterPipeline, TissueTableEditedInPlaceAppliesToTheNextMove)
+{
+  auto input = LabelledBlock(9);
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(SoftTable));
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->SetLabelArrayName("Label");
+  filter->SetTissueTable(table);
+  filter->Update();
+  const vtkMTimeType before = filter->GetMTime();
+
+  ASSERT_TRUE(table->ParseJSON(StiffTable)); // the same object, edited in place
+  EXPECT_GT(filter->GetMTime(), before);
+  const vtkIdType edited = MovedByCentreDrag(filter);
+
+  vtkNew<vtkChainMailTissueTable> stiff;
+  ASSERT_TRUE(stiff->ParseJSON(StiffTable));
+  vtkNew<vtkChainMailFilter> fresh;
+  fresh->SetInputData(LabelledBlock(9));
+  fresh->SetLabelArrayName("Label");
+  fresh->SetTissueTable(stiff);
+  EXPECT_EQ(729, MovedByCentreDrag(fresh)); // rigid: everything follows
+  EXPECT_EQ(729, edited);
+
+  // And back to soft: a local move again.
+  filter->Reset();
+  ASSERT_TRUE(table->ParseJSON(SoftTable));
+  EXPECT_LT(MovedByCentreDrag(filter), 729);
+}
+
+TEST(FilterPipeline, ObstacleGrownInPlaceStopsTheNextMove)
+{
+  auto input = Block(4);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  vtkNew<vtkSphere> ball;
+  ball->SetCenter(10.0, 1.5, 1.5);
+  ball->SetRadius(1.0);
+  filter->AddObstacle(ball);
+  EXPECT_EQ(1.0, filter->MoveElement(3, 1, 1, 4.0, 1.0, 1.0));
+  filter->Reset();
+  ball->SetRadius(5.5); // reaches x = 4.5: the same move is now blocked before x = 4
+  const double fraction = filter->MoveElement(3, 1, 1, 6.0, 1.0, 1.0);
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  filter->Update();
+  for (vtkIdType id = 0; id < 64; ++id)
+  {
+    double p[3];
+    filter->GetOutput()->GetPoint(id, p);
+    ASSERT_GE(ball->EvaluateFunction(p), 0.0);
+  }
+}
+
+TEST(FilterPipeline, DeletedColliderIsDropped)
+{
+  auto left = Block(4);
+  auto right = Block(4, true, 5.0);
+  vtkNew<vtkChainMailFilter> a;
+  auto b = vtkSmartPointer<vtkChainMailFilter>::New();
+  a->SetInputData(left);
+  b->SetInputData(right);
+  b->Update();
+  a->AddCollider(b);
+  b->AddCollider(a);
+  EXPECT_LT(a->MoveElement(3, 2, 2, 8.0, 2.0, 2.0), 1.0); // b is in the way
+  a->Reset();
+  EXPECT_EQ(1, a->GetNumberOfColliders());
+
+  b = nullptr; // released: a must neither crash nor keep colliding with it
+  EXPECT_EQ(0, a->GetNumberOfColliders());
+  EXPECT_EQ(1.0, a->MoveElement(3, 2, 2, 8.0, 2.0, 2.0));
+  EXPECT_TRUE(a->GetLastError().empty()) << a->GetLastError();
+  EXPECT_GE(a->Relax(2, 1e-9), 0);
+
+  // And the other way round: a collider outliving the object that referred to it.
+  auto c = vtkSmartPointer<vtkChainMailFilter>::New();
+  c->SetInputData(Block(4, true, 20.0));
+  c->AddCollider(a);
+  EXPECT_EQ(1.0, c->MoveElement(0, 0, 0, 19.0, 0.0, 0.0));
+  EXPECT_TRUE(c->GetLastError().empty()) << c->GetLastError();
+  EXPECT_EQ(1, c->GetNumberOfColliders());
+}
+
+TEST(FilterPipeline, CollidersRebuildIsSeen)
+{
+  auto left = Block(4);
+  auto right = Block(4, true, 20.0);
+  vtkNew<vtkChainMailFilter> a, b;
+  a->SetInputData(left);
+  b->SetInputData(right);
+  b->Update();
+  a->AddCollider(b);
+  EXPECT_EQ(1.0, a->MoveElement(3, 2, 2, 8.0, 2.0, 2.0)); // b is far away
+  a->Reset();
+  const vtkMTimeType before = a->GetMTime();
+  // b's rest shape moves next to a: a's next move sees the rebuilt collider.
+  b->SetInputData(Block(4, true, 5.0));
+  b->Update();
+  EXPECT_GT(a->GetMTime(), before);
+  EXPECT_LT(a->MoveElement(3, 2, 2, 8.0, 2.0, 2.0), 1.0);
+}
+
+TEST(FilterPipeline, PointsAndDisplacementAgreeWithoutUpdate)
+{
+  auto input = Block(6);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->Update();
+  vtkStructuredGrid* out = filter->GetOutput();
+  auto agree = [&](const char* when)
+  {
+    vtkDataArray* d = out->GetPointData()->GetArray("Displacement");
+    ASSERT_NE(nullptr, d) << when;
+    for (vtkIdType id = 0; id < input->GetNumberOfPoints(); ++id)
+    {
+      double p[3], p0[3], u[3];
+      out->GetPoint(id, p);
+      input->GetPoint(id, p0);
+      d->GetTuple(id, u);
+      for (int c = 0; c < 3; ++c)
+      {
+        ASSERT_NEAR(p[c] - p0[c], u[c], 1e-6) << when << ", point " << id;
+      }
+    }
+  };
+  // A consumer holding the output sees the move at once (shared points): Displacement too.
+  ASSERT_EQ(1.0, filter->MoveElement(5, 5, 5, 8.0, 5.0, 5.0));
+  agree("after MoveElement");
+  ASSERT_EQ(1.0, filter->MoveElement(0, 0, 0, -2.0, -1.0, 0.0));
+  agree("after a second MoveElement");
+  filter->Update();
+  agree("after Update");
+  filter->Relax(5, 1e-9);
+  agree("after Relax");
+  filter->Reset();
+  agree("after Reset");
+}
+
+TEST(FilterPipeline, SubExtentAndPieceRequestsKeepTheState)
+{
+  auto input = Block(6);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  ASSERT_EQ(1.0, filter->MoveElement(5, 5, 5, 8.0, 5.0, 5.0));
+  vtkNew<vtkPoints> expected;
+  filter->Update();
+  expected->DeepCopy(filter->GetOutput()->GetPoints());
+
+  // vtkExtractGrid downstream: its VOI holds the deformed state of those elements.
+  vtkNew<vtkExtractGrid> extract;
+  extract->SetInputConnection(filter->GetOutputPort());
+  extract->SetVOI(2, 5, 3, 5, 1, 4);
+  extract->Update();
+  vtkStructuredGrid* sub = extract->GetOutput();
+  int dims[3];
+  sub->GetDimensions(dims);
+  EXPECT_EQ(4, dims[0]);
+  EXPECT_EQ(3, dims[1]);
+  EXPECT_EQ(4, dims[2]);
+  for (int k = 1; k <= 4; ++k)
+  {
+    for (int j = 3; j <= 5; ++j)
+    {
+      for (int i = 2; i <= 5; ++i)
+      {
+        double p[3], q[3];
+        sub->GetPoint((i - 2) + dims[0] * ((j - 3) + dims[1] * (k - 1)), p);
+        expected->GetPoint(i + 6 * (j + 6 * k), q);
+        ASSERT_EQ(q[0], p[0]);
+        ASSERT_EQ(q[1], p[1]);
+        ASSERT_EQ(q[2], p[2]);
+      }
+    }
+  }
+  ASSERT_NE(nullptr, sub->GetPointData()->GetArray("Displacement"));
+
+  // A sub-extent asked of the filter itself, then pieces with ghosts: the state survives,
+  // the whole object is delivered, and the next move carries on from it.
+  const int extent[6] = { 0, 2, 0, 2, 0, 2 };
+  filter->UpdateExtent(extent);
+  filter->UpdatePiece(1, 2, 1);
+  vtkStructuredGrid* out = filter->GetOutput();
+  ASSERT_EQ(216, out->GetNumberOfPoints());
+  for (vtkIdType id = 0; id < 216; ++id)
+  {
+    double p[3], q[3];
+    out->GetPoint(id, p);
+    expected->GetPoint(id, q);
+    ASSERT_EQ(q[0], p[0]);
+  }
+  EXPECT_EQ(1.0, filter->MoveElement(5, 5, 5, 8.5, 5.0, 5.0));
+  EXPECT_EQ(1, filter->GetLastMovedCount() > 1);
 }
