@@ -40,6 +40,23 @@ if (CHAINMAIL_ENABLE_INTERACTION)
   find_package(VTK 9.1 REQUIRED COMPONENTS TestingRendering)
 endif ()
 
+# Python wrapping against Debian's python3-vtk9: Debian's own interpreter (an interpreter
+# manager's shim earlier on PATH may lack the vtk package), and VTK's Python module.
+if (NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the wrapping is built for")
+endif ()
+find_package(VTK 9.1 QUIET COMPONENTS Python WrappingPythonCore)
+set(chainmail_python_default OFF)
+if (VTK_Python_FOUND AND VTK_WrappingPythonCore_FOUND)
+  set(chainmail_python_default ON)
+endif ()
+option(CHAINMAIL_WRAP_PYTHON "Wrap the ChainMail modules for Python (package chainmail)"
+  ${chainmail_python_default})
+if (CHAINMAIL_WRAP_PYTHON)
+  find_package(VTK 9.1 REQUIRED COMPONENTS Python WrappingPythonCore)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+endif ()
+
 # Header-only, used privately by the tissue table: no target to export.
 find_path(NLOHMANN_JSON_INCLUDE_DIR nlohmann/json.hpp REQUIRED)
 
@@ -61,7 +78,10 @@ vtk_module_build(
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/ChainMail"
   CMAKE_DESTINATION   "${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail"
   VERSION             "${PROJECT_VERSION}"
-  ENABLE_WRAPPING     OFF)
+  ENABLE_WRAPPING     ${CHAINMAIL_WRAP_PYTHON})
+if (CHAINMAIL_WRAP_PYTHON)
+  add_subdirectory(Wrapping/Python)
+endif ()
 
 # The CMake package: find_package(ChainMail) gives ChainMail::Deformation.
 include(CMakePackageConfigHelpers)

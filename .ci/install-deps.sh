@@ -2,7 +2,7 @@
 # Install the Debian packages the project needs; fast and silent when they are present.
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config libgtest-dev libbenchmark-dev
-  libvtk9-dev nlohmann-json3-dev libcli11-dev xvfb xauth time python3 python3-matplotlib
+  libvtk9-dev python3-vtk9 python3-numpy nlohmann-json3-dev libcli11-dev xvfb xauth time python3 python3-matplotlib
   libinsighttoolkit5-dev zlib1g-dev libgdcm-tools insighttoolkit5-examples mricron-data)
 missing=()
 for p in "${packages[@]}"; do

@@ -12,3 +12,12 @@ run("${CMAKE_COMMAND}" -S "${EXAMPLE_SOURCE_DIR}" -B "${EXAMPLE_BINARY_DIR}" -G 
 run("${CMAKE_COMMAND}" --build "${EXAMPLE_BINARY_DIR}")
 run("${EXAMPLE_BINARY_DIR}/chainmail_downstream_example")
 message(STATUS "Downstream example built against ${INSTALL_DIR} and ran")
+
+# The installed Python package, with Debian's python3 and nothing but PYTHONPATH set: the
+# extension modules find the ChainMail libraries by their RPATH.
+if (PYTHON_EXECUTABLE)
+  run("${CMAKE_COMMAND}" -E env --unset=LD_LIBRARY_PATH
+    "PYTHONPATH=${INSTALL_DIR}/${PYTHON_DESTINATION}"
+    "${PYTHON_EXECUTABLE}" "${EXAMPLE_SOURCE_DIR}/downstream.py" "${INSTALL_DIR}")
+  message(STATUS "Installed Python package imported and ran from ${INSTALL_DIR}")
+endif ()
