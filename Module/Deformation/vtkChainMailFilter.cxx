@@ -4,6 +4,7 @@
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkImplicitFunction.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -12,6 +13,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
 
 #include <algorithm>
@@ -487,6 +489,11 @@ int vtkChainMailFilter::RequestData(
   output->GetPointData()->AddArray(this->Displacement);
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
+  vtkNew<vtkStringArray> names;
+  names->SetName(GetArrayNamesFieldName());
+  names->InsertNextValue(this->LabelArrayName ? this->LabelArrayName : "");
+  names->InsertNextValue(this->MaskArrayName ? this->MaskArrayName : "");
+  output->GetFieldData()->AddArray(names);
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -178,6 +178,14 @@ public:
   /** The solver, for embedding code that needs more than moves (limit checks, ...). */
   vtkChainMailLattice* GetLattice() { return this->Lattice; }
 
+  /**
+   * The output's field data carries a string array of this name with two values: the
+   * LabelArrayName and MaskArrayName in effect ("" for none), so that consumers downstream
+   * (vtkChainMailGeometryFilter, through any pass-through filters) apply the same existence
+   * rule without asking this object.
+   */
+  static const char* GetArrayNamesFieldName() { return "ChainMailArrayNames"; }
+
   /** Number of colliders still alive (deleted ones are not counted). */
   int GetNumberOfColliders() const;
 

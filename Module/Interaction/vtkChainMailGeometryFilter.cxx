@@ -4,6 +4,7 @@
 #include "vtkChainMailFilter.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
@@ -12,6 +13,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
 
 #include <algorithm>
@@ -646,13 +648,16 @@ int vtkChainMailGeometryFilter::RequestData(
     return 1;
   }
 
-  // The existence rule and array names of the producing vtkChainMailFilter, when there is one.
+  // The existence rule and array names of the vtkChainMailFilter upstream, as its output's
+  // field data carries them (through any pass-through filters), else this filter's own.
   const char* labelName = this->LabelArrayName;
   const char* maskName = this->MaskArrayName;
-  if (auto* chainmail = vtkChainMailFilter::SafeDownCast(this->GetInputAlgorithm(0, 0)))
+  auto* names = vtkStringArray::SafeDownCast(
+    input->GetFieldData()->GetAbstractArray(vtkChainMailFilter::GetArrayNamesFieldName()));
+  if (names && names->GetNumberOfValues() == 2)
   {
-    labelName = chainmail->GetLabelArrayName();
-    maskName = chainmail->GetMaskArrayName();
+    labelName = names->GetValue(0).c_str();
+    maskName = names->GetValue(1).c_str();
   }
   vtkPointData* pd = input->GetPointData();
   vtkDataArray* labels = labelName && *labelName ? pd->GetArray(labelName) : nullptr;

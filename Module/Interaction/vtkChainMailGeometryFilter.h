@@ -17,8 +17,9 @@
  *   exist, with point normals (the paper's Figure 6).
  *
  * Which elements exist follows vtkChainMailFilter: label != 0 and mask != 0 for the arrays
- * named LabelArrayName and MaskArrayName. When the input is produced by a
- * vtkChainMailFilter its names are used; otherwise this filter's own.
+ * named LabelArrayName and MaskArrayName. When the input comes from a vtkChainMailFilter
+ * (directly or through pass-through filters) the names its output's field data carries are
+ * used (see vtkChainMailFilter::GetArrayNamesFieldName); otherwise this filter's own.
  *
  * Every output point carries "ElementId" (a vtkIdTypeArray): the point id of its element in
  * the input, so that a pick maps back to (i, j, k). Points and Links share the input's
@@ -80,7 +81,7 @@ public:
   ///@}
 
   ///@{
-  /** Existence arrays for an input that is not a vtkChainMailFilter's output. */
+  /** Existence arrays for an input that carries no vtkChainMailFilter array names. */
   vtkSetStringMacro(LabelArrayName);
   vtkGetStringMacro(LabelArrayName);
   vtkSetStringMacro(MaskArrayName);

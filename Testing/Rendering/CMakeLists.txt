@@ -13,6 +13,7 @@ target_link_libraries(chainmail_geometry_tests PRIVATE
   ChainMail::Deformation
   VTK::CommonCore
   VTK::CommonDataModel
+  VTK::FiltersCore
   VTK::IOXML
   GTest::gtest_main)
 target_compile_definitions(chainmail_geometry_tests PRIVATE

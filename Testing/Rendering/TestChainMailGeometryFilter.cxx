@@ -9,11 +9,14 @@
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
+#include "vtkFieldData.h"
 #include "vtkIdTypeArray.h"
 #include "vtkNew.h"
+#include "vtkPassThrough.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
 
 #include <gtest/gtest.h>
@@ -224,6 +227,32 @@ TEST(GeometryFilter, NonConvexSurfaceIsTheBoundaryOfTheExistingCells)
   maskFilter->SetMaskArrayName("Label");
   auto maskGeometry = Geometry(maskFilter, vtkChainMailGeometryFilter::Surface);
   EXPECT_EQ(maskGeometry->GetOutput()->GetNumberOfPolys(), out->GetNumberOfPolys());
+}
+
+// The names reach the geometry through pipeline data (the chainmail output's field data),
+// not by asking the upstream object: a pass-through filter in between changes nothing.
+TEST(GeometryFilter, ArrayNamesComeThroughThePipeline)
+{
+  auto grid = MakeGrid(9, 3, 9);
+  AddULabels(grid);
+  auto filter = MakeFilter(grid, nullptr, "Label");
+  auto direct = Geometry(filter, vtkChainMailGeometryFilter::Surface);
+  vtkNew<vtkPassThrough> pass;
+  pass->SetInputConnection(filter->GetOutputPort());
+  vtkNew<vtkChainMailGeometryFilter> geometry;
+  geometry->SetInputConnection(pass->GetOutputPort());
+  geometry->SetMode(vtkChainMailGeometryFilter::Surface);
+  geometry->Update();
+  EXPECT_EQ(direct->GetOutput()->GetNumberOfPolys(), geometry->GetOutput()->GetNumberOfPolys());
+  auto* names = vtkStringArray::SafeDownCast(filter->GetOutput()->GetFieldData()->GetAbstractArray(
+    vtkChainMailFilter::GetArrayNamesFieldName()));
+  ASSERT_NE(nullptr, names);
+  EXPECT_EQ("Label", names->GetValue(0));
+  EXPECT_EQ("", names->GetValue(1));
+  // A name changed on the chainmail filter reaches the geometry with the next update.
+  filter->SetLabelArrayName(nullptr);
+  geometry->Update();
+  EXPECT_EQ(2 * (8 * 2 + 2 * 8 + 8 * 8), geometry->GetOutput()->GetNumberOfPolys());
 }
 
 TEST(GeometryFilter, StandaloneGridUsesItsOwnLabelName)
