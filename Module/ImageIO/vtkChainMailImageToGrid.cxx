@@ -11,6 +11,7 @@
 #include "vtkInformationVector.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -168,45 +169,130 @@ bool vtkChainMailImageToGrid::SameGeometry(
 }
 
 //------------------------------------------------------------------------------
+void vtkChainMailImageToGrid::Layout(const int region[6], const double direction[9], int stride[3],
+  int kept[3], int perm[3], bool flip[3], int gdims[3]) const
+{
+  std::copy(this->Stride, this->Stride + 3, stride);
+  auto count = [region](const int s[3])
+  {
+    double n = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      n *= static_cast<double>(Kept(region[2 * a + 1] - region[2 * a] + 1, s[a]));
+    }
+    return n;
+  };
+  if (this->TargetElementCount > 0)
+  {
+    int s = 1;
+    int uniform[3] = { 1, 1, 1 };
+    while (count(uniform) > static_cast<double>(this->TargetElementCount))
+    {
+      ++s;
+      std::fill(uniform, uniform + 3, s);
+    }
+    std::copy(uniform, uniform + 3, stride);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    kept[a] = static_cast<int>(Kept(region[2 * a + 1] - region[2 * a] + 1, stride[a]));
+    perm[a] = a;
+    flip[a] = false;
+  }
+  // Grid axis perm[a] (world x, y or z) runs along image axis a, reversed when flip[a].
+  if (this->AlignAxes)
+  {
+    int gridAxis[3];
+    GridAxesOf(direction, gridAxis);
+    for (int a = 0; a < 3; ++a)
+    {
+      perm[a] = std::abs(gridAxis[a]) - 1;
+      flip[a] = gridAxis[a] < 0;
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    gdims[perm[a]] = kept[a];
+  }
+}
+
+bool vtkChainMailImageToGrid::InformationRegion(vtkInformation* scanInfo, int region[6]) const
+{
+  int whole[6] = { 0, -1, 0, -1, 0, -1 };
+  if (!scanInfo || !scanInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return false;
+  }
+  scanInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+  for (int a = 0; a < 3; ++a)
+  {
+    const int n = whole[2 * a + 1] - whole[2 * a] + 1;
+    if (n <= 0 || this->Stride[a] < 1)
+    {
+      return false;
+    }
+    region[2 * a] = 0;
+    region[2 * a + 1] = n - 1;
+    if (this->UseVOI)
+    {
+      region[2 * a] = std::max(0, this->VOI[2 * a]);
+      region[2 * a + 1] = std::min(n - 1, this->VOI[2 * a + 1]);
+      if (region[2 * a] > region[2 * a + 1])
+      {
+        return false; // Build names the problem
+      }
+    }
+  }
+  return true;
+}
+
+bool vtkChainMailImageToGrid::AnnouncedExtent(
+  vtkInformation* scanInfo, vtkDataObject* labels, int extent[6]) const
+{
+  int region[6];
+  if (!this->InformationRegion(scanInfo, region))
+  {
+    return false;
+  }
+  double direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  if (scanInfo->Has(vtkDataObject::DIRECTION()))
+  {
+    scanInfo->Get(vtkDataObject::DIRECTION(), direction);
+  }
+  if (this->CropToLabels && labels)
+  {
+    // The labels' box needs their data: the box the last execution found, while the label
+    // map, the region it was searched in and the resampling are unchanged. Otherwise the
+    // uncropped region, which the execution then narrows (see the class comment).
+    if (labels == this->CropLabels && labels->GetMTime() == this->CropLabelsTime &&
+      std::equal(region, region + 6, this->CropSearched) &&
+      this->ResampleLabels == this->CropResampled)
+    {
+      std::copy(this->CropBox, this->CropBox + 6, region);
+    }
+  }
+  int stride[3], kept[3], perm[3], gdims[3];
+  bool flip[3];
+  this->Layout(region, direction, stride, kept, perm, flip, gdims);
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[2 * a] = 0;
+    extent[2 * a + 1] = gdims[a] - 1;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 int vtkChainMailImageToGrid::RequestInformation(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  // The grid's extent depends on the data (the labels' bounding box, the direction's axis
-  // order, the target count), so the grid is built here, with the inputs brought up to date,
-  // and RequestData hands it out: the whole extent announced is the one delivered.
-  this->LastError.clear();
-  this->Grid->Initialize();
-  vtkImageData* scanInput = nullptr;
-  vtkImageData* labelInput = nullptr;
-  for (int port = 0; port < 2; ++port)
-  {
-    if (inputVector[port]->GetNumberOfInformationObjects() == 0)
-    {
-      continue;
-    }
-    vtkAlgorithmOutput* connection = this->GetInputConnection(port, 0);
-    if (connection && connection->GetProducer())
-    {
-      connection->GetProducer()->Update(connection->GetIndex());
-    }
-    vtkImageData* image = vtkImageData::GetData(inputVector[port]);
-    (port == 0 ? scanInput : labelInput) = image;
-  }
-  // Voxel arithmetic indexes from 0: images with other extents are re-indexed.
-  vtkSmartPointer<vtkImageData> scan =
-    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
-  vtkSmartPointer<vtkImageData> labels =
-    labelInput ? vtkChainMailImageIOPipeline::ZeroBased(labelInput) : nullptr;
-  if (!this->Build(scan, labels, this->Grid))
-  {
-    this->Grid->Initialize();
-    vtkErrorMacro(<< this->LastError);
-  }
+  // The extent from the inputs' information alone (whole extent, direction, VOI, stride,
+  // target count): the producers are not updated here.
+  vtkInformation* scanInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation* labelInfo = inputVector[1]->GetInformationObject(0);
+  vtkDataObject* labels = labelInfo ? labelInfo->Get(vtkDataObject::DATA_OBJECT()) : nullptr;
   int extent[6] = { 0, -1, 0, -1, 0, -1 };
-  if (this->Grid->GetNumberOfPoints() > 0)
-  {
-    this->Grid->GetExtent(extent);
-  }
+  this->AnnouncedExtent(scanInfo, labels, extent);
   outputVector->GetInformationObject(0)->Set(
     vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   return 1;
@@ -220,10 +306,48 @@ int vtkChainMailImageToGrid::RequestUpdateExtent(
 }
 
 int vtkChainMailImageToGrid::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  this->LastError.clear();
   vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector);
-  output->ShallowCopy(this->Grid);
+  vtkImageData* scanInput = vtkImageData::GetData(inputVector[0]);
+  vtkImageData* labelInput = inputVector[1]->GetNumberOfInformationObjects()
+    ? vtkImageData::GetData(inputVector[1])
+    : nullptr;
+  // Voxel arithmetic indexes from 0: images with other extents are re-indexed.
+  vtkSmartPointer<vtkImageData> scan =
+    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
+  vtkSmartPointer<vtkImageData> labels =
+    labelInput ? vtkChainMailImageIOPipeline::ZeroBased(labelInput) : nullptr;
+  this->CropLabels = nullptr;
+  if (!this->Build(scan, labels, output))
+  {
+    output->Initialize();
+    vtkErrorMacro(<< this->LastError);
+  }
+  else if (this->CropToLabels && labelInput &&
+    this->InformationRegion(inputVector[0]->GetInformationObject(0), this->CropSearched))
+  {
+    std::copy(this->Region, this->Region + 6, this->CropBox);
+    this->CropLabels = labelInput;
+    this->CropLabelsTime = labelInput->GetMTime();
+    this->CropResampled = this->ResampleLabels;
+  }
+  // The labels' crop (the first time) or an upstream that did not announce its direction:
+  // the data decides, and the whole extent announced downstream follows what was delivered.
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (output->GetNumberOfPoints() > 0)
+  {
+    output->GetExtent(extent);
+  }
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  int announced[6];
+  outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), announced);
+  if (!std::equal(extent, extent + 6, announced))
+  {
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+    outInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
+  }
   return 1;
 }
 
@@ -367,7 +491,11 @@ bool vtkChainMailImageToGrid::Build(
     std::copy(box, box + 6, region);
   }
 
-  int stride[3] = { this->Stride[0], this->Stride[1], this->Stride[2] };
+  int stride[3], kept[3], perm[3], gdims[3];
+  bool flip[3];
+  this->Layout(region, scan->GetDirectionMatrix()->GetData(), stride, kept, perm, flip, gdims);
+  const bool imageOrder =
+    perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] && !flip[2];
   auto count = [&region](const int s[3])
   {
     double n = 1;
@@ -377,42 +505,6 @@ bool vtkChainMailImageToGrid::Build(
     }
     return n;
   };
-  if (this->TargetElementCount > 0)
-  {
-    int s = 1;
-    int uniform[3] = { 1, 1, 1 };
-    while (count(uniform) > static_cast<double>(this->TargetElementCount))
-    {
-      ++s;
-      std::fill(uniform, uniform + 3, s);
-    }
-    std::copy(uniform, uniform + 3, stride);
-  }
-  int kept[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    kept[a] = static_cast<int>(Kept(region[2 * a + 1] - region[2 * a] + 1, stride[a]));
-  }
-  // Grid axis perm[a] (world x, y or z) runs along image axis a, reversed when flip[a].
-  int perm[3] = { 0, 1, 2 };
-  bool flip[3] = { false, false, false };
-  if (this->AlignAxes)
-  {
-    int gridAxis[3];
-    GridAxesOf(scan->GetDirectionMatrix()->GetData(), gridAxis);
-    for (int a = 0; a < 3; ++a)
-    {
-      perm[a] = std::abs(gridAxis[a]) - 1;
-      flip[a] = gridAxis[a] < 0;
-    }
-  }
-  const bool imageOrder =
-    perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] && !flip[2];
-  int gdims[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    gdims[perm[a]] = kept[a];
-  }
   const double elements = count(stride);
   const double perElement = 3.0 * sizeof(float) + intensity->GetDataTypeSize() + 3 +
     (labels ? labels->GetDataTypeSize() + 1 : 0);

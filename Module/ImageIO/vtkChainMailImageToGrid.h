@@ -19,6 +19,15 @@
  * unless ResampleLabels is on: then each voxel takes the label nearest to it in world space (0
  * outside the map).
  *
+ * Pipeline: RequestInformation announces the output's whole extent from the inputs'
+ * pipeline information alone (the scan's whole extent and direction, the VOI, the stride or
+ * target count) and updates no producer; the data is requested and read in RequestData.
+ * CropToLabels needs the labels' data for its bounding box, so the rule is: information
+ * passes announce the box found by the last execution while the label map (same data
+ * object, same modification time), the searched region and ResampleLabels are unchanged,
+ * and the uncropped region otherwise; an execution that finds another box announces the
+ * extent it delivered (whole extent = delivered extent after every execution).
+ *
  * A grid of more than MaximumBytes (physical memory when 0) is refused before anything is
  * allocated. At full resolution the arrays share the images' memory. Errors leave an empty
  * output and report with vtkErrorMacro and GetLastError().
@@ -28,8 +37,6 @@
 #define vtkChainMailImageToGrid_h
 
 #include "ChainMailImageIOModule.h" // For export macro
-#include "vtkNew.h"                 // For vtkNew
-#include "vtkStructuredGrid.h"      // For vtkNew member
 #include "vtkStructuredGridAlgorithm.h"
 
 #include <string> // For std::string
@@ -142,6 +149,13 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   bool Build(vtkImageData* scan, vtkImageData* labels, vtkStructuredGrid* output);
+  // Stride, kept voxels per image axis, axis order and grid dimensions of `region`.
+  void Layout(const int region[6], const double direction[9], int stride[3], int kept[3],
+    int perm[3], bool flip[3], int gdims[3]) const;
+  // The region (VOI or whole image) from the scan's pipeline information.
+  bool InformationRegion(vtkInformation* scanInfo, int region[6]) const;
+  // The output extent from the inputs' pipeline information; false when it has none.
+  bool AnnouncedExtent(vtkInformation* scanInfo, vtkDataObject* labels, int extent[6]) const;
 
   int Stride[3] = { 1, 1, 1 };
   vtkIdType TargetElementCount = 0;
@@ -154,7 +168,12 @@ protected:
   double GeometryTolerance = 1e-3;
   vtkChainMailTissueTable* TissueTable = nullptr;
   double MaximumBytes = 0.0;
-  vtkNew<vtkStructuredGrid> Grid; // built in RequestInformation (its extent needs the data)
+  // The labels' bounding box of the last execution, and what it was found from.
+  int CropBox[6] = { 0, -1, 0, -1, 0, -1 };
+  int CropSearched[6] = { 0, -1, 0, -1, 0, -1 };
+  vtkDataObject* CropLabels = nullptr; // compared only, never dereferenced
+  vtkMTimeType CropLabelsTime = 0;
+  bool CropResampled = false;
   int Region[6] = { 0, -1, 0, -1, 0, -1 };
   int StrideUsed[3] = { 1, 1, 1 };
   std::string LastError;

@@ -2,12 +2,14 @@
 // grid, and the deformed image.
 #include "ChainMailScanPhantom.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailImageToGrid.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailScanSegmentation.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -736,4 +738,73 @@ TEST(ImageToGrid, AnnouncedExtentIsTheDeliveredOne)
     EXPECT_EQ(whole[c], extent[c]) << c;
   }
   EXPECT_TRUE(chainmail->GetLattice()->IsInitialized()) << chainmail->GetLastError();
+}
+
+// RequestInformation announces the extent from the inputs' information alone: the producers
+// do not execute until data is asked for. With CropToLabels the labels' box needs their data:
+// the first execution refines the announced extent, and later information passes announce
+// the crop while the label map is unchanged.
+TEST(ImageToGrid, InformationDoesNotExecuteTheProducers)
+{
+  PhantomGeometry g;
+  const double d[9] = { -1, 0, 0, 0, 0, 1, 0, -1, 0 };
+  std::copy(d, d + 9, g.Direction);
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom(g);
+  vtkNew<vtkChainMailScanSegmentation> segment;
+  segment->SetInputData(ct);
+  segment->SetMethodToCTPreset();
+  int executions = 0;
+  vtkNew<vtkCallbackCommand> counter;
+  counter->SetClientData(&executions);
+  counter->SetCallback([](vtkObject*, unsigned long, void* count, void*)
+    { ++*static_cast<int*>(count); });
+  segment->AddObserver(vtkCommand::StartEvent, counter);
+
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->SetLabelsConnection(segment->GetOutputPort());
+  build->SetStride(2, 1, 3);
+  build->UpdateInformation();
+  EXPECT_EQ(0, executions);
+  int whole[6];
+  auto announced = [&]()
+  {
+    build->GetOutputInformation(0)->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+    return std::vector<int>(whole, whole + 6);
+  };
+  // 24 x 20 x 16 voxels; image i (stride 2) along -x, j along -z, k (stride 3) along +y.
+  EXPECT_EQ((std::vector<int>{ 0, 11, 0, 5, 0, 19 }), announced());
+  build->Update();
+  EXPECT_EQ(1, executions);
+  int extent[6];
+  build->GetOutput()->GetExtent(extent);
+  EXPECT_EQ(announced(), std::vector<int>(extent, extent + 6));
+
+  // Cropped to the labels: announced, delivered and re-announced agree once the box is known.
+  build->CropToLabelsOn();
+  build->UpdateInformation();
+  EXPECT_EQ(1, executions);
+  build->Update();
+  build->GetOutput()->GetExtent(extent);
+  const std::vector<int> cropped(extent, extent + 6);
+  EXPECT_EQ(announced(), cropped);
+  EXPECT_LT(cropped[1], 11); // the phantom's body is smaller than the scan
+  build->Modified();
+  build->UpdateInformation();
+  EXPECT_EQ(announced(), cropped);
+  const int before = executions;
+  build->Update();
+  EXPECT_EQ(before, executions); // the labels were current: not executed again
+  build->GetOutput()->GetExtent(extent);
+  EXPECT_EQ(cropped, std::vector<int>(extent, extent + 6));
+
+  // A downstream filter keeps working across re-executions (no extent mismatch loop).
+  vtkNew<vtkChainMailFilter> chainmail;
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetLabelArrayName("Label");
+  chainmail->Update();
+  EXPECT_TRUE(chainmail->GetLattice()->IsInitialized()) << chainmail->GetLastError();
+  const vtkMTimeType built = build->GetOutput()->GetMTime();
+  chainmail->Update();
+  EXPECT_EQ(built, build->GetOutput()->GetMTime());
 }
