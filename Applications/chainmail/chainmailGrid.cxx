@@ -3,7 +3,7 @@
 #include "chainmailFiles.h"
 #include "chainmailParse.h"
 
-#include "vtkCellData.h"
+#include "vtkChainMailImageToGrid.h"
 #include "vtkErrorCode.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
@@ -85,45 +85,25 @@ bool Failed(vtkAlgorithm* algorithm)
   return !ok || (Capture && !Capture->Errors.empty());
 }
 
-// One point per voxel at its world position (origin, spacing and direction applied).
-vtkSmartPointer<vtkStructuredGrid> ImageToGrid(vtkImageData* image)
+// One element per voxel, through the module's filter, so that the CLI, the viewer and
+// pipelines order the grid's axes alike (along world +x, +y, +z); the image's arrays carry
+// over.
+vtkSmartPointer<vtkStructuredGrid> ImageToGrid(vtkImageData* image, const std::string& path)
 {
-  int extent[6];
-  image->GetExtent(extent);
-  int dims[3];
-  vtkIdType n = 1;
-  for (int a = 0; a < 3; ++a)
+  vtkNew<vtkChainMailImageToGrid> convert;
+  convert->SetInputData(image);
+  convert->GenerateElementArraysOff();
+  convert->PassPointDataOn();
+  convert->SetMaximumBytes(VTK_DOUBLE_MAX); // the image is in memory already
+  TakeVTKError();
+  if (Failed(convert))
   {
-    dims[a] = std::max(0, extent[2 * a + 1] - extent[2 * a] + 1);
-    n *= dims[a];
+    const std::string why = TakeVTKError();
+    throw Failure("cannot use input file " + Quote(path) + ": " +
+      (why.empty() ? convert->GetLastError() : why));
   }
   auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
-  if (n == 0)
-  {
-    return grid;
-  }
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(n);
-  vtkIdType id = 0;
-  for (int k = extent[4]; k <= extent[5]; ++k)
-  {
-    for (int j = extent[2]; j <= extent[3]; ++j)
-    {
-      for (int i = extent[0]; i <= extent[1]; ++i)
-      {
-        double x[3];
-        image->TransformIndexToPhysicalPoint(i, j, k, x);
-        points->SetPoint(id++, x);
-      }
-    }
-  }
-  grid->SetDimensions(dims);
-  grid->SetPoints(points);
-  // Same i-fastest ordering for points and cells, so the attributes carry over as they are.
-  grid->GetPointData()->ShallowCopy(image->GetPointData());
-  grid->GetCellData()->ShallowCopy(image->GetCellData());
-  grid->GetFieldData()->ShallowCopy(image->GetFieldData());
+  grid->ShallowCopy(convert->GetOutput());
   return grid;
 }
 
@@ -189,7 +169,7 @@ vtkSmartPointer<vtkStructuredGrid> ReadGrid(const std::string& path)
   }
   else
   {
-    grid = ImageToGrid(Read<vtkXMLImageDataReader>(path, "ImageData (.vti)")->GetOutput());
+    grid = ImageToGrid(Read<vtkXMLImageDataReader>(path, "ImageData (.vti)")->GetOutput(), path);
   }
   const vtkIdType n = grid->GetNumberOfPoints();
   if (n < 2)

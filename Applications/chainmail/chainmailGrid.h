@@ -25,8 +25,9 @@ std::string TakeVTKError();
 // non-empty file.
 void CheckGridFile(const std::string& path);
 
-// Read a .vts or .vti file as a structured grid (image voxels become points at their
-// world positions, point data copied). Throws Failure with the reason.
+// Read a .vts or .vti file as a structured grid. Image voxels become elements at their world
+// positions through vtkChainMailImageToGrid (grid axes along world +x, +y, +z, as for scans),
+// point data carried over. Throws Failure with the reason.
 vtkSmartPointer<vtkStructuredGrid> ReadGrid(const std::string& path);
 
 // Write `grid` as a binary (appended, raw, LZ4-compressed) VTK XML structured grid. Throws

@@ -1,10 +1,12 @@
 #include "vtkChainMailImageToGrid.h"
 
 #include "vtkAlgorithmOutput.h"
+#include "vtkCellData.h"
 #include "vtkChainMailImageIOPipeline.h"
 #include "vtkChainMailScanITK.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -43,6 +45,49 @@ std::string Triple(const double v[3])
 vtkIdType Kept(int n, int s)
 {
   return n <= 0 ? 0 : (n - 1) / s + 1;
+}
+
+// The scan's own arrays on the elements (voxel(p) is the voxel of grid point p).
+template <typename VoxelOf>
+void PassArrays(vtkImageData* scan, vtkStructuredGrid* output, const VoxelOf& voxel, bool whole)
+{
+  int dims[3];
+  scan->GetDimensions(dims);
+  const vtkIdType sx = dims[0], sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
+  const vtkIdType n = output->GetNumberOfPoints();
+  vtkPointData* in = scan->GetPointData();
+  vtkPointData* out = output->GetPointData();
+  for (int a = 0; a < in->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* array = in->GetAbstractArray(a);
+    if (!array->GetName() || out->GetAbstractArray(array->GetName()))
+    {
+      continue; // the element arrays keep their names
+    }
+    if (whole)
+    {
+      out->AddArray(array); // shared, as the image's point data would be
+      continue;
+    }
+    vtkSmartPointer<vtkAbstractArray> copy =
+      vtkSmartPointer<vtkAbstractArray>::Take(array->NewInstance());
+    copy->SetNumberOfComponents(array->GetNumberOfComponents());
+    copy->SetNumberOfTuples(n);
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      int ijk[3];
+      voxel(p, ijk);
+      copy->SetTuple(p, ijk[0] + ijk[1] * sx + ijk[2] * sxy, array);
+    }
+    copy->SetName(array->GetName());
+    out->AddArray(copy);
+  }
+  // Cells follow the points' order only when the grid is the image as it is stored.
+  if (whole)
+  {
+    output->GetCellData()->ShallowCopy(scan->GetCellData());
+  }
+  output->GetFieldData()->ShallowCopy(scan->GetFieldData());
 }
 }
 
@@ -352,6 +397,78 @@ int vtkChainMailImageToGrid::RequestData(
 }
 
 //------------------------------------------------------------------------------
+bool vtkChainMailImageToGrid::BuildGeometry(vtkImageData* scan, vtkStructuredGrid* output)
+{
+  // Points only (and the scan's arrays with PassPointData), in the same order and with the
+  // same region, stride and axes as the full build.
+  int dims[3];
+  scan->GetDimensions(dims);
+  int region[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+  for (int a = 0; a < 3 && this->UseVOI; ++a)
+  {
+    const int lo = this->VOI[2 * a], hi = this->VOI[2 * a + 1];
+    if (lo < 0 || hi >= dims[a] || lo > hi)
+    {
+      this->LastError = "Crop " + std::to_string(lo) + ".." + std::to_string(hi) + " along axis " +
+        std::to_string(a) + " is outside the image's 0.." + std::to_string(dims[a] - 1) + ".";
+      return false;
+    }
+    region[2 * a] = lo;
+    region[2 * a + 1] = hi;
+  }
+  int stride[3], kept[3], perm[3], gdims[3];
+  bool flip[3];
+  this->Layout(region, scan->GetDirectionMatrix()->GetData(), stride, kept, perm, flip, gdims);
+  const bool imageOrder =
+    perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] && !flip[2];
+  const vtkIdType n = static_cast<vtkIdType>(gdims[0]) * gdims[1] * gdims[2];
+  const bool whole = n == scan->GetNumberOfPoints() && imageOrder;
+  const vtkIdType gx = gdims[0], gxy = static_cast<vtkIdType>(gdims[0]) * gdims[1];
+  auto voxel = [&](vtkIdType p, int ijk[3])
+  {
+    const int g[3] = { static_cast<int>(p % gx), static_cast<int>((p / gx) % gdims[1]),
+      static_cast<int>(p / gxy) };
+    for (int a = 0; a < 3; ++a)
+    {
+      const int t = flip[a] ? kept[a] - 1 - g[perm[a]] : g[perm[a]];
+      ijk[a] = region[2 * a] + t * stride[a];
+    }
+  };
+  try
+  {
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToDouble();
+    points->SetNumberOfPoints(n);
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      int ijk[3];
+      voxel(p, ijk);
+      double x[3];
+      scan->TransformIndexToPhysicalPoint(ijk, x);
+      points->SetPoint(p, x);
+    }
+    output->SetExtent(0, gdims[0] - 1, 0, gdims[1] - 1, 0, gdims[2] - 1);
+    output->SetPoints(points);
+    if (this->PassPointData)
+    {
+      PassArrays(scan, output, voxel, whole);
+    }
+  }
+  catch (const std::bad_alloc&)
+  {
+    this->LastError = "The grid does not fit in memory.";
+    return false;
+  }
+  std::copy(region, region + 6, this->Region);
+  std::copy(stride, stride + 3, this->StrideUsed);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->GridAxis[a] = flip[a] ? -(perm[a] + 1) : perm[a] + 1;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 bool vtkChainMailImageToGrid::Build(
   vtkImageData* scan, vtkImageData* labelMap, vtkStructuredGrid* output)
 {
@@ -360,8 +477,16 @@ bool vtkChainMailImageToGrid::Build(
     this->LastError = why;
     return false;
   };
-  vtkDataArray* intensity = scan ? scan->GetPointData()->GetScalars() : nullptr;
-  if (!intensity || scan->GetNumberOfPoints() == 0)
+  if (!scan || scan->GetNumberOfPoints() == 0)
+  {
+    return fail("The scan has no voxels.");
+  }
+  vtkDataArray* intensity = scan->GetPointData()->GetScalars();
+  if (!this->GenerateElementArrays)
+  {
+    return this->BuildGeometry(scan, output);
+  }
+  if (!intensity)
   {
     return fail("The scan has no scalars.");
   }
@@ -683,6 +808,10 @@ bool vtkChainMailImageToGrid::Build(
     {
       output->GetPointData()->AddArray(mask);
     }
+    if (this->PassPointData)
+    {
+      PassArrays(scan, output, voxel, whole);
+    }
   }
   catch (const std::bad_alloc&)
   {
@@ -705,6 +834,8 @@ void vtkChainMailImageToGrid::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "TargetElementCount: " << this->TargetElementCount << "\n";
   os << indent << "UseVOI: " << this->UseVOI << "\n";
+  os << indent << "PassPointData: " << this->PassPointData << "\n";
+  os << indent << "GenerateElementArrays: " << this->GenerateElementArrays << "\n";
   os << indent << "VOI: " << this->VOI[0] << " " << this->VOI[1] << " " << this->VOI[2] << " "
      << this->VOI[3] << " " << this->VOI[4] << " " << this->VOI[5] << "\n";
   os << indent << "CropToLabels: " << this->CropToLabels << "\n";

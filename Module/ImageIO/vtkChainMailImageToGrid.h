@@ -114,6 +114,24 @@ public:
   ///@}
 
   ///@{
+  /**
+   * PassPointData (default off): also carry every point-data array of the scan over to the
+   * elements (gathered like "Intensity"; the element arrays keep their names), its field
+   * data, and its cell data when the grid is the image as stored (full resolution, image
+   * axes). GenerateElementArrays (default on): "Intensity", "Color", "Label" and "Mask";
+   * off, the output has the points (and what PassPointData passes) only, the scan needs no
+   * scalars and a label map is not read: the plain image-to-grid conversion that the CLI's
+   * .vti input uses, with the same axes as the scan path.
+   */
+  vtkSetMacro(PassPointData, bool);
+  vtkGetMacro(PassPointData, bool);
+  vtkBooleanMacro(PassPointData, bool);
+  vtkSetMacro(GenerateElementArrays, bool);
+  vtkGetMacro(GenerateElementArrays, bool);
+  vtkBooleanMacro(GenerateElementArrays, bool);
+  ///@}
+
+  ///@{
   /** Tissue colours for the "Color" array (optional). */
   void SetTissueTable(vtkChainMailTissueTable* table);
   vtkGetObjectMacro(TissueTable, vtkChainMailTissueTable);
@@ -149,6 +167,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   bool Build(vtkImageData* scan, vtkImageData* labels, vtkStructuredGrid* output);
+  bool BuildGeometry(vtkImageData* scan, vtkStructuredGrid* output);
   // Stride, kept voxels per image axis, axis order and grid dimensions of `region`.
   void Layout(const int region[6], const double direction[9], int stride[3], int kept[3],
     int perm[3], bool flip[3], int gdims[3]) const;
@@ -163,6 +182,8 @@ protected:
   bool UseVOI = false;
   bool CropToLabels = false;
   bool AlignAxes = true;
+  bool PassPointData = false;
+  bool GenerateElementArrays = true;
   int GridAxis[3] = { 1, 2, 3 };
   bool ResampleLabels = false;
   double GeometryTolerance = 1e-3;

@@ -1578,3 +1578,45 @@ TEST_F(CLI, RelaxSweepsMalformed)
     }
   }
 }
+
+// A .vti goes through vtkChainMailImageToGrid, as scans do: grid axes along world +x, +y, +z
+// whatever the image's direction, its arrays carried over voxel by voxel.
+TEST_F(CLI, VtiInputAxesFollowTheWorldAxes)
+{
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(4, 3, 2);
+  image->SetOrigin(10, 20, 30);
+  image->SetSpacing(0.5, 2, 1.5);
+  image->SetDirectionMatrix(-1, 0, 0, 0, 1, 0, 0, 0, 1); // image i runs along -x
+  vtkNew<vtkFloatArray> density;
+  density->SetName("Density");
+  for (vtkIdType id = 0; id < 24; ++id)
+  {
+    density->InsertNextValue(static_cast<float>(id));
+  }
+  image->GetPointData()->AddArray(density);
+  const std::string input = this->Path("flipped.vti");
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetInputData(image);
+  writer->SetFileName(input.c_str());
+  ASSERT_EQ(writer->Write(), 1);
+
+  // Grid element (0, 0, 0) is the voxel at the smallest x: image voxel (3, 0, 0), x = 8.5.
+  ExpectSuccess(this->Deform(input, this->Moves("0 0 0 8.5 20 30\n"), {}));
+  auto out = this->ReadOutput();
+  vtkDataArray* outDensity = out->GetPointData()->GetArray("Density");
+  ASSERT_NE(outDensity, nullptr);
+  for (int k = 0; k < 2; ++k)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      for (int i = 0; i < 4; ++i)
+      {
+        const vtkIdType id = Id(out, i, j, k);
+        const double x[3] = { 8.5 + 0.5 * i, 20 + 2.0 * j, 30 + 1.5 * k };
+        ExpectPoint(out, id, x, 1e-6);
+        EXPECT_EQ(outDensity->GetTuple1(id), (3 - i) + 4 * (j + 3 * k));
+      }
+    }
+  }
+}

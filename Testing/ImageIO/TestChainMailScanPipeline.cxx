@@ -756,8 +756,8 @@ TEST(ImageToGrid, InformationDoesNotExecuteTheProducers)
   int executions = 0;
   vtkNew<vtkCallbackCommand> counter;
   counter->SetClientData(&executions);
-  counter->SetCallback([](vtkObject*, unsigned long, void* count, void*)
-    { ++*static_cast<int*>(count); });
+  counter->SetCallback(
+    [](vtkObject*, unsigned long, void* count, void*) { ++*static_cast<int*>(count); });
   segment->AddObserver(vtkCommand::StartEvent, counter);
 
   vtkNew<vtkChainMailImageToGrid> build;
