@@ -94,6 +94,12 @@ vtkChainMailLattice::vtkInternals::vtkInternals(const int dims[3], vtkPoints* re
   this->AttemptBox.SetEmpty();
   this->DirtyBox.SetEmpty();
   this->RelaxBox.SetEmpty();
+  const size_t rows = static_cast<size_t>(this->Dims[1]) * this->Dims[2];
+  this->RowLo.assign(rows, 0);
+  this->RowHi.assign(rows, -1);
+  this->DirtyRows.clear();
+  this->DirtyRows.reserve(rows);
+  this->DirtyRowsOnly = true;
 }
 
 void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) const
@@ -883,6 +889,7 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   if (in.Moved > 0)
   {
     in.DirtyBox.Add(in.AttemptBox);
+    in.DirtyRowsOnly = in.DirtyRowsOnly && in.Uniform; // only the fast path marks rows
     in.RelaxBox.Add(in.AttemptBox);
     in.State->Modified();
     this->Modified();
@@ -899,6 +906,7 @@ void vtkChainMailLattice::Reset()
   vtkInternals& in = *this->Internals;
   in.Dispatch([&](auto* X, const auto* R) { std::copy_n(R, 3 * in.N, X); });
   in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
+  in.DirtyRowsOnly = false;
   in.RelaxBox.SetEmpty();
   in.HashTime = 0;
   in.ObjectBoundsValid = false;
@@ -970,7 +978,26 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
     in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
   }
   const Box3 box = in.DirtyBox;
-  if (!box.IsEmpty())
+  if (!box.IsEmpty() && in.DirtyRowsOnly)
+  {
+    // Only the fast path moved elements: write the rows' spans it marked.
+    in.Dispatch(
+      [&](const auto* X, const auto* R)
+      {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(X)>>;
+        T* out = static_cast<T*>(displacement->GetVoidPointer(0));
+        for (const vtkIdType r : in.DirtyRows)
+        {
+          const vtkIdType row = 3 * r * in.Stride[1];
+          for (vtkIdType c = row + 3 * in.RowLo[r]; c < row + 3 * (in.RowHi[r] + 1); ++c)
+          {
+            out[c] = X[c] - R[c];
+          }
+        }
+      });
+    displacement->Modified();
+  }
+  else if (!box.IsEmpty())
   {
     in.Dispatch(
       [&](const auto* X, const auto* R)
@@ -992,6 +1019,13 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
     displacement->Modified();
   }
   in.DirtyBox.SetEmpty();
+  for (const vtkIdType r : in.DirtyRows)
+  {
+    in.RowLo[r] = 0;
+    in.RowHi[r] = -1;
+  }
+  in.DirtyRows.clear();
+  in.DirtyRowsOnly = true;
 }
 
 //------------------------------------------------------------------------------

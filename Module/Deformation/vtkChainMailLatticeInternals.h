@@ -234,6 +234,27 @@ public:
   bool HitPin = false; // the fast sweep met a pinned element
   Box3 AttemptBox;
   Box3 DirtyBox; // changed since the last displacement update
+  // The rows (j, k) the fast path changed since the last displacement update, each with the
+  // span of i that changed, so that the displacement costs what moved rather than its box.
+  // Valid while nothing else changed the state (DirtyRowsOnly); sized once, at Initialize.
+  std::vector<int> RowLo, RowHi;    // per row j + k * Dims[1]; RowHi < RowLo when clean
+  std::vector<vtkIdType> DirtyRows; // the rows marked, each once
+  bool DirtyRowsOnly = true;
+  void MarkRow(int j, int k, int lo, int hi)
+  {
+    const vtkIdType r = j + static_cast<vtkIdType>(k) * this->Dims[1];
+    if (this->RowHi[r] < this->RowLo[r])
+    {
+      this->DirtyRows.push_back(r);
+      this->RowLo[r] = lo;
+      this->RowHi[r] = hi;
+    }
+    else
+    {
+      this->RowLo[r] = std::min(this->RowLo[r], lo);
+      this->RowHi[r] = std::max(this->RowHi[r], hi);
+    }
+  }
   Box3 RelaxBox; // may be out of equilibrium
 
   // General propagation: stamps of the current attempt and the candidate heap.

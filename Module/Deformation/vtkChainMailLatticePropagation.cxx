@@ -270,6 +270,7 @@ public:
     {
       return false;
     }
+    in.MarkRow(gj, gk, ilo, ihi);
     std::fill_n(base + gj * ni + ilo, ihi - ilo + 1, 1);
     int pb[4] = { ilo, ihi, gj, gj }; // bounding box of moved elements in the grabbed plane
 
@@ -299,6 +300,7 @@ public:
         b = nb;
         if (a <= b)
         {
+          in.MarkRow(j, gk, a, b);
           pb[0] = std::min(pb[0], a);
           pb[1] = std::max(pb[1], b);
           pb[2] = std::min(pb[2], j);
@@ -353,6 +355,7 @@ public:
           }
           if (rowHi >= 0)
           {
+            in.MarkRow(j, k, rowLo, rowHi);
             nb[0] = std::min(nb[0], rowLo);
             nb[1] = std::max(nb[1], rowHi);
             nb[2] = std::min(nb[2], j);

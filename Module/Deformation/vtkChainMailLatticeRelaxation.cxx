@@ -545,6 +545,7 @@ double Internals::RelaxSweep(vtkIdType held)
     });
   this->RelaxBox = moved;
   this->DirtyBox.Add(moved);
+  this->DirtyRowsOnly = false;
   return maxMove;
 }
 

@@ -21,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 
 using namespace chainmail_test;
@@ -666,4 +667,56 @@ TEST(FilterPipeline, SubExtentAndPieceRequestsKeepTheState)
   }
   EXPECT_EQ(1.0, filter->MoveElement(5, 5, 5, 8.5, 5.0, 5.0));
   EXPECT_EQ(1, filter->GetLastMovedCount() > 1);
+}
+
+// The displacement follows every kind of move exactly, whichever path wrote it (the fast
+// path's row spans, the general path's box, relaxation, limits changed under a state).
+TEST(FilterPipeline, DisplacementMatchesThePointsAfterRandomMoves)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> step(-2.5, 2.5);
+  std::uniform_int_distribution<int> index(0, 11);
+  auto input = LabelledBlock(12);
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(SoftTable));
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->Update();
+  vtkStructuredGrid* out = filter->GetOutput();
+  for (int move = 0; move < 60; ++move)
+  {
+    if (move == 20)
+    {
+      filter->SetLabelArrayName("Label"); // the general path from here
+      filter->SetTissueTable(table);
+    }
+    if (move == 40)
+    {
+      filter->SetTissueTable(nullptr); // and the fast path again
+      filter->SetLabelArrayName(nullptr);
+    }
+    const int i = index(rng), j = index(rng), k = index(rng);
+    double p[3];
+    filter->Update();
+    out->GetPoint(i + 12 * (j + 12 * k), p);
+    ASSERT_GE(
+      filter->MoveElement(i, j, k, p[0] + step(rng), p[1] + step(rng), p[2] + step(rng)), 0.0);
+    if (move % 7 == 3)
+    {
+      filter->Relax(2, 1e-9);
+    }
+    vtkDataArray* d = out->GetPointData()->GetArray("Displacement");
+    ASSERT_NE(nullptr, d);
+    for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+    {
+      double x[3], x0[3], u[3];
+      out->GetPoint(id, x);
+      input->GetPoint(id, x0);
+      d->GetTuple(id, u);
+      for (int c = 0; c < 3; ++c)
+      {
+        ASSERT_EQ(x[c] - x0[c], u[c]) << "move " << move << ", point " << id;
+      }
+    }
+  }
 }
