@@ -415,8 +415,9 @@ bool vtkChainMailFilter::RefreshColliders()
 void vtkChainMailFilter::SyncDisplacement(bool full)
 {
   vtkPoints* state = this->Lattice->GetPoints();
-  if (!state)
+  if (!state || !this->ComputeDisplacement)
   {
+    this->Displacement = nullptr; // computed in full once asked for again
     return;
   }
   if (!this->Displacement)
@@ -486,7 +487,10 @@ int vtkChainMailFilter::RequestData(
   output->SetDimensions(input->GetDimensions());
   output->SetPoints(this->Lattice->GetPoints());
   output->GetPointData()->PassData(input->GetPointData());
-  output->GetPointData()->AddArray(this->Displacement);
+  if (this->Displacement)
+  {
+    output->GetPointData()->AddArray(this->Displacement);
+  }
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
   vtkNew<vtkStringArray> names;
@@ -638,6 +642,7 @@ void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
      << this->Stretch[2] << "\n";
   os << indent << "Shear: " << this->Shear[0] << " " << this->Shear[1] << " " << this->Shear[2]
      << "\n";
+  os << indent << "ComputeDisplacement: " << this->ComputeDisplacement << "\n";
   os << indent << "PinnedArrayName: " << (this->PinnedArrayName ? this->PinnedArrayName : "(none)")
      << "\n";
   os << indent << "LabelArrayName: " << (this->LabelArrayName ? this->LabelArrayName : "(none)")

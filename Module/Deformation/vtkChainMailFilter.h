@@ -79,6 +79,18 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Whether the output carries the "Displacement" array (default on). It costs about as
+   * much as the move itself on large grids (a write per moved element); consumers that need
+   * only the points (rendering the surface) can switch it off. vtkChainMailDeformedImage
+   * needs it. Switched back on, it is computed in full.
+   */
+  vtkSetMacro(ComputeDisplacement, bool);
+  vtkGetMacro(ComputeDisplacement, bool);
+  vtkBooleanMacro(ComputeDisplacement, bool);
+  ///@}
+
+  ///@{
   /** Name of the input point-data array that pins elements (non-zero = pinned). */
   vtkSetStringMacro(PinnedArrayName);
   vtkGetStringMacro(PinnedArrayName);
@@ -216,6 +228,7 @@ protected:
   double Compression[3] = { 0.8, 0.8, 0.8 };
   double Stretch[3] = { 1.2, 1.2, 1.2 };
   double Shear[3] = { 0.1, 0.1, 0.1 };
+  bool ComputeDisplacement = true;
   char* PinnedArrayName = nullptr;
   char* LabelArrayName = nullptr;
   char* MaskArrayName = nullptr;

@@ -10,6 +10,9 @@
 //                      Lattice and filter replay the same walk, so they move the same
 //                      elements.
 //
+// Objects: Lattice (vtkChainMailLattice::Move), Filter (MoveElement + Update, the output
+// with its Displacement array), FilterNoDisplacement (the same with ComputeDisplacement off).
+//
 // Counters: moved (elements per move), us_per_move, ns_per_moved, and for the filter
 // budget_us = 20 us + 10 ns per moved element (the target; us_per_move must stay below).
 
@@ -109,11 +112,13 @@ struct Lattice
   vtkChainMailLattice* Get() { return L; }
 };
 
-struct Filter
+template <bool WithDisplacement>
+struct FilterT
 {
   vtkNew<vtkChainMailFilter> F;
-  explicit Filter(int n)
+  explicit FilterT(int n)
   {
+    F->SetComputeDisplacement(WithDisplacement);
     F->SetCompression(Compression);
     F->SetStretch(Stretch);
     F->SetShear(Shear);
@@ -129,6 +134,8 @@ struct Filter
   vtkIdType Moved() const { return F->GetLastMovedCount(); }
   vtkChainMailLattice* Get() { return F->GetLattice(); }
 };
+using Filter = FilterT<true>;
+using FilterNoDisplacement = FilterT<false>; // ComputeDisplacement off: points only
 
 template <class Object>
 void BM_WorstCase(benchmark::State& state)
@@ -187,7 +194,7 @@ void BM_RandomWalk(benchmark::State& state)
     return;
   }
   SetCounters(state, seconds, static_cast<double>(state.iterations()), moved,
-    std::is_same<Object, Filter>::value);
+    !std::is_same<Object, Lattice>::value);
 }
 }
 
@@ -201,6 +208,11 @@ BENCHMARK_TEMPLATE(BM_WorstCase, Filter)
   ->Arg(50)
   ->UseManualTime()
   ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_WorstCase, FilterNoDisplacement)
+  ->ArgName("n")
+  ->Arg(50)
+  ->UseManualTime()
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_RandomWalk, Lattice)
   ->ArgNames({ "n", "step_tenths" })
   ->Args({ 256, 5 })
@@ -209,6 +221,14 @@ BENCHMARK_TEMPLATE(BM_RandomWalk, Lattice)
   ->UseManualTime()
   ->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_RandomWalk, Filter)
+  ->ArgNames({ "n", "step_tenths" })
+  ->Args({ 256, 5 })
+  ->Args({ 256, 20 })
+  ->Iterations(400)
+  ->UseManualTime()
+  ->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_TEMPLATE(BM_RandomWalk, FilterNoDisplacement)
   ->ArgNames({ "n", "step_tenths" })
   ->Args({ 256, 5 })
   ->Args({ 256, 20 })

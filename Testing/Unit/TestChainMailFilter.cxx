@@ -720,3 +720,31 @@ TEST(FilterPipeline, DisplacementMatchesThePointsAfterRandomMoves)
     }
   }
 }
+
+TEST(FilterPipeline, DisplacementCanBeSwitchedOff)
+{
+  auto input = Block(6);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->ComputeDisplacementOff();
+  ASSERT_EQ(1.0, filter->MoveElement(5, 5, 5, 8.0, 5.0, 5.0));
+  filter->Update();
+  EXPECT_EQ(nullptr, filter->GetOutput()->GetPointData()->GetArray("Displacement"));
+  ASSERT_EQ(1.0, filter->MoveElement(0, 0, 0, -1.0, 0.0, 0.0));
+  // Back on: in full, for the moves made while it was off too.
+  filter->ComputeDisplacementOn();
+  filter->Update();
+  vtkDataArray* d = filter->GetOutput()->GetPointData()->GetArray("Displacement");
+  ASSERT_NE(nullptr, d);
+  for (vtkIdType id = 0; id < input->GetNumberOfPoints(); ++id)
+  {
+    double x[3], x0[3], u[3];
+    filter->GetOutput()->GetPoint(id, x);
+    input->GetPoint(id, x0);
+    d->GetTuple(id, u);
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_NEAR(x[c] - x0[c], u[c], 1e-6) << id;
+    }
+  }
+}
