@@ -46,8 +46,9 @@ if (NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the wrapping is built for")
 endif ()
 find_package(VTK 9.1 QUIET COMPONENTS Python WrappingPythonCore)
+# Off in the sanitizer build: an instrumented module cannot load into Debian's python3.
 set(chainmail_python_default OFF)
-if (VTK_Python_FOUND AND VTK_WrappingPythonCore_FOUND)
+if (VTK_Python_FOUND AND VTK_WrappingPythonCore_FOUND AND NOT CHAINMAIL_SANITIZE)
   set(chainmail_python_default ON)
 endif ()
 option(CHAINMAIL_WRAP_PYTHON "Wrap the ChainMail modules for Python (package chainmail)"
