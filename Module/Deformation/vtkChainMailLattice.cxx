@@ -976,6 +976,7 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
   if (full)
   {
     in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
+    in.DirtyRowsOnly = false;
   }
   const Box3 box = in.DirtyBox;
   if (!box.IsEmpty() && in.DirtyRowsOnly)

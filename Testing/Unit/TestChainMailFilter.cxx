@@ -4,6 +4,7 @@
 
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailFilter.h"
+#include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
@@ -21,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <string>
 
@@ -745,6 +747,34 @@ TEST(FilterPipeline, DisplacementCanBeSwitchedOff)
     for (int c = 0; c < 3; ++c)
     {
       ASSERT_NEAR(x[c] - x0[c], u[c], 1e-6) << id;
+    }
+  }
+}
+
+// A full displacement update writes every element, also after fast-path moves marked rows.
+TEST(FilterPipeline, FullDisplacementUpdateWritesEveryElement)
+{
+  auto input = Block(6);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  ASSERT_EQ(1.0, filter->MoveElement(5, 5, 5, 6.0, 5.0, 5.0));
+  vtkChainMailLattice* lattice = filter->GetLattice();
+  const double corner[3] = { -1.0, 0.0, 0.0 };
+  ASSERT_EQ(1.0, lattice->Move(0, 0, 0, corner)); // rows marked, not yet written
+  vtkNew<vtkFloatArray> d;
+  d->SetNumberOfComponents(3);
+  d->SetNumberOfTuples(216);
+  d->Fill(std::numeric_limits<float>::quiet_NaN());
+  lattice->UpdateDisplacement(d, true);
+  for (vtkIdType id = 0; id < 216; ++id)
+  {
+    double x[3], x0[3], u[3];
+    lattice->GetPoints()->GetPoint(id, x);
+    input->GetPoint(id, x0);
+    d->GetTuple(id, u);
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_NEAR(x[c] - x0[c], u[c], 1e-6) << id; // NaN where not written
     }
   }
 }
