@@ -22,7 +22,6 @@ vtk_module_wrap_python(
   MODULES             ${chainmail_modules}
   TARGET              ChainMail::Python
   WRAPPED_MODULES     chainmail_wrapped_modules
-  INSTALL_EXPORT      ChainMailPython
   PYTHON_PACKAGE      "chainmail"
   MODULE_DESTINATION  "${chainmail_python_destination}"
   CMAKE_DESTINATION   "${CMAKE_INSTALL_LIBDIR}/cmake/ChainMail"
