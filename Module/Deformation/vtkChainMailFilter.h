@@ -8,7 +8,20 @@
  * shears within the limits, and the filter keeps that state across moves until Reset() or
  * until the input changes. The output has the input's dimensions and point data, the
  * deformed points (sharing memory with the solver state) and a "Displacement" vector array
- * (deformed - rest), updated only where elements moved.
+ * (deformed - rest), updated only where elements moved. Because the points are shared, every
+ * call that moves elements (MoveElement, ApplyMoves, Relax, Reset) brings Displacement up to
+ * date before it returns: a consumer never sees points and Displacement disagree, with or
+ * without an Update() in between.
+ *
+ * GetMTime() includes the tissue table's, so a table edited in place (ParseJSON on the same
+ * object) applies from the next MoveElement() or Update(). Obstacles are evaluated live at
+ * every move (an obstacle changed in place stops the next move) and do not modify the output.
+ *
+ * Pipeline requests: the object is deformed as a whole, so the filter always asks its input
+ * for the whole extent (piece 0 of 1, no ghost levels) and keeps its state whatever
+ * downstream asks for. Downstream sub-extent requests (vtkExtractGrid) get the deformed
+ * state of that extent; the output always holds the whole grid, for every piece and ghost
+ * level requested (the filter does not split the object into pieces).
  *
  * Limits are ratios of each axis' rest length, one value or one per lattice axis
  * (anisotropic material): Compression in (0, 1], Stretch >= 1, Shear >= 0. Defaults 0.8,
@@ -28,6 +41,7 @@
 #include "vtkNew.h"                     // For vtkNew
 #include "vtkSmartPointer.h"            // For vtkSmartPointer
 #include "vtkStructuredGridAlgorithm.h"
+#include "vtkWeakPointer.h" // For vtkWeakPointer
 
 #include <string> // For std::string
 #include <vector> // For std::vector
@@ -62,6 +76,18 @@ public:
   void SetShear(const double s[3]) { this->SetShear(s[0], s[1], s[2]); }
   void SetShear(double s) { this->SetShear(s, s, s); }
   vtkGetVector3Macro(Shear, double);
+  ///@}
+
+  ///@{
+  /**
+   * Whether the output carries the "Displacement" array (default on). It costs about as
+   * much as the move itself on large grids (a write per moved element); consumers that need
+   * only the points (rendering the surface) can switch it off. vtkChainMailDeformedImage
+   * needs it. Switched back on, it is computed in full.
+   */
+  vtkSetMacro(ComputeDisplacement, bool);
+  vtkGetMacro(ComputeDisplacement, bool);
+  vtkBooleanMacro(ComputeDisplacement, bool);
   ///@}
 
   ///@{
@@ -115,8 +141,9 @@ public:
   ///@{
   /**
    * Another ChainMail object in the scene (3D grids): this object's elements stay out of its
-   * cells and its elements out of this object's cells. Not owned: remove it (or delete both)
-   * before it is deleted. Give each filter the other to make the check both ways.
+   * cells and its elements out of this object's cells. Held by a weak pointer: a collider
+   * that is deleted is dropped at the next move. Give each filter the other to make the check
+   * both ways.
    */
   void AddCollider(vtkChainMailFilter* other);
   void RemoveAllColliders();
@@ -163,10 +190,25 @@ public:
   /** The solver, for embedding code that needs more than moves (limit checks, ...). */
   vtkChainMailLattice* GetLattice() { return this->Lattice; }
 
+  /**
+   * The output's field data carries a string array of this name with two values: the
+   * LabelArrayName and MaskArrayName in effect ("" for none), so that consumers downstream
+   * (vtkChainMailGeometryFilter, through any pass-through filters) apply the same existence
+   * rule without asking this object.
+   */
+  static const char* GetArrayNamesFieldName() { return "ChainMailArrayNames"; }
+
+  /** Number of colliders still alive (deleted ones are not counted). */
+  int GetNumberOfColliders() const;
+
+  /** Includes the tissue table's and the colliders' rebuilds (see the class comment). */
+  vtkMTimeType GetMTime() override;
+
 protected:
   vtkChainMailFilter();
   ~vtkChainMailFilter() override;
 
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   // Bring the lattice up to date with the input and parameters; false when unusable.
@@ -176,12 +218,17 @@ protected:
   bool FindMaterialArrays(vtkStructuredGrid* input, vtkDataArray*& labels, vtkDataArray*& mask);
   std::string MaterialsKey() const;
   bool ApplyConstraints();
+  // Drop colliders that were deleted; true when the lattice's constraints are current.
+  bool RefreshColliders();
+  // Write the displacement of what moved since the last call (all of it when `full`).
+  void SyncDisplacement(bool full);
   bool Fail(const std::string& message);
   void SetLimit(double* member, const char* name, double i, double j, double k);
 
   double Compression[3] = { 0.8, 0.8, 0.8 };
   double Stretch[3] = { 1.2, 1.2, 1.2 };
   double Shear[3] = { 0.1, 0.1, 0.1 };
+  bool ComputeDisplacement = true;
   char* PinnedArrayName = nullptr;
   char* LabelArrayName = nullptr;
   char* MaskArrayName = nullptr;
@@ -191,7 +238,7 @@ protected:
   double ElasticShear[3] = { 0, 0, 0 };
   double RelaxationRate = 0.5;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
-  std::vector<vtkChainMailFilter*> Colliders;
+  std::vector<vtkWeakPointer<vtkChainMailFilter>> Colliders;
   bool HasWalls = false;
   double Walls[6] = { 0, 0, 0, 0, 0, 0 };
 

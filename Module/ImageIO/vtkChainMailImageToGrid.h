@@ -19,6 +19,15 @@
  * unless ResampleLabels is on: then each voxel takes the label nearest to it in world space (0
  * outside the map).
  *
+ * Pipeline: RequestInformation announces the output's whole extent from the inputs'
+ * pipeline information alone (the scan's whole extent and direction, the VOI, the stride or
+ * target count) and updates no producer; the data is requested and read in RequestData.
+ * CropToLabels needs the labels' data for its bounding box, so the rule is: information
+ * passes announce the box found by the last execution while the label map (same data
+ * object, same modification time), the searched region and ResampleLabels are unchanged,
+ * and the uncropped region otherwise; an execution that finds another box announces the
+ * extent it delivered (whole extent = delivered extent after every execution).
+ *
  * A grid of more than MaximumBytes (physical memory when 0) is refused before anything is
  * allocated. At full resolution the arrays share the images' memory. Errors leave an empty
  * output and report with vtkErrorMacro and GetLastError().
@@ -28,8 +37,6 @@
 #define vtkChainMailImageToGrid_h
 
 #include "ChainMailImageIOModule.h" // For export macro
-#include "vtkNew.h"                 // For vtkNew
-#include "vtkStructuredGrid.h"      // For vtkNew member
 #include "vtkStructuredGridAlgorithm.h"
 
 #include <string> // For std::string
@@ -107,6 +114,24 @@ public:
   ///@}
 
   ///@{
+  /**
+   * PassPointData (default off): also carry every point-data array of the scan over to the
+   * elements (gathered like "Intensity"; the element arrays keep their names), its field
+   * data, and its cell data when the grid is the image as stored (full resolution, image
+   * axes). GenerateElementArrays (default on): "Intensity", "Color", "Label" and "Mask";
+   * off, the output has the points (and what PassPointData passes) only, the scan needs no
+   * scalars and a label map is not read: the plain image-to-grid conversion that the CLI's
+   * .vti input uses, with the same axes as the scan path.
+   */
+  vtkSetMacro(PassPointData, bool);
+  vtkGetMacro(PassPointData, bool);
+  vtkBooleanMacro(PassPointData, bool);
+  vtkSetMacro(GenerateElementArrays, bool);
+  vtkGetMacro(GenerateElementArrays, bool);
+  vtkBooleanMacro(GenerateElementArrays, bool);
+  ///@}
+
+  ///@{
   /** Tissue colours for the "Color" array (optional). */
   void SetTissueTable(vtkChainMailTissueTable* table);
   vtkGetObjectMacro(TissueTable, vtkChainMailTissueTable);
@@ -142,6 +167,14 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   bool Build(vtkImageData* scan, vtkImageData* labels, vtkStructuredGrid* output);
+  bool BuildGeometry(vtkImageData* scan, vtkStructuredGrid* output);
+  // Stride, kept voxels per image axis, axis order and grid dimensions of `region`.
+  void Layout(const int region[6], const double direction[9], int stride[3], int kept[3],
+    int perm[3], bool flip[3], int gdims[3]) const;
+  // The region (VOI or whole image) from the scan's pipeline information.
+  bool InformationRegion(vtkInformation* scanInfo, int region[6]) const;
+  // The output extent from the inputs' pipeline information; false when it has none.
+  bool AnnouncedExtent(vtkInformation* scanInfo, vtkDataObject* labels, int extent[6]) const;
 
   int Stride[3] = { 1, 1, 1 };
   vtkIdType TargetElementCount = 0;
@@ -149,12 +182,19 @@ protected:
   bool UseVOI = false;
   bool CropToLabels = false;
   bool AlignAxes = true;
+  bool PassPointData = false;
+  bool GenerateElementArrays = true;
   int GridAxis[3] = { 1, 2, 3 };
   bool ResampleLabels = false;
   double GeometryTolerance = 1e-3;
   vtkChainMailTissueTable* TissueTable = nullptr;
   double MaximumBytes = 0.0;
-  vtkNew<vtkStructuredGrid> Grid; // built in RequestInformation (its extent needs the data)
+  // The labels' bounding box of the last execution, and what it was found from.
+  int CropBox[6] = { 0, -1, 0, -1, 0, -1 };
+  int CropSearched[6] = { 0, -1, 0, -1, 0, -1 };
+  vtkDataObject* CropLabels = nullptr; // compared only, never dereferenced
+  vtkMTimeType CropLabelsTime = 0;
+  bool CropResampled = false;
   int Region[6] = { 0, -1, 0, -1, 0, -1 };
   int StrideUsed[3] = { 1, 1, 1 };
   std::string LastError;
