@@ -15,6 +15,11 @@ option(CHAINMAIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(CHAINMAIL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CHAINMAIL_ENABLE_IMAGEIO "Build ChainMail::ImageIO (needs ITK 5)" ON)
 option(CHAINMAIL_ENABLE_INTERACTION "Build ChainMail::Interaction (needs VTK rendering)" ON)
+# The viewer's application logic (no Qt, no rendering); needs ChainMail::ImageIO.
+include(CMakeDependentOption)
+cmake_dependent_option(CHAINMAIL_ENABLE_SESSION
+  "Build ChainMail::Session (the viewer's logic; needs ChainMail::ImageIO)" ON
+  "CHAINMAIL_ENABLE_IMAGEIO" OFF)
 set(CHAINMAIL_WARNING_FLAGS -Wall -Wextra)
 if (CHAINMAIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
@@ -28,6 +33,10 @@ set(chainmail_request ChainMail::Deformation)
 if (CHAINMAIL_ENABLE_IMAGEIO)
   list(APPEND chainmail_vtk_components IOCore)
   list(APPEND chainmail_request ChainMail::ImageIO)
+endif ()
+if (CHAINMAIL_ENABLE_SESSION)
+  list(APPEND chainmail_vtk_components IOXML)
+  list(APPEND chainmail_request ChainMail::Session)
 endif ()
 if (CHAINMAIL_ENABLE_INTERACTION)
   list(APPEND chainmail_vtk_components

@@ -8,7 +8,9 @@ set(sources
   vtkChainMailLatticePropagation.cxx
   vtkChainMailLatticeRelaxation.cxx
   vtkChainMailLatticeRelaxationAVX.cxx
-  vtkChainMailLatticeRelaxationAVX512.cxx)
+  vtkChainMailLatticeRelaxationAVX512.cxx
+  vtkChainMailLatticeState.cxx
+  vtkChainMailTissueTableITKSnap.cxx)
 set(private_headers
   vtkChainMailLatticeInternals.h
   vtkChainMailLatticeRelaxationAVX.h)

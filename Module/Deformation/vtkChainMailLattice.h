@@ -38,6 +38,7 @@ namespace chainmail
 struct Material;
 }
 class vtkDataArray;
+class vtkIdList;
 class vtkImplicitFunction;
 class vtkPoints;
 
@@ -198,6 +199,20 @@ public:
    * region that moved since the last call, or everywhere when `full` is set.
    */
   void UpdateDisplacement(vtkDataArray* displacement, bool full);
+
+  ///@{
+  /**
+   * Set element positions directly (undo, session files): every element (`positions`: 3
+   * components, one tuple per element), or the elements `ids` to the tuples of `positions`
+   * in order. Every cache follows (displacement region, relaxation region, object bounds,
+   * the collision hash), so later moves and relaxation behave as if the state had been
+   * reached by moves. Returns false, with the state unchanged, for arrays of the wrong
+   * size, an id out of range, non-finite coordinates, or a state that breaks the limits.
+   * Obstacles, walls and colliders are not checked.
+   */
+  bool SetState(vtkDataArray* positions);
+  bool SetState(vtkIdList* ids, vtkDataArray* positions);
+  ///@}
 
   /** The message of the last failed call, empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }

@@ -76,6 +76,22 @@ public:
   bool WriteJSON(const std::string& path) const;
   std::string ToJSON() const;
 
+  ///@{
+  /**
+   * The ITK-SNAP label description format, for names and colours: one
+   * `IDX R G B A VIS MSH "LABEL"` line per label (colour 0-255, alpha 0-1, visibility and
+   * mesh flags 0/1), '#' lines are comments. Parsing sets the name and colour of each
+   * listed label > 0 (label 0, ITK-SNAP's "Clear Label", is skipped), adding a tissue with
+   * the default material for a label the table lacks; materials of existing tissues stay.
+   * A bad line fails naming its number and the problem, and leaves the table unchanged.
+   * Writing emits label 0 and every tissue (through a temporary file, renamed into place).
+   */
+  bool ReadITKSnapLabels(const std::string& path);
+  bool ParseITKSnapLabels(const std::string& text);
+  bool WriteITKSnapLabels(const std::string& path) const;
+  std::string ToITKSnapLabels() const;
+  ///@}
+
   const std::string& GetLastError() const { return this->LastError; }
 
 protected:

@@ -1,0 +1,139 @@
+// Private to ChainMail::Session: the session's object and state, the tasks' inputs and
+// results, and the file helpers they share.
+#ifndef vtkChainMailSessionInternals_h
+#define vtkChainMailSessionInternals_h
+
+#include "vtkChainMailSession.h"
+#include "vtkChainMailSessionTask.h"
+#include "vtkChainMailUndoHistory.h"
+
+#include "vtkChainMailDeformedImage.h"
+#include "vtkChainMailFilter.h"
+#include "vtkChainMailRecentFiles.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkImplicitFunction.h"
+#include "vtkLookupTable.h"
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
+#include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+namespace chainmail
+{
+namespace session
+{
+// One-line, bounded rendering of untrusted text for a message.
+std::string Quote(const std::string& text);
+// Read a whole file; `role` names it in messages ("moves file", "session file").
+bool ReadTextFile(
+  const std::string& path, const std::string& role, std::string& text, std::string& why);
+// Write through a temporary file in the destination's folder, then rename.
+bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string& why);
+// A temporary name beside `path` for writers that take a file name (renamed by the caller).
+std::string TemporaryPathBeside(const std::string& path);
+bool RenameInto(const std::string& from, const std::string& to, std::string& why);
+// Whether two paths name the same existing file (or the same path when one is missing).
+bool SamePath(const std::string& a, const std::string& b);
+
+std::string Base64Encode(const std::string& bytes);
+bool Base64Decode(const std::string& text, std::string& bytes);
+bool Compress(const std::string& bytes, std::string& out);
+bool Decompress(const std::string& bytes, size_t size, std::string& out);
+
+// FNV-1a 64 of an image's voxels (scalar type, dimensions and bytes): what "the scan
+// changed" means for a session file.
+std::string ImageChecksum(vtkImageData* image);
+std::string ArrayChecksum(vtkDataArray* array);
+}
+}
+
+//------------------------------------------------------------------------------
+class vtkChainMailSession::vtkInternals
+{
+public:
+  vtkSmartPointer<vtkImageData> Scan;
+  vtkSmartPointer<vtkImageData> Labels;
+  std::string ScanChecksum;
+  std::string LabelsChecksum;
+  std::string ScanFormat;
+  vtkNew<vtkChainMailTissueTable> Tissues;
+  vtkNew<vtkLookupTable> Lookup;
+
+  // The object; all null when none.
+  vtkSmartPointer<vtkStructuredGrid> Rest;
+  vtkSmartPointer<vtkChainMailFilter> Filter;
+  vtkSmartPointer<vtkChainMailDeformedImage> Deformed;
+  vtkSmartPointer<vtkUnsignedCharArray> Pins;
+  std::vector<vtkSmartPointer<vtkImplicitFunction>> ObstacleFunctions;
+  // The state at the end of the last recorded action, in the points' precision: the undo
+  // record of the next action is the difference from it.
+  vtkSmartPointer<vtkDataArray> Shadow;
+  bool RelaxPending = false; // relaxation since the last record
+
+  vtkNew<vtkChainMailUndoHistory> History;
+  vtkNew<vtkChainMailRecentFiles> Recent;
+
+  // Bumped when the scan, labels or object are replaced: tasks made before are stale.
+  uint64_t ScanGeneration = 1;
+  uint64_t LabelsGeneration = 1;
+  uint64_t ObjectGeneration = 1;
+};
+
+//------------------------------------------------------------------------------
+class vtkChainMailSessionTask::vtkInternals
+{
+public:
+  const void* Owner = nullptr; // the session that made the task
+  uint64_t ScanGeneration = 0;
+  uint64_t LabelsGeneration = 0;
+  uint64_t ObjectGeneration = 0;
+  bool Overwrite = false;
+
+  // Inputs.
+  std::string Series;
+  vtkSmartPointer<vtkImageData> Scan;
+  vtkSmartPointer<vtkImageData> Labels;
+  vtkChainMailSession::SegmentationSettings Segmentation;
+  vtkChainMailSession::BuildSettings Build;
+  vtkSmartPointer<vtkChainMailTissueTable> Tissues; // a copy
+  vtkSmartPointer<vtkStructuredGrid> Deformed;      // a copy of the deformed grid (saves)
+  std::string Text;                                 // a session file's JSON (saves)
+
+  // Results.
+  vtkSmartPointer<vtkImageData> Image; // the scan or labels read or segmented
+  std::string Checksum;
+  std::string Format;
+  std::string SeriesRead;
+  vtkSmartPointer<vtkStructuredGrid> Rest;
+  vtkSmartPointer<vtkChainMailFilter> Filter;
+  vtkSmartPointer<vtkChainMailDeformedImage> DeformedImage;
+  std::string Warning;
+
+  // OPEN_SESSION: everything the session file restores.
+  struct Opened
+  {
+    std::string ScanPath, Series, ScanChecksum;
+    std::string LabelsSource, LabelsPath, LabelsChecksum;
+    vtkSmartPointer<vtkImageData> Scan, Labels;
+    vtkChainMailSession::SegmentationSettings Segmentation;
+    vtkChainMailSession::BuildSettings Build;
+    vtkSmartPointer<vtkChainMailTissueTable> Tissues;
+    std::string TissueTablePath;
+    std::vector<vtkChainMailSession::Obstacle> Obstacles;
+    std::vector<vtkIdType> Pins;
+    bool RelaxationPlaying = false;
+    int RelaxationSweepsPerStep = 4;
+    double RelaxationTolerance = 1e-4;
+    vtkSmartPointer<vtkDataArray> State;
+    std::deque<vtkChainMailUndoHistory::Record> Undo, Redo;
+  } Open;
+};
+
+#endif
