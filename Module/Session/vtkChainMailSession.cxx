@@ -1,16 +1,97 @@
 #include "vtkChainMailSession.h"
 
+#include "vtkChainMailLattice.h"
 #include "vtkChainMailMoveList.h"
+#include "vtkChainMailScanReader.h"
+#include "vtkChainMailScanSegmentation.h"
 #include "vtkChainMailSessionInternals.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdList.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
 
-// SKELETON: the API is published; the implementation lands in the next commits.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <type_traits>
 
 vtkStandardNewMacro(vtkChainMailSession);
 
+namespace
+{
+using namespace chainmail::session;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string Lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+bool EndsWith(const std::string& s, const std::string& tail)
+{
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// The elements whose coordinates differ between `a` and `b` (same type and size), ascending,
+// with their values in each, as doubles (exact for float and double).
+template <typename T>
+void Diff(const T* a, const T* b, vtkIdType n, vtkChainMailUndoHistory::Record& r)
+{
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    const T* x = a + 3 * id;
+    const T* y = b + 3 * id;
+    if (x[0] != y[0] || x[1] != y[1] || x[2] != y[2])
+    {
+      r.Ids.push_back(id);
+      r.Before.insert(r.Before.end(), { double(x[0]), double(x[1]), double(x[2]) });
+      r.After.insert(r.After.end(), { double(y[0]), double(y[1]), double(y[2]) });
+    }
+  }
+}
+
+// NaN-safe bit comparison would matter only for NaN coordinates, which the lattice refuses.
+void DiffArrays(vtkDataArray* before, vtkDataArray* after, vtkChainMailUndoHistory::Record& r)
+{
+  const vtkIdType n = after->GetNumberOfTuples();
+  if (after->GetDataType() == VTK_FLOAT)
+  {
+    Diff(static_cast<const float*>(before->GetVoidPointer(0)),
+      static_cast<const float*>(after->GetVoidPointer(0)), n, r);
+  }
+  else
+  {
+    Diff(static_cast<const double*>(before->GetVoidPointer(0)),
+      static_cast<const double*>(after->GetVoidPointer(0)), n, r);
+  }
+}
+
+void WriteShadow(
+  vtkDataArray* shadow, const std::vector<vtkIdType>& ids, const std::vector<double>& v)
+{
+  for (size_t m = 0; m < ids.size(); ++m)
+  {
+    shadow->SetTuple(ids[m], v.data() + 3 * m);
+  }
+}
+}
+
+//------------------------------------------------------------------------------
 vtkChainMailSession::vtkChainMailSession()
   : Internals(new vtkInternals)
 {
+  this->Internals->Tissues = vtkSmartPointer<vtkChainMailTissueTable>::New();
+  this->UpdateLookupTable();
 }
 
 vtkChainMailSession::~vtkChainMailSession() = default;
@@ -18,340 +99,1621 @@ vtkChainMailSession::~vtkChainMailSession() = default;
 bool vtkChainMailSession::Fail(const std::string& message)
 {
   this->LastError = message;
-  vtkErrorMacro(<< message);
   this->InvokeEvent(vtkCommand::ErrorEvent, const_cast<char*>(message.c_str()));
   return false;
 }
 
-namespace
+void vtkChainMailSession::Emit(unsigned long event)
 {
-const char* const NotYet = "not implemented yet";
+  this->Modified();
+  this->InvokeEvent(event);
 }
 
 bool vtkChainMailSession::RunAndCommit(vtkChainMailSessionTask* task)
 {
-  if (!task)
-  {
-    return false;
-  }
   task->Run();
   const bool ok = this->Commit(task);
   task->Delete();
   return ok;
 }
 
+vtkChainMailSessionTask* vtkChainMailSession::NewTask(int kind, const std::string& path)
+{
+  vtkChainMailSessionTask* task = vtkChainMailSessionTask::New();
+  task->Kind = kind;
+  task->Path = path;
+  task->Description = std::string(vtkChainMailSessionTask::GetKindName(kind)) +
+    (path.empty() ? std::string() : " " + path);
+  vtkChainMailSessionTask::vtkInternals& t = *task->Internals;
+  t.Owner = this;
+  t.ScanGeneration = this->Internals->ScanGeneration;
+  t.LabelsGeneration = this->Internals->LabelsGeneration;
+  t.ObjectGeneration = this->Internals->ObjectGeneration;
+  t.TissuesTime = this->Internals->Tissues->GetMTime();
+  return task;
+}
+
+vtkChainMailSessionTask* vtkChainMailSession::FailedTask(
+  vtkChainMailSessionTask* task, const std::string& why)
+{
+  task->Error = why;
+  task->State.store(vtkChainMailSessionTask::FAILED);
+  return task;
+}
+
+//------------------------------------------------------------------------------
+// Loading.
+
 vtkChainMailSessionTask* vtkChainMailSession::NewLoadScanTask(
-  const std::string&, const std::string&)
+  const std::string& path, const std::string& series)
 {
-  return nullptr;
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::LOAD_SCAN, path);
+  task->Internals->Series = series;
+  return task;
 }
-vtkChainMailSessionTask* vtkChainMailSession::NewLoadLabelsTask(const std::string&)
+
+vtkChainMailSessionTask* vtkChainMailSession::NewLoadLabelsTask(const std::string& path)
 {
-  return nullptr;
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::LOAD_LABELS, path);
+  if (!this->Internals->Scan)
+  {
+    return FailedTask(task, "open a scan before its label map");
+  }
+  task->Internals->Scan = this->Internals->Scan;
+  return task;
 }
-bool vtkChainMailSession::LoadScan(const std::string&, const std::string&)
+
+bool vtkChainMailSession::LoadScan(const std::string& path, const std::string& series)
 {
-  return this->Fail(NotYet);
+  return this->RunAndCommit(this->NewLoadScanTask(path, series));
 }
-bool vtkChainMailSession::LoadLabels(const std::string&)
+
+bool vtkChainMailSession::LoadLabels(const std::string& path)
 {
-  return this->Fail(NotYet);
+  return this->RunAndCommit(this->NewLoadLabelsTask(path));
 }
+
 bool vtkChainMailSession::ListSeries(
-  const std::string&, std::vector<std::string>&, std::string& why)
+  const std::string& folder, std::vector<std::string>& series, std::string& why)
 {
-  why = NotYet;
-  return false;
+  series.clear();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+  {
+    why = Quote(folder) + " is not a folder";
+    return false;
+  }
+  vtkNew<vtkChainMailScanReader> reader;
+  reader->SetFileName(folder.c_str());
+  std::vector<vtkChainMailScanReader::SeriesInfo> info;
+  if (!reader->GetSeries(info))
+  {
+    why = reader->GetLastError();
+    return false;
+  }
+  for (const auto& s : info)
+  {
+    series.push_back(
+      s.Identifier + "\t" + s.Modality + "\t" + s.Description + "\t" + std::to_string(s.Files));
+  }
+  return true;
 }
-bool vtkChainMailSession::IsReadableImagePath(const std::string&)
+
+bool vtkChainMailSession::IsReadableImagePath(const std::string& path)
 {
-  return false;
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec) ||
+    !vtkChainMailScanReader::GetFileFormat(path).empty();
 }
+
 vtkImageData* vtkChainMailSession::GetScan() const
 {
   return this->Internals->Scan;
 }
+
 vtkImageData* vtkChainMailSession::GetLabels() const
 {
   return this->Internals->Labels;
 }
+
 void vtkChainMailSession::GetScanRange(double range[2]) const
 {
   range[0] = range[1] = 0.0;
+  if (this->Internals->Scan && this->Internals->Scan->GetPointData()->GetScalars())
+  {
+    this->Internals->Scan->GetPointData()->GetScalars()->GetRange(range, 0);
+  }
 }
+
 std::vector<std::pair<int, vtkIdType>> vtkChainMailSession::GetLabelCounts() const
 {
-  return {};
+  std::map<int, vtkIdType> counts;
+  if (this->Internals->Labels)
+  {
+    vtkDataArray* s = this->Internals->Labels->GetPointData()->GetScalars();
+    const vtkIdType n = s->GetNumberOfTuples();
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      const int v = static_cast<int>(s->GetComponent(id, 0));
+      if (v != 0)
+      {
+        ++counts[v];
+      }
+    }
+  }
+  return { counts.begin(), counts.end() };
 }
-void vtkChainMailSession::SetSegmentationSettings(const SegmentationSettings& s)
+
+//------------------------------------------------------------------------------
+// Segmentation.
+
+void vtkChainMailSession::SetSegmentationSettings(const SegmentationSettings& settings)
 {
-  this->Segmentation = s;
+  this->Segmentation = settings;
   this->Modified();
 }
+
 vtkChainMailSessionTask* vtkChainMailSession::NewSegmentTask()
 {
-  return nullptr;
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::SEGMENT, "");
+  if (!this->Internals->Scan)
+  {
+    return FailedTask(task, "there is no scan to segment");
+  }
+  task->Internals->Scan = this->Internals->Scan;
+  task->Internals->Segmentation = this->Segmentation;
+  return task;
 }
+
 bool vtkChainMailSession::Segment()
 {
-  return this->Fail(NotYet);
+  return this->RunAndCommit(this->NewSegmentTask());
 }
+
+//------------------------------------------------------------------------------
+// Tissue table.
+
 vtkChainMailTissueTable* vtkChainMailSession::GetTissueTable() const
 {
   return this->Internals->Tissues;
 }
-bool vtkChainMailSession::SetTissue(const vtkChainMailTissueTable::Tissue&, bool)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::RemoveTissue(int)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::LoadTissueTable(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::ImportITKSnapLabels(const std::string&)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::SaveTissueTable(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::ExportITKSnapLabels(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
+
 vtkLookupTable* vtkChainMailSession::GetTissueLookupTable() const
 {
   return this->Internals->Lookup;
 }
-void vtkChainMailSession::SetBuildSettings(const BuildSettings& s)
+
+void vtkChainMailSession::UpdateLookupTable()
 {
-  this->Build_ = s;
+  vtkLookupTable* lut = this->Internals->Lookup;
+  vtkChainMailTissueTable* table = this->Internals->Tissues;
+  lut->IndexedLookupOn();
+  lut->ResetAnnotations();
+  const int n = table->GetNumberOfTissues();
+  lut->SetNumberOfTableValues(n + 1);
+  lut->SetTableValue(0, 0, 0, 0, 0);
+  lut->SetAnnotation(vtkVariant(0), "");
+  for (int m = 0; m < n; ++m)
+  {
+    const auto& t = table->GetTissue(m);
+    lut->SetTableValue(m + 1, t.Color[0], t.Color[1], t.Color[2], 1.0);
+    lut->SetAnnotation(vtkVariant(t.Label), t.Name.empty() ? std::to_string(t.Label) : t.Name);
+  }
+  lut->Modified();
+}
+
+bool vtkChainMailSession::ApplyTable(vtkChainMailTissueTable* candidate, bool resetIfViolated)
+{
+  vtkInternals& in = *this->Internals;
+  if (in.Filter)
+  {
+    this->FinishPending();
+    vtkChainMailLattice* lattice = in.Filter->GetLattice();
+    vtkDataArray* labels = in.Rest->GetPointData()->GetArray("Label");
+    if (!lattice->SetMaterials(labels, candidate, nullptr))
+    {
+      const std::string why = lattice->GetLastError();
+      const bool violated = why.find("violates") != std::string::npos;
+      if (!violated || !resetIfViolated)
+      {
+        return this->Fail("cannot apply the tissue table to the object: " + why +
+          (violated ? " (reset the object to rest first)" : ""));
+      }
+      this->ResetToRest();
+      if (!lattice->SetMaterials(labels, candidate, nullptr))
+      {
+        return this->Fail(
+          "cannot apply the tissue table to the object: " + lattice->GetLastError());
+      }
+    }
+    // The filter applies the same table again on its next update (cheap next to a rebuild)
+    // and keeps its materials key in step.
+    in.Filter->SetTissueTable(candidate);
+    in.Filter->Update();
+  }
+  in.Tissues = candidate;
+  this->UpdateLookupTable();
+  this->Emit(TissuesChangedEvent);
+  return true;
+}
+
+bool vtkChainMailSession::SetTissue(
+  const vtkChainMailTissueTable::Tissue& tissue, bool resetIfViolated)
+{
+  std::string why;
+  if (!vtkChainMailTissueTable::Validate(tissue, why))
+  {
+    return this->Fail("bad tissue: " + why);
+  }
+  auto candidate = CopyTable(this->Internals->Tissues);
+  candidate->SetTissue(tissue);
+  return this->ApplyTable(candidate, resetIfViolated);
+}
+
+bool vtkChainMailSession::RemoveTissue(int label)
+{
+  auto candidate = CopyTable(this->Internals->Tissues);
+  if (!candidate->RemoveTissue(label))
+  {
+    return this->Fail("there is no tissue with label " + std::to_string(label));
+  }
+  return this->ApplyTable(candidate, false);
+}
+
+bool vtkChainMailSession::LoadTissueTable(const std::string& path, bool resetIfViolated)
+{
+  std::string text, why;
+  if (!ReadTextFile(path, "tissue table", text, why))
+  {
+    return this->Fail(why);
+  }
+  const bool itksnap =
+    EndsWith(Lower(path), ".txt") || text.find("ITK-SnAP Label Description") != std::string::npos;
+  vtkSmartPointer<vtkChainMailTissueTable> candidate;
+  if (itksnap)
+  {
+    candidate = CopyTable(this->Internals->Tissues);
+    if (!candidate->ParseITKSnapLabels(text))
+    {
+      return this->Fail(Quote(path) + ": " + candidate->GetLastError());
+    }
+  }
+  else
+  {
+    candidate = vtkSmartPointer<vtkChainMailTissueTable>::New();
+    if (!candidate->ParseJSON(text))
+    {
+      return this->Fail(Quote(path) + ": " + candidate->GetLastError());
+    }
+  }
+  if (!this->ApplyTable(candidate, resetIfViolated))
+  {
+    return false;
+  }
+  if (!itksnap)
+  {
+    this->TissueTablePath = path;
+  }
+  this->Internals->Recent->Add(path, vtkChainMailRecentFiles::TISSUES);
+  return true;
+}
+
+bool vtkChainMailSession::ImportITKSnapLabels(const std::string& path)
+{
+  std::string text, why;
+  if (!ReadTextFile(path, "ITK-SNAP label file", text, why))
+  {
+    return this->Fail(why);
+  }
+  auto candidate = CopyTable(this->Internals->Tissues);
+  if (!candidate->ParseITKSnapLabels(text))
+  {
+    return this->Fail(Quote(path) + ": " + candidate->GetLastError());
+  }
+  return this->ApplyTable(candidate, false);
+}
+
+bool vtkChainMailSession::CheckWritable(const std::string& path, bool overwrite)
+{
+  if (path.empty())
+  {
+    return this->Fail("no file name given");
+  }
+  if (!overwrite && this->IsInputFile(path))
+  {
+    return this->Fail("refusing to write over " + Quote(path) +
+      ", a file this session read (scan, labels or tissue table); save elsewhere or confirm "
+      "overwriting");
+  }
+  return true;
+}
+
+bool vtkChainMailSession::SaveTissueTable(const std::string& path, bool overwrite)
+{
+  std::string why;
+  if (!this->CheckWritable(path, overwrite))
+  {
+    return false;
+  }
+  if (!WriteFileAtomically(path, this->Internals->Tissues->ToJSON(), why))
+  {
+    return this->Fail(why);
+  }
+  this->TissueTablePath = path;
+  this->Internals->Recent->Add(path, vtkChainMailRecentFiles::TISSUES);
+  return true;
+}
+
+bool vtkChainMailSession::ExportITKSnapLabels(const std::string& path, bool overwrite)
+{
+  std::string why;
+  if (!this->CheckWritable(path, overwrite))
+  {
+    return false;
+  }
+  if (!WriteFileAtomically(path, this->Internals->Tissues->ToITKSnapLabels(), why))
+  {
+    return this->Fail(why);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// Building.
+
+void vtkChainMailSession::SetBuildSettings(const BuildSettings& settings)
+{
+  this->Build_ = settings;
   this->Modified();
 }
+
 vtkChainMailSessionTask* vtkChainMailSession::NewBuildTask()
 {
-  return nullptr;
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::BUILD, "");
+  vtkInternals& in = *this->Internals;
+  if (!in.Scan)
+  {
+    return FailedTask(task, "there is no scan to build the object from");
+  }
+  if (!in.Labels)
+  {
+    return FailedTask(task, "the object needs a label map: load one or segment the scan");
+  }
+  auto& t = *task->Internals;
+  t.Scan = in.Scan;
+  t.Labels = in.Labels;
+  t.Build = this->Build_;
+  t.Tissues = CopyTable(in.Tissues);
+  t.Obstacles = this->Obstacles;
+  return task;
 }
+
 bool vtkChainMailSession::BuildObject()
 {
-  return this->Fail(NotYet);
+  return this->RunAndCommit(this->NewBuildTask());
 }
+
 bool vtkChainMailSession::HasObject() const
 {
   return this->Internals->Filter != nullptr;
 }
+
 vtkIdType vtkChainMailSession::GetNumberOfElements() const
 {
-  return 0;
+  return this->Internals->Rest ? this->Internals->Rest->GetNumberOfPoints() : 0;
 }
+
 void vtkChainMailSession::GetDimensions(int dims[3]) const
 {
   dims[0] = dims[1] = dims[2] = 0;
+  if (this->Internals->Rest)
+  {
+    this->Internals->Rest->GetDimensions(dims);
+  }
 }
+
 vtkStructuredGrid* vtkChainMailSession::GetRestGrid() const
 {
   return this->Internals->Rest;
 }
+
 vtkChainMailFilter* vtkChainMailSession::GetFilter() const
 {
   return this->Internals->Filter;
 }
+
 vtkStructuredGrid* vtkChainMailSession::GetDeformedGrid() const
 {
-  return nullptr;
+  if (!this->Internals->Filter)
+  {
+    return nullptr;
+  }
+  this->Internals->Filter->Update();
+  return this->Internals->Filter->GetOutput();
 }
+
 vtkChainMailDeformedImage* vtkChainMailSession::GetDeformedImage() const
 {
   return this->Internals->Deformed;
 }
-bool vtkChainMailSession::BeginDrag(int, int, int)
+
+void vtkChainMailSession::DropObject(bool emit)
 {
-  return this->Fail(NotYet);
+  vtkInternals& in = *this->Internals;
+  const bool had = in.Filter != nullptr;
+  in.Rest = nullptr;
+  in.Filter = nullptr;
+  in.Deformed = nullptr;
+  in.Pins = nullptr;
+  in.Shadow = nullptr;
+  in.RelaxPending = false;
+  in.CoalesceObstacle = -1;
+  this->Dragging = false;
+  std::fill_n(this->DragElement, 3, -1);
+  in.History->Clear();
+  ++in.ObjectGeneration;
+  if (had && emit)
+  {
+    this->Emit(ObjectChangedEvent);
+    this->Emit(HistoryChangedEvent);
+  }
 }
-double vtkChainMailSession::DragTo(double, double, double)
+
+//------------------------------------------------------------------------------
+// Recording actions for undo.
+
+void vtkChainMailSession::AfterStateChange(bool timeSlices)
 {
-  this->Fail(NotYet);
-  return -1.0;
+  vtkInternals& in = *this->Internals;
+  in.Filter->Update();
+  if (this->UpdateDeformedImage && in.Deformed)
+  {
+    const Clock::time_point start = Clock::now();
+    in.Deformed->Update();
+    if (timeSlices)
+    {
+      this->Statistics.SliceMs = Since(start);
+      this->Statistics.SliceVoxels = in.Deformed->GetLastUpdatedVoxels();
+    }
+  }
+  this->Emit(DeformedEvent);
 }
+
+void vtkChainMailSession::Record(
+  const std::string& label, std::vector<vtkIdType> pinsFlipped, const std::string* obstaclesBefore)
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return;
+  }
+  vtkChainMailUndoHistory::Record r;
+  r.Label = label;
+  DiffArrays(in.Shadow, in.Filter->GetLattice()->GetPoints()->GetData(), r);
+  WriteShadow(in.Shadow, r.Ids, r.After);
+  r.PinsFlipped = std::move(pinsFlipped);
+  if (obstaclesBefore)
+  {
+    r.HasObstacles = true;
+    r.ObstaclesBefore = *obstaclesBefore;
+    r.ObstaclesAfter = ObstaclesToJSON(this->Obstacles);
+  }
+  in.RelaxPending = false;
+  if (!r.IsEmpty())
+  {
+    in.CoalesceObstacle = -1;
+    in.History->Push(std::move(r));
+    this->Emit(HistoryChangedEvent);
+  }
+}
+
+void vtkChainMailSession::FinishPending()
+{
+  if (this->Dragging)
+  {
+    this->EndDrag();
+  }
+  if (this->Internals->RelaxPending)
+  {
+    this->Record("Relax", {}, nullptr);
+  }
+}
+
+//------------------------------------------------------------------------------
+// The drag.
+
+bool vtkChainMailSession::ElementIndex(int i, int j, int k, vtkIdType& id)
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return this->Fail("there is no object: build one first");
+  }
+  int dims[3];
+  in.Rest->GetDimensions(dims);
+  if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2])
+  {
+    std::ostringstream err;
+    err << "element (" << i << ", " << j << ", " << k << ") is outside the object (" << dims[0]
+        << "x" << dims[1] << "x" << dims[2] << ")";
+    return this->Fail(err.str());
+  }
+  id = in.Filter->GetLattice()->ElementId(i, j, k);
+  if (!in.Filter->GetLattice()->IsElement(id))
+  {
+    std::ostringstream err;
+    err << "element (" << i << ", " << j << ", " << k << ") is not part of the object (label 0)";
+    return this->Fail(err.str());
+  }
+  return true;
+}
+
+bool vtkChainMailSession::BeginDrag(int i, int j, int k)
+{
+  this->FinishPending();
+  vtkIdType id;
+  if (!this->ElementIndex(i, j, k, id))
+  {
+    return false;
+  }
+  this->Dragging = true;
+  this->DragElement[0] = i;
+  this->DragElement[1] = j;
+  this->DragElement[2] = k;
+  this->LastError.clear();
+  return true;
+}
+
+double vtkChainMailSession::DragTo(double x, double y, double z)
+{
+  vtkInternals& in = *this->Internals;
+  if (!this->Dragging || !in.Filter)
+  {
+    this->Fail("DragTo without BeginDrag");
+    return -1.0;
+  }
+  const double target[3] = { x, y, z };
+  const Clock::time_point start = Clock::now();
+  const double fraction = in.Filter->MoveElement(
+    this->DragElement[0], this->DragElement[1], this->DragElement[2], target);
+  if (fraction < 0.0)
+  {
+    this->Fail("the move failed: " + in.Filter->GetLastError());
+    return -1.0;
+  }
+  in.Filter->Update(); // the displacement, which the slices and views read
+  this->Statistics.DeformationMs = Since(start);
+  this->Statistics.MovedCount = in.Filter->GetLastMovedCount();
+  this->Statistics.Fraction = fraction;
+  this->Statistics.SliceMs = 0.0;
+  this->Statistics.SliceVoxels = 0;
+  this->AfterStateChange(true);
+  return fraction;
+}
+
 void vtkChainMailSession::EndDrag()
 {
+  if (!this->Dragging)
+  {
+    return;
+  }
+  this->Dragging = false;
+  this->Record("Drag", {}, nullptr);
 }
+
 void vtkChainMailSession::GetDragElement(int ijk[3]) const
 {
-  for (int a = 0; a < 3; ++a)
-    ijk[a] = this->DragElement[a];
+  std::copy_n(this->DragElement, 3, ijk);
 }
-int vtkChainMailSession::PlayMoves(vtkChainMailMoveList*, int)
+
+int vtkChainMailSession::PlayMoves(vtkChainMailMoveList* moves, int relaxSweeps)
 {
-  this->Fail(NotYet);
-  return 0;
+  if (!moves)
+  {
+    this->Fail("no moves to play");
+    return 0;
+  }
+  int applied = 0;
+  for (int n = 0; n < moves->GetNumberOfMoves(); ++n)
+  {
+    const auto& m = moves->GetMove(n);
+    const std::string where = m.Line > 0 ? "line " + std::to_string(m.Line) + ": " : "";
+    if (!this->BeginDrag(m.Index[0], m.Index[1], m.Index[2]))
+    {
+      this->Fail(where + this->LastError);
+      return applied;
+    }
+    if (this->DragTo(m.Target[0], m.Target[1], m.Target[2]) < 0.0)
+    {
+      const std::string why = this->LastError;
+      this->EndDrag();
+      this->Fail(where + why);
+      return applied;
+    }
+    if (relaxSweeps > 0)
+    {
+      this->RelaxSweeps(relaxSweeps);
+    }
+    this->EndDrag();
+    ++applied;
+  }
+  return applied;
 }
-bool vtkChainMailSession::PlayMovesFile(const std::string&, int)
+
+bool vtkChainMailSession::PlayMovesFile(const std::string& path, int relaxSweeps)
 {
-  return this->Fail(NotYet);
+  vtkNew<vtkChainMailMoveList> moves;
+  if (!moves->ReadFile(path))
+  {
+    return this->Fail(moves->GetLastError());
+  }
+  const int applied = this->PlayMoves(moves, relaxSweeps);
+  if (applied != moves->GetNumberOfMoves())
+  {
+    return this->Fail(path + ":" + this->LastError);
+  }
+  return true;
 }
-bool vtkChainMailSession::SetPinned(int, int, int, bool)
+
+//------------------------------------------------------------------------------
+// Pins.
+
+bool vtkChainMailSession::ApplyPins()
 {
-  return this->Fail(NotYet);
+  vtkInternals& in = *this->Internals;
+  vtkChainMailLattice* lattice = in.Filter->GetLattice();
+  const bool any = lattice->GetNumberOfPinned() > 0 ||
+    std::any_of(in.Pins->GetPointer(0), in.Pins->GetPointer(0) + in.Pins->GetNumberOfTuples(),
+      [](unsigned char v) { return v != 0; });
+  if (!lattice->SetPinned(any ? in.Pins.GetPointer() : nullptr))
+  {
+    return this->Fail("cannot pin: " + lattice->GetLastError());
+  }
+  in.Pins->Modified();
+  this->Emit(ConstraintsChangedEvent);
+  return true;
 }
-bool vtkChainMailSession::TogglePin(int, int, int)
+
+bool vtkChainMailSession::SetPinned(int i, int j, int k, bool pinned)
 {
-  return this->Fail(NotYet);
+  this->FinishPending();
+  vtkIdType id;
+  if (!this->ElementIndex(i, j, k, id))
+  {
+    return false;
+  }
+  vtkInternals& in = *this->Internals;
+  if ((in.Pins->GetValue(id) != 0) == pinned)
+  {
+    return true;
+  }
+  in.Pins->SetValue(id, pinned ? 1 : 0);
+  if (!this->ApplyPins())
+  {
+    in.Pins->SetValue(id, pinned ? 0 : 1);
+    return false;
+  }
+  this->Record(pinned ? "Pin" : "Unpin", { id }, nullptr);
+  return true;
 }
-bool vtkChainMailSession::IsPinned(int, int, int) const
+
+bool vtkChainMailSession::TogglePin(int i, int j, int k)
 {
-  return false;
+  return this->SetPinned(i, j, k, !this->IsPinned(i, j, k));
 }
+
+bool vtkChainMailSession::IsPinned(int i, int j, int k) const
+{
+  const vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return false;
+  }
+  int dims[3];
+  in.Rest->GetDimensions(dims);
+  if (i < 0 || j < 0 || k < 0 || i >= dims[0] || j >= dims[1] || k >= dims[2])
+  {
+    return false;
+  }
+  return in.Pins->GetValue(in.Filter->GetLattice()->ElementId(i, j, k)) != 0;
+}
+
 void vtkChainMailSession::ClearPins()
 {
+  this->FinishPending();
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return;
+  }
+  std::vector<vtkIdType> flipped;
+  for (vtkIdType id = 0; id < in.Pins->GetNumberOfTuples(); ++id)
+  {
+    if (in.Pins->GetValue(id))
+    {
+      flipped.push_back(id);
+      in.Pins->SetValue(id, 0);
+    }
+  }
+  if (flipped.empty())
+  {
+    return;
+  }
+  this->ApplyPins();
+  this->Record("Clear pins", std::move(flipped), nullptr);
 }
+
 vtkIdType vtkChainMailSession::GetNumberOfPinned() const
 {
-  return 0;
+  return this->Internals->Filter ? this->Internals->Filter->GetLattice()->GetNumberOfPinned() : 0;
 }
+
 vtkUnsignedCharArray* vtkChainMailSession::GetPinnedMask() const
 {
   return this->Internals->Pins;
 }
-int vtkChainMailSession::AddObstacle(const Obstacle&)
+
+//------------------------------------------------------------------------------
+// Obstacles.
+
+bool vtkChainMailSession::ApplyObstacles(std::vector<Obstacle> obstacles)
 {
-  this->Fail(NotYet);
-  return -1;
-}
-bool vtkChainMailSession::SetObstacle(int, const Obstacle&)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::RemoveObstacle(int)
-{
-  return this->Fail(NotYet);
-}
-void vtkChainMailSession::RemoveAllObstacles()
-{
-}
-vtkImplicitFunction* vtkChainMailSession::GetObstacleFunction(int) const
-{
-  return nullptr;
-}
-void vtkChainMailSession::SetRelaxationPlaying(bool playing)
-{
-  this->RelaxationPlaying = playing;
-  this->Modified();
-}
-int vtkChainMailSession::RelaxStep(double)
-{
-  return 0;
-}
-bool vtkChainMailSession::IsAtRest() const
-{
+  vtkInternals& in = *this->Internals;
+  std::vector<vtkSmartPointer<vtkImplicitFunction>> functions;
+  for (size_t n = 0; n < obstacles.size(); ++n)
+  {
+    std::string why;
+    if (!ValidObstacle(obstacles[n], why))
+    {
+      return this->Fail("bad obstacle: " + why);
+    }
+    functions.push_back(MakeObstacleFunction(obstacles[n]));
+  }
+  if (in.Filter)
+  {
+    // Check on the lattice first: the filter would drop the object on a failure.
+    vtkChainMailLattice* lattice = in.Filter->GetLattice();
+    lattice->RemoveAllConstraints();
+    for (size_t n = 0; n < functions.size(); ++n)
+    {
+      if (!lattice->AddObstacle(functions[n]))
+      {
+        const std::string why = lattice->GetLastError();
+        lattice->RemoveAllConstraints();
+        for (const auto& f : in.ObstacleFunctions)
+        {
+          lattice->AddObstacle(f);
+        }
+        return this->Fail("the obstacle would cut into the object: " + why);
+      }
+    }
+    in.Filter->RemoveAllObstacles();
+    for (const auto& f : functions)
+    {
+      in.Filter->AddObstacle(f);
+    }
+    in.Filter->Update();
+  }
+  this->Obstacles = std::move(obstacles);
+  in.ObstacleFunctions = std::move(functions);
+  this->Emit(ConstraintsChangedEvent);
   return true;
 }
-int vtkChainMailSession::Relax(int)
+
+int vtkChainMailSession::AddObstacle(const Obstacle& obstacle)
 {
-  return 0;
+  this->FinishPending();
+  const std::string before = ObstaclesToJSON(this->Obstacles);
+  std::vector<Obstacle> next = this->Obstacles;
+  next.push_back(obstacle);
+  if (!this->ApplyObstacles(std::move(next)))
+  {
+    return -1;
+  }
+  this->RecordObstacles(obstacle.Type == SPHERE ? "Add sphere" : "Add plane", before, -1);
+  return static_cast<int>(this->Obstacles.size()) - 1;
 }
+
+void vtkChainMailSession::RecordObstacles(
+  const std::string& label, const std::string& before, int index)
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return; // without an object there is no history
+  }
+  // Consecutive moves of one obstacle (a widget drag) are one step.
+  if (index >= 0 && in.CoalesceObstacle == index && in.History->CanUndo() &&
+    in.History->GetUndoRecords().back().HasObstacles)
+  {
+    vtkChainMailUndoHistory::Record r = in.History->GetUndoRecords().back();
+    in.History->Undo();
+    r.ObstaclesAfter = ObstaclesToJSON(this->Obstacles);
+    in.History->Push(std::move(r));
+    in.CoalesceObstacle = index;
+    return;
+  }
+  this->Record(label, {}, &before);
+  in.CoalesceObstacle = index;
+}
+
+bool vtkChainMailSession::SetObstacle(int index, const Obstacle& obstacle)
+{
+  if (index < 0 || index >= this->GetNumberOfObstacles())
+  {
+    return this->Fail("there is no obstacle " + std::to_string(index));
+  }
+  this->FinishPending(); // pending relaxation becomes its own step and ends coalescing
+  const std::string before = ObstaclesToJSON(this->Obstacles);
+  std::vector<Obstacle> next = this->Obstacles;
+  next[index] = obstacle;
+  if (!this->ApplyObstacles(std::move(next)))
+  {
+    return false;
+  }
+  this->RecordObstacles("Move obstacle", before, index);
+  return true;
+}
+
+bool vtkChainMailSession::RemoveObstacle(int index)
+{
+  if (index < 0 || index >= this->GetNumberOfObstacles())
+  {
+    return this->Fail("there is no obstacle " + std::to_string(index));
+  }
+  this->FinishPending();
+  const std::string before = ObstaclesToJSON(this->Obstacles);
+  std::vector<Obstacle> next = this->Obstacles;
+  next.erase(next.begin() + index);
+  if (!this->ApplyObstacles(std::move(next)))
+  {
+    return false;
+  }
+  this->RecordObstacles("Remove obstacle", before, -1);
+  return true;
+}
+
+void vtkChainMailSession::RemoveAllObstacles()
+{
+  if (this->Obstacles.empty())
+  {
+    return;
+  }
+  this->FinishPending();
+  const std::string before = ObstaclesToJSON(this->Obstacles);
+  if (this->ApplyObstacles({}))
+  {
+    this->RecordObstacles("Remove obstacles", before, -1);
+  }
+}
+
+vtkImplicitFunction* vtkChainMailSession::GetObstacleFunction(int index) const
+{
+  const auto& f = this->Internals->ObstacleFunctions;
+  return index >= 0 && index < static_cast<int>(f.size()) ? f[index].GetPointer() : nullptr;
+}
+
+//------------------------------------------------------------------------------
+// Relaxation.
+
+void vtkChainMailSession::SetRelaxationPlaying(bool playing)
+{
+  if (playing == this->RelaxationPlaying)
+  {
+    return;
+  }
+  this->RelaxationPlaying = playing;
+  if (!playing && !this->Dragging && this->Internals->RelaxPending)
+  {
+    this->Record("Relax", {}, nullptr);
+  }
+  this->Modified();
+}
+
+double vtkChainMailSession::AbsoluteTolerance() const
+{
+  double h = 0.0;
+  const vtkChainMailLattice* lattice = this->Internals->Filter->GetLattice();
+  for (int a = 0; a < 3; ++a)
+  {
+    const double l = lattice->GetRestLength(a);
+    if (l > 0.0)
+    {
+      h = h > 0.0 ? std::min(h, l) : l;
+    }
+  }
+  return this->RelaxationTolerance * h;
+}
+
+int vtkChainMailSession::RelaxSweeps(int maxSweeps)
+{
+  vtkInternals& in = *this->Internals;
+  const double tolerance = this->AbsoluteTolerance();
+  const int sweeps = this->Dragging ? in.Filter->Relax(maxSweeps, tolerance, this->DragElement[0],
+                                        this->DragElement[1], this->DragElement[2])
+                                    : in.Filter->Relax(maxSweeps, tolerance);
+  if (sweeps > 0)
+  {
+    in.RelaxPending = true;
+    in.CoalesceObstacle = -1;
+    this->AfterStateChange(false);
+  }
+  return std::max(0, sweeps);
+}
+
+int vtkChainMailSession::RelaxStep(double budgetMilliseconds)
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return 0;
+  }
+  const Clock::time_point start = Clock::now();
+  const double tolerance = this->AbsoluteTolerance();
+  int sweeps = 0;
+  while (sweeps < this->RelaxationSweepsPerStep && !this->IsAtRest())
+  {
+    const int done = this->Dragging ? in.Filter->Relax(1, tolerance, this->DragElement[0],
+                                        this->DragElement[1], this->DragElement[2])
+                                    : in.Filter->Relax(1, tolerance);
+    if (done <= 0)
+    {
+      break;
+    }
+    sweeps += done;
+    if (Since(start) >= budgetMilliseconds)
+    {
+      break;
+    }
+  }
+  if (sweeps > 0)
+  {
+    in.RelaxPending = true;
+    in.CoalesceObstacle = -1;
+    in.Filter->Update();
+    this->Statistics.RelaxMs = Since(start);
+    this->AfterStateChange(false);
+  }
+  return sweeps;
+}
+
+bool vtkChainMailSession::IsAtRest() const
+{
+  if (!this->Internals->Filter)
+  {
+    return true;
+  }
+  int extent[6];
+  this->Internals->Filter->GetLattice()->GetRelaxationRegion(extent);
+  return extent[1] < extent[0];
+}
+
+int vtkChainMailSession::Relax(int maxSweeps)
+{
+  if (!this->Internals->Filter)
+  {
+    return 0;
+  }
+  this->FinishPending();
+  const int sweeps = this->RelaxSweeps(maxSweeps);
+  this->Record("Relax", {}, nullptr);
+  return sweeps;
+}
+
+//------------------------------------------------------------------------------
+// Undo / redo.
+
+bool vtkChainMailSession::ApplyRecord(const vtkChainMailUndoHistory::Record& r, bool undo)
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return this->Fail("there is no object");
+  }
+  const std::vector<double>& values = undo ? r.Before : r.After;
+  if (!r.Ids.empty())
+  {
+    vtkNew<vtkIdList> ids;
+    ids->SetNumberOfIds(static_cast<vtkIdType>(r.Ids.size()));
+    std::copy(r.Ids.begin(), r.Ids.end(), ids->GetPointer(0));
+    vtkNew<vtkDoubleArray> positions;
+    positions->SetNumberOfComponents(3);
+    positions->SetNumberOfTuples(static_cast<vtkIdType>(r.Ids.size()));
+    std::copy(values.begin(), values.end(), positions->GetPointer(0));
+    vtkChainMailLattice* lattice = in.Filter->GetLattice();
+    if (!lattice->SetState(ids, positions))
+    {
+      return this->Fail("cannot " + std::string(undo ? "undo" : "redo") + " \"" + r.Label +
+        "\": " + lattice->GetLastError());
+    }
+    in.Filter->Modified();
+    WriteShadow(in.Shadow, r.Ids, values);
+  }
+  if (!r.PinsFlipped.empty())
+  {
+    for (vtkIdType id : r.PinsFlipped)
+    {
+      in.Pins->SetValue(id, in.Pins->GetValue(id) ? 0 : 1);
+    }
+    this->ApplyPins();
+  }
+  if (r.HasObstacles)
+  {
+    std::vector<Obstacle> obstacles;
+    std::string why;
+    if (!ObstaclesFromJSON(undo ? r.ObstaclesBefore : r.ObstaclesAfter, obstacles, why) ||
+      !this->ApplyObstacles(std::move(obstacles)))
+    {
+      return this->Fail("cannot restore the obstacles: " + (why.empty() ? this->LastError : why));
+    }
+  }
+  if (!r.Ids.empty())
+  {
+    this->AfterStateChange(true);
+  }
+  return true;
+}
+
 bool vtkChainMailSession::Undo()
 {
-  return this->Fail(NotYet);
+  this->FinishPending();
+  vtkInternals& in = *this->Internals;
+  in.CoalesceObstacle = -1;
+  const vtkChainMailUndoHistory::Record* r = in.History->Undo();
+  if (!r)
+  {
+    return this->Fail("nothing to undo");
+  }
+  if (!this->ApplyRecord(*r, true))
+  {
+    in.History->Redo(); // back where it was
+    return false;
+  }
+  this->LastError.clear();
+  this->Emit(HistoryChangedEvent);
+  return true;
 }
+
 bool vtkChainMailSession::Redo()
 {
-  return this->Fail(NotYet);
+  this->FinishPending();
+  vtkInternals& in = *this->Internals;
+  in.CoalesceObstacle = -1;
+  if (!in.History->CanRedo())
+  {
+    return this->Fail("nothing to redo");
+  }
+  const vtkChainMailUndoHistory::Record* r = in.History->Redo();
+  if (!this->ApplyRecord(*r, false))
+  {
+    in.History->Undo();
+    return false;
+  }
+  this->LastError.clear();
+  this->Emit(HistoryChangedEvent);
+  return true;
 }
+
 bool vtkChainMailSession::CanUndo() const
 {
-  return this->Internals->History->CanUndo();
+  return this->Internals->History->CanUndo() || this->Internals->RelaxPending;
 }
+
 bool vtkChainMailSession::CanRedo() const
 {
-  return this->Internals->History->CanRedo();
+  return this->Internals->History->CanRedo() && !this->Internals->RelaxPending;
 }
+
 std::string vtkChainMailSession::GetUndoLabel() const
 {
-  return this->Internals->History->GetUndoLabel();
+  return this->Internals->RelaxPending ? "Relax" : this->Internals->History->GetUndoLabel();
 }
+
 std::string vtkChainMailSession::GetRedoLabel() const
 {
-  return this->Internals->History->GetRedoLabel();
+  return this->Internals->RelaxPending ? "" : this->Internals->History->GetRedoLabel();
 }
+
 bool vtkChainMailSession::ResetToRest()
 {
-  return this->Fail(NotYet);
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    return this->Fail("there is no object");
+  }
+  this->FinishPending();
+  in.Filter->Reset();
+  this->AfterStateChange(true);
+  this->Record("Reset", {}, nullptr);
+  return true;
 }
+
 vtkChainMailUndoHistory* vtkChainMailSession::GetHistory() const
 {
   return this->Internals->History;
 }
-vtkChainMailSessionTask* vtkChainMailSession::NewSaveSessionTask(const std::string&, bool)
+
+//------------------------------------------------------------------------------
+// Saving.
+
+bool vtkChainMailSession::IsInputFile(const std::string& path) const
 {
-  return nullptr;
-}
-bool vtkChainMailSession::SaveSession(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
-vtkChainMailSessionTask* vtkChainMailSession::NewOpenSessionTask(const std::string&)
-{
-  return nullptr;
-}
-bool vtkChainMailSession::OpenSession(const std::string&)
-{
-  return this->Fail(NotYet);
-}
-vtkChainMailSessionTask* vtkChainMailSession::NewSaveObjectTask(const std::string&, bool)
-{
-  return nullptr;
-}
-bool vtkChainMailSession::SaveObject(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
-vtkChainMailSessionTask* vtkChainMailSession::NewSaveDeformedScanTask(const std::string&, bool)
-{
-  return nullptr;
-}
-bool vtkChainMailSession::SaveDeformedScan(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
-vtkChainMailSessionTask* vtkChainMailSession::NewSaveLabelsTask(const std::string&, bool)
-{
-  return nullptr;
-}
-bool vtkChainMailSession::SaveLabels(const std::string&, bool)
-{
-  return this->Fail(NotYet);
-}
-bool vtkChainMailSession::IsInputFile(const std::string&) const
-{
+  if (SamePath(path, this->ScanPath) || SamePath(path, this->LabelsPath) ||
+    SamePath(path, this->TissueTablePath))
+  {
+    return true;
+  }
+  // A file inside a DICOM folder that was read.
+  std::error_code ec;
+  if (!this->ScanPath.empty() && std::filesystem::is_directory(this->ScanPath, ec))
+  {
+    const auto parent = std::filesystem::absolute(path, ec).parent_path();
+    return SamePath(parent.string(), this->ScanPath) && std::filesystem::exists(path, ec);
+  }
   return false;
 }
-bool vtkChainMailSession::Commit(vtkChainMailSessionTask*)
+
+vtkChainMailSessionTask* vtkChainMailSession::NewSaveSessionTask(
+  const std::string& path, bool overwrite)
 {
-  return this->Fail(NotYet);
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::SAVE_SESSION, path);
+  if (!this->CheckWritable(path, overwrite))
+  {
+    return FailedTask(task, this->LastError);
+  }
+  vtkInternals& in = *this->Internals;
+  if (!in.Scan)
+  {
+    return FailedTask(task, "there is nothing to save: open a scan first");
+  }
+  this->FinishPending();
+  auto& t = *task->Internals;
+  SessionFileData& d = t.File;
+  d.ScanPath = std::filesystem::absolute(this->ScanPath).string();
+  d.Series = this->Series;
+  d.ScanChecksum = in.ScanChecksum;
+  d.LabelsSource = this->LabelsSource;
+  d.LabelsPath =
+    this->LabelsPath.empty() ? "" : std::filesystem::absolute(this->LabelsPath).string();
+  d.LabelsChecksum = in.LabelsChecksum;
+  d.Segmentation = this->Segmentation;
+  d.Build = in.Filter ? in.BuiltWith : this->Build_;
+  d.TissuesJSON = in.Tissues->ToJSON();
+  d.TissueTablePath = this->TissueTablePath;
+  d.Obstacles = this->Obstacles;
+  d.RelaxationPlaying = this->RelaxationPlaying;
+  d.RelaxationSweepsPerStep = this->RelaxationSweepsPerStep;
+  d.RelaxationTolerance = this->RelaxationTolerance;
+  d.HasObject = in.Filter != nullptr;
+  if (d.HasObject)
+  {
+    in.Rest->GetDimensions(d.Dimensions);
+    t.RestPoints = in.Rest->GetPoints()->GetData();
+    d.RestChecksum = ArrayChecksum(t.RestPoints);
+    // The shadow is the state once pending work is recorded; copy it for the worker.
+    t.State.TakeReference(in.Shadow->NewInstance());
+    t.State->DeepCopy(in.Shadow);
+    for (vtkIdType id = 0; id < in.Pins->GetNumberOfTuples(); ++id)
+    {
+      if (in.Pins->GetValue(id))
+      {
+        d.Pins.push_back(id);
+      }
+    }
+    d.Undo = in.History->GetUndoRecords();
+    d.Redo = in.History->GetRedoRecords();
+  }
+  return task;
 }
+
+bool vtkChainMailSession::SaveSession(const std::string& path, bool overwrite)
+{
+  return this->RunAndCommit(this->NewSaveSessionTask(path, overwrite));
+}
+
+vtkChainMailSessionTask* vtkChainMailSession::NewOpenSessionTask(const std::string& path)
+{
+  return this->NewTask(vtkChainMailSessionTask::OPEN_SESSION, path);
+}
+
+bool vtkChainMailSession::OpenSession(const std::string& path)
+{
+  return this->RunAndCommit(this->NewOpenSessionTask(path));
+}
+
+vtkSmartPointer<vtkStructuredGrid> vtkChainMailSession::CopyDeformedGrid()
+{
+  vtkInternals& in = *this->Internals;
+  this->FinishPending();
+  vtkStructuredGrid* out = this->GetDeformedGrid();
+  auto copy = vtkSmartPointer<vtkStructuredGrid>::New();
+  copy->ShallowCopy(out);
+  // The points and displacement change with the next move: copy them; the rest is immutable.
+  vtkNew<vtkPoints> points;
+  points->DeepCopy(out->GetPoints());
+  copy->SetPoints(points);
+  vtkDataArray* displacement = out->GetPointData()->GetArray("Displacement");
+  if (displacement)
+  {
+    vtkSmartPointer<vtkDataArray> d;
+    d.TakeReference(displacement->NewInstance());
+    d->DeepCopy(displacement);
+    copy->GetPointData()->RemoveArray("Displacement");
+    copy->GetPointData()->AddArray(d);
+  }
+  (void)in;
+  return copy;
+}
+
+vtkChainMailSessionTask* vtkChainMailSession::NewSaveObjectTask(
+  const std::string& path, bool overwrite)
+{
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::SAVE_OBJECT, path);
+  if (!this->CheckWritable(path, overwrite))
+  {
+    return FailedTask(task, this->LastError);
+  }
+  if (!this->Internals->Filter)
+  {
+    return FailedTask(task, "there is no object to save: build one first");
+  }
+  task->Internals->Deformed = this->CopyDeformedGrid();
+  return task;
+}
+
+bool vtkChainMailSession::SaveObject(const std::string& path, bool overwrite)
+{
+  return this->RunAndCommit(this->NewSaveObjectTask(path, overwrite));
+}
+
+vtkChainMailSessionTask* vtkChainMailSession::NewSaveDeformedScanTask(
+  const std::string& path, bool overwrite)
+{
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::SAVE_DEFORMED_SCAN, path);
+  if (!this->CheckWritable(path, overwrite))
+  {
+    return FailedTask(task, this->LastError);
+  }
+  if (!this->Internals->Filter)
+  {
+    return FailedTask(task, "there is no object: build one first");
+  }
+  if (vtkChainMailScanReader::GetFileFormat(path).empty())
+  {
+    return FailedTask(task,
+      "cannot tell the format of " + Quote(path) +
+        ": use .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz");
+  }
+  task->Internals->Deformed = this->CopyDeformedGrid();
+  auto scan = vtkSmartPointer<vtkImageData>::New();
+  scan->ShallowCopy(this->Internals->Scan);
+  task->Internals->Scan = scan;
+  return task;
+}
+
+bool vtkChainMailSession::SaveDeformedScan(const std::string& path, bool overwrite)
+{
+  return this->RunAndCommit(this->NewSaveDeformedScanTask(path, overwrite));
+}
+
+vtkChainMailSessionTask* vtkChainMailSession::NewSaveLabelsTask(
+  const std::string& path, bool overwrite)
+{
+  vtkChainMailSessionTask* task = this->NewTask(vtkChainMailSessionTask::SAVE_LABELS, path);
+  if (!this->CheckWritable(path, overwrite))
+  {
+    return FailedTask(task, this->LastError);
+  }
+  if (!this->Internals->Labels)
+  {
+    return FailedTask(task, "there is no label map to save");
+  }
+  auto labels = vtkSmartPointer<vtkImageData>::New();
+  labels->ShallowCopy(this->Internals->Labels);
+  task->Internals->Labels = labels;
+  return task;
+}
+
+bool vtkChainMailSession::SaveLabels(const std::string& path, bool overwrite)
+{
+  return this->RunAndCommit(this->NewSaveLabelsTask(path, overwrite));
+}
+
+//------------------------------------------------------------------------------
+// Committing.
+
+bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
+{
+  if (!task)
+  {
+    return this->Fail("no task to commit");
+  }
+  auto& t = *task->Internals;
+  if (t.Owner != this && task->GetKind() != vtkChainMailSessionTask::NONE)
+  {
+    return this->Fail("the task belongs to another session");
+  }
+  const int state = task->GetState();
+  if (state == vtkChainMailSessionTask::COMMITTED)
+  {
+    return this->Fail("the task was already committed");
+  }
+  if (state == vtkChainMailSessionTask::ABORTED)
+  {
+    return this->Fail(std::string(vtkChainMailSessionTask::GetKindName(task->GetKind())) +
+      ": cancelled; nothing changed");
+  }
+  if (state != vtkChainMailSessionTask::SUCCEEDED)
+  {
+    return this->Fail(std::string(vtkChainMailSessionTask::GetKindName(task->GetKind())) + ": " +
+      (task->GetError().empty() ? std::string("not run") : task->GetError()));
+  }
+  vtkInternals& in = *this->Internals;
+  auto stale = [&](const char* what)
+  {
+    task->Error = std::string("the ") + what + " changed while the task ran; run it again";
+    return this->Fail(
+      std::string(vtkChainMailSessionTask::GetKindName(task->GetKind())) + ": " + task->Error);
+  };
+  switch (task->GetKind())
+  {
+    case vtkChainMailSessionTask::LOAD_SCAN:
+      this->DropObject();
+      in.Scan = t.Image;
+      in.ScanChecksum = t.Checksum;
+      in.ScanFormat = t.Format;
+      this->ScanPath = task->GetPath();
+      this->Series = t.SeriesRead.empty() ? t.Series : t.SeriesRead;
+      ++in.ScanGeneration;
+      in.Labels = nullptr;
+      in.LabelsChecksum.clear();
+      this->LabelsSource.clear();
+      this->LabelsPath.clear();
+      ++in.LabelsGeneration;
+      in.Recent->Add(task->GetPath(), vtkChainMailRecentFiles::SCAN);
+      this->Emit(ScanChangedEvent);
+      this->Emit(LabelsChangedEvent);
+      break;
+
+    case vtkChainMailSessionTask::LOAD_LABELS:
+    case vtkChainMailSessionTask::SEGMENT:
+      if (t.ScanGeneration != in.ScanGeneration)
+      {
+        return stale("scan");
+      }
+      this->DropObject();
+      in.Labels = t.Image;
+      in.LabelsChecksum = t.Checksum;
+      if (task->GetKind() == vtkChainMailSessionTask::LOAD_LABELS)
+      {
+        this->LabelsSource = "file";
+        this->LabelsPath = task->GetPath();
+        in.Recent->Add(task->GetPath(), vtkChainMailRecentFiles::LABELS);
+      }
+      else
+      {
+        this->LabelsSource = "segmentation";
+        this->LabelsPath.clear();
+        this->Segmentation = t.Segmentation;
+      }
+      ++in.LabelsGeneration;
+      this->Emit(LabelsChangedEvent);
+      break;
+
+    case vtkChainMailSessionTask::BUILD:
+    {
+      if (t.ScanGeneration != in.ScanGeneration || t.LabelsGeneration != in.LabelsGeneration)
+      {
+        return stale("scan or label map");
+      }
+      const bool tableEdited = in.Tissues->GetMTime() != t.TissuesTime;
+      this->DropObject(false);
+      in.Rest = t.Rest;
+      in.Filter = t.Filter;
+      in.Deformed = t.DeformedImage;
+      in.Pins = t.Pins;
+      in.Shadow = t.Shadow;
+      in.BuiltWith = t.Build;
+      this->Obstacles = t.KeptObstacles;
+      in.ObstacleFunctions = t.ObstacleFunctions;
+      if (tableEdited)
+      {
+        // Edited while building: the edit wins (applied to the new object now).
+        auto edited = CopyTable(in.Tissues);
+        for (int n = 0; n < t.Tissues->GetNumberOfTissues(); ++n)
+        {
+          if (!edited->FindTissue(t.Tissues->GetTissue(n).Label))
+          {
+            edited->SetTissue(t.Tissues->GetTissue(n));
+          }
+        }
+        in.Tissues = t.Tissues;
+        if (!this->ApplyTable(edited, true))
+        {
+          t.Warning +=
+            "the tissue edits made during the build could not be applied: " + this->LastError +
+            ". ";
+        }
+      }
+      else
+      {
+        in.Tissues = t.Tissues;
+        this->UpdateLookupTable();
+      }
+      this->Emit(TissuesChangedEvent);
+      this->Emit(ObjectChangedEvent);
+      this->Emit(ConstraintsChangedEvent);
+      break;
+    }
+
+    case vtkChainMailSessionTask::OPEN_SESSION:
+    {
+      const SessionFileData& d = t.File;
+      this->DropObject(false);
+      in.Scan = t.OpenedScan;
+      in.ScanChecksum = d.ScanChecksum;
+      in.ScanFormat = t.OpenedScanFormat;
+      this->ScanPath = d.ScanPath;
+      this->Series = d.Series;
+      ++in.ScanGeneration;
+      in.Labels = t.OpenedLabels;
+      in.LabelsChecksum = d.LabelsChecksum;
+      this->LabelsSource = d.LabelsSource;
+      this->LabelsPath = d.LabelsPath;
+      ++in.LabelsGeneration;
+      this->Segmentation = d.Segmentation;
+      this->Build_ = d.Build;
+      in.BuiltWith = d.Build;
+      in.Tissues = t.Tissues;
+      this->TissueTablePath = d.TissueTablePath;
+      this->UpdateLookupTable();
+      this->Obstacles = t.KeptObstacles;
+      in.ObstacleFunctions = t.ObstacleFunctions;
+      this->RelaxationPlaying = d.RelaxationPlaying;
+      this->RelaxationSweepsPerStep = d.RelaxationSweepsPerStep;
+      this->RelaxationTolerance = d.RelaxationTolerance;
+      if (d.HasObject)
+      {
+        in.Rest = t.Rest;
+        in.Filter = t.Filter;
+        in.Deformed = t.DeformedImage;
+        in.Pins = t.Pins;
+        in.Shadow = t.Shadow;
+        in.History->SetRecords(d.Undo, d.Redo);
+      }
+      this->SessionPath = task->GetPath();
+      in.Recent->Add(task->GetPath(), vtkChainMailRecentFiles::SESSION);
+      this->Emit(ScanChangedEvent);
+      this->Emit(LabelsChangedEvent);
+      this->Emit(TissuesChangedEvent);
+      this->Emit(ObjectChangedEvent);
+      this->Emit(ConstraintsChangedEvent);
+      this->Emit(HistoryChangedEvent);
+      if (d.HasObject)
+      {
+        this->Emit(DeformedEvent);
+      }
+      break;
+    }
+
+    case vtkChainMailSessionTask::SAVE_SESSION:
+      this->SessionPath = task->GetPath();
+      in.Recent->Add(task->GetPath(), vtkChainMailRecentFiles::SESSION);
+      break;
+
+    default:
+      break; // the other saves wrote their file in Run()
+  }
+  task->State.store(vtkChainMailSessionTask::COMMITTED);
+  this->LastError.clear();
+  if (!task->GetWarning().empty())
+  {
+    vtkWarningMacro(<< task->GetWarning());
+  }
+  return true;
+}
+
 vtkChainMailRecentFiles* vtkChainMailSession::GetRecentFiles() const
 {
   return this->Internals->Recent;
 }
+
+//------------------------------------------------------------------------------
+// The default dataset.
+
 bool vtkChainMailSession::FindDefaultDataset(
-  std::string&, std::string&, std::string&, std::string& why)
+  std::string& scan, std::string& labels, std::string& tissues, std::string& why)
 {
-  why = NotYet;
+  std::error_code ec;
+  std::vector<std::string> folders;
+  if (const char* env = std::getenv("CHAINMAIL_ITK_EXAMPLES_DATA"))
+  {
+    folders.emplace_back(env);
+  }
+  folders.emplace_back("/usr/share/doc/insighttoolkit5-examples/examples/Data");
+  folders.emplace_back("/usr/share/insighttoolkit5-examples/examples/Data");
+  std::string folder;
+  for (const auto& f : folders)
+  {
+    if (std::filesystem::exists(f + "/KmeansTest_T1UCharRaw.nii.gz", ec))
+    {
+      folder = f;
+      break;
+    }
+  }
+  std::vector<std::string> missing;
+  if (folder.empty())
+  {
+    missing.push_back("KmeansTest_T1UCharRaw.nii.gz (looked in " + folders.back() +
+      "; install the Debian package insighttoolkit5-examples)");
+  }
+  else
+  {
+    scan = folder + "/KmeansTest_T1UCharRaw.nii.gz";
+    labels = folder + "/KmeansTest_T1KmeansPrelimSegmentation.nii.gz";
+    if (!std::filesystem::exists(labels, ec))
+    {
+      missing.push_back(labels + " (part of insighttoolkit5-examples)");
+    }
+  }
+  const std::string table = "/tissues/mr_head_kmeans.json";
+  tissues.clear();
+  for (const std::string& dir :
+    { std::string(CHAINMAIL_SOURCE_DATA_DIR), std::string(CHAINMAIL_INSTALL_DATA_DIR) })
+  {
+    if (tissues.empty() && std::filesystem::exists(dir + table, ec))
+    {
+      tissues = dir + table;
+    }
+  }
+  if (tissues.empty())
+  {
+    missing.push_back(
+      std::string(CHAINMAIL_INSTALL_DATA_DIR) + table + " (the shipped tissue table)");
+  }
+  if (missing.empty())
+  {
+    why.clear();
+    return true;
+  }
+  why = "the default dataset is incomplete; missing: ";
+  for (size_t n = 0; n < missing.size(); ++n)
+  {
+    why += (n ? "; " : "") + missing[n];
+  }
   return false;
 }
-bool vtkChainMailSession::LoadDefaultDataset(int)
+
+bool vtkChainMailSession::LoadDefaultDataset(int stride)
 {
-  return this->Fail(NotYet);
+  std::string scan, labels, tissues, why;
+  if (!FindDefaultDataset(scan, labels, tissues, why))
+  {
+    return this->Fail(why);
+  }
+  BuildSettings b;
+  std::fill_n(b.Stride, 3, std::max(1, stride));
+  b.CropToLabels = true;
+  this->SetBuildSettings(b);
+  return this->LoadScan(scan) && this->LoadLabels(labels) && this->LoadTissueTable(tissues) &&
+    this->BuildObject();
 }
 
+//------------------------------------------------------------------------------
 void vtkChainMailSession::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "ScanPath: " << this->ScanPath << "\n";
+  os << indent << "Series: " << this->Series << "\n";
+  os << indent << "LabelsSource: " << this->LabelsSource << "\n";
+  os << indent << "LabelsPath: " << this->LabelsPath << "\n";
+  os << indent << "TissueTablePath: " << this->TissueTablePath << "\n";
+  os << indent << "SessionPath: " << this->SessionPath << "\n";
+  os << indent << "NumberOfElements: " << this->GetNumberOfElements() << "\n";
+  os << indent << "NumberOfObstacles: " << this->Obstacles.size() << "\n";
+  os << indent << "RelaxationPlaying: " << this->RelaxationPlaying << "\n";
+  os << indent << "RelaxationSweepsPerStep: " << this->RelaxationSweepsPerStep << "\n";
+  os << indent << "RelaxationTolerance: " << this->RelaxationTolerance << "\n";
+  os << indent << "UpdateDeformedImage: " << this->UpdateDeformedImage << "\n";
+  os << indent << "UndoSteps: " << this->Internals->History->GetNumberOfUndoSteps() << "\n";
 }

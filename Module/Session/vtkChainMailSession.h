@@ -39,6 +39,7 @@
 
 #include "ChainMailSessionModule.h"  // For export macro
 #include "vtkChainMailTissueTable.h" // For Tissue
+#include "vtkChainMailUndoHistory.h" // For Record
 #include "vtkCommand.h"              // For vtkCommand::UserEvent
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // For vtkSmartPointer
@@ -52,7 +53,6 @@ class vtkChainMailFilter;
 class vtkChainMailMoveList;
 class vtkChainMailRecentFiles;
 class vtkChainMailSessionTask;
-class vtkChainMailUndoHistory;
 class vtkImageData;
 class vtkImplicitFunction;
 class vtkLookupTable;
@@ -163,7 +163,10 @@ public:
   //----------------------------------------------------------------------------
   // Tissue table.
 
-  /** The live table; edit it through the calls below so that the object follows. */
+  /**
+   * The live table. Edit it through the calls below so that the object follows, and fetch
+   * it again on TissuesChangedEvent: a build or a load may replace the object.
+   */
   vtkChainMailTissueTable* GetTissueTable() const;
 
   /**
@@ -325,7 +328,11 @@ public:
   ///@}
 
   ///@{
-  /** Sweeps per RelaxStep() at most (the rate, >= 1; default 4) and the rest tolerance. */
+  /**
+   * Sweeps per RelaxStep() at most (the rate, >= 1; default 4), and the rest tolerance: a
+   * sweep that moves no element more than this fraction of the shortest rest length ends
+   * relaxation (default 1e-6, the chainmail tool's).
+   */
   vtkSetClampMacro(RelaxationSweepsPerStep, int, 1, 10000);
   vtkGetMacro(RelaxationSweepsPerStep, int);
   vtkSetClampMacro(RelaxationTolerance, double, 0.0, VTK_DOUBLE_MAX);
@@ -334,9 +341,10 @@ public:
 
   /**
    * Relax for at most `budgetMilliseconds` (at least one sweep) and RelaxationSweepsPerStep
-   * sweeps, holding the grabbed element during a drag. Returns the sweeps done (0 at rest,
-   * which also pauses playing). The relaxation since the last user action becomes one undo
-   * step "Relax" when playing stops or the next action starts (or joins the drag's step).
+   * sweeps, holding the grabbed element during a drag. Returns the sweeps done (0 at rest:
+   * the idle handler may sleep until the next DeformedEvent). The relaxation since the last
+   * user action becomes one undo step "Relax" when playing stops or the next action starts
+   * (during a drag it joins the drag's step).
    */
   int RelaxStep(double budgetMilliseconds);
   /** Whether the object is at rest (relaxation has nothing to do). */
@@ -414,7 +422,10 @@ public:
   vtkChainMailSessionTask* NewSaveLabelsTask(const std::string& path, bool overwrite = false);
   bool SaveLabels(const std::string& path, bool overwrite = false);
 
-  /** Whether writing `path` would replace a file the session read (scan, labels, table, session).
+  /**
+   * Whether writing `path` would replace a file the session read (scan, labels, tissue
+   * table; a scan folder's files). Saving a session over the session file it opened is not
+   * refused: that is Ctrl+S.
    */
   bool IsInputFile(const std::string& path) const;
 
@@ -453,7 +464,30 @@ protected:
   ~vtkChainMailSession() override;
 
   bool Fail(const std::string& message);
+  void Emit(unsigned long event);
   bool RunAndCommit(vtkChainMailSessionTask* task);
+  vtkChainMailSessionTask* NewTask(int kind, const std::string& path);
+  static vtkChainMailSessionTask* FailedTask(vtkChainMailSessionTask* task, const std::string& why);
+  bool CheckWritable(const std::string& path, bool overwrite);
+  void UpdateLookupTable();
+  bool ApplyTable(vtkChainMailTissueTable* candidate, bool resetIfViolated);
+  void DropObject(bool emit = true);
+  // After element positions changed: the filter's output, the deformed image, DeformedEvent.
+  void AfterStateChange(bool timeSlices);
+  // Close the current action as one undo step: the elements that differ from the shadow
+  // state, the pins it flipped, the obstacles before it (when it changed them).
+  void Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,
+    const std::string* obstaclesBefore);
+  void RecordObstacles(const std::string& label, const std::string& before, int index);
+  // End a drag and record pending relaxation before another action starts.
+  void FinishPending();
+  bool ElementIndex(int i, int j, int k, vtkIdType& id);
+  bool ApplyPins();
+  bool ApplyObstacles(std::vector<Obstacle> obstacles);
+  double AbsoluteTolerance() const;
+  int RelaxSweeps(int maxSweeps);
+  bool ApplyRecord(const vtkChainMailUndoHistory::Record& record, bool undo);
+  vtkSmartPointer<vtkStructuredGrid> CopyDeformedGrid();
 
   std::string LastError;
   std::string ScanPath;
@@ -470,7 +504,7 @@ protected:
   int DragElement[3] = { -1, -1, -1 };
   bool RelaxationPlaying = false;
   int RelaxationSweepsPerStep = 4;
-  double RelaxationTolerance = 1e-4;
+  double RelaxationTolerance = 1e-6;
   MoveStatistics Statistics;
   std::unique_ptr<vtkInternals> Internals;
 

@@ -63,3 +63,18 @@ void vtkChainMailSessionTask::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Path: " << this->Path << "\n";
   os << indent << "Error: " << this->Error << "\n";
 }
+
+vtkImageData* vtkChainMailSessionTask::GetImage() const
+{
+  const int state = this->GetState();
+  if (state != SUCCEEDED && state != COMMITTED)
+  {
+    return nullptr;
+  }
+  return this->Internals->Image;
+}
+
+const std::string& vtkChainMailSessionTask::GetWarning() const
+{
+  return this->Internals->Warning;
+}

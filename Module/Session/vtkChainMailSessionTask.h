@@ -39,6 +39,8 @@
 #include <memory> // For std::unique_ptr
 #include <string> // For std::string
 
+class vtkImageData;
+
 class CHAINMAILSESSION_EXPORT vtkChainMailSessionTask : public vtkObject
 {
 public:
@@ -99,19 +101,33 @@ public:
   /** Wall time of Run(), milliseconds. */
   double GetRunMilliseconds() const { return this->RunMilliseconds; }
 
+  /**
+   * The image a LOAD_SCAN, LOAD_LABELS or SEGMENT task produced, once Run() succeeded: a
+   * segmentation preview can show it before (or without) Commit(). nullptr otherwise.
+   */
+  vtkImageData* GetImage() const;
+
+  /** Something the commit will drop or change that the user should hear of; may be empty. */
+  const std::string& GetWarning() const;
+
   /** The file the task reads or writes (empty for SEGMENT and BUILD). */
   const std::string& GetPath() const { return this->Path; }
 
   class vtkInternals; // the task's inputs and results (implementation detail)
   vtkInternals* GetInternals() { return this->Internals.get(); }
 
+  /**
+   * For Run()'s stages: set the progress and emit ProgressEvent; false once Abort() was
+   * called (the stage should stop).
+   */
+  bool ReportProgress(double progress);
+
 protected:
   vtkChainMailSessionTask();
   ~vtkChainMailSessionTask() override;
 
   friend class vtkChainMailSession;
-  // Stage reports from Run(); false once Abort() was called.
-  bool ReportProgress(double progress);
+  bool Execute();
 
   int Kind = NONE;
   std::string Description;
