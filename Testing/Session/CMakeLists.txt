@@ -1,5 +1,6 @@
 # ChainMail::Session: the viewer's logic, without a display (runs in the sanitizer build).
 add_executable(chainmail_session_tests
+  TestChainMailSession.cxx
   TestChainMailSessionParts.cxx)
 target_link_libraries(chainmail_session_tests PRIVATE
   chainmail_scan_test_utilities
@@ -9,6 +10,7 @@ target_link_libraries(chainmail_session_tests PRIVATE
   VTK::CommonCore
   VTK::CommonDataModel
   VTK::CommonExecutionModel
+  VTK::IOXML
   GTest::gtest_main)
 target_compile_options(chainmail_session_tests PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 target_compile_definitions(chainmail_session_tests PRIVATE
