@@ -26,6 +26,15 @@ namespace
 using namespace chainmail::session;
 using Clock = std::chrono::steady_clock;
 
+// A private copy sharing the arrays: what a task reads, so that no worker touches the
+// session's own data objects (whose pipeline information the GUI's views update).
+vtkSmartPointer<vtkImageData> Detached(vtkImageData* image)
+{
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->ShallowCopy(image);
+  return copy;
+}
+
 double Since(Clock::time_point start)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -99,7 +108,15 @@ vtkChainMailSession::~vtkChainMailSession() = default;
 bool vtkChainMailSession::Fail(const std::string& message)
 {
   this->LastError = message;
-  this->InvokeEvent(vtkCommand::ErrorEvent, const_cast<char*>(message.c_str()));
+  // A GUI observes ErrorEvent and gets the bare message; scripts get vtkErrorMacro's output.
+  if (this->HasObserver(vtkCommand::ErrorEvent))
+  {
+    this->InvokeEvent(vtkCommand::ErrorEvent, const_cast<char*>(message.c_str()));
+  }
+  else
+  {
+    vtkErrorMacro(<< message);
+  }
   return false;
 }
 
@@ -159,7 +176,7 @@ vtkChainMailSessionTask* vtkChainMailSession::NewLoadLabelsTask(const std::strin
   {
     return FailedTask(task, "open a scan before its label map");
   }
-  task->Internals->Scan = this->Internals->Scan;
+  task->Internals->Scan = Detached(this->Internals->Scan);
   return task;
 }
 
@@ -260,7 +277,7 @@ vtkChainMailSessionTask* vtkChainMailSession::NewSegmentTask()
   {
     return FailedTask(task, "there is no scan to segment");
   }
-  task->Internals->Scan = this->Internals->Scan;
+  task->Internals->Scan = Detached(this->Internals->Scan);
   task->Internals->Segmentation = this->Segmentation;
   return task;
 }
@@ -480,8 +497,8 @@ vtkChainMailSessionTask* vtkChainMailSession::NewBuildTask()
     return FailedTask(task, "the object needs a label map: load one or segment the scan");
   }
   auto& t = *task->Internals;
-  t.Scan = in.Scan;
-  t.Labels = in.Labels;
+  t.Scan = Detached(in.Scan);
+  t.Labels = Detached(in.Labels);
   t.Build = this->Build_;
   t.Tissues = CopyTable(in.Tissues);
   t.Obstacles = this->Obstacles;
@@ -1385,9 +1402,7 @@ vtkChainMailSessionTask* vtkChainMailSession::NewSaveDeformedScanTask(
         ": use .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz");
   }
   task->Internals->Deformed = this->CopyDeformedGrid();
-  auto scan = vtkSmartPointer<vtkImageData>::New();
-  scan->ShallowCopy(this->Internals->Scan);
-  task->Internals->Scan = scan;
+  task->Internals->Scan = Detached(this->Internals->Scan);
   return task;
 }
 
@@ -1408,9 +1423,7 @@ vtkChainMailSessionTask* vtkChainMailSession::NewSaveLabelsTask(
   {
     return FailedTask(task, "there is no label map to save");
   }
-  auto labels = vtkSmartPointer<vtkImageData>::New();
-  labels->ShallowCopy(this->Internals->Labels);
-  task->Internals->Labels = labels;
+  task->Internals->Labels = Detached(this->Internals->Labels);
   return task;
 }
 

@@ -40,6 +40,25 @@ if (CHAINMAIL_ENABLE_IMAGEIO)
   set_tests_properties(chainmail_scan_probe_smoke PROPERTIES LABELS benchmark)
 endif ()
 
+# A mouse move through the viewer's session model: deformation and slice update.
+if (CHAINMAIL_ENABLE_SESSION)
+  add_executable(chainmail_session_benchmark ChainMailSessionBenchmarks.cxx)
+  target_link_libraries(chainmail_session_benchmark PRIVATE
+    ChainMail::Session
+    ChainMail::ImageIO
+    ChainMail::Deformation
+    VTK::CommonCore
+    VTK::CommonDataModel
+    benchmark::benchmark)
+  target_compile_options(chainmail_session_benchmark PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+  add_test(NAME chainmail_session_benchmark_smoke
+    COMMAND chainmail_session_benchmark "--benchmark_filter=mrhead/stride:2"
+      --benchmark_min_time=0.01)
+  set_tests_properties(chainmail_session_benchmark_smoke PROPERTIES
+    FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+    LABELS benchmark)
+endif ()
+
 # Frames while dragging with the grab widget's calls (renders: runs under Xvfb).
 if (CHAINMAIL_ENABLE_INTERACTION)
   set(chainmail_interaction_bench_modules VTK::InteractionStyle VTK::RenderingOpenGL2
