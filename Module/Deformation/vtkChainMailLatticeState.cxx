@@ -5,6 +5,7 @@
 #include "vtkDataArray.h"
 #include "vtkIdList.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <type_traits>
@@ -54,6 +55,58 @@ bool Assign(vtkChainMailLattice::vtkInternals& in, T* X, const vtkIdType* ids, v
     }
   }
   return true;
+}
+
+struct LocalWorst : chainmail::Violation
+{
+  double Norm = 0.0; // the largest |coordinate| met, for the rounding allowance
+};
+
+// The worst link violation among links with an end in `box` (MaxViolation's measure).
+template <typename T>
+LocalWorst LocalViolation(const vtkChainMailLattice::vtkInternals& in, const T* X, const Box3& box)
+{
+  LocalWorst worst;
+  for (int k = box.Min[2]; k <= box.Max[2]; ++k)
+  {
+    for (int j = box.Min[1]; j <= box.Max[1]; ++j)
+    {
+      for (int i = box.Min[0]; i <= box.Max[0]; ++i)
+      {
+        const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
+        if (!in.Exists(e))
+        {
+          continue;
+        }
+        for (int c = 0; c < 3; ++c)
+        {
+          worst.Norm = std::max(worst.Norm, std::abs(static_cast<double>(X[3 * e + c])));
+        }
+        const int ijk[3] = { i, j, k };
+        for (int a = 0; a < 3; ++a)
+        {
+          const vtkIdType nb = e + in.Stride[a];
+          if (ijk[a] + 1 >= in.Dims[a] || !in.Exists(nb))
+          {
+            continue;
+          }
+          const chainmail::LinkBox& link = in.Link(e, nb, a);
+          for (int c = 0; c < 3; ++c)
+          {
+            const double d = static_cast<double>(X[3 * nb + c]) - static_cast<double>(X[3 * e + c]);
+            const double v = std::max(link.Lo[c] - d, d - link.Hi[c]) / in.RestLength[a];
+            if (v > worst.Amount || std::isnan(d))
+            {
+              worst.Amount = std::isnan(d) ? HUGE_VAL : v;
+              worst.Element = e;
+              worst.Axis = a;
+            }
+          }
+        }
+      }
+    }
+  }
+  return worst;
 }
 
 template <typename T>
@@ -137,15 +190,16 @@ bool vtkChainMailLattice::SetState(vtkIdList* ids, vtkDataArray* positions)
       {
         return true;
       }
-      // The same allowance for rounding as SetMaterials gives a deformed state.
-      const chainmail::Violation v = in.MaxViolation();
+      // Only links touching a changed element can have started to break: check those (the
+      // changed box grown by one layer), with the allowance for rounding SetMaterials gives.
+      const LocalWorst v = LocalViolation(in, X, box.Dilated(1, in.Dims));
       double shortest = HUGE_VAL;
       for (double h : in.RestLength)
       {
         shortest = h > 0.0 ? std::min(shortest, h) : shortest;
       }
       const double eps = in.UseFloat ? 1.2e-7 : 2.3e-16;
-      const double tolerance = 1e-5 + 8.0 * eps * in.State->GetData()->GetMaxNorm() / shortest;
+      const double tolerance = 1e-5 + 8.0 * eps * v.Norm / shortest;
       if (v.Amount > tolerance)
       {
         int ijk[3];

@@ -24,3 +24,8 @@ vtk_module_include(ChainMail::Session PRIVATE "${NLOHMANN_JSON_INCLUDE_DIR}")
 vtk_module_definitions(ChainMail::Session PRIVATE
   "CHAINMAIL_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/Data\""
   "CHAINMAIL_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/ChainMail\"")
+# The shipped tissue tables (the default dataset's among them), where FindDefaultDataset
+# looks in an installed tree.
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/Data/tissues"
+  DESTINATION "${CMAKE_INSTALL_DATADIR}/ChainMail"
+  FILES_MATCHING PATTERN "*.json")

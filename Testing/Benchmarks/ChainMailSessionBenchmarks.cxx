@@ -42,7 +42,8 @@ std::string Folder()
 {
   static const std::string dir = []()
   {
-    const fs::path d = fs::temp_directory_path() / ("chainmail-session-bench-" + std::to_string(::getpid()));
+    const fs::path d =
+      fs::temp_directory_path() / ("chainmail-session-bench-" + std::to_string(::getpid()));
     fs::create_directories(d);
     return d.string();
   }();
@@ -130,7 +131,8 @@ vtkChainMailSession* SessionFor(const std::string& dataset, int stride, std::str
   }
   else
   {
-    const std::string scan = Folder() + "/head_ct.nii.gz", labels = Folder() + "/head_labels.nii.gz";
+    const std::string scan = Folder() + "/head_ct.nii.gz",
+                      labels = Folder() + "/head_labels.nii.gz";
     if (!fs::exists(scan))
     {
       WriteHeadPhantom(scan, labels);
@@ -164,9 +166,11 @@ vtkChainMailSession* SessionFor(const std::string& dataset, int stride, std::str
   return s;
 }
 
-// A drag of a surface element near the top of the object: back and forth by `amplitude`
-// (world units) along x, one DragTo per iteration.
-void BM_SessionMove(benchmark::State& state, const std::string& dataset, int stride, double amplitude)
+// A mouse drag: the grabbed element (the topmost element of `label` in the grid's middle
+// column: skin on the MR head, scalp on the CT head) follows a circle of radius `radius`
+// (world units), 0.25 rad per DragTo (one mouse event).
+void BM_SessionMove(
+  benchmark::State& state, const std::string& dataset, int stride, int label, double radius)
 {
   std::string why;
   vtkChainMailSession* s = SessionFor(dataset, stride, why);
@@ -178,11 +182,11 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
   int dims[3];
   s->GetDimensions(dims);
   vtkChainMailLattice* lattice = s->GetFilter()->GetLattice();
-  // The topmost element of the middle column: on the surface, soft tissue.
+  vtkDataArray* labels = s->GetRestGrid()->GetPointData()->GetArray("Label");
   int grab[3] = { dims[0] / 2, dims[1] / 2, -1 };
   for (int k = dims[2] - 1; k >= 0 && grab[2] < 0; --k)
   {
-    if (lattice->IsElement(lattice->ElementId(grab[0], grab[1], k)))
+    if (labels->GetComponent(lattice->ElementId(grab[0], grab[1], k), 0) == label)
     {
       grab[2] = k;
     }
@@ -198,8 +202,9 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
   long n = 0;
   for (auto _ : state)
   {
-    const double t = (n % 2 ? -1.0 : 1.0) * amplitude;
-    const double f = s->DragTo(x0[0] + t, x0[1] + 0.5 * t, x0[2]);
+    const double a = 0.25 * (n + 1);
+    const double f = s->DragTo(x0[0] + radius * (std::cos(a) - 1.0), x0[1] + radius * std::sin(a),
+      x0[2] + 0.5 * radius * std::sin(0.5 * a));
     if (f < 0.0)
     {
       state.SkipWithError(s->GetLastError().c_str());
@@ -213,7 +218,6 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
     ++n;
   }
   s->EndDrag();
-  s->GetHistory(); // the drag is one undo step; the session keeps it bounded
   if (n > 0)
   {
     state.counters["deform_ms"] = deform / n;
@@ -224,27 +228,96 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
   }
 }
 
+// The GUI-thread cost of the undo machinery around one drag: EndDrag() (the difference from
+// the recorded state, O(elements)), Undo() and Redo() (SetState of the changed elements,
+// the limit check, the displacement and, unless off, the deformed image).
+void BM_SessionUndo(benchmark::State& state, const std::string& dataset, int stride, int label)
+{
+  std::string why;
+  vtkChainMailSession* s = SessionFor(dataset, stride, why);
+  if (!s)
+  {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  s->UpdateDeformedImageOff(); // the deformed image is measured by SessionMove
+  int dims[3];
+  s->GetDimensions(dims);
+  vtkChainMailLattice* lattice = s->GetFilter()->GetLattice();
+  vtkDataArray* labels = s->GetRestGrid()->GetPointData()->GetArray("Label");
+  int grab[3] = { dims[0] / 2, dims[1] / 2, -1 };
+  for (int k = dims[2] - 1; k >= 0 && grab[2] < 0; --k)
+  {
+    if (labels->GetComponent(lattice->ElementId(grab[0], grab[1], k), 0) == label)
+    {
+      grab[2] = k;
+    }
+  }
+  double x0[3];
+  lattice->GetPoints()->GetPoint(lattice->ElementId(grab[0], grab[1], grab[2]), x0);
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a, Clock::time_point b)
+  { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  double end = 0, undo = 0, redo = 0, changed = 0;
+  long n = 0;
+  for (auto _ : state)
+  {
+    s->BeginDrag(grab[0], grab[1], grab[2]);
+    s->DragTo(x0[0] + 1.0, x0[1], x0[2]);
+    const auto t0 = Clock::now();
+    s->EndDrag();
+    const auto t1 = Clock::now();
+    changed += double(s->GetHistory()->GetUndoRecords().back().Ids.size());
+    s->Undo();
+    const auto t2 = Clock::now();
+    s->Redo();
+    const auto t3 = Clock::now();
+    s->Undo(); // back to the start for the next iteration
+    end += ms(t0, t1);
+    undo += ms(t1, t2);
+    redo += ms(t2, t3);
+    ++n;
+  }
+  s->UpdateDeformedImageOn();
+  if (n > 0)
+  {
+    state.counters["enddrag_ms"] = end / n;
+    state.counters["undo_ms"] = undo / n;
+    state.counters["redo_ms"] = redo / n;
+    state.counters["changed"] = changed / n;
+    state.counters["elements"] = double(s->GetNumberOfElements());
+  }
+}
+
 void Register()
 {
   const struct
   {
     const char* Dataset;
     int Stride;
-    double Amplitude; // mm
-  } cases[] = { { "mrhead", 2, 6.0 }, { "mrhead", 1, 6.0 }, { "cthead", 2, 6.0 },
-    { "cthead", 1, 6.0 } };
+    int Label;     // of the grabbed element
+    double Radius; // mm
+  } cases[] = { { "mrhead", 2, 5, 3.0 }, { "mrhead", 1, 5, 3.0 }, { "cthead", 2, 2, 0.5 },
+    { "cthead", 1, 2, 0.5 } };
   for (const auto& c : cases)
   {
     const std::string name =
       std::string("SessionMove/") + c.Dataset + "/stride:" + std::to_string(c.Stride);
     const std::string dataset = c.Dataset;
     const int stride = c.Stride;
-    const double amplitude = c.Amplitude;
+    const int label = c.Label;
+    const double radius = c.Radius;
     benchmark::RegisterBenchmark(name.c_str(),
-      [=](benchmark::State& state) { BM_SessionMove(state, dataset, stride, amplitude); })
+      [=](benchmark::State& state) { BM_SessionMove(state, dataset, stride, label, radius); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->MinTime(1.0);
+    benchmark::RegisterBenchmark(
+      (std::string("SessionUndo/") + c.Dataset + "/stride:" + std::to_string(c.Stride)).c_str(),
+      [=](benchmark::State& state) { BM_SessionUndo(state, dataset, stride, label); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(0.5);
   }
 }
 }

@@ -10,6 +10,8 @@
 #include "vtkChainMailTissueTable.h"
 #include "vtkChainMailUndoHistory.h"
 #include "vtkCommand.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdList.h"
 #include "vtkImageData.h"
 #include "vtkLookupTable.h"
 #include "vtkNew.h"
@@ -1035,4 +1037,47 @@ TEST(Session, DefaultDatasetReportsWhatIsMissing)
     EXPECT_TRUE(fs::exists(labels));
     EXPECT_TRUE(fs::exists(tissues));
   }
+}
+
+TEST(Session, LatticeSetStateRefusesBrokenLinksAndBadInput)
+{
+  const PhantomFiles f = WritePhantomFiles("session-setstate-bad");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f));
+  vtkChainMailLattice* lattice = s->GetFilter()->GetLattice();
+  int e[3];
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
+  const auto rest = Snapshot(s);
+  vtkNew<vtkIdList> ids;
+  ids->InsertNextId(lattice->ElementId(e[0], e[1], e[2]));
+  vtkNew<vtkDoubleArray> far;
+  far->SetNumberOfComponents(3);
+  double x[3];
+  RestPosition(s, e, x);
+  far->InsertNextTuple3(x[0] + 5.0, x[1], x[2]); // one element alone, 5 mm away
+  EXPECT_FALSE(lattice->SetState(ids, far));
+  EXPECT_NE(lattice->GetLastError().find("violates the limits"), std::string::npos)
+    << lattice->GetLastError();
+  EXPECT_TRUE(Snapshot(s) == rest);
+  vtkNew<vtkDoubleArray> nan;
+  nan->SetNumberOfComponents(3);
+  nan->InsertNextTuple3(x[0], std::nan(""), x[2]);
+  EXPECT_FALSE(lattice->SetState(ids, nan));
+  EXPECT_NE(lattice->GetLastError().find("not finite"), std::string::npos);
+  ids->SetId(0, -3);
+  EXPECT_FALSE(lattice->SetState(ids, far));
+  EXPECT_NE(lattice->GetLastError().find("outside the lattice"), std::string::npos);
+  vtkNew<vtkDoubleArray> wrong;
+  wrong->SetNumberOfComponents(3);
+  wrong->SetNumberOfTuples(5);
+  EXPECT_FALSE(lattice->SetState(wrong));
+  EXPECT_TRUE(Snapshot(s) == rest);
+  // A small move of one element (within every link's limits) is accepted.
+  ids->SetId(0, lattice->ElementId(e[0], e[1], e[2]));
+  vtkNew<vtkDoubleArray> near;
+  near->SetNumberOfComponents(3);
+  near->InsertNextTuple3(x[0] + 0.01, x[1], x[2]);
+  EXPECT_TRUE(lattice->SetState(ids, near)) << lattice->GetLastError();
+  EXPECT_FALSE(Snapshot(s) == rest);
+  EXPECT_LE(lattice->GetMaxLimitViolation(), 1e-5);
 }
