@@ -134,7 +134,7 @@ TEST(Session, PhantomLoadSegmentBuildDrag)
   EXPECT_EQ(s->GetNumberOfElements(), vtkIdType(dims[0]) * dims[1] * dims[2]);
   EXPECT_LT(dims[0], 24); // cropped to the labels' box
 
-  int ijk[3];
+  int ijk[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.25, 0.5, 0.5, ijk));
   double before[3], after[3];
   Position(s, ijk, before);
@@ -234,7 +234,7 @@ TEST(Session, MRHeadDefaultDataset)
   EXPECT_EQ(dims[1], 64);
   EXPECT_EQ(dims[2], 64);
   EXPECT_EQ(s->GetTissueTable()->GetNumberOfTissues(), 6);
-  int ijk[3];
+  int ijk[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 5, 0.5, 0.5, 0.5, ijk)); // grey matter
   const double offset[3] = { 6.0, -4.0, 3.0 };
   EXPECT_GT(DragBy(s, ijk, offset), 0.0);
@@ -388,7 +388,7 @@ Scripted RunScript(vtkChainMailSession* s)
 {
   Scripted out;
   out.States.push_back(Snapshot(s));
-  int a[3], b[3];
+  int a[3] = { 0, 0, 0 }, b[3] = { 0, 0, 0 };
   EXPECT_TRUE(FindElement(s, 2, 0.25, 0.5, 0.5, a));
   EXPECT_TRUE(FindElement(s, 1, 0.75, 0.5, 0.5, b));
   auto step = [&](const std::string& label)
@@ -406,7 +406,7 @@ Scripted RunScript(vtkChainMailSession* s)
   DragBy(s, b, o2); // pinned: does not move, neighbours do not either
   EXPECT_NE(s->GetUndoLabel(), "Drag");
   const double o3[3] = { 0.0, 1.1, -0.7 };
-  int c[3];
+  int c[3] = { 0, 0, 0 };
   EXPECT_TRUE(FindElement(s, 2, 0.5, 0.3, 0.4, c));
   DragBy(s, c, o3);
   step("Drag");
@@ -480,7 +480,7 @@ TEST(Session, UndoRedoIsBitExact)
   EXPECT_TRUE(s->CanRedo());
   ASSERT_TRUE(s->ResetToRest()); // already at rest
   EXPECT_TRUE(s->CanRedo());
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
   const double o[3] = { 0.2, 0.2, 0.2 };
   DragBy(s, e, o);
@@ -523,7 +523,7 @@ TEST(Session, RelaxationInIdleTimeIsOneUndoStep)
   const PhantomFiles f = WritePhantomFiles("session-idle");
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.25, 0.5, 0.5, e));
   const double o[3] = { -2.0, 1.0, 1.0 };
   DragBy(s, e, o);
@@ -614,7 +614,7 @@ TEST(Session, SegmentedLabelsReopenBySegmentingAgain)
     ASSERT_TRUE(s->Segment());
     ASSERT_TRUE(s->LoadTissueTable(f.Tissues));
     ASSERT_TRUE(s->BuildObject()) << s->GetLastError();
-    int e[3];
+    int e[3] = { 0, 0, 0 };
     ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
     const double o[3] = { 1.0, 1.0, 1.0 };
     DragBy(s, e, o);
@@ -640,7 +640,7 @@ TEST(Session, RefusesAChangedOrMissingScanAndKeepsTheOpenObject)
   const PhantomFiles other = WritePhantomFiles("session-changed-other");
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, other));
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
   const double o[3] = { 1.0, 0.0, 0.0 };
   DragBy(s, e, o);
@@ -673,7 +673,7 @@ TEST(Session, CorruptFilesGiveErrorsAndKeepEverything)
   const PhantomFiles f = WritePhantomFiles("session-corrupt");
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, f));
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
   const double o[3] = { 0.0, 1.0, 0.0 };
   DragBy(s, e, o);
@@ -757,7 +757,7 @@ TEST(Session, BuildCancelAndWorkerThread)
   const PhantomFiles f = WritePhantomFiles("session-cancel");
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, f));
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
   const double o[3] = { 1.0, 0.0, 0.0 };
   DragBy(s, e, o);
@@ -890,7 +890,7 @@ TEST(Session, ObstaclesRefuseToCutIntoTheObjectAndStopIt)
   const PhantomFiles f = WritePhantomFiles("session-obstacles");
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, f));
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
   double x[3];
   Position(s, e, x);
@@ -941,7 +941,7 @@ TEST(Session, SavesAreAtomicAndNeverOverInputs)
   const PhantomFiles f = WritePhantomFiles("session-save");
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, f));
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
   const double o[3] = { -1.0, 0.0, 1.0 };
   DragBy(s, e, o);
@@ -1045,7 +1045,7 @@ TEST(Session, LatticeSetStateRefusesBrokenLinksAndBadInput)
   vtkNew<vtkChainMailSession> s;
   ASSERT_TRUE(LoadPhantom(s, f));
   vtkChainMailLattice* lattice = s->GetFilter()->GetLattice();
-  int e[3];
+  int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
   const auto rest = Snapshot(s);
   vtkNew<vtkIdList> ids;
