@@ -9,13 +9,16 @@
  * (vtkChainMailDeformedImage, updated incrementally), obstacles, pins, relaxation, the
  * drag in progress, the undo history and session files.
  *
- * Threading. Every method of this class is for the GUI thread, and each returns within
- * ~100 ms on a 1M-element object (a move's cost is the deformation's). Long operations
+ * Threading. Every method of this class is for the GUI thread. Nothing heavy runs in them
+ * but the work of one user action: a move (its cost is the deformation's, plus the
+ * deformed image's update unless UpdateDeformedImage is off), an undo (proportional to
+ * the elements it restores), a tissue edit (one pass over the elements). Long operations
  * (load, segment, build, open, save) are vtkChainMailSessionTask objects: New...Task() here
  * (GUI thread, cheap), Run() on a worker thread (progress, Abort()), Commit() here (GUI
- * thread, cheap). The synchronous forms (LoadScan(), Build(), ...) do the three steps on
- * the calling thread, for scripts and tests. While a task runs the session stays usable: a
- * task reads only images the session never modifies in place (it replaces them).
+ * thread, cheap). The synchronous forms (LoadScan(), BuildObject(), ...) do the three steps
+ * on the calling thread, for scripts and tests. While a task runs the session stays usable:
+ * a task reads private copies of the session's images (sharing their voxels, which the
+ * session never modifies in place: it replaces images).
  *
  * Failure never loses state: a failed or aborted task, a bad file or a refused edit leaves
  * everything as it was, returns false, stores the reason in GetLastError() and emits
@@ -248,7 +251,9 @@ public:
   ///@{
   /**
    * Whether DragTo() and the other state changes also update the deformed image (the slice
-   * views' input) and time it (default on).
+   * views' input) and time it (default on). Its update is the costly part of a move when
+   * many elements moved (see the session benchmark); a GUI may turn it off during a drag
+   * and call GetDeformedImage()->Update() in idle time or on release instead.
    */
   vtkSetMacro(UpdateDeformedImage, bool);
   vtkGetMacro(UpdateDeformedImage, bool);
@@ -308,7 +313,10 @@ public:
     double Normal[3] = { 0, 0, 1 }; // plane only, unit length
   };
 
-  /** Returns the new obstacle's index, or -1. */
+  /**
+   * Returns the new obstacle's index, or -1. Consecutive SetObstacle() calls on the same
+   * obstacle with nothing else in between (a widget drag) are one undo step.
+   */
   int AddObstacle(const Obstacle& obstacle);
   bool SetObstacle(int index, const Obstacle& obstacle);
   bool RemoveObstacle(int index);
@@ -454,7 +462,11 @@ public:
   static bool FindDefaultDataset(
     std::string& scan, std::string& labels, std::string& tissues, std::string& why);
 
-  /** Load the default dataset and build it (stride `stride`): the viewer's start-up. */
+  /**
+   * Load the default dataset and build it (stride `stride`), synchronously: for scripts and
+   * tests. A GUI does the same steps as tasks: FindDefaultDataset(), NewLoadScanTask(),
+   * NewLoadLabelsTask(), LoadTissueTable() (cheap), NewBuildTask() with CropToLabels.
+   */
   bool LoadDefaultDataset(int stride = 1);
 
   class vtkInternals; // the object and its state (implementation detail)

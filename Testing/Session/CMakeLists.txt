@@ -16,6 +16,5 @@ target_compile_options(chainmail_session_tests PRIVATE ${CHAINMAIL_WARNING_FLAGS
 target_compile_definitions(chainmail_session_tests PRIVATE
   "CHAINMAIL_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 gtest_discover_tests(chainmail_session_tests
-  TEST_PREFIX "Session."
   PROPERTIES LABELS "session" TIMEOUT 300
   DISCOVERY_TIMEOUT 60)

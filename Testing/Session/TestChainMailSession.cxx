@@ -1081,3 +1081,29 @@ TEST(Session, LatticeSetStateRefusesBrokenLinksAndBadInput)
   EXPECT_FALSE(Snapshot(s) == rest);
   EXPECT_LE(lattice->GetMaxLimitViolation(), 1e-5);
 }
+
+TEST(Session, BuildTooLargeForMemoryKeepsTheObject)
+{
+  const PhantomFiles f = WritePhantomFiles("session-toolarge");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f));
+  vtkChainMailFilter* filter = s->GetFilter();
+  const auto state = Snapshot(s);
+  vtkChainMailSession::BuildSettings b = s->GetBuildSettings();
+  b.MaximumBytes = 1000; // far below what the grid needs
+  s->SetBuildSettings(b);
+  EXPECT_FALSE(s->BuildObject());
+  EXPECT_NE(s->GetLastError().find("cannot build the object"), std::string::npos)
+    << s->GetLastError();
+  EXPECT_NE(s->GetLastError().find("use a stride or a crop"), std::string::npos) << s->GetLastError();
+  EXPECT_EQ(s->GetFilter(), filter);
+  EXPECT_TRUE(Snapshot(s) == state);
+  // A build without labels names what is missing.
+  vtkNew<vtkChainMailSession> empty;
+  ASSERT_TRUE(empty->LoadScan(f.Scan));
+  EXPECT_FALSE(empty->BuildObject());
+  EXPECT_NE(empty->GetLastError().find("needs a label map"), std::string::npos);
+  EXPECT_FALSE(empty->BeginDrag(0, 0, 0));
+  EXPECT_NE(empty->GetLastError().find("no object"), std::string::npos);
+  EXPECT_FALSE(empty->Undo());
+}
