@@ -13,7 +13,9 @@
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailScanWriter.h"
 #include "vtkChainMailSession.h"
+#include "vtkChainMailSessionTask.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkChainMailUndoHistory.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -289,6 +291,47 @@ void BM_SessionUndo(benchmark::State& state, const std::string& dataset, int str
   }
 }
 
+// Building the object as the viewer does: the task's Run() (worker thread: grid, lattice,
+// full deformed image) and its Commit() (GUI thread: what the event loop waits for).
+void BM_SessionBuild(benchmark::State& state, const std::string& dataset, int stride)
+{
+  std::string why;
+  vtkChainMailSession* s = SessionFor(dataset, stride, why);
+  if (!s)
+  {
+    state.SkipWithError(why.c_str());
+    return;
+  }
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a, Clock::time_point b)
+  { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  double run = 0, commit = 0;
+  long n = 0;
+  for (auto _ : state)
+  {
+    vtkSmartPointer<vtkChainMailSessionTask> task;
+    task.TakeReference(s->NewBuildTask());
+    const auto t0 = Clock::now();
+    const bool ok = task->Run();
+    const auto t1 = Clock::now();
+    if (!ok || !s->Commit(task))
+    {
+      state.SkipWithError(task->GetError().c_str());
+      break;
+    }
+    const auto t2 = Clock::now();
+    run += ms(t0, t1);
+    commit += ms(t1, t2);
+    ++n;
+  }
+  if (n > 0)
+  {
+    state.counters["run_ms"] = run / n;
+    state.counters["commit_ms"] = commit / n;
+    state.counters["elements"] = double(s->GetNumberOfElements());
+  }
+}
+
 void Register()
 {
   const struct
@@ -312,6 +355,12 @@ void Register()
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->MinTime(1.0);
+    benchmark::RegisterBenchmark(
+      (std::string("SessionBuild/") + c.Dataset + "/stride:" + std::to_string(c.Stride)).c_str(),
+      [=](benchmark::State& state) { BM_SessionBuild(state, dataset, stride); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(0.1);
     benchmark::RegisterBenchmark(
       (std::string("SessionUndo/") + c.Dataset + "/stride:" + std::to_string(c.Stride)).c_str(),
       [=](benchmark::State& state) { BM_SessionUndo(state, dataset, stride, label); })
