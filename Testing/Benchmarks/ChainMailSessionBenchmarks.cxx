@@ -344,6 +344,14 @@ void Register()
     { "cthead", 1, 2, 0.5 } };
   for (const auto& c : cases)
   {
+    // A tiny drag (0.05 mm): the fixed cost of a move and of the slice update.
+    benchmark::RegisterBenchmark(
+      (std::string("SessionSmallMove/") + c.Dataset + "/stride:" + std::to_string(c.Stride))
+        .c_str(),
+      [=](benchmark::State& state) { BM_SessionMove(state, c.Dataset, c.Stride, c.Label, 0.05); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(0.5);
     const std::string name =
       std::string("SessionMove/") + c.Dataset + "/stride:" + std::to_string(c.Stride);
     const std::string dataset = c.Dataset;
