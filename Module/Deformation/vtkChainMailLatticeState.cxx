@@ -221,6 +221,7 @@ bool vtkChainMailLattice::SetState(vtkIdList* ids, vtkDataArray* positions)
   // As after a move: the displacement and relaxation regions grow by what changed, and the
   // object bounds and collision hash are recomputed when next needed.
   in.DirtyBox.Add(box);
+  in.DirtyRowsOnly = false; // the changed elements are not on the fast path's row marks
   in.RelaxBox.Add(box);
   in.HashTime = 0;
   in.ObjectBoundsValid = false;

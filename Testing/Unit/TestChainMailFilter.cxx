@@ -778,3 +778,37 @@ TEST(FilterPipeline, FullDisplacementUpdateWritesEveryElement)
     }
   }
 }
+
+TEST(FilterPipeline, DisplacementFollowsSetStateAfterFastPathMoves)
+{
+  // The fast path records only the rows it changed; a state set from outside (undo) must
+  // not be lost behind those row marks.
+  auto input = Block(8);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(input);
+  filter->Update();
+  vtkSmartPointer<vtkDataArray> before;
+  before.TakeReference(filter->GetOutput()->GetPoints()->GetData()->NewInstance());
+  before->DeepCopy(filter->GetOutput()->GetPoints()->GetData());
+  ASSERT_EQ(1.0, filter->MoveElement(7, 7, 7, 9.5, 8.0, 7.0));
+  ASSERT_GT(filter->GetLastMovedCount(), 1);
+  filter->Update();
+  ASSERT_EQ(1.0, filter->MoveElement(0, 0, 0, -0.3, 0.0, 0.0)); // row marks pending
+  ASSERT_TRUE(filter->GetLattice()->SetState(before));
+  filter->Update();
+  vtkStructuredGrid* out = filter->GetOutput();
+  vtkDataArray* d = out->GetPointData()->GetArray("Displacement");
+  ASSERT_NE(nullptr, d);
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    double x[3], x0[3], u[3];
+    out->GetPoint(id, x);
+    input->GetPoint(id, x0);
+    d->GetTuple(id, u);
+    for (int c = 0; c < 3; ++c)
+    {
+      ASSERT_EQ(x[c] - x0[c], u[c]) << "point " << id;
+      ASSERT_EQ(0.0, u[c]) << "point " << id;
+    }
+  }
+}
