@@ -1,0 +1,275 @@
+#include "ChainMailObjectView.h"
+
+#include "ChainMailSessionGrabRepresentation.h"
+
+#include "vtkActor.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCamera.h"
+#include "vtkChainMailFilter.h"
+#include "vtkChainMailGeometryFilter.h"
+#include "vtkChainMailGrabWidget.h"
+#include "vtkChainMailRenderHelper.h"
+#include "vtkChainMailSession.h"
+#include "vtkCommand.h"
+#include "vtkGenericOpenGLRenderWindow.h"
+#include "vtkInteractorStyleTrackballCamera.h"
+#include "vtkPlaneSource.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
+#include "vtkRenderWindowInteractor.h"
+#include "vtkRenderer.h"
+#include "vtkScalarBarActor.h"
+#include "vtkSphereSource.h"
+#include "vtkStructuredGrid.h"
+#include "vtkTimerLog.h"
+
+#include <QCursor>
+
+#include <algorithm>
+#include <cmath>
+
+ChainMailObjectView::ChainMailObjectView(QWidget* parent)
+  : QVTKOpenGLNativeWidget(parent)
+  , GrabRep(vtkSmartPointer<ChainMailSessionGrabRepresentation>::New())
+{
+  this->setRenderWindow(this->Window);
+  this->Window->AddRenderer(this->Renderer);
+  this->Window->SetMultiSamples(0);
+  this->Renderer->SetBackground(0.10, 0.11, 0.14);
+  this->Renderer->SetBackground2(0.30, 0.32, 0.38);
+  this->Renderer->GradientBackgroundOn();
+  this->interactor()->SetInteractorStyle(this->Style);
+
+  this->Helper->SetMode(vtkChainMailGeometryFilter::Surface);
+  this->Helper->SetColorMode(vtkChainMailRenderHelper::ElementColor);
+  this->GrabRep->SetPickActor(this->Helper->GetActor());
+  this->Grab->SetInteractor(this->interactor());
+  this->Grab->SetRepresentation(this->GrabRep);
+  this->GrabObserver->SetCallback(&ChainMailObjectView::OnGrabEvent);
+  this->GrabObserver->SetClientData(this);
+  for (unsigned long event :
+    { vtkCommand::StartInteractionEvent, vtkCommand::InteractionEvent, vtkCommand::EndInteractionEvent })
+  {
+    this->Grab->AddObserver(event, this->GrabObserver);
+  }
+  this->RenderObserver->SetCallback(&ChainMailObjectView::OnRenderEvent);
+  this->RenderObserver->SetClientData(this);
+  this->Window->AddObserver(vtkCommand::StartEvent, this->RenderObserver);
+  this->Window->AddObserver(vtkCommand::EndEvent, this->RenderObserver);
+  this->setFocusPolicy(Qt::StrongFocus);
+}
+
+ChainMailObjectView::~ChainMailObjectView()
+{
+  this->Grab->SetEnabled(0);
+}
+
+void ChainMailObjectView::SetSession(vtkChainMailSession* session)
+{
+  this->Session = session;
+  this->GrabRep->SetSession(session);
+  this->ObjectChanged();
+}
+
+void ChainMailObjectView::ObjectChanged()
+{
+  this->Grab->SetEnabled(0);
+  this->Renderer->RemoveActor(this->Helper->GetActor());
+  this->Renderer->RemoveActor2D(this->Helper->GetScalarBar());
+  vtkChainMailFilter* filter = this->Session ? this->Session->GetFilter() : nullptr;
+  this->GrabRep->SetChainMailFilter(filter);
+  if (filter && this->Session->HasObject())
+  {
+    this->Helper->SetInputConnection(filter->GetOutputPort());
+    this->Helper->SetTissueTable(this->Session->GetTissueTable());
+    // Displacement colours over a tenth of the object's size.
+    double bounds[6];
+    this->Session->GetRestGrid()->GetBounds(bounds);
+    double size = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+    this->Helper->SetDisplacementRange(std::max(0.1 * size, 1e-6));
+    this->Helper->Update();
+    this->Helper->AddToRenderer(this->Renderer);
+    this->Grab->SetEnabled(1);
+  }
+  this->ConstraintsChanged();
+}
+
+void ChainMailObjectView::ConstraintsChanged()
+{
+  for (auto& actor : this->ObstacleActors)
+  {
+    this->Renderer->RemoveActor(actor);
+  }
+  this->ObstacleActors.clear();
+  if (!this->Session || !this->Session->HasObject())
+  {
+    return;
+  }
+  double bounds[6];
+  this->Session->GetRestGrid()->GetBounds(bounds);
+  double size = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+  for (int n = 0; n < this->Session->GetNumberOfObstacles(); ++n)
+  {
+    const vtkChainMailSession::Obstacle& o = this->Session->GetObstacle(n);
+    vtkNew<vtkPolyDataMapper> mapper;
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    if (o.Type == vtkChainMailSession::SPHERE)
+    {
+      vtkNew<vtkSphereSource> sphere;
+      sphere->SetCenter(o.Center[0], o.Center[1], o.Center[2]);
+      sphere->SetRadius(o.Radius);
+      sphere->SetThetaResolution(32);
+      sphere->SetPhiResolution(24);
+      mapper->SetInputConnection(sphere->GetOutputPort());
+      actor->GetProperty()->SetColor(0.35, 0.75, 0.95);
+    }
+    else
+    {
+      vtkNew<vtkPlaneSource> plane;
+      plane->SetCenter(o.Center[0], o.Center[1], o.Center[2]);
+      plane->SetNormal(o.Normal[0], o.Normal[1], o.Normal[2]);
+      // vtkPlaneSource keeps its default unit size: scale it to the object.
+      double p1[3], p2[3], origin[3];
+      plane->GetOrigin(origin);
+      plane->GetPoint1(p1);
+      plane->GetPoint2(p2);
+      const double s = 1.5 * size;
+      for (int c = 0; c < 3; ++c)
+      {
+        double u = p1[c] - origin[c], v = p2[c] - origin[c];
+        origin[c] = o.Center[c] - 0.5 * s * (u + v);
+        p1[c] = origin[c] + s * u;
+        p2[c] = origin[c] + s * v;
+      }
+      plane->SetOrigin(origin);
+      plane->SetPoint1(p1);
+      plane->SetPoint2(p2);
+      mapper->SetInputConnection(plane->GetOutputPort());
+      actor->GetProperty()->SetColor(0.95, 0.80, 0.35);
+    }
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetOpacity(0.35);
+    actor->PickableOff();
+    this->Renderer->AddActor(actor);
+    this->ObstacleActors.push_back(actor);
+  }
+}
+
+void ChainMailObjectView::SetRenderMode(int mode)
+{
+  this->Helper->SetMode(mode);
+  this->Helper->Update();
+}
+
+int ChainMailObjectView::RenderMode() const
+{
+  return this->Helper->GetMode();
+}
+
+void ChainMailObjectView::SetColorMode(int mode)
+{
+  this->Renderer->RemoveActor2D(this->Helper->GetScalarBar());
+  this->Helper->SetColorMode(mode);
+  this->Helper->Update();
+  if (this->Session && this->Session->HasObject())
+  {
+    this->Renderer->RemoveActor(this->Helper->GetActor());
+    this->Helper->AddToRenderer(this->Renderer);
+  }
+}
+
+int ChainMailObjectView::ColorMode() const
+{
+  return this->Helper->GetColorMode();
+}
+
+void ChainMailObjectView::ResetCamera()
+{
+  vtkCamera* camera = this->Renderer->GetActiveCamera();
+  camera->SetFocalPoint(0, 0, 0);
+  camera->SetPosition(0.9, -1.6, 0.7);
+  camera->SetViewUp(0, 0, 1);
+  this->Renderer->ResetCamera();
+  camera->Zoom(1.3);
+  this->Renderer->ResetCameraClippingRange();
+}
+
+void ChainMailObjectView::RenderNow()
+{
+  this->Renderer->ResetCameraClippingRange();
+  this->Window->Render();
+}
+
+bool ChainMailObjectView::IsDragging() const
+{
+  return this->Grab->IsGrabbing();
+}
+
+bool ChainMailObjectView::TogglePinUnderCursor()
+{
+  if (!this->Session || !this->Session->HasObject())
+  {
+    return false;
+  }
+  vtkIdType id = this->GrabRep->GetHoveredElement();
+  if (id < 0)
+  {
+    // No mouse motion since the last pick: pick at the cursor now.
+    QPoint p = this->mapFromGlobal(QCursor::pos());
+    const double ratio = this->devicePixelRatioF();
+    id = this->GrabRep->PickElement(static_cast<int>(p.x() * ratio),
+      static_cast<int>((this->height() - 1 - p.y()) * ratio));
+  }
+  int ijk[3];
+  if (id < 0 || !this->GrabRep->ElementIndex(id, ijk))
+  {
+    return false;
+  }
+  if (!this->Session->TogglePin(ijk[0], ijk[1], ijk[2]))
+  {
+    return false;
+  }
+  emit this->PinToggled();
+  return true;
+}
+
+void ChainMailObjectView::OnGrabEvent(vtkObject*, unsigned long event, void* self, void*)
+{
+  auto* view = static_cast<ChainMailObjectView*>(self);
+  switch (event)
+  {
+    case vtkCommand::StartInteractionEvent:
+      emit view->DragStarted();
+      break;
+    case vtkCommand::InteractionEvent:
+    {
+      // The geometry of the move, timed apart from the render that follows.
+      if (view->Session && view->Session->HasObject())
+      {
+        vtkNew<vtkTimerLog> timer;
+        timer->StartTimer();
+        view->Helper->GetGeometryFilter()->Update();
+        timer->StopTimer();
+        view->Session->RecordGeometryTime(1000.0 * timer->GetElapsedTime());
+      }
+      emit view->DragMoved();
+      break;
+    }
+    default:
+      emit view->DragEnded();
+      break;
+  }
+}
+
+void ChainMailObjectView::OnRenderEvent(vtkObject*, unsigned long event, void* self, void*)
+{
+  auto* view = static_cast<ChainMailObjectView*>(self);
+  if (event == vtkCommand::StartEvent)
+  {
+    view->RenderStart = vtkTimerLog::GetUniversalTime();
+  }
+  else if (view->Session)
+  {
+    view->Session->RecordRenderTime(1000.0 * (vtkTimerLog::GetUniversalTime() - view->RenderStart));
+  }
+}

@@ -1,0 +1,81 @@
+// The 3D view of the viewer: the object through vtkChainMailRenderHelper, the grab widget that
+// drags it, pin toggling and the obstacles. Drags go through vtkChainMailSession (BeginDrag /
+// DragTo / EndDrag), so undo, statistics and the deformed scan follow the mouse exactly as
+// they follow --play.
+#ifndef ChainMailObjectView_h
+#define ChainMailObjectView_h
+
+#include <QVTKOpenGLNativeWidget.h>
+
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
+
+#include <vector>
+
+class vtkActor;
+class vtkCallbackCommand;
+class vtkChainMailGrabWidget;
+class vtkChainMailRenderHelper;
+class vtkChainMailSession;
+class vtkGenericOpenGLRenderWindow;
+class vtkInteractorStyleTrackballCamera;
+class vtkObject;
+class vtkRenderer;
+class ChainMailSessionGrabRepresentation;
+
+class ChainMailObjectView : public QVTKOpenGLNativeWidget
+{
+  Q_OBJECT
+public:
+  explicit ChainMailObjectView(QWidget* parent = nullptr);
+  ~ChainMailObjectView() override;
+
+  // The session whose object this view shows and drags (not owned; set once).
+  void SetSession(vtkChainMailSession* session);
+  // The session built a new object or dropped it: reconnect the pipeline.
+  void ObjectChanged();
+  // Obstacles or pins changed: redraw the obstacles.
+  void ConstraintsChanged();
+
+  // vtkChainMailGeometryFilter::Modes and vtkChainMailRenderHelper::ColorModes.
+  void SetRenderMode(int mode);
+  int RenderMode() const;
+  void SetColorMode(int mode);
+  int ColorMode() const;
+
+  void ResetCamera();
+  void RenderNow();
+  bool IsDragging() const;
+  // Pin or free the element under the cursor (the P key); false when none is hovered.
+  bool TogglePinUnderCursor();
+
+  vtkRenderer* GetRenderer() { return this->Renderer; }
+  vtkGenericOpenGLRenderWindow* GetWindow() { return this->Window; }
+  vtkChainMailRenderHelper* GetHelper() { return this->Helper; }
+  vtkChainMailGrabWidget* GetGrabWidget() { return this->Grab; }
+  ChainMailSessionGrabRepresentation* GetGrabRepresentation() { return this->GrabRep; }
+
+signals:
+  void DragStarted();
+  void DragMoved();
+  void DragEnded();
+  void PinToggled();
+
+private:
+  static void OnGrabEvent(vtkObject* caller, unsigned long event, void* self, void*);
+  static void OnRenderEvent(vtkObject* caller, unsigned long event, void* self, void*);
+
+  vtkChainMailSession* Session = nullptr;
+  double RenderStart = 0.0;
+  vtkNew<vtkGenericOpenGLRenderWindow> Window;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkChainMailRenderHelper> Helper;
+  vtkNew<vtkInteractorStyleTrackballCamera> Style;
+  vtkNew<vtkChainMailGrabWidget> Grab;
+  vtkSmartPointer<ChainMailSessionGrabRepresentation> GrabRep;
+  vtkNew<vtkCallbackCommand> GrabObserver;
+  vtkNew<vtkCallbackCommand> RenderObserver;
+  std::vector<vtkSmartPointer<vtkActor>> ObstacleActors;
+};
+
+#endif

@@ -1,0 +1,38 @@
+// vtkChainMailGrabRepresentation whose drags go through a vtkChainMailSession instead of
+// straight to the filter: the session records the drag as one undo step, times it and
+// updates the deformed scan. Picking, highlighting and the drag plane are the base class's.
+#ifndef ChainMailSessionGrabRepresentation_h
+#define ChainMailSessionGrabRepresentation_h
+
+#include "vtkChainMailGrabRepresentation.h"
+
+class vtkChainMailSession;
+
+class ChainMailSessionGrabRepresentation : public vtkChainMailGrabRepresentation
+{
+public:
+  static ChainMailSessionGrabRepresentation* New();
+  vtkTypeMacro(ChainMailSessionGrabRepresentation, vtkChainMailGrabRepresentation);
+
+  void SetSession(vtkChainMailSession* session) { this->Session = session; }
+
+  // (i, j, k) of an element id of the session's object.
+  bool ElementIndex(vtkIdType id, int ijk[3]);
+
+  void StartWidgetInteraction(double eventPos[2]) override;
+  void WidgetInteraction(double eventPos[2]) override;
+  void EndWidgetInteraction(double eventPos[2]) override;
+
+protected:
+  ChainMailSessionGrabRepresentation() = default;
+  ~ChainMailSessionGrabRepresentation() override = default;
+
+  vtkChainMailSession* Session = nullptr;
+  bool SessionDragging = false;
+
+private:
+  ChainMailSessionGrabRepresentation(const ChainMailSessionGrabRepresentation&) = delete;
+  void operator=(const ChainMailSessionGrabRepresentation&) = delete;
+};
+
+#endif

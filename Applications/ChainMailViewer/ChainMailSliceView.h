@@ -1,0 +1,99 @@
+// One slice view of the viewer: a plane of the scan along one voxel axis, the label map over
+// it, and the linked cursor. Shows images in voxel-index space scaled by the spacing (origin
+// and direction dropped), so that slice numbers are voxel indices whatever the scan's
+// orientation.
+#ifndef ChainMailSliceView_h
+#define ChainMailSliceView_h
+
+#include <QVTKOpenGLNativeWidget.h>
+
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
+
+class vtkActor;
+class vtkGenericOpenGLRenderWindow;
+class vtkImageData;
+class vtkImageMapToColors;
+class vtkImageSlice;
+class vtkImageSliceMapper;
+class vtkImageStack;
+class vtkLookupTable;
+class vtkPoints;
+class vtkPolyData;
+class vtkRenderer;
+
+class ChainMailSliceView : public QVTKOpenGLNativeWidget
+{
+  Q_OBJECT
+public:
+  // axis: the voxel axis normal to the slices (2 axial, 1 coronal, 0 sagittal).
+  explicit ChainMailSliceView(int axis, QWidget* parent = nullptr);
+  ~ChainMailSliceView() override;
+
+  int Axis() const { return this->SliceAxis; }
+  static QString AxisName(int axis);
+
+  // The image shown (the scan, or the deformed scan); keeps the slice and the camera when
+  // the dimensions stay the same. nullptr clears the view.
+  void SetImage(vtkImageData* image);
+  // The label overlay (same dimensions as the image) and its colours (entry i: label i).
+  void SetLabels(vtkImageData* labels, vtkLookupTable* colors);
+  void SetOverlayOpacity(double opacity);
+  double OverlayOpacity() const;
+  // Grey-level window of the scan.
+  void SetWindowLevel(double window, double level);
+
+  // The cursor (voxel indices); moves this view's slice to cursor[Axis()].
+  void SetCursor(const int ijk[3]);
+  void GetCursor(int ijk[3]) const;
+  int Slice() const { return this->Cursor[this->SliceAxis]; }
+  int NumberOfSlices() const;
+
+  // Active view: a coloured frame.
+  void SetActive(bool active);
+
+  void ResetView();
+  void RenderNow();
+  // Display (widget pixel) position -> voxel indices; false outside the image.
+  bool PickVoxel(int x, int y, int ijk[3]);
+  vtkRenderer* GetRenderer() { return this->Renderer; }
+  vtkGenericOpenGLRenderWindow* GetWindow() { return this->Window; }
+
+signals:
+  // Left click or drag on the image at voxel ijk.
+  void VoxelClicked(int i, int j, int k);
+  // Wheel or keys asked for another slice.
+  void SliceStepped(int delta);
+  void Activated(int axis);
+
+protected:
+  // QVTKOpenGLNativeWidget::event() hands every event to the interactor: the left button and
+  // the wheel are taken here before that (picking and slice stepping, not window/level).
+  bool event(QEvent* event) override;
+
+private:
+  void UpdateSlice();
+  void UpdateCursorLines();
+
+  int SliceAxis;
+  int Cursor[3] = { 0, 0, 0 };
+  int Dims[3] = { 0, 0, 0 };
+  double Spacing[3] = { 1, 1, 1 };
+  bool LeftDown = false;
+  bool Active = false;
+  vtkNew<vtkGenericOpenGLRenderWindow> Window;
+  vtkNew<vtkRenderer> Renderer;
+  vtkSmartPointer<vtkImageData> Display;       // the image with origin 0, no direction
+  vtkSmartPointer<vtkImageData> LabelsDisplay; // the same for the labels
+  vtkNew<vtkImageSliceMapper> ImageMapper;
+  vtkNew<vtkImageSlice> ImageSlice;
+  vtkNew<vtkImageMapToColors> LabelColors;
+  vtkNew<vtkImageSliceMapper> LabelMapper;
+  vtkNew<vtkImageSlice> LabelSlice;
+  vtkNew<vtkImageStack> Stack;
+  vtkNew<vtkPoints> CursorPoints;
+  vtkNew<vtkPolyData> CursorLines;
+  vtkNew<vtkActor> CursorActor;
+};
+
+#endif
