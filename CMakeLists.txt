@@ -44,7 +44,18 @@ if (CHAINMAIL_ENABLE_INTERACTION)
     FiltersCore FiltersGeometry FiltersSources RenderingFreeType)
   list(APPEND chainmail_request ChainMail::Interaction)
 endif ()
+# The Qt viewer (Applications/ChainMailViewer). Qt5 is found here, before VTK, so that the
+# Qt5 targets VTK::GUISupportQt links to exist in every directory that uses it.
+option(CHAINMAIL_BUILD_VIEWER
+  "Build the Qt application ChainMailViewer (needs Qt5 Widgets and VTK::GUISupportQt)" ON)
+if (CHAINMAIL_BUILD_VIEWER AND CHAINMAIL_ENABLE_INTERACTION)
+  find_package(Qt5 5.12 QUIET COMPONENTS Widgets OpenGL Test)
+endif ()
 find_package(VTK 9.1 REQUIRED COMPONENTS ${chainmail_vtk_components} IOXML IOLegacy)
+if (CHAINMAIL_BUILD_VIEWER AND CHAINMAIL_ENABLE_INTERACTION AND Qt5Widgets_FOUND)
+  find_package(VTK 9.1 QUIET OPTIONAL_COMPONENTS GUISupportQt RenderingImage ImagingCore IOImage
+    CommonSystem)
+endif ()
 if (CHAINMAIL_ENABLE_INTERACTION)
   find_package(VTK 9.1 REQUIRED COMPONENTS TestingRendering)
 endif ()

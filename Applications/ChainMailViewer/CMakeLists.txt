@@ -27,10 +27,12 @@ target_link_libraries(ChainMailViewerLib PUBLIC
   ChainMail::Deformation
   ChainMail::ImageIO
   ChainMail::Interaction
+  ChainMail::Session
   Qt5::Widgets
   VTK::GUISupportQt
   VTK::CommonCore
   VTK::CommonDataModel
+  VTK::CommonSystem
   VTK::FiltersSources
   VTK::IOXML
   VTK::IOImage
@@ -40,12 +42,6 @@ target_link_libraries(ChainMailViewerLib PUBLIC
   VTK::RenderingImage
   VTK::RenderingAnnotation
   ${chainmail_viewer_render_modules})
-if (TARGET ChainMail::Session)
-  target_link_libraries(ChainMailViewerLib PUBLIC ChainMail::Session)
-  target_compile_definitions(ChainMailViewerLib PUBLIC CHAINMAIL_VIEWER_HAS_SESSION=1)
-endif ()
-target_compile_definitions(ChainMailViewerLib PUBLIC
-  "CHAINMAIL_VIEWER_SOURCE_DATA_DIR=\"${CMAKE_SOURCE_DIR}/Data\"")
 target_compile_options(ChainMailViewerLib PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 
 add_executable(ChainMailViewer ChainMailViewer.cxx)

@@ -8,6 +8,7 @@
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailRecentFiles.h"
+#include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailSession.h"
 #include "vtkChainMailSessionTask.h"
 #include "vtkImageData.h"
@@ -32,6 +33,7 @@
 #include <QPushButton>
 #include <QSaveFile>
 #include <QSettings>
+#include <QSlider>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QThread>

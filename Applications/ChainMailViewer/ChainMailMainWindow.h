@@ -12,6 +12,8 @@
 #include <QPointer>
 #include <QTimer>
 
+#include "vtkChainMailSession.h"     // For vtkSmartPointer<vtkChainMailSession>
+#include "vtkChainMailSessionTask.h" // For vtkSmartPointer<vtkChainMailSessionTask>
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 

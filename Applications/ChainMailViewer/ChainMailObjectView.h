@@ -7,6 +7,7 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 
+#include "ChainMailSessionGrabRepresentation.h" // For vtkSmartPointer of it
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 
@@ -21,7 +22,6 @@ class vtkGenericOpenGLRenderWindow;
 class vtkInteractorStyleTrackballCamera;
 class vtkObject;
 class vtkRenderer;
-class ChainMailSessionGrabRepresentation;
 
 class ChainMailObjectView : public QVTKOpenGLNativeWidget
 {

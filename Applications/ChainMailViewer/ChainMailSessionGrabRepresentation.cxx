@@ -4,6 +4,7 @@
 #include "vtkChainMailSession.h"
 #include "vtkInteractorObserver.h"
 #include "vtkObjectFactory.h"
+#include "vtkRenderer.h"
 
 #include <algorithm>
 #include <cmath>
