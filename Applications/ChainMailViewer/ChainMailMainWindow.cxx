@@ -548,8 +548,8 @@ void ChainMailMainWindow::RenderAll()
 
 void ChainMailMainWindow::TimeHandler(double start)
 {
-  this->LongestHandler =
-    std::max(this->LongestHandler, 1000.0 * (vtkTimerLog::GetUniversalTime() - start));
+  this->LongestHandlerTime =
+    std::max(this->LongestHandlerTime, 1000.0 * (vtkTimerLog::GetUniversalTime() - start));
 }
 
 //------------------------------------------------------------------------------

@@ -88,8 +88,8 @@ public:
   void CancelTask();
   // Milliseconds of the longest GUI-thread stretch spent in this window's own handlers
   // (commits, renders) since the last reset: the event loop's budget is 100 ms.
-  double LongestHandlerMs() const { return this->LongestHandler; }
-  void ResetLongestHandler() { this->LongestHandler = 0.0; }
+  double LongestHandlerMs() const { return this->LongestHandlerTime; }
+  void ResetLongestHandler() { this->LongestHandlerTime = 0.0; }
 
   // Views.
   void SetActiveView(int view); // 0, 1, 2: the slice view of that axis; 3: the 3D view
@@ -175,7 +175,7 @@ private:
   QProgressBar* Progress = nullptr;
   QPushButton* CancelButton = nullptr;
   QLabel* TaskLabel = nullptr;
-  double LongestHandler = 0.0;
+  double LongestHandlerTime = 0.0;
 
   // Status bar and timers.
   QLabel* StatusText = nullptr;

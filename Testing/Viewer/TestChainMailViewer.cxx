@@ -1,0 +1,546 @@
+// ChainMailViewer end to end, under Xvfb: the real window on the default dataset (the MR head
+// of insighttoolkit5-examples), driven by real Qt mouse events and the panels' widgets, checked
+// against the session model, the scan itself and baseline images.
+#include "ChainMailViewerTestUtilities.h"
+
+#include "ChainMailMainWindow.h"
+#include "ChainMailObjectView.h"
+#include "ChainMailPanels.h"
+#include "ChainMailSessionGrabRepresentation.h"
+#include "ChainMailSliceView.h"
+#include "ChainMailViewerReporter.h"
+
+#include "vtkChainMailFilter.h"
+#include "vtkChainMailMoveList.h"
+#include "vtkChainMailScanSegmentation.h"
+#include "vtkChainMailSession.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSmartPointer.h"
+#include "vtkStructuredGrid.h"
+
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QStandardPaths>
+#include <QSurfaceFormat>
+#include <QTableWidget>
+#include <QTest>
+#include <QTimer>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+using namespace chainmail_viewer_test;
+
+namespace
+{
+QApplication* App = nullptr;
+
+// The QApplication exists only while tests run: listing them needs no display.
+class ViewerEnvironment : public ::testing::Environment
+{
+public:
+  void SetUp() override
+  {
+    QStandardPaths::setTestModeEnabled(true); // recent files in a test location
+    QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+    static int argc = 1;
+    static char name[] = "chainmail_viewer_tests";
+    static char* argv[] = { name, nullptr };
+    App = new QApplication(argc, argv);
+  }
+  void TearDown() override
+  {
+    delete App;
+    App = nullptr;
+  }
+};
+
+std::vector<double> Positions(vtkChainMailSession* session)
+{
+  std::vector<double> out;
+  vtkStructuredGrid* grid = session->GetDeformedGrid();
+  if (!grid)
+  {
+    return out;
+  }
+  vtkPoints* points = grid->GetPoints();
+  out.resize(3 * points->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < points->GetNumberOfPoints(); ++p)
+  {
+    points->GetPoint(p, &out[3 * p]);
+  }
+  return out;
+}
+
+class Viewer : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    std::string why;
+    this->HasDefault = vtkChainMailSession::FindDefaultDataset(this->Scan, this->Labels, this->Tissues, why);
+    this->Why = why;
+  }
+
+  // A window of a fixed size, shown, started with `options`; returns the start-up's result.
+  bool Open(ChainMailViewerOptions options, int width = 1280, int height = 800)
+  {
+    this->Reporter.reset(new ChainMailRecordingReporter);
+    this->Window.reset(new ChainMailMainWindow(this->Reporter.get()));
+    options.Width = width;
+    options.Height = height;
+    this->Window->resize(width, height);
+    this->Window->show();
+    EXPECT_TRUE(QTest::qWaitForWindowExposed(this->Window.get()));
+    this->Window->Start(options);
+    return WaitStartup(*this->Window);
+  }
+
+  vtkChainMailSession* Session() { return this->Window->Session(); }
+
+  // The element (i, j, k) of the object: rest position, label, whether it exists.
+  bool Element(int i, int j, int k, double x[3], int* label = nullptr)
+  {
+    int d[3];
+    this->Session()->GetDimensions(d);
+    if (i < 0 || j < 0 || k < 0 || i >= d[0] || j >= d[1] || k >= d[2])
+    {
+      return false;
+    }
+    vtkStructuredGrid* rest = this->Session()->GetRestGrid();
+    vtkIdType id = i + d[0] * (j + static_cast<vtkIdType>(d[1]) * k);
+    vtkDataArray* mask = rest->GetPointData()->GetArray("Mask");
+    vtkDataArray* labels = rest->GetPointData()->GetArray("Label");
+    if ((mask && mask->GetTuple1(id) == 0) || (labels && labels->GetTuple1(id) == 0))
+    {
+      return false;
+    }
+    rest->GetPoint(id, x);
+    if (label && labels)
+    {
+      *label = static_cast<int>(labels->GetTuple1(id));
+    }
+    return true;
+  }
+
+  std::string Scan, Labels, Tissues, Why;
+  bool HasDefault = false;
+  std::unique_ptr<ChainMailRecordingReporter> Reporter;
+  std::unique_ptr<ChainMailMainWindow> Window;
+};
+
+#define REQUIRE_DEFAULT_DATASET()                                                                  \
+  if (!this->HasDefault)                                                                           \
+  {                                                                                                \
+    GTEST_SKIP() << "default dataset missing: " << this->Why;                                      \
+  }
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, StartsOnTheDefaultDatasetAndDragsWithTheMouse)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Session()->HasObject());
+  EXPECT_GT(this->Session()->GetNumberOfElements(), 10000);
+
+  ChainMailObjectView* view = this->Window->ObjectView();
+  view->RenderNow();
+  const QImage before = view->grabFramebuffer();
+  const std::vector<double> rest = Positions(this->Session());
+
+  // An element under the cursor near the middle of the 3D view.
+  ChainMailSessionGrabRepresentation* rep = view->GetGrabRepresentation();
+  QPoint at;
+  vtkIdType picked = -1;
+  for (int r = 0; r < 200 && picked < 0; r += 6)
+  {
+    for (int dx : { 0, r, -r })
+    {
+      QPoint p(view->width() / 2 + dx, view->height() / 2 - r / 2);
+      picked = rep->PickElement(p.x(), view->height() - 1 - p.y());
+      if (picked >= 0)
+      {
+        at = p;
+        break;
+      }
+    }
+  }
+  ASSERT_GE(picked, 0) << "nothing to grab in the 3D view";
+
+  Drag(view, at, at + QPoint(25, -70), 10);
+  EXPECT_FALSE(this->Session()->IsDragging());
+  EXPECT_GT(rep->GetNumberOfMoves(), 0);
+  ASSERT_TRUE(this->Session()->CanUndo());
+  EXPECT_EQ(this->Session()->GetUndoLabel(), "Drag");
+
+  // The grabbed element is where the session moved it: at the drag's last target when the
+  // whole step was reached, and away from rest.
+  const vtkIdType grabbed = rep->GetLastGrabbedElement();
+  ASSERT_GE(grabbed, 0);
+  const std::vector<double> after = Positions(this->Session());
+  double moved = 0.0;
+  for (int c = 0; c < 3; ++c)
+  {
+    moved += std::pow(after[3 * grabbed + c] - rest[3 * grabbed + c], 2);
+  }
+  EXPECT_GT(std::sqrt(moved), 1.0);
+  if (rep->GetLastFraction() >= 1.0)
+  {
+    const double* target = rep->GetLastTarget();
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_NEAR(after[3 * grabbed + c], target[c], 1e-3);
+    }
+  }
+  vtkIdType changed = 0;
+  for (size_t n = 0; n < rest.size(); n += 3)
+  {
+    changed += (rest[n] != after[n] || rest[n + 1] != after[n + 1] || rest[n + 2] != after[n + 2]);
+  }
+  EXPECT_GT(changed, 1) << "neighbours follow the grabbed element";
+  EXPECT_GT(this->Session()->GetLastMoveStatistics().DeformationMs, 0.0);
+
+  view->RenderNow();
+  EXPECT_GT(DifferentPixels(before, view->grabFramebuffer()), 200);
+
+  // One undo step for the whole drag: back to rest exactly.
+  ASSERT_TRUE(this->Session()->Undo());
+  EXPECT_EQ(Positions(this->Session()), rest);
+  EXPECT_FALSE(this->Session()->CanUndo());
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, SegmentsWithAThresholdAndWithASeedClickedOnASlice)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ChainMailViewerOptions options;
+  options.Scan = this->Scan;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  vtkImageData* scan = this->Session()->GetScan();
+  ASSERT_NE(scan, nullptr);
+  EXPECT_EQ(this->Session()->GetLabels(), nullptr);
+
+  ChainMailSegmentationPanel* panel = this->Window->SegmentationPanel();
+  panel->SetLivePreview(false);
+  panel->SetMethod(vtkChainMailScanSegmentation::THRESHOLDS);
+  panel->SetThresholds({ { 60, 256, 2 } });
+  panel->Apply();
+  ASSERT_TRUE(WaitTask(*this->Window)) << this->Reporter->Messages.join("\n").toStdString();
+  vtkImageData* labels = this->Session()->GetLabels();
+  ASSERT_NE(labels, nullptr);
+  ASSERT_EQ(labels->GetNumberOfPoints(), scan->GetNumberOfPoints());
+  vtkDataArray* values = scan->GetPointData()->GetScalars();
+  vtkDataArray* result = labels->GetPointData()->GetScalars();
+  vtkIdType inRange = 0, wrong = 0;
+  for (vtkIdType p = 0; p < scan->GetNumberOfPoints(); ++p)
+  {
+    double v = values->GetTuple1(p);
+    bool in = v >= 60 && v < 256;
+    inRange += in;
+    wrong += (result->GetTuple1(p) != (in ? 2 : 0));
+  }
+  EXPECT_GT(inRange, 1000);
+  EXPECT_EQ(wrong, 0);
+
+  // Region growing from a voxel clicked on the axial view.
+  panel->SetMethod(vtkChainMailScanSegmentation::CONNECTED_THRESHOLD);
+  panel->SetSeedRange(60, 255);
+  panel->SetPickingSeed(true);
+  ChainMailSliceView* axial = this->Window->SliceView(2);
+  axial->RenderNow();
+  QPoint click;
+  int seed[3] = { -1, -1, -1 };
+  for (int dy = 0; dy < axial->height() / 3 && seed[0] < 0; dy += 5)
+  {
+    QPoint p(axial->width() / 2 + dy / 2, axial->height() / 2 + dy);
+    int ijk[3];
+    if (axial->PickVoxel(p.x(), p.y(), ijk))
+    {
+      double v = scan->GetScalarComponentAsDouble(ijk[0], ijk[1], ijk[2], 0);
+      if (v >= 60 && v <= 255)
+      {
+        std::copy(ijk, ijk + 3, seed);
+        click = p;
+      }
+    }
+  }
+  ASSERT_GE(seed[0], 0) << "no voxel in range under the axial view";
+  Click(axial, click);
+  int cursor[3];
+  axial->GetCursor(cursor);
+  EXPECT_EQ(cursor[0], seed[0]);
+  EXPECT_EQ(cursor[1], seed[1]);
+  panel->Apply();
+  ASSERT_TRUE(WaitTask(*this->Window)) << this->Reporter->Messages.join("\n").toStdString();
+  const auto& settings = this->Session()->GetSegmentationSettings();
+  EXPECT_EQ(settings.Seed[0], seed[0]);
+  EXPECT_EQ(settings.Seed[1], seed[1]);
+  EXPECT_EQ(settings.Seed[2], seed[2]);
+  labels = this->Session()->GetLabels();
+  result = labels->GetPointData()->GetScalars();
+  EXPECT_EQ(labels->GetScalarComponentAsDouble(seed[0], seed[1], seed[2], 0), settings.SeedLabel);
+  vtkIdType grown = 0;
+  wrong = 0;
+  for (vtkIdType p = 0; p < scan->GetNumberOfPoints(); ++p)
+  {
+    if (result->GetTuple1(p) != 0)
+    {
+      ++grown;
+      double v = values->GetTuple1(p);
+      wrong += (v < 60 || v > 255);
+    }
+  }
+  EXPECT_GT(grown, 100);
+  EXPECT_LE(grown, inRange);
+  EXPECT_EQ(wrong, 0);
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Session()->HasObject());
+  int d[3];
+  this->Session()->GetDimensions(d);
+  // A column in the middle: the highest element T whose label also holds the element two
+  // below it (P, pinned); T is pulled up by three rest lengths.
+  int T[3] = { d[0] / 2, d[1] / 2, -1 }, label = 0;
+  double t[3], p[3];
+  for (int k = d[2] - 1; k >= 2 && T[2] < 0; --k)
+  {
+    int lt = 0, lp = 0;
+    if (this->Element(T[0], T[1], k, t, &lt) && this->Element(T[0], T[1], k - 2, p, &lp) && lt == lp &&
+      this->Session()->GetTissueTable()->FindTissue(lt)->Stretch[2] >= 1.1)
+    {
+      T[2] = k;
+      label = lt;
+    }
+  }
+  ASSERT_GE(T[2], 0) << "no soft column to pull";
+  const double lift = 3.0 * (t[2] - p[2]) / 2.0;
+  auto pull = [&]() {
+    EXPECT_TRUE(this->Session()->SetPinned(T[0], T[1], T[2] - 2, true)) << this->Session()->GetLastError();
+    vtkNew<vtkChainMailMoveList> moves;
+    moves->AddMove(T[0], T[1], T[2], t[0], t[1], t[2] + lift);
+    EXPECT_EQ(this->Session()->PlayMoves(moves), 1) << this->Session()->GetLastError();
+    std::vector<double> x = Positions(this->Session());
+    vtkIdType id = T[0] + d[0] * (T[1] + static_cast<vtkIdType>(d[1]) * T[2]);
+    return x[3 * id + 2] - t[2];
+  };
+  const double soft = pull();
+  EXPECT_GT(soft, 0.0);
+
+  // Stiffen T's tissue in the tissue table editor (elastic range first, so every edit is valid).
+  QTableWidget* table = this->Window->TissuePanel()->Table();
+  int row = -1;
+  for (int r = 0; r < table->rowCount(); ++r)
+  {
+    if (table->item(r, 0)->text().toInt() == label)
+    {
+      row = r;
+    }
+  }
+  ASSERT_GE(row, 0);
+  const std::pair<int, const char*> edits[] = { { 6, "1" }, { 7, "1" }, { 8, "0" }, { 3, "0.97" },
+    { 4, "1.03" }, { 5, "0.02" } };
+  for (const auto& edit : edits)
+  {
+    row = -1;
+    for (int r = 0; r < table->rowCount(); ++r)
+    {
+      if (table->item(r, 0)->text().toInt() == label)
+      {
+        row = r;
+      }
+    }
+    table->item(row, edit.first)->setText(edit.second);
+  }
+  EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
+  const vtkChainMailTissueTable::Tissue* edited = this->Session()->GetTissueTable()->FindTissue(label);
+  ASSERT_NE(edited, nullptr);
+  EXPECT_DOUBLE_EQ(edited->Stretch[2], 1.03);
+
+  bool built = false, finished = false;
+  this->Window->BuildObject([&](bool ok) {
+    built = ok;
+    finished = true;
+  });
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(built) << this->Reporter->Messages.join("\n").toStdString();
+  const double stiff = pull();
+  EXPECT_GT(stiff, 0.0);
+  EXPECT_LT(stiff, 0.5 * soft) << "soft " << soft << ", stiff " << stiff;
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, ASavedSessionReopensWithIdenticalPointsAndItsUndo)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"))
+    << this->Reporter->Messages.join("\n").toStdString();
+  const std::vector<double> saved = Positions(this->Session());
+  const std::string dir = TempDirectory("session");
+  const QString path = QString::fromStdString(dir + "/head.json");
+  bool finished = false, ok = false;
+  this->Window->SaveSession(path, [&](bool result) {
+    ok = result;
+    finished = true;
+  });
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+
+  ChainMailRecordingReporter reporter2;
+  ChainMailMainWindow second(&reporter2);
+  second.resize(1000, 700);
+  second.show();
+  ChainMailViewerOptions options;
+  options.Session = path.toStdString();
+  second.Start(options);
+  ASSERT_TRUE(WaitStartup(second)) << reporter2.Messages.join("\n").toStdString();
+  EXPECT_EQ(Positions(second.Session()), saved);
+  ASSERT_TRUE(second.Session()->CanUndo());
+  ASSERT_TRUE(second.Session()->Undo());
+  ASSERT_TRUE(this->Session()->Undo());
+  EXPECT_EQ(Positions(second.Session()), Positions(this->Session()));
+  EXPECT_NE(Positions(second.Session()), saved);
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, ACorruptFileGetsADialogAndTheObjectStays)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"));
+  const std::vector<double> before = Positions(this->Session());
+  const vtkIdType elements = this->Session()->GetNumberOfElements();
+  const std::string dir = TempDirectory("corrupt");
+  QFile bad(QString::fromStdString(dir + "/broken.nii.gz"));
+  ASSERT_TRUE(bad.open(QIODevice::WriteOnly));
+  bad.write("this is not a NIfTI file, just text pretending to be one\n");
+  bad.close();
+
+  bool finished = false, ok = true;
+  this->Window->OpenScan(bad.fileName(), [&](bool result) {
+    ok = result;
+    finished = true;
+  });
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  EXPECT_FALSE(ok);
+  ASSERT_EQ(this->Reporter->ErrorCount(), 1);
+  EXPECT_FALSE(this->Reporter->Messages.first().isEmpty());
+  ASSERT_TRUE(this->Session()->HasObject());
+  EXPECT_EQ(this->Session()->GetNumberOfElements(), elements);
+  EXPECT_EQ(Positions(this->Session()), before);
+  EXPECT_EQ(this->Session()->GetScanPath(), this->Scan);
+
+  // A bad tissue table: a dialog, the table unchanged.
+  QFile table(QString::fromStdString(dir + "/bad.json"));
+  ASSERT_TRUE(table.open(QIODevice::WriteOnly));
+  table.write("{\"tissues\": [{\"label\": 1, \"compression\": 7}]}");
+  table.close();
+  const int tissues = this->Session()->GetTissueTable()->GetNumberOfTissues();
+  EXPECT_FALSE(this->Window->OpenTissues(table.fileName()));
+  EXPECT_EQ(this->Reporter->ErrorCount(), 2);
+  EXPECT_EQ(this->Session()->GetTissueTable()->GetNumberOfTissues(), tissues);
+  EXPECT_EQ(Positions(this->Session()), before);
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, ABadFileOnTheCommandLineGetsADialogAndTheAppStaysUsable)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ChainMailViewerOptions options;
+  options.Scan = TempDirectory("missing") + "/no_such_scan.nii.gz";
+  EXPECT_FALSE(this->Open(options));
+  ASSERT_EQ(this->Reporter->ErrorCount(), 1);
+  EXPECT_TRUE(this->Window->isVisible());
+  EXPECT_FALSE(this->Session()->HasObject());
+
+  bool finished = false, ok = false;
+  this->Window->OpenScan(QString::fromStdString(this->Scan), [&](bool result) {
+    ok = result;
+    finished = true;
+  });
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  EXPECT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_NE(this->Session()->GetScan(), nullptr);
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, RegressionImagesBeforeAndAfterAScriptedDrag)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions(), 1280, 800));
+  this->Window->SetCursor(64, 64, 31);
+  this->Window->RenderAll();
+  QWidget* views = this->Window->centralWidget();
+  const QImage before = views->grab().toImage();
+  const QImage axialBefore = this->Window->SliceView(2)->grabFramebuffer();
+  CompareWithBaseline(before, "ChainMailViewerStart", 15.0);
+
+  ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"));
+  this->Window->RenderAll();
+  const QImage after = views->grab().toImage();
+  const QImage axialAfter = this->Window->SliceView(2)->grabFramebuffer();
+  CompareWithBaseline(after, "ChainMailViewerDragged", 15.0);
+  // The slice views show the deformed anatomy.
+  EXPECT_GT(DifferentPixels(axialBefore, axialAfter), 100);
+  CompareWithBaseline(axialAfter, "ChainMailViewerAxialDeformed", 15.0);
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, TheEventLoopStaysResponsiveDuringABuild)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()));
+  QElapsedTimer clock;
+  qint64 last = 0, worst = 0;
+  int ticks = 0;
+  QTimer timer;
+  timer.setTimerType(Qt::PreciseTimer);
+  timer.setInterval(10);
+  QObject::connect(&timer, &QTimer::timeout, [&]() {
+    qint64 now = clock.elapsed();
+    worst = std::max(worst, now - last - 10);
+    last = now;
+    ++ticks;
+  });
+  bool finished = false, ok = false;
+  clock.start();
+  timer.start();
+  this->Window->ResetLongestHandler();
+  this->Window->BuildObject([&](bool result) {
+    ok = result;
+    finished = true;
+  });
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  // Until the rebuilt object has been drawn once.
+  WaitFor([&]() { return false; }, 300);
+  timer.stop();
+  EXPECT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_GT(ticks, 5);
+  EXPECT_LE(worst, 100) << "a 10 ms timer was " << worst << " ms late during the build";
+  EXPECT_LE(this->Window->LongestHandlerMs(), 100.0);
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  ::testing::AddGlobalTestEnvironment(new ViewerEnvironment);
+  return RUN_ALL_TESTS();
+}

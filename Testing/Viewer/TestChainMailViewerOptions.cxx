@@ -1,0 +1,67 @@
+// The viewer's command line, without a display.
+#include "ChainMailViewerOptions.h"
+
+#include <gtest/gtest.h>
+
+namespace
+{
+ChainMailViewerOptions Parse(std::vector<std::string> args, bool expectOk = true, std::string* error = nullptr)
+{
+  ChainMailViewerOptions o;
+  std::string why;
+  EXPECT_EQ(o.Parse(args, why), expectOk) << why;
+  if (error)
+  {
+    *error = why;
+  }
+  return o;
+}
+}
+
+TEST(ViewerOptions, NoArgumentsOpenTheDefaultDataset)
+{
+  ChainMailViewerOptions o = Parse({});
+  EXPECT_TRUE(o.OpenDefault());
+  EXPECT_FALSE(o.Quit);
+  EXPECT_EQ(o.Stride, 0);
+}
+
+TEST(ViewerOptions, EveryOptionOfIssue9)
+{
+  ChainMailViewerOptions o = Parse({ "head.nii.gz", "-s", "labels.nii.gz", "-l", "table.json", "--stride",
+    "2", "--play", "moves.txt", "--screenshot", "out.png", "--quit" });
+  EXPECT_EQ(o.Scan, "head.nii.gz");
+  EXPECT_EQ(o.Labels, "labels.nii.gz");
+  EXPECT_EQ(o.Tissues, "table.json");
+  EXPECT_EQ(o.Stride, 2);
+  EXPECT_EQ(o.Play, "moves.txt");
+  EXPECT_EQ(o.Screenshot, "out.png");
+  EXPECT_TRUE(o.Quit);
+  EXPECT_FALSE(o.OpenDefault());
+
+  o = Parse({ "-g", "ct.nrrd", "--labels", "l.nrrd", "--tissues", "snap.txt", "--session", "s.json" });
+  EXPECT_EQ(o.Scan, "ct.nrrd");
+  EXPECT_EQ(o.Labels, "l.nrrd");
+  EXPECT_EQ(o.Tissues, "snap.txt");
+  EXPECT_EQ(o.Session, "s.json");
+  o = Parse({ "--size", "1280x800" });
+  EXPECT_EQ(o.Width, 1280);
+  EXPECT_EQ(o.Height, 800);
+}
+
+TEST(ViewerOptions, UsageErrorsNameTheProblem)
+{
+  std::string why;
+  Parse({ "--stride" }, false, &why);
+  EXPECT_NE(why.find("--stride needs a value"), std::string::npos);
+  Parse({ "--stride", "0" }, false, &why);
+  EXPECT_NE(why.find("1 to 64"), std::string::npos);
+  Parse({ "--stride", "2x" }, false, &why);
+  EXPECT_NE(why.find("2x"), std::string::npos);
+  Parse({ "--frobnicate" }, false, &why);
+  EXPECT_NE(why.find("unknown option --frobnicate"), std::string::npos);
+  Parse({ "a.nii", "b.nii" }, false, &why);
+  EXPECT_NE(why.find("more than one scan"), std::string::npos);
+  Parse({ "--size", "10x10" }, false, &why);
+  EXPECT_NE(why.find("WIDTHxHEIGHT"), std::string::npos);
+}
