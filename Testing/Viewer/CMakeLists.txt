@@ -31,3 +31,16 @@ gtest_discover_tests(chainmail_viewer_tests
   TEST_PREFIX "Viewer."
   PROPERTIES LABELS "render" TIMEOUT 600 RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
+
+# Not a test: the move-to-frame timings of Documentation/Performance.md (run under Xvfb).
+if (CHAINMAIL_BUILD_BENCHMARKS)
+  add_executable(chainmail_viewer_benchmark ChainMailViewerBenchmark.cxx)
+  target_link_libraries(chainmail_viewer_benchmark PRIVATE
+    ChainMailViewerLib
+    chainmail_scan_test_utilities)
+  target_compile_definitions(chainmail_viewer_benchmark PRIVATE
+    "CHAINMAIL_SOURCE_DATA_DIR=\"${CMAKE_SOURCE_DIR}/Data\"")
+  target_compile_options(chainmail_viewer_benchmark PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+  vtk_module_autoinit(TARGETS chainmail_viewer_benchmark
+    MODULES VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingOpenGL2)
+endif ()
