@@ -159,6 +159,7 @@ void ChainMailMainWindow::BuildViews()
 void ChainMailMainWindow::BuildPanels()
 {
   auto* tabs = new QTabWidget(this);
+  this->Tabs = tabs;
   this->DataPanel = new ChainMailDataPanel(this, tabs);
   this->SegmentPanel = new ChainMailSegmentationPanel(this, tabs);
   this->TissuesPanel = new ChainMailTissuePanel(this, tabs);
@@ -924,6 +925,22 @@ void ChainMailMainWindow::Start(const ChainMailViewerOptions& options)
 void ChainMailMainWindow::StartChain()
 {
   ChainMailViewerOptions& o = this->Options;
+  const char* panels[] = { "data", "segment", "tissues", "build", "deform" };
+  for (int n = 0; n < 5; ++n)
+  {
+    if (o.Panel == panels[n])
+    {
+      this->Tabs->setCurrentIndex(n);
+    }
+  }
+  const char* colors[] = { "tissue", "intensity", "displacement", "solid" };
+  for (int n = 0; n < 4; ++n)
+  {
+    if (o.Color == colors[n])
+    {
+      this->DeformationPanel->ColorMode()->setCurrentIndex(n);
+    }
+  }
   if (!o.Session.empty())
   {
     this->OpenSession(Q(o.Session), [this](bool ok) { this->FinishStart(ok); });

@@ -32,6 +32,7 @@ class QLabel;
 class QMenu;
 class QProgressBar;
 class QPushButton;
+class QTabWidget;
 class QThread;
 class QWidget;
 class vtkCallbackCommand;
@@ -155,6 +156,7 @@ private:
   bool ShowingDeformed = false;
 
   // Panels.
+  QTabWidget* Tabs = nullptr;
   ChainMailDataPanel* DataPanel = nullptr;
   ChainMailSegmentationPanel* SegmentPanel = nullptr;
   ChainMailTissuePanel* TissuesPanel = nullptr;

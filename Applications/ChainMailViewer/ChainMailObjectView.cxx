@@ -41,7 +41,7 @@ ChainMailObjectView::ChainMailObjectView(QWidget* parent)
   this->interactor()->SetInteractorStyle(this->Style);
 
   this->Helper->SetMode(vtkChainMailGeometryFilter::Surface);
-  this->Helper->SetColorMode(vtkChainMailRenderHelper::ElementColor);
+  this->Helper->SetColorMode(vtkChainMailRenderHelper::Tissue);
   this->GrabRep->SetPickActor(this->Helper->GetActor());
   this->Grab->SetInteractor(this->interactor());
   this->Grab->SetRepresentation(this->GrabRep);

@@ -1,5 +1,6 @@
 #include "ChainMailViewerOptions.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <sstream>
 
@@ -8,6 +9,7 @@ const char* ChainMailViewerOptions::Usage()
   return "Usage: ChainMailViewer [SCAN] [-s|--labels LABELS] [-l|--tissues TABLE.json|LABELS.txt]\n"
          "                       [--stride s] [--session FILE] [--play MOVES.txt]\n"
          "                       [--screenshot OUT.png] [--quit] [--size WxH]\n"
+         "                       [--panel NAME] [--color NAME]\n"
          "\n"
          "  SCAN, -g SCAN        scan to open: NRRD, MetaImage, NIfTI or a DICOM folder\n"
          "  -s, --labels LABELS  label map on the scan's grid\n"
@@ -18,6 +20,8 @@ const char* ChainMailViewerOptions::Usage()
          "  --screenshot OUT.png save a picture of the window once everything is done\n"
          "  --quit               exit when done; errors go to stderr and the exit code is 1\n"
          "  --size WxH           fixed window size (documentation pictures, tests)\n"
+         "  --panel NAME         panel to show: data, segment, tissues, build, deform\n"
+         "  --color NAME         3D colouring: tissue, intensity, displacement, solid\n"
          "\n"
          "With no SCAN and no --session the shipped default dataset opens (the MR head of\n"
          "insighttoolkit5-examples with its k-means labels), built and ready to drag.\n";
@@ -116,6 +120,23 @@ bool ChainMailViewerOptions::Parse(const std::vector<std::string>& args, std::st
       }
       this->Width = w;
       this->Height = h;
+    }
+    else if (a == "--panel" || a == "--color")
+    {
+      if (!value(i, text))
+      {
+        return false;
+      }
+      const bool panel = a == "--panel";
+      const std::vector<std::string> names = panel
+        ? std::vector<std::string>{ "data", "segment", "tissues", "build", "deform" }
+        : std::vector<std::string>{ "tissue", "intensity", "displacement", "solid" };
+      if (std::find(names.begin(), names.end(), text) == names.end())
+      {
+        error = a + " does not know \"" + text + "\"";
+        return false;
+      }
+      (panel ? this->Panel : this->Color) = text;
     }
     else if (a == "--quit")
     {

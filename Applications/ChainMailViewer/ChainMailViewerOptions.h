@@ -23,6 +23,10 @@ struct ChainMailViewerOptions
   // Render at a fixed window size (tests, documentation pictures): --size WxH.
   int Width = 0;
   int Height = 0;
+  // Documentation pictures: the panel shown (data, segment, tissues, build, deform) and the
+  // 3D view's colouring (tissue, intensity, displacement, solid).
+  std::string Panel;
+  std::string Color;
 
   bool Scripted() const { return this->Quit; }
   // Whether to open the shipped default dataset (nothing to open was named).
