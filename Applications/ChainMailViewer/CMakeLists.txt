@@ -21,7 +21,9 @@ add_library(ChainMailViewerLib STATIC
   ChainMailSessionGrabRepresentation.cxx
   ChainMailSessionGrabRepresentation.h
   ChainMailSliceView.cxx
-  ChainMailSliceView.h)
+  ChainMailSliceView.h
+  ChainMailVisibleLabels.cxx
+  ChainMailVisibleLabels.h)
 target_include_directories(ChainMailViewerLib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(ChainMailViewerLib PUBLIC
   ChainMail::Deformation

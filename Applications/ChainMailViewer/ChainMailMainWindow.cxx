@@ -43,6 +43,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 namespace
 {
@@ -422,7 +423,10 @@ void ChainMailMainWindow::OnSessionEvent(unsigned long event)
       this->UpdateLabelOverlay();
       this->TissuesPanel->Refresh();
       this->DataPanel->Refresh();
-      this->View3D->GetHelper()->Update();
+      if (this->SessionObject->HasObject())
+      {
+        this->View3D->GetHelper()->Update();
+      }
       break;
     case vtkChainMailSession::ObjectChangedEvent:
       this->View3D->ObjectChanged();
@@ -462,14 +466,24 @@ void ChainMailMainWindow::UpdateSliceImages()
       this->ShowingDeformed = true;
     }
   }
+  int dims[3] = { 0, 0, 0 };
+  if (image)
+  {
+    image->GetDimensions(dims);
+  }
+  if (!std::equal(dims, dims + 3, this->CursorDims))
+  {
+    // A new scan: the cursor starts in its middle.
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Cursor[a] = dims[a] / 2;
+      this->CursorDims[a] = dims[a];
+    }
+  }
   for (auto* view : this->Slices)
   {
     view->SetImage(image);
     view->SetCursor(this->Cursor);
-  }
-  if (image)
-  {
-    this->Slices[0]->GetCursor(this->Cursor);
   }
 }
 
@@ -589,7 +603,7 @@ void ChainMailMainWindow::SetCursor(int i, int j, int k)
 
 void ChainMailMainWindow::StepSlice(int delta)
 {
-  int axis = this->Active == 3 ? 2 : this->Active;
+  int axis = this->Slices[this->Active == 3 ? 2 : this->Active]->Axis();
   int ijk[3] = { this->Cursor[0], this->Cursor[1], this->Cursor[2] };
   ijk[axis] += delta;
   this->SetCursor(ijk[0], ijk[1], ijk[2]);
@@ -889,12 +903,24 @@ void ChainMailMainWindow::SaveLabels(const QString& path, const Done& done)
 
 bool ChainMailMainWindow::PlayMoves(const QString& path)
 {
+  double start = vtkTimerLog::GetUniversalTime();
   if (!this->SessionObject->PlayMovesFile(S(path)))
   {
     this->ShowError("Play moves", Q(this->SessionObject->GetLastError()));
     return false;
   }
+  double played = vtkTimerLog::GetUniversalTime();
   this->RenderAll();
+  if (this->Options.Quit)
+  {
+    // Scripted runs print the timing line of `chainmail deform --stats`, viewer style.
+    const auto& st = this->SessionObject->GetLastMoveStatistics();
+    std::cout << "ChainMailViewer: played " << S(path) << ": elements="
+              << this->SessionObject->GetNumberOfElements() << " play_ms=" << 1000.0 * (played - start)
+              << " last_move: deform_ms=" << st.DeformationMs << " slices_ms=" << st.SliceMs
+              << " moved=" << st.MovedCount << " slice_voxels=" << st.SliceVoxels
+              << " render_ms=" << 1000.0 * (vtkTimerLog::GetUniversalTime() - played) << std::endl;
+  }
   return true;
 }
 

@@ -152,6 +152,7 @@ private:
   QWidget* ViewArea = nullptr;
   int Active = 2;
   int Cursor[3] = { 0, 0, 0 };
+  int CursorDims[3] = { 0, 0, 0 };
   bool RenderPending = false;
   bool ShowingDeformed = false;
 

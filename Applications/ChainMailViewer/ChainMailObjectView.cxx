@@ -1,6 +1,7 @@
 #include "ChainMailObjectView.h"
 
 #include "ChainMailSessionGrabRepresentation.h"
+#include "ChainMailVisibleLabels.h"
 
 #include "vtkActor.h"
 #include "vtkCallbackCommand.h"
@@ -10,6 +11,7 @@
 #include "vtkChainMailGrabWidget.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailSession.h"
+#include "vtkChainMailTissueTable.h"
 #include "vtkCommand.h"
 #include "vtkGenericOpenGLRenderWindow.h"
 #include "vtkInteractorStyleTrackballCamera.h"
@@ -41,6 +43,8 @@ ChainMailObjectView::ChainMailObjectView(QWidget* parent)
   this->interactor()->SetInteractorStyle(this->Style);
 
   this->Helper->SetMode(vtkChainMailGeometryFilter::Surface);
+  this->Helper->GetGeometryFilter()->SetLabelArrayName("Visible");
+  this->Helper->GetGeometryFilter()->SetMaskArrayName(nullptr);
   this->Helper->SetColorMode(vtkChainMailRenderHelper::Tissue);
   this->GrabRep->SetPickActor(this->Helper->GetActor());
   this->Grab->SetInteractor(this->interactor());
@@ -80,8 +84,19 @@ void ChainMailObjectView::ObjectChanged()
   this->GrabRep->SetChainMailFilter(filter);
   if (filter && this->Session->HasObject())
   {
-    this->Helper->SetInputConnection(filter->GetOutputPort());
-    this->Helper->SetTissueTable(this->Session->GetTissueTable());
+    this->Visible->SetInputConnection(filter->GetOutputPort());
+    std::set<int> hidden;
+    vtkChainMailTissueTable* table = this->Session->GetTissueTable();
+    for (int t = 0; t < table->GetNumberOfTissues(); ++t)
+    {
+      if (table->GetTissue(t).Name.rfind("air", 0) == 0)
+      {
+        hidden.insert(table->GetTissue(t).Label);
+      }
+    }
+    this->Visible->SetHiddenLabels(hidden);
+    this->Helper->SetInputConnection(this->Visible->GetOutputPort());
+    this->Helper->SetTissueTable(table);
     // Displacement colours over a tenth of the object's size.
     double bounds[6];
     this->Session->GetRestGrid()->GetBounds(bounds);
@@ -155,10 +170,23 @@ void ChainMailObjectView::ConstraintsChanged()
   }
 }
 
+void ChainMailObjectView::SetHiddenLabels(const std::set<int>& labels)
+{
+  this->Visible->SetHiddenLabels(labels);
+}
+
+std::set<int> ChainMailObjectView::HiddenLabels() const
+{
+  return this->Visible->GetHiddenLabels();
+}
+
 void ChainMailObjectView::SetRenderMode(int mode)
 {
   this->Helper->SetMode(mode);
-  this->Helper->Update();
+  if (this->Session && this->Session->HasObject())
+  {
+    this->Helper->Update();
+  }
 }
 
 int ChainMailObjectView::RenderMode() const
@@ -170,9 +198,9 @@ void ChainMailObjectView::SetColorMode(int mode)
 {
   this->Renderer->RemoveActor2D(this->Helper->GetScalarBar());
   this->Helper->SetColorMode(mode);
-  this->Helper->Update();
   if (this->Session && this->Session->HasObject())
   {
+    this->Helper->Update();
     this->Renderer->RemoveActor(this->Helper->GetActor());
     this->Helper->AddToRenderer(this->Renderer);
   }

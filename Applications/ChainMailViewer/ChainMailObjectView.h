@@ -11,8 +11,10 @@
 #include "vtkNew.h"
 #include "vtkSmartPointer.h"
 
+#include <set>
 #include <vector>
 
+class ChainMailVisibleLabels;
 class vtkActor;
 class vtkCallbackCommand;
 class vtkChainMailGrabWidget;
@@ -36,6 +38,10 @@ public:
   void ObjectChanged();
   // Obstacles or pins changed: redraw the obstacles.
   void ConstraintsChanged();
+
+  // Labels not drawn (they still deform): by default the tissues named "air ...".
+  void SetHiddenLabels(const std::set<int>& labels);
+  std::set<int> HiddenLabels() const;
 
   // vtkChainMailGeometryFilter::Modes and vtkChainMailRenderHelper::ColorModes.
   void SetRenderMode(int mode);
@@ -69,6 +75,7 @@ private:
   double RenderStart = 0.0;
   vtkNew<vtkGenericOpenGLRenderWindow> Window;
   vtkNew<vtkRenderer> Renderer;
+  vtkNew<ChainMailVisibleLabels> Visible;
   vtkNew<vtkChainMailRenderHelper> Helper;
   vtkNew<vtkInteractorStyleTrackballCamera> Style;
   vtkNew<vtkChainMailGrabWidget> Grab;

@@ -12,6 +12,8 @@
 #include "vtkImageStack.h"
 #include "vtkInteractorStyleImage.h"
 #include "vtkLookupTable.h"
+#include "vtkMatrix3x3.h"
+#include "vtkDataArray.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -28,8 +30,8 @@
 
 namespace
 {
-// Camera of each axis: the direction it looks along and its up vector. Axial looks from the
-// feet with anterior up, coronal from the front, sagittal from the left (for LPS scans).
+// Camera of each world axis (LPS): the direction it looks along and its up vector. Axial
+// looks from the feet with anterior up, coronal from the front, sagittal from the left.
 const double LookAlong[3][3] = { { -1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
 const double ViewUp[3][3] = { { 0, 0, 1 }, { 0, 0, 1 }, { 0, -1, 0 } };
 
@@ -53,7 +55,8 @@ vtkSmartPointer<vtkImageData> IndexSpace(vtkImageData* image)
 
 ChainMailSliceView::ChainMailSliceView(int axis, QWidget* parent)
   : QVTKOpenGLNativeWidget(parent)
-  , SliceAxis(std::min(std::max(axis, 0), 2))
+  , ViewAxis(std::min(std::max(axis, 0), 2))
+  , SliceAxis(ViewAxis)
 {
   this->setRenderWindow(this->Window);
   this->Window->AddRenderer(this->Renderer);
@@ -61,10 +64,22 @@ ChainMailSliceView::ChainMailSliceView(int axis, QWidget* parent)
   this->Renderer->SetBackground(0, 0, 0);
   this->Renderer->GetActiveCamera()->ParallelProjectionOn();
 
+  std::copy(LookAlong[this->ViewAxis], LookAlong[this->ViewAxis] + 3, this->Look);
+  std::copy(ViewUp[this->ViewAxis], ViewUp[this->ViewAxis] + 3, this->Up);
   this->ImageMapper->SetOrientation(this->SliceAxis);
   this->ImageSlice->SetMapper(this->ImageMapper);
   this->ImageSlice->GetProperty()->SetInterpolationTypeToLinear();
   this->LabelColors->SetOutputFormatToRGBA();
+  // A placeholder until labels come: the stack updates hidden layers too.
+  vtkNew<vtkImageData> none;
+  none->SetDimensions(1, 1, 1);
+  none->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  none->GetPointData()->GetScalars()->SetTuple1(0, 0);
+  vtkNew<vtkLookupTable> noColors;
+  noColors->SetNumberOfTableValues(1);
+  noColors->SetTableValue(0, 0, 0, 0, 0);
+  this->LabelColors->SetInputData(none);
+  this->LabelColors->SetLookupTable(noColors);
   this->LabelMapper->SetOrientation(this->SliceAxis);
   this->LabelMapper->SetInputConnection(this->LabelColors->GetOutputPort());
   this->LabelSlice->SetMapper(this->LabelMapper);
@@ -73,7 +88,6 @@ ChainMailSliceView::ChainMailSliceView(int axis, QWidget* parent)
   this->LabelSlice->GetProperty()->SetOpacity(0.5);
   this->LabelSlice->VisibilityOff();
   this->Stack->AddImage(this->ImageSlice);
-  this->Stack->AddImage(this->LabelSlice);
   this->Stack->SetActiveLayer(0);
   this->Stack->VisibilityOff();
   this->Renderer->AddViewProp(this->Stack);
@@ -136,6 +150,41 @@ void ChainMailSliceView::SetImage(vtkImageData* image)
   }
   std::copy(dims, dims + 3, this->Dims);
   image->GetSpacing(this->Spacing);
+  // The voxel axis closest to the view's world axis, and the camera in index space (D^T v).
+  const double* d = image->GetDirectionMatrix()->GetData();
+  double direction[9];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      direction[3 * r + c] = d[3 * r + c];
+    }
+  }
+  if (!std::equal(direction, direction + 9, this->Direction))
+  {
+    sameShape = false;
+    std::copy(direction, direction + 9, this->Direction);
+  }
+  int best = 0;
+  for (int a = 1; a < 3; ++a)
+  {
+    if (std::abs(direction[3 * this->ViewAxis + a]) > std::abs(direction[3 * this->ViewAxis + best]))
+    {
+      best = a;
+    }
+  }
+  this->SliceAxis = best;
+  this->ImageMapper->SetOrientation(best);
+  this->LabelMapper->SetOrientation(best);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Look[a] = this->Up[a] = 0.0;
+    for (int w = 0; w < 3; ++w)
+    {
+      this->Look[a] += direction[3 * w + a] * LookAlong[this->ViewAxis][w];
+      this->Up[a] += direction[3 * w + a] * ViewUp[this->ViewAxis][w];
+    }
+  }
   this->ImageMapper->SetInputData(this->Display);
   this->Stack->VisibilityOn();
   this->CursorActor->VisibilityOn();
@@ -168,6 +217,7 @@ void ChainMailSliceView::SetLabels(vtkImageData* labels, vtkLookupTable* colors)
   {
     this->LabelsDisplay = nullptr;
     this->LabelSlice->VisibilityOff();
+    this->Stack->RemoveImage(this->LabelSlice);
     return;
   }
   this->LabelsDisplay = IndexSpace(labels);
@@ -175,6 +225,10 @@ void ChainMailSliceView::SetLabels(vtkImageData* labels, vtkLookupTable* colors)
   this->LabelColors->SetLookupTable(colors);
   this->LabelColors->Modified();
   this->LabelSlice->VisibilityOn();
+  if (!this->Stack->HasImage(this->LabelSlice))
+  {
+    this->Stack->AddImage(this->LabelSlice);
+  }
   this->UpdateSlice();
 }
 
@@ -250,7 +304,7 @@ void ChainMailSliceView::UpdateCursorLines()
     hi[d] = (this->Dims[d] - 0.5) * this->Spacing[d];
   }
   // In front of the slice, toward the camera.
-  c[a] -= LookAlong[a][a] * 0.5 * this->Spacing[a];
+  c[a] -= (this->Look[a] >= 0 ? 1.0 : -1.0) * 0.5 * this->Spacing[a];
   double p[3];
   std::copy(c, c + 3, p);
   p[u] = lo[u];
@@ -284,9 +338,9 @@ void ChainMailSliceView::ResetView()
   vtkCamera* camera = this->Renderer->GetActiveCamera();
   double distance = 4.0 * half + 1.0;
   camera->SetFocalPoint(center);
-  camera->SetPosition(center[0] - LookAlong[a][0] * distance,
-    center[1] - LookAlong[a][1] * distance, center[2] - LookAlong[a][2] * distance);
-  camera->SetViewUp(ViewUp[a]);
+  camera->SetPosition(center[0] - this->Look[0] * distance, center[1] - this->Look[1] * distance,
+    center[2] - this->Look[2] * distance);
+  camera->SetViewUp(this->Up);
   camera->SetParallelScale(1.05 * half);
   this->Renderer->ResetCameraClippingRange();
 }
@@ -339,7 +393,7 @@ bool ChainMailSliceView::event(QEvent* event)
     case QEvent::MouseButtonDblClick:
     {
       auto* mouse = static_cast<QMouseEvent*>(event);
-      emit this->Activated(this->SliceAxis);
+      emit this->Activated(this->ViewAxis);
       if (mouse->button() != Qt::LeftButton)
       {
         break;
@@ -378,7 +432,7 @@ bool ChainMailSliceView::event(QEvent* event)
       int steps = static_cast<QWheelEvent*>(event)->angleDelta().y() / 120;
       if (steps != 0)
       {
-        emit this->Activated(this->SliceAxis);
+        emit this->Activated(this->ViewAxis);
         emit this->SliceStepped(steps);
       }
       return true;

@@ -1,7 +1,8 @@
-// One slice view of the viewer: a plane of the scan along one voxel axis, the label map over
-// it, and the linked cursor. Shows images in voxel-index space scaled by the spacing (origin
-// and direction dropped), so that slice numbers are voxel indices whatever the scan's
-// orientation.
+// One slice view of the viewer: an axial, coronal or sagittal plane of the scan, the label
+// map over it, and the linked cursor. The image is drawn in voxel-index space scaled by the
+// spacing (origin and direction dropped), so slices are whole voxel planes: the view cuts
+// along the voxel axis closest to its world axis, and its camera is turned by the scan's
+// direction matrix so that anatomy keeps the radiological orientation (LPS world).
 #ifndef ChainMailSliceView_h
 #define ChainMailSliceView_h
 
@@ -26,10 +27,12 @@ class ChainMailSliceView : public QVTKOpenGLNativeWidget
 {
   Q_OBJECT
 public:
-  // axis: the voxel axis normal to the slices (2 axial, 1 coronal, 0 sagittal).
-  explicit ChainMailSliceView(int axis, QWidget* parent = nullptr);
+  // worldAxis: the world axis normal to the slices (2 axial, 1 coronal, 0 sagittal).
+  explicit ChainMailSliceView(int worldAxis, QWidget* parent = nullptr);
   ~ChainMailSliceView() override;
 
+  int WorldAxis() const { return this->ViewAxis; }
+  // The voxel axis the slices are normal to (the one closest to WorldAxis()).
   int Axis() const { return this->SliceAxis; }
   static QString AxisName(int axis);
 
@@ -75,7 +78,11 @@ private:
   void UpdateSlice();
   void UpdateCursorLines();
 
+  int ViewAxis;
   int SliceAxis;
+  double Direction[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  double Look[3] = { 0, 0, 1 }; // the camera's direction and up in index space
+  double Up[3] = { 0, -1, 0 };
   int Cursor[3] = { 0, 0, 0 };
   int Dims[3] = { 0, 0, 0 };
   double Spacing[3] = { 1, 1, 1 };
