@@ -7,6 +7,7 @@
 
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailDeformedImage.h"
+#include "vtkChainMailGrabWidget.h"
 #include "vtkChainMailRecentFiles.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailSession.h"
@@ -121,6 +122,10 @@ ChainMailMainWindow::~ChainMailMainWindow()
   {
     this->Worker->wait();
   }
+  if (this->Preparer)
+  {
+    this->Preparer->wait();
+  }
   this->SessionObject->RemoveObserver(this->SessionObserver);
 }
 
@@ -147,7 +152,30 @@ void ChainMailMainWindow::BuildViews()
   this->View3D->installEventFilter(this);
   connect(this->View3D, &ChainMailObjectView::DragMoved, this, [this]() {
     ++this->FramesThisSecond;
+    // A slow deformed-scan update (a large region moved) would hold every mouse move: the
+    // slices then follow once, when the drag ends.
+    if (this->SessionObject->GetUpdateDeformedImage() &&
+      this->SessionObject->GetLastMoveStatistics().SliceMs > 30.0)
+    {
+      this->SessionObject->SetUpdateDeformedImage(false);
+      this->SlicesDeferred = true;
+    }
     this->UpdateStatus();
+  });
+  connect(this->View3D, &ChainMailObjectView::DragEnded, this, [this]() {
+    if (this->SlicesDeferred)
+    {
+      this->SlicesDeferred = false;
+      this->SessionObject->SetUpdateDeformedImage(true);
+      if (vtkChainMailDeformedImage* deformed = this->SessionObject->GetDeformedImage())
+      {
+        this->StatusText->setText("Updating the slices ...");
+        deformed->Update();
+        this->StatusText->setText(QString());
+      }
+      this->UpdateSliceImages();
+      this->ScheduleRender();
+    }
   });
   connect(this->View3D, &ChainMailObjectView::PinToggled, this, [this]() { this->ScheduleRender(); });
   // ITK-SNAP's layout: axial and sagittal on top, coronal and 3D below.
@@ -423,13 +451,14 @@ void ChainMailMainWindow::OnSessionEvent(unsigned long event)
       this->UpdateLabelOverlay();
       this->TissuesPanel->Refresh();
       this->DataPanel->Refresh();
-      if (this->SessionObject->HasObject())
+      if (this->SessionObject->HasObject() && !this->View3D->IsPreparing())
       {
         this->View3D->GetHelper()->Update();
       }
       break;
     case vtkChainMailSession::ObjectChangedEvent:
       this->View3D->ObjectChanged();
+      this->PrepareObjectView();
       this->ShowingDeformed = false;
       this->UpdateSliceImages();
       this->BuildSettingsPanel->Refresh();
@@ -541,9 +570,25 @@ void ChainMailMainWindow::ScheduleRender()
     return;
   }
   this->RenderPending = true;
+  // One view per event-loop turn, so that input and timers run between the views.
   QTimer::singleShot(0, this, [this]() {
     this->RenderPending = false;
-    this->RenderAll();
+    for (int view = 0; view < 4; ++view)
+    {
+      QTimer::singleShot(0, this, [this, view]() {
+        double start = vtkTimerLog::GetUniversalTime();
+        if (view < 3)
+        {
+          this->Slices[view]->RenderNow();
+        }
+        else if (!this->View3D->IsDragging())
+        {
+          this->View3D->RenderNow();
+          ++this->FramesThisSecond;
+        }
+        this->TimeHandler(start);
+      });
+    }
   });
 }
 
@@ -663,10 +708,11 @@ void ChainMailMainWindow::RunTask(vtkChainMailSessionTask* task, const Done& don
     }
     return;
   }
-  if (this->Running)
+  if (this->IsBusy())
   {
     this->ShowError(held->GetDescription().empty() ? "Busy" : Q(held->GetDescription()),
-      "Another operation is running (" + Q(this->Running->GetDescription()) +
+      "Another operation is running (" +
+        (this->Running ? Q(this->Running->GetDescription()) : QString("preparing the 3D view")) +
         "); wait for it or cancel it.");
     if (done)
     {
@@ -730,7 +776,7 @@ void ChainMailMainWindow::OnTaskFinished()
     {
       this->StatusText->setText(
         QString("%1: done in %2 s").arg(Q(task->GetDescription())).arg(task->GetRunMilliseconds() / 1000.0, 0, 'f', 2));
-      this->StoreRecentFiles();
+      QTimer::singleShot(0, this, [this]() { this->StoreRecentFiles(); }); // QSettings writes a file
     }
     else
     {
@@ -739,10 +785,61 @@ void ChainMailMainWindow::OnTaskFinished()
     }
   }
   this->TimeHandler(start);
+  if (this->Preparer)
+  {
+    // Report once the new object can be drawn and dragged.
+    this->PreparedDone = done;
+    this->PreparedOk = ok;
+    return;
+  }
   emit this->TaskFinished(ok);
   if (done)
   {
     done(ok);
+  }
+}
+
+void ChainMailMainWindow::PrepareObjectView()
+{
+  if (!this->View3D->IsPreparing() || this->Preparer)
+  {
+    return;
+  }
+  this->TaskLabel->setText("Preparing the 3D view");
+  this->TaskLabel->show();
+  ChainMailObjectView* view = this->View3D;
+  this->Preparer = QThread::create([view]() { view->PrepareGeometry(); });
+  connect(this->Preparer, &QThread::finished, this, &ChainMailMainWindow::OnObjectViewPrepared);
+  this->Preparer->start();
+}
+
+void ChainMailMainWindow::OnObjectViewPrepared()
+{
+  double start = vtkTimerLog::GetUniversalTime();
+  this->Preparer->deleteLater();
+  this->Preparer = nullptr;
+  this->TaskLabel->hide();
+  this->View3D->FinishObject();
+  if (this->View3D->IsPreparing() || (this->SessionObject->HasObject() && !this->View3D->GetGrabWidget()->GetEnabled()))
+  {
+    // Another object came meanwhile.
+    this->PrepareObjectView();
+  }
+  this->TimeHandler(start);
+  this->ScheduleRender();
+  Done done = this->PreparedDone;
+  this->PreparedDone = Done();
+  if (!this->Preparer)
+  {
+    emit this->TaskFinished(this->PreparedOk);
+    if (done)
+    {
+      done(this->PreparedOk);
+    }
+  }
+  else
+  {
+    this->PreparedDone = done;
   }
 }
 

@@ -85,7 +85,7 @@ public:
 
   // Runs `task` on a worker thread (one at a time); commits it on the GUI thread.
   void RunTask(vtkChainMailSessionTask* task, const Done& done = Done());
-  bool IsBusy() const { return this->Running != nullptr; }
+  bool IsBusy() const { return this->Running != nullptr || this->Preparer != nullptr; }
   void CancelTask();
   // Milliseconds of the longest GUI-thread stretch spent in this window's own handlers
   // (commits, renders) since the last reset: the event loop's budget is 100 ms.
@@ -132,6 +132,8 @@ private:
   void OnSessionEvent(unsigned long event);
   static void SessionCallback(vtkObject*, unsigned long event, void* self, void*);
   void OnTaskFinished();
+  void PrepareObjectView();
+  void OnObjectViewPrepared();
   void PollTask();
   void RelaxTick();
   void OpenPath(const QString& path, bool askKind);
@@ -155,6 +157,7 @@ private:
   int CursorDims[3] = { 0, 0, 0 };
   bool RenderPending = false;
   bool ShowingDeformed = false;
+  bool SlicesDeferred = false;
 
   // Panels.
   QTabWidget* Tabs = nullptr;
@@ -174,6 +177,10 @@ private:
   vtkSmartPointer<vtkChainMailSessionTask> Running;
   Done RunningDone;
   QThread* Worker = nullptr;
+  // The 3D view's surface of a new object, built off the GUI thread; the task's `done` waits.
+  QThread* Preparer = nullptr;
+  Done PreparedDone;
+  bool PreparedOk = false;
   QTimer ProgressTimer;
   QProgressBar* Progress = nullptr;
   QPushButton* CancelButton = nullptr;

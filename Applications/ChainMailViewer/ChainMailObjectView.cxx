@@ -17,6 +17,7 @@
 #include "vtkInteractorStyleTrackballCamera.h"
 #include "vtkPlaneSource.h"
 #include "vtkPolyDataMapper.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkProperty.h"
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
@@ -82,6 +83,7 @@ void ChainMailObjectView::ObjectChanged()
   this->Renderer->RemoveActor2D(this->Helper->GetScalarBar());
   vtkChainMailFilter* filter = this->Session ? this->Session->GetFilter() : nullptr;
   this->GrabRep->SetChainMailFilter(filter);
+  this->Preparing = false;
   if (filter && this->Session->HasObject())
   {
     this->Visible->SetInputConnection(filter->GetOutputPort());
@@ -102,11 +104,32 @@ void ChainMailObjectView::ObjectChanged()
     this->Session->GetRestGrid()->GetBounds(bounds);
     double size = std::max({ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
     this->Helper->SetDisplacementRange(std::max(0.1 * size, 1e-6));
-    this->Helper->Update();
-    this->Helper->AddToRenderer(this->Renderer);
-    this->Grab->SetEnabled(1);
+    this->Preparing = true;
   }
   this->ConstraintsChanged();
+}
+
+void ChainMailObjectView::PrepareGeometry()
+{
+  if (this->Preparing)
+  {
+    // The surface, the mapper's set-up and its colours: everything of the first frame but
+    // the upload to OpenGL.
+    this->Helper->Update();
+    this->Helper->GetMapper()->Update();
+    this->Helper->GetMapper()->MapScalars(1.0);
+  }
+}
+
+void ChainMailObjectView::FinishObject()
+{
+  if (!this->Preparing)
+  {
+    return;
+  }
+  this->Preparing = false;
+  this->Helper->AddToRenderer(this->Renderer);
+  this->Grab->SetEnabled(1);
 }
 
 void ChainMailObjectView::ConstraintsChanged()
@@ -183,7 +206,7 @@ std::set<int> ChainMailObjectView::HiddenLabels() const
 void ChainMailObjectView::SetRenderMode(int mode)
 {
   this->Helper->SetMode(mode);
-  if (this->Session && this->Session->HasObject())
+  if (this->Session && this->Session->HasObject() && !this->Preparing)
   {
     this->Helper->Update();
   }
@@ -198,7 +221,7 @@ void ChainMailObjectView::SetColorMode(int mode)
 {
   this->Renderer->RemoveActor2D(this->Helper->GetScalarBar());
   this->Helper->SetColorMode(mode);
-  if (this->Session && this->Session->HasObject())
+  if (this->Session && this->Session->HasObject() && !this->Preparing)
   {
     this->Helper->Update();
     this->Renderer->RemoveActor(this->Helper->GetActor());

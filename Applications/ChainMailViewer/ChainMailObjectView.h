@@ -34,8 +34,14 @@ public:
 
   // The session whose object this view shows and drags (not owned; set once).
   void SetSession(vtkChainMailSession* session);
-  // The session built a new object or dropped it: reconnect the pipeline.
+  // The session built a new object or dropped it: reconnect the pipeline. The object is not
+  // drawn (nor grabbable) until FinishObject(): PrepareGeometry() in between builds the
+  // surface of a large object and may run on a worker thread (it only updates the pipeline,
+  // which nothing on the GUI thread touches meanwhile).
   void ObjectChanged();
+  void PrepareGeometry();
+  void FinishObject();
+  bool IsPreparing() const { return this->Preparing; }
   // Obstacles or pins changed: redraw the obstacles.
   void ConstraintsChanged();
 
@@ -73,6 +79,7 @@ private:
 
   vtkChainMailSession* Session = nullptr;
   double RenderStart = 0.0;
+  bool Preparing = false;
   vtkNew<vtkGenericOpenGLRenderWindow> Window;
   vtkNew<vtkRenderer> Renderer;
   vtkNew<ChainMailVisibleLabels> Visible;

@@ -5,7 +5,6 @@
 #include "vtkCellArray.h"
 #include "vtkGenericOpenGLRenderWindow.h"
 #include "vtkImageData.h"
-#include "vtkImageMapToColors.h"
 #include "vtkImageProperty.h"
 #include "vtkImageSlice.h"
 #include "vtkImageSliceMapper.h"
@@ -69,19 +68,10 @@ ChainMailSliceView::ChainMailSliceView(int axis, QWidget* parent)
   this->ImageMapper->SetOrientation(this->SliceAxis);
   this->ImageSlice->SetMapper(this->ImageMapper);
   this->ImageSlice->GetProperty()->SetInterpolationTypeToLinear();
-  this->LabelColors->SetOutputFormatToRGBA();
-  // A placeholder until labels come: the stack updates hidden layers too.
-  vtkNew<vtkImageData> none;
-  none->SetDimensions(1, 1, 1);
-  none->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-  none->GetPointData()->GetScalars()->SetTuple1(0, 0);
-  vtkNew<vtkLookupTable> noColors;
-  noColors->SetNumberOfTableValues(1);
-  noColors->SetTableValue(0, 0, 0, 0, 0);
-  this->LabelColors->SetInputData(none);
-  this->LabelColors->SetLookupTable(noColors);
+
+
   this->LabelMapper->SetOrientation(this->SliceAxis);
-  this->LabelMapper->SetInputConnection(this->LabelColors->GetOutputPort());
+  // Labels are coloured through the slice's lookup table, so only the shown plane is mapped.
   this->LabelSlice->SetMapper(this->LabelMapper);
   this->LabelSlice->GetProperty()->SetInterpolationTypeToNearest();
   this->LabelSlice->GetProperty()->SetLayerNumber(1);
@@ -221,9 +211,9 @@ void ChainMailSliceView::SetLabels(vtkImageData* labels, vtkLookupTable* colors)
     return;
   }
   this->LabelsDisplay = IndexSpace(labels);
-  this->LabelColors->SetInputData(this->LabelsDisplay);
-  this->LabelColors->SetLookupTable(colors);
-  this->LabelColors->Modified();
+  this->LabelMapper->SetInputData(this->LabelsDisplay);
+  this->LabelSlice->GetProperty()->SetLookupTable(colors);
+  this->LabelSlice->GetProperty()->UseLookupTableScalarRangeOn();
   this->LabelSlice->VisibilityOn();
   if (!this->Stack->HasImage(this->LabelSlice))
   {

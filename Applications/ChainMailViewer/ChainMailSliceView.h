@@ -14,7 +14,6 @@
 class vtkActor;
 class vtkGenericOpenGLRenderWindow;
 class vtkImageData;
-class vtkImageMapToColors;
 class vtkImageSlice;
 class vtkImageSliceMapper;
 class vtkImageStack;
@@ -94,7 +93,6 @@ private:
   vtkSmartPointer<vtkImageData> LabelsDisplay; // the same for the labels
   vtkNew<vtkImageSliceMapper> ImageMapper;
   vtkNew<vtkImageSlice> ImageSlice;
-  vtkNew<vtkImageMapToColors> LabelColors;
   vtkNew<vtkImageSliceMapper> LabelMapper;
   vtkNew<vtkImageSlice> LabelSlice;
   vtkNew<vtkImageStack> Stack;
