@@ -5,7 +5,6 @@ add_executable(chainmail_viewer_options_tests TestChainMailViewerOptions.cxx)
 target_link_libraries(chainmail_viewer_options_tests PRIVATE ChainMailViewerLib GTest::gtest_main)
 target_compile_options(chainmail_viewer_options_tests PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 gtest_discover_tests(chainmail_viewer_options_tests
-  TEST_PREFIX "Viewer."
   PROPERTIES LABELS "unit"
   DISCOVERY_TIMEOUT 60)
 
@@ -28,7 +27,6 @@ vtk_module_autoinit(TARGETS chainmail_viewer_tests
   MODULES VTK::InteractionStyle VTK::RenderingFreeType VTK::RenderingOpenGL2)
 # The QApplication is made when tests run, so listing them needs no X server.
 gtest_discover_tests(chainmail_viewer_tests
-  TEST_PREFIX "Viewer."
   PROPERTIES LABELS "render" TIMEOUT 600 RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
 
