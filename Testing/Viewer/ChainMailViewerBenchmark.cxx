@@ -92,14 +92,14 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
   s->GetDimensions(d);
   vtkStructuredGrid* rest = s->GetRestGrid();
   vtkDataArray* mask = rest->GetPointData()->GetArray("Mask");
-  vtkDataArray* labels = rest->GetPointData()->GetArray("Label");
+  vtkDataArray* labelArray = rest->GetPointData()->GetArray("Label");
   // The top of the middle column that the 3D view shows (the MR head's "air" tissue is hidden).
   int top = -1;
   for (int k = d[2] - 1; k >= 0 && top < 0; --k)
   {
     vtkIdType id = d[0] / 2 + d[0] * (d[1] / 2 + static_cast<vtkIdType>(d[1]) * k);
     const vtkChainMailTissueTable::Tissue* tissue =
-      labels ? s->GetTissueTable()->FindTissue(static_cast<int>(labels->GetTuple1(id))) : nullptr;
+      labelArray ? s->GetTissueTable()->FindTissue(static_cast<int>(labelArray->GetTuple1(id))) : nullptr;
     if ((!mask || mask->GetTuple1(id) != 0) && (!tissue || tissue->Name.rfind("air", 0) != 0))
     {
       top = k;
