@@ -359,6 +359,12 @@ void ChainMailMainWindow::BuildStatusBar()
   this->Progress->setMaximumWidth(160);
   this->CancelButton = new QPushButton("Cancel", this);
   connect(this->CancelButton, &QPushButton::clicked, this, &ChainMailMainWindow::CancelTask);
+  // Fixed room for the numbers, so that a long message never squeezes them.
+  this->ElementsText->setMinimumWidth(this->fontMetrics().horizontalAdvance("0000000 elements (000x000x000)"));
+  this->TimingText->setMinimumWidth(this->fontMetrics().horizontalAdvance(
+    "move: deform 0000.0 ms, geometry 000.0 ms, slices 0000.0 ms, render 000.0 ms"));
+  this->FpsText->setMinimumWidth(this->fontMetrics().horizontalAdvance("000 fps"));
+  this->StatusText->setMinimumWidth(80);
   this->statusBar()->addWidget(this->StatusText, 1);
   this->statusBar()->addPermanentWidget(this->ElementsText);
   this->statusBar()->addPermanentWidget(this->TimingText);
@@ -451,9 +457,9 @@ void ChainMailMainWindow::OnSessionEvent(unsigned long event)
       this->UpdateLabelOverlay();
       this->TissuesPanel->Refresh();
       this->DataPanel->Refresh();
-      if (this->SessionObject->HasObject() && !this->View3D->IsPreparing())
+      if (this->SessionObject->HasObject() && this->View3D->GetGrabWidget()->GetEnabled())
       {
-        this->View3D->GetHelper()->Update();
+        this->View3D->GetHelper()->Update(); // the object shown: its tissue colours
       }
       break;
     case vtkChainMailSession::ObjectChangedEvent:
