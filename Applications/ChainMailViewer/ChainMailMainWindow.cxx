@@ -105,11 +105,13 @@ ChainMailMainWindow::ChainMailMainWindow(ChainMailViewerReporter* reporter, QWid
   connect(&this->RelaxTimer, &QTimer::timeout, this, &ChainMailMainWindow::RelaxTick);
   this->RelaxTimer.start();
   this->FpsTimer.setInterval(1000);
-  connect(&this->FpsTimer, &QTimer::timeout, this, [this]() {
-    this->Fps = this->FramesThisSecond;
-    this->FramesThisSecond = 0;
-    this->UpdateStatus();
-  });
+  connect(&this->FpsTimer, &QTimer::timeout, this,
+    [this]()
+    {
+      this->Fps = this->FramesThisSecond;
+      this->FramesThisSecond = 0;
+      this->UpdateStatus();
+    });
   this->FpsTimer.start();
   this->UpdateActions();
   this->SetActiveView(2);
@@ -140,44 +142,52 @@ void ChainMailMainWindow::BuildViews()
   {
     auto* view = new ChainMailSliceView(axis, this->ViewArea);
     this->Slices[axis] = view;
-    connect(view, &ChainMailSliceView::VoxelClicked, this, [this](int i, int j, int k) {
-      this->SetCursor(i, j, k);
-      emit this->SeedPicked(i, j, k);
-    });
-    connect(view, &ChainMailSliceView::SliceStepped, this, [this](int delta) { this->StepSlice(delta); });
+    connect(view, &ChainMailSliceView::VoxelClicked, this,
+      [this](int i, int j, int k)
+      {
+        this->SetCursor(i, j, k);
+        emit this->SeedPicked(i, j, k);
+      });
+    connect(
+      view, &ChainMailSliceView::SliceStepped, this, [this](int delta) { this->StepSlice(delta); });
     connect(view, &ChainMailSliceView::Activated, this, [this](int a) { this->SetActiveView(a); });
   }
   this->View3D = new ChainMailObjectView(this->ViewArea);
   this->View3D->SetSession(this->SessionObject);
   this->View3D->installEventFilter(this);
-  connect(this->View3D, &ChainMailObjectView::DragMoved, this, [this]() {
-    ++this->FramesThisSecond;
-    // A slow deformed-scan update (a large region moved) would hold every mouse move: the
-    // slices then follow once, when the drag ends.
-    if (this->SessionObject->GetUpdateDeformedImage() &&
-      this->SessionObject->GetLastMoveStatistics().SliceMs > 30.0)
+  connect(this->View3D, &ChainMailObjectView::DragMoved, this,
+    [this]()
     {
-      this->SessionObject->SetUpdateDeformedImage(false);
-      this->SlicesDeferred = true;
-    }
-    this->UpdateStatus();
-  });
-  connect(this->View3D, &ChainMailObjectView::DragEnded, this, [this]() {
-    if (this->SlicesDeferred)
-    {
-      this->SlicesDeferred = false;
-      this->SessionObject->SetUpdateDeformedImage(true);
-      if (vtkChainMailDeformedImage* deformed = this->SessionObject->GetDeformedImage())
+      ++this->FramesThisSecond;
+      // A slow deformed-scan update (a large region moved) would hold every mouse move: the
+      // slices then follow once, when the drag ends.
+      if (this->SessionObject->GetUpdateDeformedImage() &&
+        this->SessionObject->GetLastMoveStatistics().SliceMs > 30.0)
       {
-        this->StatusText->setText("Updating the slices ...");
-        deformed->Update();
-        this->StatusText->setText(QString());
+        this->SessionObject->SetUpdateDeformedImage(false);
+        this->SlicesDeferred = true;
       }
-      this->UpdateSliceImages();
-      this->ScheduleRender();
-    }
-  });
-  connect(this->View3D, &ChainMailObjectView::PinToggled, this, [this]() { this->ScheduleRender(); });
+      this->UpdateStatus();
+    });
+  connect(this->View3D, &ChainMailObjectView::DragEnded, this,
+    [this]()
+    {
+      if (this->SlicesDeferred)
+      {
+        this->SlicesDeferred = false;
+        this->SessionObject->SetUpdateDeformedImage(true);
+        if (vtkChainMailDeformedImage* deformed = this->SessionObject->GetDeformedImage())
+        {
+          this->StatusText->setText("Updating the slices ...");
+          deformed->Update();
+          this->StatusText->setText(QString());
+        }
+        this->UpdateSliceImages();
+        this->ScheduleRender();
+      }
+    });
+  connect(
+    this->View3D, &ChainMailObjectView::PinToggled, this, [this]() { this->ScheduleRender(); });
   // ITK-SNAP's layout: axial and sagittal on top, coronal and 3D below.
   grid->addWidget(Titled("Axial", this->Slices[2], this->ViewArea), 0, 0);
   grid->addWidget(Titled("Sagittal", this->Slices[0], this->ViewArea), 0, 1);
@@ -206,128 +216,159 @@ void ChainMailMainWindow::BuildPanels()
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   dock->setWidget(tabs);
   this->addDockWidget(Qt::LeftDockWidgetArea, dock);
-  connect(this, &ChainMailMainWindow::SeedPicked, this, [this](int i, int j, int k) {
-    if (this->SegmentPanel->PickingSeed())
+  connect(this, &ChainMailMainWindow::SeedPicked, this,
+    [this](int i, int j, int k)
     {
-      this->SegmentPanel->SetSeed(i, j, k);
-    }
-  });
+      if (this->SegmentPanel->PickingSeed())
+      {
+        this->SegmentPanel->SetSeed(i, j, k);
+      }
+    });
 }
 
 void ChainMailMainWindow::BuildMenus()
 {
   QMenu* file = this->menuBar()->addMenu("&File");
-  QAction* open = file->addAction("Open &scan...", this, [this]() {
-    QString path = QFileDialog::getOpenFileName(this, "Open scan", QString(),
-      "Scans (*.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz *.dcm);;All files (*)");
-    if (!path.isEmpty())
+  QAction* open = file->addAction("Open &scan...", this,
+    [this]()
     {
-      this->OpenScan(path);
-    }
-  });
+      QString path = QFileDialog::getOpenFileName(this, "Open scan", QString(),
+        "Scans (*.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz *.dcm);;All files (*)");
+      if (!path.isEmpty())
+      {
+        this->OpenScan(path);
+      }
+    });
   open->setShortcut(QKeySequence::Open);
-  file->addAction("Open &DICOM folder...", this, [this]() {
-    QString path = QFileDialog::getExistingDirectory(this, "Open DICOM folder");
-    if (!path.isEmpty())
+  file->addAction("Open &DICOM folder...", this,
+    [this]()
     {
-      this->OpenScan(path);
-    }
-  });
-  file->addAction("Open &label map...", this, [this]() {
-    QString path = QFileDialog::getOpenFileName(this, "Open label map", QString(),
-      "Label maps (*.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;All files (*)");
-    if (!path.isEmpty())
+      QString path = QFileDialog::getExistingDirectory(this, "Open DICOM folder");
+      if (!path.isEmpty())
+      {
+        this->OpenScan(path);
+      }
+    });
+  file->addAction("Open &label map...", this,
+    [this]()
     {
-      this->OpenLabels(path);
-    }
-  });
-  file->addAction("Open &tissue table...", this, [this]() {
-    QString path = QFileDialog::getOpenFileName(this, "Open tissue table", QString(),
-      "Tissue tables (*.json *.txt);;All files (*)");
-    if (!path.isEmpty())
+      QString path = QFileDialog::getOpenFileName(this, "Open label map", QString(),
+        "Label maps (*.nrrd *.nhdr *.mha *.mhd *.nii *.nii.gz);;All files (*)");
+      if (!path.isEmpty())
+      {
+        this->OpenLabels(path);
+      }
+    });
+  file->addAction("Open &tissue table...", this,
+    [this]()
     {
-      this->OpenTissues(path);
-    }
-  });
-  file->addAction("Open s&ession...", this, [this]() {
-    QString path = QFileDialog::getOpenFileName(
-      this, "Open session", QString(), "Sessions (*.json);;All files (*)");
-    if (!path.isEmpty())
+      QString path = QFileDialog::getOpenFileName(
+        this, "Open tissue table", QString(), "Tissue tables (*.json *.txt);;All files (*)");
+      if (!path.isEmpty())
+      {
+        this->OpenTissues(path);
+      }
+    });
+  file->addAction("Open s&ession...", this,
+    [this]()
     {
-      this->OpenSession(path);
-    }
-  });
+      QString path = QFileDialog::getOpenFileName(
+        this, "Open session", QString(), "Sessions (*.json);;All files (*)");
+      if (!path.isEmpty())
+      {
+        this->OpenSession(path);
+      }
+    });
   this->RecentMenu = file->addMenu("&Recent files");
   connect(this->RecentMenu, &QMenu::aboutToShow, this, &ChainMailMainWindow::FillRecentMenu);
   file->addSeparator();
-  QAction* save = file->addAction("Save session &as...", this, [this]() {
-    QString path = QFileDialog::getSaveFileName(
-      this, "Save session", Q(this->SessionObject->GetSessionPath()), "Sessions (*.json)");
-    if (!path.isEmpty())
+  QAction* save = file->addAction("Save session &as...", this,
+    [this]()
     {
-      this->SaveSession(path);
-    }
-  });
+      QString path = QFileDialog::getSaveFileName(
+        this, "Save session", Q(this->SessionObject->GetSessionPath()), "Sessions (*.json)");
+      if (!path.isEmpty())
+      {
+        this->SaveSession(path);
+      }
+    });
   save->setShortcut(QKeySequence::Save);
-  file->addAction("Save deformed &object (.vts)...", this, [this]() {
-    QString path = QFileDialog::getSaveFileName(this, "Save deformed object", QString(), "VTK structured grids (*.vts)");
-    if (!path.isEmpty())
+  file->addAction("Save deformed &object (.vts)...", this,
+    [this]()
     {
-      this->SaveObject(path);
-    }
-  });
-  file->addAction("Save deformed s&can...", this, [this]() {
-    QString path = QFileDialog::getSaveFileName(this, "Save deformed scan", QString(),
-      "Scans (*.nii.gz *.nii *.nrrd *.mha *.mhd)");
-    if (!path.isEmpty())
+      QString path = QFileDialog::getSaveFileName(
+        this, "Save deformed object", QString(), "VTK structured grids (*.vts)");
+      if (!path.isEmpty())
+      {
+        this->SaveObject(path);
+      }
+    });
+  file->addAction("Save deformed s&can...", this,
+    [this]()
     {
-      this->SaveDeformedScan(path);
-    }
-  });
-  file->addAction("Save label &map...", this, [this]() {
-    QString path = QFileDialog::getSaveFileName(this, "Save label map", QString(),
-      "Label maps (*.nii.gz *.nii *.nrrd *.mha *.mhd)");
-    if (!path.isEmpty())
+      QString path = QFileDialog::getSaveFileName(
+        this, "Save deformed scan", QString(), "Scans (*.nii.gz *.nii *.nrrd *.mha *.mhd)");
+      if (!path.isEmpty())
+      {
+        this->SaveDeformedScan(path);
+      }
+    });
+  file->addAction("Save label &map...", this,
+    [this]()
     {
-      this->SaveLabels(path);
-    }
-  });
-  file->addAction("Save scree&nshot (PNG)...", this, [this]() {
-    QString path = QFileDialog::getSaveFileName(this, "Save screenshot", QString(), "PNG images (*.png)");
-    if (!path.isEmpty() && !this->SaveScreenshot(path))
+      QString path = QFileDialog::getSaveFileName(
+        this, "Save label map", QString(), "Label maps (*.nii.gz *.nii *.nrrd *.mha *.mhd)");
+      if (!path.isEmpty())
+      {
+        this->SaveLabels(path);
+      }
+    });
+  file->addAction("Save scree&nshot (PNG)...", this,
+    [this]()
     {
-      this->ShowError("Screenshot", "Could not write " + path);
-    }
-  });
+      QString path =
+        QFileDialog::getSaveFileName(this, "Save screenshot", QString(), "PNG images (*.png)");
+      if (!path.isEmpty() && !this->SaveScreenshot(path))
+      {
+        this->ShowError("Screenshot", "Could not write " + path);
+      }
+    });
   file->addSeparator();
   QAction* quit = file->addAction("&Quit", this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
   QMenu* edit = this->menuBar()->addMenu("&Edit");
-  this->UndoAction = edit->addAction("&Undo", this, [this]() {
-    if (!this->SessionObject->Undo() && !this->SessionObject->GetLastError().empty())
+  this->UndoAction = edit->addAction("&Undo", this,
+    [this]()
     {
-      this->ShowError("Undo", Q(this->SessionObject->GetLastError()));
-    }
-  });
+      if (!this->SessionObject->Undo() && !this->SessionObject->GetLastError().empty())
+      {
+        this->ShowError("Undo", Q(this->SessionObject->GetLastError()));
+      }
+    });
   this->UndoAction->setShortcut(QKeySequence("Ctrl+Z"));
-  this->RedoAction = edit->addAction("&Redo", this, [this]() {
-    if (!this->SessionObject->Redo() && !this->SessionObject->GetLastError().empty())
+  this->RedoAction = edit->addAction("&Redo", this,
+    [this]()
     {
-      this->ShowError("Redo", Q(this->SessionObject->GetLastError()));
-    }
-  });
+      if (!this->SessionObject->Redo() && !this->SessionObject->GetLastError().empty())
+      {
+        this->ShowError("Redo", Q(this->SessionObject->GetLastError()));
+      }
+    });
   this->RedoAction->setShortcuts({ QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y") });
-  this->ResetAction = edit->addAction("Reset to &rest", this, [this]() {
-    if (!this->SessionObject->ResetToRest() && !this->SessionObject->GetLastError().empty())
+  this->ResetAction = edit->addAction("Reset to &rest", this,
+    [this]()
     {
-      this->ShowError("Reset", Q(this->SessionObject->GetLastError()));
-    }
-  });
+      if (!this->SessionObject->ResetToRest() && !this->SessionObject->GetLastError().empty())
+      {
+        this->ShowError("Reset", Q(this->SessionObject->GetLastError()));
+      }
+    });
 
   // Keys of the view area only: panels keep their arrows and letters.
   QMenu* view = this->menuBar()->addMenu("&View");
-  auto viewKey = [this, view](const QString& text, const QList<QKeySequence>& keys, auto slot) {
+  auto viewKey = [this, view](const QString& text, const QList<QKeySequence>& keys, auto slot)
+  {
     QAction* action = view->addAction(text, this, slot);
     action->setShortcuts(keys);
     action->setShortcutContext(Qt::WidgetWithChildrenShortcut);
@@ -360,7 +401,8 @@ void ChainMailMainWindow::BuildStatusBar()
   this->CancelButton = new QPushButton("Cancel", this);
   connect(this->CancelButton, &QPushButton::clicked, this, &ChainMailMainWindow::CancelTask);
   // Fixed room for the numbers, so that a long message never squeezes them.
-  this->ElementsText->setMinimumWidth(this->fontMetrics().horizontalAdvance("0000000 elements (000x000x000)"));
+  this->ElementsText->setMinimumWidth(
+    this->fontMetrics().horizontalAdvance("0000000 elements (000x000x000)"));
   this->TimingText->setMinimumWidth(this->fontMetrics().horizontalAdvance(
     "move: deform 0000.0 ms, geometry 000.0 ms, slices 0000.0 ms, render 000.0 ms"));
   this->FpsText->setMinimumWidth(this->fontMetrics().horizontalAdvance("000 fps"));
@@ -401,7 +443,9 @@ void ChainMailMainWindow::FillRecentMenu()
     QString path = Q(entry.Path);
     int kind = entry.Kind;
     this->RecentMenu->addAction(
-      QString("%1 (%2)").arg(path, vtkChainMailRecentFiles::GetKindName(kind)), this, [this, path, kind]() {
+      QString("%1 (%2)").arg(path, vtkChainMailRecentFiles::GetKindName(kind)), this,
+      [this, path, kind]()
+      {
         switch (kind)
         {
           case vtkChainMailRecentFiles::LABELS:
@@ -529,7 +573,8 @@ void ChainMailMainWindow::UpdateLabelOverlay()
   for (auto* view : this->Slices)
   {
     view->SetLabels(labels, colors);
-    view->SetOverlayOpacity(this->DataPanel ? 0.01 * this->DataPanel->OpacitySlider()->value() : 0.5);
+    view->SetOverlayOpacity(
+      this->DataPanel ? 0.01 * this->DataPanel->OpacitySlider()->value() : 0.5);
   }
 }
 
@@ -561,11 +606,12 @@ void ChainMailMainWindow::UpdateStatus()
     this->ElementsText->setText("no object");
   }
   const auto& st = s->GetLastMoveStatistics();
-  this->TimingText->setText(QString("move: deform %1 ms, geometry %2 ms, slices %3 ms, render %4 ms")
-                              .arg(st.DeformationMs, 0, 'f', 1)
-                              .arg(st.GeometryMs, 0, 'f', 1)
-                              .arg(st.SliceMs, 0, 'f', 1)
-                              .arg(st.RenderMs, 0, 'f', 1));
+  this->TimingText->setText(
+    QString("move: deform %1 ms, geometry %2 ms, slices %3 ms, render %4 ms")
+      .arg(st.DeformationMs, 0, 'f', 1)
+      .arg(st.GeometryMs, 0, 'f', 1)
+      .arg(st.SliceMs, 0, 'f', 1)
+      .arg(st.RenderMs, 0, 'f', 1));
   this->FpsText->setText(QString("%1 fps").arg(this->Fps, 0, 'f', 0));
 }
 
@@ -577,25 +623,29 @@ void ChainMailMainWindow::ScheduleRender()
   }
   this->RenderPending = true;
   // One view per event-loop turn, so that input and timers run between the views.
-  QTimer::singleShot(0, this, [this]() {
-    this->RenderPending = false;
-    for (int view = 0; view < 4; ++view)
+  QTimer::singleShot(0, this,
+    [this]()
     {
-      QTimer::singleShot(0, this, [this, view]() {
-        double start = vtkTimerLog::GetUniversalTime();
-        if (view < 3)
-        {
-          this->Slices[view]->RenderNow();
-        }
-        else if (!this->View3D->IsDragging())
-        {
-          this->View3D->RenderNow();
-          ++this->FramesThisSecond;
-        }
-        this->TimeHandler(start);
-      });
-    }
-  });
+      this->RenderPending = false;
+      for (int view = 0; view < 4; ++view)
+      {
+        QTimer::singleShot(0, this,
+          [this, view]()
+          {
+            double start = vtkTimerLog::GetUniversalTime();
+            if (view < 3)
+            {
+              this->Slices[view]->RenderNow();
+            }
+            else if (!this->View3D->IsDragging())
+            {
+              this->View3D->RenderNow();
+              ++this->FramesThisSecond;
+            }
+            this->TimeHandler(start);
+          });
+      }
+    });
 }
 
 void ChainMailMainWindow::RenderAll()
@@ -648,7 +698,8 @@ void ChainMailMainWindow::SetCursor(int i, int j, int k)
     view->SetCursor(this->Cursor);
   }
   this->Slices[0]->GetCursor(this->Cursor);
-  this->StatusText->setText(QString("cursor %1, %2, %3").arg(this->Cursor[0]).arg(this->Cursor[1]).arg(this->Cursor[2]));
+  this->StatusText->setText(
+    QString("cursor %1, %2, %3").arg(this->Cursor[0]).arg(this->Cursor[1]).arg(this->Cursor[2]));
   this->ScheduleRender();
 }
 
@@ -780,13 +831,16 @@ void ChainMailMainWindow::OnTaskFinished()
     ok = this->SessionObject->Commit(task);
     if (ok)
     {
-      this->StatusText->setText(
-        QString("%1: done in %2 s").arg(Q(task->GetDescription())).arg(task->GetRunMilliseconds() / 1000.0, 0, 'f', 2));
-      QTimer::singleShot(0, this, [this]() { this->StoreRecentFiles(); }); // QSettings writes a file
+      this->StatusText->setText(QString("%1: done in %2 s")
+                                  .arg(Q(task->GetDescription()))
+                                  .arg(task->GetRunMilliseconds() / 1000.0, 0, 'f', 2));
+      QTimer::singleShot(
+        0, this, [this]() { this->StoreRecentFiles(); }); // QSettings writes a file
     }
     else
     {
-      std::string why = task->GetError().empty() ? this->SessionObject->GetLastError() : task->GetError();
+      std::string why =
+        task->GetError().empty() ? this->SessionObject->GetLastError() : task->GetError();
       this->ShowError(Q(task->GetDescription()), Q(why));
     }
   }
@@ -826,7 +880,8 @@ void ChainMailMainWindow::OnObjectViewPrepared()
   this->Preparer = nullptr;
   this->TaskLabel->hide();
   this->View3D->FinishObject();
-  if (this->View3D->IsPreparing() || (this->SessionObject->HasObject() && !this->View3D->GetGrabWidget()->GetEnabled()))
+  if (this->View3D->IsPreparing() ||
+    (this->SessionObject->HasObject() && !this->View3D->GetGrabWidget()->GetEnabled()))
   {
     // Another object came meanwhile.
     this->PrepareObjectView();
@@ -904,7 +959,8 @@ bool ChainMailMainWindow::OpenTissues(const QString& path)
   bool ok = this->SessionObject->LoadTissueTable(S(path));
   if (!ok && this->SessionObject->GetLastError().find("violat") != std::string::npos &&
     this->ReporterObject->Ask(this, "Tissue table",
-      Q(this->SessionObject->GetLastError()) + "\n\nReturn the object to rest and apply the table?", false))
+      Q(this->SessionObject->GetLastError()) + "\n\nReturn the object to rest and apply the table?",
+      false))
   {
     ok = this->SessionObject->LoadTissueTable(S(path), true);
   }
@@ -1018,8 +1074,9 @@ bool ChainMailMainWindow::PlayMoves(const QString& path)
   {
     // Scripted runs print the timing line of `chainmail deform --stats`, viewer style.
     const auto& st = this->SessionObject->GetLastMoveStatistics();
-    std::cout << "ChainMailViewer: played " << S(path) << ": elements="
-              << this->SessionObject->GetNumberOfElements() << " play_ms=" << 1000.0 * (played - start)
+    std::cout << "ChainMailViewer: played " << S(path)
+              << ": elements=" << this->SessionObject->GetNumberOfElements()
+              << " play_ms=" << 1000.0 * (played - start)
               << " last_move: deform_ms=" << st.DeformationMs << " slices_ms=" << st.SliceMs
               << " moved=" << st.MovedCount << " slice_voxels=" << st.SliceVoxels
               << " render_ms=" << 1000.0 * (vtkTimerLog::GetUniversalTime() - played) << std::endl;
@@ -1103,37 +1160,43 @@ void ChainMailMainWindow::StartChain()
   }
   this->SessionObject->SetBuildSettings(build);
   this->BuildSettingsPanel->Refresh();
-  this->OpenScan(Q(scan), [this, labels, tissues](bool ok) {
-    if (!ok)
+  this->OpenScan(Q(scan),
+    [this, labels, tissues](bool ok)
     {
-      this->FinishStart(false);
-      return;
-    }
-    if (!tissues.empty() && !this->OpenTissues(Q(tissues)))
-    {
-      this->StartupOk = false;
-    }
-    if (labels.empty())
-    {
-      this->StatusText->setText("Scan loaded: segment it or open a label map, then build.");
-      this->FinishStart(this->StartupOk);
-      return;
-    }
-    this->OpenLabels(Q(labels), [this](bool labelsOk) {
-      if (!labelsOk)
+      if (!ok)
       {
         this->FinishStart(false);
         return;
       }
-      this->RunTask(this->SessionObject->NewBuildTask(), [this](bool built) {
-        if (built)
+      if (!tissues.empty() && !this->OpenTissues(Q(tissues)))
+      {
+        this->StartupOk = false;
+      }
+      if (labels.empty())
+      {
+        this->StatusText->setText("Scan loaded: segment it or open a label map, then build.");
+        this->FinishStart(this->StartupOk);
+        return;
+      }
+      this->OpenLabels(Q(labels),
+        [this](bool labelsOk)
         {
-          this->View3D->ResetCamera();
-        }
-        this->FinishStart(built && this->StartupOk);
-      });
+          if (!labelsOk)
+          {
+            this->FinishStart(false);
+            return;
+          }
+          this->RunTask(this->SessionObject->NewBuildTask(),
+            [this](bool built)
+            {
+              if (built)
+              {
+                this->View3D->ResetCamera();
+              }
+              this->FinishStart(built && this->StartupOk);
+            });
+        });
     });
-  });
 }
 
 void ChainMailMainWindow::FinishStart(bool ok)

@@ -17,7 +17,6 @@
 #include "vtkInteractorStyleTrackballCamera.h"
 #include "vtkPlaneSource.h"
 #include "vtkPolyDataMapper.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkProperty.h"
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
@@ -25,6 +24,7 @@
 #include "vtkSphereSource.h"
 #include "vtkStructuredGrid.h"
 #include "vtkTimerLog.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <QCursor>
 
@@ -52,8 +52,8 @@ ChainMailObjectView::ChainMailObjectView(QWidget* parent)
   this->Grab->SetRepresentation(this->GrabRep);
   this->GrabObserver->SetCallback(&ChainMailObjectView::OnGrabEvent);
   this->GrabObserver->SetClientData(this);
-  for (unsigned long event :
-    { vtkCommand::StartInteractionEvent, vtkCommand::InteractionEvent, vtkCommand::EndInteractionEvent })
+  for (unsigned long event : { vtkCommand::StartInteractionEvent, vtkCommand::InteractionEvent,
+         vtkCommand::EndInteractionEvent })
   {
     this->Grab->AddObserver(event, this->GrabObserver);
   }
@@ -268,8 +268,8 @@ bool ChainMailObjectView::TogglePinUnderCursor()
     // No mouse motion since the last pick: pick at the cursor now.
     QPoint p = this->mapFromGlobal(QCursor::pos());
     const double ratio = this->devicePixelRatioF();
-    id = this->GrabRep->PickElement(static_cast<int>(p.x() * ratio),
-      static_cast<int>((this->height() - 1 - p.y()) * ratio));
+    id = this->GrabRep->PickElement(
+      static_cast<int>(p.x() * ratio), static_cast<int>((this->height() - 1 - p.y()) * ratio));
   }
   int ijk[3];
   if (id < 0 || !this->GrabRep->ElementIndex(id, ijk))

@@ -167,17 +167,21 @@ ChainMailSegmentationPanel::ChainMailSegmentationPanel(ChainMailMainWindow* wind
   layout->addLayout(form);
   this->Method = new QComboBox(this);
   this->Method->addItem("Threshold ranges", vtkChainMailScanSegmentation::THRESHOLDS);
-  this->Method->addItem("CT preset (fat, soft tissue, bone)", vtkChainMailScanSegmentation::CT_PRESET);
+  this->Method->addItem(
+    "CT preset (fat, soft tissue, bone)", vtkChainMailScanSegmentation::CT_PRESET);
   this->Method->addItem("Otsu (MR)", vtkChainMailScanSegmentation::OTSU);
-  this->Method->addItem("Region growing from a seed", vtkChainMailScanSegmentation::CONNECTED_THRESHOLD);
-  this->Method->addItem("Confidence connected from a seed", vtkChainMailScanSegmentation::CONFIDENCE_CONNECTED);
+  this->Method->addItem(
+    "Region growing from a seed", vtkChainMailScanSegmentation::CONNECTED_THRESHOLD);
+  this->Method->addItem(
+    "Confidence connected from a seed", vtkChainMailScanSegmentation::CONFIDENCE_CONNECTED);
   form->addRow("Method:", this->Method);
 
   this->Rules = new QTableWidget(0, 3, this);
   this->Rules->setHorizontalHeaderLabels({ "from", "below", "label" });
   this->Rules->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   this->Rules->setMaximumHeight(120);
-  layout->addWidget(new QLabel("Threshold rules (lo <= value < hi gets the label; later rules win):", this));
+  layout->addWidget(
+    new QLabel("Threshold rules (lo <= value < hi gets the label; later rules win):", this));
   layout->addWidget(this->Rules);
   auto* ruleButtons = new QHBoxLayout();
   auto* addRule = new QPushButton("Add rule", this);
@@ -185,21 +189,27 @@ ChainMailSegmentationPanel::ChainMailSegmentationPanel(ChainMailMainWindow* wind
   ruleButtons->addWidget(addRule);
   ruleButtons->addWidget(removeRule);
   layout->addLayout(ruleButtons);
-  connect(addRule, &QPushButton::clicked, this, [this]() {
-    int row = this->Rules->rowCount();
-    this->Rules->insertRow(row);
-    this->Rules->setItem(row, 0, new QTableWidgetItem("0"));
-    this->Rules->setItem(row, 1, new QTableWidgetItem("100"));
-    this->Rules->setItem(row, 2, new QTableWidgetItem(QString::number(row + 1)));
-  });
-  connect(removeRule, &QPushButton::clicked, this, [this]() {
-    if (this->Rules->rowCount() > 0)
+  connect(addRule, &QPushButton::clicked, this,
+    [this]()
     {
-      this->Rules->removeRow(this->Rules->currentRow() >= 0 ? this->Rules->currentRow() : this->Rules->rowCount() - 1);
-      this->SettingsEdited();
-    }
-  });
-  connect(this->Rules, &QTableWidget::cellChanged, this, [this](int, int) { this->SettingsEdited(); });
+      int row = this->Rules->rowCount();
+      this->Rules->insertRow(row);
+      this->Rules->setItem(row, 0, new QTableWidgetItem("0"));
+      this->Rules->setItem(row, 1, new QTableWidgetItem("100"));
+      this->Rules->setItem(row, 2, new QTableWidgetItem(QString::number(row + 1)));
+    });
+  connect(removeRule, &QPushButton::clicked, this,
+    [this]()
+    {
+      if (this->Rules->rowCount() > 0)
+      {
+        this->Rules->removeRow(
+          this->Rules->currentRow() >= 0 ? this->Rules->currentRow() : this->Rules->rowCount() - 1);
+        this->SettingsEdited();
+      }
+    });
+  connect(
+    this->Rules, &QTableWidget::cellChanged, this, [this](int, int) { this->SettingsEdited(); });
 
   auto* form2 = new QFormLayout();
   layout->addLayout(form2);
@@ -213,7 +223,8 @@ ChainMailSegmentationPanel::ChainMailSegmentationPanel(ChainMailMainWindow* wind
     box = new QSpinBox(this);
     box->setRange(0, 100000);
     seedRow->addWidget(box);
-    connect(box, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int) { this->SettingsEdited(); });
+    connect(box, QOverload<int>::of(&QSpinBox::valueChanged), this,
+      [this](int) { this->SettingsEdited(); });
   }
   form2->addRow("Seed (i j k):", seedRow);
   this->PickSeed = new QCheckBox("Click on a slice sets the seed", this);
@@ -245,23 +256,27 @@ ChainMailSegmentationPanel::ChainMailSegmentationPanel(ChainMailMainWindow* wind
   this->PreviewTimer = new QTimer(this);
   this->PreviewTimer->setSingleShot(true);
   this->PreviewTimer->setInterval(250);
-  connect(this->PreviewTimer, &QTimer::timeout, this, [this]() {
-    if (this->Window->IsBusy())
+  connect(this->PreviewTimer, &QTimer::timeout, this,
+    [this]()
     {
-      this->PreviewTimer->start(); // after the running task
-      return;
-    }
-    this->Apply();
-  });
+      if (this->Window->IsBusy())
+      {
+        this->PreviewTimer->start(); // after the running task
+        return;
+      }
+      this->Apply();
+    });
   connect(this->Method, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
     [this](int) { this->SettingsEdited(); });
   for (QDoubleSpinBox* box : { this->SeedLower, this->SeedUpper, this->Smoothing })
   {
-    connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double) { this->SettingsEdited(); });
+    connect(box, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+      [this](double) { this->SettingsEdited(); });
   }
   for (QSpinBox* box : { this->OtsuCount, this->SeedLabel })
   {
-    connect(box, QOverload<int>::of(&QSpinBox::valueChanged), this, [this](int) { this->SettingsEdited(); });
+    connect(box, QOverload<int>::of(&QSpinBox::valueChanged), this,
+      [this](int) { this->SettingsEdited(); });
   }
   for (QCheckBox* box : { this->FillHoles, this->Largest })
   {
@@ -359,7 +374,8 @@ void ChainMailSegmentationPanel::Apply()
   for (int row = 0; row < this->Rules->rowCount(); ++row)
   {
     vtkChainMailSession::Threshold t;
-    auto cell = [&](int c) {
+    auto cell = [&](int c)
+    {
       QTableWidgetItem* item = this->Rules->item(row, c);
       return item ? item->text().toDouble() : 0.0;
     };
@@ -410,78 +426,100 @@ ChainMailTissuePanel::ChainMailTissuePanel(ChainMailMainWindow* window, QWidget*
   this->Rows->setHorizontalHeaderLabels({ "label", "name", "colour", "compression", "stretch",
     "shear", "elastic compr.", "elastic stretch", "elastic shear", "relaxation" });
   this->Rows->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  layout->addWidget(new QLabel("Edits apply to the live object. Limits: one ratio, or i, j, k.", this));
+  layout->addWidget(
+    new QLabel("Edits apply to the live object. Limits: one ratio, or i, j, k.", this));
   layout->addWidget(this->Rows, 1);
   connect(this->Rows, &QTableWidget::cellChanged, this, &ChainMailTissuePanel::CellEdited);
-  connect(this->Rows, &QTableWidget::cellDoubleClicked, this, [this](int row, int column) {
-    if (column == ColColor)
+  connect(this->Rows, &QTableWidget::cellDoubleClicked, this,
+    [this](int row, int column)
     {
-      this->PickColor(row);
-    }
-  });
+      if (column == ColColor)
+      {
+        this->PickColor(row);
+      }
+    });
   auto* buttons = new QGridLayout();
   layout->addLayout(buttons);
-  auto addButton = [&](const QString& text, int r, int c, auto slot) {
+  auto addButton = [&](const QString& text, int r, int c, auto slot)
+  {
     auto* b = new QPushButton(text, this);
     buttons->addWidget(b, r, c);
     connect(b, &QPushButton::clicked, this, slot);
   };
-  addButton("Add tissue", 0, 0, [this]() {
-    vtkChainMailTissueTable* table = this->Session()->GetTissueTable();
-    int label = 1;
-    while (table->FindTissue(label))
+  addButton("Add tissue", 0, 0,
+    [this]()
     {
-      ++label;
-    }
-    vtkChainMailTissueTable::Tissue t;
-    t.Label = label;
-    t.Name = "tissue " + std::to_string(label);
-    if (!this->Session()->SetTissue(t))
+      vtkChainMailTissueTable* table = this->Session()->GetTissueTable();
+      int label = 1;
+      while (table->FindTissue(label))
+      {
+        ++label;
+      }
+      vtkChainMailTissueTable::Tissue t;
+      t.Label = label;
+      t.Name = "tissue " + std::to_string(label);
+      if (!this->Session()->SetTissue(t))
+      {
+        this->Window->Reporter()->Error(this, "Add tissue", Q(this->Session()->GetLastError()));
+      }
+    });
+  addButton("Remove tissue", 0, 1,
+    [this]()
     {
-      this->Window->Reporter()->Error(this, "Add tissue", Q(this->Session()->GetLastError()));
-    }
-  });
-  addButton("Remove tissue", 0, 1, [this]() {
-    int row = this->Rows->currentRow();
-    if (row >= 0 && !this->Session()->RemoveTissue(this->Rows->item(row, ColLabel)->text().toInt()))
+      int row = this->Rows->currentRow();
+      if (row >= 0 &&
+        !this->Session()->RemoveTissue(this->Rows->item(row, ColLabel)->text().toInt()))
+      {
+        this->Window->Reporter()->Error(this, "Remove tissue", Q(this->Session()->GetLastError()));
+      }
+    });
+  addButton("Load JSON...", 1, 0,
+    [this]()
     {
-      this->Window->Reporter()->Error(this, "Remove tissue", Q(this->Session()->GetLastError()));
-    }
-  });
-  addButton("Load JSON...", 1, 0, [this]() {
-    QString path = QFileDialog::getOpenFileName(this, "Load tissue table", QString(), "Tissue tables (*.json)");
-    if (!path.isEmpty())
+      QString path = QFileDialog::getOpenFileName(
+        this, "Load tissue table", QString(), "Tissue tables (*.json)");
+      if (!path.isEmpty())
+      {
+        this->Window->OpenTissues(path);
+      }
+    });
+  addButton("Save JSON...", 1, 1,
+    [this]()
     {
-      this->Window->OpenTissues(path);
-    }
-  });
-  addButton("Save JSON...", 1, 1, [this]() {
-    QString path = QFileDialog::getSaveFileName(this, "Save tissue table", QString(), "Tissue tables (*.json)");
-    bool overwrite = false;
-    if (!path.isEmpty() && this->Window->ConfirmOverwrite(path, overwrite) &&
-      !this->Session()->SaveTissueTable(path.toStdString(), overwrite))
+      QString path = QFileDialog::getSaveFileName(
+        this, "Save tissue table", QString(), "Tissue tables (*.json)");
+      bool overwrite = false;
+      if (!path.isEmpty() && this->Window->ConfirmOverwrite(path, overwrite) &&
+        !this->Session()->SaveTissueTable(path.toStdString(), overwrite))
+      {
+        this->Window->Reporter()->Error(
+          this, "Save tissue table", Q(this->Session()->GetLastError()));
+      }
+    });
+  addButton("Import ITK-SNAP labels...", 2, 0,
+    [this]()
     {
-      this->Window->Reporter()->Error(this, "Save tissue table", Q(this->Session()->GetLastError()));
-    }
-  });
-  addButton("Import ITK-SNAP labels...", 2, 0, [this]() {
-    QString path = QFileDialog::getOpenFileName(this, "Import ITK-SNAP label descriptions", QString(),
-      "ITK-SNAP label files (*.txt);;All files (*)");
-    if (!path.isEmpty() && !this->Session()->ImportITKSnapLabels(path.toStdString()))
+      QString path = QFileDialog::getOpenFileName(this, "Import ITK-SNAP label descriptions",
+        QString(), "ITK-SNAP label files (*.txt);;All files (*)");
+      if (!path.isEmpty() && !this->Session()->ImportITKSnapLabels(path.toStdString()))
+      {
+        this->Window->Reporter()->Error(
+          this, "Import ITK-SNAP labels", Q(this->Session()->GetLastError()));
+      }
+    });
+  addButton("Export ITK-SNAP labels...", 2, 1,
+    [this]()
     {
-      this->Window->Reporter()->Error(this, "Import ITK-SNAP labels", Q(this->Session()->GetLastError()));
-    }
-  });
-  addButton("Export ITK-SNAP labels...", 2, 1, [this]() {
-    QString path = QFileDialog::getSaveFileName(this, "Export ITK-SNAP label descriptions", QString(),
-      "ITK-SNAP label files (*.txt)");
-    bool overwrite = false;
-    if (!path.isEmpty() && this->Window->ConfirmOverwrite(path, overwrite) &&
-      !this->Session()->ExportITKSnapLabels(path.toStdString(), overwrite))
-    {
-      this->Window->Reporter()->Error(this, "Export ITK-SNAP labels", Q(this->Session()->GetLastError()));
-    }
-  });
+      QString path = QFileDialog::getSaveFileName(
+        this, "Export ITK-SNAP label descriptions", QString(), "ITK-SNAP label files (*.txt)");
+      bool overwrite = false;
+      if (!path.isEmpty() && this->Window->ConfirmOverwrite(path, overwrite) &&
+        !this->Session()->ExportITKSnapLabels(path.toStdString(), overwrite))
+      {
+        this->Window->Reporter()->Error(
+          this, "Export ITK-SNAP labels", Q(this->Session()->GetLastError()));
+      }
+    });
   this->Refresh();
 }
 
@@ -493,7 +531,8 @@ void ChainMailTissuePanel::Refresh()
   for (int row = 0; row < table->GetNumberOfTissues(); ++row)
   {
     const auto& t = table->GetTissue(row);
-    auto set = [&](int column, const QString& text, bool editable = true) {
+    auto set = [&](int column, const QString& text, bool editable = true)
+    {
       auto* item = new QTableWidgetItem(text);
       if (!editable)
       {
@@ -734,14 +773,18 @@ ChainMailDeformPanel::ChainMailDeformPanel(ChainMailMainWindow* window, QWidget*
   this->Colors->addItem("Displacement", vtkChainMailRenderHelper::DisplacementMagnitude);
   this->Colors->addItem("Solid", vtkChainMailRenderHelper::Solid);
   form->addRow("Colour by:", this->Colors);
-  connect(this->Mode, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int) {
-    this->Window->ObjectView()->SetRenderMode(this->Mode->currentData().toInt());
-    this->Window->ScheduleRender();
-  });
-  connect(this->Colors, QOverload<int>::of(&QComboBox::currentIndexChanged), this, [this](int) {
-    this->Window->ObjectView()->SetColorMode(this->Colors->currentData().toInt());
-    this->Window->ScheduleRender();
-  });
+  connect(this->Mode, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+    [this](int)
+    {
+      this->Window->ObjectView()->SetRenderMode(this->Mode->currentData().toInt());
+      this->Window->ScheduleRender();
+    });
+  connect(this->Colors, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+    [this](int)
+    {
+      this->Window->ObjectView()->SetColorMode(this->Colors->currentData().toInt());
+      this->Window->ScheduleRender();
+    });
 
   auto* relax = new QGroupBox("Relaxation (idle time)", this);
   auto* relaxLayout = new QHBoxLayout(relax);
@@ -754,13 +797,15 @@ ChainMailDeformPanel::ChainMailDeformPanel(ChainMailMainWindow* window, QWidget*
   relaxLayout->addWidget(this->Play);
   relaxLayout->addWidget(this->Rate);
   layout->addWidget(relax);
-  connect(this->Play, &QPushButton::toggled, this, [this](bool on) {
-    if (!this->Updating)
+  connect(this->Play, &QPushButton::toggled, this,
+    [this](bool on)
     {
-      this->Session()->SetRelaxationPlaying(on);
-      this->Play->setText(on ? "Pause" : "Play");
-    }
-  });
+      if (!this->Updating)
+      {
+        this->Session()->SetRelaxationPlaying(on);
+        this->Play->setText(on ? "Pause" : "Play");
+      }
+    });
   connect(this->Rate, QOverload<int>::of(&QSpinBox::valueChanged), this,
     [this](int v) { this->Session()->SetRelaxationSweepsPerStep(v); });
 
@@ -796,14 +841,18 @@ ChainMailDeformPanel::ChainMailDeformPanel(ChainMailMainWindow* window, QWidget*
   layout->addWidget(obstacles);
   connect(addSphere, &QPushButton::clicked, this, [this]() { this->AddSphere(); });
   connect(addPlane, &QPushButton::clicked, this, [this]() { this->AddPlane(); });
-  connect(remove, &QPushButton::clicked, this, [this]() {
-    int row = this->Obstacles->currentRow();
-    if (row >= 0 && !this->Session()->RemoveObstacle(row))
+  connect(remove, &QPushButton::clicked, this,
+    [this]()
     {
-      this->Window->Reporter()->Error(this, "Remove obstacle", Q(this->Session()->GetLastError()));
-    }
-  });
-  connect(this->Obstacles, &QListWidget::currentRowChanged, this, [this](int) { this->ObstacleSelected(); });
+      int row = this->Obstacles->currentRow();
+      if (row >= 0 && !this->Session()->RemoveObstacle(row))
+      {
+        this->Window->Reporter()->Error(
+          this, "Remove obstacle", Q(this->Session()->GetLastError()));
+      }
+    });
+  connect(this->Obstacles, &QListWidget::currentRowChanged, this,
+    [this](int) { this->ObstacleSelected(); });
   for (int c = 0; c < 3; ++c)
   {
     connect(this->Center[c], QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
@@ -844,7 +893,11 @@ void ChainMailDeformPanel::Refresh()
   {
     const auto& o = s->GetObstacle(n);
     this->Obstacles->addItem(o.Type == vtkChainMailSession::SPHERE
-        ? QString("sphere at %1, %2, %3 r %4").arg(o.Center[0]).arg(o.Center[1]).arg(o.Center[2]).arg(o.Radius)
+        ? QString("sphere at %1, %2, %3 r %4")
+            .arg(o.Center[0])
+            .arg(o.Center[1])
+            .arg(o.Center[2])
+            .arg(o.Radius)
         : QString("plane at %1, %2, %3").arg(o.Center[0]).arg(o.Center[1]).arg(o.Center[2]));
   }
   if (current >= 0 && current < this->Obstacles->count())

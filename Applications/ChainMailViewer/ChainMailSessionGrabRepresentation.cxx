@@ -33,7 +33,8 @@ void ChainMailSessionGrabRepresentation::StartWidgetInteraction(double e[2])
   this->Superclass::StartWidgetInteraction(e);
   int ijk[3];
   this->SessionDragging = this->Session && this->GrabbedElement >= 0 &&
-    this->ElementIndex(this->GrabbedElement, ijk) && this->Session->BeginDrag(ijk[0], ijk[1], ijk[2]);
+    this->ElementIndex(this->GrabbedElement, ijk) &&
+    this->Session->BeginDrag(ijk[0], ijk[1], ijk[2]);
   if (!this->SessionDragging)
   {
     this->GrabbedElement = -1;

@@ -3,6 +3,7 @@
 #include "vtkActor.h"
 #include "vtkCamera.h"
 #include "vtkCellArray.h"
+#include "vtkDataArray.h"
 #include "vtkGenericOpenGLRenderWindow.h"
 #include "vtkImageData.h"
 #include "vtkImageProperty.h"
@@ -12,7 +13,6 @@
 #include "vtkInteractorStyleImage.h"
 #include "vtkLookupTable.h"
 #include "vtkMatrix3x3.h"
-#include "vtkDataArray.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -68,7 +68,6 @@ ChainMailSliceView::ChainMailSliceView(int axis, QWidget* parent)
   this->ImageMapper->SetOrientation(this->SliceAxis);
   this->ImageSlice->SetMapper(this->ImageMapper);
   this->ImageSlice->GetProperty()->SetInterpolationTypeToLinear();
-
 
   this->LabelMapper->SetOrientation(this->SliceAxis);
   // Labels are coloured through the slice's lookup table, so only the shown plane is mapped.
@@ -158,7 +157,8 @@ void ChainMailSliceView::SetImage(vtkImageData* image)
   int best = 0;
   for (int a = 1; a < 3; ++a)
   {
-    if (std::abs(direction[3 * this->ViewAxis + a]) > std::abs(direction[3 * this->ViewAxis + best]))
+    if (std::abs(direction[3 * this->ViewAxis + a]) >
+      std::abs(direction[3 * this->ViewAxis + best]))
     {
       best = a;
     }

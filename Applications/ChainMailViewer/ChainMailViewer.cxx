@@ -45,20 +45,23 @@ int main(int argc, char* argv[])
     reporter.reset(new ChainMailDialogReporter);
   }
   ChainMailMainWindow window(reporter.get());
-  window.resize(options.Width > 0 ? options.Width : 1400, options.Height > 0 ? options.Height : 900);
+  window.resize(
+    options.Width > 0 ? options.Width : 1400, options.Height > 0 ? options.Height : 900);
   window.show();
   int status = 0;
-  QObject::connect(&window, &ChainMailMainWindow::StartupFinished, &app, [&](bool ok) {
-    if (!options.Screenshot.empty() && ok)
+  QObject::connect(&window, &ChainMailMainWindow::StartupFinished, &app,
+    [&](bool ok)
     {
-      std::cout << "ChainMailViewer: screenshot " << options.Screenshot << std::endl;
-    }
-    if (options.Quit)
-    {
-      status = ok && reporter->ErrorCount() == 0 ? 0 : 1;
-      QApplication::exit(status);
-    }
-  });
+      if (!options.Screenshot.empty() && ok)
+      {
+        std::cout << "ChainMailViewer: screenshot " << options.Screenshot << std::endl;
+      }
+      if (options.Quit)
+      {
+        status = ok && reporter->ErrorCount() == 0 ? 0 : 1;
+        QApplication::exit(status);
+      }
+    });
   window.Start(options);
   int code = QApplication::exec();
   return options.Quit ? status : code;

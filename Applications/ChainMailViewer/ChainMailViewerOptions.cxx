@@ -29,7 +29,8 @@ const char* ChainMailViewerOptions::Usage()
 
 bool ChainMailViewerOptions::Parse(const std::vector<std::string>& args, std::string& error)
 {
-  auto value = [&](size_t& i, std::string& out) -> bool {
+  auto value = [&](size_t& i, std::string& out) -> bool
+  {
     const std::string& name = args[i];
     if (i + 1 >= args.size())
     {

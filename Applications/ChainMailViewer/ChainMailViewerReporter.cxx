@@ -12,7 +12,8 @@ void ChainMailDialogReporter::Error(QWidget* parent, const QString& title, const
   QMessageBox::critical(parent, title, message);
 }
 
-bool ChainMailDialogReporter::Ask(QWidget* parent, const QString& title, const QString& question, bool)
+bool ChainMailDialogReporter::Ask(
+  QWidget* parent, const QString& title, const QString& question, bool)
 {
   return QMessageBox::question(parent, title, question, QMessageBox::Yes | QMessageBox::No,
            QMessageBox::No) == QMessageBox::Yes;
@@ -25,7 +26,8 @@ void ChainMailStderrReporter::Error(QWidget*, const QString& title, const QStrin
             << std::endl;
 }
 
-bool ChainMailStderrReporter::Ask(QWidget*, const QString& title, const QString& question, bool fallback)
+bool ChainMailStderrReporter::Ask(
+  QWidget*, const QString& title, const QString& question, bool fallback)
 {
   std::cerr << "ChainMailViewer: " << title.toStdString() << ": " << question.toStdString()
             << (fallback ? " (yes)" : " (no)") << std::endl;
@@ -56,8 +58,9 @@ int ChainMailDialogReporter::Choose(QWidget* parent, const QString& title, const
 int ChainMailStderrReporter::Choose(
   QWidget*, const QString& title, const QString& question, const QStringList& choices, int fallback)
 {
-  std::cerr << "ChainMailViewer: " << title.toStdString() << ": " << question.toStdString()
-            << " (" << (fallback >= 0 && fallback < choices.size() ? choices[fallback].toStdString() : "cancel")
+  std::cerr << "ChainMailViewer: " << title.toStdString() << ": " << question.toStdString() << " ("
+            << (fallback >= 0 && fallback < choices.size() ? choices[fallback].toStdString()
+                                                           : "cancel")
             << ")" << std::endl;
   return fallback;
 }

@@ -17,7 +17,8 @@ public:
   virtual void Error(QWidget* parent, const QString& title, const QString& message) = 0;
   // A yes/no question (overwrite a file the viewer read, discard work ...). Default answer
   // for non-interactive reporters: `fallback`.
-  virtual bool Ask(QWidget* parent, const QString& title, const QString& question, bool fallback) = 0;
+  virtual bool Ask(
+    QWidget* parent, const QString& title, const QString& question, bool fallback) = 0;
   // Pick one of `choices` (a series, image or segmentation ...); -1 for cancel.
   virtual int Choose(QWidget* parent, const QString& title, const QString& question,
     const QStringList& choices, int fallback) = 0;

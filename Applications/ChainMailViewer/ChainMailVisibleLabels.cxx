@@ -46,7 +46,8 @@ int ChainMailVisibleLabels::RequestData(
     for (vtkIdType p = 0; p < n; ++p)
     {
       const int label = labels ? static_cast<int>(labels->GetTuple1(p)) : 1;
-      const bool on = (!mask || mask->GetTuple1(p) != 0) && label != 0 && !this->Hidden.count(label);
+      const bool on =
+        (!mask || mask->GetTuple1(p) != 0) && label != 0 && !this->Hidden.count(label);
       v[p] = on ? 1 : 0;
     }
     this->BuiltLabels = labels;

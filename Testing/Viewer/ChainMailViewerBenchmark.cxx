@@ -74,10 +74,12 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
   options.Tissues = tissues;
   options.Stride = stride;
   bool finished = false, ok = false;
-  QObject::connect(&window, &ChainMailMainWindow::StartupFinished, [&](bool result) {
-    ok = result;
-    finished = true;
-  });
+  QObject::connect(&window, &ChainMailMainWindow::StartupFinished,
+    [&](bool result)
+    {
+      ok = result;
+      finished = true;
+    });
   double t0 = Now();
   window.Start(options);
   Spin(window, [&]() { return finished; });
@@ -98,8 +100,9 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
   for (int k = d[2] - 1; k >= 0 && top < 0; --k)
   {
     vtkIdType id = d[0] / 2 + d[0] * (d[1] / 2 + static_cast<vtkIdType>(d[1]) * k);
-    const vtkChainMailTissueTable::Tissue* tissue =
-      labelArray ? s->GetTissueTable()->FindTissue(static_cast<int>(labelArray->GetTuple1(id))) : nullptr;
+    const vtkChainMailTissueTable::Tissue* tissue = labelArray
+      ? s->GetTissueTable()->FindTissue(static_cast<int>(labelArray->GetTuple1(id)))
+      : nullptr;
     if ((!mask || mask->GetTuple1(id) != 0) && (!tissue || tissue->Name.rfind("air", 0) != 0))
     {
       top = k;
@@ -152,7 +155,8 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     samples.push_back(smp);
   }
   s->EndDrag();
-  auto median = [&](double Sample::*field) {
+  auto median = [&](double Sample::*field)
+  {
     std::vector<double> v;
     for (const auto& x : samples)
     {
@@ -161,9 +165,10 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  std::printf("%-26s stride %d  %9lld elements  build %7.0f ms | per move (median of %d): deform %6.2f"
-              "  geometry %6.2f  resample %6.2f  slice draw %6.2f  3D render %6.2f  total %6.2f ms"
-              "  (geometry+slices %6.2f)\n",
+  std::printf(
+    "%-26s stride %d  %9lld elements  build %7.0f ms | per move (median of %d): deform %6.2f"
+    "  geometry %6.2f  resample %6.2f  slice draw %6.2f  3D render %6.2f  total %6.2f ms"
+    "  (geometry+slices %6.2f)\n",
     name, stride, static_cast<long long>(s->GetNumberOfElements()), buildMs, moves,
     median(&Sample::Deform), median(&Sample::Geometry), median(&Sample::Resample),
     median(&Sample::SliceDraw), median(&Sample::Render), median(&Sample::Total),
@@ -207,7 +212,8 @@ int main(int argc, char** argv)
   for (int stride : { 1, 2 })
   {
     ok = Measure("CT phantom 256x256x108", dir + "/ct.mha", dir + "/ct_labels.mha",
-           std::string(CHAINMAIL_SOURCE_DATA_DIR) + "/tissues/ct.json", stride, moves) && ok;
+           std::string(CHAINMAIL_SOURCE_DATA_DIR) + "/tissues/ct.json", stride, moves) &&
+      ok;
   }
   return ok ? 0 : 1;
 }

@@ -37,7 +37,8 @@ bool WaitStartup(ChainMailMainWindow& window, int ms)
 {
   bool ok = false, finished = false;
   QMetaObject::Connection c = QObject::connect(&window, &ChainMailMainWindow::StartupFinished,
-    [&](bool result) {
+    [&](bool result)
+    {
       ok = result;
       finished = true;
     });
@@ -50,7 +51,8 @@ bool WaitTask(ChainMailMainWindow& window, int ms)
 {
   bool ok = false, finished = !window.IsBusy();
   QMetaObject::Connection c = QObject::connect(&window, &ChainMailMainWindow::TaskFinished,
-    [&](bool result) {
+    [&](bool result)
+    {
       ok = result;
       finished = true;
     });
@@ -59,7 +61,8 @@ bool WaitTask(ChainMailMainWindow& window, int ms)
   return ok;
 }
 
-static void Send(QWidget* widget, QEvent::Type type, QPoint at, Qt::MouseButton button, Qt::MouseButtons buttons)
+static void Send(
+  QWidget* widget, QEvent::Type type, QPoint at, Qt::MouseButton button, Qt::MouseButtons buttons)
 {
   QMouseEvent event(type, at, widget->mapToGlobal(at), button, buttons, Qt::NoModifier);
   QApplication::sendEvent(widget, &event);
@@ -98,7 +101,8 @@ long DifferentPixels(const QImage& a, const QImage& b, int tolerance)
     const QRgb* q = reinterpret_cast<const QRgb*>(y.constScanLine(r));
     for (int c = 0; c < x.width(); ++c)
     {
-      if (std::abs(qRed(p[c]) - qRed(q[c])) > tolerance || std::abs(qGreen(p[c]) - qGreen(q[c])) > tolerance ||
+      if (std::abs(qRed(p[c]) - qRed(q[c])) > tolerance ||
+        std::abs(qGreen(p[c]) - qGreen(q[c])) > tolerance ||
         std::abs(qBlue(p[c]) - qBlue(q[c])) > tolerance)
       {
         ++count;

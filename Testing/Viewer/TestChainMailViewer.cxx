@@ -89,7 +89,8 @@ protected:
   void SetUp() override
   {
     std::string why;
-    this->HasDefault = vtkChainMailSession::FindDefaultDataset(this->Scan, this->Labels, this->Tissues, why);
+    this->HasDefault =
+      vtkChainMailSession::FindDefaultDataset(this->Scan, this->Labels, this->Tissues, why);
     this->Why = why;
   }
 
@@ -151,7 +152,8 @@ protected:
 TEST_F(Viewer, StartsOnTheDefaultDatasetAndDragsWithTheMouse)
 {
   REQUIRE_DEFAULT_DATASET();
-  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()))
+    << this->Reporter->Messages.join("\n").toStdString();
   EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
   ASSERT_TRUE(this->Session()->HasObject());
   EXPECT_GT(this->Session()->GetNumberOfElements(), 10000);
@@ -312,7 +314,8 @@ TEST_F(Viewer, SegmentsWithAThresholdAndWithASeedClickedOnASlice)
 TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
 {
   REQUIRE_DEFAULT_DATASET();
-  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()))
+    << this->Reporter->Messages.join("\n").toStdString();
   ASSERT_TRUE(this->Session()->HasObject());
   int d[3];
   this->Session()->GetDimensions(d);
@@ -324,9 +327,9 @@ TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
   {
     int lt = 0, lp = 0;
     const vtkChainMailTissueTable::Tissue* tissue = nullptr;
-    if (this->Element(T[0], T[1], k, t, &lt) && this->Element(T[0], T[1], k - 2, p, &lp) && lt == lp &&
-      (tissue = this->Session()->GetTissueTable()->FindTissue(lt)) && tissue->Stretch[2] >= 1.1 &&
-      tissue->Stretch[2] <= 2.0)
+    if (this->Element(T[0], T[1], k, t, &lt) && this->Element(T[0], T[1], k - 2, p, &lp) &&
+      lt == lp && (tissue = this->Session()->GetTissueTable()->FindTissue(lt)) &&
+      tissue->Stretch[2] >= 1.1 && tissue->Stretch[2] <= 2.0)
     {
       T[2] = k;
       label = lt;
@@ -334,8 +337,10 @@ TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
   }
   ASSERT_GE(T[2], 0) << "no soft column to pull";
   const double lift = 3.0 * (t[2] - p[2]) / 2.0;
-  auto pull = [&]() {
-    EXPECT_TRUE(this->Session()->SetPinned(T[0], T[1], T[2] - 2, true)) << this->Session()->GetLastError();
+  auto pull = [&]()
+  {
+    EXPECT_TRUE(this->Session()->SetPinned(T[0], T[1], T[2] - 2, true))
+      << this->Session()->GetLastError();
     vtkNew<vtkChainMailMoveList> moves;
     moves->AddMove(T[0], T[1], T[2], t[0], t[1], t[2] + lift);
     EXPECT_EQ(this->Session()->PlayMoves(moves), 1) << this->Session()->GetLastError();
@@ -376,15 +381,18 @@ TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
   }
   EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
   EXPECT_FALSE(this->Reporter->Questions.isEmpty());
-  const vtkChainMailTissueTable::Tissue* edited = this->Session()->GetTissueTable()->FindTissue(label);
+  const vtkChainMailTissueTable::Tissue* edited =
+    this->Session()->GetTissueTable()->FindTissue(label);
   ASSERT_NE(edited, nullptr);
   EXPECT_DOUBLE_EQ(edited->Stretch[2], 1.03);
 
   bool built = false, finished = false;
-  this->Window->BuildObject([&](bool ok) {
-    built = ok;
-    finished = true;
-  });
+  this->Window->BuildObject(
+    [&](bool ok)
+    {
+      built = ok;
+      finished = true;
+    });
   ASSERT_TRUE(WaitFor([&]() { return finished; }));
   ASSERT_TRUE(built) << this->Reporter->Messages.join("\n").toStdString();
   const double stiff = pull();
@@ -396,17 +404,20 @@ TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
 TEST_F(Viewer, ASavedSessionReopensWithIdenticalPointsAndItsUndo)
 {
   REQUIRE_DEFAULT_DATASET();
-  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()))
+    << this->Reporter->Messages.join("\n").toStdString();
   ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"))
     << this->Reporter->Messages.join("\n").toStdString();
   const std::vector<double> saved = Positions(this->Session());
   const std::string dir = TempDirectory("session");
   const QString path = QString::fromStdString(dir + "/head.json");
   bool finished = false, ok = false;
-  this->Window->SaveSession(path, [&](bool result) {
-    ok = result;
-    finished = true;
-  });
+  this->Window->SaveSession(path,
+    [&](bool result)
+    {
+      ok = result;
+      finished = true;
+    });
   ASSERT_TRUE(WaitFor([&]() { return finished; }));
   ASSERT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
 
@@ -430,7 +441,8 @@ TEST_F(Viewer, ASavedSessionReopensWithIdenticalPointsAndItsUndo)
 TEST_F(Viewer, ACorruptFileGetsADialogAndTheObjectStays)
 {
   REQUIRE_DEFAULT_DATASET();
-  ASSERT_TRUE(this->Open(ChainMailViewerOptions())) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()))
+    << this->Reporter->Messages.join("\n").toStdString();
   ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"));
   const std::vector<double> before = Positions(this->Session());
   const vtkIdType elements = this->Session()->GetNumberOfElements();
@@ -441,10 +453,12 @@ TEST_F(Viewer, ACorruptFileGetsADialogAndTheObjectStays)
   bad.close();
 
   bool finished = false, ok = true;
-  this->Window->OpenScan(bad.fileName(), [&](bool result) {
-    ok = result;
-    finished = true;
-  });
+  this->Window->OpenScan(bad.fileName(),
+    [&](bool result)
+    {
+      ok = result;
+      finished = true;
+    });
   ASSERT_TRUE(WaitFor([&]() { return finished; }));
   EXPECT_FALSE(ok);
   ASSERT_EQ(this->Reporter->ErrorCount(), 1);
@@ -478,10 +492,12 @@ TEST_F(Viewer, ABadFileOnTheCommandLineGetsADialogAndTheAppStaysUsable)
   EXPECT_FALSE(this->Session()->HasObject());
 
   bool finished = false, ok = false;
-  this->Window->OpenScan(QString::fromStdString(this->Scan), [&](bool result) {
-    ok = result;
-    finished = true;
-  });
+  this->Window->OpenScan(QString::fromStdString(this->Scan),
+    [&](bool result)
+    {
+      ok = result;
+      finished = true;
+    });
   ASSERT_TRUE(WaitFor([&]() { return finished; }));
   EXPECT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
   EXPECT_NE(this->Session()->GetScan(), nullptr);
@@ -521,12 +537,14 @@ TEST_F(Viewer, TheEventLoopStaysResponsiveDuringABuild)
   QTimer timer;
   timer.setTimerType(Qt::PreciseTimer);
   timer.setInterval(10);
-  QObject::connect(&timer, &QTimer::timeout, [&]() {
-    qint64 now = clock.elapsed();
-    worst = std::max(worst, now - last - 10);
-    last = now;
-    ++ticks;
-  });
+  QObject::connect(&timer, &QTimer::timeout,
+    [&]()
+    {
+      qint64 now = clock.elapsed();
+      worst = std::max(worst, now - last - 10);
+      last = now;
+      ++ticks;
+    });
   // From the click on Build until the new object is committed and its 3D surface prepared
   // (reading, building, resampling and the surface run on worker threads). The first
   // drawing of the new surface (its upload to OpenGL) comes after and is not part of the
@@ -536,12 +554,14 @@ TEST_F(Viewer, TheEventLoopStaysResponsiveDuringABuild)
   clock.start();
   timer.start();
   this->Window->ResetLongestHandler();
-  this->Window->BuildObject([&](bool result) {
-    ok = result;
-    finished = true;
-    timer.stop();
-    longest = this->Window->LongestHandlerMs();
-  });
+  this->Window->BuildObject(
+    [&](bool result)
+    {
+      ok = result;
+      finished = true;
+      timer.stop();
+      longest = this->Window->LongestHandlerMs();
+    });
   ASSERT_TRUE(WaitFor([&]() { return finished; }));
   EXPECT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
   EXPECT_GT(ticks, 5);

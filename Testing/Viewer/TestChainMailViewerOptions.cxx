@@ -5,7 +5,8 @@
 
 namespace
 {
-ChainMailViewerOptions Parse(std::vector<std::string> args, bool expectOk = true, std::string* error = nullptr)
+ChainMailViewerOptions Parse(
+  std::vector<std::string> args, bool expectOk = true, std::string* error = nullptr)
 {
   ChainMailViewerOptions o;
   std::string why;
@@ -28,8 +29,8 @@ TEST(ViewerOptions, NoArgumentsOpenTheDefaultDataset)
 
 TEST(ViewerOptions, EveryOptionOfIssue9)
 {
-  ChainMailViewerOptions o = Parse({ "head.nii.gz", "-s", "labels.nii.gz", "-l", "table.json", "--stride",
-    "2", "--play", "moves.txt", "--screenshot", "out.png", "--quit" });
+  ChainMailViewerOptions o = Parse({ "head.nii.gz", "-s", "labels.nii.gz", "-l", "table.json",
+    "--stride", "2", "--play", "moves.txt", "--screenshot", "out.png", "--quit" });
   EXPECT_EQ(o.Scan, "head.nii.gz");
   EXPECT_EQ(o.Labels, "labels.nii.gz");
   EXPECT_EQ(o.Tissues, "table.json");
@@ -39,7 +40,8 @@ TEST(ViewerOptions, EveryOptionOfIssue9)
   EXPECT_TRUE(o.Quit);
   EXPECT_FALSE(o.OpenDefault());
 
-  o = Parse({ "-g", "ct.nrrd", "--labels", "l.nrrd", "--tissues", "snap.txt", "--session", "s.json" });
+  o = Parse(
+    { "-g", "ct.nrrd", "--labels", "l.nrrd", "--tissues", "snap.txt", "--session", "s.json" });
   EXPECT_EQ(o.Scan, "ct.nrrd");
   EXPECT_EQ(o.Labels, "l.nrrd");
   EXPECT_EQ(o.Tissues, "snap.txt");
