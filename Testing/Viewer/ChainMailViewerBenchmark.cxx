@@ -57,6 +57,7 @@ double Now()
 struct Sample
 {
   double Deform = 0, Geometry = 0, Resample = 0, SliceDraw = 0, Render = 0, Total = 0;
+  double Moved = 0, Voxels = 0;
 };
 
 // Build `scan` + `labels` + `tissues` at `stride`, then `moves` drag steps of the element at
@@ -152,6 +153,8 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     smp.SliceDraw = e - c;
     smp.Render = f - e;
     smp.Total = f - a;
+    smp.Moved = static_cast<double>(st.MovedCount);
+    smp.Voxels = static_cast<double>(st.SliceVoxels);
     samples.push_back(smp);
   }
   s->EndDrag();
@@ -168,11 +171,12 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
   std::printf(
     "%-26s stride %d  %9lld elements  build %7.0f ms | per move (median of %d): deform %6.2f"
     "  geometry %6.2f  resample %6.2f  slice draw %6.2f  3D render %6.2f  total %6.2f ms"
-    "  (geometry+slices %6.2f)\n",
+    "  (geometry+resample %6.2f; moved %.0f elements, resampled %.0f voxels)\n",
     name, stride, static_cast<long long>(s->GetNumberOfElements()), buildMs, moves,
     median(&Sample::Deform), median(&Sample::Geometry), median(&Sample::Resample),
     median(&Sample::SliceDraw), median(&Sample::Render), median(&Sample::Total),
-    median(&Sample::Geometry) + median(&Sample::Resample) + median(&Sample::SliceDraw));
+    median(&Sample::Geometry) + median(&Sample::Resample),
+    median(&Sample::Moved), median(&Sample::Voxels));
   std::fflush(stdout);
   return true;
 }
