@@ -25,13 +25,16 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <QApplication>
+#include <QDropEvent>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QMimeData>
 #include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTableWidget>
 #include <QTest>
 #include <QTimer>
+#include <QUrl>
 
 #include <gtest/gtest.h>
 
@@ -577,6 +580,53 @@ TEST_F(Viewer, TheEventLoopStaysResponsiveDuringABuild)
     WaitFor([]() { return false; }, 1000); // the new object's first frame
   }
   EXPECT_LE(best, 100) << "a 10 ms timer was " << best << " ms late during the build";
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, KeysStepSlicesAndSwitchViewsAndADropAsksImageOrSegmentation)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ChainMailViewerOptions options;
+  options.Scan = this->Scan;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  // Shortcuts need the active window (Xvfb has no window manager to make it so).
+  this->Window->activateWindow();
+  QApplication::setActiveWindow(this->Window.get());
+  ASSERT_TRUE(QTest::qWaitForWindowActive(this->Window.get()));
+  ChainMailSliceView* axial = this->Window->SliceView(2);
+  axial->setFocus();
+  this->Window->SetActiveView(2);
+  const int slice = axial->Slice();
+  QTest::keyClick(axial, Qt::Key_Up);
+  QTest::keyClick(axial, Qt::Key_PageUp);
+  EXPECT_EQ(axial->Slice(), slice + 2);
+  QTest::keyClick(axial, Qt::Key_Down);
+  EXPECT_EQ(axial->Slice(), slice + 1);
+  QTest::keyClick(axial, Qt::Key_3);
+  EXPECT_EQ(this->Window->ActiveView(), 0);
+  const int sagittal = this->Window->SliceView(0)->Slice();
+  QTest::keyClick(this->Window->SliceView(0), Qt::Key_PageDown);
+  EXPECT_EQ(this->Window->SliceView(0)->Slice(), sagittal - 1);
+  QTest::keyClick(this->Window->SliceView(0), Qt::Key_4);
+  EXPECT_EQ(this->Window->ActiveView(), 3);
+
+  // Dropping the label map: the viewer asks "image or segmentation"; the answer is the
+  // second choice, so it becomes the scan's labels and the scan stays.
+  this->Reporter->Choice = 1;
+  QMimeData data;
+  data.setUrls({ QUrl::fromLocalFile(QString::fromStdString(this->Labels)) });
+  QDragEnterEvent enter(QPoint(200, 200), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(this->Window.get(), &enter);
+  EXPECT_TRUE(enter.isAccepted());
+  QDropEvent drop(QPointF(200, 200), Qt::CopyAction, &data, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(this->Window.get(), &drop);
+  EXPECT_TRUE(drop.isAccepted());
+  ASSERT_EQ(this->Reporter->Questions.size(), 1);
+  EXPECT_TRUE(this->Reporter->Questions.first().contains("image"));
+  ASSERT_TRUE(WaitTask(*this->Window)) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_NE(this->Session()->GetLabels(), nullptr);
+  EXPECT_EQ(this->Session()->GetLabelsPath(), this->Labels);
+  EXPECT_EQ(this->Session()->GetScanPath(), this->Scan);
 }
 
 int main(int argc, char** argv)
