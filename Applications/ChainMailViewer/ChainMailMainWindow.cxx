@@ -498,6 +498,7 @@ void ChainMailMainWindow::OnSessionEvent(unsigned long event)
       this->BuildSettingsPanel->Refresh();
       break;
     case vtkChainMailSession::TissuesChangedEvent:
+      this->View3D->TissuesChanged();
       this->UpdateLabelOverlay();
       this->TissuesPanel->Refresh();
       this->DataPanel->Refresh();

@@ -76,6 +76,27 @@ void ChainMailObjectView::SetSession(vtkChainMailSession* session)
   this->ObjectChanged();
 }
 
+std::set<int> ChainMailObjectView::HiddenTissues(vtkChainMailTissueTable* table)
+{
+  std::set<int> hidden;
+  for (int t = 0; table && t < table->GetNumberOfTissues(); ++t)
+  {
+    if (!table->GetTissue(t).Visible)
+    {
+      hidden.insert(table->GetTissue(t).Label);
+    }
+  }
+  return hidden;
+}
+
+void ChainMailObjectView::TissuesChanged()
+{
+  if (this->Session)
+  {
+    this->Visible->SetHiddenLabels(HiddenTissues(this->Session->GetTissueTable()));
+  }
+}
+
 void ChainMailObjectView::ObjectChanged()
 {
   this->Grab->SetEnabled(0);
@@ -87,16 +108,8 @@ void ChainMailObjectView::ObjectChanged()
   if (filter && this->Session->HasObject())
   {
     this->Visible->SetInputConnection(filter->GetOutputPort());
-    std::set<int> hidden;
     vtkChainMailTissueTable* table = this->Session->GetTissueTable();
-    for (int t = 0; t < table->GetNumberOfTissues(); ++t)
-    {
-      if (table->GetTissue(t).Name.rfind("air", 0) == 0)
-      {
-        hidden.insert(table->GetTissue(t).Label);
-      }
-    }
-    this->Visible->SetHiddenLabels(hidden);
+    this->Visible->SetHiddenLabels(HiddenTissues(table));
     this->Helper->SetInputConnection(this->Visible->GetOutputPort());
     this->Helper->SetTissueTable(table);
     // Displacement colours over a tenth of the object's size.

@@ -20,6 +20,7 @@ class vtkCallbackCommand;
 class vtkChainMailGrabWidget;
 class vtkChainMailRenderHelper;
 class vtkChainMailSession;
+class vtkChainMailTissueTable;
 class vtkGenericOpenGLRenderWindow;
 class vtkInteractorStyleTrackballCamera;
 class vtkObject;
@@ -39,6 +40,10 @@ public:
   // surface of a large object and may run on a worker thread (it only updates the pipeline,
   // which nothing on the GUI thread touches meanwhile).
   void ObjectChanged();
+  // The tissue table changed: hide the tissues whose Visible flag is off.
+  void TissuesChanged();
+  // The labels of the table's tissues that are not drawn in 3D.
+  static std::set<int> HiddenTissues(vtkChainMailTissueTable* table);
   void PrepareGeometry();
   void FinishObject();
   bool IsPreparing() const { return this->Preparing; }

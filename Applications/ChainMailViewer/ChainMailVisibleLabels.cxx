@@ -1,10 +1,14 @@
 #include "ChainMailVisibleLabels.h"
 
+#include "vtkChainMailFilter.h"
 #include "vtkDataArray.h"
+#include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
 #include "vtkUnsignedCharArray.h"
 
@@ -56,5 +60,12 @@ int ChainMailVisibleLabels::RequestData(
     this->BuiltCount = n;
   }
   output->GetPointData()->AddArray(this->Visible);
+  // vtkChainMailGeometryFilter takes its existence arrays from these field data names over its
+  // own settings: name "Visible" there, else every element of the object is drawn.
+  vtkNew<vtkStringArray> names;
+  names->SetName(vtkChainMailFilter::GetArrayNamesFieldName());
+  names->InsertNextValue("Visible");
+  names->InsertNextValue("");
+  output->GetFieldData()->AddArray(names);
   return 1;
 }

@@ -1,9 +1,12 @@
 // The 3D view's filter between the deformed grid and vtkChainMailGeometryFilter: passes the
 // grid through (shallow, no copy of points) and adds "Visible", 1 for the elements to draw:
-// those of the object (Label != 0, Mask != 0) whose label is not hidden. The default dataset's
-// k-means labels make the air around the head a (near-free) tissue, so the object is the
-// whole box; hiding that label shows the head while the air still deforms with it. The array
-// is rebuilt only when the labels, the mask or the hidden set change, not per move.
+// those of the object (Label != 0, Mask != 0) whose label is not hidden (the tissue table's
+// Visible flags, ChainMailObjectView::HiddenTissues). The default dataset's k-means labels
+// make the air around the head a (near-free) tissue, so the object is the whole box; its
+// table hides that tissue, which shows the head while the air still deforms with it. The
+// output's ChainMailArrayNames field data names "Visible" as the label array, which the
+// geometry filter prefers to its own setting. The array is rebuilt only when the labels, the
+// mask or the hidden set change, not per move.
 #ifndef ChainMailVisibleLabels_h
 #define ChainMailVisibleLabels_h
 

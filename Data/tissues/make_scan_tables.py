@@ -11,11 +11,14 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def tissue(label, name, color, c, s, h, elastic=(1.0, 1.0, 0.0), relaxation=0.5):
-    return {"label": label, "name": name, "color": [round(x, 3) for x in color],
+def tissue(label, name, color, c, s, h, elastic=(1.0, 1.0, 0.0), relaxation=0.5, visible=True):
+    t = {"label": label, "name": name, "color": [round(x, 3) for x in color],
             "compression": c, "stretch": s, "shear": h,
             "elastic_compression": elastic[0], "elastic_stretch": elastic[1],
             "elastic_shear": elastic[2], "relaxation": relaxation}
+    if not visible:
+        t["visible"] = False  # deforms with the object, not drawn in 3D
+    return t
 
 
 def write(name, tissues):
@@ -34,7 +37,8 @@ write("ct.json", [
 # insighttoolkit5-examples' k-means segmentation of the T1 head (labels by mean T1 intensity
 # and by lying inside the skull-stripped brain or not).
 write("mr_head_kmeans.json", [
-    tissue(1, "air around the head", (0.1, 0.1, 0.1), 0.3, 3.0, 1.0, (0.3, 3.0, 1.0), 0.0),
+    tissue(1, "air around the head", (0.1, 0.1, 0.1), 0.3, 3.0, 1.0, (0.3, 3.0, 1.0), 0.0,
+           visible=False),
     tissue(2, "skull, dark scalp", (0.95, 0.95, 0.85), 0.98, 1.02, 0.01, (1.0, 1.0, 0.0), 0.0),
     tissue(3, "scalp fat, skin", (1.0, 0.85, 0.6), 0.8, 1.25, 0.15, (0.95, 1.05, 0.03), 0.4),
     tissue(4, "cerebrospinal fluid", (0.5, 0.7, 1.0), 0.7, 1.3, 0.2, (0.9, 1.1, 0.1), 0.2),

@@ -249,6 +249,15 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       }
       t.Relaxation = entry["relaxation"].get<double>();
     }
+    if (entry.contains("visible"))
+    {
+      if (!entry["visible"].is_boolean())
+      {
+        this->LastError = Label(t) + ": visible must be true or false";
+        return false;
+      }
+      t.Visible = entry["visible"].get<bool>();
+    }
     if (!Validate(t, this->LastError))
     {
       return false;
@@ -298,6 +307,10 @@ std::string vtkChainMailTissueTable::ToJSON() const
       { "shear", Ratio(t.Shear) }, { "elastic_compression", Ratio(t.ElasticCompression) },
       { "elastic_stretch", Ratio(t.ElasticStretch) }, { "elastic_shear", Ratio(t.ElasticShear) },
       { "relaxation", t.Relaxation } });
+    if (!t.Visible)
+    {
+      tissues.back()["visible"] = false; // only when hidden: older readers see the same text
+    }
   }
   return json{ { "tissues", tissues } }.dump(2) + "\n";
 }

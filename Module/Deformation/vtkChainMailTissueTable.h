@@ -15,7 +15,8 @@
  *                   "elastic_compression": 1.0, "elastic_stretch": 1.0,
  *                   "elastic_shear": 0.0, "relaxation": 0.5}]}
  *
- * Each ratio is a number or an [i, j, k] triple. Only "label" is required; missing keys
+ * Each ratio is a number or an [i, j, k] triple; "visible" (true or false, default true) says
+ * whether views draw the tissue. Only "label" is required; missing keys
  * take the defaults of Tissue below, unknown keys are ignored.
  */
 
@@ -47,6 +48,9 @@ public:
     double ElasticStretch[3] = { 1, 1, 1 };
     double ElasticShear[3] = { 0, 0, 0 };
     double Relaxation = 0.5;
+    // Drawn in 3D views (JSON "visible", ITK-SNAP's VIS column); a hidden tissue still
+    // deforms, like the air around a scanned head.
+    bool Visible = true;
   };
 
   /**
@@ -81,7 +85,8 @@ public:
    * The ITK-SNAP label description format, for names and colours: one
    * `IDX R G B A VIS MSH "LABEL"` line per label (colour 0-255, alpha 0-1, visibility and
    * mesh flags 0/1), '#' lines are comments. Parsing sets the name and colour of each
-   * listed label > 0 (label 0, ITK-SNAP's "Clear Label", is skipped), adding a tissue with
+   * listed label > 0 and its visibility from VIS (label 0, ITK-SNAP's "Clear Label", is
+   * skipped), adding a tissue with
    * the default material for a label the table lacks; materials of existing tissues stay.
    * A bad line fails naming its number and the problem, and leaves the table unchanged.
    * Writing emits label 0 and every tissue (through a temporary file, renamed into place).

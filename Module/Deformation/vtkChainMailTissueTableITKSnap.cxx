@@ -59,6 +59,7 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
   {
     std::string Name;
     double Color[3];
+    bool Visible;
   };
   std::map<int, Entry> entries;
   std::istringstream in(text);
@@ -126,6 +127,7 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
     }
     Entry e;
     e.Name = line.substr(pos + 1, close - pos - 1);
+    e.Visible = vis != 0;
     for (int c = 0; c < 3; ++c)
     {
       e.Color[c] = rgb[c] / 255.0;
@@ -156,6 +158,7 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
     }
     it->Name = e.Name;
     std::copy_n(e.Color, 3, it->Color);
+    it->Visible = e.Visible;
   }
   std::sort(tissues.begin(), tissues.end(),
     [](const Tissue& a, const Tissue& b) { return a.Label < b.Label; });
@@ -206,11 +209,11 @@ std::string vtkChainMailTissueTable::ToITKSnapLabels() const
          "#    IDX:   Label mesh visibility (0 or 1)\n"
          "#  LABEL:   Label description \n"
          "################################################\n";
-  auto line = [&](int idx, const int rgb[3], int alpha, const std::string& name)
+  auto line = [&](int idx, const int rgb[3], int alpha, int vis, const std::string& name)
   {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "%5d %5d %4d %4d %8d %2d %2d    \"", idx, rgb[0], rgb[1],
-      rgb[2], alpha, alpha, alpha);
+      rgb[2], alpha, vis, vis);
     // A quote would end the name early in ITK-SNAP's reader.
     std::string clean = name;
     std::replace(clean.begin(), clean.end(), '"', '\'');
@@ -219,7 +222,7 @@ std::string vtkChainMailTissueTable::ToITKSnapLabels() const
     out << buf << clean << "\"\n";
   };
   const int black[3] = { 0, 0, 0 };
-  line(0, black, 0, "Clear Label");
+  line(0, black, 0, 0, "Clear Label");
   std::vector<Tissue> sorted = this->Tissues;
   std::sort(sorted.begin(), sorted.end(),
     [](const Tissue& a, const Tissue& b) { return a.Label < b.Label; });
@@ -230,7 +233,8 @@ std::string vtkChainMailTissueTable::ToITKSnapLabels() const
     {
       rgb[c] = static_cast<int>(std::lround(std::min(1.0, std::max(0.0, t.Color[c])) * 255.0));
     }
-    line(t.Label, rgb, 1, t.Name.empty() ? "Label " + std::to_string(t.Label) : t.Name);
+    line(t.Label, rgb, 1, t.Visible ? 1 : 0,
+      t.Name.empty() ? "Label " + std::to_string(t.Label) : t.Name);
   }
   return out.str();
 }

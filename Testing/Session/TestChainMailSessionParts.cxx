@@ -245,3 +245,48 @@ TEST(ITKSnapLabels, BadLinesFailNamingTheLineAndChangeNothing)
   }
   EXPECT_FALSE(table->ReadITKSnapLabels("/nonexistent/labels.txt"));
 }
+
+TEST(TissueVisibility, JSONVisibleFlagDefaultsTrueAndRoundTrips)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(R"({"tissues": [{"label": 1, "name": "air", "visible": false},
+    {"label": 2, "name": "bone"}]})"))
+    << table->GetLastError();
+  ASSERT_NE(table->FindTissue(1), nullptr);
+  EXPECT_FALSE(table->FindTissue(1)->Visible);
+  EXPECT_TRUE(table->FindTissue(2)->Visible);
+  vtkNew<vtkChainMailTissueTable> back;
+  ASSERT_TRUE(back->ParseJSON(table->ToJSON())) << back->GetLastError();
+  EXPECT_FALSE(back->FindTissue(1)->Visible);
+  EXPECT_TRUE(back->FindTissue(2)->Visible);
+  EXPECT_FALSE(back->ParseJSON(R"({"tissues": [{"label": 1, "visible": "no"}]})"));
+  EXPECT_NE(back->GetLastError().find("visible"), std::string::npos) << back->GetLastError();
+}
+
+TEST(TissueVisibility, ITKSnapVISColumnReadAndWritten)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseITKSnapLabels("    0 0 0 0 0 0 0 \"Clear Label\"\n"
+                                        "    1 20 20 20 1 0 0 \"air\"\n"
+                                        "    2 200 10 10 1 1 1 \"muscle\"\n"))
+    << table->GetLastError();
+  EXPECT_FALSE(table->FindTissue(1)->Visible);
+  EXPECT_TRUE(table->FindTissue(2)->Visible);
+  vtkNew<vtkChainMailTissueTable> back;
+  ASSERT_TRUE(back->ParseITKSnapLabels(table->ToITKSnapLabels())) << back->GetLastError();
+  EXPECT_FALSE(back->FindTissue(1)->Visible);
+  EXPECT_TRUE(back->FindTissue(2)->Visible);
+}
+
+TEST(TissueVisibility, TheDefaultHeadTableHidesOnlyTheAir)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(
+    table->ReadJSON(std::string(CHAINMAIL_SOURCE_DIR) + "/Data/tissues/mr_head_kmeans.json"))
+    << table->GetLastError();
+  for (int t = 0; t < table->GetNumberOfTissues(); ++t)
+  {
+    EXPECT_EQ(table->GetTissue(t).Visible, table->GetTissue(t).Label != 1)
+      << table->GetTissue(t).Name;
+  }
+}

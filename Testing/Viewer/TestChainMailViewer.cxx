@@ -11,7 +11,9 @@
 #include "ChainMailViewerReporter.h"
 
 #include "vtkChainMailFilter.h"
+#include "vtkChainMailGeometryFilter.h"
 #include "vtkChainMailMoveList.h"
+#include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailScanSegmentation.h"
 #include "vtkChainMailSession.h"
 #include "vtkChainMailTissueTable.h"
@@ -19,6 +21,7 @@
 #include "vtkImageData.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
+#include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 #include "vtkStructuredGrid.h"
 
@@ -634,4 +637,41 @@ int main(int argc, char** argv)
   ::testing::InitGoogleTest(&argc, argv);
   ::testing::AddGlobalTestEnvironment(new ViewerEnvironment);
   return RUN_ALL_TESTS();
+}
+
+//------------------------------------------------------------------------------
+// Regression: the 3D view drew the air around the head (an opaque box) once the geometry
+// filter took its label array from the pipeline's field data; the table's Visible flags hide it.
+TEST_F(Viewer, TheThreeDViewHidesTissuesTheTableMarksInvisible)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()))
+    << this->Reporter->Messages.join("\n").toStdString();
+  auto countLabel = [&](int wanted, vtkIdType& total)
+  {
+    vtkChainMailGeometryFilter* geometry =
+      this->Window->ObjectView()->GetHelper()->GetGeometryFilter();
+    geometry->Update();
+    vtkDataArray* labels = geometry->GetOutput()->GetPointData()->GetArray("Label");
+    total = geometry->GetOutput()->GetNumberOfPoints();
+    vtkIdType n = 0;
+    for (vtkIdType p = 0; labels && p < labels->GetNumberOfTuples(); ++p)
+    {
+      n += static_cast<int>(labels->GetTuple1(p)) == wanted;
+    }
+    return labels ? n : vtkIdType(-1);
+  };
+  vtkIdType total = 0;
+  EXPECT_EQ(countLabel(1, total), 0) << "the air around the head is drawn";
+  EXPECT_GT(total, 1000);
+  const vtkIdType headOnly = total;
+
+  vtkChainMailTissueTable::Tissue air = *this->Session()->GetTissueTable()->FindTissue(1);
+  air.Visible = true;
+  ASSERT_TRUE(this->Session()->SetTissue(air));
+  EXPECT_GT(countLabel(1, total), 0) << "a visible tissue is drawn";
+  air.Visible = false;
+  ASSERT_TRUE(this->Session()->SetTissue(air));
+  EXPECT_EQ(countLabel(1, total), 0);
+  EXPECT_EQ(total, headOnly);
 }
