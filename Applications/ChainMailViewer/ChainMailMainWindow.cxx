@@ -18,6 +18,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QBuffer>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDir>
@@ -43,8 +44,14 @@
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
 #include <cmath>
 #include <iostream>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace
 {
@@ -328,9 +335,10 @@ void ChainMailMainWindow::BuildMenus()
     {
       QString path =
         QFileDialog::getSaveFileName(this, "Save screenshot", QString(), "PNG images (*.png)");
-      if (!path.isEmpty() && !this->SaveScreenshot(path))
+      QString why;
+      if (!path.isEmpty() && !this->SaveScreenshot(path, &why))
       {
-        this->ShowError("Screenshot", "Could not write " + path);
+        this->ShowError("Screenshot", why);
       }
     });
   file->addSeparator();
@@ -1085,16 +1093,110 @@ bool ChainMailMainWindow::PlayMoves(const QString& path)
   return true;
 }
 
-bool ChainMailMainWindow::SaveScreenshot(const QString& path)
+namespace
 {
-  this->RenderAll();
-  QImage image = this->grab().toImage();
-  QSaveFile file(path);
-  if (image.isNull() || !file.open(QIODevice::WriteOnly) || !image.save(&file, "PNG"))
+// The same file: device and inode (stat follows links), so links and other spellings match.
+bool SameFile(const std::string& a, const std::string& b)
+{
+  struct stat sa, sb;
+  return !a.empty() && !b.empty() && ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 &&
+    sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+bool WriteAtomically(const std::string& path, const QByteArray& bytes, std::string& why)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
   {
+    why = "it is a folder";
     return false;
   }
-  return file.commit();
+  std::string temp = path + ".tmpXXXXXX";
+  const int fd = ::mkstemp(&temp[0]);
+  if (fd < 0)
+  {
+    why = std::strerror(errno);
+    return false;
+  }
+  const char* data = bytes.constData();
+  size_t left = static_cast<size_t>(bytes.size());
+  while (left > 0)
+  {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0)
+    {
+      if (errno == EINTR)
+      {
+        continue;
+      }
+      why = std::strerror(errno);
+      ::close(fd);
+      ::unlink(temp.c_str());
+      return false;
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  ::fchmod(fd, 0644);
+  if (::close(fd) != 0 || ::rename(temp.c_str(), path.c_str()) != 0)
+  {
+    why = std::strerror(errno);
+    ::unlink(temp.c_str());
+    return false;
+  }
+  return true;
+}
+}
+
+bool ChainMailMainWindow::IsInputFile(const QString& path) const
+{
+  const std::string p = S(path);
+  const ChainMailViewerOptions& o = this->Options;
+  for (const std::string& input : { o.Scan, o.Labels, o.Tissues, o.Session, o.Play,
+         this->SessionObject->GetScanPath(), this->SessionObject->GetLabelsPath(),
+         this->SessionObject->GetTissueTablePath(), this->SessionObject->GetSessionPath() })
+  {
+    if (SameFile(p, input))
+    {
+      return true;
+    }
+  }
+  return this->SessionObject->IsInputFile(p);
+}
+
+bool ChainMailMainWindow::SaveScreenshot(const QString& path, QString* why)
+{
+  auto fail = [&](const QString& reason)
+  {
+    if (why)
+    {
+      *why = "cannot write the screenshot " + path + ": " + reason;
+    }
+    return false;
+  };
+  if (path.isEmpty())
+  {
+    return fail("no file name given");
+  }
+  if (this->IsInputFile(path))
+  {
+    return fail("it is a file the viewer read (scan, labels, tissue table, session or moves); "
+                "choose another name");
+  }
+  this->RenderAll();
+  const QImage image = this->grab().toImage();
+  QByteArray bytes;
+  QBuffer buffer(&bytes);
+  if (image.isNull() || !buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG"))
+  {
+    return fail("the window could not be captured");
+  }
+  std::string reason;
+  if (!WriteAtomically(S(path), bytes, reason))
+  {
+    return fail(Q(reason));
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -1208,9 +1310,10 @@ void ChainMailMainWindow::FinishStart(bool ok)
     this->StartupOk = this->PlayMoves(Q(this->Options.Play)) && this->StartupOk;
   }
   this->RenderAll();
-  if (!this->Options.Screenshot.empty() && !this->SaveScreenshot(Q(this->Options.Screenshot)))
+  QString why;
+  if (!this->Options.Screenshot.empty() && !this->SaveScreenshot(Q(this->Options.Screenshot), &why))
   {
-    this->ShowError("Screenshot", "Could not write " + Q(this->Options.Screenshot));
+    this->ShowError("Screenshot", why);
     this->StartupOk = false;
   }
   this->StartupComplete = true;

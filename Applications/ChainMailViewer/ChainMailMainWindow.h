@@ -78,8 +78,12 @@ public:
   void SaveDeformedScan(const QString& path, const Done& done = Done());
   void SaveLabels(const QString& path, const Done& done = Done());
   bool PlayMoves(const QString& path);
-  // A picture of the whole window, written atomically (temporary file, then rename).
-  bool SaveScreenshot(const QString& path);
+  // A PNG of the window, through a temporary file renamed into place. Refuses a file the
+  // viewer reads (scan, labels, tissue table, session, moves; the same device and inode, so
+  // through links too); on failure `why` says why (with the OS reason).
+  bool SaveScreenshot(const QString& path, QString* why = nullptr);
+  // Whether `path` is one of the files this window was started on or its session read.
+  bool IsInputFile(const QString& path) const;
   // Asks the reporter whether to replace a file the session read; false: do not write.
   bool ConfirmOverwrite(const QString& path, bool& overwrite);
 

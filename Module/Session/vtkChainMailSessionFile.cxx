@@ -104,6 +104,24 @@ bool RenameInto(const std::string& from, const std::string& to, std::string& why
   return true;
 }
 
+bool CreateTemporary(const std::string& temp, const std::string& path, std::string& why)
+{
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+  {
+    why = "cannot write " + Quote(path) + ": it is a folder";
+    return false;
+  }
+  std::FILE* f = std::fopen(temp.c_str(), "wb");
+  if (!f)
+  {
+    why = "cannot write " + Quote(path) + ": " + std::strerror(errno);
+    return false;
+  }
+  std::fclose(f);
+  return true;
+}
+
 bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string& why)
 {
   if (path.empty())

@@ -39,6 +39,9 @@ bool WriteFileAtomically(const std::string& path, const std::string& bytes, std:
 // A temporary name beside `path` for writers that take a file name (renamed by the caller).
 std::string TemporaryPathBeside(const std::string& path);
 bool RenameInto(const std::string& from, const std::string& to, std::string& why);
+// Create (empty) the temporary file `temp` of `path`; on failure `why` says the OS reason
+// (missing folder, permission): VTK writers report only an error code.
+bool CreateTemporary(const std::string& temp, const std::string& path, std::string& why);
 // Whether two paths name the same existing file (or the same path when one is missing).
 bool SamePath(const std::string& a, const std::string& b);
 

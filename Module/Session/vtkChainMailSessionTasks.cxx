@@ -10,6 +10,7 @@
 #include "vtkChainMailScanSegmentation.h"
 #include "vtkChainMailScanWriter.h"
 #include "vtkCommand.h"
+#include "vtkErrorCode.h"
 #include "vtkIdList.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -422,6 +423,10 @@ vtkSmartPointer<vtkDataArray> CopyOf(vtkDataArray* a)
 bool WriteObject(vtkStructuredGrid* grid, const std::string& path, std::string& why)
 {
   const std::string temp = TemporaryPathBeside(path);
+  if (!CreateTemporary(temp, path, why))
+  {
+    return false;
+  }
   vtkNew<vtkXMLStructuredGridWriter> writer;
   writer->SetInputData(grid);
   writer->SetFileName(temp.c_str());
@@ -429,8 +434,10 @@ bool WriteObject(vtkStructuredGrid* grid, const std::string& path, std::string& 
   if (writer->Write() != 1 || writer->GetErrorCode() != 0)
   {
     std::remove(temp.c_str());
-    why = "cannot write " + Quote(path) + " (error code " + std::to_string(writer->GetErrorCode()) +
-      ")";
+    const unsigned long code = writer->GetErrorCode();
+    why = "cannot write " + Quote(path) + ": " +
+      (code == vtkErrorCode::OutOfDiskSpaceError ? std::string("the disk is full")
+                                                 : vtkErrorCode::GetStringFromErrorCode(code));
     return false;
   }
   return RenameInto(temp, path, why);

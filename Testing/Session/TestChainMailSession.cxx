@@ -20,6 +20,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
+
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -986,6 +988,12 @@ TEST(Session, SavesAreAtomicAndNeverOverInputs)
   }
   EXPECT_FALSE(s->SaveDeformedScan(f.Dir + "/deformed.png"));
   EXPECT_NE(s->GetLastError().find("format"), std::string::npos);
+  // A failed write says the OS reason, not a VTK error code.
+  EXPECT_FALSE(s->SaveObject(f.Dir + "/no_such_folder/deformed.vts"));
+  EXPECT_NE(s->GetLastError().find(std::strerror(ENOENT)), std::string::npos) << s->GetLastError();
+  EXPECT_EQ(s->GetLastError().find("error code"), std::string::npos) << s->GetLastError();
+  EXPECT_FALSE(s->SaveObject(f.Dir));
+  EXPECT_NE(s->GetLastError().find("folder"), std::string::npos) << s->GetLastError();
   // No temporary files left behind.
   for (const auto& entry : fs::directory_iterator(f.Dir))
   {
@@ -1095,7 +1103,8 @@ TEST(Session, BuildTooLargeForMemoryKeepsTheObject)
   EXPECT_FALSE(s->BuildObject());
   EXPECT_NE(s->GetLastError().find("cannot build the object"), std::string::npos)
     << s->GetLastError();
-  EXPECT_NE(s->GetLastError().find("use a stride or a crop"), std::string::npos) << s->GetLastError();
+  EXPECT_NE(s->GetLastError().find("use a stride or a crop"), std::string::npos)
+    << s->GetLastError();
   EXPECT_EQ(s->GetFilter(), filter);
   EXPECT_TRUE(Snapshot(s) == state);
   // A build without labels names what is missing.

@@ -28,6 +28,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <QApplication>
+#include <QDir>
 #include <QDropEvent>
 #include <QElapsedTimer>
 #include <QFile>
@@ -41,6 +42,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -674,4 +676,50 @@ TEST_F(Viewer, TheThreeDViewHidesTissuesTheTableMarksInvisible)
   ASSERT_TRUE(this->Session()->SetTissue(air));
   EXPECT_EQ(countLabel(1, total), 0);
   EXPECT_EQ(total, headOnly);
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, TheScreenshotNeverOverwritesAnInputAndSaysWhyAWriteFailed)
+{
+  REQUIRE_DEFAULT_DATASET();
+  const std::string dir = TempDirectory("screenshot");
+  const QString scan = QString::fromStdString(dir + "/scan.nii.gz");
+  QFile::remove(scan);
+  ASSERT_TRUE(QFile::copy(QString::fromStdString(this->Scan), scan));
+  const QString link = QString::fromStdString(dir + "/link.nii.gz");
+  QFile::remove(link);
+  ASSERT_TRUE(QFile::link(scan, link));
+  QFile in(scan);
+  ASSERT_TRUE(in.open(QIODevice::ReadOnly));
+  const QByteArray bytes = in.readAll();
+  in.close();
+
+  // Through a symbolic link to the scan being read: refused, the start-up fails, scan intact.
+  ChainMailViewerOptions options;
+  options.Scan = scan.toStdString();
+  options.Screenshot = link.toStdString();
+  EXPECT_FALSE(this->Open(options));
+  ASSERT_EQ(this->Reporter->ErrorCount(), 1) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_TRUE(this->Reporter->Messages.last().contains("a file the viewer read"))
+    << this->Reporter->Messages.last().toStdString();
+  ASSERT_TRUE(in.open(QIODevice::ReadOnly));
+  EXPECT_EQ(in.readAll(), bytes);
+  in.close();
+
+  QString why;
+  EXPECT_FALSE(this->Window->SaveScreenshot(scan, &why));
+  EXPECT_TRUE(why.contains("a file the viewer read")) << why.toStdString();
+  EXPECT_FALSE(this->Window->SaveScreenshot(QString::fromStdString(dir + "/missing/x.png"), &why));
+  EXPECT_TRUE(why.contains(QString::fromLocal8Bit(std::strerror(ENOENT)))) << why.toStdString();
+  EXPECT_FALSE(this->Window->SaveScreenshot(QString::fromStdString(dir), &why));
+  EXPECT_TRUE(why.contains("folder")) << why.toStdString();
+
+  const QString png = QString::fromStdString(dir + "/window.png");
+  ASSERT_TRUE(this->Window->SaveScreenshot(png, &why)) << why.toStdString();
+  QImage back(png);
+  EXPECT_EQ(back.size(), this->Window->size());
+  for (const QString& name : QDir(QString::fromStdString(dir)).entryList(QDir::Files))
+  {
+    EXPECT_FALSE(name.contains(".tmp")) << name.toStdString();
+  }
 }
