@@ -802,6 +802,36 @@ int vtkChainMailLattice::GetNumberOfObstacles() const
 }
 
 //------------------------------------------------------------------------------
+bool vtkChainMailLattice::IsResolvable(
+  double reach, double restLength, bool floatPoints, std::string& why)
+{
+  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52);
+  const double finest = 1e-3 * restLength;
+  if (!(std::fabs(reach) * epsilon <= finest))
+  {
+    std::ostringstream err;
+    err << (floatPoints ? "float" : "double") << " points resolve only "
+        << std::fabs(reach) * epsilon << " at " << std::fabs(reach)
+        << " from the origin, more than 1/1000 of the rest length " << restLength;
+    why = err.str();
+    return false;
+  }
+  return true;
+}
+
+double vtkChainMailLattice::GetFinestRestLength() const
+{
+  double h = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (this->Dimensions[a] > 1 && this->RestLength[a] > 0.0)
+    {
+      h = h > 0.0 ? std::min(h, this->RestLength[a]) : this->RestLength[a];
+    }
+  }
+  return h;
+}
+
 double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
 {
   this->LastError.clear();
@@ -827,6 +857,16 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
     return -1.0;
   }
   vtkInternals& in = *this->Internals;
+  const double far = std::max({ std::fabs(target[0]), std::fabs(target[1]), std::fabs(target[2]) });
+  std::string why;
+  if (!IsResolvable(far, this->GetFinestRestLength(), in.UseFloat, why))
+  {
+    std::ostringstream err;
+    err << "the target (" << target[0] << ", " << target[1] << ", " << target[2]
+        << ") is too far from the origin for the object's points: " << why;
+    this->LastError = err.str();
+    return -1.0;
+  }
   if (!in.Exists(this->ElementId(i, j, k)))
   {
     std::ostringstream err;

@@ -131,9 +131,20 @@ public:
    * Move element (i, j, k) toward `target` (world coordinates). Returns the fraction of the
    * step that was reached: 1 when the target is permissible, less when a pinned element
    * blocked it (the largest permissible step, within 0.1% of the step), or -1 for an index
-   * out of range or a non-finite target (nothing moves then).
+   * out of range, a non-finite target or one the points' precision cannot resolve
+   * (IsResolvable(); nothing moves then, GetLastError says why).
    */
   double Move(int i, int j, int k, const double target[3]);
+
+  /**
+   * Whether coordinates up to `reach` from the origin resolve to 1/1000 of `restLength` in
+   * float (`floatPoints`) or double. Beyond that rounding alone breaks link limits (or gives
+   * inf): Move() refuses such targets, and callers check their input grids with it. On
+   * failure `why` says how fine the precision is there.
+   */
+  static bool IsResolvable(double reach, double restLength, bool floatPoints, std::string& why);
+  /** The shortest rest length of the axes with more than one layer. */
+  double GetFinestRestLength() const;
 
   /**
    * Elastic relaxation (ALGORITHM.md section 3): red-black sweeps in which every element

@@ -1116,3 +1116,36 @@ TEST(Session, BuildTooLargeForMemoryKeepsTheObject)
   EXPECT_NE(empty->GetLastError().find("no object"), std::string::npos);
   EXPECT_FALSE(empty->Undo());
 }
+
+//------------------------------------------------------------------------------
+// A target the points cannot resolve (1e30 with float points) would wreck the object: the
+// lattice refuses it, so every caller (drag, MOVES files, the CLI, Python) gets the error.
+TEST(Session, TargetsThePointPrecisionCannotResolveAreRefused)
+{
+  const PhantomFiles f = WritePhantomFiles("session-far");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f));
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
+  const auto before = Snapshot(s);
+  ASSERT_TRUE(s->BeginDrag(e[0], e[1], e[2])) << s->GetLastError();
+  EXPECT_EQ(s->DragTo(1e30, 0.0, 0.0), -1.0);
+  EXPECT_NE(s->GetLastError().find("too far from the origin"), std::string::npos)
+    << s->GetLastError();
+  s->EndDrag();
+  EXPECT_EQ(Snapshot(s), before);
+
+  const std::string moves = f.Dir + "/far_moves.txt";
+  std::ofstream(moves) << e[0] << " " << e[1] << " " << e[2] << " 1e30 0 0\n";
+  EXPECT_FALSE(s->PlayMovesFile(moves));
+  EXPECT_NE(s->GetLastError().find("too far from the origin"), std::string::npos)
+    << s->GetLastError();
+  EXPECT_EQ(Snapshot(s), before);
+
+  // Within the precision: the lattice's own helper agrees with what moves.
+  std::string why;
+  EXPECT_TRUE(vtkChainMailLattice::IsResolvable(1e3, 1.0, true, why));
+  EXPECT_FALSE(vtkChainMailLattice::IsResolvable(1e5, 1.0, true, why));
+  EXPECT_NE(why.find("float points resolve only"), std::string::npos) << why;
+  EXPECT_TRUE(vtkChainMailLattice::IsResolvable(1e9, 1.0, false, why));
+}
