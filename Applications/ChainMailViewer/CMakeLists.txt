@@ -10,6 +10,8 @@ set(chainmail_viewer_render_modules
 add_library(ChainMailViewerLib STATIC
   ChainMailViewerOptions.cxx
   ChainMailViewerOptions.h
+  ChainMailViewerOutputWindow.cxx
+  ChainMailViewerOutputWindow.h
   ChainMailViewerReporter.cxx
   ChainMailViewerReporter.h
   ChainMailMainWindow.cxx

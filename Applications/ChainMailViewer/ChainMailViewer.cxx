@@ -2,6 +2,7 @@
 // See ChainMailViewerOptions.h for the command line and Documentation/UserGuide.md.
 #include "ChainMailMainWindow.h"
 #include "ChainMailViewerOptions.h"
+#include "ChainMailViewerOutputWindow.h"
 #include "ChainMailViewerReporter.h"
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -28,6 +29,8 @@ int main(int argc, char* argv[])
     return 0;
   }
 
+  // One line per VTK message; the session's errors come once, through the reporter.
+  ChainMailViewerOutputWindow::Install();
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
   QApplication::setApplicationName("ChainMailViewer");

@@ -90,6 +90,7 @@ bool vtkChainMailMoveList::Parse(const std::string& text, const std::string& nam
     moves.push_back(m);
   }
   this->Moves.swap(moves);
+  this->SourceName = name;
   this->Modified();
   return true;
 }
@@ -125,6 +126,7 @@ void vtkChainMailMoveList::AddMove(int i, int j, int k, double x, double y, doub
 
 void vtkChainMailMoveList::RemoveAllMoves()
 {
+  this->SourceName.clear();
   this->Moves.clear();
   this->Modified();
 }

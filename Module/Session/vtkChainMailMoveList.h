@@ -51,12 +51,15 @@ public:
   const Move& GetMove(int n) const { return this->Moves[n]; }
 
   const std::string& GetLastError() const { return this->LastError; }
+  /** The `name` (file) of the last successful Parse/ReadFile, for "NAME:LINE:" messages. */
+  const std::string& GetSourceName() const { return this->SourceName; }
 
 protected:
   vtkChainMailMoveList();
   ~vtkChainMailMoveList() override;
 
   std::vector<Move> Moves;
+  std::string SourceName;
   mutable std::string LastError;
 
 private:

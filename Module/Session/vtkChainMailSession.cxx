@@ -1,5 +1,6 @@
 #include "vtkChainMailSession.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailMoveList.h"
 #include "vtkChainMailScanReader.h"
@@ -108,6 +109,10 @@ vtkChainMailSession::~vtkChainMailSession() = default;
 bool vtkChainMailSession::Fail(const std::string& message)
 {
   this->LastError = message;
+  if (this->QuietFailures > 0)
+  {
+    return false;
+  }
   // A GUI observes ErrorEvent and gets the bare message; scripts get vtkErrorMacro's output.
   if (this->HasObserver(vtkCommand::ErrorEvent))
   {
@@ -691,8 +696,13 @@ double vtkChainMailSession::DragTo(double x, double y, double z)
   }
   const double target[3] = { x, y, z };
   const Clock::time_point start = Clock::now();
+  // A refused move is reported once, by the session with its context: while moving, an
+  // ErrorEvent observer keeps the filter's vtkErrorMacro quiet (its LastError stays).
+  vtkNew<vtkCallbackCommand> quiet;
+  const unsigned long tag = in.Filter->AddObserver(vtkCommand::ErrorEvent, quiet);
   const double fraction = in.Filter->MoveElement(
     this->DragElement[0], this->DragElement[1], this->DragElement[2], target);
+  in.Filter->RemoveObserver(tag);
   if (fraction < 0.0)
   {
     this->Fail("the move failed: " + in.Filter->GetLastError());
@@ -734,16 +744,22 @@ int vtkChainMailSession::PlayMoves(vtkChainMailMoveList* moves, int relaxSweeps)
   for (int n = 0; n < moves->GetNumberOfMoves(); ++n)
   {
     const auto& m = moves->GetMove(n);
-    const std::string where = m.Line > 0 ? "line " + std::to_string(m.Line) + ": " : "";
-    if (!this->BeginDrag(m.Index[0], m.Index[1], m.Index[2]))
+    // "FILE:LINE: why" like the move list's own parse errors (FILE: the list's name).
+    const std::string& name = moves->GetSourceName();
+    const std::string where = m.Line > 0
+      ? (name.empty() ? "line " : name + ":") + std::to_string(m.Line) + ": "
+      : (name.empty() ? "" : name + ": ");
+    ++this->QuietFailures;
+    const bool grabbed = this->BeginDrag(m.Index[0], m.Index[1], m.Index[2]);
+    const bool moved = grabbed && this->DragTo(m.Target[0], m.Target[1], m.Target[2]) >= 0.0;
+    const std::string why = this->LastError;
+    if (grabbed && !moved)
     {
-      this->Fail(where + this->LastError);
-      return applied;
-    }
-    if (this->DragTo(m.Target[0], m.Target[1], m.Target[2]) < 0.0)
-    {
-      const std::string why = this->LastError;
       this->EndDrag();
+    }
+    --this->QuietFailures;
+    if (!moved)
+    {
       this->Fail(where + why);
       return applied;
     }
@@ -764,12 +780,7 @@ bool vtkChainMailSession::PlayMovesFile(const std::string& path, int relaxSweeps
   {
     return this->Fail(moves->GetLastError());
   }
-  const int applied = this->PlayMoves(moves, relaxSweeps);
-  if (applied != moves->GetNumberOfMoves())
-  {
-    return this->Fail(path + ":" + this->LastError);
-  }
-  return true;
+  return this->PlayMoves(moves, relaxSweeps) == moves->GetNumberOfMoves();
 }
 
 //------------------------------------------------------------------------------

@@ -502,6 +502,9 @@ protected:
   vtkSmartPointer<vtkStructuredGrid> CopyDeformedGrid();
 
   std::string LastError;
+  // > 0 inside a call that reports its steps' failures itself, with context: the steps only
+  // set LastError, so that a script sees each error once.
+  int QuietFailures = 0;
   std::string ScanPath;
   std::string Series;
   std::string LabelsSource;

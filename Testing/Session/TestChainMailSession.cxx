@@ -1149,3 +1149,25 @@ TEST(Session, TargetsThePointPrecisionCannotResolveAreRefused)
   EXPECT_NE(why.find("float points resolve only"), std::string::npos) << why;
   EXPECT_TRUE(vtkChainMailLattice::IsResolvable(1e9, 1.0, false, why));
 }
+
+//------------------------------------------------------------------------------
+// A failing MOVES line is one error ("FILE:LINE: why", like the list's parse errors), not one
+// per nesting level.
+TEST(Session, AFailingMoveIsReportedOnceAsFileColonLine)
+{
+  const PhantomFiles f = WritePhantomFiles("session-move-error");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f));
+  int errors = 0;
+  vtkNew<vtkCallbackCommand> count;
+  count->SetClientData(&errors);
+  count->SetCallback(
+    [](vtkObject*, unsigned long, void* data, void*) { ++*static_cast<int*>(data); });
+  s->AddObserver(vtkCommand::ErrorEvent, count);
+  const std::string moves = f.Dir + "/outside.txt";
+  std::ofstream(moves) << "# comment\n999 0 0 1 2 3\n";
+  EXPECT_FALSE(s->PlayMovesFile(moves));
+  EXPECT_EQ(errors, 1);
+  EXPECT_EQ(s->GetLastError().rfind(moves + ":2: element (999, 0, 0)", 0), 0u) << s->GetLastError();
+  EXPECT_EQ(s->GetLastError().find("line"), std::string::npos) << s->GetLastError();
+}

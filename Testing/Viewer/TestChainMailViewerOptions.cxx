@@ -1,5 +1,10 @@
-// The viewer's command line, without a display.
+// The viewer's command line and its VTK message routing, without a display.
 #include "ChainMailViewerOptions.h"
+#include "ChainMailViewerOutputWindow.h"
+
+#include "vtkChainMailSession.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
 
 #include <gtest/gtest.h>
 
@@ -66,4 +71,27 @@ TEST(ViewerOptions, UsageErrorsNameTheProblem)
   EXPECT_NE(why.find("more than one scan"), std::string::npos);
   Parse({ "--size", "10x10" }, false, &why);
   EXPECT_NE(why.find("WIDTHxHEIGHT"), std::string::npos);
+}
+
+// Scripted runs print each error once, on one line, without vtkLogger's colour codes.
+TEST(ViewerOutputWindow, EachVTKMessageIsOnePlainLineAndSessionErrorsAreLeftToTheReporter)
+{
+  EXPECT_EQ(ChainMailViewerOutputWindow::OneLine("error",
+              "ERROR: In /src/vtkFoo.cxx, line 12\nvtkImageData (0x55aa01): bad\nthing\n\n"),
+    "ChainMailViewer: VTK error: vtkImageData: bad thing\n");
+  EXPECT_EQ(ChainMailViewerOutputWindow::OneLine("error",
+              "ERROR: In /src/vtkChainMailSession.cxx, line 123\nvtkChainMailSession "
+              "(0x1): reported by the window\n"),
+    "");
+
+  ChainMailViewerOutputWindow::Install();
+  ::testing::internal::CaptureStderr();
+  vtkNew<vtkImageData> image;
+  vtkErrorWithObjectMacro(image, << "first line\nsecond line");
+  vtkNew<vtkChainMailSession> session;
+  EXPECT_FALSE(session->LoadScan("/no/such/scan.nii.gz"));
+  const std::string out = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "ChainMailViewer: VTK error: vtkImageData: first line second line\n");
+  EXPECT_EQ(out.find('\x1b'), std::string::npos);
+  EXPECT_FALSE(session->GetLastError().empty());
 }
