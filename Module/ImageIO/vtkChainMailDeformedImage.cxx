@@ -12,6 +12,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
+#include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStructuredGrid.h"
 
@@ -202,25 +203,239 @@ int vtkChainMailDeformedImage::RequestData(
   vtkImageData* scanInput = vtkImageData::GetData(inputVector[1]);
   vtkSmartPointer<vtkImageData> scan =
     scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* output = vtkImageData::GetData(outputVector);
   this->LastError.clear();
-  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0))
+  // The requested extent, in the zero-based index space of RequestInformation.
+  int request[6] = { 0, -1, 0, -1, 0, -1 };
+  bool whole = true;
+  if (scan)
+  {
+    int dims[3];
+    scan->GetDimensions(dims);
+    for (int c = 0; c < 3; ++c)
+    {
+      request[2 * c] = 0;
+      request[2 * c + 1] = dims[c] - 1;
+    }
+    if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+    {
+      int asked[6];
+      outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), asked);
+      for (int c = 0; c < 3; ++c)
+      {
+        request[2 * c] = std::max(0, asked[2 * c]);
+        request[2 * c + 1] = std::min(dims[c] - 1, asked[2 * c + 1]);
+        whole = whole && request[2 * c] == 0 && request[2 * c + 1] == dims[c] - 1;
+      }
+    }
+  }
+  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0, request, whole))
   {
     vtkErrorMacro(<< this->LastError);
     this->Image->Initialize();
     this->DisplacedIds.clear();
     this->DisplacedBy.clear();
     this->RestSample.clear();
+    this->Cells.clear();
+    this->CellSlot.clear();
+    this->Pending.clear();
     output->Initialize();
     return 1;
   }
-  output->ShallowCopy(this->Image);
+  if (whole)
+  {
+    output->ShallowCopy(this->Image);
+    return 1;
+  }
+  // A sub-extent (one slice): a copy of it, the size of the request.
+  output->Initialize();
+  output->SetExtent(request);
+  output->SetSpacing(this->Image->GetSpacing());
+  output->SetOrigin(this->Image->GetOrigin());
+  output->SetDirectionMatrix(this->Image->GetDirectionMatrix());
+  vtkDataArray* from = this->Image->GetPointData()->GetScalars();
+  vtkSmartPointer<vtkDataArray> to = vtk::TakeSmartPointer(from->NewInstance());
+  to->SetName(from->GetName());
+  to->SetNumberOfComponents(1);
+  const vtkIdType nx = request[1] - request[0] + 1;
+  if (request[1] >= request[0] && request[3] >= request[2] && request[5] >= request[4])
+  {
+    to->SetNumberOfTuples(nx * (request[3] - request[2] + 1) * (request[5] - request[4] + 1));
+    int dims[3];
+    this->Image->GetDimensions(dims);
+    vtkIdType at = 0;
+    for (int k = request[4]; k <= request[5]; ++k)
+    {
+      for (int j = request[2]; j <= request[3]; ++j, at += nx)
+      {
+        to->InsertTuples(
+          at, nx, request[0] + dims[0] * (j + static_cast<vtkIdType>(dims[1]) * k), from);
+      }
+    }
+  }
+  output->GetPointData()->SetScalars(to);
   return 1;
 }
 
 //------------------------------------------------------------------------------
-bool vtkChainMailDeformedImage::Execute(
-  vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime)
+void vtkChainMailDeformedImage::SetSlices(int i, int j, int k)
+{
+  if (!this->SlicesEnabled || this->Slices[0] != i || this->Slices[1] != j || this->Slices[2] != k)
+  {
+    this->SlicesEnabled = true;
+    this->Slices[0] = i;
+    this->Slices[1] = j;
+    this->Slices[2] = k;
+    this->Modified();
+  }
+}
+
+void vtkChainMailDeformedImage::ClearSlices()
+{
+  if (this->SlicesEnabled)
+  {
+    this->SlicesEnabled = false;
+    this->Modified();
+  }
+}
+
+vtkIdType vtkChainMailDeformedImage::GetPendingVoxels() const
+{
+  vtkIdType n = 0;
+  for (const Box& b : this->Pending)
+  {
+    n += static_cast<vtkIdType>(b[1] - b[0] + 1) * (b[3] - b[2] + 1) * (b[5] - b[4] + 1);
+  }
+  return n;
+}
+
+namespace
+{
+using Box = std::array<int, 6>;
+
+bool IsEmpty(const Box& b)
+{
+  return b[0] > b[1] || b[2] > b[3] || b[4] > b[5];
+}
+
+Box Intersect(const Box& a, const Box& b)
+{
+  return { std::max(a[0], b[0]), std::min(a[1], b[1]), std::max(a[2], b[2]), std::min(a[3], b[3]),
+    std::max(a[4], b[4]), std::min(a[5], b[5]) };
+}
+
+Box Union(const Box& a, const Box& b)
+{
+  if (IsEmpty(a))
+  {
+    return b;
+  }
+  if (IsEmpty(b))
+  {
+    return a;
+  }
+  return { std::min(a[0], b[0]), std::max(a[1], b[1]), std::min(a[2], b[2]), std::max(a[3], b[3]),
+    std::min(a[4], b[4]), std::max(a[5], b[5]) };
+}
+
+// a minus b as disjoint boxes (at most 6), appended to `out`.
+void Subtract(Box a, const Box& b, std::vector<Box>& out)
+{
+  if (IsEmpty(Intersect(a, b)))
+  {
+    out.push_back(a);
+    return;
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    if (a[2 * c] < b[2 * c])
+    {
+      Box below = a;
+      below[2 * c + 1] = b[2 * c] - 1;
+      out.push_back(below);
+      a[2 * c] = b[2 * c];
+    }
+    if (a[2 * c + 1] > b[2 * c + 1])
+    {
+      Box above = a;
+      above[2 * c] = b[2 * c + 1] + 1;
+      out.push_back(above);
+      a[2 * c + 1] = b[2 * c + 1];
+    }
+  }
+}
+
+// The voxel box of hexahedron h, clamped to the image (empty when outside it).
+Box VoxelBox(const Hex& h, const int dims[3])
+{
+  Box b;
+  for (int c = 0; c < 3; ++c)
+  {
+    double l = VTK_DOUBLE_MAX, u = VTK_DOUBLE_MIN;
+    for (const Vec& v : h)
+    {
+      l = std::min(l, v[c]);
+      u = std::max(u, v[c]);
+    }
+    b[2 * c] = std::max(0, VoxelAtOrAbove(l, dims[c]));
+    b[2 * c + 1] = std::min(dims[c] - 1, VoxelAtOrBelow(u, dims[c]));
+  }
+  return b;
+}
+
+struct IndexTransform
+{
+  double M[12];
+  explicit IndexTransform(vtkImageData* scan)
+  {
+    vtkMatrix4x4* m = scan->GetPhysicalToIndexMatrix();
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        this->M[4 * r + c] = m->GetElement(r, c);
+      }
+    }
+  }
+  Vec operator()(const double x[3]) const
+  {
+    Vec v;
+    for (int r = 0; r < 3; ++r)
+    {
+      v[r] = this->M[4 * r] * x[0] + this->M[4 * r + 1] * x[1] + this->M[4 * r + 2] * x[2] +
+        this->M[4 * r + 3];
+    }
+    return v;
+  }
+};
+
+// The deformed and rest hexahedra of `cell` (lowest corner's id) in index space.
+void CellHexes(vtkPoints* points, vtkDataArray* displacement, const IndexTransform& index,
+  vtkIdType cell, vtkIdType gx, vtkIdType gxy, Hex& now, Hex& rest)
+{
+  for (int k = 0; k < 8; ++k)
+  {
+    const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
+    double x[3], d[3] = { 0, 0, 0 }, r[3];
+    points->GetPoint(p, x);
+    if (displacement)
+    {
+      displacement->GetTuple(p, d);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      r[c] = x[c] - d[c];
+    }
+    now[k] = index(x);
+    rest[k] = index(r);
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* scan,
+  vtkMTimeType scanTime, const int request[6], bool wholeRequest)
 {
   vtkDataArray* values = scan ? scan->GetPointData()->GetScalars() : nullptr;
   if (!values || values->GetNumberOfComponents() != 1)
@@ -244,6 +459,7 @@ bool vtkChainMailDeformedImage::Execute(
   const vtkIdType n = grid->GetNumberOfPoints();
   int dims[3];
   scan->GetDimensions(dims);
+  const Box wholeBox{ 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
 
   double background = this->BackgroundValue;
   if (this->BackgroundFromScan)
@@ -278,6 +494,8 @@ bool vtkChainMailDeformedImage::Execute(
   }
   const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scanTime ||
     !sameRest || this->AppliedBackground != background;
+  const vtkIdType gx = gd[0], gxy = static_cast<vtkIdType>(gd[0]) * gd[1];
+  const vtkIdType numberOfCells = gxy * gd[2];
   if (full)
   {
     this->Image->DeepCopy(scan);
@@ -287,208 +505,271 @@ bool vtkChainMailDeformedImage::Execute(
     this->AppliedBackground = background;
     std::copy(gd, gd + 3, this->GridDims);
     this->RestSample.swap(restSample);
+    this->GridTime = 0;
+    this->Cells.clear();
+    this->CellSlot.assign(numberOfCells, -1); // by lowest corner id (the last layers unused)
+    this->Pending.clear();
   }
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
   const bool integral = IsIntegral(out->GetDataType());
-
-  // Displaced points now, in id order.
-  std::vector<vtkIdType> ids;
-  std::vector<double> by;
-  if (displacement)
-  {
-    // This scan runs at every update over every point: read float and double arrays
-    // directly rather than through GetTuple (about 4x faster at 1M points).
-    auto scanDisplaced = [&](const auto* x)
-    {
-      for (vtkIdType p = 0; p < n; ++p, x += 3)
-      {
-        if (x[0] != 0 || x[1] != 0 || x[2] != 0)
-        {
-          ids.push_back(p);
-          by.insert(by.end(), { double(x[0]), double(x[1]), double(x[2]) });
-        }
-      }
-    };
-    const int type = displacement->GetDataType();
-    if ((type == VTK_FLOAT || type == VTK_DOUBLE) && displacement->HasStandardMemoryLayout())
-    {
-      if (type == VTK_FLOAT)
-      {
-        scanDisplaced(static_cast<const float*>(displacement->GetVoidPointer(0)));
-      }
-      else
-      {
-        scanDisplaced(static_cast<const double*>(displacement->GetVoidPointer(0)));
-      }
-    }
-    else
-    {
-      for (vtkIdType p = 0; p < n; ++p)
-      {
-        double d[3];
-        displacement->GetTuple(p, d);
-        if (d[0] != 0 || d[1] != 0 || d[2] != 0)
-        {
-          ids.push_back(p);
-          by.insert(by.end(), d, d + 3);
-        }
-      }
-    }
-  }
-  // Points whose displacement changed since the last update (merge of both sorted lists).
-  std::vector<vtkIdType> changed;
-  {
-    std::size_t a = 0, b = 0;
-    const std::vector<vtkIdType>& old = this->DisplacedIds;
-    while (a < old.size() || b < ids.size())
-    {
-      if (b == ids.size() || (a < old.size() && old[a] < ids[b]))
-      {
-        changed.push_back(old[a++]);
-      }
-      else if (a == old.size() || ids[b] < old[a])
-      {
-        changed.push_back(ids[b++]);
-      }
-      else
-      {
-        if (!std::equal(
-              by.begin() + 3 * b, by.begin() + 3 * b + 3, this->DisplacedBy.begin() + 3 * a))
-        {
-          changed.push_back(ids[b]);
-        }
-        ++a;
-        ++b;
-      }
-    }
-  }
-  this->LastUpdatedVoxels = 0;
-  if (changed.empty())
-  {
-    return true;
-  }
-
-  vtkMatrix4x4* m = scan->GetPhysicalToIndexMatrix();
-  double toIndex[12];
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 4; ++c)
-    {
-      toIndex[4 * r + c] = m->GetElement(r, c);
-    }
-  }
   vtkPoints* points = grid->GetPoints();
-  auto index = [&toIndex](const double x[3])
+  const IndexTransform index(scan);
+  this->LastUpdatedVoxels = 0;
+
+  // The points moved since the last update. The pass over every point is skipped when
+  // neither the points nor the displacement changed (the other slices of the same move).
+  const vtkMTimeType gridTime =
+    std::max(points->GetMTime(), displacement ? displacement->GetMTime() : vtkMTimeType(0));
+  if (gridTime != this->GridTime)
   {
-    Vec v;
-    for (int r = 0; r < 3; ++r)
+    this->GridTime = gridTime;
+    std::vector<vtkIdType> ids;
+    std::vector<double> by;
+    if (displacement)
     {
-      v[r] = toIndex[4 * r] * x[0] + toIndex[4 * r + 1] * x[1] + toIndex[4 * r + 2] * x[2] +
-        toIndex[4 * r + 3];
-    }
-    return v;
-  };
-  auto lookup = [](const std::vector<vtkIdType>& list, const std::vector<double>& d, vtkIdType p,
-                  double out3[3])
-  {
-    auto it = std::lower_bound(list.begin(), list.end(), p);
-    if (it != list.end() && *it == p)
-    {
-      std::copy_n(d.begin() + 3 * (it - list.begin()), 3, out3);
-    }
-    else
-    {
-      out3[0] = out3[1] = out3[2] = 0;
-    }
-  };
-  // Positions of point p: now, at rest, and at the last update (index space).
-  auto positions = [&](vtkIdType p, Vec& now, Vec& rest, Vec& before)
-  {
-    double x[3], d[3], r[3], o[3];
-    points->GetPoint(p, x);
-    lookup(ids, by, p, d);
-    for (int c = 0; c < 3; ++c)
-    {
-      r[c] = x[c] - d[c];
-    }
-    double od[3];
-    lookup(this->DisplacedIds, this->DisplacedBy, p, od);
-    for (int c = 0; c < 3; ++c)
-    {
-      o[c] = r[c] + od[c];
-    }
-    now = index(x);
-    rest = index(r);
-    before = index(o);
-  };
-  const vtkIdType gx = gd[0], gxy = static_cast<vtkIdType>(gd[0]) * gd[1];
-  // Cells (by their lowest corner's id) touching any of `list`.
-  auto cellsOf = [&](const std::vector<vtkIdType>& list)
-  {
-    std::vector<vtkIdType> cells;
-    for (vtkIdType p : list)
-    {
-      const int i = static_cast<int>(p % gx), j = static_cast<int>((p / gx) % gd[1]),
-                k = static_cast<int>(p / gxy);
-      for (int dk = -1; dk <= 0; ++dk)
+      // This scan runs at every update over every point: read float and double arrays
+      // directly rather than through GetTuple (about 4x faster at 1M points).
+      auto scanDisplaced = [&](const auto* x)
       {
-        for (int dj = -1; dj <= 0; ++dj)
+        for (vtkIdType p = 0; p < n; ++p, x += 3)
         {
-          for (int di = -1; di <= 0; ++di)
+          if (x[0] != 0 || x[1] != 0 || x[2] != 0)
           {
-            const int a = i + di, b = j + dj, c = k + dk;
-            if (a >= 0 && b >= 0 && c >= 0 && a < gd[0] - 1 && b < gd[1] - 1 && c < gd[2] - 1)
-            {
-              cells.push_back(a + b * gx + c * gxy);
-            }
+            ids.push_back(p);
+            by.insert(by.end(), { double(x[0]), double(x[1]), double(x[2]) });
+          }
+        }
+      };
+      const int type = displacement->GetDataType();
+      if ((type == VTK_FLOAT || type == VTK_DOUBLE) && displacement->HasStandardMemoryLayout())
+      {
+        if (type == VTK_FLOAT)
+        {
+          scanDisplaced(static_cast<const float*>(displacement->GetVoidPointer(0)));
+        }
+        else
+        {
+          scanDisplaced(static_cast<const double*>(displacement->GetVoidPointer(0)));
+        }
+      }
+      else
+      {
+        for (vtkIdType p = 0; p < n; ++p)
+        {
+          double d[3];
+          displacement->GetTuple(p, d);
+          if (d[0] != 0 || d[1] != 0 || d[2] != 0)
+          {
+            ids.push_back(p);
+            by.insert(by.end(), d, d + 3);
           }
         }
       }
     }
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    return cells;
-  };
-  auto corners = [&](vtkIdType cell, Hex& now, Hex& rest, Hex& before)
-  {
-    for (int k = 0; k < 8; ++k)
+    // Points whose displacement changed since the last update (merge of both sorted lists).
+    std::vector<vtkIdType> changed;
     {
-      const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
-      positions(p, now[k], rest[k], before[k]);
-    }
-  };
-
-  // The box of voxels to recompute: every position the changed cells had or have.
-  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
-  for (vtkIdType cell : cellsOf(changed))
-  {
-    Hex now, rest, before;
-    corners(cell, now, rest, before);
-    for (const Hex* h : { &now, &rest, &before })
-    {
-      for (const Vec& v : *h)
+      std::size_t a = 0, b = 0;
+      const std::vector<vtkIdType>& old = this->DisplacedIds;
+      while (a < old.size() || b < ids.size())
       {
-        for (int c = 0; c < 3; ++c)
+        if (b == ids.size() || (a < old.size() && old[a] < ids[b]))
         {
-          lo[c] = std::min(lo[c], v[c]);
-          hi[c] = std::max(hi[c], v[c]);
+          changed.push_back(old[a++]);
+        }
+        else if (a == old.size() || ids[b] < old[a])
+        {
+          changed.push_back(ids[b++]);
+        }
+        else
+        {
+          if (!std::equal(
+                by.begin() + 3 * b, by.begin() + 3 * b + 3, this->DisplacedBy.begin() + 3 * a))
+          {
+            changed.push_back(ids[b]);
+          }
+          ++a;
+          ++b;
         }
       }
     }
-  }
-  int box[6];
-  for (int c = 0; c < 3; ++c)
-  {
-    box[2 * c] = std::max(0, VoxelAtOrAbove(lo[c], dims[c]));
-    box[2 * c + 1] = std::min(dims[c] - 1, VoxelAtOrBelow(hi[c], dims[c]));
-    if (box[2 * c] > box[2 * c + 1])
+    if (!changed.empty())
     {
+      // Cells (by their lowest corner's id) touching a changed point.
+      std::vector<vtkIdType> cells;
+      for (vtkIdType p : changed)
+      {
+        const int i = static_cast<int>(p % gx), j = static_cast<int>((p / gx) % gd[1]),
+                  k = static_cast<int>(p / gxy);
+        for (int dk = -1; dk <= 0; ++dk)
+        {
+          for (int dj = -1; dj <= 0; ++dj)
+          {
+            for (int di = -1; di <= 0; ++di)
+            {
+              const int a = i + di, b = j + dj, c = k + dk;
+              if (a >= 0 && b >= 0 && c >= 0 && a < gd[0] - 1 && b < gd[1] - 1 && c < gd[2] - 1)
+              {
+                cells.push_back(a + b * gx + c * gxy);
+              }
+            }
+          }
+        }
+      }
+      std::sort(cells.begin(), cells.end());
+      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+      auto isDisplaced = [&ids](vtkIdType p)
+      { return std::binary_search(ids.begin(), ids.end(), p); };
+      auto displacedBefore = [this](vtkIdType p, double d[3])
+      {
+        auto it = std::lower_bound(this->DisplacedIds.begin(), this->DisplacedIds.end(), p);
+        if (it != this->DisplacedIds.end() && *it == p)
+        {
+          std::copy_n(this->DisplacedBy.begin() + 3 * (it - this->DisplacedIds.begin()), 3, d);
+        }
+        else
+        {
+          d[0] = d[1] = d[2] = 0;
+        }
+      };
+      // The changed voxels: every position the changed cells had or have; and the bound
+      // index of these cells.
+      Box changedBox{ 0, -1, 0, -1, 0, -1 };
+      for (vtkIdType cell : cells)
+      {
+        Hex now, rest, before;
+        CellHexes(points, displacement, index, cell, gx, gxy, now, rest);
+        bool deformed = false;
+        for (int k = 0; k < 8; ++k)
+        {
+          const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
+          double x[3], d[3], o[3];
+          points->GetPoint(p, x);
+          displacedBefore(p, d);
+          double dn[3] = { 0, 0, 0 };
+          if (displacement)
+          {
+            displacement->GetTuple(p, dn);
+          }
+          for (int c = 0; c < 3; ++c)
+          {
+            o[c] = x[c] - dn[c] + d[c];
+          }
+          before[k] = index(o);
+          deformed = deformed || isDisplaced(p);
+        }
+        // The box around old, new and rest positions, not clamped, as the other boxes.
+        for (const Hex* h : { &now, &rest, &before })
+        {
+          changedBox = Union(changedBox, VoxelBox(*h, dims));
+        }
+        int& slot = this->CellSlot[cell];
+        if (deformed)
+        {
+          if (slot < 0)
+          {
+            slot = static_cast<int>(this->Cells.size());
+            this->Cells.push_back({ cell, {}, {} });
+          }
+          DeformedCell& entry = this->Cells[slot];
+          entry.Now = VoxelBox(now, dims);
+          entry.Rest = VoxelBox(rest, dims);
+        }
+        else if (slot >= 0)
+        {
+          // Swap-remove.
+          const DeformedCell last = this->Cells.back();
+          this->Cells[slot] = last;
+          this->CellSlot[last.Id] = slot;
+          this->Cells.pop_back();
+          slot = -1;
+        }
+      }
       this->DisplacedIds.swap(ids);
       this->DisplacedBy.swap(by);
-      return true; // everything that changed lies outside the image
+      if (!IsEmpty(changedBox))
+      {
+        this->Pending.push_back(changedBox);
+      }
     }
   }
+  if (this->Pending.empty())
+  {
+    return true;
+  }
+
+  // What to compute now: the request, or (a whole request with slices) the three planes.
+  std::vector<Box> targets;
+  if (wholeRequest && this->SlicesEnabled)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      if (this->Slices[c] >= 0 && this->Slices[c] < dims[c])
+      {
+        Box plane = wholeBox;
+        plane[2 * c] = plane[2 * c + 1] = this->Slices[c];
+        targets.push_back(plane);
+      }
+    }
+  }
+  else
+  {
+    targets.push_back({ request[0], request[1], request[2], request[3], request[4], request[5] });
+  }
+  // Within the voxel type's range (a CT background of -1000 in an unsigned image is 0).
+  const double fill = std::min(out->GetDataTypeMax(),
+    std::max(out->GetDataTypeMin(), integral ? std::round(background) : background));
+  bool wrote = false;
+  for (const Box& target : targets)
+  {
+    Box region{ 0, -1, 0, -1, 0, -1 };
+    for (const Box& b : this->Pending)
+    {
+      region = Union(region, Intersect(b, target));
+    }
+    if (!IsEmpty(region))
+    {
+      this->ComputeRegion(grid, scan, region, fill);
+      wrote = true;
+    }
+    std::vector<Box> left;
+    for (const Box& b : this->Pending)
+    {
+      Subtract(b, region, left);
+    }
+    this->Pending.swap(left);
+  }
+  // Many small pieces cost more to track than to recompute: merge them.
+  if (this->Pending.size() > 64)
+  {
+    Box merged{ 0, -1, 0, -1, 0, -1 };
+    for (const Box& b : this->Pending)
+    {
+      merged = Union(merged, b);
+    }
+    this->Pending.assign(1, merged);
+  }
+  if (wrote)
+  {
+    out->Modified();
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailDeformedImage::ComputeRegion(
+  vtkStructuredGrid* grid, vtkImageData* scan, const Box& box, double fill)
+{
+  vtkDataArray* values = scan->GetPointData()->GetScalars();
+  vtkDataArray* out = this->Image->GetPointData()->GetScalars();
+  vtkDataArray* displacement = grid->GetPointData()->GetArray("Displacement");
+  vtkPoints* points = grid->GetPoints();
+  const bool integral = IsIntegral(out->GetDataType());
+  const IndexTransform index(scan);
+  int dims[3];
+  scan->GetDimensions(dims);
+  const vtkIdType gx = this->GridDims[0],
+                  gxy = static_cast<vtkIdType>(this->GridDims[0]) * this->GridDims[1];
   const vtkIdType sx = dims[0], sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
   for (int k = box[4]; k <= box[5]; ++k)
   {
@@ -501,7 +782,7 @@ bool vtkChainMailDeformedImage::Execute(
       }
     }
   }
-  this->LastUpdatedVoxels =
+  this->LastUpdatedVoxels +=
     static_cast<vtkIdType>(box[1] - box[0] + 1) * (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
 
   auto sample = [&](const Vec& x)
@@ -535,25 +816,9 @@ bool vtkChainMailDeformedImage::Execute(
     }
     return value;
   };
-  // Visit the voxels of `box` inside hexahedron h with their parametric coordinates.
-  auto rasterize = [&](const Hex& h, auto&& visit)
+  // Visit the voxels of `b` (the hexahedron's voxel box within the region) inside h.
+  auto rasterize = [&](const Hex& h, const Box& b, auto&& visit)
   {
-    int b[6];
-    for (int c = 0; c < 3; ++c)
-    {
-      double l = VTK_DOUBLE_MAX, u = VTK_DOUBLE_MIN;
-      for (const Vec& v : h)
-      {
-        l = std::min(l, v[c]);
-        u = std::max(u, v[c]);
-      }
-      b[2 * c] = std::max(box[2 * c], VoxelAtOrAbove(l, dims[c]));
-      b[2 * c + 1] = std::min(box[2 * c + 1], VoxelAtOrBelow(u, dims[c]));
-      if (b[2 * c] > b[2 * c + 1])
-      {
-        return;
-      }
-    }
     for (int k = b[4]; k <= b[5]; ++k)
     {
       for (int j = b[2]; j <= b[3]; ++j)
@@ -569,35 +834,39 @@ bool vtkChainMailDeformedImage::Execute(
       }
     }
   };
+  // The deformed cells crossing the region, in id order (where deformed cells overlap, the
+  // last one drawn wins: the same order as for the whole image).
+  std::vector<vtkIdType> crossing;
+  for (const DeformedCell& c : this->Cells)
+  {
+    if (!IsEmpty(Intersect(c.Now, box)) || !IsEmpty(Intersect(c.Rest, box)))
+    {
+      crossing.push_back(c.Id);
+    }
+  }
+  std::sort(crossing.begin(), crossing.end());
+  std::vector<Hex> nowHex(crossing.size()), restHex(crossing.size());
+  for (std::size_t c = 0; c < crossing.size(); ++c)
+  {
+    CellHexes(points, displacement, index, crossing[c], gx, gxy, nowHex[c], restHex[c]);
+  }
   // Vacate the rest places of deformed cells, then draw the deformed cells over them.
-  const std::vector<vtkIdType> deformed = cellsOf(ids);
-  std::vector<Hex> nowHex(deformed.size()), restHex(deformed.size());
-  for (std::size_t c = 0; c < deformed.size(); ++c)
+  for (std::size_t c = 0; c < crossing.size(); ++c)
   {
-    Hex before;
-    corners(deformed[c], nowHex[c], restHex[c], before);
+    const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Rest, box);
+    rasterize(restHex[c], b, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
   }
-  // Within the voxel type's range (a CT background of -1000 in an unsigned image is 0).
-  const double fill = std::min(out->GetDataTypeMax(),
-    std::max(out->GetDataTypeMin(), integral ? std::round(background) : background));
-  for (const Hex& rest : restHex)
-  {
-    rasterize(rest, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
-  }
-  for (std::size_t c = 0; c < deformed.size(); ++c)
+  for (std::size_t c = 0; c < crossing.size(); ++c)
   {
     const Hex& rest = restHex[c];
-    rasterize(nowHex[c],
+    const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Now, box);
+    rasterize(nowHex[c], b,
       [&](vtkIdType v, const Vec& rst)
       {
         const double value = sample(Trilinear(rest, rst[0], rst[1], rst[2]));
         out->SetComponent(v, 0, integral ? std::round(value) : value);
       });
   }
-  out->Modified();
-  this->DisplacedIds.swap(ids);
-  this->DisplacedBy.swap(by);
-  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -609,4 +878,15 @@ void vtkChainMailDeformedImage::PrintSelf(ostream& os, vtkIndent indent)
                                   : std::to_string(this->BackgroundValue))
      << "\n";
   os << indent << "LastUpdatedVoxels: " << this->LastUpdatedVoxels << "\n";
+  os << indent << "Slices: ";
+  if (this->SlicesEnabled)
+  {
+    os << this->Slices[0] << " " << this->Slices[1] << " " << this->Slices[2] << "\n";
+  }
+  else
+  {
+    os << "(whole volume)\n";
+  }
+  os << indent << "DeformedCells: " << this->Cells.size() << "\n";
+  os << indent << "PendingVoxels: " << this->GetPendingVoxels() << "\n";
 }

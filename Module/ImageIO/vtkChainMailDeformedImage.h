@@ -14,6 +14,16 @@
  * the last update (old and new positions) is recomputed; a new scan or grid structure
  * recomputes everything. The grid must be vtkChainMailFilter's output (its points move only
  * with its Displacement); 3D grids only.
+ *
+ * Only what is asked for is computed: a request for a sub-extent (VTK streaming, e.g. one
+ * slice) recomputes the changed voxels inside it and produces that extent; the changed
+ * voxels outside it stay pending until a later request covers them. SetSlices() makes a
+ * whole-extent request (a plain Update()) compute only three orthogonal planes, for slice
+ * views that read the whole image: then only those planes are up to date (see
+ * GetPendingVoxels()); ClearSlices() and Update() complete the volume. Whatever the order of
+ * requests, every voxel computed equals the same voxel of a full recompute. The deformed
+ * cells are kept with their voxel bounds, updated for the cells whose points moved, so a
+ * request costs in proportion to the deformed cells crossing it.
  */
 
 #ifndef vtkChainMailDeformedImage_h
@@ -23,6 +33,7 @@
 #include "vtkImageAlgorithm.h"
 #include "vtkNew.h" // For vtkNew
 
+#include <array>  // For std::array
 #include <string> // For std::string
 #include <vector> // For std::vector
 
@@ -47,6 +58,29 @@ public:
   void UseScanMinimumAsBackground();
   ///@}
 
+  ///@{
+  /**
+   * The slices the views show (voxel indices i, j, k of the scan, zero-based; a negative or
+   * out-of-range index shows no plane along that axis): a whole-extent update computes only
+   * these planes. ClearSlices() returns to whole-volume updates (the default).
+   */
+  void SetSlices(int i, int j, int k);
+  void SetSlices(const int ijk[3]) { this->SetSlices(ijk[0], ijk[1], ijk[2]); }
+  void ClearSlices();
+  bool GetSlicesEnabled() const { return this->SlicesEnabled; }
+  const int* GetSlices() const { return this->Slices; }
+  ///@}
+
+  /**
+   * Voxels changed by the deformation but not yet recomputed (outside the requested extent or
+   * the slices), counted by their bounding boxes (an upper bound); 0 when the whole output is
+   * up to date.
+   */
+  vtkIdType GetPendingVoxels() const;
+
+  /** Deformed cells (cells with a displaced corner) in the bound index. */
+  vtkIdType GetNumberOfDeformedCells() const { return static_cast<vtkIdType>(this->Cells.size()); }
+
   /** Voxels recomputed by the last update (for the incremental update's cost). */
   vtkIdType GetLastUpdatedVoxels() const { return this->LastUpdatedVoxels; }
 
@@ -62,7 +96,12 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  bool Execute(vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime);
+  using Box = std::array<int, 6>; // voxel index extent, inclusive
+
+  bool Execute(vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime,
+    const int request[6], bool wholeRequest);
+  // Recompute the voxels of `region` from the scan and the deformed cells crossing it.
+  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, const Box& region, double fill);
 
   double BackgroundValue = 0.0;
   bool BackgroundFromScan = true;
@@ -78,6 +117,25 @@ protected:
   int GridDims[3] = { 0, 0, 0 };
   std::vector<double> RestSample; // rest positions of every (n / 61)-th point
   double AppliedBackground = 0.0;
+  vtkMTimeType GridTime = 0; // of the points and displacement the state was computed for
+
+  // The bound index: every deformed cell (by its lowest corner's id) with the voxel boxes
+  // of its deformed and rest hexahedra (empty when outside the image); CellSlot maps a
+  // cell id to its place in Cells or -1.
+  struct DeformedCell
+  {
+    vtkIdType Id;
+    Box Now;
+    Box Rest;
+  };
+  std::vector<DeformedCell> Cells;
+  std::vector<int> CellSlot;
+
+  // Changed voxels not yet recomputed.
+  std::vector<Box> Pending;
+
+  bool SlicesEnabled = false;
+  int Slices[3] = { -1, -1, -1 };
 
 private:
   vtkChainMailDeformedImage(const vtkChainMailDeformedImage&) = delete;
