@@ -646,6 +646,171 @@ TEST(DeformedImage, RebuiltGridOfTheSameSizeRecomputesEverything)
   }
 }
 
+// Random drags of a soft phantom; after each, the same voxels by three routes must equal a
+// full recompute exactly: a streaming request for one plane, three planes by SetSlices(),
+// and (at the end) the whole extent after only planes were requested in between.
+TEST(DeformedImage, SliceRequestsEqualThePlanesOfAFullRecompute)
+{
+  PhantomGeometry g;
+  g.Dims[0] = 30;
+  g.Dims[1] = 26;
+  g.Dims[2] = 18;
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom(g);
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->SetLabelsData(PhantomLabels(ct));
+  vtkNew<vtkChainMailFilter> chainmail;
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetLabelArrayName("Label");
+  chainmail->SetCompression(0.7);
+  chainmail->SetStretch(1.4);
+  chainmail->SetShear(0.3);
+  vtkNew<vtkChainMailDeformedImage> streamed, sliced;
+  for (vtkChainMailDeformedImage* f : { streamed.Get(), sliced.Get() })
+  {
+    f->SetInputConnection(chainmail->GetOutputPort());
+    f->SetScanData(ct);
+    f->UpdateWholeExtent();
+    ASSERT_EQ(f->GetLastError(), "");
+  }
+  chainmail->Update();
+  vtkStructuredGrid* grid = chainmail->GetOutput();
+  int dims[3];
+  grid->GetDimensions(dims);
+  const int* sd = g.Dims;
+  std::mt19937 random(20261216);
+  auto uniform = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(random); };
+  std::uniform_real_distribution<double> offset(-1.5, 1.5);
+  // Voxel (i, j, k) of the output equals voxel (i, j, k) of `expected`, over `extent`.
+  auto expectSame = [](vtkImageData* image, vtkImageData* expected, const int extent[6])
+  {
+    long differ = 0;
+    for (int k = extent[4]; k <= extent[5]; ++k)
+      for (int j = extent[2]; j <= extent[3]; ++j)
+        for (int i = extent[0]; i <= extent[1]; ++i)
+        {
+          differ += image->GetScalarComponentAsDouble(i, j, k, 0) !=
+            expected->GetScalarComponentAsDouble(i, j, k, 0);
+        }
+    return differ;
+  };
+  bool sawPending = false;
+  int slices[3] = { sd[0] / 2, sd[1] / 2, sd[2] / 2 };
+  sliced->SetSlices(slices);
+  for (int move = 0; move < 14; ++move)
+  {
+    int m[3];
+    do
+    {
+      m[0] = uniform(dims[0]);
+      m[1] = uniform(dims[1]);
+      m[2] = uniform(dims[2]);
+    } while (!chainmail->GetLattice()->IsElement(m[0] + dims[0] * (m[1] + dims[1] * m[2])));
+    double x[3];
+    grid->GetPoint(m[0] + dims[0] * (m[1] + dims[1] * m[2]), x);
+    ASSERT_GE(chainmail->MoveElement(m[0], m[1], m[2], x[0] + offset(random), x[1] + offset(random),
+                x[2] + offset(random)),
+      0.0);
+    vtkNew<vtkChainMailDeformedImage> fresh;
+    fresh->SetInputConnection(chainmail->GetOutputPort());
+    fresh->SetScanData(ct);
+    fresh->Update();
+    vtkImageData* full = fresh->GetOutput();
+
+    // One plane along each axis, at random (often through the grabbed element).
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      int plane[6] = { 0, sd[0] - 1, 0, sd[1] - 1, 0, sd[2] - 1 };
+      plane[2 * axis] = plane[2 * axis + 1] = uniform(sd[axis]);
+      ASSERT_TRUE(streamed->UpdateExtent(plane));
+      vtkImageData* out = streamed->GetOutput();
+      int got[6];
+      out->GetExtent(got);
+      ASSERT_TRUE(std::equal(got, got + 6, plane)) << "move " << move << " axis " << axis;
+      EXPECT_LE(streamed->GetLastUpdatedVoxels(), out->GetNumberOfPoints());
+      EXPECT_EQ(expectSame(out, full, plane), 0) << "move " << move << " axis " << axis;
+      sawPending = sawPending || streamed->GetPendingVoxels() > 0;
+    }
+
+    // The three planes the views show; sometimes the user scrolls one.
+    if (move % 3 == 2)
+    {
+      slices[move % 9 / 3] = uniform(sd[move % 9 / 3]);
+      sliced->SetSlices(slices);
+    }
+    sliced->Update();
+    EXPECT_LE(sliced->GetLastUpdatedVoxels(),
+      vtkIdType(sd[1]) * sd[2] + vtkIdType(sd[0]) * sd[2] + vtkIdType(sd[0]) * sd[1]);
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      int plane[6] = { 0, sd[0] - 1, 0, sd[1] - 1, 0, sd[2] - 1 };
+      plane[2 * axis] = plane[2 * axis + 1] = slices[axis];
+      EXPECT_EQ(expectSame(sliced->GetOutput(), full, plane), 0)
+        << "move " << move << " slice axis " << axis;
+    }
+  }
+  EXPECT_TRUE(sawPending); // planes alone left changed voxels elsewhere for later
+  EXPECT_GT(streamed->GetNumberOfDeformedCells(), 0);
+
+  // The whole volume, after only planes were computed since the first update.
+  vtkNew<vtkChainMailDeformedImage> fresh;
+  fresh->SetInputConnection(chainmail->GetOutputPort());
+  fresh->SetScanData(ct);
+  fresh->Update();
+  const int whole[6] = { 0, sd[0] - 1, 0, sd[1] - 1, 0, sd[2] - 1 };
+  streamed->UpdateWholeExtent();
+  EXPECT_EQ(streamed->GetPendingVoxels(), 0);
+  EXPECT_EQ(expectSame(streamed->GetOutput(), fresh->GetOutput(), whole), 0);
+  sliced->ClearSlices();
+  sliced->UpdateWholeExtent();
+  EXPECT_EQ(sliced->GetPendingVoxels(), 0);
+  EXPECT_EQ(expectSame(sliced->GetOutput(), fresh->GetOutput(), whole), 0);
+  // Nothing moved since: a plane request (executed anew) recomputes nothing.
+  int plane[6] = { 0, sd[0] - 1, 3, 3, 0, sd[2] - 1 };
+  chainmail->Modified();
+  streamed->UpdateExtent(plane);
+  EXPECT_EQ(streamed->GetLastUpdatedVoxels(), 0);
+}
+
+// The bound index follows cells in and out of the deformed set: back at rest, no deformed
+// cell is left and the image is the scan again, through plane requests only.
+TEST(DeformedImage, BackAtRestThroughPlaneRequests)
+{
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->SetLabelsData(PhantomLabels(ct));
+  vtkNew<vtkChainMailFilter> chainmail;
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetLabelArrayName("Label");
+  vtkNew<vtkChainMailDeformedImage> deformed;
+  deformed->SetInputConnection(chainmail->GetOutputPort());
+  deformed->SetScanData(ct);
+  deformed->UpdateWholeExtent();
+  chainmail->Update();
+  int dims[3];
+  chainmail->GetOutput()->GetDimensions(dims);
+  double x[3];
+  chainmail->GetOutput()->GetPoint(12 + dims[0] * (10 + dims[1] * 8), x);
+  ASSERT_GT(chainmail->MoveElement(12, 10, 8, x[0] + 1.2, x[1] - 0.8, x[2] + 0.6), 0.0);
+  int plane[6] = { 0, 23, 0, 19, 8, 8 };
+  deformed->UpdateExtent(plane);
+  EXPECT_GT(deformed->GetNumberOfDeformedCells(), 0);
+  EXPECT_GT(deformed->GetLastUpdatedVoxels(), 0);
+  chainmail->Reset();
+  deformed->UpdateExtent(plane);
+  EXPECT_EQ(deformed->GetNumberOfDeformedCells(), 0);
+  deformed->UpdateWholeExtent();
+  vtkDataArray* a = deformed->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* b = ct->GetPointData()->GetScalars();
+  long differ = 0;
+  for (vtkIdType p = 0; p < b->GetNumberOfTuples(); ++p)
+  {
+    differ += a->GetComponent(p, 0) != b->GetComponent(p, 0);
+  }
+  EXPECT_EQ(differ, 0);
+}
+
 TEST(ImageToGrid, ExtentsNotStartingAtZero)
 {
   vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
