@@ -579,6 +579,49 @@ void vtkChainMailSession::DropObject(bool emit)
 //------------------------------------------------------------------------------
 // Recording actions for undo.
 
+void vtkChainMailSession::SetSliceIndices(int i, int j, int k)
+{
+  this->SliceIndicesSet = true;
+  this->SliceIndices[0] = i;
+  this->SliceIndices[1] = j;
+  this->SliceIndices[2] = k;
+  this->ApplySliceIndices();
+  vtkInternals& in = *this->Internals;
+  if (this->UpdateDeformedImage && in.Deformed && in.Filter)
+  {
+    in.Deformed->Update();
+  }
+}
+
+void vtkChainMailSession::ClearSliceIndices()
+{
+  this->SliceIndicesSet = false;
+  this->ApplySliceIndices();
+}
+
+bool vtkChainMailSession::GetSliceIndices(int ijk[3]) const
+{
+  std::copy_n(this->SliceIndices, 3, ijk);
+  return this->SliceIndicesSet;
+}
+
+void vtkChainMailSession::ApplySliceIndices()
+{
+  vtkChainMailDeformedImage* deformed = this->Internals->Deformed;
+  if (!deformed)
+  {
+    return;
+  }
+  if (this->SliceIndicesSet)
+  {
+    deformed->SetSlices(this->SliceIndices);
+  }
+  else
+  {
+    deformed->ClearSlices();
+  }
+}
+
 void vtkChainMailSession::AfterStateChange(bool timeSlices)
 {
   vtkInternals& in = *this->Internals;
@@ -1525,6 +1568,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       in.Filter = t.Filter;
       in.Deformed = t.DeformedImage;
       in.Pins = t.Pins;
+      this->ApplySliceIndices();
       in.Shadow = t.Shadow;
       in.BuiltWith = t.Build;
       this->Obstacles = t.KeptObstacles;
@@ -1591,6 +1635,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
         in.Filter = t.Filter;
         in.Deformed = t.DeformedImage;
         in.Pins = t.Pins;
+        this->ApplySliceIndices();
         in.Shadow = t.Shadow;
         in.History->SetRecords(d.Undo, d.Redo);
       }
@@ -1728,5 +1773,15 @@ void vtkChainMailSession::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RelaxationSweepsPerStep: " << this->RelaxationSweepsPerStep << "\n";
   os << indent << "RelaxationTolerance: " << this->RelaxationTolerance << "\n";
   os << indent << "UpdateDeformedImage: " << this->UpdateDeformedImage << "\n";
+  os << indent << "SliceIndices: ";
+  if (this->SliceIndicesSet)
+  {
+    os << this->SliceIndices[0] << " " << this->SliceIndices[1] << " " << this->SliceIndices[2]
+       << "\n";
+  }
+  else
+  {
+    os << "(whole volume)\n";
+  }
   os << indent << "UndoSteps: " << this->Internals->History->GetNumberOfUndoSteps() << "\n";
 }

@@ -260,6 +260,22 @@ public:
   vtkBooleanMacro(UpdateDeformedImage, bool);
   ///@}
 
+  ///@{
+  /**
+   * The planes the three slice views show, as voxel indices (i: sagittal, j: coronal, k:
+   * axial) of the scan, zero-based; a negative index shows no plane along that axis. Once
+   * set, the deformed image's updates (a move, undo, GetDeformedImage()->Update()) compute
+   * only these planes (cost in proportion to the deformed cells crossing them): its output
+   * is then up to date on these planes only, the other voxels lag until
+   * ClearSliceIndices() (for a volume view or a whole-image consumer). Setting them updates
+   * the deformed image now (unless UpdateDeformedImage is off) so that a newly shown plane
+   * is current; kept across rebuilds. GetSliceIndices() returns false when not set.
+   */
+  void SetSliceIndices(int i, int j, int k);
+  void ClearSliceIndices();
+  bool GetSliceIndices(int ijk[3]) const;
+  ///@}
+
   //----------------------------------------------------------------------------
   // The drag (picking stays in the GUI: vtkChainMailGrabWidget says which element).
 
@@ -486,6 +502,8 @@ protected:
   void DropObject(bool emit = true);
   // After element positions changed: the filter's output, the deformed image, DeformedEvent.
   void AfterStateChange(bool timeSlices);
+  // The slice indices onto the (new) deformed image.
+  void ApplySliceIndices();
   // Close the current action as one undo step: the elements that differ from the shadow
   // state, the pins it flipped, the obstacles before it (when it changed them).
   void Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,
@@ -512,6 +530,8 @@ protected:
   BuildSettings Build_;
   std::vector<Obstacle> Obstacles;
   bool UpdateDeformedImage = true;
+  bool SliceIndicesSet = false;
+  int SliceIndices[3] = { -1, -1, -1 };
   bool Dragging = false;
   int DragElement[3] = { -1, -1, -1 };
   bool RelaxationPlaying = false;

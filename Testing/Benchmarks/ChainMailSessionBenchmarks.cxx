@@ -9,6 +9,7 @@
 // skull shell, soft brain; CT-preset labels), each at stride 1 and 2.
 //
 //   chainmail_session_benchmark [--benchmark_filter=...]
+#include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailScanWriter.h"
@@ -27,6 +28,8 @@
 #include "vtkUnsignedCharArray.h"
 
 #include <benchmark/benchmark.h>
+#include <chrono>
+#include <ctime>
 
 #include <chrono>
 #include <cmath>
@@ -106,6 +109,14 @@ void WriteHeadPhantom(const std::string& scan, const std::string& labels)
   }
 }
 
+// CPU time of this thread (the machine is shared: wall time includes waiting).
+double ThreadCPUMs()
+{
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
+
 // One built session per (dataset, stride), kept across benchmark repetitions.
 vtkChainMailSession* SessionFor(const std::string& dataset, int stride, std::string& why)
 {
@@ -171,8 +182,11 @@ vtkChainMailSession* SessionFor(const std::string& dataset, int stride, std::str
 // A mouse drag: the grabbed element (the topmost element of `label` in the grid's middle
 // column: skin on the MR head, scalp on the CT head) follows a circle of radius `radius`
 // (world units), 0.25 rad per DragTo (one mouse event).
-void BM_SessionMove(
-  benchmark::State& state, const std::string& dataset, int stride, int label, double radius)
+// With `slices`, the session's deformed image computes only the three planes through the
+// grabbed element (SetSliceIndices, as the viewer's slice views); otherwise the whole volume.
+// The deformed image is updated here, after DragTo, to time it in CPU time too.
+void BM_SessionMove(benchmark::State& state, const std::string& dataset, int stride, int label,
+  double radius, bool slices)
 {
   std::string why;
   vtkChainMailSession* s = SessionFor(dataset, stride, why);
@@ -200,7 +214,22 @@ void BM_SessionMove(
   }
   double x0[3];
   lattice->GetPoints()->GetPoint(lattice->ElementId(grab[0], grab[1], grab[2]), x0);
-  double deform = 0.0, slice = 0.0, moved = 0.0, voxels = 0.0;
+  vtkChainMailDeformedImage* image = s->GetDeformedImage();
+  image->Update();
+  if (slices)
+  {
+    double ijk[3];
+    image->GetOutput()->TransformPhysicalPointToContinuousIndex(x0, ijk);
+    s->SetSliceIndices(static_cast<int>(std::lround(ijk[0])), static_cast<int>(std::lround(ijk[1])),
+      static_cast<int>(std::lround(ijk[2])));
+  }
+  else
+  {
+    s->ClearSliceIndices();
+  }
+  s->UpdateDeformedImageOff();
+  image->Update();
+  double deform = 0.0, slice = 0.0, sliceCPU = 0.0, moved = 0.0, voxels = 0.0;
   long n = 0;
   for (auto _ : state)
   {
@@ -213,17 +242,27 @@ void BM_SessionMove(
       break;
     }
     const auto& st = s->GetLastMoveStatistics();
+    const auto wall = std::chrono::steady_clock::now();
+    const double cpu = ThreadCPUMs();
+    image->Update();
+    sliceCPU += ThreadCPUMs() - cpu;
+    slice +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall).count();
     deform += st.DeformationMs;
-    slice += st.SliceMs;
     moved += double(st.MovedCount);
-    voxels += double(st.SliceVoxels);
+    voxels += double(image->GetLastUpdatedVoxels());
     ++n;
   }
   s->EndDrag();
+  s->ClearSliceIndices();
+  image->Update(); // the rest of the volume, untimed
+  s->UpdateDeformedImageOn();
   if (n > 0)
   {
     state.counters["deform_ms"] = deform / n;
     state.counters["slice_ms"] = slice / n;
+    state.counters["slice_cpu_ms"] = sliceCPU / n;
+    state.counters["deformed_cells"] = double(image->GetNumberOfDeformedCells());
     state.counters["moved"] = moved / n;
     state.counters["voxels"] = voxels / n;
     state.counters["elements"] = double(s->GetNumberOfElements());
@@ -348,7 +387,16 @@ void Register()
     benchmark::RegisterBenchmark(
       (std::string("SessionSmallMove/") + c.Dataset + "/stride:" + std::to_string(c.Stride))
         .c_str(),
-      [=](benchmark::State& state) { BM_SessionMove(state, c.Dataset, c.Stride, c.Label, 0.05); })
+      [=](benchmark::State& state)
+      { BM_SessionMove(state, c.Dataset, c.Stride, c.Label, 0.05, false); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(0.5);
+    benchmark::RegisterBenchmark(
+      (std::string("SessionSmallMoveSlices/") + c.Dataset + "/stride:" + std::to_string(c.Stride))
+        .c_str(),
+      [=](benchmark::State& state)
+      { BM_SessionMove(state, c.Dataset, c.Stride, c.Label, 0.05, true); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->MinTime(0.5);
@@ -359,7 +407,15 @@ void Register()
     const int label = c.Label;
     const double radius = c.Radius;
     benchmark::RegisterBenchmark(name.c_str(),
-      [=](benchmark::State& state) { BM_SessionMove(state, dataset, stride, label, radius); })
+      [=](benchmark::State& state)
+      { BM_SessionMove(state, dataset, stride, label, radius, false); })
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->MinTime(1.0);
+    benchmark::RegisterBenchmark(
+      (std::string("SessionMoveSlices/") + c.Dataset + "/stride:" + std::to_string(c.Stride))
+        .c_str(),
+      [=](benchmark::State& state) { BM_SessionMove(state, dataset, stride, label, radius, true); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->MinTime(1.0);
