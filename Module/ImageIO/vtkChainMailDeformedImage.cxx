@@ -239,6 +239,7 @@ int vtkChainMailDeformedImage::RequestData(
     this->RestSample.clear();
     this->Cells.clear();
     this->CellSlot.clear();
+    this->CellStamp.clear();
     this->Pending.clear();
     output->Initialize();
     return 1;
@@ -410,19 +411,71 @@ struct IndexTransform
   }
 };
 
-// The deformed and rest hexahedra of `cell` (lowest corner's id) in index space.
-void CellHexes(vtkPoints* points, vtkDataArray* displacement, const IndexTransform& index,
-  vtkIdType cell, vtkIdType gx, vtkIdType gxy, Hex& now, Hex& rest)
+// Reads a 3-component array as doubles: float and double arrays directly (the bookkeeping
+// of a large move reads millions of tuples), others through GetTuple (same values).
+class TupleReader
 {
+public:
+  explicit TupleReader(vtkDataArray* a)
+    : Array(a)
+  {
+    if (a && a->HasStandardMemoryLayout() && a->GetNumberOfComponents() == 3)
+    {
+      if (a->GetDataType() == VTK_FLOAT)
+      {
+        this->Float = static_cast<const float*>(a->GetVoidPointer(0));
+      }
+      else if (a->GetDataType() == VTK_DOUBLE)
+      {
+        this->Double = static_cast<const double*>(a->GetVoidPointer(0));
+      }
+    }
+  }
+  // False (and zeros) without an array.
+  bool Get(vtkIdType p, double x[3]) const
+  {
+    if (this->Float)
+    {
+      const float* f = this->Float + 3 * p;
+      x[0] = f[0];
+      x[1] = f[1];
+      x[2] = f[2];
+    }
+    else if (this->Double)
+    {
+      std::copy_n(this->Double + 3 * p, 3, x);
+    }
+    else if (this->Array)
+    {
+      this->Array->GetTuple(p, x);
+    }
+    else
+    {
+      x[0] = x[1] = x[2] = 0;
+      return false;
+    }
+    return true;
+  }
+
+private:
+  vtkDataArray* Array;
+  const float* Float = nullptr;
+  const double* Double = nullptr;
+};
+
+// The deformed and rest hexahedra of `cell` (lowest corner's id) in index space; returns
+// whether a corner is displaced.
+bool CellHexes(const TupleReader& points, const TupleReader& displacement,
+  const IndexTransform& index, vtkIdType cell, vtkIdType gx, vtkIdType gxy, Hex& now, Hex& rest)
+{
+  bool displaced = false;
   for (int k = 0; k < 8; ++k)
   {
     const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
-    double x[3], d[3] = { 0, 0, 0 }, r[3];
-    points->GetPoint(p, x);
-    if (displacement)
-    {
-      displacement->GetTuple(p, d);
-    }
+    double x[3], d[3], r[3];
+    points.Get(p, x);
+    displacement.Get(p, d);
+    displaced = displaced || d[0] != 0 || d[1] != 0 || d[2] != 0;
     for (int c = 0; c < 3; ++c)
     {
       r[c] = x[c] - d[c];
@@ -430,6 +483,7 @@ void CellHexes(vtkPoints* points, vtkDataArray* displacement, const IndexTransfo
     now[k] = index(x);
     rest[k] = index(r);
   }
+  return displaced;
 }
 }
 
@@ -508,6 +562,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     this->GridTime = 0;
     this->Cells.clear();
     this->CellSlot.assign(numberOfCells, -1); // by lowest corner id (the last layers unused)
+    this->CellStamp.assign(numberOfCells, 0);
+    this->Stamp = 0;
     this->Pending.clear();
   }
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
@@ -595,8 +651,17 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     }
     if (!changed.empty())
     {
-      // Cells (by their lowest corner's id) touching a changed point.
-      std::vector<vtkIdType> cells;
+      // The cells (by their lowest corner's id) touching a changed point, each once (by a
+      // stamp per cell rather than sorting millions of ids after a large move), with the
+      // voxels they covered before (their last boxes: deformed, or at rest), cover now and
+      // at rest: the changed voxels. The bound index follows them.
+      if (++this->Stamp == 0)
+      {
+        std::fill(this->CellStamp.begin(), this->CellStamp.end(), 0);
+        this->Stamp = 1;
+      }
+      const TupleReader pointReader(points->GetData()), displacementReader(displacement);
+      Box changedBox{ 0, -1, 0, -1, 0, -1 };
       for (vtkIdType p : changed)
       {
         const int i = static_cast<int>(p % gx), j = static_cast<int>((p / gx) % gd[1]),
@@ -608,81 +673,45 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
             for (int di = -1; di <= 0; ++di)
             {
               const int a = i + di, b = j + dj, c = k + dk;
-              if (a >= 0 && b >= 0 && c >= 0 && a < gd[0] - 1 && b < gd[1] - 1 && c < gd[2] - 1)
+              if (a < 0 || b < 0 || c < 0 || a >= gd[0] - 1 || b >= gd[1] - 1 || c >= gd[2] - 1)
               {
-                cells.push_back(a + b * gx + c * gxy);
+                continue;
+              }
+              const vtkIdType cell = a + b * gx + c * gxy;
+              if (this->CellStamp[cell] == this->Stamp)
+              {
+                continue;
+              }
+              this->CellStamp[cell] = this->Stamp;
+              Hex now, rest;
+              const bool deformed =
+                CellHexes(pointReader, displacementReader, index, cell, gx, gxy, now, rest);
+              const Box nowBox = VoxelBox(now, dims), restBox = VoxelBox(rest, dims);
+              int& slot = this->CellSlot[cell];
+              changedBox = Union(changedBox, slot >= 0 ? this->Cells[slot].Now : restBox);
+              changedBox = Union(Union(changedBox, nowBox), restBox);
+              if (deformed)
+              {
+                if (slot < 0)
+                {
+                  slot = static_cast<int>(this->Cells.size());
+                  this->Cells.push_back({ cell, {}, {} });
+                }
+                DeformedCell& entry = this->Cells[slot];
+                entry.Now = nowBox;
+                entry.Rest = restBox;
+              }
+              else if (slot >= 0)
+              {
+                // Swap-remove.
+                const DeformedCell last = this->Cells.back();
+                this->Cells[slot] = last;
+                this->CellSlot[last.Id] = slot;
+                this->Cells.pop_back();
+                slot = -1;
               }
             }
           }
-        }
-      }
-      std::sort(cells.begin(), cells.end());
-      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-      auto isDisplaced = [&ids](vtkIdType p)
-      { return std::binary_search(ids.begin(), ids.end(), p); };
-      auto displacedBefore = [this](vtkIdType p, double d[3])
-      {
-        auto it = std::lower_bound(this->DisplacedIds.begin(), this->DisplacedIds.end(), p);
-        if (it != this->DisplacedIds.end() && *it == p)
-        {
-          std::copy_n(this->DisplacedBy.begin() + 3 * (it - this->DisplacedIds.begin()), 3, d);
-        }
-        else
-        {
-          d[0] = d[1] = d[2] = 0;
-        }
-      };
-      // The changed voxels: every position the changed cells had or have; and the bound
-      // index of these cells.
-      Box changedBox{ 0, -1, 0, -1, 0, -1 };
-      for (vtkIdType cell : cells)
-      {
-        Hex now, rest, before;
-        CellHexes(points, displacement, index, cell, gx, gxy, now, rest);
-        bool deformed = false;
-        for (int k = 0; k < 8; ++k)
-        {
-          const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
-          double x[3], d[3], o[3];
-          points->GetPoint(p, x);
-          displacedBefore(p, d);
-          double dn[3] = { 0, 0, 0 };
-          if (displacement)
-          {
-            displacement->GetTuple(p, dn);
-          }
-          for (int c = 0; c < 3; ++c)
-          {
-            o[c] = x[c] - dn[c] + d[c];
-          }
-          before[k] = index(o);
-          deformed = deformed || isDisplaced(p);
-        }
-        // The box around old, new and rest positions, not clamped, as the other boxes.
-        for (const Hex* h : { &now, &rest, &before })
-        {
-          changedBox = Union(changedBox, VoxelBox(*h, dims));
-        }
-        int& slot = this->CellSlot[cell];
-        if (deformed)
-        {
-          if (slot < 0)
-          {
-            slot = static_cast<int>(this->Cells.size());
-            this->Cells.push_back({ cell, {}, {} });
-          }
-          DeformedCell& entry = this->Cells[slot];
-          entry.Now = VoxelBox(now, dims);
-          entry.Rest = VoxelBox(rest, dims);
-        }
-        else if (slot >= 0)
-        {
-          // Swap-remove.
-          const DeformedCell last = this->Cells.back();
-          this->Cells[slot] = last;
-          this->CellSlot[last.Id] = slot;
-          this->Cells.pop_back();
-          slot = -1;
         }
       }
       this->DisplacedIds.swap(ids);
@@ -846,9 +875,10 @@ void vtkChainMailDeformedImage::ComputeRegion(
   }
   std::sort(crossing.begin(), crossing.end());
   std::vector<Hex> nowHex(crossing.size()), restHex(crossing.size());
+  const TupleReader pointReader(points->GetData()), displacementReader(displacement);
   for (std::size_t c = 0; c < crossing.size(); ++c)
   {
-    CellHexes(points, displacement, index, crossing[c], gx, gxy, nowHex[c], restHex[c]);
+    CellHexes(pointReader, displacementReader, index, crossing[c], gx, gxy, nowHex[c], restHex[c]);
   }
   // Vacate the rest places of deformed cells, then draw the deformed cells over them.
   for (std::size_t c = 0; c < crossing.size(); ++c)

@@ -130,6 +130,8 @@ protected:
   };
   std::vector<DeformedCell> Cells;
   std::vector<int> CellSlot;
+  std::vector<unsigned int> CellStamp; // cells seen in this update's bookkeeping
+  unsigned int Stamp = 0;
 
   // Changed voxels not yet recomputed.
   std::vector<Box> Pending;

@@ -214,6 +214,8 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
   }
   double x0[3];
   lattice->GetPoints()->GetPoint(lattice->ElementId(grab[0], grab[1], grab[2]), x0);
+  // Every variant drags from rest, so that the whole-volume and the slice runs compare.
+  s->ResetToRest();
   vtkChainMailDeformedImage* image = s->GetDeformedImage();
   image->Update();
   if (slices)
