@@ -195,6 +195,8 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
     state.SkipWithError(why.c_str());
     return;
   }
+  // Every variant drags from rest, so that the whole-volume and the slice runs compare.
+  s->ResetToRest();
   int dims[3];
   s->GetDimensions(dims);
   vtkChainMailLattice* lattice = s->GetFilter()->GetLattice();
@@ -214,8 +216,6 @@ void BM_SessionMove(benchmark::State& state, const std::string& dataset, int str
   }
   double x0[3];
   lattice->GetPoints()->GetPoint(lattice->ElementId(grab[0], grab[1], grab[2]), x0);
-  // Every variant drags from rest, so that the whole-volume and the slice runs compare.
-  s->ResetToRest();
   vtkChainMailDeformedImage* image = s->GetDeformedImage();
   image->Update();
   if (slices)
