@@ -487,6 +487,76 @@ TEST(Session, UndoRedoIsBitExact)
   EXPECT_FALSE(s->CanRedo());
 }
 
+// The slice views' planes: with SetSliceIndices the session's deformed image computes only
+// those three planes on a move or undo, each equal to the same plane of a full recompute of
+// the same state; ClearSliceIndices completes the volume.
+TEST(Session, SliceIndicesComputeTheShownPlanesExactly)
+{
+  const PhantomFiles f = WritePhantomFiles("session-slices");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
+  double x[3], ijk[3];
+  Position(s, e, x);
+  vtkChainMailDeformedImage* image = s->GetDeformedImage();
+  image->GetOutput()->TransformPhysicalPointToContinuousIndex(x, ijk);
+  int slices[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    slices[c] = static_cast<int>(std::lround(ijk[c]));
+  }
+  int got[3];
+  EXPECT_FALSE(s->GetSliceIndices(got));
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
+  ASSERT_TRUE(s->GetSliceIndices(got));
+  EXPECT_TRUE(std::equal(got, got + 3, slices));
+  int dims[3];
+  s->GetScan()->GetDimensions(dims);
+  auto planesDiffer = [&](bool wholeVolume)
+  {
+    vtkNew<vtkChainMailDeformedImage> fresh;
+    fresh->SetInputData(0, s->GetDeformedGrid());
+    fresh->SetScanData(s->GetScan());
+    fresh->Update();
+    vtkImageData* a = image->GetOutput();
+    vtkImageData* b = fresh->GetOutput();
+    long differ = 0;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i)
+        {
+          if (wholeVolume || i == slices[0] || j == slices[1] || k == slices[2])
+          {
+            differ += a->GetScalarComponentAsDouble(i, j, k, 0) !=
+              b->GetScalarComponentAsDouble(i, j, k, 0);
+          }
+        }
+    return differ;
+  };
+  const double o[3] = { 1.5, -1.0, 1.0 };
+  DragBy(s, e, o);
+  const vtkIdType plane =
+    vtkIdType(dims[1]) * dims[2] + vtkIdType(dims[0]) * dims[2] + vtkIdType(dims[0]) * dims[1];
+  EXPECT_GT(s->GetLastMoveStatistics().SliceVoxels, 0);
+  EXPECT_LE(s->GetLastMoveStatistics().SliceVoxels, plane);
+  EXPECT_EQ(planesDiffer(false), 0);
+  EXPECT_GT(image->GetPendingVoxels(), 0); // the rest of the volume waits
+  // Scrolling a view computes the newly shown plane.
+  slices[2] = std::max(0, slices[2] - 2);
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
+  EXPECT_EQ(planesDiffer(false), 0);
+  ASSERT_TRUE(s->Undo());
+  EXPECT_EQ(planesDiffer(false), 0);
+  ASSERT_TRUE(s->Redo());
+  EXPECT_EQ(planesDiffer(false), 0);
+  s->ClearSliceIndices();
+  EXPECT_FALSE(s->GetSliceIndices(got));
+  image->Update();
+  EXPECT_EQ(image->GetPendingVoxels(), 0);
+  EXPECT_EQ(planesDiffer(true), 0);
+}
+
 TEST(Session, SetStateThenMovesMatchMoves)
 {
   // After undo restores a state, a move and a relaxation give exactly what the same moves
@@ -1095,7 +1165,8 @@ TEST(Session, BuildTooLargeForMemoryKeepsTheObject)
   EXPECT_FALSE(s->BuildObject());
   EXPECT_NE(s->GetLastError().find("cannot build the object"), std::string::npos)
     << s->GetLastError();
-  EXPECT_NE(s->GetLastError().find("use a stride or a crop"), std::string::npos) << s->GetLastError();
+  EXPECT_NE(s->GetLastError().find("use a stride or a crop"), std::string::npos)
+    << s->GetLastError();
   EXPECT_EQ(s->GetFilter(), filter);
   EXPECT_TRUE(Snapshot(s) == state);
   // A build without labels names what is missing.
