@@ -748,7 +748,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   // Within the voxel type's range (a CT background of -1000 in an unsigned image is 0).
   const double fill = std::min(out->GetDataTypeMax(),
     std::max(out->GetDataTypeMin(), integral ? std::round(background) : background));
-  bool wrote = false;
+  std::vector<Box> regions;
   for (const Box& target : targets)
   {
     Box region{ 0, -1, 0, -1, 0, -1 };
@@ -758,8 +758,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     }
     if (!IsEmpty(region))
     {
-      this->ComputeRegion(grid, scan, region, fill);
-      wrote = true;
+      regions.push_back(region);
     }
     std::vector<Box> left;
     for (const Box& b : this->Pending)
@@ -778,7 +777,23 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     }
     this->Pending.assign(1, merged);
   }
-  if (wrote)
+  // The deformed cells crossing each region, in one pass over the bound index.
+  std::vector<std::vector<vtkIdType>> crossing(regions.size());
+  for (const DeformedCell& c : this->Cells)
+  {
+    for (std::size_t r = 0; r < regions.size(); ++r)
+    {
+      if (!IsEmpty(Intersect(c.Now, regions[r])) || !IsEmpty(Intersect(c.Rest, regions[r])))
+      {
+        crossing[r].push_back(c.Id);
+      }
+    }
+  }
+  for (std::size_t r = 0; r < regions.size(); ++r)
+  {
+    this->ComputeRegion(grid, scan, regions[r], fill, crossing[r]);
+  }
+  if (!regions.empty())
   {
     out->Modified();
   }
@@ -786,8 +801,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
 }
 
 //------------------------------------------------------------------------------
-void vtkChainMailDeformedImage::ComputeRegion(
-  vtkStructuredGrid* grid, vtkImageData* scan, const Box& box, double fill)
+void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan,
+  const Box& box, double fill, std::vector<vtkIdType>& crossing)
 {
   vtkDataArray* values = scan->GetPointData()->GetScalars();
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
@@ -865,14 +880,6 @@ void vtkChainMailDeformedImage::ComputeRegion(
   };
   // The deformed cells crossing the region, in id order (where deformed cells overlap, the
   // last one drawn wins: the same order as for the whole image).
-  std::vector<vtkIdType> crossing;
-  for (const DeformedCell& c : this->Cells)
-  {
-    if (!IsEmpty(Intersect(c.Now, box)) || !IsEmpty(Intersect(c.Rest, box)))
-    {
-      crossing.push_back(c.Id);
-    }
-  }
   std::sort(crossing.begin(), crossing.end());
   std::vector<Hex> nowHex(crossing.size()), restHex(crossing.size());
   const TupleReader pointReader(points->GetData()), displacementReader(displacement);

@@ -100,8 +100,10 @@ protected:
 
   bool Execute(vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime,
     const int request[6], bool wholeRequest);
-  // Recompute the voxels of `region` from the scan and the deformed cells crossing it.
-  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, const Box& region, double fill);
+  // Recompute the voxels of `region` from the scan and the deformed cells crossing it
+  // (`crossing`, any order; sorted here).
+  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, const Box& region, double fill,
+    std::vector<vtkIdType>& crossing);
 
   double BackgroundValue = 0.0;
   bool BackgroundFromScan = true;

@@ -413,14 +413,14 @@ void Register()
       { BM_SessionMove(state, dataset, stride, label, radius, false); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
-      ->MinTime(1.0);
+      ->Iterations(16); // the same drag in both variants
     benchmark::RegisterBenchmark(
       (std::string("SessionMoveSlices/") + c.Dataset + "/stride:" + std::to_string(c.Stride))
         .c_str(),
       [=](benchmark::State& state) { BM_SessionMove(state, dataset, stride, label, radius, true); })
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
-      ->MinTime(1.0);
+      ->Iterations(16); // the same drag in both variants
     benchmark::RegisterBenchmark(
       (std::string("SessionBuild/") + c.Dataset + "/stride:" + std::to_string(c.Stride)).c_str(),
       [=](benchmark::State& state) { BM_SessionBuild(state, dataset, stride); })
