@@ -251,9 +251,10 @@ public:
   ///@{
   /**
    * Whether DragTo() and the other state changes also update the deformed image (the slice
-   * views' input) and time it (default on). Its update is the costly part of a move when
-   * many elements moved (see the session benchmark); a GUI may turn it off during a drag
-   * and call GetDeformedImage()->Update() in idle time or on release instead.
+   * views' input) and time it (default on). Over the whole volume its update is the costly
+   * part of a move when many elements moved (see the session benchmark): set the shown
+   * planes with SetSliceIndices() so that it computes only those, or turn it off during a
+   * drag and call GetDeformedImage()->Update() in idle time or on release instead.
    */
   vtkSetMacro(UpdateDeformedImage, bool);
   vtkGetMacro(UpdateDeformedImage, bool);
