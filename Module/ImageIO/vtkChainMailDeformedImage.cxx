@@ -860,8 +860,12 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
     }
     return value;
   };
-  // Visit the voxels of `b` (the hexahedron's voxel box within the region) inside h.
-  auto rasterize = [&](const Hex& h, const Box& b, auto&& visit)
+  // A mark per voxel of the region: 1 drawn by a deformed cell (final), 2 vacated.
+  const vtkIdType mx = box[1] - box[0] + 1, mxy = mx * (box[3] - box[2] + 1);
+  this->Mark.assign(static_cast<std::size_t>(mxy * (box[5] - box[4] + 1)), 0);
+  // Visit the unmarked voxels of `b` (the hexahedron's voxel box within the region) inside
+  // h; they get `mark`.
+  auto rasterize = [&](const Hex& h, const Box& b, unsigned char mark, auto&& visit)
   {
     for (int k = b[4]; k <= b[5]; ++k)
     {
@@ -869,17 +873,21 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
       {
         for (int i = b[0]; i <= b[1]; ++i)
         {
+          unsigned char& m = this->Mark[(i - box[0]) + (j - box[2]) * mx + (k - box[4]) * mxy];
           Vec rst;
-          if (Invert(h, Vec{ double(i), double(j), double(k) }, rst))
+          if (m == 0 && Invert(h, Vec{ double(i), double(j), double(k) }, rst))
           {
+            m = mark;
             visit(i + j * sx + k * sxy, rst);
           }
         }
       }
     }
   };
-  // The deformed cells crossing the region, in id order (where deformed cells overlap, the
-  // last one drawn wins: the same order as for the whole image).
+  // The deformed cells crossing the region. A voxel takes the value of the last deformed cell
+  // (in id order) containing it, else the background where a rest place was vacated: draw
+  // the cells in descending id order, each voxel once, then vacate the voxels left. The same
+  // values as drawing every cell in id order over the vacated places, with fewer inversions.
   std::sort(crossing.begin(), crossing.end());
   std::vector<Hex> nowHex(crossing.size()), restHex(crossing.size());
   const TupleReader pointReader(points->GetData()), displacementReader(displacement);
@@ -887,22 +895,21 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
   {
     CellHexes(pointReader, displacementReader, index, crossing[c], gx, gxy, nowHex[c], restHex[c]);
   }
-  // Vacate the rest places of deformed cells, then draw the deformed cells over them.
-  for (std::size_t c = 0; c < crossing.size(); ++c)
-  {
-    const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Rest, box);
-    rasterize(restHex[c], b, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
-  }
-  for (std::size_t c = 0; c < crossing.size(); ++c)
+  for (std::size_t c = crossing.size(); c-- > 0;)
   {
     const Hex& rest = restHex[c];
     const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Now, box);
-    rasterize(nowHex[c], b,
+    rasterize(nowHex[c], b, 1,
       [&](vtkIdType v, const Vec& rst)
       {
         const double value = sample(Trilinear(rest, rst[0], rst[1], rst[2]));
         out->SetComponent(v, 0, integral ? std::round(value) : value);
       });
+  }
+  for (std::size_t c = 0; c < crossing.size(); ++c)
+  {
+    const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Rest, box);
+    rasterize(restHex[c], b, 2, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
   }
 }
 
