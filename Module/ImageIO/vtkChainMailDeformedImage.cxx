@@ -19,6 +19,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 vtkStandardNewMacro(vtkChainMailDeformedImage);
 
@@ -587,12 +590,34 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       // directly rather than through GetTuple (about 4x faster at 1M points).
       auto scanDisplaced = [&](const auto* x)
       {
-        for (vtkIdType p = 0; p < n; ++p, x += 3)
+        using Value = std::remove_cv_t<std::remove_pointer_t<decltype(x)>>;
+        using Bits = std::conditional_t<sizeof(Value) == 4, std::uint32_t, std::uint64_t>;
+        const Bits magnitude = ~(Bits(1) << (8 * sizeof(Bits) - 1));
+        // Mostly zeros: skip blocks of 16 points whose bits (but signs: -0 is 0) are all 0,
+        // a test the compiler vectorises.
+        const vtkIdType block = 16;
+        for (vtkIdType start = 0; start < n; start += block)
         {
-          if (x[0] != 0 || x[1] != 0 || x[2] != 0)
+          const vtkIdType end = std::min(n, start + block);
+          Bits any = 0;
+          for (vtkIdType v = 3 * start; v < 3 * end; ++v)
           {
-            ids.push_back(p);
-            by.insert(by.end(), { double(x[0]), double(x[1]), double(x[2]) });
+            Bits b;
+            std::memcpy(&b, x + v, sizeof(b));
+            any |= b & magnitude;
+          }
+          if (any == 0)
+          {
+            continue;
+          }
+          for (vtkIdType p = start; p < end; ++p)
+          {
+            const Value* xp = x + 3 * p;
+            if (xp[0] != 0 || xp[1] != 0 || xp[2] != 0)
+            {
+              ids.push_back(p);
+              by.insert(by.end(), { double(xp[0]), double(xp[1]), double(xp[2]) });
+            }
           }
         }
       };
