@@ -582,8 +582,12 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   if (gridTime != this->GridTime)
   {
     this->GridTime = gridTime;
-    std::vector<vtkIdType> ids;
-    std::vector<double> by;
+    // Scratch kept between updates (no reallocation in a move); after the swap below they
+    // hold the previous state.
+    std::vector<vtkIdType>& ids = this->SpareIds;
+    std::vector<double>& by = this->SpareBy;
+    ids.clear();
+    by.clear();
     if (displacement)
     {
       // This scan runs at every update over every point: read float and double arrays
@@ -648,7 +652,8 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       }
     }
     // Points whose displacement changed since the last update (merge of both sorted lists).
-    std::vector<vtkIdType> changed;
+    std::vector<vtkIdType>& changed = this->Changed;
+    changed.clear();
     {
       std::size_t a = 0, b = 0;
       const std::vector<vtkIdType>& old = this->DisplacedIds;

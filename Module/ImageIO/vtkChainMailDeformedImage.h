@@ -135,6 +135,8 @@ protected:
   std::vector<unsigned int> CellStamp; // cells seen in this update's bookkeeping
   unsigned int Stamp = 0;
 
+  std::vector<vtkIdType> SpareIds, Changed; // scratch of Execute
+  std::vector<double> SpareBy;
   std::vector<unsigned char> Mark; // ComputeRegion's per-voxel state (kept: no reallocation)
 
   // Changed voxels not yet recomputed.
