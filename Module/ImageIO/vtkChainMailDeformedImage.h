@@ -33,9 +33,10 @@
 #include "vtkImageAlgorithm.h"
 #include "vtkNew.h" // For vtkNew
 
-#include <array>  // For std::array
-#include <string> // For std::string
-#include <vector> // For std::vector
+#include <algorithm> // For std::copy_n
+#include <array>     // For std::array
+#include <string>    // For std::string
+#include <vector>    // For std::vector
 
 class vtkImageData;
 class vtkStructuredGrid;
@@ -68,7 +69,7 @@ public:
   void SetSlices(const int ijk[3]) { this->SetSlices(ijk[0], ijk[1], ijk[2]); }
   void ClearSlices();
   bool GetSlicesEnabled() const { return this->SlicesEnabled; }
-  const int* GetSlices() const { return this->Slices; }
+  void GetSlices(int ijk[3]) const { std::copy_n(this->Slices, 3, ijk); }
   ///@}
 
   /**
