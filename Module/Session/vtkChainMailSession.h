@@ -251,13 +251,30 @@ public:
   ///@{
   /**
    * Whether DragTo() and the other state changes also update the deformed image (the slice
-   * views' input) and time it (default on). Its update is the costly part of a move when
-   * many elements moved (see the session benchmark); a GUI may turn it off during a drag
-   * and call GetDeformedImage()->Update() in idle time or on release instead.
+   * views' input) and time it (default on). Over the whole volume its update is the costly
+   * part of a move when many elements moved (see the session benchmark): set the shown
+   * planes with SetSliceIndices() so that it computes only those, or turn it off during a
+   * drag and call GetDeformedImage()->Update() in idle time or on release instead.
    */
   vtkSetMacro(UpdateDeformedImage, bool);
   vtkGetMacro(UpdateDeformedImage, bool);
   vtkBooleanMacro(UpdateDeformedImage, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The planes the three slice views show, as voxel indices (i: sagittal, j: coronal, k:
+   * axial) of the scan, zero-based; a negative index shows no plane along that axis. Once
+   * set, the deformed image's updates (a move, undo, GetDeformedImage()->Update()) compute
+   * only these planes (cost in proportion to the deformed cells crossing them): its output
+   * is then up to date on these planes only, the other voxels lag until
+   * ClearSliceIndices() (for a volume view or a whole-image consumer). Setting them updates
+   * the deformed image now (unless UpdateDeformedImage is off) so that a newly shown plane
+   * is current; kept across rebuilds. GetSliceIndices() returns false when not set.
+   */
+  void SetSliceIndices(int i, int j, int k);
+  void ClearSliceIndices();
+  bool GetSliceIndices(int ijk[3]) const;
   ///@}
 
   //----------------------------------------------------------------------------
@@ -486,6 +503,8 @@ protected:
   void DropObject(bool emit = true);
   // After element positions changed: the filter's output, the deformed image, DeformedEvent.
   void AfterStateChange(bool timeSlices);
+  // The slice indices onto the (new) deformed image.
+  void ApplySliceIndices();
   // Close the current action as one undo step: the elements that differ from the shadow
   // state, the pins it flipped, the obstacles before it (when it changed them).
   void Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,
@@ -512,6 +531,8 @@ protected:
   BuildSettings Build_;
   std::vector<Obstacle> Obstacles;
   bool UpdateDeformedImage = true;
+  bool SliceIndicesSet = false;
+  int SliceIndices[3] = { -1, -1, -1 };
   bool Dragging = false;
   int DragElement[3] = { -1, -1, -1 };
   bool RelaxationPlaying = false;
