@@ -264,13 +264,34 @@ int Deform(const Options& opt)
     }
     chainmail::CheckGridFile(opt.Input);
   }
+  // No output may replace a file of the run (also through a link): checked before any work.
+  chainmail::ProtectedPaths inputs{ { opt.Input, scanInput ? "scan" : "input" },
+    { opt.Moves, "moves file" } };
+  if (opt.UseTissues)
+  {
+    inputs.emplace_back(opt.Tissues, "tissue table");
+  }
+  if (scanInput && opt.UseLabels)
+  {
+    inputs.emplace_back(opt.Labels, "label map");
+  }
+  if (chainmail::Extension(opt.Output) != ".vts")
+  {
+    throw Failure(
+      "output " + Quote(opt.Output) + " must end in .vts: deform writes a VTK XML structured grid");
+  }
+  chainmail::CheckOutput("", opt.Output, inputs);
+  if (!opt.DeformedImage.empty())
+  {
+    chainmail::CheckOutput("--deformed-image", opt.DeformedImage, inputs);
+  }
   const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
   vtkSmartPointer<vtkChainMailTissueTable> tissues;
   if (opt.UseTissues)
   {
     tissues = ReadTissues(opt.Tissues);
   }
-  chainmail::OutputFile output(opt.Output);
+  chainmail::OutputFile output(opt.Output, inputs);
 
   vtkSmartPointer<vtkStructuredGrid> grid;
   vtkSmartPointer<vtkImageData> scan;
@@ -414,7 +435,7 @@ int Deform(const Options& opt)
   chainmail::WriteGrid(filter->GetOutput(), output.TempPath(), opt.Output);
   if (!opt.DeformedImage.empty())
   {
-    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage);
+    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage, inputs);
   }
   output.Commit();
 

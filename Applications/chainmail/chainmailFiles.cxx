@@ -2,10 +2,12 @@
 
 #include "chainmailParse.h"
 
+#include "vtkChainMailOutputFile.h"
+#include "vtkNew.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -15,34 +17,6 @@
 
 namespace chainmail
 {
-namespace
-{
-// The temporary output, for the signal handler: a fixed buffer because only
-// async-signal-safe calls (unlink) may touch it there.
-char PendingTemp[4096];
-volatile std::sig_atomic_t HavePendingTemp = 0;
-
-extern "C" void RemoveTempAndDie(int sig)
-{
-  if (HavePendingTemp)
-  {
-    ::unlink(PendingTemp);
-  }
-  std::signal(sig, SIG_DFL);
-  std::raise(sig);
-}
-
-std::string Directory(const std::string& path)
-{
-  const std::size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos)
-  {
-    return ".";
-  }
-  return slash == 0 ? "/" : path.substr(0, slash);
-}
-}
-
 //------------------------------------------------------------------------------
 void CheckReadableFile(const std::string& path, const char* role, bool allowEmpty)
 {
@@ -93,65 +67,50 @@ std::string Extension(const std::string& path)
 }
 
 //------------------------------------------------------------------------------
-OutputFile::OutputFile(const std::string& final)
-  : Final(final)
-  , Temp(final + ".tmp-" + std::to_string(::getpid()))
+OutputFile::OutputFile(const std::string& final, const ProtectedPaths& inputs)
+  : File(vtkChainMailOutputFile::New())
 {
-  const std::string what = "output " + Quote(final);
-  if (final.empty() || final.back() == '/')
+  for (const auto& p : inputs)
   {
-    throw Failure(what + " is not a file name");
+    this->File->AddProtectedPath(p.first, p.second);
   }
-  struct stat st;
-  if (::stat(final.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  if (!this->File->Open(final))
   {
-    throw Failure(what + " is a directory");
-  }
-  const std::string dir = Directory(final);
-  if (::stat(dir.c_str(), &st) != 0)
-  {
-    throw Failure(what + ": directory " + Quote(dir) +
-      (errno == ENOENT ? " does not exist" : std::string(": ") + std::strerror(errno)));
-  }
-  if (!S_ISDIR(st.st_mode))
-  {
-    throw Failure(what + ": " + Quote(dir) + " is not a directory");
-  }
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-  {
-    throw Failure(what + ": directory " + Quote(dir) + " is not writable");
-  }
-  if (this->Temp.size() >= sizeof(PendingTemp))
-  {
-    throw Failure(what + ": path too long");
-  }
-  std::memcpy(PendingTemp, this->Temp.c_str(), this->Temp.size() + 1);
-  HavePendingTemp = 1;
-  for (int sig : { SIGINT, SIGTERM, SIGHUP })
-  {
-    std::signal(sig, RemoveTempAndDie);
+    const std::string why = this->File->GetLastError();
+    this->File->Delete();
+    throw Failure(why);
   }
 }
 
 OutputFile::~OutputFile()
 {
-  HavePendingTemp = 0;
-  if (!this->Committed)
-  {
-    std::remove(this->Temp.c_str());
-  }
+  this->File->Delete(); // discards an uncommitted output
+}
+
+const std::string& OutputFile::TempPath() const
+{
+  return this->File->GetTemporaryPath();
 }
 
 void OutputFile::Commit()
 {
-  if (std::rename(this->Temp.c_str(), this->Final.c_str()) != 0)
+  if (!this->File->Commit())
   {
-    const int err = errno;
-    std::remove(this->Temp.c_str());
-    throw Failure("cannot rename " + Quote(this->Temp) + " to " + Quote(this->Final) + ": " +
-      std::strerror(err));
+    throw Failure(this->File->GetLastError());
   }
-  this->Committed = true;
-  HavePendingTemp = 0;
+}
+
+void CheckOutput(const std::string& option, const std::string& path, const ProtectedPaths& inputs)
+{
+  vtkNew<vtkChainMailOutputFile> file;
+  for (const auto& p : inputs)
+  {
+    file->AddProtectedPath(p.first, p.second);
+  }
+  std::string why;
+  if (!file->Check(path, why))
+  {
+    throw Failure((option.empty() ? std::string("output") : option) + " " + why);
+  }
 }
 }

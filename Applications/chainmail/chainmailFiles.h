@@ -4,6 +4,10 @@
 #define chainmailFiles_h
 
 #include <string>
+#include <utility>
+#include <vector>
+
+class vtkChainMailOutputFile;
 
 namespace chainmail
 {
@@ -14,30 +18,34 @@ void CheckReadableFile(const std::string& path, const char* role, bool allowEmpt
 // Lowercase extension of `path` with its dot (".vts"), empty when there is none.
 std::string Extension(const std::string& path);
 
+// Files an output must not replace: (path, role) pairs, role as in "the moves file".
+using ProtectedPaths = std::vector<std::pair<std::string, std::string>>;
+
 /**
- * The output goes to "<final>.tmp-<pid>" and is renamed over `final` only on Commit(), so a
- * failed or interrupted run never leaves a partial output: the destructor, and SIGINT /
- * SIGTERM / SIGHUP, remove the temporary file. One instance at a time.
+ * An output written whole or not at all (vtkChainMailOutputFile): the writer writes
+ * TempPath(), Commit() renames it over `final`. Without Commit(), the destructor (and
+ * SIGINT / SIGTERM / SIGHUP) remove the temporary. Throws Failure when `final` cannot or must
+ * not be written: missing or unwritable folder, a directory or non-regular file of that
+ * name, or one of `inputs` (also through links).
  */
 class OutputFile
 {
 public:
-  // Throws Failure when `final` cannot be written: missing or unwritable directory, or an
-  // existing directory of that name. Creates nothing yet.
-  explicit OutputFile(const std::string& final);
+  explicit OutputFile(const std::string& final, const ProtectedPaths& inputs = {});
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
-  const std::string& TempPath() const { return this->Temp; }
+  const std::string& TempPath() const;
   // Rename the temporary file over the final path; throws Failure (temp removed) on error.
   void Commit();
 
 private:
-  std::string Final;
-  std::string Temp;
-  bool Committed = false;
+  vtkChainMailOutputFile* File;
 };
+
+// Throw Failure when `path` may not be written (OutputFile's checks, nothing created).
+void CheckOutput(const std::string& option, const std::string& path, const ProtectedPaths& inputs);
 }
 
 #endif

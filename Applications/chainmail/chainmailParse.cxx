@@ -113,7 +113,16 @@ std::string Quote(const std::string& text)
     }
     const unsigned char c = static_cast<unsigned char>(text[n]);
     // Control bytes would break the one-line message (or the terminal).
-    out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+    if (c < 0x20 || c == 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else
+    {
+      out += static_cast<char>(c);
+    }
   }
   return out + "\"";
 }

@@ -1,5 +1,6 @@
 #include "chainmailScan.h"
 
+#include "chainmailFiles.h"
 #include "chainmailGrid.h"
 #include "chainmailParse.h"
 
@@ -141,9 +142,13 @@ std::string UpdateQuietly(Filter* filter)
 }
 
 // Write the image of `image` with vtkChainMailScanWriter (format by extension). Throws Failure.
-void WriteImage(vtkAlgorithmOutput* image, const std::string& path)
+void WriteImage(vtkAlgorithmOutput* image, const std::string& path, const ProtectedPaths& inputs)
 {
   vtkNew<vtkChainMailScanWriter> writer;
+  for (const auto& p : inputs)
+  {
+    writer->AddProtectedPath(p.first, p.second);
+  }
   writer->SetInputConnection(image);
   writer->SetFileName(path.c_str());
   writer->Write();
@@ -300,6 +305,8 @@ int Segment(const SegmentOptions& opt)
       "--seed i,j,k,lo,hi or --seed-confidence i,j,k,multiplier");
   }
   CheckScanOutput("output", opt.Output);
+  const ProtectedPaths inputs{ { opt.Scan, "scan" } };
+  CheckOutput("", opt.Output, inputs);
   vtkNew<vtkChainMailScanSegmentation> segmentation;
   for (const std::string& rule : opt.Thresholds)
   {
@@ -379,7 +386,7 @@ int Segment(const SegmentOptions& opt)
   {
     throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + AsTail(why));
   }
-  WriteImage(segmentation->GetOutputPort(), opt.Output);
+  WriteImage(segmentation->GetOutputPort(), opt.Output, inputs);
   return 0;
 }
 
@@ -393,7 +400,8 @@ void CheckScanOutput(const std::string& option, const std::string& path)
   }
 }
 
-void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path)
+void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path,
+  const ProtectedPaths& inputs)
 {
   vtkNew<vtkChainMailDeformedImage> image;
   image->SetInputData(deformed);
@@ -403,7 +411,7 @@ void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const s
   {
     throw Failure("--deformed-image " + Quote(path) + ": " + AsTail(why));
   }
-  WriteImage(image->GetOutputPort(), path);
+  WriteImage(image->GetOutputPort(), path, inputs);
 }
 
 //------------------------------------------------------------------------------

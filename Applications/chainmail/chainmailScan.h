@@ -72,7 +72,9 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
 void CheckScanOutput(const std::string& option, const std::string& path);
 
 // Write the scan resampled through the deformed grid (vtkChainMailDeformedImage) to `path`.
-void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path);
+// `inputs` are the files it must not replace.
+void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path,
+  const std::vector<std::pair<std::string, std::string>>& inputs);
 }
 
 #endif

@@ -1,6 +1,7 @@
 set(classes
   vtkChainMailFilter
   vtkChainMailLattice
+  vtkChainMailOutputFile
   vtkChainMailTissueTable)
 
 set(sources

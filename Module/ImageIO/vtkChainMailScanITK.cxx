@@ -209,74 +209,6 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   return true;
 }
 
-std::string UniqueSuffix()
-{
-  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-  return std::to_string(::getpid()) + "-" + std::to_string(now % 1000000007);
-}
-
-// A directory beside `final` for files written before they are renamed into place.
-fs::path MakeStaging(const fs::path& final, std::string& error)
-{
-  const fs::path parent = final.has_parent_path() ? final.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec))
-  {
-    error = "directory " + parent.string() + " does not exist";
-    return fs::path();
-  }
-  fs::path staging = parent / ("." + final.filename().string() + ".tmp-" + UniqueSuffix());
-  if (!fs::create_directory(staging, ec))
-  {
-    error = "cannot create a file in " + parent.string() + " (" + ec.message() + ")";
-    return fs::path();
-  }
-  return staging;
-}
-
-// Move every file of `staging` into `destination`, then remove `staging`.
-bool Publish(const fs::path& staging, const fs::path& destination, std::string& error,
-  const std::string& replacedPrefix = std::string())
-{
-  std::error_code ec;
-  std::vector<fs::path> files;
-  for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec))
-  {
-    files.push_back(entry.path());
-  }
-  // Headers (.mhd, .nhdr) last, so that a header never points at data not yet in place.
-  std::stable_partition(files.begin(), files.end(),
-    [](const fs::path& f) { return f.extension() != ".mhd" && f.extension() != ".nhdr"; });
-  // A series written again under the same prefix replaces the old files, or a shorter one
-  // would leave the old tail behind as a second series.
-  if (!replacedPrefix.empty())
-  {
-    for (const fs::directory_entry& entry : fs::directory_iterator(destination, ec))
-    {
-      const std::string name = entry.path().filename().string();
-      if (entry.is_regular_file(ec) &&
-        name.compare(0, replacedPrefix.size(), replacedPrefix) == 0 &&
-        entry.path().extension() == ".dcm")
-      {
-        fs::remove(entry.path(), ec);
-      }
-    }
-  }
-  bool ok = true;
-  for (const fs::path& file : files)
-  {
-    fs::rename(file, destination / file.filename(), ec);
-    if (ec)
-    {
-      error = "cannot rename into " + destination.string() + " (" + ec.message() + ")";
-      ok = false;
-      break;
-    }
-  }
-  fs::remove_all(staging, ec);
-  return ok;
-}
-
 // Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
 // NIfTI readers print a warning and return a partly filled image for a truncated file;
 // NRRD throws by itself.
@@ -968,22 +900,14 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
     error = std::string("cannot write voxels of type ") + scalars->GetDataTypeAsString();
     return false;
   }
-  const fs::path final(path);
-  fs::path staging = MakeStaging(final, error);
-  if (staging.empty())
-  {
-    return false;
-  }
   try
   {
-    const fs::path target = staging / final.filename();
+    const fs::path target(path);
     itk::ImageIOBase::Pointer io =
       itk::ImageIOFactory::CreateImageIO(target.c_str(), itk::IOFileModeEnum::WriteMode);
     if (!io)
     {
       error = "no ITK writer for " + format;
-      std::error_code ec;
-      fs::remove_all(staging, ec);
       return false;
     }
     int dims[3];
@@ -1014,11 +938,9 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
   catch (const itk::ExceptionObject& e)
   {
     error = Describe(e);
-    std::error_code ec;
-    fs::remove_all(staging, ec);
     return false;
   }
-  return Publish(staging, final.has_parent_path() ? final.parent_path() : fs::path("."), error);
+  return true;
 }
 
 bool WriteSeries(vtkImageData* image, const std::string& directory, const std::string& prefix,
@@ -1032,18 +954,7 @@ bool WriteSeries(vtkImageData* image, const std::string& directory, const std::s
       scalars->GetDataTypeAsString();
     return false;
   }
-  std::error_code ec;
-  fs::path final(directory);
-  if (!fs::exists(final, ec) && !fs::create_directory(final, ec))
-  {
-    error = "cannot create directory " + directory + " (" + ec.message() + ")";
-    return false;
-  }
-  fs::path staging = MakeStaging(final / "series", error);
-  if (staging.empty())
-  {
-    return false;
-  }
+  const fs::path staging(directory);
   try
   {
     switch (type)
@@ -1061,9 +972,8 @@ bool WriteSeries(vtkImageData* image, const std::string& directory, const std::s
   catch (const itk::ExceptionObject& e)
   {
     error = Describe(e);
-    fs::remove_all(staging, ec);
     return false;
   }
-  return Publish(staging, final, error, prefix);
+  return true;
 }
 }

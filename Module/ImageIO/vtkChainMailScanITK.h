@@ -50,12 +50,15 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
 
 // The writers take an image whose point scalars have one component (the caller checks).
 
-/** Write `image`'s scalars to a NRRD, MetaImage or NIfTI file (format from the extension). */
+/**
+ * Write `image`'s scalars to a NRRD, MetaImage or NIfTI file (format from the extension), in
+ * place: the caller stages it (vtkChainMailOutputFile).
+ */
 bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std::string& error);
 
 /**
- * Write `image` as a DICOM series into `directory` (created when missing), one file per
- * slice named <prefix>0001.dcm, ...; 8- and 16-bit integer voxels only.
+ * Write `image` as a DICOM series into the existing `directory` (the caller's staging
+ * folder), one file per slice named <prefix>0001.dcm, ...; 8- and 16-bit integer voxels only.
  */
 bool WriteSeries(vtkImageData* image, const std::string& directory, const std::string& prefix,
   const std::string& modality, const std::string& description, std::string& error);

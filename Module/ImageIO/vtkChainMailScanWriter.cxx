@@ -1,11 +1,13 @@
 #include "vtkChainMailScanWriter.h"
 
 #include "vtkChainMailImageIOPipeline.h"
+#include "vtkChainMailOutputFile.h"
 #include "vtkChainMailScanITK.h"
 #include "vtkDataArray.h"
 #include "vtkErrorCode.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 
@@ -60,23 +62,54 @@ void vtkChainMailScanWriter::WriteData()
   {
     why = "the image has no scalars of one component to write";
   }
-  else if (this->DICOMSeries)
-  {
-    ok = vtkChainMailScanITK::WriteSeries(image, this->FileName,
-      this->FilePrefix ? this->FilePrefix : "", this->Modality ? this->Modality : "",
-      this->SeriesDescription ? this->SeriesDescription : "", why);
-  }
   else
   {
-    ok = vtkChainMailScanITK::WriteFile(image, this->FileName, this->Compress, why);
+    // Staged beside the output and renamed into place only when whole.
+    vtkNew<vtkChainMailOutputFile> output;
+    output->SetDirectory(this->DICOMSeries);
+    for (const auto& p : this->ProtectedPaths)
+    {
+      output->AddProtectedPath(p.first, p.second);
+    }
+    if (!output->Open(this->FileName))
+    {
+      this->LastError = output->GetLastError();
+    }
+    else
+    {
+      if (this->DICOMSeries)
+      {
+        output->SetReplacedPrefix(this->FilePrefix ? this->FilePrefix : "");
+        ok = vtkChainMailScanITK::WriteSeries(image, output->GetTemporaryPath(),
+          this->FilePrefix ? this->FilePrefix : "", this->Modality ? this->Modality : "",
+          this->SeriesDescription ? this->SeriesDescription : "", why);
+      }
+      else
+      {
+        ok = vtkChainMailScanITK::WriteFile(image, output->GetTemporaryPath(), this->Compress, why);
+      }
+      if (ok && !output->Commit())
+      {
+        ok = false;
+        this->LastError = output->GetLastError();
+      }
+    }
   }
   if (!ok)
   {
-    this->LastError =
-      std::string("cannot write ") + (this->FileName ? this->FileName : "") + ": " + why;
+    if (this->LastError.empty())
+    {
+      this->LastError =
+        std::string("cannot write ") + (this->FileName ? this->FileName : "") + ": " + why;
+    }
     this->SetErrorCode(vtkErrorCode::CannotOpenFileError);
     vtkErrorMacro(<< this->LastError);
   }
+}
+
+void vtkChainMailScanWriter::AddProtectedPath(const std::string& path, const std::string& role)
+{
+  this->ProtectedPaths.emplace_back(path, role);
 }
 
 //------------------------------------------------------------------------------

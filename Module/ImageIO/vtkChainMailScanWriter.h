@@ -20,6 +20,7 @@
 #include "vtkWriter.h"
 
 #include <string> // For std::string
+#include <vector> // For std::vector
 
 class vtkImageData;
 
@@ -62,6 +63,12 @@ public:
   vtkBooleanMacro(Compress, bool);
   ///@}
 
+  /**
+   * A file the output must not replace (an input of the run); compared by device and inode.
+   * `role` names it in the message.
+   */
+  void AddProtectedPath(const std::string& path, const std::string& role = "input");
+
   /** Why the last write failed; empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }
 
@@ -79,6 +86,7 @@ protected:
   char* SeriesDescription = nullptr;
   bool Compress = false;
   std::string LastError;
+  std::vector<std::pair<std::string, std::string>> ProtectedPaths;
 
 private:
   vtkChainMailScanWriter(const vtkChainMailScanWriter&) = delete;

@@ -1,0 +1,467 @@
+#include "vtkChainMailOutputFile.h"
+
+#include "vtkObjectFactory.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+vtkStandardNewMacro(vtkChainMailOutputFile);
+
+namespace
+{
+// The staging folders alive now, for the signal handler: fixed buffers, because only
+// async-signal-safe calls (open, getdents64, unlinkat, rmdir) may touch them there.
+constexpr int MaxSlots = 16;
+struct Slot
+{
+  char Path[PATH_MAX];
+  char CreatedDirectory[PATH_MAX]; // a Directory output folder created by Open(), or ""
+  volatile std::sig_atomic_t Used;
+};
+Slot Slots[MaxSlots];
+bool HandlersInstalled = false;
+
+// Remove every entry of `path` (files only: the writers create no sub-folders), then it.
+void RemoveStaging(const char* path)
+{
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0)
+  {
+    alignas(8) char buffer[4096];
+    for (;;)
+    {
+      const long n = ::syscall(SYS_getdents64, fd, buffer, sizeof(buffer));
+      if (n <= 0)
+      {
+        break;
+      }
+      for (long at = 0; at < n;)
+      {
+        // struct linux_dirent64: ino (8), off (8), reclen (2), type (1), name.
+        unsigned short reclen;
+        std::memcpy(&reclen, buffer + at + 16, sizeof(reclen));
+        const char* name = buffer + at + 19;
+        if (!(name[0] == '.' && (name[1] == 0 || (name[1] == '.' && name[2] == 0))))
+        {
+          ::unlinkat(fd, name, 0);
+        }
+        at += reclen;
+      }
+    }
+    ::close(fd);
+  }
+  ::rmdir(path);
+}
+
+extern "C" void vtkChainMailOutputFileOnSignal(int sig)
+{
+  for (Slot& slot : Slots)
+  {
+    if (slot.Used)
+    {
+      RemoveStaging(slot.Path);
+      if (slot.CreatedDirectory[0])
+      {
+        ::rmdir(slot.CreatedDirectory); // only when still empty
+      }
+      slot.Used = 0;
+    }
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void InstallHandlers()
+{
+  if (HandlersInstalled)
+  {
+    return;
+  }
+  HandlersInstalled = true;
+  for (int sig : { SIGINT, SIGTERM, SIGHUP })
+  {
+    struct sigaction old;
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
+    {
+      continue; // nohup and friends: keep ignoring
+    }
+    struct sigaction action;
+    std::memset(&action, 0, sizeof(action));
+    action.sa_handler = vtkChainMailOutputFileOnSignal;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(sig, &action, nullptr);
+  }
+}
+
+std::string Parent(const std::string& path)
+{
+  std::string p = path;
+  while (p.size() > 1 && p.back() == '/')
+  {
+    p.pop_back();
+  }
+  const std::size_t slash = p.find_last_of('/');
+  if (slash == std::string::npos)
+  {
+    return ".";
+  }
+  return slash == 0 ? "/" : p.substr(0, slash);
+}
+
+std::string BaseName(const std::string& path)
+{
+  std::string p = path;
+  while (p.size() > 1 && p.back() == '/')
+  {
+    p.pop_back();
+  }
+  const std::size_t slash = p.find_last_of('/');
+  return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+bool EndsWith(const std::string& s, const char* suffix)
+{
+  const std::size_t n = std::strlen(suffix);
+  return s.size() >= n && s.compare(s.size() - n, n, suffix) == 0;
+}
+
+// The files of `dir`, headers (.mhd, .nhdr) last so that a header never names data not yet in
+// place.
+std::vector<std::string> StagedFiles(const std::string& dir)
+{
+  std::vector<std::string> files;
+  if (DIR* d = ::opendir(dir.c_str()))
+  {
+    while (const dirent* e = ::readdir(d))
+    {
+      const std::string name = e->d_name;
+      if (name != "." && name != "..")
+      {
+        files.push_back(name);
+      }
+    }
+    ::closedir(d);
+  }
+  std::sort(files.begin(), files.end());
+  std::stable_partition(files.begin(), files.end(),
+    [](const std::string& f) { return !EndsWith(f, ".mhd") && !EndsWith(f, ".nhdr"); });
+  return files;
+}
+}
+
+//------------------------------------------------------------------------------
+vtkChainMailOutputFile::vtkChainMailOutputFile() = default;
+
+vtkChainMailOutputFile::~vtkChainMailOutputFile()
+{
+  this->Discard();
+}
+
+std::string vtkChainMailOutputFile::Quote(const std::string& text)
+{
+  constexpr std::size_t MaxLength = 80;
+  std::string out = "\"";
+  for (std::size_t n = 0; n < text.size(); ++n)
+  {
+    if (n == MaxLength)
+    {
+      out += "...";
+      break;
+    }
+    const unsigned char c = static_cast<unsigned char>(text[n]);
+    // Control bytes would break the one-line message (or the terminal).
+    if (c < 0x20 || c == 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else
+    {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+void vtkChainMailOutputFile::AddProtectedPath(const std::string& path, const std::string& role)
+{
+  this->ProtectedPaths.push_back(Protected{ path, role });
+}
+
+void vtkChainMailOutputFile::ClearProtectedPaths()
+{
+  this->ProtectedPaths.clear();
+}
+
+//------------------------------------------------------------------------------
+bool vtkChainMailOutputFile::Check(const std::string& path, std::string& error) const
+{
+  return this->CheckAs(path, this->Directory, error);
+}
+
+bool vtkChainMailOutputFile::CheckAs(
+  const std::string& path, bool directory, std::string& error) const
+{
+  const std::string what = Quote(path);
+  if (path.empty() || (!directory && path.back() == '/'))
+  {
+    error = what + " is not a file name";
+    return false;
+  }
+  const std::string name = BaseName(path);
+  if (name.size() > NAME_MAX)
+  {
+    error = what + " has a file name of " + std::to_string(name.size()) + " bytes, more than the " +
+      std::to_string(NAME_MAX) + " a folder entry holds";
+    return false;
+  }
+  struct stat st;
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists)
+  {
+    for (const Protected& p : this->ProtectedPaths)
+    {
+      struct stat in;
+      if (::stat(p.Path.c_str(), &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino)
+      {
+        error = what + " is the " + p.Role + " " + Quote(p.Path) +
+          (p.Path == path ? "" : " (the same file through a link)") +
+          "; it would be overwritten, choose another output name";
+        return false;
+      }
+    }
+    if (directory)
+    {
+      if (!S_ISDIR(st.st_mode))
+      {
+        error = what + " exists and is not a folder";
+        return false;
+      }
+    }
+    else if (S_ISDIR(st.st_mode))
+    {
+      error = what + " is a directory";
+      return false;
+    }
+    else if (!S_ISREG(st.st_mode))
+    {
+      error = what +
+        " exists and is not a regular file (a device, FIFO or socket); only "
+        "regular files are replaced";
+      return false;
+    }
+  }
+  else if (errno != ENOENT)
+  {
+    error = what + ": " + std::strerror(errno);
+    return false;
+  }
+  const std::string dir = directory && exists ? path : Parent(path);
+  if (::stat(dir.c_str(), &st) != 0)
+  {
+    error = what + ": directory " + Quote(dir) +
+      (errno == ENOENT ? " does not exist" : std::string(": ") + std::strerror(errno));
+    return false;
+  }
+  if (!S_ISDIR(st.st_mode))
+  {
+    error = what + ": " + Quote(dir) + " is not a directory";
+    return false;
+  }
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+  {
+    error = what + ": directory " + Quote(dir) + " is not writable";
+    return false;
+  }
+  return true;
+}
+
+bool vtkChainMailOutputFile::Open(const std::string& path)
+{
+  this->Discard();
+  this->LastError.clear();
+  std::string why;
+  if (!this->Check(path, why))
+  {
+    this->LastError = "output " + why;
+    return false;
+  }
+  this->Final = path;
+  this->CreatedDirectory = false;
+  std::string folder = Parent(path);
+  if (this->Directory)
+  {
+    folder = path;
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0)
+    {
+      if (::mkdir(path.c_str(), 0777) != 0)
+      {
+        this->LastError =
+          "output " + Quote(path) + ": cannot create the folder: " + std::strerror(errno);
+        return false;
+      }
+      this->CreatedDirectory = true;
+    }
+  }
+  std::string pattern = folder + "/.cmXXXXXX";
+  if (pattern.size() >= PATH_MAX)
+  {
+    this->LastError = "output " + Quote(path) + ": the path is too long";
+    return false;
+  }
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  int slot = -1;
+  for (int s = 0; s < MaxSlots; ++s)
+  {
+    if (!Slots[s].Used)
+    {
+      slot = s;
+      break;
+    }
+  }
+  if (slot < 0 || !::mkdtemp(buffer.data()))
+  {
+    const std::string reason = slot < 0 ? "too many outputs open at once" : std::strerror(errno);
+    this->LastError =
+      "output " + Quote(path) + ": cannot create a file in " + Quote(folder) + ": " + reason;
+    if (this->CreatedDirectory)
+    {
+      ::rmdir(path.c_str());
+    }
+    return false;
+  }
+  this->Staging = buffer.data();
+  this->Temporary = this->Directory ? this->Staging : this->Staging + "/" + BaseName(path);
+  // The slot is filled before it is marked used: the handler may run at any time.
+  std::memcpy(Slots[slot].Path, this->Staging.c_str(), this->Staging.size() + 1);
+  Slots[slot].CreatedDirectory[0] = 0;
+  if (this->CreatedDirectory && path.size() < PATH_MAX)
+  {
+    std::memcpy(Slots[slot].CreatedDirectory, path.c_str(), path.size() + 1);
+  }
+  Slots[slot].Used = 1;
+  this->Slot = slot;
+  InstallHandlers();
+  return true;
+}
+
+void vtkChainMailOutputFile::Discard()
+{
+  if (this->Slot >= 0)
+  {
+    Slots[this->Slot].Used = 0;
+    this->Slot = -1;
+  }
+  if (!this->Staging.empty())
+  {
+    RemoveStaging(this->Staging.c_str());
+    if (this->CreatedDirectory)
+    {
+      ::rmdir(this->Final.c_str());
+    }
+  }
+  this->Staging.clear();
+  this->Temporary.clear();
+  this->CreatedDirectory = false;
+}
+
+bool vtkChainMailOutputFile::Commit()
+{
+  this->LastError.clear();
+  if (this->Staging.empty())
+  {
+    this->LastError = "output " + Quote(this->Final) + ": nothing to commit (not open)";
+    return false;
+  }
+  const std::string destination = this->Directory ? this->Final : Parent(this->Final);
+  const std::vector<std::string> files = StagedFiles(this->Staging);
+  if (files.empty())
+  {
+    this->LastError = "output " + Quote(this->Final) + ": the writer wrote nothing";
+    this->Discard();
+    return false;
+  }
+  // Every file about to be replaced is checked again (a .mhd brings its .raw): regular files
+  // only, never a protected input.
+  for (const std::string& file : files)
+  {
+    const std::string target = destination + "/" + file;
+    struct stat st;
+    if (::stat(target.c_str(), &st) != 0)
+    {
+      continue;
+    }
+    std::string why;
+    if (!this->CheckAs(target, false, why))
+    {
+      this->LastError = "output " + Quote(this->Final) + ": its file " + why;
+      this->Discard();
+      return false;
+    }
+  }
+  if (this->Directory && !this->ReplacedPrefix.empty())
+  {
+    if (DIR* d = ::opendir(destination.c_str()))
+    {
+      std::vector<std::string> old;
+      while (const dirent* e = ::readdir(d))
+      {
+        const std::string name = e->d_name;
+        if (name.compare(0, this->ReplacedPrefix.size(), this->ReplacedPrefix) == 0 &&
+          EndsWith(name, ".dcm"))
+        {
+          old.push_back(destination + "/" + name);
+        }
+      }
+      ::closedir(d);
+      for (const std::string& f : old)
+      {
+        struct stat st;
+        if (::lstat(f.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+        {
+          ::unlink(f.c_str());
+        }
+      }
+    }
+  }
+  for (const std::string& file : files)
+  {
+    const std::string from = this->Staging + "/" + file;
+    const std::string to = destination + "/" + file;
+    if (std::rename(from.c_str(), to.c_str()) != 0)
+    {
+      this->LastError = "cannot write output " + Quote(this->Final) + ": " + std::strerror(errno);
+      this->Discard();
+      return false;
+    }
+  }
+  // Everything moved: what remains is the empty staging folder.
+  this->CreatedDirectory = false;
+  this->Discard();
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkChainMailOutputFile::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Directory: " << this->Directory << "\n";
+  os << indent << "Output: " << this->Final << "\n";
+  os << indent << "Staging: " << this->Staging << "\n";
+  os << indent << "ProtectedPaths: " << this->ProtectedPaths.size() << "\n";
+  os << indent << "LastError: " << this->LastError << "\n";
+}
