@@ -12,6 +12,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -103,6 +104,27 @@ void InstallHandlers()
     ::sigaction(sig, &action, nullptr);
   }
 }
+
+class BlockSignals
+{
+public:
+  BlockSignals()
+  {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : { SIGINT, SIGTERM, SIGHUP })
+    {
+      sigaddset(&set, sig);
+    }
+    ::pthread_sigmask(SIG_BLOCK, &set, &this->Saved);
+  }
+  ~BlockSignals() { ::pthread_sigmask(SIG_SETMASK, &this->Saved, nullptr); }
+  BlockSignals(const BlockSignals&) = delete;
+  BlockSignals& operator=(const BlockSignals&) = delete;
+
+private:
+  sigset_t Saved;
+};
 
 std::string Parent(const std::string& path)
 {
@@ -298,6 +320,10 @@ bool vtkChainMailOutputFile::Open(const std::string& path)
     this->LastError = "output " + why;
     return false;
   }
+  // Signals wait while a folder exists but its slot is not yet marked: no window in which an
+  // interrupt would leave it behind.
+  InstallHandlers();
+  const BlockSignals block;
   this->Final = path;
   this->CreatedDirectory = false;
   std::string folder = Parent(path);
@@ -355,12 +381,12 @@ bool vtkChainMailOutputFile::Open(const std::string& path)
   }
   Slots[slot].Used = 1;
   this->Slot = slot;
-  InstallHandlers();
   return true;
 }
 
 void vtkChainMailOutputFile::Discard()
 {
+  const BlockSignals block; // the handler sees the slot until the folder is gone
   if (this->Slot >= 0)
   {
     Slots[this->Slot].Used = 0;

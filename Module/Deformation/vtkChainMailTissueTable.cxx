@@ -1,20 +1,30 @@
 #include "vtkChainMailTissueTable.h"
 
+#include "vtkChainMailOutputFile.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <unordered_set>
+
+#include <sys/stat.h>
 
 vtkStandardNewMacro(vtkChainMailTissueTable);
 
 namespace
 {
 using json = nlohmann::json;
+
+// 16 MiB: thousands of times any real table.
+constexpr long long MaximumFileBytes = 16LL << 20;
 
 std::string Label(const vtkChainMailTissueTable::Tissue& t)
 {
@@ -208,6 +218,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     return false;
   }
   std::vector<Tissue> tissues;
+  std::unordered_set<int> seen;
   for (const json& entry : doc["tissues"])
   {
     Tissue t;
@@ -218,7 +229,20 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       this->LastError = err.str();
       return false;
     }
-    t.Label = entry["label"].get<int>();
+    // get<int>() would wrap 4294967298 to 2: check the range on the JSON number itself.
+    const json& label = entry["label"];
+    const bool inRange = label.is_number_unsigned()
+      ? label.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX)
+      : label.get<std::int64_t>() >= INT_MIN && label.get<std::int64_t>() <= INT_MAX;
+    if (!inRange)
+    {
+      std::ostringstream err;
+      err << "tissue entry " << tissues.size() + 1 << ": label " << label.dump()
+          << " is outside the label range " << INT_MIN << ".." << INT_MAX;
+      this->LastError = err.str();
+      return false;
+    }
+    t.Label = label.get<int>();
     if (entry.contains("name"))
     {
       if (!entry["name"].is_string())
@@ -253,13 +277,11 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     {
       return false;
     }
-    for (const Tissue& other : tissues)
+    // A set, not a scan of the tissues so far: a table of many entries stays linear.
+    if (!seen.insert(t.Label).second)
     {
-      if (other.Label == t.Label)
-      {
-        this->LastError = Label(t) + ": label appears twice";
-        return false;
-      }
+      this->LastError = Label(t) + ": label appears twice";
+      return false;
     }
     tissues.push_back(t);
   }
@@ -271,6 +293,25 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
 
 bool vtkChainMailTissueTable::ReadJSON(const std::string& path)
 {
+  // A regular file only (a FIFO would block), and of a bounded size: a table is a few KiB,
+  // and parsing an arbitrary one would need many times its size in memory.
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+  {
+    this->LastError = "cannot read " + path;
+    return false;
+  }
+  if (!S_ISREG(st.st_mode))
+  {
+    this->LastError = path + ": not a regular file";
+    return false;
+  }
+  if (st.st_size > MaximumFileBytes)
+  {
+    this->LastError = path + ": " + std::to_string(st.st_size) + " bytes, more than the " +
+      std::to_string(MaximumFileBytes) + " a tissue table may have";
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in)
   {
@@ -304,21 +345,24 @@ std::string vtkChainMailTissueTable::ToJSON() const
 
 bool vtkChainMailTissueTable::WriteJSON(const std::string& path) const
 {
-  const std::string temp = path + ".tmp";
+  vtkNew<vtkChainMailOutputFile> output;
+  if (!output->Open(path))
   {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    this->LastError = "cannot write " + path + ": " + output->GetLastError();
+    return false;
+  }
+  {
+    std::ofstream out(output->GetTemporaryPath(), std::ios::binary | std::ios::trunc);
     out << this->ToJSON();
     if (!out.flush())
     {
       this->LastError = "cannot write " + path;
-      std::remove(temp.c_str());
-      return false;
+      return false; // the output discards the temporary
     }
   }
-  if (std::rename(temp.c_str(), path.c_str()) != 0)
+  if (!output->Commit())
   {
-    this->LastError = "cannot write " + path;
-    std::remove(temp.c_str());
+    this->LastError = "cannot write " + path + ": " + output->GetLastError();
     return false;
   }
   return true;

@@ -1,9 +1,11 @@
 # End-to-end tests of the chainmail tool: each test writes its inputs into a temporary
 # directory, runs the built binary and checks exit status, stdout, stderr and the output.
 
-add_executable(TestChainMailCLI TestChainMailCLI.cxx TestChainMailScanCLI.cxx)
+add_executable(TestChainMailCLI TestChainMailCLI.cxx TestChainMailScanCLI.cxx
+  TestChainMailHardening.cxx)
 target_link_libraries(TestChainMailCLI PRIVATE
   chainmail_scan_test_utilities
+  ChainMail::Deformation
   GTest::gtest_main
   VTK::CommonCore
   VTK::CommonDataModel

@@ -1,0 +1,307 @@
+// Hostile-input tests of the chainmail tool (issue 12): outputs never replace inputs or
+// non-regular files, every write is atomic (a failing writer, a signal), messages stay one
+// escaped line, and corrupt or oversized data is refused with a message naming the problem.
+#include "ChainMailCLIFixture.h"
+#include "ChainMailScanPhantom.h"
+
+#include "vtkChainMailOutputFile.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkPointData.h"
+#include "vtkShortArray.h"
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include <sys/stat.h>
+#include <sys/types.h>
+
+using namespace chainmail_cli;
+using namespace chainmail_test;
+
+namespace
+{
+const char* const Move = "2 1 1 2.5 1 1\n";
+
+// Names in `dir` that look like a staging folder or temporary file.
+std::vector<std::string> Leftovers(const std::string& dir)
+{
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".cm", 0) == 0 || name.find(".tmp") != std::string::npos)
+    {
+      names.push_back(name);
+    }
+  }
+  return names;
+}
+
+class Harden : public CLI
+{
+};
+}
+
+//------------------------------------------------------------------------------
+// 1. Never overwrite an input.
+
+TEST_F(Harden, OutputNamingTheInputIsRefused)
+{
+  const std::string box = this->Box();
+  const std::string before = Slurp(box);
+  const Result r = this->Run({ "deform", box, "-o", box, "--moves", this->Moves(Move) });
+  ExpectError(r, 1, "is the input");
+  EXPECT_EQ(Slurp(box), before);
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, OutputThroughASymlinkOrHardLinkToTheInputIsRefused)
+{
+  const std::string box = this->Box();
+  const std::string before = Slurp(box);
+  fs::create_symlink(box, this->Path("soft.vts"));
+  fs::create_hard_link(box, this->Path("hard.vts"));
+  for (const char* name : { "soft.vts", "hard.vts" })
+  {
+    SCOPED_TRACE(name);
+    const Result r =
+      this->Run({ "deform", box, "-o", this->Path(name), "--moves", this->Moves(Move) });
+    ExpectError(r, 1, "through a link");
+    EXPECT_EQ(Slurp(box), before);
+  }
+  EXPECT_TRUE(fs::is_symlink(this->Path("soft.vts")));
+}
+
+TEST_F(Harden, OutputNamingTheMovesFileOrTissueTableIsRefused)
+{
+  const std::string moves = this->WriteText("moves.vts", Move);
+  Result r = this->Run({ "deform", this->Box(), "-o", moves, "--moves", moves });
+  ExpectError(r, 1, "is the moves file");
+  EXPECT_EQ(Slurp(moves), Move);
+}
+
+TEST_F(Harden, OutputExtensionMustMatchItsFormat)
+{
+  for (const char* name : { "out.nii", "out.txt", "out", "out.vti" })
+  {
+    SCOPED_TRACE(name);
+    const Result r =
+      this->Run({ "deform", this->Box(), "-o", this->Path(name), "--moves", this->Moves(Move) });
+    ExpectError(r, 1, "must end in .vts");
+    EXPECT_FALSE(fs::exists(this->Path(name)));
+  }
+}
+
+TEST_F(Harden, NonRegularOutputsAreNeverReplaced)
+{
+  ASSERT_EQ(::mkfifo(this->Path("fifo.vts").c_str(), 0600), 0);
+  fs::create_symlink("/dev/null", this->Path("null.vts"));
+  for (const char* name : { "fifo.vts", "null.vts" })
+  {
+    SCOPED_TRACE(name);
+    const Result r =
+      this->Run({ "deform", this->Box(), "-o", this->Path(name), "--moves", this->Moves(Move) });
+    ExpectError(r, 1, "not a regular file");
+  }
+  EXPECT_TRUE(fs::is_fifo(this->Path("fifo.vts")));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, SegmentAndDeformedImageNeverReplaceTheScan)
+{
+  const std::string ct = this->Path("ct.nii");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string before = Slurp(ct);
+  Result r = this->Run({ "segment", ct, "-o", ct, "--ct-preset" });
+  ExpectError(r, 1, "is the scan");
+  fs::create_hard_link(ct, this->Path("ct2.nii"));
+  r = this->Run({ "segment", ct, "-o", this->Path("ct2.nii"), "--ct-preset" });
+  ExpectError(r, 1, "is the scan");
+  r = this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves",
+    this->Moves("3 3 3 0 14 14\n"), "--deformed-image", ct });
+  ExpectError(r, 1, "is the scan");
+  EXPECT_EQ(Slurp(ct), before);
+  EXPECT_FALSE(fs::exists(this->Path("out.vts")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, OutputNamesNearTheFileNameLimitWork)
+{
+  // 255 bytes: the longest name a folder entry holds; the staging name does not grow it.
+  const std::string name = std::string(251, 'n') + ".vts";
+  const Result r =
+    this->Run({ "deform", this->Box(), "-o", this->Path(name), "--moves", this->Moves(Move) });
+  ExpectSuccess(r);
+  EXPECT_TRUE(fs::is_regular_file(this->Path(name)));
+  const Result tooLong = this->Run(
+    { "deform", this->Box(), "-o", this->Path("n" + name), "--moves", this->Moves(Move) });
+  ExpectError(tooLong, 1, "256 bytes");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, SegmentOutputNearTheFileNameLimitWorks)
+{
+  const std::string ct = this->Path("ct.nrrd");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string name = std::string(250, 'l') + ".nrrd";
+  const Result r = this->Run({ "segment", ct, "-o", this->Path(name), "--ct-preset" });
+  ExpectSuccess(r);
+  EXPECT_NE(ReadScan(this->Path(name)), nullptr);
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+// A signal while the tool runs leaves the old output and no temporary behind.
+TEST_F(Harden, SignalMidRunLeavesTheOldOutputAndNoTemporary)
+{
+  for (int sig : { SIGTERM, SIGINT, SIGHUP })
+  {
+    SCOPED_TRACE(sig);
+    this->WriteText("out.vts", "old contents");
+    const std::string input = this->WriteGrid(MakeGrid(40, 40, 40), "big.vts");
+    std::string moves;
+    for (int n = 0; n < 400; ++n)
+    {
+      moves += "20 20 20 " + std::to_string(19 + (n % 3)) + " 20 20\n";
+    }
+    const std::string movesPath = this->Moves(moves);
+    const pid_t pid = ::fork();
+    if (pid == 0)
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(CHAINMAIL_EXE, CHAINMAIL_EXE, "deform", input.c_str(), "-o",
+        this->Path("out.vts").c_str(), "--moves", movesPath.c_str(), "--relax", "200",
+        static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ASSERT_GT(pid, 0);
+    // Wait for the staging folder, then interrupt.
+    bool staged = false;
+    for (int n = 0; n < 20000 && !staged; ++n)
+    {
+      staged = !Leftovers(this->Dir).empty();
+      if (!staged)
+      {
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      }
+    }
+    ::kill(pid, sig);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(staged) << "the run never staged its output";
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+    EXPECT_EQ(Slurp(this->Path("out.vts")), "old contents");
+    EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
+  }
+}
+
+// The helper itself, with a writer that fails half way.
+TEST_F(Harden, FailingWriterLeavesTheOldFileAndNoTemporary)
+{
+  const std::string path = this->WriteText("table.json", "old");
+  {
+    vtkNew<vtkChainMailOutputFile> output;
+    ASSERT_TRUE(output->Open(path)) << output->GetLastError();
+    EXPECT_NE(output->GetTemporaryPath(), path);
+    std::ofstream(output->GetTemporaryPath()) << "half of the new";
+    EXPECT_FALSE(Leftovers(this->Dir).empty());
+    // The writer fails here: no Commit().
+  }
+  EXPECT_EQ(Slurp(path), "old");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+
+  vtkNew<vtkChainMailOutputFile> output;
+  ASSERT_TRUE(output->Open(path));
+  EXPECT_FALSE(output->Commit()); // wrote nothing
+  EXPECT_NE(output->GetLastError().find("wrote nothing"), std::string::npos);
+  EXPECT_EQ(Slurp(path), "old");
+  ASSERT_TRUE(output->Open(path));
+  std::ofstream(output->GetTemporaryPath()) << "new";
+  ASSERT_TRUE(output->Commit()) << output->GetLastError();
+  EXPECT_EQ(Slurp(path), "new");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+
+  // Protected inputs, also when the writer's extra files (a .mhd's .raw) would hit one.
+  output->AddProtectedPath(this->WriteText("in.raw", "scan data"), "scan data file");
+  ASSERT_TRUE(output->Open(this->Path("in.mhd")));
+  std::ofstream(output->GetTemporaryPath()) << "header";
+  std::ofstream(fs::path(output->GetTemporaryPath()).parent_path() / "in.raw") << "x";
+  EXPECT_FALSE(output->Commit());
+  EXPECT_NE(output->GetLastError().find("scan data file"), std::string::npos)
+    << output->GetLastError();
+  EXPECT_EQ(Slurp(this->Path("in.raw")), "scan data");
+  EXPECT_FALSE(fs::exists(this->Path("in.mhd")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, TissueTableWritesAtomically)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(R"({"tissues": [{"label": 1, "compression": 0.9}]})"));
+  const std::string path = this->Path("t.json");
+  ASSERT_TRUE(table->WriteJSON(path)) << table->GetLastError();
+  vtkNew<vtkChainMailTissueTable> back;
+  EXPECT_TRUE(back->ReadJSON(path)) << back->GetLastError();
+  EXPECT_FALSE(table->WriteJSON(this->Path("no/such/t.json")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+//------------------------------------------------------------------------------
+// Messages and limits.
+
+TEST_F(Harden, ControlCharactersInNamesAreEscaped)
+{
+  const Result r = this->Deform(this->Path("bad\x1b[31m\x07.vts"), this->Moves(Move));
+  ExpectError(r, 1, "\\x1b[31m\\x07");
+  EXPECT_EQ(r.Err.find('\x1b'), std::string::npos);
+}
+
+TEST_F(Harden, TissueLabelsOutsideTheLabelRangeAreRefused)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 4294967298}]})"));
+  EXPECT_NE(table->GetLastError().find("label 4294967298 is outside"), std::string::npos)
+    << table->GetLastError();
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": -9223372036854775808}]})"));
+  EXPECT_NE(table->GetLastError().find("-9223372036854775808"), std::string::npos);
+  EXPECT_TRUE(table->ParseJSON(R"({"tissues": [{"label": 2147483647}]})"));
+}
+
+TEST_F(Harden, HugeTissueTableIsRefusedWithItsSize)
+{
+  // 17 MiB of whitespace in a valid document: refused by size, not by running out of memory.
+  const std::string path = this->WriteText(
+    "big.json", "{\"tissues\": [" + std::string(17 << 20, ' ') + "{\"label\": 1}]}");
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_FALSE(table->ReadJSON(path));
+  EXPECT_NE(table->GetLastError().find("a tissue table may have"), std::string::npos)
+    << table->GetLastError();
+  auto grid = MakeGrid(3, 3, 3);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("L");
+  labels->SetNumberOfTuples(27);
+  labels->Fill(1);
+  grid->GetPointData()->AddArray(labels);
+  const Result r = this->Deform(this->WriteGrid(grid, "g.vts"), this->Moves("1 1 1 1 1 1\n"),
+    { "--labels", "L", "--tissues", path });
+  ExpectBadInput(r, "a tissue table may have");
+}
+
+TEST_F(Harden, TissueTableThatIsAFifoDoesNotBlock)
+{
+  ASSERT_EQ(::mkfifo(this->Path("t.json").c_str(), 0600), 0);
+  auto grid = MakeGrid(3, 3, 3);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("L");
+  labels->SetNumberOfTuples(27);
+  labels->Fill(1);
+  grid->GetPointData()->AddArray(labels);
+  const Result r = this->Deform(this->WriteGrid(grid, "g.vts"), this->Moves("1 1 1 1 1 1\n"),
+    { "--labels", "L", "--tissues", this->Path("t.json") });
+  ExpectBadInput(r, "not a regular file");
+}
