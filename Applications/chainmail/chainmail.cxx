@@ -17,6 +17,7 @@
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPlane.h"
@@ -31,6 +32,8 @@
 #include <cctype>
 #include <chrono>
 #include <cstdio>
+#include <new>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -69,14 +72,40 @@ struct Options
 using chainmail::Failure;
 using chainmail::Quote;
 
+// The one line a failure prints: line breaks become spaces, library decoration ("itk::ERROR:
+// NrrdImageIO(0x55...): ") goes, and control bytes from file names or contents are escaped.
 std::string OneLine(std::string text)
 {
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  while (!text.empty() && text.back() == ' ')
+  for (char& c : text)
   {
-    text.pop_back();
+    if (c == '\n' || c == '\r' || c == '\t')
+    {
+      c = ' ';
+    }
   }
-  return text;
+  static const std::regex decoration(
+    R"((itk::|ITK )?(ERROR|WARNING): |[A-Za-z_][A-Za-z0-9_:]*\(0x[0-9a-fA-F]+\): ?)");
+  text = std::regex_replace(text, decoration, "");
+  std::string out;
+  for (const char ch : text)
+  {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else if (!(c == ' ' && (out.empty() || out.back() == ' ')))
+    {
+      out += ch;
+    }
+  }
+  while (!out.empty() && out.back() == ' ')
+  {
+    out.pop_back();
+  }
+  return out;
 }
 
 bool IsIntegerType(int type)
@@ -318,6 +347,9 @@ int Deform(const Options& opt)
   {
     // The filter would take a float array as labels; a fractional label is a mistake.
     CheckIntegerArray(grid, "--labels", opt.Labels, opt.Input);
+    chainmail::CheckLabelRange(
+      vtkArrayDownCast<vtkDataArray>(grid->GetPointData()->GetAbstractArray(opt.Labels.c_str())),
+      "--labels " + Quote(opt.Labels));
   }
 
   vtkNew<vtkChainMailFilter> filter;
@@ -673,6 +705,10 @@ int main(int argc, char** argv)
   catch (const Failure& e)
   {
     std::fprintf(stderr, "chainmail: %s\n", OneLine(e.what()).c_str());
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::fprintf(stderr, "chainmail: out of memory: the input needs more memory than is free\n");
   }
   catch (const std::exception& e)
   {

@@ -17,11 +17,14 @@
 #include "vtkPointData.h"
 #include "vtkStructuredGrid.h"
 
+#include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sys/stat.h>
+#include <type_traits>
 
 namespace chainmail
 {
@@ -88,32 +91,66 @@ std::string Joined(const double* v, int n)
   return text;
 }
 
-// The counts of each label value.
-std::map<long long, long long> CountLabels(vtkDataArray* labels)
+// Exact text of a voxel value: chars as numbers, 64-bit integers without a detour via double.
+template <typename T>
+std::string ValueText(T v)
 {
-  std::map<long long, long long> counts;
-  const vtkIdType n = labels->GetNumberOfTuples();
-  long long last = 0, run = 0;
-  for (vtkIdType p = 0; p < n; ++p)
+  if (std::is_floating_point<T>::value)
   {
-    const long long v = static_cast<long long>(labels->GetComponent(p, 0));
-    if (run && v == last)
-    {
-      ++run;
-      continue;
-    }
-    if (run)
-    {
-      counts[last] += run;
-    }
-    last = v;
-    run = 1;
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.17g", static_cast<double>(v));
+    return text;
   }
-  if (run)
+  return std::is_signed<T>::value ? std::to_string(static_cast<long long>(v))
+                                  : std::to_string(static_cast<unsigned long long>(v));
+}
+
+// The voxel count of each label value, keyed by its exact text, in numeric order.
+template <typename T>
+std::vector<std::pair<std::string, long long>> CountValues(const T* v, vtkIdType n)
+{
+  std::map<T, long long> counts;
+  for (vtkIdType p = 0; p < n;)
   {
-    counts[last] += run;
+    vtkIdType q = p + 1;
+    while (q < n && v[q] == v[p])
+    {
+      ++q;
+    }
+    counts[v[p]] += q - p;
+    p = q;
+  }
+  std::vector<std::pair<std::string, long long>> out;
+  for (const auto& c : counts)
+  {
+    out.emplace_back(ValueText(c.first), c.second);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, long long>> CountLabels(vtkDataArray* labels)
+{
+  std::vector<std::pair<std::string, long long>> counts;
+  switch (labels->GetDataType())
+  {
+    vtkTemplateMacro(counts = CountValues(static_cast<VTK_TT*>(labels->GetVoidPointer(0)),
+                       labels->GetNumberOfTuples()));
   }
   return counts;
+}
+
+template <typename T>
+void LabelExtremes(const T* v, vtkIdType n, std::string& low, std::string& high, bool& fits)
+{
+  if (n == 0)
+  {
+    return;
+  }
+  const auto range = std::minmax_element(v, v + n);
+  low = ValueText(*range.first);
+  high = ValueText(*range.second);
+  fits = static_cast<long double>(*range.first) >= INT_MIN &&
+    static_cast<long double>(*range.second) <= INT_MAX;
 }
 
 // A filter's sentence as the tail of ours: "Crop 0..30 ... ." -> "crop 0..30 ...".
@@ -168,6 +205,27 @@ void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
       " voxels; labels must be integers");
   }
 }
+}
+
+//------------------------------------------------------------------------------
+void CheckLabelRange(vtkDataArray* labels, const std::string& what)
+{
+  if (!labels || labels->GetNumberOfComponents() != 1)
+  {
+    return;
+  }
+  std::string low, high;
+  bool fits = true;
+  switch (labels->GetDataType())
+  {
+    vtkTemplateMacro(LabelExtremes(static_cast<VTK_TT*>(labels->GetVoidPointer(0)),
+      labels->GetNumberOfTuples(), low, high, fits));
+  }
+  if (!fits)
+  {
+    throw Failure(what + " holds labels " + low + ".." + high + ", outside the label range " +
+      std::to_string(INT_MIN) + ".." + std::to_string(INT_MAX));
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -283,11 +341,11 @@ int Info(const InfoOptions& opt)
     std::printf("labels: %s\n", opt.Labels.c_str());
     std::printf(
       "labels geometry: %s\n", same ? "same as the scan" : ("differs: its " + why).c_str());
-    const std::map<long long, long long> counts = CountLabels(labels->GetPointData()->GetScalars());
+    const auto counts = CountLabels(labels->GetPointData()->GetScalars());
     std::printf("label values: %zu\n", counts.size());
     for (const auto& c : counts)
     {
-      std::printf("label %lld: %lld voxels\n", c.first, c.second);
+      std::printf("label %s: %lld voxels\n", c.first.c_str(), c.second);
     }
   }
   return 0;
@@ -459,6 +517,7 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   {
     labels = ReadScan(opt.Labels, "", "label map");
     CheckIntegerLabels(labels, opt.Labels);
+    CheckLabelRange(labels->GetPointData()->GetScalars(), "label map " + Quote(opt.Labels));
     build->SetLabelsData(labels);
   }
   if (!opt.Stride.empty())

@@ -10,6 +10,7 @@
 #include <vector>
 
 class vtkChainMailTissueTable;
+class vtkDataArray;
 class vtkImageData;
 class vtkStructuredGrid;
 
@@ -67,6 +68,10 @@ void CheckScanGridOptions(const ScanGridOptions& opt);
 // Read the scan (and labels) and build the grid; `ms` receives the time taken, `scan` the scan.
 vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   const ScanGridOptions& opt, double& ms, vtkSmartPointer<vtkImageData>& scan);
+
+// Throw Failure when the integer labels of `labels` do not fit the deformation's label type
+// (int); the message gives the exact extremes. `what` names the array.
+void CheckLabelRange(vtkDataArray* labels, const std::string& what);
 
 // Throw Failure unless `path` names a scan file format that can be written.
 void CheckScanOutput(const std::string& option, const std::string& path);

@@ -26,9 +26,11 @@ set(classes
 
 set(sources
   vtkChainMailImageIOPipeline.cxx
+  vtkChainMailScanChecks.cxx
   vtkChainMailScanITK.cxx)
 set(private_headers
   vtkChainMailImageIOPipeline.h
+  vtkChainMailScanChecks.h
   vtkChainMailScanITK.h)
 
 vtk_module_add_module(ChainMail::ImageIO

@@ -1,5 +1,7 @@
 #include "vtkChainMailScanITK.h"
 
+#include "vtkChainMailScanChecks.h"
+
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
@@ -24,6 +26,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -109,22 +112,43 @@ IOComponentEnum ITKType(int type)
   }
 }
 
-// MetaIO and NIfTI print their complaints straight to std::cerr; while a scan is read or
-// written they go here instead, so that callers see one message: ours.
+// MetaIO prints its complaints to std::cerr, niftilib and GDCM with fprintf(stderr); while
+// a scan is read or written both go nowhere, so that callers see one message: ours.
 class QuietStderr
 {
 public:
   QuietStderr()
     : Saved(std::cerr.rdbuf(this->Text.rdbuf()))
   {
+    std::fflush(stderr);
+    this->SavedFd = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (this->SavedFd >= 0 && null >= 0)
+    {
+      ::dup2(null, 2);
+    }
+    if (null >= 0)
+    {
+      ::close(null);
+    }
   }
-  ~QuietStderr() { std::cerr.rdbuf(this->Saved); }
+  ~QuietStderr()
+  {
+    std::cerr.rdbuf(this->Saved);
+    std::fflush(stderr);
+    if (this->SavedFd >= 0)
+    {
+      ::dup2(this->SavedFd, 2);
+      ::close(this->SavedFd);
+    }
+  }
   QuietStderr(const QuietStderr&) = delete;
   QuietStderr& operator=(const QuietStderr&) = delete;
 
 private:
   std::ostringstream Text;
   std::streambuf* Saved;
+  int SavedFd = -1;
 };
 
 // ITK's exception text without the file/line preamble: the description is what users need.
@@ -143,6 +167,19 @@ std::string Describe(const itk::ExceptionObject& e)
   {
     const std::size_t end = what.find("): ");
     what = end == std::string::npos ? what.substr(prefix.size()) : what.substr(end + 3);
+  }
+  // NRRD chains its complaints ("[nrrd] nrrdLoad: trouble ... [nrrd] _nrrdReadNrrdParse_type:
+  // couldn't parse type"): the last one says what is wrong.
+  const std::size_t biff = what.rfind("[nrrd] ");
+  if (biff != std::string::npos)
+  {
+    std::string last = what.substr(biff + 7);
+    const std::size_t colon = last.find(": ");
+    if (colon != std::string::npos && last.find(' ') > colon)
+    {
+      last = last.substr(colon + 2);
+    }
+    what = last;
   }
   return what.empty() ? std::string("ITK could not read it") : what;
 }
@@ -232,56 +269,56 @@ bool DataComplete(const std::string& path, const std::string& format, double vox
       FormatBytes(need);
     return true;
   };
-  std::ifstream in(path, std::ios::binary);
   if (format == "MetaImage")
   {
-    // Keys are "Name = value" lines up to ElementDataFile, which comes last.
-    std::string line, dataFile;
-    bool compressed = false;
-    double compressedSize = -1;
-    while (std::getline(in, line))
+    return vtkChainMailScanChecks::CheckMetaImageData(path, bytes, error);
+  }
+  if (format == "NRRD")
+  {
+    // NRRD reports a short raw block itself; a compressed one must not claim more than its
+    // bytes can expand to.
+    std::ifstream header(path, std::ios::binary);
+    std::string line, encoding;
+    bool detached = false;
+    std::streamoff dataStart = -1;
+    for (std::size_t read = 0; read < (1u << 20) && std::getline(header, line);)
     {
-      const std::size_t eq = line.find('=');
-      if (eq == std::string::npos)
+      read += line.size() + 1;
+      if (line.empty() || line == "\r")
       {
-        continue;
-      }
-      auto trim = [](std::string t)
-      {
-        const std::size_t b = t.find_first_not_of(" \t\r");
-        const std::size_t e = t.find_last_not_of(" \t\r");
-        return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
-      };
-      const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-      if (key == "CompressedData")
-      {
-        compressed = value == "True" || value == "true";
-      }
-      else if (key == "CompressedDataSize")
-      {
-        compressedSize = std::atof(value.c_str());
-      }
-      else if (key == "ElementDataFile")
-      {
-        dataFile = value;
+        dataStart = header.tellg();
         break;
       }
+      if (line.compare(0, 10, "encoding: ") == 0)
+      {
+        encoding = line.substr(10);
+      }
+      if (line.compare(0, 10, "data file:") == 0 || line.compare(0, 9, "datafile:") == 0)
+      {
+        detached = true;
+      }
     }
-    const double need = compressed ? compressedSize : bytes;
-    if (need < 0 || dataFile.empty() || dataFile == "LIST" ||
-      dataFile.find('%') != std::string::npos)
+    const bool packed = encoding.compare(0, 2, "gz") == 0 || encoding.compare(0, 2, "bz") == 0;
+    if (!packed)
     {
       return true;
     }
-    if (dataFile == "LOCAL")
+    double available = -1;
+    if (detached)
     {
-      const std::streamoff offset = in.tellg();
-      return offset < 0 || !shortBy(fileSize - static_cast<double>(offset), need);
+      available = 0;
+      for (const std::string& f : vtkChainMailScanChecks::DataFiles(path, "NRRD"))
+      {
+        available += static_cast<double>(fs::file_size(f, ec));
+      }
     }
-    const fs::path data = fs::path(path).parent_path() / dataFile;
-    const double have = static_cast<double>(fs::file_size(data, ec));
-    return ec || !shortBy(have, need);
+    else if (dataStart >= 0)
+    {
+      available = fileSize - static_cast<double>(dataStart);
+    }
+    return available < 0 || vtkChainMailScanChecks::CheckCompressionRatio(bytes, available, error);
   }
+  std::ifstream in(path, std::ios::binary);
   if (format == "NIfTI")
   {
     // The header gives what the file stores: bitpix and vox_offset. (ITK reports the voxels
@@ -325,10 +362,12 @@ bool DataComplete(const std::string& path, const std::string& format, double vox
       field(168, 8, &voxOffset);
       offset = static_cast<double>(voxOffset);
     }
-    if (offset < 0 || bitpix <= 0)
+    if (!(offset >= 0) || bitpix <= 0)
     {
       gzclose(gz);
-      return true; // ITK has judged the header
+      // CheckHeader has refused a corrupt header size; what is left is a header ITK took.
+      error = "has a corrupt NIfTI header (bitpix " + std::to_string(bitpix) + ")";
+      return false;
     }
     const double need = std::max(offset, static_cast<double>(sizeofHeader)) + voxels * bitpix / 8.0;
     const bool compressed = !gzdirect(gz);
@@ -336,6 +375,11 @@ bool DataComplete(const std::string& path, const std::string& format, double vox
     {
       gzclose(gz);
       return !shortBy(fileSize - offset, voxels * bitpix / 8.0);
+    }
+    if (!vtkChainMailScanChecks::CheckCompressionRatio(need, fileSize, error))
+    {
+      gzclose(gz);
+      return false;
     }
     // A complete gzip stream ends with its uncompressed size modulo 2^32. When that does not
     // match (several gzip members, or a cut file), count what decompresses.
@@ -587,6 +631,11 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
             "DICOM directory";
     return false;
   }
+  // Fields ITK would take silently (a zero pixdim read as 1), and data files that would block.
+  if (!vtkChainMailScanChecks::CheckHeader(path, format, error))
+  {
+    return false;
+  }
   try
   {
     itk::ImageIOBase::Pointer io =
@@ -641,10 +690,6 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
     {
       voxelCount *= static_cast<double>(n);
     }
-    if (!DataComplete(path, format, voxelCount, io->GetComponentSize(), error))
-    {
-      return false;
-    }
     Geometry g;
     const unsigned int used = std::min(nd, 3u);
     for (unsigned int a = 0; a < used; ++a)
@@ -657,6 +702,14 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
       {
         g.Direction[3 * r + a] = axis[r];
       }
+    }
+    if (!vtkChainMailScanChecks::CheckGeometry(g.Spacing, g.Origin, g.Direction, error))
+    {
+      return false;
+    }
+    if (!DataComplete(path, format, voxelCount, io->GetComponentSize(), error))
+    {
+      return false;
     }
     vtkSmartPointer<vtkDataArray> scalars =
       vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(vtkType));

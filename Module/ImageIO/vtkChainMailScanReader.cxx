@@ -84,6 +84,10 @@ bool vtkChainMailScanReader::Read()
       this->SeriesIndex, maxBytes, this->Scan, this->SeriesRead, why);
     this->Format = "DICOM";
   }
+  else if (!S_ISREG(info.st_mode))
+  {
+    why = "is not a regular file (a device, FIFO or socket)";
+  }
   else if (info.st_size == 0)
   {
     why = "is an empty file";

@@ -305,3 +305,59 @@ TEST_F(Harden, TissueTableThatIsAFifoDoesNotBlock)
     { "--labels", "L", "--tissues", this->Path("t.json") });
   ExpectBadInput(r, "not a regular file");
 }
+
+//------------------------------------------------------------------------------
+// Corrupt, truncated or impossible scans (Testing/Data/Hostile, written by make_hostile.py).
+
+TEST_F(Harden, HostileScansAreRefusedNamingTheProblem)
+{
+  const std::string dir = std::string(CHAINMAIL_SOURCE_DIR) + "/Testing/Data/Hostile/";
+  const std::pair<const char*, const char*> cases[] = {
+    { "spacing-zero.nrrd", "invalid spacings field \"0 1 1\": value 1 is 0" },
+    { "spacing-nan.nrrd", "invalid spacings field \"nan 1 1\"" },
+    { "spacing-negative.nrrd", "value 1 is -1; spacings must be positive" },
+    { "spacing-absurd.nrrd", "absurd spacing along axis 0: 1e+300" },
+    { "direction-singular.nrrd", "singular direction matrix" },
+    { "direction-nan.nrrd", "invalid space directions field" },
+    { "gzip-huge-claim.nrrd", "claims 7.5 GiB of voxels from 17 bytes of compressed data" },
+    { "control-chars.nrrd", "couldn't parse type" },
+    { "spacing-zero.mha", "invalid ElementSpacing field \"0 1 1\"" },
+    { "spacing-text.mha", "\"abc\" is not a finite number" },
+    { "compressed-garbage.mha", "corrupt compressed voxel data (zlib:" },
+    { "compressed-short.mha", "compressed voxel data that ends early" },
+    { "compressed-huge-claim.mha", "claims 4.2 GiB of voxels from 120 bytes" },
+    { "list-missing.mhd", "names data file \"" },
+    { "list-short.mhd", "holds 10 bytes where a slice needs 32 bytes" },
+    { "header-size-corrupt.nii", "sizeof_hdr is 349, not 348" },
+    { "pixdim-zero.nii", "pixdim[1] is 0" },
+    { "pixdim-nan.nii", "pixdim[1] is nan" },
+    { "truncated.nii", "is truncated: 56 bytes of voxel data where the header promises 96" },
+  };
+  for (const auto& c : cases)
+  {
+    SCOPED_TRACE(c.first);
+    const std::string scan = dir + c.first;
+    ExpectError(this->Run({ "info", scan }), 1, c.second);
+    const Result r = this->Run({ "deform", scan, "-o", this->Path("out.vts"), "--moves",
+      this->Moves("1 1 1 1 1 1\n"), "--deformed-image", this->Path("out.nrrd") });
+    ExpectBadInput(r, c.second);
+    EXPECT_FALSE(fs::exists(this->Path("out.nrrd")));
+    EXPECT_TRUE(Leftovers(this->Dir).empty());
+  }
+}
+
+TEST_F(Harden, ScansAndDataFilesThatAreFifosDoNotBlock)
+{
+  ASSERT_EQ(::mkfifo(this->Path("scan.nrrd").c_str(), 0600), 0);
+  ExpectError(this->Run({ "info", this->Path("scan.nrrd") }), 1, "not a regular file");
+  ASSERT_EQ(::mkfifo(this->Path("voxels.raw").c_str(), 0600), 0);
+  this->WriteText("scan.nhdr",
+    "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 3\nendian: little\nencoding: raw\n"
+    "data file: voxels.raw\n");
+  ExpectError(this->Run({ "info", this->Path("scan.nhdr") }), 1,
+    "names data file \"" + this->Path("voxels.raw") + "\", which is not a regular file");
+  this->WriteText("scan.mhd",
+    "ObjectType = Image\nNDims = 3\nDimSize = 4 4 3\nElementType = MET_SHORT\n"
+    "ElementDataFile = voxels.raw\n");
+  ExpectError(this->Run({ "info", this->Path("scan.mhd") }), 1, "which is not a regular file");
+}

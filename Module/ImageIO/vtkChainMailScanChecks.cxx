@@ -1,0 +1,713 @@
+#include "vtkChainMailScanChecks.h"
+
+#include "vtkChainMailScanITK.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include <sys/stat.h>
+#include <zlib.h>
+
+namespace vtkChainMailScanChecks
+{
+namespace
+{
+using vtkChainMailScanITK::FormatBytes;
+
+// Headers are small; a "header" that goes on longer is not one.
+constexpr std::size_t MaxHeaderBytes = 1 << 20;
+
+std::string Trim(const std::string& t)
+{
+  const std::size_t b = t.find_first_not_of(" \t\r\n");
+  const std::size_t e = t.find_last_not_of(" \t\r\n");
+  return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+}
+
+// Printable, bounded, quoted: header text goes into messages.
+std::string Shown(const std::string& text)
+{
+  std::string out = "\"";
+  for (std::size_t n = 0; n < text.size() && n < 60; ++n)
+  {
+    const unsigned char c = static_cast<unsigned char>(text[n]);
+    if (c < 0x20 || c >= 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else
+    {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + (text.size() > 60 ? "...\"" : "\"");
+}
+
+std::string Beside(const std::string& header, const std::string& name)
+{
+  const std::size_t slash = header.find_last_of('/');
+  if ((!name.empty() && name[0] == '/') || slash == std::string::npos)
+  {
+    return name;
+  }
+  return header.substr(0, slash + 1) + name;
+}
+
+// A header: its "key<sep>value" fields in order, and the lines after a LIST data file.
+struct Header
+{
+  std::vector<std::pair<std::string, std::string>> Fields;
+  std::vector<std::string> ListFiles;
+  std::streamoff DataOffset = -1; // where LOCAL / attached data starts
+  bool Complete = false;          // the header's end was found
+
+  const std::string* Find(const std::string& key) const
+  {
+    for (const auto& f : this->Fields)
+    {
+      if (f.first == key)
+      {
+        return &f.second;
+      }
+    }
+    return nullptr;
+  }
+};
+
+// MetaImage: "Key = value" lines; ElementDataFile comes last (LIST: file names follow).
+Header ReadMetaHeader(const std::string& path)
+{
+  Header h;
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t read = 0;
+  while (read < MaxHeaderBytes && std::getline(in, line))
+  {
+    read += line.size() + 1;
+    const std::size_t eq = line.find('=');
+    if (eq == std::string::npos)
+    {
+      continue;
+    }
+    const std::string key = Trim(line.substr(0, eq)), value = Trim(line.substr(eq + 1));
+    h.Fields.emplace_back(key, value);
+    if (key == "ElementDataFile")
+    {
+      h.Complete = true;
+      h.DataOffset = in.tellg();
+      std::istringstream words(value);
+      std::string first;
+      words >> first;
+      if (first == "LIST")
+      {
+        for (std::string name; read < MaxHeaderBytes && std::getline(in, name);)
+        {
+          read += name.size() + 1;
+          name = Trim(name);
+          if (!name.empty())
+          {
+            h.ListFiles.push_back(name);
+          }
+        }
+      }
+      break;
+    }
+  }
+  return h;
+}
+
+// NRRD: magic line, "key: value" fields (and "key:=value" pairs), a blank line or the end.
+Header ReadNrrdHeader(const std::string& path)
+{
+  Header h;
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (line.compare(0, 4, "NRRD") != 0)
+  {
+    return h;
+  }
+  std::size_t read = line.size() + 1;
+  bool list = false;
+  while (read < MaxHeaderBytes && std::getline(in, line))
+  {
+    read += line.size() + 1;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    if (list)
+    {
+      if (!Trim(line).empty())
+      {
+        h.ListFiles.push_back(Trim(line));
+      }
+      continue;
+    }
+    if (line.empty())
+    {
+      h.Complete = true;
+      h.DataOffset = in.tellg();
+      break;
+    }
+    if (line[0] == '#' || line.find(":=") != std::string::npos)
+    {
+      continue;
+    }
+    const std::size_t colon = line.find(": ");
+    if (colon == std::string::npos)
+    {
+      continue;
+    }
+    std::string key = line.substr(0, colon);
+    const std::string value = Trim(line.substr(colon + 2));
+    if (key == "datafile")
+    {
+      key = "data file";
+    }
+    h.Fields.emplace_back(key, value);
+    if (key == "data file")
+    {
+      std::istringstream words(value);
+      std::string first;
+      words >> first;
+      list = first == "LIST";
+    }
+  }
+  if (list || !in)
+  {
+    h.Complete = true; // a detached header may end at the end of the file
+  }
+  return h;
+}
+
+// The names a "fmt min max step" pattern produces (NRRD), or "fmt min max step" (MetaImage).
+std::vector<std::string> PatternFiles(const std::string& value, std::string& error)
+{
+  std::istringstream words(value);
+  std::string format;
+  long long lo = 0, hi = 0, step = 0;
+  std::vector<std::string> files;
+  if (!(words >> format >> lo >> hi >> step) || step == 0 || (hi - lo) / step < 0 ||
+    (hi - lo) / step > 100000)
+  {
+    error = "its data file pattern " + Shown(value) + " is not \"format min max step\"";
+    return files;
+  }
+  // Only one integer conversion: the pattern comes from the file.
+  const std::size_t pct = format.find('%');
+  const std::size_t conv = format.find_first_of("di", pct);
+  if (pct == std::string::npos || conv == std::string::npos ||
+    format.find('%', pct + 1) != std::string::npos ||
+    format.find_first_not_of("0123456789", pct + 1) != conv)
+  {
+    error = "its data file pattern " + Shown(format) + " is not a name with one %d";
+    return files;
+  }
+  for (long long n = lo; step > 0 ? n <= hi : n >= hi; n += step)
+  {
+    char name[4096];
+    std::snprintf(name, sizeof(name), format.c_str(), static_cast<int>(n));
+    files.emplace_back(name);
+  }
+  return files;
+}
+
+bool ParseNumbers(const std::string& text, std::vector<double>& values, std::string& bad)
+{
+  std::string cleaned = text;
+  for (char& c : cleaned)
+  {
+    if (c == '(' || c == ')' || c == ',')
+    {
+      c = ' ';
+    }
+  }
+  std::istringstream words(cleaned);
+  for (std::string w; words >> w;)
+  {
+    if (w == "none")
+    {
+      continue; // NRRD: a non-spatial axis
+    }
+    char* end = nullptr;
+    const double v = std::strtod(w.c_str(), &end);
+    if (end != w.c_str() + w.size() || !std::isfinite(v))
+    {
+      bad = w;
+      return false;
+    }
+    values.push_back(v);
+  }
+  return true;
+}
+
+// A field of numbers: all finite, and > 0 when `positive`.
+bool CheckNumbers(const Header& h, const std::string& key, bool positive, std::string& error)
+{
+  const std::string* value = h.Find(key);
+  if (!value)
+  {
+    return true;
+  }
+  std::vector<double> v;
+  std::string bad;
+  if (!ParseNumbers(*value, v, bad))
+  {
+    error = "has an invalid " + key + " field " + Shown(*value) + ": " + Shown(bad) +
+      " is not a finite number";
+    return false;
+  }
+  for (std::size_t n = 0; positive && n < v.size(); ++n)
+  {
+    if (!(v[n] > 0))
+    {
+      char num[32];
+      std::snprintf(num, sizeof(num), "%g", v[n]);
+      error = "has an invalid " + key + " field " + Shown(*value) + ": value " +
+        std::to_string(n + 1) + " is " + num + "; spacings must be positive";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckRegular(const std::string& file, std::string& error)
+{
+  struct stat st;
+  if (::stat(file.c_str(), &st) != 0)
+  {
+    error = "names data file " + Shown(file) +
+      (errno == ENOENT ? ", which does not exist" : std::string(": ") + std::strerror(errno));
+    return false;
+  }
+  if (!S_ISREG(st.st_mode))
+  {
+    error = "names data file " + Shown(file) + ", which is not a regular file";
+    return false;
+  }
+  return true;
+}
+
+bool CheckNifti(const std::string& path, std::string& error)
+{
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz)
+  {
+    return true; // ITK reports what it cannot open
+  }
+  unsigned char head[548] = { 0 };
+  const int got = gzread(gz, head, sizeof(head));
+  gzclose(gz);
+  if (got < 348)
+  {
+    error = "is not a NIfTI file: " + std::to_string(std::max(got, 0)) +
+      " bytes where a header needs 348";
+    return false;
+  }
+  std::int32_t size;
+  std::memcpy(&size, head, 4);
+  bool swapped = false;
+  if (size != 348 && size != 540)
+  {
+    std::uint32_t u;
+    std::memcpy(&u, head, 4);
+    u = (u >> 24) | ((u >> 8) & 0xff00) | ((u << 8) & 0xff0000) | (u << 24);
+    std::memcpy(&size, &u, 4);
+    swapped = true;
+  }
+  if (size != 348 && size != 540)
+  {
+    std::int32_t raw;
+    std::memcpy(&raw, head, 4);
+    error = "has a corrupt NIfTI header: sizeof_hdr is " + std::to_string(raw) +
+      ", not 348 (NIfTI-1) or 540 (NIfTI-2)";
+    return false;
+  }
+  auto field = [&](int at, int n, void* out)
+  {
+    unsigned char b[8];
+    std::memcpy(b, head + at, n);
+    if (swapped)
+    {
+      std::reverse(b, b + n);
+    }
+    std::memcpy(out, b, n);
+  };
+  long long dims = 0;
+  double pixdim[8];
+  if (size == 348)
+  {
+    std::int16_t d0;
+    field(40, 2, &d0);
+    dims = d0;
+    for (int i = 0; i < 8; ++i)
+    {
+      float f;
+      field(76 + 4 * i, 4, &f);
+      pixdim[i] = f;
+    }
+  }
+  else
+  {
+    if (got < 540)
+    {
+      error = "is not a NIfTI-2 file: " + std::to_string(got) + " bytes where a header needs 540";
+      return false;
+    }
+    std::int64_t d0;
+    field(16, 8, &d0);
+    dims = d0;
+    for (int i = 0; i < 8; ++i)
+    {
+      field(104 + 8 * i, 8, &pixdim[i]);
+    }
+  }
+  if (dims < 1 || dims > 7)
+  {
+    error = "has a corrupt NIfTI header: dim[0] is " + std::to_string(dims) + ", not 1..7";
+    return false;
+  }
+  for (long long i = 1; i <= std::min<long long>(dims, 3); ++i)
+  {
+    if (!std::isfinite(pixdim[i]) || pixdim[i] == 0)
+    {
+      char num[32];
+      std::snprintf(num, sizeof(num), "%g", pixdim[i]);
+      error = "has an invalid NIfTI voxel size: pixdim[" + std::to_string(i) + "] is " + num +
+        "; voxel sizes must be finite and non-zero";
+      return false;
+    }
+  }
+  return true;
+}
+
+// Inflate `in` from its current position: the count of bytes it decodes to (up to `limit` +
+// 1), false when the stream is corrupt or ends early.
+bool Inflate(std::istream& in, double available, double limit, double& decoded, std::string& why)
+{
+  z_stream z;
+  std::memset(&z, 0, sizeof(z));
+  if (inflateInit(&z) != Z_OK)
+  {
+    why = "zlib cannot start";
+    return false;
+  }
+  std::vector<unsigned char> input(1 << 16), output(1 << 18);
+  decoded = 0;
+  double left = available;
+  int status = Z_OK;
+  while (status != Z_STREAM_END && decoded <= limit)
+  {
+    if (z.avail_in == 0)
+    {
+      const std::streamsize want =
+        static_cast<std::streamsize>(std::min<double>(left, static_cast<double>(input.size())));
+      in.read(reinterpret_cast<char*>(input.data()), want);
+      const std::streamsize n = in.gcount();
+      if (n <= 0)
+      {
+        break;
+      }
+      left -= static_cast<double>(n);
+      z.next_in = input.data();
+      z.avail_in = static_cast<uInt>(n);
+    }
+    z.next_out = output.data();
+    z.avail_out = static_cast<uInt>(output.size());
+    status = inflate(&z, Z_NO_FLUSH);
+    decoded += static_cast<double>(output.size() - z.avail_out);
+    if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR)
+    {
+      why = std::string("has corrupt compressed voxel data (zlib: ") +
+        (z.msg ? z.msg : "error " + std::to_string(status)) + ")";
+      inflateEnd(&z);
+      return false;
+    }
+    if (status == Z_BUF_ERROR && z.avail_in == 0 && left <= 0)
+    {
+      break;
+    }
+  }
+  inflateEnd(&z);
+  if (status != Z_STREAM_END && decoded <= limit)
+  {
+    why = "has compressed voxel data that ends early: it decodes to " + FormatBytes(decoded) +
+      " of the " + FormatBytes(limit) + " the header promises";
+    return false;
+  }
+  return true;
+}
+
+double FileSize(const std::string& path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 ? static_cast<double>(st.st_size) : -1;
+}
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::string> DataFiles(const std::string& path, const std::string& format)
+{
+  std::vector<std::string> files;
+  const Header h = format == "MetaImage" ? ReadMetaHeader(path) : ReadNrrdHeader(path);
+  const std::string* value = h.Find(format == "MetaImage" ? "ElementDataFile" : "data file");
+  if (!value)
+  {
+    return files;
+  }
+  std::istringstream words(*value);
+  std::string first;
+  words >> first;
+  std::string ignored;
+  if (first == "LIST")
+  {
+    for (const std::string& f : h.ListFiles)
+    {
+      files.push_back(Beside(path, f));
+    }
+  }
+  else if (first == "LOCAL" || first.empty())
+  {
+  }
+  else if (value->find('%') != std::string::npos)
+  {
+    for (const std::string& f : PatternFiles(*value, ignored))
+    {
+      files.push_back(Beside(path, f));
+    }
+  }
+  else
+  {
+    files.push_back(Beside(path, *value));
+  }
+  return files;
+}
+
+bool CheckHeader(const std::string& path, const std::string& format, std::string& error)
+{
+  if (format == "NIfTI")
+  {
+    return CheckNifti(path, error);
+  }
+  if (format != "MetaImage" && format != "NRRD")
+  {
+    return true;
+  }
+  const bool meta = format == "MetaImage";
+  const Header h = meta ? ReadMetaHeader(path) : ReadNrrdHeader(path);
+  if (meta)
+  {
+    for (const char* key : { "ElementSpacing", "ElementSize" })
+    {
+      if (!CheckNumbers(h, key, true, error))
+      {
+        return false;
+      }
+    }
+    for (const char* key :
+      { "Offset", "Origin", "Position", "TransformMatrix", "Rotation", "Orientation" })
+    {
+      if (!CheckNumbers(h, key, false, error))
+      {
+        return false;
+      }
+    }
+  }
+  else
+  {
+    if (!CheckNumbers(h, "spacings", true, error) ||
+      !CheckNumbers(h, "space directions", false, error) ||
+      !CheckNumbers(h, "space origin", false, error))
+    {
+      return false;
+    }
+  }
+  const std::string* value = h.Find(meta ? "ElementDataFile" : "data file");
+  if (value && value->find('%') != std::string::npos)
+  {
+    if (PatternFiles(*value, error).empty())
+    {
+      return false;
+    }
+  }
+  if (value && *value == "LIST" && h.ListFiles.empty())
+  {
+    error = "has a LIST of data files with no file in it";
+    return false;
+  }
+  for (const std::string& file : DataFiles(path, format))
+  {
+    if (!CheckRegular(file, error))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckGeometry(
+  const double spacing[3], const double origin[3], const double direction[9], std::string& error)
+{
+  char text[64];
+  for (int a = 0; a < 3; ++a)
+  {
+    std::snprintf(text, sizeof(text), "%g", spacing[a]);
+    if (!std::isfinite(spacing[a]) || !(spacing[a] > 0))
+    {
+      error = "has an invalid spacing along axis " + std::to_string(a) + ": " + text +
+        "; it must be positive";
+      return false;
+    }
+    if (spacing[a] < 1e-6 || spacing[a] > 1e6)
+    {
+      error = "has an absurd spacing along axis " + std::to_string(a) + ": " + text +
+        "; expected 1e-06..1e+06 (millimetres)";
+      return false;
+    }
+    if (!std::isfinite(origin[a]) || std::fabs(origin[a]) > 1e12)
+    {
+      std::snprintf(text, sizeof(text), "%g", origin[a]);
+      error = "has an invalid origin along axis " + std::to_string(a) + ": " + text;
+      return false;
+    }
+  }
+  for (int n = 0; n < 9; ++n)
+  {
+    if (!std::isfinite(direction[n]))
+    {
+      error = "has a direction matrix with a non-finite entry";
+      return false;
+    }
+  }
+  // Columns normalised first: only their independence matters.
+  double m[9];
+  for (int c = 0; c < 3; ++c)
+  {
+    const double len = std::sqrt(direction[c] * direction[c] + direction[3 + c] * direction[3 + c] +
+      direction[6 + c] * direction[6 + c]);
+    for (int r = 0; r < 3; ++r)
+    {
+      m[3 * r + c] = len > 0 ? direction[3 * r + c] / len : 0.0;
+    }
+  }
+  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+    m[2] * (m[3] * m[7] - m[4] * m[6]);
+  if (!(std::fabs(det) > 1e-6))
+  {
+    std::snprintf(text, sizeof(text), "%g", det);
+    error = std::string("has a singular direction matrix (determinant ") + text +
+      "): its axes are not independent";
+    return false;
+  }
+  return true;
+}
+
+bool CheckCompressionRatio(double needed, double available, std::string& error)
+{
+  if (needed > 1032.0 * std::max(available, 0.0) + 4096.0)
+  {
+    error = "claims " + FormatBytes(needed) + " of voxels from " + FormatBytes(available) +
+      " of compressed data, more than compression can expand to";
+    return false;
+  }
+  return true;
+}
+
+bool CheckMetaImageData(const std::string& path, double bytes, std::string& error)
+{
+  const Header h = ReadMetaHeader(path);
+  const std::string* dataFile = h.Find("ElementDataFile");
+  if (!dataFile)
+  {
+    return true; // ITK has judged the header
+  }
+  const std::string* flag = h.Find("CompressedData");
+  const bool compressed = flag && (*flag == "True" || *flag == "true");
+  const std::string* sizeText = h.Find("CompressedDataSize");
+  const double claimed = sizeText ? std::atof(sizeText->c_str()) : -1;
+  auto shortBy = [&](double have, double need)
+  {
+    if (have >= need)
+    {
+      return false;
+    }
+    error = "is truncated: " + FormatBytes(std::max(have, 0.0)) +
+      " of voxel data where the header promises " + FormatBytes(need);
+    return true;
+  };
+  std::vector<std::string> files = DataFiles(path, "MetaImage");
+  if (files.size() > 1)
+  {
+    // LIST or pattern: one slice per file, each at least its share.
+    const double each = bytes / static_cast<double>(files.size());
+    for (const std::string& f : files)
+    {
+      const double size = FileSize(f);
+      if (!compressed && size < each)
+      {
+        error = "is truncated: data file " + Shown(f) + " holds " +
+          FormatBytes(std::max(size, 0.0)) + " where a slice needs " + FormatBytes(each);
+        return false;
+      }
+    }
+    return true;
+  }
+  std::ifstream in;
+  double available = 0;
+  if (files.empty())
+  {
+    if (h.DataOffset < 0)
+    {
+      return true;
+    }
+    in.open(path, std::ios::binary);
+    in.seekg(h.DataOffset);
+    available = FileSize(path) - static_cast<double>(h.DataOffset);
+  }
+  else
+  {
+    in.open(files.front(), std::ios::binary);
+    available = FileSize(files.front());
+  }
+  if (!compressed)
+  {
+    return !shortBy(available, bytes);
+  }
+  if (claimed >= 0 && shortBy(available, claimed))
+  {
+    return false;
+  }
+  const double stream = claimed > 0 ? std::min(claimed, available) : available;
+  if (!CheckCompressionRatio(bytes, stream, error))
+  {
+    return false;
+  }
+  double decoded = 0;
+  std::string why;
+  if (!Inflate(in, stream, bytes, decoded, why))
+  {
+    error = why;
+    return false;
+  }
+  if (decoded != bytes)
+  {
+    error = "has compressed voxel data that decodes to " +
+      (decoded > bytes ? "more than" : FormatBytes(decoded) + ", not") + " the " +
+      FormatBytes(bytes) + " the header promises";
+    return false;
+  }
+  return true;
+}
+}

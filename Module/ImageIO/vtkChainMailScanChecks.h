@@ -1,0 +1,45 @@
+// Checks of scan files that ITK does not make, or makes by printing a warning and going on:
+// header fields (spacing, directions, data files), geometry, and whether the voxel data the
+// header promises is there and decodes. Private to ChainMail::ImageIO; no ITK here, so the
+// fuzzers can drive it alone.
+
+#ifndef vtkChainMailScanChecks_h
+#define vtkChainMailScanChecks_h
+
+#include <string> // For std::string
+#include <vector> // For std::vector
+
+namespace vtkChainMailScanChecks
+{
+/**
+ * Before ITK opens `path` (format "NRRD", "MetaImage" or "NIfTI"): every data file the
+ * header names exists and is a regular file (a FIFO would block the reader), the spacing,
+ * origin and direction fields are finite numbers (spacing > 0), and a NIfTI header has a
+ * valid size and non-zero pixdim. False with `error` naming the field.
+ */
+bool CheckHeader(const std::string& path, const std::string& format, std::string& error);
+
+/**
+ * The geometry ITK reports, for `axes` (2 or 3) axes: spacing finite in [1e-6, 1e6], origin
+ * finite, direction finite and not singular. False with `error` naming the field.
+ */
+bool CheckGeometry(
+  const double spacing[3], const double origin[3], const double direction[9], std::string& error);
+
+/**
+ * MetaImage voxel data: all `bytes` are there (LOCAL, one data file or a LIST of them), and
+ * compressed data decodes to exactly `bytes`. False with `error` set.
+ */
+bool CheckMetaImageData(const std::string& path, double bytes, std::string& error);
+
+/**
+ * A compressed stream of `available` bytes cannot expand to more than about 1032 times its
+ * size (zlib's limit): refuse a header that claims more, before anything is allocated.
+ */
+bool CheckCompressionRatio(double needed, double available, std::string& error);
+
+/** The files a MetaImage or NRRD header names for its data (empty for data in the file). */
+std::vector<std::string> DataFiles(const std::string& path, const std::string& format);
+}
+
+#endif
