@@ -19,6 +19,7 @@
 #include "itkOtsuMultipleThresholdsImageFilter.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 
@@ -326,6 +327,32 @@ int vtkChainMailScanSegmentation::RequestData(
     }
   }
   const vtkIdType n = input->GetNumberOfPoints();
+  // Thresholds without smoothing compare the voxels themselves, in double: exact for every
+  // voxel type up to 2^53. The other methods run in float, which holds integers exactly only
+  // up to 2^24: a scan beyond that would be segmented wrongly without a word.
+  const bool exactThresholds =
+    (this->Method == THRESHOLDS || this->Method == CT_PRESET) && !(this->SmoothingSigma > 0);
+  {
+    double range[2];
+    scalars->GetRange(range, 0);
+    const double largest = std::max(std::fabs(range[0]), std::fabs(range[1]));
+    const int type = scalars->GetDataType();
+    const bool wide = type != VTK_FLOAT && type != VTK_CHAR && type != VTK_SIGNED_CHAR &&
+      type != VTK_UNSIGNED_CHAR && type != VTK_SHORT && type != VTK_UNSIGNED_SHORT;
+    if (wide && !exactThresholds && largest > 16777216.0)
+    {
+      char text[64];
+      std::snprintf(text, sizeof(text), "%.17g", largest);
+      return fail(std::string("The scan's ") + scalars->GetDataTypeAsString() +
+        " voxels reach " + text +
+        ", beyond the 2^24 that this method's float arithmetic holds exactly; use --threshold "
+        "without --smooth, or rescale the scan.");
+    }
+    if (exactThresholds && largest > 9007199254740992.0)
+    {
+      return fail("The scan's voxels exceed 2^53, which thresholds cannot compare exactly.");
+    }
+  }
   try
   {
     FloatImage::Pointer intensity = MakeImage<FloatImage>(input);
@@ -368,9 +395,10 @@ int vtkChainMailScanSegmentation::RequestData(
             for (vtkIdType p = begin; p < end; ++p)
             {
               unsigned short label = 0;
+              const double v = exactThresholds ? scalars->GetComponent(p, 0) : f[p];
               for (const Rule& r : rules)
               {
-                if (f[p] >= r.Lo && f[p] < r.Hi)
+                if (v >= r.Lo && v < r.Hi)
                 {
                   label = static_cast<unsigned short>(r.Label);
                 }

@@ -361,3 +361,28 @@ TEST_F(Harden, ScansAndDataFilesThatAreFifosDoNotBlock)
     "ElementDataFile = voxels.raw\n");
   ExpectError(this->Run({ "info", this->Path("scan.mhd") }), 1, "which is not a regular file");
 }
+
+TEST_F(Harden, SegmentThresholdsInt32ScansExactly)
+{
+  // 2^24 + 1 and 2^24 are the same float: thresholds compare the voxels themselves.
+  std::vector<std::int32_t> v(4 * 4 * 3, 0);
+  v[5] = 16777217;
+  v[6] = 16777216;
+  std::string text = "NRRD0004\ntype: int\ndimension: 3\nsizes: 4 4 3\nspacings: 1 1 1\n"
+                     "endian: little\nencoding: raw\n\n";
+  text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int32_t));
+  const std::string scan = this->WriteText("int32.nrrd", text);
+  ExpectSuccess(
+    this->Run({ "segment", scan, "-o", this->Path("l.nrrd"), "--threshold", "16777217,16777218,1" }));
+  auto labels = ReadScan(this->Path("l.nrrd"));
+  ASSERT_NE(labels, nullptr);
+  vtkDataArray* l = labels->GetPointData()->GetScalars();
+  for (vtkIdType p = 0; p < l->GetNumberOfTuples(); ++p)
+  {
+    EXPECT_EQ(l->GetComponent(p, 0), p == 5 ? 1 : 0) << p;
+  }
+  // Methods that work in float refuse what float cannot hold.
+  ExpectError(this->Run({ "segment", scan, "-o", this->Path("o.nrrd"), "--otsu", "1" }), 1,
+    "beyond the 2^24");
+  EXPECT_FALSE(fs::exists(this->Path("o.nrrd")));
+}
