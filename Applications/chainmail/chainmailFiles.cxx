@@ -10,7 +10,11 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <cstdint>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -111,6 +115,234 @@ void CheckOutput(const std::string& option, const std::string& path, const Prote
   if (!file->Check(path, why))
   {
     throw Failure((option.empty() ? std::string("output") : option) + " " + why);
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+namespace chainmail
+{
+namespace
+{
+std::string Attribute(const std::string& tag, const std::string& name)
+{
+  const std::string key = " " + name + "=\"";
+  const std::size_t at = tag.find(key);
+  if (at == std::string::npos)
+  {
+    return std::string();
+  }
+  const std::size_t end = tag.find('"', at + key.size());
+  return end == std::string::npos ? std::string() : tag.substr(at + key.size(), end - at - key.size());
+}
+
+int TypeBytes(const std::string& type)
+{
+  for (const auto& t : { std::make_pair("Int8", 1), std::make_pair("UInt8", 1),
+         std::make_pair("Int16", 2), std::make_pair("UInt16", 2), std::make_pair("Int32", 4),
+         std::make_pair("UInt32", 4), std::make_pair("Int64", 8), std::make_pair("UInt64", 8),
+         std::make_pair("Float32", 4), std::make_pair("Float64", 8) })
+  {
+    if (type == t.first)
+    {
+      return t.second;
+    }
+  }
+  return 0;
+}
+
+std::string Bytes(double b)
+{
+  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB" };
+  int u = 0;
+  while (b >= 1024.0 && u < 6)
+  {
+    b /= 1024.0;
+    ++u;
+  }
+  char text[64];
+  std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", b, units[u]);
+  return text;
+}
+}
+
+void CheckAppendedData(const std::string& path)
+{
+  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+  const double maxBytes = pages > 0 && pageSize > 0 ? static_cast<double>(pages) * pageSize : 1e18;
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+  {
+    return; // the reader reports it
+  }
+  in.seekg(0, std::ios::end);
+  const double fileSize = static_cast<double>(in.tellg());
+  in.seekg(0);
+  // The XML part: everything up to the raw data's leading '_'. Bounded: a header of more
+  // than 64 MiB is not one we wrote or VTK would.
+  std::string xml;
+  const std::string marker = "<AppendedData";
+  std::vector<char> chunk(1 << 16);
+  std::size_t appended = std::string::npos;
+  while (xml.size() < (64u << 20) && in)
+  {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    xml.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    appended = xml.find(marker);
+    if (appended != std::string::npos && xml.find('_', appended) != std::string::npos)
+    {
+      break;
+    }
+  }
+  const std::string what = "input file " + Quote(path);
+  // Sizes from the Extent: points and cells, and each array's expected bytes.
+  const std::size_t piece = xml.find("<Piece");
+  double points = -1, cells = -1;
+  if (piece != std::string::npos)
+  {
+    const std::string tag = xml.substr(piece, xml.find('>', piece) - piece);
+    std::istringstream e(Attribute(tag, "Extent"));
+    long long x[6];
+    if (e >> x[0] >> x[1] >> x[2] >> x[3] >> x[4] >> x[5])
+    {
+      points = cells = 1;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double n = static_cast<double>(x[2 * a + 1]) - static_cast<double>(x[2 * a]) + 1;
+        if (n < 1)
+        {
+          points = cells = 0;
+          break;
+        }
+        points *= n;
+        cells *= std::max(1.0, n - 1);
+      }
+      if (points * 3 * 8 > maxBytes)
+      {
+        throw Failure(what + " has an Extent of " + Attribute(tag, "Extent") + ": " +
+          Bytes(points * 3 * 8) + " of points alone, more than the " + Bytes(maxBytes) +
+          " of memory");
+      }
+    }
+  }
+  if (appended == std::string::npos)
+  {
+    return; // ASCII or inline data: the XML parser sees it whole
+  }
+  const std::string appendedTag = xml.substr(appended, xml.find('>', appended) - appended);
+  if (Attribute(appendedTag, "encoding") != "raw")
+  {
+    return; // base64: the decoder checks its length
+  }
+  const std::size_t vtkFile = xml.find("<VTKFile");
+  const std::string fileTag =
+    vtkFile == std::string::npos ? std::string() : xml.substr(vtkFile, xml.find('>', vtkFile) - vtkFile);
+  const int headerBytes = Attribute(fileTag, "header_type") == "UInt64" ? 8 : 4;
+  const bool swap = Attribute(fileTag, "byte_order") == "BigEndian";
+  const std::string compressor = Attribute(fileTag, "compressor");
+  // zlib expands at most ~1032:1, LZ4 ~255:1; LZMA is not bounded usefully.
+  const double ratio = compressor.find("LZ4") != std::string::npos
+    ? 256.0
+    : compressor.find("ZLib") != std::string::npos ? 1033.0 : 0.0;
+  const double base = static_cast<double>(xml.find('_', appended) + 1);
+  auto read = [&](double at) -> double
+  {
+    unsigned char b[8] = { 0 };
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(reinterpret_cast<char*>(b), headerBytes);
+    if (swap)
+    {
+      std::reverse(b, b + headerBytes);
+    }
+    std::uint64_t v = 0;
+    for (int n = headerBytes - 1; n >= 0; --n)
+    {
+      v = (v << 8) | b[n];
+    }
+    return static_cast<double>(v);
+  };
+  // Every appended DataArray: its block must lie inside the file, and hold what it claims.
+  for (std::size_t at = xml.find("<DataArray"); at != std::string::npos && at < appended;
+       at = xml.find("<DataArray", at + 1))
+  {
+    const std::string tag = xml.substr(at, xml.find('>', at) - at);
+    if (Attribute(tag, "format") != "appended")
+    {
+      continue;
+    }
+    // The section it is in decides its tuple count: points, cells, or (field data) its own.
+    std::size_t section = 0;
+    int kind = 0;
+    const char* sections[] = { "<Points", "<PointData", "<CellData", "<FieldData" };
+    for (int k = 0; k < 4; ++k)
+    {
+      const std::size_t s = xml.rfind(sections[k], at);
+      if (s != std::string::npos && s + 1 > section)
+      {
+        section = s + 1;
+        kind = k;
+      }
+    }
+    const std::string name = Attribute(tag, "Name");
+    const std::string array = "array " + Quote(name.empty() ? Attribute(tag, "type") : name);
+    char* end = nullptr;
+    const std::string offsetText = Attribute(tag, "offset");
+    const double offset = std::strtod(offsetText.c_str(), &end);
+    if (offsetText.empty() || *end || offset < 0)
+    {
+      throw Failure(what + ": " + array + " has no valid offset into its appended data");
+    }
+    const double start = base + offset;
+    double stored = 0, decoded = 0;
+    if (start + headerBytes > fileSize)
+    {
+      throw Failure(what + " is truncated: " + array + " starts past the end of the file");
+    }
+    if (compressor.empty())
+    {
+      decoded = read(start);
+      stored = headerBytes + decoded;
+    }
+    else
+    {
+      const double blocks = read(start);
+      const double blockSize = read(start + headerBytes);
+      const double last = read(start + 2.0 * headerBytes);
+      if (blocks > (fileSize - start) / headerBytes)
+      {
+        throw Failure(what + " is truncated or corrupt: " + array + " claims " +
+          std::to_string(static_cast<long long>(blocks)) + " compressed blocks");
+      }
+      stored = (3 + blocks) * headerBytes;
+      for (double b = 0; b < blocks; ++b)
+      {
+        stored += read(start + (3 + b) * headerBytes);
+      }
+      decoded = blocks > 0 ? (blocks - 1) * blockSize + (last > 0 ? last : blockSize) : 0;
+      if (ratio > 0 && decoded > ratio * stored + 4096)
+      {
+        throw Failure(what + ": " + array + " claims " + Bytes(decoded) + " from " +
+          Bytes(stored) + " of compressed data, more than " + compressor + " can expand to");
+      }
+    }
+    if (start + stored > fileSize)
+    {
+      throw Failure(what + " is truncated: " + array + " needs " + Bytes(stored) +
+        " of appended data, the file has " + Bytes(std::max(0.0, fileSize - start)) + " left");
+    }
+    const int typeBytes = TypeBytes(Attribute(tag, "type"));
+    const std::string components = Attribute(tag, "NumberOfComponents");
+    const double count = kind == 3 ? -1 : kind == 2 ? cells : points;
+    if (typeBytes > 0 && count >= 0)
+    {
+      const double expected = count * typeBytes * (components.empty() ? 1 : std::atof(components.c_str()));
+      if (decoded != expected && Attribute(tag, "type") != "String")
+      {
+        throw Failure(what + " is corrupt: " + array + " holds " + Bytes(decoded) +
+          " where its Extent needs " + Bytes(expected));
+      }
+    }
   }
 }
 }

@@ -15,6 +15,12 @@ namespace chainmail
 // `allowEmpty`). `role` names it in the message ("input file", "moves file").
 void CheckReadableFile(const std::string& path, const char* role, bool allowEmpty);
 
+// A VTK XML file with raw appended data (what chainmail writes): every array's block lies
+// inside the file, holds what its Extent needs, and claims no more than its compressor can
+// expand to; the points fit in physical memory. VTK's reader reads past a short last block.
+// Throws Failure.
+void CheckAppendedData(const std::string& path);
+
 // Lowercase extension of `path` with its dot (".vts"), empty when there is none.
 std::string Extension(const std::string& path);
 

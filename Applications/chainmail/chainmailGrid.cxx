@@ -182,6 +182,7 @@ void CheckGridFile(const std::string& path)
 vtkSmartPointer<vtkStructuredGrid> ReadGrid(const std::string& path)
 {
   CheckGridFile(path);
+  CheckAppendedData(path); // harden (issue 12): short or oversized raw blocks
   vtkSmartPointer<vtkStructuredGrid> grid;
   if (Extension(path) == ".vts")
   {

@@ -386,3 +386,84 @@ TEST_F(Harden, SegmentThresholdsInt32ScansExactly)
     "beyond the 2^24");
   EXPECT_FALSE(fs::exists(this->Path("o.nrrd")));
 }
+
+//------------------------------------------------------------------------------
+// Grids: short raw blocks, impossible sizes.
+
+namespace
+{
+// The file without its closing XML and `cut` bytes of the appended data before it.
+void CutAppendedData(const std::string& path, std::size_t cut)
+{
+  std::string text = Slurp(path);
+  const std::size_t end = text.rfind("</AppendedData>");
+  ASSERT_NE(end, std::string::npos);
+  std::size_t dataEnd = end;
+  while (dataEnd > 0 && (text[dataEnd - 1] == ' ' || text[dataEnd - 1] == '\n'))
+  {
+    --dataEnd;
+  }
+  text.resize(dataEnd - cut);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+}
+
+TEST_F(Harden, ShortRawAppendedBlocksAreRefused)
+{
+  // Uncompressed raw, as VTK writes it without a compressor.
+  const std::string raw = this->Path("raw.vts");
+  {
+    vtkNew<vtkXMLStructuredGridWriter> writer;
+    writer->SetInputData(MakeGrid(6, 5, 4));
+    writer->SetFileName(raw.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToNone();
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  CutAppendedData(raw, 40);
+  ExpectBadInput(this->Deform(raw, this->Moves(Move)), "is truncated");
+
+  // LZ4, as chainmail writes it: the tool's own output cut short.
+  ExpectSuccess(this->Deform(this->Box(), this->Moves(Move)));
+  fs::rename(this->Path("out.vts"), this->Path("lz4.vts"));
+  CutAppendedData(this->Path("lz4.vts"), 8);
+  ExpectBadInput(this->Deform(this->Path("lz4.vts"), this->Moves(Move)), "is truncated");
+}
+
+TEST_F(Harden, AppendedBlocksClaimingHugeSizesAreRefusedBeforeAllocating)
+{
+  ExpectSuccess(this->Deform(this->Box(), this->Moves(Move)));
+  std::string text = Slurp(this->Path("out.vts"));
+  fs::remove(this->Path("out.vts"));
+  // The first block header (blocks, block size, last block's size, ...): its one block now
+  // claims 4 GiB.
+  const std::size_t data = text.find('_', text.find("<AppendedData")) + 1;
+  const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
+  const std::uint64_t huge = wide ? (1ull << 40) : 0xffffffffull;
+  text.replace(data + (wide ? 16 : 8), wide ? 8 : 4, reinterpret_cast<const char*>(&huge),
+    wide ? 8 : 4);
+  std::ofstream(this->Path("huge.vts"), std::ios::binary) << text;
+  const Result r = this->Deform(this->Path("huge.vts"), this->Moves(Move));
+  ExpectBadInput(r, "more than");
+
+  // An Extent no memory holds, in a file of a few hundred bytes.
+  std::string big = Slurp(this->Box());
+  const std::size_t extent = big.find("Extent=\"0 4 0 3 0 2\"");
+  ASSERT_NE(extent, std::string::npos);
+  big.replace(extent, 20, "Extent=\"0 99999 0 99999 0 99999\"");
+  std::ofstream(this->Path("extent.vts"), std::ios::binary) << big;
+  ExpectBadInput(this->Deform(this->Path("extent.vts"), this->Moves(Move)), "of memory");
+}
+
+TEST_F(Harden, LargeFiniteCoordinatesVTKWroteAreRead)
+{
+  const std::string input = this->WriteGrid(MakeGrid(3, 3, 3, 1e300), "wide.vts");
+  const Result r = this->Deform(input, this->Moves("1 1 1 1e300 1e300 1e300\n"));
+  EXPECT_EQ(r.Err.find("vtk"), std::string::npos) << r.Err;
+  EXPECT_TRUE(r.Code == 0 || r.Code == 1) << r.Err;
+  if (r.Code == 1)
+  {
+    ExpectBadInput(r, "input");
+  }
+}
