@@ -22,6 +22,7 @@
 #include "vtkNew.h"
 #include "vtkPlane.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkSphere.h"
 #include "vtkStructuredGrid.h"
 #include "vtkType.h"
@@ -31,6 +32,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <new>
 #include <regex>
@@ -413,6 +415,49 @@ int Deform(const Options& opt)
     }
   }
   const double tolerance = 1e-6 * restLength;
+
+  // Coordinates the point precision cannot resolve to a thousandth of a rest length would
+  // give links that break their limits (or inf) with exit 0: refuse them, naming the fix.
+  const bool floatPoints = grid->GetPoints()->GetDataType() == VTK_FLOAT;
+  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52);
+  const double finest = 1e-3 * restLength;
+  double bounds[6];
+  grid->GetBounds(bounds);
+  double reach = 0.0;
+  for (double b : bounds)
+  {
+    reach = std::max(reach, std::fabs(b));
+  }
+  auto number = [](double v)
+  {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%g", v);
+    return std::string(text);
+  };
+  const std::string precision = floatPoints ? "float" : "double";
+  const std::string remedy = floatPoints
+    ? "write the grid with double (Float64) points or move it nearer the origin"
+    : "move the grid nearer the origin";
+  if (reach * epsilon > finest)
+  {
+    throw Failure("input " + Quote(opt.Input) + ": its " + precision + " points lie up to " +
+      number(reach) + " from the origin, where " + precision + " resolves only " +
+      number(reach * epsilon) + ", more than 1/1000 of its rest length " + number(restLength) +
+      "; " + remedy);
+  }
+  for (const chainmail::Move& m : moves)
+  {
+    const double far =
+      std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
+    if (far * epsilon > finest)
+    {
+      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": the target (" +
+        number(m.Target[0]) + ", " + number(m.Target[1]) + ", " + number(m.Target[2]) +
+        ") is too far from the origin for the grid's " + precision + " points: they resolve only " +
+        number(far * epsilon) + " there, more than 1/1000 of the rest length " +
+        number(restLength) + "; " + remedy);
+    }
+  }
 
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point start)

@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -133,7 +133,8 @@ std::string Attribute(const std::string& tag, const std::string& name)
     return std::string();
   }
   const std::size_t end = tag.find('"', at + key.size());
-  return end == std::string::npos ? std::string() : tag.substr(at + key.size(), end - at - key.size());
+  return end == std::string::npos ? std::string()
+                                  : tag.substr(at + key.size(), end - at - key.size());
 }
 
 int TypeBytes(const std::string& type)
@@ -235,15 +236,16 @@ void CheckAppendedData(const std::string& path)
     return; // base64: the decoder checks its length
   }
   const std::size_t vtkFile = xml.find("<VTKFile");
-  const std::string fileTag =
-    vtkFile == std::string::npos ? std::string() : xml.substr(vtkFile, xml.find('>', vtkFile) - vtkFile);
+  const std::string fileTag = vtkFile == std::string::npos
+    ? std::string()
+    : xml.substr(vtkFile, xml.find('>', vtkFile) - vtkFile);
   const int headerBytes = Attribute(fileTag, "header_type") == "UInt64" ? 8 : 4;
   const bool swap = Attribute(fileTag, "byte_order") == "BigEndian";
   const std::string compressor = Attribute(fileTag, "compressor");
   // zlib expands at most ~1032:1, LZ4 ~255:1; LZMA is not bounded usefully.
-  const double ratio = compressor.find("LZ4") != std::string::npos
-    ? 256.0
-    : compressor.find("ZLib") != std::string::npos ? 1033.0 : 0.0;
+  const double ratio = compressor.find("LZ4") != std::string::npos ? 256.0
+    : compressor.find("ZLib") != std::string::npos                 ? 1033.0
+                                                                   : 0.0;
   const double base = static_cast<double>(xml.find('_', appended) + 1);
   auto read = [&](double at) -> double
   {
@@ -322,8 +324,8 @@ void CheckAppendedData(const std::string& path)
       decoded = blocks > 0 ? (blocks - 1) * blockSize + (last > 0 ? last : blockSize) : 0;
       if (ratio > 0 && decoded > ratio * stored + 4096)
       {
-        throw Failure(what + ": " + array + " claims " + Bytes(decoded) + " from " +
-          Bytes(stored) + " of compressed data, more than " + compressor + " can expand to");
+        throw Failure(what + ": " + array + " claims " + Bytes(decoded) + " from " + Bytes(stored) +
+          " of compressed data, more than " + compressor + " can expand to");
       }
     }
     if (start + stored > fileSize)
@@ -336,7 +338,8 @@ void CheckAppendedData(const std::string& path)
     const double count = kind == 3 ? -1 : kind == 2 ? cells : points;
     if (typeBytes > 0 && count >= 0)
     {
-      const double expected = count * typeBytes * (components.empty() ? 1 : std::atof(components.c_str()));
+      const double expected =
+        count * typeBytes * (components.empty() ? 1 : std::atof(components.c_str()));
       if (decoded != expected && Attribute(tag, "type") != "String")
       {
         throw Failure(what + " is corrupt: " + array + " holds " + Bytes(decoded) +

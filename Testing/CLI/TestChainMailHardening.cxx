@@ -372,8 +372,8 @@ TEST_F(Harden, SegmentThresholdsInt32ScansExactly)
                      "endian: little\nencoding: raw\n\n";
   text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int32_t));
   const std::string scan = this->WriteText("int32.nrrd", text);
-  ExpectSuccess(
-    this->Run({ "segment", scan, "-o", this->Path("l.nrrd"), "--threshold", "16777217,16777218,1" }));
+  ExpectSuccess(this->Run(
+    { "segment", scan, "-o", this->Path("l.nrrd"), "--threshold", "16777217,16777218,1" }));
   auto labels = ReadScan(this->Path("l.nrrd"));
   ASSERT_NE(labels, nullptr);
   vtkDataArray* l = labels->GetPointData()->GetScalars();
@@ -441,8 +441,8 @@ TEST_F(Harden, AppendedBlocksClaimingHugeSizesAreRefusedBeforeAllocating)
   const std::size_t data = text.find('_', text.find("<AppendedData")) + 1;
   const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
   const std::uint64_t huge = wide ? (1ull << 40) : 0xffffffffull;
-  text.replace(data + (wide ? 16 : 8), wide ? 8 : 4, reinterpret_cast<const char*>(&huge),
-    wide ? 8 : 4);
+  text.replace(
+    data + (wide ? 16 : 8), wide ? 8 : 4, reinterpret_cast<const char*>(&huge), wide ? 8 : 4);
   std::ofstream(this->Path("huge.vts"), std::ios::binary) << text;
   const Result r = this->Deform(this->Path("huge.vts"), this->Moves(Move));
   ExpectBadInput(r, "more than");
@@ -466,4 +466,29 @@ TEST_F(Harden, LargeFiniteCoordinatesVTKWroteAreRead)
   {
     ExpectBadInput(r, "input");
   }
+}
+
+//------------------------------------------------------------------------------
+// Coordinates the point precision cannot hold.
+
+TEST_F(Harden, TargetsAndGridsBeyondThePointPrecisionAreRefused)
+{
+  const std::string small = this->WriteGrid(MakeGrid(4, 4, 4, 1.0, true), "f.vts");
+  ExpectBadInput(this->Deform(small, this->Moves("1 1 1 1e30 1 1\n")),
+    "moves.txt:1: the target (1e+30, 1, 1) is too far from the origin for the grid's float");
+  const std::string doubles = this->WriteGrid(MakeGrid(4, 4, 4, 1.0, false), "d.vts");
+  ExpectBadInput(this->Deform(doubles, this->Moves("1 1 1 1e300 1 1\n")), "double points");
+
+  auto far = MakeGrid(4, 4, 4, 1.0, true);
+  for (vtkIdType p = 0; p < far->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    far->GetPoint(p, x);
+    x[0] += 1e7;
+    far->GetPoints()->SetPoint(p, x);
+  }
+  ExpectBadInput(this->Deform(this->WriteGrid(far, "far.vts"), this->Moves("1 1 1 1e7 1 1\n")),
+    "its float points lie up to 1e+07 from the origin");
+  // Within reach, float grids still deform (and stay float).
+  ExpectSuccess(this->Deform(small, this->Moves("1 1 1 1.5 1 1\n")));
 }
