@@ -196,6 +196,26 @@ void WriteImage(vtkAlgorithmOutput* image, const std::string& path, const Protec
   }
 }
 
+// Warnings go to stderr as "chainmail: warning: ..." lines, once each (a folder listed twice
+// warns once).
+void PrintWarnings(const std::vector<std::string>& warnings)
+{
+  static std::vector<std::string> printed;
+  for (const std::string& w : warnings)
+  {
+    if (std::find(printed.begin(), printed.end(), w) == printed.end())
+    {
+      printed.push_back(w);
+      std::string line = "chainmail: warning: " + w;
+      for (char& c : line)
+      {
+        c = (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+      }
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+  }
+}
+
 void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
 {
   vtkDataArray* scalars = labels->GetPointData()->GetScalars();
@@ -256,6 +276,7 @@ vtkSmartPointer<vtkImageData> ReadScan(
     }
   }
   std::string why = UpdateQuietly(reader.Get());
+  PrintWarnings(reader->GetWarnings());
   if (!why.empty())
   {
     if (why.compare(0, path.size(), path) == 0)
@@ -281,25 +302,30 @@ vtkSmartPointer<vtkImageData> ReadScan(
 int Info(const InfoOptions& opt)
 {
   struct stat st;
+  std::string listing;
   if (::stat(opt.Scan.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
   {
     vtkNew<vtkChainMailScanReader> reader;
     reader->SetFileName(opt.Scan.c_str());
     std::vector<vtkChainMailScanReader::SeriesInfo> series;
-    if (!reader->GetSeries(series))
+    const bool listed = reader->GetSeries(series);
+    PrintWarnings(reader->GetWarnings());
+    if (!listed)
     {
       throw Failure("scan " + Quote(opt.Scan) + reader->GetLastError().substr(opt.Scan.size()));
     }
-    std::printf("series: %zu\n", series.size());
+    // Printed once the series reads: a failure leaves stdout empty.
+    listing = "series: " + std::to_string(series.size()) + "\n";
     for (std::size_t s = 0; s < series.size(); ++s)
     {
-      std::printf("series %zu: %s (%zu files%s%s%s%s)\n", s, series[s].Identifier.c_str(),
-        series[s].Files, series[s].Modality.empty() ? "" : ", ", series[s].Modality.c_str(),
-        series[s].Description.empty() ? "" : ", ", series[s].Description.c_str());
+      listing += "series " + std::to_string(s) + ": " + series[s].Identifier + " (" +
+        std::to_string(series[s].Files) + " files" +
+        (series[s].Modality.empty() ? "" : ", " + series[s].Modality) +
+        (series[s].Description.empty() ? "" : ", " + series[s].Description) + ")\n";
     }
     if (series.size() > 1 && opt.Series.empty())
     {
-      std::printf("pick a series with --series INDEX|UID for its details\n");
+      std::printf("%spick a series with --series INDEX|UID for its details\n", listing.c_str());
       return 0;
     }
   }
@@ -311,6 +337,7 @@ int Info(const InfoOptions& opt)
     labels = ReadScan(opt.Labels, "", "label map");
     CheckIntegerLabels(labels, opt.Labels);
   }
+  std::printf("%s", listing.c_str());
   int dims[3];
   scan->GetDimensions(dims);
   vtkDataArray* scalars = scan->GetPointData()->GetScalars();

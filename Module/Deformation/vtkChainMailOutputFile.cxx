@@ -24,13 +24,13 @@ namespace
 // The staging folders alive now, for the signal handler: fixed buffers, because only
 // async-signal-safe calls (open, getdents64, unlinkat, rmdir) may touch them there.
 constexpr int MaxSlots = 16;
-struct Slot
+struct PendingSlot
 {
   char Path[PATH_MAX];
   char CreatedDirectory[PATH_MAX]; // a Directory output folder created by Open(), or ""
   volatile std::sig_atomic_t Used;
 };
-Slot Slots[MaxSlots];
+PendingSlot Slots[MaxSlots];
 bool HandlersInstalled = false;
 
 // Remove every entry of `path` (files only: the writers create no sub-folders), then it.
@@ -67,7 +67,7 @@ void RemoveStaging(const char* path)
 
 extern "C" void vtkChainMailOutputFileOnSignal(int sig)
 {
-  for (Slot& slot : Slots)
+  for (PendingSlot& slot : Slots)
   {
     if (slot.Used)
     {
@@ -479,6 +479,54 @@ bool vtkChainMailOutputFile::Commit()
   this->CreatedDirectory = false;
   this->Discard();
   return true;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkChainMailOutputFile::MakeScratchFolder(std::string& error)
+{
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/chainmail-XXXXXX";
+  if (pattern.size() >= PATH_MAX)
+  {
+    error = "the temporary folder's path is too long";
+    return std::string();
+  }
+  InstallHandlers();
+  const BlockSignals block;
+  int slot = -1;
+  for (int n = 0; n < MaxSlots && slot < 0; ++n)
+  {
+    slot = Slots[n].Used ? -1 : n;
+  }
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  if (slot < 0 || !::mkdtemp(buffer.data()))
+  {
+    error = "cannot create a temporary folder in " + Quote(pattern.substr(0, pattern.size() - 17)) +
+      ": " + (slot < 0 ? "too many open" : std::strerror(errno));
+    return std::string();
+  }
+  std::memcpy(Slots[slot].Path, buffer.data(), buffer.size());
+  Slots[slot].CreatedDirectory[0] = 0;
+  Slots[slot].Used = 1;
+  return buffer.data();
+}
+
+void vtkChainMailOutputFile::RemoveScratchFolder(const std::string& path)
+{
+  if (path.empty())
+  {
+    return;
+  }
+  const BlockSignals block;
+  RemoveStaging(path.c_str());
+  for (PendingSlot& slot : Slots)
+  {
+    if (slot.Used && path == slot.Path)
+    {
+      slot.Used = 0;
+    }
+  }
 }
 
 //------------------------------------------------------------------------------

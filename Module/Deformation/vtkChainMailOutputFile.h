@@ -78,6 +78,14 @@ public:
 
   const std::string& GetLastError() const { return this->LastError; }
 
+  /**
+   * A private scratch folder in $TMPDIR (else /tmp) that SIGINT / SIGTERM / SIGHUP remove too,
+   * for files that are no output (links to a DICOM series' readable files). Empty, with
+   * `error` set, on failure. RemoveScratchFolder() removes it and its files.
+   */
+  static std::string MakeScratchFolder(std::string& error);
+  static void RemoveScratchFolder(const std::string& path);
+
   /** Quoted, control characters escaped, long names shortened: "name". */
   static std::string Quote(const std::string& text);
 

@@ -1,5 +1,6 @@
 #include "vtkChainMailScanITK.h"
 
+#include "vtkChainMailOutputFile.h"
 #include "vtkChainMailScanChecks.h"
 
 #include "vtkDataArray.h"
@@ -11,6 +12,7 @@
 
 // itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE generates.
 #include "gdcmReader.h"
+#include "gdcmScanner.h"
 #include "gdcmTrace.h"
 #include "itkGDCMImageIO.h"
 #include "itkGDCMSeriesFileNames.h"
@@ -22,6 +24,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +35,7 @@
 #include <iostream>
 #include <iterator>
 #include <sstream>
+#include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
 #include <zlib.h>
@@ -742,22 +746,212 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
 }
 
 //------------------------------------------------------------------------------
-bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error)
+namespace
+{
+// The folder GDCM lists: the series folder itself, or, when some of its entries cannot be
+// read (a dangling link, a link loop, a FIFO), a scratch folder of links to the readable
+// ones. GDCM gives up on the whole folder at such an entry, or drops slices silently.
+class SeriesFolder
+{
+public:
+  SeriesFolder(const std::string& directory, std::vector<std::string>* warnings)
+    : Path(directory)
+  {
+    std::error_code ec;
+    std::vector<std::string> good;
+    bool skipped = false;
+    for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec))
+    {
+      const std::string name = entry.path().filename().string();
+      struct stat st;
+      const char* why = nullptr;
+      if (::stat(entry.path().c_str(), &st) != 0)
+      {
+        why = errno == ELOOP ? "a loop of symbolic links"
+          : errno == ENOENT  ? "a dangling symbolic link"
+                             : std::strerror(errno);
+      }
+      else if (S_ISDIR(st.st_mode))
+      {
+        continue; // not part of this series
+      }
+      else if (!S_ISREG(st.st_mode))
+      {
+        why = "not a regular file";
+      }
+      else if (::access(entry.path().c_str(), R_OK) != 0)
+      {
+        why = "not readable";
+      }
+      if (why)
+      {
+        skipped = true;
+        if (warnings)
+        {
+          warnings->push_back("skipped " + name + " in the DICOM folder: " + why);
+        }
+        continue;
+      }
+      good.push_back(name);
+    }
+    if (ec)
+    {
+      this->Error = "cannot list the directory (" + ec.message() + ")";
+      return;
+    }
+    this->Files = good.size();
+    if (!skipped)
+    {
+      return;
+    }
+    this->Scratch = vtkChainMailOutputFile::MakeScratchFolder(this->Error);
+    if (this->Scratch.empty())
+    {
+      return;
+    }
+    const fs::path absolute = fs::absolute(directory, ec);
+    for (const std::string& name : good)
+    {
+      fs::create_symlink(absolute / name, fs::path(this->Scratch) / name, ec);
+    }
+    this->Path = this->Scratch;
+  }
+  ~SeriesFolder() { vtkChainMailOutputFile::RemoveScratchFolder(this->Scratch); }
+  SeriesFolder(const SeriesFolder&) = delete;
+  SeriesFolder& operator=(const SeriesFolder&) = delete;
+
+  std::string Path;  // what GDCM lists
+  std::string Error; // set when the folder cannot be listed
+  std::size_t Files = 0;
+
+private:
+  std::string Scratch;
+};
+
+// Slice positions along the series' normal: refuse duplicates, gaps and uneven spacing,
+// which ITK would stack at a uniform spacing without a word.
+bool CheckSlicePositions(const std::vector<std::string>& files, std::string& error)
+{
+  if (files.size() < 2)
+  {
+    return true;
+  }
+  const gdcm::Tag ipp(0x0020, 0x0032), iop(0x0020, 0x0037);
+  gdcm::Scanner scanner;
+  scanner.AddTag(ipp);
+  scanner.AddTag(iop);
+  if (!scanner.Scan(files))
+  {
+    return true; // WholePixelData and ITK judge unreadable files
+  }
+  auto numbers = [](const char* text, int n, double* out)
+  {
+    if (!text)
+    {
+      return false;
+    }
+    std::string t = text;
+    std::replace(t.begin(), t.end(), '\\', ' ');
+    std::istringstream in(t);
+    for (int k = 0; k < n; ++k)
+    {
+      if (!(in >> out[k]) || !std::isfinite(out[k]))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  double orientation[6];
+  if (!numbers(scanner.GetValue(files.front().c_str(), iop), 6, orientation))
+  {
+    return true; // no orientation: ITK orders by instance number
+  }
+  const double normal[3] = { orientation[1] * orientation[5] - orientation[2] * orientation[4],
+    orientation[2] * orientation[3] - orientation[0] * orientation[5],
+    orientation[0] * orientation[4] - orientation[1] * orientation[3] };
+  std::vector<std::pair<double, std::string>> at;
+  std::size_t withPosition = 0;
+  for (const std::string& f : files)
+  {
+    double p[3];
+    if (numbers(scanner.GetValue(f.c_str(), ipp), 3, p))
+    {
+      ++withPosition;
+      at.emplace_back(
+        p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2], fs::path(f).filename().string());
+    }
+    else if (withPosition > 0 || &f != &files.front())
+    {
+      error = "has a DICOM slice without a valid position (0020,0032): " +
+        fs::path(f).filename().string();
+      return false;
+    }
+  }
+  if (withPosition == 0)
+  {
+    return true;
+  }
+  if (withPosition != files.size())
+  {
+    error = "has a DICOM slice without a valid position (0020,0032): " +
+      fs::path(files.front()).filename().string();
+    return false;
+  }
+  std::sort(at.begin(), at.end());
+  std::vector<double> steps;
+  for (std::size_t n = 1; n < at.size(); ++n)
+  {
+    steps.push_back(at[n].first - at[n - 1].first);
+  }
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double typical = sorted[sorted.size() / 2];
+  char text[160];
+  for (std::size_t n = 0; n < steps.size(); ++n)
+  {
+    if (steps[n] <= 1e-3 * std::max(typical, 1e-6))
+    {
+      error =
+        "has two DICOM slices at the same position: " + at[n].second + " and " + at[n + 1].second;
+      return false;
+    }
+  }
+  for (std::size_t n = 0; n < steps.size(); ++n)
+  {
+    if (steps[n] > 1.5 * typical)
+    {
+      std::snprintf(
+        text, sizeof(text), "a gap of %g where the slices are %g apart", steps[n], typical);
+      error = "has a missing slice between " + at[n].second + " and " + at[n + 1].second + " (" +
+        text + ")";
+      return false;
+    }
+    if (std::fabs(steps[n] - typical) > 0.01 * typical)
+    {
+      std::snprintf(text, sizeof(text), "%g, where the others are %g", steps[n], typical);
+      error = "has unevenly spaced DICOM slices: " + at[n].second + " and " + at[n + 1].second +
+        " are " + text + " apart";
+      return false;
+    }
+  }
+  return true;
+}
+}
+
+bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error,
+  std::vector<std::string>* warnings)
 {
   QuietStderr quiet;
   series.clear();
   gdcm::Trace::WarningOff(); // GDCM's warnings go to std::cerr; ours are the messages
-  std::error_code ec;
-  std::size_t files = 0;
-  for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec))
+  const SeriesFolder folder(directory, warnings);
+  if (!folder.Error.empty())
   {
-    files += entry.is_regular_file(ec) ? 1 : 0;
-  }
-  if (ec)
-  {
-    error = "cannot list the directory (" + ec.message() + ")";
+    error = folder.Error;
     return false;
   }
+  const std::size_t files = folder.Files;
   if (files == 0)
   {
     error = "is an empty directory; expected a DICOM series";
@@ -768,7 +962,7 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
     auto names = itk::GDCMSeriesFileNames::New();
     names->SetGlobalWarningDisplay(false);
     names->SetUseSeriesDetails(true);
-    names->SetDirectory(directory);
+    names->SetDirectory(folder.Path);
     for (const std::string& uid : names->GetSeriesUIDs())
     {
       Series s;
@@ -809,10 +1003,11 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
 }
 
 bool ReadSeries(const std::string& directory, const std::string& uid, int index, double maxBytes,
-  vtkImageData* image, std::string& seriesIdentifier, std::string& error)
+  vtkImageData* image, std::string& seriesIdentifier, std::string& error,
+  std::vector<std::string>* warnings)
 {
   std::vector<Series> series;
-  if (!ListSeries(directory, series, error))
+  if (!ListSeries(directory, series, error, warnings))
   {
     return false;
   }
@@ -869,13 +1064,22 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
   }
   seriesIdentifier = series[pick].Identifier;
   QuietStderr quiet;
+  const SeriesFolder folder(directory, nullptr); // ListSeries has warned
   try
   {
     auto names = itk::GDCMSeriesFileNames::New();
     names->SetGlobalWarningDisplay(false);
     names->SetUseSeriesDetails(true);
-    names->SetDirectory(directory);
+    names->SetDirectory(folder.Path);
     const std::vector<std::string> files = names->GetFileNames(seriesIdentifier);
+    if (files.empty() || !CheckSlicePositions(files, error))
+    {
+      if (error.empty())
+      {
+        error = "series " + seriesIdentifier + " has no files left to read";
+      }
+      return false;
+    }
     auto io = itk::GDCMImageIO::New();
     io->SetFileName(files.front());
     io->ReadImageInformation();

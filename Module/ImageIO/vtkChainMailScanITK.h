@@ -38,15 +38,21 @@ std::string FormatBytes(double bytes);
  */
 bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std::string& error);
 
-/** The DICOM series in `directory`, in ITK's order. False with `error` when none. */
-bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error);
+/**
+ * The DICOM series in `directory`, in ITK's order. False with `error` when none. Entries that
+ * cannot be read (dangling links, loops, FIFOs) are skipped, each with a line in `warnings`.
+ */
+bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error,
+  std::vector<std::string>* warnings = nullptr);
 
 /**
  * Read one DICOM series of `directory`: the one whose identifier is or starts with `uid`
- * when `uid` is not empty, else the `index`-th (index < 0: the only one).
+ * when `uid` is not empty, else the `index`-th (index < 0: the only one). Duplicate slice
+ * positions, missing slices and uneven spacing are refused.
  */
 bool ReadSeries(const std::string& directory, const std::string& uid, int index, double maxBytes,
-  vtkImageData* image, std::string& seriesIdentifier, std::string& error);
+  vtkImageData* image, std::string& seriesIdentifier, std::string& error,
+  std::vector<std::string>* warnings = nullptr);
 
 // The writers take an image whose point scalars have one component (the caller checks).
 

@@ -43,7 +43,8 @@ bool vtkChainMailScanReader::GetSeries(std::vector<SeriesInfo>& series)
     return false;
   }
   std::string why;
-  if (!vtkChainMailScanITK::ListSeries(this->FileName, found, why))
+  this->Warnings.clear();
+  if (!vtkChainMailScanITK::ListSeries(this->FileName, found, why, &this->Warnings))
   {
     this->LastError = std::string(this->FileName) + " " + why;
     return false;
@@ -62,6 +63,7 @@ bool vtkChainMailScanReader::Read()
   this->Format.clear();
   this->SeriesRead.clear();
   this->LastError.clear();
+  this->Warnings.clear();
   if (!this->FileName || !*this->FileName)
   {
     this->LastError = "no file name";
@@ -81,7 +83,7 @@ bool vtkChainMailScanReader::Read()
   if (S_ISDIR(info.st_mode))
   {
     ok = vtkChainMailScanITK::ReadSeries(path, this->SeriesIdentifier ? this->SeriesIdentifier : "",
-      this->SeriesIndex, maxBytes, this->Scan, this->SeriesRead, why);
+      this->SeriesIndex, maxBytes, this->Scan, this->SeriesRead, why, &this->Warnings);
     this->Format = "DICOM";
   }
   else if (!S_ISREG(info.st_mode))

@@ -85,6 +85,9 @@ public:
   /** Why the last update failed; empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }
 
+  /** What the last read or GetSeries() skipped (unreadable DICOM folder entries), one line each. */
+  const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
+
 protected:
   vtkChainMailScanReader();
   ~vtkChainMailScanReader() override;
@@ -106,6 +109,7 @@ protected:
   std::string Format;
   std::string SeriesRead;
   std::string LastError;
+  std::vector<std::string> Warnings;
 
 private:
   vtkChainMailScanReader(const vtkChainMailScanReader&) = delete;

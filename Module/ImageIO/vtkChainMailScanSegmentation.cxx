@@ -19,8 +19,8 @@
 #include "itkOtsuMultipleThresholdsImageFilter.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 vtkStandardNewMacro(vtkChainMailScanSegmentation);
@@ -343,8 +343,8 @@ int vtkChainMailScanSegmentation::RequestData(
     {
       char text[64];
       std::snprintf(text, sizeof(text), "%.17g", largest);
-      return fail(std::string("The scan's ") + scalars->GetDataTypeAsString() +
-        " voxels reach " + text +
+      return fail(std::string("The scan's ") + scalars->GetDataTypeAsString() + " voxels reach " +
+        text +
         ", beyond the 2^24 that this method's float arithmetic holds exactly; use --threshold "
         "without --smooth, or rescale the scan.");
     }

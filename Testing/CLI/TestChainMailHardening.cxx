@@ -492,3 +492,43 @@ TEST_F(Harden, TargetsAndGridsBeyondThePointPrecisionAreRefused)
   // Within reach, float grids still deform (and stay float).
   ExpectSuccess(this->Deform(small, this->Moves("1 1 1 1.5 1 1\n")));
 }
+
+//------------------------------------------------------------------------------
+// DICOM folders.
+
+TEST_F(Harden, DicomUnreadableEntriesAreSkippedWithAWarning)
+{
+  const std::string dir = this->Path("series");
+  WriteScan(MakeCTPhantom(), dir + ".dcm");
+  fs::rename(dir + ".dcm", dir);
+  fs::create_symlink(this->Path("nowhere.dcm"), dir + "/dangling.dcm");
+  fs::create_symlink(dir + "/loop2.dcm", dir + "/loop1.dcm");
+  fs::create_symlink(dir + "/loop1.dcm", dir + "/loop2.dcm");
+  const Result r = this->Run({ "info", dir });
+  EXPECT_EQ(r.Code, 0) << r.Err;
+  EXPECT_NE(r.Out.find("dimensions: 24 20 16\n"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Out.find("spacing: 0.8 0.9 1.5\n"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Err.find("chainmail: warning: skipped"), std::string::npos) << r.Err;
+  EXPECT_NE(r.Err.find("dangling.dcm"), std::string::npos) << r.Err;
+}
+
+TEST_F(Harden, DicomGapsAndDuplicatesAreRefused)
+{
+  const std::string dir = this->Path("series");
+  WriteScan(MakeCTPhantom(), dir + ".dcm");
+  fs::rename(dir + ".dcm", dir);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+  {
+    files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 16u);
+  // A missing slice in the middle.
+  fs::rename(files[7], this->Path("slice8.dcm"));
+  ExpectError(this->Run({ "info", dir }), 1, "missing slice");
+  // A duplicate of a slice, under another name.
+  fs::rename(this->Path("slice8.dcm"), files[7]);
+  fs::copy_file(files[3], dir + "/copy.dcm");
+  ExpectError(this->Run({ "info", dir }), 1, "same position");
+}
