@@ -15,6 +15,31 @@ option(CHAINMAIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(CHAINMAIL_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CHAINMAIL_ENABLE_IMAGEIO "Build ChainMail::ImageIO (needs ITK 5)" ON)
 option(CHAINMAIL_ENABLE_INTERACTION "Build ChainMail::Interaction (needs VTK rendering)" ON)
+option(CHAINMAIL_TSAN
+  "Build with ThreadSanitizer: the Deformation module and its unit tests only (run them with VTK_SMP_BACKEND_IN_USE=STDThread)"
+  OFF)
+if (CHAINMAIL_TSAN)
+  if (CHAINMAIL_SANITIZE)
+    message(FATAL_ERROR "CHAINMAIL_TSAN and CHAINMAIL_SANITIZE cannot be combined")
+  endif ()
+  # TSan only sees what is instrumented: ours. ITK, Qt and rendering stay out to keep it fast.
+  set(CHAINMAIL_ENABLE_IMAGEIO OFF CACHE BOOL "" FORCE)
+  set(CHAINMAIL_ENABLE_INTERACTION OFF CACHE BOOL "" FORCE)
+  set(CHAINMAIL_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=thread)
+endif ()
+option(CHAINMAIL_FUZZ "Build the libFuzzer fuzzers of Testing/Fuzz (Clang; no other tests)" OFF)
+if (CHAINMAIL_FUZZ)
+  if (NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CHAINMAIL_FUZZ needs Clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif ()
+  set(CHAINMAIL_ENABLE_INTERACTION OFF CACHE BOOL "" FORCE)
+  set(CHAINMAIL_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  # Coverage and sanitizers in our code; the fuzzer executables add libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif ()
 set(CHAINMAIL_WARNING_FLAGS -Wall -Wextra)
 if (CHAINMAIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer

@@ -1,6 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The fuzz build (CHAINMAIL_FUZZ, Clang) builds the fuzzers only; the soak builds everywhere.
+if (CHAINMAIL_FUZZ)
+  add_subdirectory(Fuzz)
+  return()
+endif ()
+add_subdirectory(Soak)
+
 add_subdirectory(Unit)
 if (CHAINMAIL_ENABLE_IMAGEIO)
   add_subdirectory(ImageIO)

@@ -253,6 +253,16 @@ std::vector<Move> ReadMoves(const std::string& name)
   {
     throw Failure("cannot open moves file " + Quote(name) + ": " + std::strerror(errno));
   }
+  std::vector<Move> moves = ParseMoves(in, name);
+  if (in.bad())
+  {
+    throw Failure("error reading moves file " + Quote(name) + ": " + std::strerror(errno));
+  }
+  return moves;
+}
+
+std::vector<Move> ParseMoves(std::istream& in, const std::string& name)
+{
   std::vector<Move> moves;
   std::string line;
   for (int lineNumber = 1; std::getline(in, line); ++lineNumber)
@@ -263,6 +273,11 @@ std::vector<Move> ReadMoves(const std::string& name)
       continue;
     }
     const std::string where = name + ":" + std::to_string(lineNumber) + ": ";
+    if (line.size() > 4096)
+    {
+      throw Failure(where + "the line is " + std::to_string(line.size()) +
+        " characters long; a move is \"i j k x y z\"");
+    }
     std::istringstream tokens(trimmed);
     std::vector<std::string> t;
     for (std::string token; tokens >> token;)
@@ -285,10 +300,6 @@ std::vector<Move> ReadMoves(const std::string& name)
       throw Failure(where + "the target is not finite: " + Quote(trimmed));
     }
     moves.push_back(m);
-  }
-  if (in.bad())
-  {
-    throw Failure("error reading moves file " + Quote(name) + ": " + std::strerror(errno));
   }
   return moves;
 }

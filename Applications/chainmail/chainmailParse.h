@@ -4,6 +4,7 @@
 #ifndef chainmailParse_h
 #define chainmailParse_h
 
+#include <istream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -66,6 +67,9 @@ struct Move
 // Read "i j k x y z" lines; blank and '#' lines are skipped. `name` is the path as the user
 // gave it, used in messages ("name:line: ...").
 std::vector<Move> ReadMoves(const std::string& name);
+
+// The lines of a moves file from `in` (ReadMoves' parser; the fuzzer's entry point).
+std::vector<Move> ParseMoves(std::istream& in, const std::string& name);
 
 // One-line, bounded rendering of untrusted text for a message.
 std::string Quote(const std::string& text);

@@ -451,6 +451,18 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
 }
 }
 
+void Internals::BuildColliderHashes() const
+{
+  for (vtkChainMailLattice* other : this->Colliders)
+  {
+    if (other->Internals)
+    {
+      other->Internals->BuildHash();
+    }
+  }
+}
+
+// Called from vtkSMPTools::For (relaxation): it only reads, the hashes built beforehand.
 bool Internals::PositionCollides(const double x[3]) const
 {
   if (this->HasWalls)
@@ -476,8 +488,7 @@ bool Internals::PositionCollides(const double x[3]) const
     {
       continue; // the other object has no state (its input failed): nothing to hit
     }
-    vtkInternals& o = *other->Internals;
-    o.BuildHash();
+    const vtkInternals& o = *other->Internals;
     if (InsideCells(o, x))
     {
       return true;
@@ -653,6 +664,7 @@ bool Internals::MovedCollide()
 
 bool Internals::RestCollides(std::string& why) const
 {
+  this->BuildColliderHashes();
   for (vtkIdType id = 0; id < this->N; ++id)
   {
     if (!this->Exists(id))

@@ -316,7 +316,9 @@ public:
   void Restore();
   chainmail::Violation MaxViolation() const;
 
-  // Collisions (vtkChainMailLatticeCollision.cxx).
+  // Collisions (vtkChainMailLatticeCollision.cxx). PositionCollides() reads the colliders'
+  // spatial hashes and may run in parallel: BuildColliderHashes() first, serially.
+  void BuildColliderHashes() const;
   bool PositionCollides(const double x[3]) const;
   bool MovedCollide();
   bool CellContains(vtkIdType minCorner, const double p[3]) const;

@@ -505,6 +505,7 @@ double Internals::RelaxSweep(vtkIdType held)
     return 0.0;
   }
   const bool collisions = !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
+  this->BuildColliderHashes(); // before the parallel sweeps read them
   double maxMove = 0.0;
   Box3 moved = Box3::Empty();
   this->Dispatch(

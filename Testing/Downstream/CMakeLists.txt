@@ -1,6 +1,6 @@
 # Install the project into a scratch prefix, then configure, build and run a separate
 # project against it with find_package(ChainMail): the package works as users get it.
-if (NOT CHAINMAIL_SANITIZE)
+if (NOT CHAINMAIL_SANITIZE AND NOT CHAINMAIL_TSAN)
   add_test(NAME Downstream.FindPackage
     COMMAND "${CMAKE_COMMAND}"
       "-DBUILD_DIR=${CMAKE_BINARY_DIR}"

@@ -1,0 +1,31 @@
+# libFuzzer fuzzers of every parser and of the deformation (issue 12). Build with
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 \
+#     -DCHAINMAIL_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+# and run them with Testing/Fuzz/run_fuzzers.sh BUILD_DIR SECONDS.
+set(chainmail_cli_sources
+  ${PROJECT_SOURCE_DIR}/Applications/chainmail/chainmailFiles.cxx
+  ${PROJECT_SOURCE_DIR}/Applications/chainmail/chainmailGrid.cxx
+  ${PROJECT_SOURCE_DIR}/Applications/chainmail/chainmailParse.cxx)
+
+function(chainmail_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_include_directories(${name} PRIVATE
+    ${PROJECT_SOURCE_DIR}/Applications/chainmail ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE
+    ChainMail::Deformation
+    VTK::CommonCore
+    VTK::CommonDataModel
+    VTK::CommonExecutionModel
+    VTK::IOXML)
+endfunction()
+
+chainmail_fuzzer(chainmail_fuzz_moves FuzzMoves.cxx ${chainmail_cli_sources})
+chainmail_fuzzer(chainmail_fuzz_options FuzzOptions.cxx ${chainmail_cli_sources})
+chainmail_fuzzer(chainmail_fuzz_tissue_table FuzzTissueTable.cxx)
+chainmail_fuzzer(chainmail_fuzz_grid FuzzGrid.cxx ${chainmail_cli_sources})
+chainmail_fuzzer(chainmail_fuzz_deformation FuzzDeformation.cxx)
+if (CHAINMAIL_ENABLE_IMAGEIO)
+  chainmail_fuzzer(chainmail_fuzz_scan FuzzScan.cxx)
+  target_link_libraries(chainmail_fuzz_scan PRIVATE ChainMail::ImageIO)
+endif ()
