@@ -58,12 +58,13 @@ TEST(Races, RelaxationWithCollidersObstaclesAndWalls)
   c.Spheres.push_back({ n / 2.0, n / 2.0, -6.0, 4.0 });
   for (int step = 0; step < 6; ++step)
   {
-    // The other object moves (its hash goes stale), then this one is dragged and relaxes.
-    const double bTarget[3] = { n + 1.0 - 0.2 * step, 0.0, 0.0 };
-    EXPECT_GE(b->Move(0, 0, 0, bTarget), 0.0);
+    // This object is dragged, then the other one moves (its hash goes stale: this object's
+    // move built it), then this one relaxes.
     const double target[3] = { n - 1.0 + 0.5 * step, n / 2.0, n / 2.0 };
     const vtkIdType grabbed = a->ElementId(n - 1, n / 2, n / 2);
     EXPECT_GE(a->Move(n - 1, n / 2, n / 2, target), 0.0);
+    const double bTarget[3] = { n + 1.0 + 0.2 * step, 0.0, 0.0 };
+    EXPECT_GE(b->Move(0, 0, 0, bTarget), 0.0);
     EXPECT_GT(a->Relax(10, 1e-9, grabbed), 0);
     c.SetOther(b);
     EXPECT_EQ(chainmail_invariants::Check(a, c, 1e-6), "") << "step " << step;
