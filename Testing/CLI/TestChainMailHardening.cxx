@@ -532,3 +532,27 @@ TEST_F(Harden, DicomGapsAndDuplicatesAreRefused)
   fs::copy_file(files[3], dir + "/copy.dcm");
   ExpectError(this->Run({ "info", dir }), 1, "same position");
 }
+
+TEST_F(Harden, HugeLabelsArePrintedExactlyAndRefusedForDeform)
+{
+  // A uint64 label map: 2^64 - 1 and 4294967298 must not print as -1 or wrap to 2.
+  std::vector<std::uint64_t> v(4 * 4 * 3, 1);
+  v[0] = 18446744073709551615ull;
+  v[1] = 4294967298ull;
+  std::string text = "NRRD0004\ntype: uint64\ndimension: 3\nsizes: 4 4 3\nspacings: 1 1 1\n"
+                     "endian: little\nencoding: raw\n\n";
+  text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::uint64_t));
+  const std::string labels = this->WriteText("labels.nrrd", text);
+  std::vector<std::int16_t> scan(4 * 4 * 3, 100);
+  std::string s = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 3\nspacings: 1 1 1\n"
+                  "endian: little\nencoding: raw\n\n";
+  s.append(reinterpret_cast<const char*>(scan.data()), scan.size() * sizeof(std::int16_t));
+  const std::string ct = this->WriteText("ct.nrrd", s);
+  const Result info = this->Run({ "info", ct, "--labels", labels });
+  ExpectSuccess(info);
+  EXPECT_NE(info.Out.find("label 4294967298: 1 voxels\n"), std::string::npos) << info.Out;
+  EXPECT_NE(info.Out.find("label 18446744073709551615: 1 voxels\n"), std::string::npos) << info.Out;
+  const Result r = this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves",
+    this->Moves("1 1 1 1 1 1\n"), "--labels", labels });
+  ExpectBadInput(r, "holds labels 1..18446744073709551615, outside the label range");
+}
