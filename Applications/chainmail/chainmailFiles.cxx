@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -291,7 +292,7 @@ void CheckAppendedData(const std::string& path)
     char* end = nullptr;
     const std::string offsetText = Attribute(tag, "offset");
     const double offset = std::strtod(offsetText.c_str(), &end);
-    if (offsetText.empty() || *end || offset < 0)
+    if (offsetText.empty() || *end || !(offset >= 0) || !std::isfinite(offset))
     {
       throw Failure(what + ": " + array + " has no valid offset into its appended data");
     }

@@ -199,8 +199,10 @@ std::vector<std::string> PatternFiles(const std::string& value, std::string& err
   std::string format;
   long long lo = 0, hi = 0, step = 0;
   std::vector<std::string> files;
-  if (!(words >> format >> lo >> hi >> step) || step == 0 || (hi - lo) / step < 0 ||
-    (hi - lo) / step > 100000)
+  // Bounded before any arithmetic: the numbers come from the file.
+  const auto small = [](long long v) { return v >= -1000000000LL && v <= 1000000000LL; };
+  if (!(words >> format >> lo >> hi >> step) || step == 0 || !small(lo) || !small(hi) ||
+    !small(step) || (hi - lo) / step < 0 || (hi - lo) / step > 100000)
   {
     error = "its data file pattern " + Shown(value) + " is not \"format min max step\"";
     return files;
