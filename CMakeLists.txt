@@ -34,6 +34,9 @@ if (CHAINMAIL_FUZZ)
   if (NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "CHAINMAIL_FUZZ needs Clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
   endif ()
+  # Debian's ITK headers refuse Clang (itk_compiler_detection.h): the scan fuzzer drives the
+  # ITK-free header and data checks of ChainMail::ImageIO instead.
+  set(CHAINMAIL_ENABLE_IMAGEIO OFF CACHE BOOL "" FORCE)
   set(CHAINMAIL_ENABLE_INTERACTION OFF CACHE BOOL "" FORCE)
   set(CHAINMAIL_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
   # Coverage and sanitizers in our code; the fuzzer executables add libFuzzer's main.

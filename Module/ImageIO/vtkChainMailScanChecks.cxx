@@ -1,7 +1,5 @@
 #include "vtkChainMailScanChecks.h"
 
-#include "vtkChainMailScanITK.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -21,7 +19,20 @@ namespace vtkChainMailScanChecks
 {
 namespace
 {
-using vtkChainMailScanITK::FormatBytes;
+// "1.5 GiB" (as vtkChainMailScanITK::FormatBytes; this file stays free of ITK's side).
+std::string FormatBytes(double bytes)
+{
+  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB" };
+  int u = 0;
+  while (bytes >= 1024.0 && u < 5)
+  {
+    bytes /= 1024.0;
+    ++u;
+  }
+  char text[64];
+  std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+  return text;
+}
 
 // Headers are small; a "header" that goes on longer is not one.
 constexpr std::size_t MaxHeaderBytes = 1 << 20;

@@ -25,7 +25,10 @@ chainmail_fuzzer(chainmail_fuzz_options FuzzOptions.cxx ${chainmail_cli_sources}
 chainmail_fuzzer(chainmail_fuzz_tissue_table FuzzTissueTable.cxx)
 chainmail_fuzzer(chainmail_fuzz_grid FuzzGrid.cxx ${chainmail_cli_sources})
 chainmail_fuzzer(chainmail_fuzz_deformation FuzzDeformation.cxx)
-if (CHAINMAIL_ENABLE_IMAGEIO)
-  chainmail_fuzzer(chainmail_fuzz_scan FuzzScan.cxx)
-  target_link_libraries(chainmail_fuzz_scan PRIVATE ChainMail::ImageIO)
-endif ()
+# Debian's ITK headers do not compile with Clang: the scan fuzzer builds the ITK-free checks
+# of ChainMail::ImageIO (headers, geometry, voxel data) from source.
+find_package(ZLIB REQUIRED)
+chainmail_fuzzer(chainmail_fuzz_scan FuzzScan.cxx
+  ${PROJECT_SOURCE_DIR}/Module/ImageIO/vtkChainMailScanChecks.cxx)
+target_include_directories(chainmail_fuzz_scan PRIVATE ${PROJECT_SOURCE_DIR}/Module/ImageIO)
+target_link_libraries(chainmail_fuzz_scan PRIVATE ZLIB::ZLIB)

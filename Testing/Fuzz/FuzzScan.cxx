@@ -1,57 +1,67 @@
-// libFuzzer: scan files through ChainMail::ImageIO's reader (the header checks, then ITK).
-// The first byte picks the format (.nrrd, .nhdr, .mha, .mhd, .nii); the rest is the file.
-// Reads are capped at 4 MiB: a header claiming more must be refused, not allocated.
-#include "vtkChainMailScanReader.h"
-#include "vtkDataArray.h"
-#include "vtkImageData.h"
-#include "vtkNew.h"
-#include "vtkOutputWindow.h"
-#include "vtkPointData.h"
+// libFuzzer: scan files through ChainMail::ImageIO's own checks, the ones that run before ITK
+// opens a file (header fields, data files, NIfTI header) and after it (geometry, MetaImage
+// voxel data, compression ratio). The first byte picks the format (.nrrd, .nhdr, .mha, .mhd,
+// .nii); the rest is the file. (Debian's ITK headers do not compile with Clang, so ITK's own
+// parsers are not under the fuzzer; the CLI tests and Testing/Data/Hostile cover them.)
+#include "vtkChainMailScanChecks.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include <unistd.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t size)
 {
-  static const bool quiet = []
-  {
-    vtkOutputWindow::GetInstance()->SetDisplayModeToNever();
-    return true;
-  }();
-  (void)quiet;
-  if (size == 0)
+  if (size < 1)
   {
     return 0;
   }
   static const char* const extensions[] = { ".nrrd", ".nhdr", ".mha", ".mhd", ".nii" };
-  const std::string path =
-    "/tmp/chainmail-fuzz-" + std::to_string(::getpid()) + extensions[data[0] % 5];
+  static const char* const formats[] = { "NRRD", "NRRD", "MetaImage", "MetaImage", "NIfTI" };
+  const int pick = data[0] % 5;
+  const std::string path = "/tmp/chainmail-fuzz-" + std::to_string(::getpid()) + extensions[pick];
   if (FILE* f = std::fopen(path.c_str(), "wb"))
   {
     std::fwrite(data + 1, 1, size - 1, f);
     std::fclose(f);
   }
-  vtkNew<vtkChainMailScanReader> reader;
-  reader->SetFileName(path.c_str());
-  reader->SetMaximumBytes(4 << 20);
-  reader->Update();
-  vtkImageData* image = reader->GetOutput();
-  if (reader->GetLastError().empty())
+  std::string error;
+  const bool ok = vtkChainMailScanChecks::CheckHeader(path, formats[pick], error);
+  if (!ok && (error.empty() || error.find('\n') != std::string::npos))
   {
-    // Accepted: one scalar component, as many voxels as the dimensions say.
-    vtkDataArray* s = image->GetPointData()->GetScalars();
-    if (!s || s->GetNumberOfComponents() != 1 ||
-      s->GetNumberOfTuples() != image->GetNumberOfPoints())
+    std::abort();
+  }
+  // The voxel-data check with a size from the input itself (up to 4 MiB).
+  if (ok && formats[pick] == std::string("MetaImage") && size > 8)
+  {
+    std::uint32_t bytes;
+    std::memcpy(&bytes, data + size - 4, 4);
+    error.clear();
+    if (!vtkChainMailScanChecks::CheckMetaImageData(path, bytes % (4u << 20), error) &&
+      error.empty())
     {
       std::abort();
     }
   }
-  else if (reader->GetLastError().find('\n') != std::string::npos)
+  // Geometry from the input's bytes: any doubles, NaN and infinities included.
+  if (size >= 1 + 15 * sizeof(double))
   {
-    std::abort();
+    double g[15];
+    std::memcpy(g, data + 1, sizeof(g));
+    error.clear();
+    if (vtkChainMailScanChecks::CheckGeometry(g, g + 3, g + 6, error))
+    {
+      for (double v : g)
+      {
+        if (!std::isfinite(v))
+        {
+          std::abort(); // accepted geometry is finite
+        }
+      }
+    }
   }
   std::remove(path.c_str());
   return 0;
