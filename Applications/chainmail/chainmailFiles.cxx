@@ -207,6 +207,24 @@ void CheckAppendedData(const std::string& path)
     long long x[6];
     if (e >> x[0] >> x[1] >> x[2] >> x[3] >> x[4] >> x[5])
     {
+      // One piece, inside the whole extent (VTK fails, and leaks, on a piece outside it).
+      const std::size_t whole = xml.rfind("WholeExtent=\"", piece);
+      if (whole != std::string::npos)
+      {
+        std::istringstream w(xml.substr(whole + 13, xml.find('"', whole + 13) - whole - 13));
+        long long wx[6];
+        if (w >> wx[0] >> wx[1] >> wx[2] >> wx[3] >> wx[4] >> wx[5])
+        {
+          for (int a = 0; a < 3; ++a)
+          {
+            if (x[2 * a] < wx[2 * a] || x[2 * a + 1] > wx[2 * a + 1])
+            {
+              throw Failure(what + ": its piece's Extent " + Quote(Attribute(tag, "Extent")) +
+                " lies outside its WholeExtent");
+            }
+          }
+        }
+      }
       points = cells = 1;
       for (int a = 0; a < 3; ++a)
       {
@@ -227,14 +245,33 @@ void CheckAppendedData(const std::string& path)
       }
     }
   }
+  // Points of 3 components: VTK's reader leaks and fails on anything else.
+  const std::size_t points3 = xml.find("<Points");
+  if (points3 != std::string::npos)
+  {
+    const std::size_t array = xml.find("<DataArray", points3);
+    if (array != std::string::npos && array < xml.find("</Points", points3))
+    {
+      const std::string tag = xml.substr(array, xml.find('>', array) - array);
+      const std::string components = Attribute(tag, "NumberOfComponents");
+      if (components != "3")
+      {
+        throw Failure(what + ": its points array has " +
+          (components.empty() ? std::string("1") : Quote(components)) +
+          " component(s); points have 3");
+      }
+    }
+  }
   if (appended == std::string::npos)
   {
     return; // ASCII or inline data: the XML parser sees it whole
   }
   const std::string appendedTag = xml.substr(appended, xml.find('>', appended) - appended);
-  if (Attribute(appendedTag, "encoding") != "raw")
+  const std::string encoding = Attribute(appendedTag, "encoding");
+  const bool base64 = encoding == "base64";
+  if (!base64 && encoding != "raw")
   {
-    return; // base64: the decoder checks its length
+    return; // VTK refuses other encodings itself
   }
   const std::size_t vtkFile = xml.find("<VTKFile");
   const std::string fileTag = vtkFile == std::string::npos
@@ -262,6 +299,39 @@ void CheckAppendedData(const std::string& path)
     for (int n = headerBytes - 1; n >= 0; --n)
     {
       v = (v << 8) | b[n];
+    }
+    return static_cast<double>(v);
+  };
+  // The first header word of a base64 block (VTK encodes the header on its own).
+  auto read64 = [&](double at) -> double
+  {
+    char text[16] = { 0 };
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(text, sizeof(text));
+    unsigned char bytes[12] = { 0 };
+    int n = 0;
+    for (int q = 0; q + 3 < 16; q += 4)
+    {
+      unsigned v = 0;
+      for (int c = 0; c < 4; ++c)
+      {
+        const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        const char* hit = text[q + c] ? std::strchr(table, text[q + c]) : nullptr;
+        v = (v << 6) | (hit ? static_cast<unsigned>(hit - table) : 0u);
+      }
+      bytes[n++] = static_cast<unsigned char>(v >> 16);
+      bytes[n++] = static_cast<unsigned char>(v >> 8);
+      bytes[n++] = static_cast<unsigned char>(v);
+    }
+    if (swap)
+    {
+      std::reverse(bytes, bytes + headerBytes);
+    }
+    std::uint64_t v = 0;
+    for (int k = headerBytes - 1; k >= 0; --k)
+    {
+      v = (v << 8) | bytes[k];
     }
     return static_cast<double>(v);
   };
@@ -302,6 +372,19 @@ void CheckAppendedData(const std::string& path)
     {
       throw Failure(what + " is truncated: " + array + " starts past the end of the file");
     }
+    if (base64)
+    {
+      // Only the claim is checked here: VTK would allocate it before decoding anything.
+      const double first = read64(start);
+      const double claimed = compressor.empty() ? first : first * headerBytes;
+      const double left = fileSize - start;
+      if (claimed > 0.75 * left + 16)
+      {
+        throw Failure(what + " is truncated or corrupt: " + array + " claims " + Bytes(claimed) +
+          (compressor.empty() ? "" : " of block sizes") + " in base64 data of " + Bytes(left));
+      }
+      continue;
+    }
     if (compressor.empty())
     {
       decoded = read(start);
@@ -314,8 +397,10 @@ void CheckAppendedData(const std::string& path)
       const double last = read(start + 2.0 * headerBytes);
       if (blocks > (fileSize - start) / headerBytes)
       {
-        throw Failure(what + " is truncated or corrupt: " + array + " claims " +
-          std::to_string(static_cast<long long>(blocks)) + " compressed blocks");
+        char count[32];
+        std::snprintf(count, sizeof(count), "%.0f", blocks); // up to 2^64: not a long long
+        throw Failure(
+          what + " is truncated or corrupt: " + array + " claims " + count + " compressed blocks");
       }
       stored = (3 + blocks) * headerBytes;
       for (double b = 0; b < blocks; ++b)

@@ -25,6 +25,7 @@ for name in "${fuzzers[@]}"; do
   cp "$here/corpus/$name/"* "$work/$name/corpus/" 2>/dev/null || true
   # One line per fuzzer: its executions and whether it found anything.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    LSAN_OPTIONS=suppressions="$here/lsan.supp":print_suppressions=0 \
     "$exe" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$work/$name/artifacts/" "$work/$name/corpus" \
     > "$work/$name/log" 2>&1
