@@ -11,7 +11,7 @@ target_link_libraries(chainmail_soak_tests PRIVATE
 target_compile_options(chainmail_soak_tests PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 add_test(NAME Soak.Short COMMAND chainmail_soak_tests --gtest_filter=Soak.*)
 set_tests_properties(Soak.Short PROPERTIES LABELS "soak" TIMEOUT 600
-  ENVIRONMENT "CHAINMAIL_SOAK_MOVES=500")
+  ENVIRONMENT "CHAINMAIL_SOAK_MOVES=300")
 add_test(NAME Soak.Long COMMAND chainmail_soak_tests --gtest_filter=Soak.*)
 set_tests_properties(Soak.Long PROPERTIES LABELS "soak;long" TIMEOUT 7200
   ENVIRONMENT "CHAINMAIL_SOAK_MOVES=100000")

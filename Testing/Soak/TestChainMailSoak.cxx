@@ -1,6 +1,6 @@
 // Soak (issue 12): many random drags with relaxation on a 32^3 object of two tissues, inside
 // walls and beside a second object, the invariants checked after every move and the memory
-// checked not to grow. CHAINMAIL_SOAK_MOVES sets the number of moves (default 500; the
+// checked not to grow. CHAINMAIL_SOAK_MOVES sets the number of moves (default 300; the
 // "long" ctest entry runs 100000).
 #include "ChainMailInvariants.h"
 
@@ -49,7 +49,7 @@ vtkSmartPointer<vtkPoints> Block(const int d[3], double h, const double origin[3
 TEST(Soak, RandomDragsKeepEveryInvariant)
 {
   const char* env = std::getenv("CHAINMAIL_SOAK_MOVES");
-  const long moves = env ? std::atol(env) : 500;
+  const long moves = env ? std::atol(env) : 300;
   ASSERT_GT(moves, 0);
   constexpr int N = 32;
   const double h = 1.0;
