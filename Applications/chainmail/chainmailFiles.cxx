@@ -340,7 +340,8 @@ void CheckAppendedData(const std::string& path)
        at = xml.find("<DataArray", at + 1))
   {
     const std::string tag = xml.substr(at, xml.find('>', at) - at);
-    if (Attribute(tag, "format") != "appended")
+    // VTK reads an array with an offset as appended, whatever its format attribute says.
+    if (Attribute(tag, "format") != "appended" && Attribute(tag, "offset").empty())
     {
       continue;
     }
