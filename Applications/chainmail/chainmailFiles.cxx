@@ -284,7 +284,18 @@ void CheckAppendedData(const std::string& path)
   const double ratio = compressor.find("LZ4") != std::string::npos ? 256.0
     : compressor.find("ZLib") != std::string::npos                 ? 1033.0
                                                                    : 0.0;
-  const double base = static_cast<double>(xml.find('_', appended) + 1);
+  // The data starts after the tag, blanks and one '_'; VTK takes whatever byte comes first
+  // as that '_', so anything else would shift every offset.
+  std::size_t underscore = xml.find('>', appended);
+  if (underscore != std::string::npos)
+  {
+    underscore = xml.find_first_not_of(" \t\r\n", underscore + 1);
+  }
+  if (underscore == std::string::npos || xml[underscore] != '_')
+  {
+    throw Failure(what + " is corrupt: its appended data does not start with '_'");
+  }
+  const double base = static_cast<double>(underscore + 1);
   auto read = [&](double at) -> double
   {
     unsigned char b[8] = { 0 };
