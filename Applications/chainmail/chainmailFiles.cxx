@@ -215,6 +215,7 @@ void CheckAppendedData(const std::string& path)
         long long wx[6];
         if (w >> wx[0] >> wx[1] >> wx[2] >> wx[3] >> wx[4] >> wx[5])
         {
+          double wholePoints = 1;
           for (int a = 0; a < 3; ++a)
           {
             if (x[2 * a] < wx[2 * a] || x[2 * a + 1] > wx[2 * a + 1])
@@ -222,6 +223,14 @@ void CheckAppendedData(const std::string& path)
               throw Failure(what + ": its piece's Extent " + Quote(Attribute(tag, "Extent")) +
                 " lies outside its WholeExtent");
             }
+            wholePoints *= std::max(
+              1.0, static_cast<double>(wx[2 * a + 1]) - static_cast<double>(wx[2 * a]) + 1);
+          }
+          // VTK allocates the whole extent's points.
+          if (wholePoints * 3 * 8 > maxBytes)
+          {
+            throw Failure(what + " has a WholeExtent of " + Bytes(wholePoints * 3 * 8) +
+              " of points alone, more than the " + Bytes(maxBytes) + " of memory");
           }
         }
       }
