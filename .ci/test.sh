@@ -19,7 +19,7 @@ cmake --build "$root/build-asan" -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
   LSAN_OPTIONS=suppressions="$root/.ci/lsan.supp":print_suppressions=0 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --output-on-failure -LE 'render|long' -j "$jobs")
+  ctest --output-on-failure -LE 'render|long|soak' -j "$jobs")
 
 # ThreadSanitizer: the Deformation module with its unit and race tests (Documentation/
 # Reliability.md). VTK's STDThread backend, whose locks TSan understands (TBB's it does not).

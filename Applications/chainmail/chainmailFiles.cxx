@@ -323,15 +323,15 @@ void CheckAppendedData(const std::string& path)
     return static_cast<double>(v);
   };
   // The first header word of a base64 block (VTK encodes the header on its own).
-  auto read64 = [&](double at) -> double
+  auto read64 = [&](double at, int word) -> double
   {
-    char text[16] = { 0 };
+    char text[32] = { 0 };
     in.clear();
     in.seekg(static_cast<std::streamoff>(at));
     in.read(text, sizeof(text));
-    unsigned char bytes[12] = { 0 };
+    unsigned char bytes[24] = { 0 };
     int n = 0;
-    for (int q = 0; q + 3 < 16; q += 4)
+    for (int q = 0; q + 3 < 32; q += 4)
     {
       unsigned v = 0;
       for (int c = 0; c < 4; ++c)
@@ -344,14 +344,15 @@ void CheckAppendedData(const std::string& path)
       bytes[n++] = static_cast<unsigned char>(v >> 8);
       bytes[n++] = static_cast<unsigned char>(v);
     }
+    unsigned char* w = bytes + word * headerBytes;
     if (swap)
     {
-      std::reverse(bytes, bytes + headerBytes);
+      std::reverse(w, w + headerBytes);
     }
     std::uint64_t v = 0;
     for (int k = headerBytes - 1; k >= 0; --k)
     {
-      v = (v << 8) | bytes[k];
+      v = (v << 8) | w[k];
     }
     return static_cast<double>(v);
   };
@@ -396,13 +397,26 @@ void CheckAppendedData(const std::string& path)
     if (base64)
     {
       // Only the claim is checked here: VTK would allocate it before decoding anything.
-      const double first = read64(start);
+      const double first = read64(start, 0);
       const double claimed = compressor.empty() ? first : first * headerBytes;
       const double left = fileSize - start;
       if (claimed > 0.75 * left + 16)
       {
         throw Failure(what + " is truncated or corrupt: " + array + " claims " + Bytes(claimed) +
           (compressor.empty() ? "" : " of block sizes") + " in base64 data of " + Bytes(left));
+      }
+      if (!compressor.empty() && ratio > 0)
+      {
+        // VTK allocates a whole block before inflating it: bound the block sizes too.
+        const double blockSize = read64(start, 1), last = read64(start, 2);
+        const double most = std::max(blockSize, last);
+        const double total =
+          first > 0 ? (first - 1) * blockSize + (last > 0 ? last : blockSize) : 0;
+        if (most > ratio * 0.75 * left + 4096 || total > ratio * 0.75 * left + 4096)
+        {
+          throw Failure(what + ": " + array + " claims " + Bytes(std::max(most, total)) + " from " +
+            Bytes(0.75 * left) + " of compressed data, more than " + compressor + " can expand to");
+        }
       }
       continue;
     }
