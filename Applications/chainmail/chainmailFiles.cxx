@@ -405,6 +405,50 @@ void CheckAppendedData(const std::string& path)
         throw Failure(what + " is truncated or corrupt: " + array + " claims " + Bytes(claimed) +
           (compressor.empty() ? "" : " of block sizes") + " in base64 data of " + Bytes(left));
       }
+      if (!compressor.empty() && first > 0)
+      {
+        // The compressed size of each block: VTK allocates it before decoding it.
+        const std::size_t words = 3 + static_cast<std::size_t>(first);
+        const std::size_t chars = (words * headerBytes + 2) / 3 * 4;
+        std::string text(chars, 'A');
+        in.clear();
+        in.seekg(static_cast<std::streamoff>(start));
+        in.read(&text[0], static_cast<std::streamsize>(chars));
+        const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        std::vector<unsigned char> bytes;
+        for (std::size_t q = 0; q + 3 < chars; q += 4)
+        {
+          unsigned v = 0;
+          for (int c = 0; c < 4; ++c)
+          {
+            const char* hit = text[q + c] ? std::strchr(table, text[q + c]) : nullptr;
+            v = (v << 6) | (hit ? static_cast<unsigned>(hit - table) : 0u);
+          }
+          bytes.push_back(static_cast<unsigned char>(v >> 16));
+          bytes.push_back(static_cast<unsigned char>(v >> 8));
+          bytes.push_back(static_cast<unsigned char>(v));
+        }
+        double compressed = 0;
+        for (std::size_t w = 3; w < words && (w + 1) * headerBytes <= bytes.size(); ++w)
+        {
+          unsigned char* b = bytes.data() + w * headerBytes;
+          if (swap)
+          {
+            std::reverse(b, b + headerBytes);
+          }
+          std::uint64_t v = 0;
+          for (int k = headerBytes - 1; k >= 0; --k)
+          {
+            v = (v << 8) | b[k];
+          }
+          compressed += static_cast<double>(v);
+        }
+        if (compressed > 0.75 * left + 16)
+        {
+          throw Failure(what + " is truncated or corrupt: " + array + " claims " +
+            Bytes(compressed) + " of compressed blocks in base64 data of " + Bytes(left));
+        }
+      }
       if (!compressor.empty() && ratio > 0)
       {
         // VTK allocates a whole block before inflating it: bound the block sizes too.
