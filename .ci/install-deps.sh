@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config libgtest-dev libbenchmark-dev
   libvtk9-dev python3-vtk9 python3-numpy nlohmann-json3-dev libcli11-dev xvfb xauth time python3 python3-matplotlib
   libinsighttoolkit5-dev zlib1g-dev libgdcm-tools insighttoolkit5-examples mricron-data
-  qtbase5-dev libvtk9-qt-dev)
+  qtbase5-dev libvtk9-qt-dev clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,10 +17,12 @@
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkPlane.h"
 #include "vtkPointData.h"
+#include "vtkPoints.h"
 #include "vtkSphere.h"
 #include "vtkStructuredGrid.h"
 #include "vtkType.h"
@@ -30,7 +32,10 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <new>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -69,14 +74,40 @@ struct Options
 using chainmail::Failure;
 using chainmail::Quote;
 
+// The one line a failure prints: line breaks become spaces, library decoration ("itk::ERROR:
+// NrrdImageIO(0x55...): ") goes, and control bytes from file names or contents are escaped.
 std::string OneLine(std::string text)
 {
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  while (!text.empty() && text.back() == ' ')
+  for (char& c : text)
   {
-    text.pop_back();
+    if (c == '\n' || c == '\r' || c == '\t')
+    {
+      c = ' ';
+    }
   }
-  return text;
+  static const std::regex decoration(
+    R"((itk::|ITK )?(ERROR|WARNING): |[A-Za-z_][A-Za-z0-9_:]*\(0x[0-9a-fA-F]+\): ?)");
+  text = std::regex_replace(text, decoration, "");
+  std::string out;
+  for (const char ch : text)
+  {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else if (!(c == ' ' && (out.empty() || out.back() == ' ')))
+    {
+      out += ch;
+    }
+  }
+  while (!out.empty() && out.back() == ' ')
+  {
+    out.pop_back();
+  }
+  return out;
 }
 
 bool IsIntegerType(int type)
@@ -264,13 +295,34 @@ int Deform(const Options& opt)
     }
     chainmail::CheckGridFile(opt.Input);
   }
+  // No output may replace a file of the run (also through a link): checked before any work.
+  chainmail::ProtectedPaths inputs{ { opt.Input, scanInput ? "scan" : "input" },
+    { opt.Moves, "moves file" } };
+  if (opt.UseTissues)
+  {
+    inputs.emplace_back(opt.Tissues, "tissue table");
+  }
+  if (scanInput && opt.UseLabels)
+  {
+    inputs.emplace_back(opt.Labels, "label map");
+  }
+  if (chainmail::Extension(opt.Output) != ".vts")
+  {
+    throw Failure(
+      "output " + Quote(opt.Output) + " must end in .vts: deform writes a VTK XML structured grid");
+  }
+  chainmail::CheckOutput("", opt.Output, inputs);
+  if (!opt.DeformedImage.empty())
+  {
+    chainmail::CheckOutput("--deformed-image", opt.DeformedImage, inputs);
+  }
   const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
   vtkSmartPointer<vtkChainMailTissueTable> tissues;
   if (opt.UseTissues)
   {
     tissues = ReadTissues(opt.Tissues);
   }
-  chainmail::OutputFile output(opt.Output);
+  chainmail::OutputFile output(opt.Output, inputs);
 
   vtkSmartPointer<vtkStructuredGrid> grid;
   vtkSmartPointer<vtkImageData> scan;
@@ -297,6 +349,9 @@ int Deform(const Options& opt)
   {
     // The filter would take a float array as labels; a fractional label is a mistake.
     CheckIntegerArray(grid, "--labels", opt.Labels, opt.Input);
+    chainmail::CheckLabelRange(
+      vtkArrayDownCast<vtkDataArray>(grid->GetPointData()->GetAbstractArray(opt.Labels.c_str())),
+      "--labels " + Quote(opt.Labels));
   }
 
   vtkNew<vtkChainMailFilter> filter;
@@ -361,6 +416,49 @@ int Deform(const Options& opt)
   }
   const double tolerance = 1e-6 * restLength;
 
+  // Coordinates the point precision cannot resolve to a thousandth of a rest length would
+  // give links that break their limits (or inf) with exit 0: refuse them, naming the fix.
+  const bool floatPoints = grid->GetPoints()->GetDataType() == VTK_FLOAT;
+  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52);
+  const double finest = 1e-3 * restLength;
+  double bounds[6];
+  grid->GetBounds(bounds);
+  double reach = 0.0;
+  for (double b : bounds)
+  {
+    reach = std::max(reach, std::fabs(b));
+  }
+  auto number = [](double v)
+  {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%g", v);
+    return std::string(text);
+  };
+  const std::string precision = floatPoints ? "float" : "double";
+  const std::string remedy = floatPoints
+    ? "write the grid with double (Float64) points or move it nearer the origin"
+    : "move the grid nearer the origin";
+  if (reach * epsilon > finest)
+  {
+    throw Failure("input " + Quote(opt.Input) + ": its " + precision + " points lie up to " +
+      number(reach) + " from the origin, where " + precision + " resolves only " +
+      number(reach * epsilon) + ", more than 1/1000 of its rest length " + number(restLength) +
+      "; " + remedy);
+  }
+  for (const chainmail::Move& m : moves)
+  {
+    const double far =
+      std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
+    if (far * epsilon > finest)
+    {
+      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": the target (" +
+        number(m.Target[0]) + ", " + number(m.Target[1]) + ", " + number(m.Target[2]) +
+        ") is too far from the origin for the grid's " + precision + " points: they resolve only " +
+        number(far * epsilon) + " there, more than 1/1000 of the rest length " +
+        number(restLength) + "; " + remedy);
+    }
+  }
+
   using Clock = std::chrono::steady_clock;
   auto since = [](Clock::time_point start)
   { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); };
@@ -414,7 +512,7 @@ int Deform(const Options& opt)
   chainmail::WriteGrid(filter->GetOutput(), output.TempPath(), opt.Output);
   if (!opt.DeformedImage.empty())
   {
-    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage);
+    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage, inputs);
   }
   output.Commit();
 
@@ -652,6 +750,10 @@ int main(int argc, char** argv)
   catch (const Failure& e)
   {
     std::fprintf(stderr, "chainmail: %s\n", OneLine(e.what()).c_str());
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::fprintf(stderr, "chainmail: out of memory: the input needs more memory than is free\n");
   }
   catch (const std::exception& e)
   {

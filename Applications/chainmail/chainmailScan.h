@@ -10,6 +10,7 @@
 #include <vector>
 
 class vtkChainMailTissueTable;
+class vtkDataArray;
 class vtkImageData;
 class vtkStructuredGrid;
 
@@ -68,11 +69,17 @@ void CheckScanGridOptions(const ScanGridOptions& opt);
 vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   const ScanGridOptions& opt, double& ms, vtkSmartPointer<vtkImageData>& scan);
 
+// Throw Failure when the integer labels of `labels` do not fit the deformation's label type
+// (int); the message gives the exact extremes. `what` names the array.
+void CheckLabelRange(vtkDataArray* labels, const std::string& what);
+
 // Throw Failure unless `path` names a scan file format that can be written.
 void CheckScanOutput(const std::string& option, const std::string& path);
 
 // Write the scan resampled through the deformed grid (vtkChainMailDeformedImage) to `path`.
-void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path);
+// `inputs` are the files it must not replace.
+void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path,
+  const std::vector<std::pair<std::string, std::string>>& inputs);
 }
 
 #endif

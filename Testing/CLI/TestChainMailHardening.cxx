@@ -1,0 +1,612 @@
+// Hostile-input tests of the chainmail tool (issue 12): outputs never replace inputs or
+// non-regular files, every write is atomic (a failing writer, a signal), messages stay one
+// escaped line, and corrupt or oversized data is refused with a message naming the problem.
+#include "ChainMailCLIFixture.h"
+#include "ChainMailScanPhantom.h"
+
+#include "vtkChainMailOutputFile.h"
+#include "vtkChainMailTissueTable.h"
+#include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkPointData.h"
+#include "vtkShortArray.h"
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include <sys/stat.h>
+#include <sys/types.h>
+
+using namespace chainmail_cli;
+using namespace chainmail_test;
+
+namespace
+{
+const char* const Move = "2 1 1 2.5 1 1\n";
+
+// Names in `dir` that look like a staging folder or temporary file.
+std::vector<std::string> Leftovers(const std::string& dir)
+{
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".cm", 0) == 0 || name.find(".tmp") != std::string::npos)
+    {
+      names.push_back(name);
+    }
+  }
+  return names;
+}
+
+class Harden : public CLI
+{
+};
+}
+
+//------------------------------------------------------------------------------
+// 1. Never overwrite an input.
+
+TEST_F(Harden, OutputNamingTheInputIsRefused)
+{
+  const std::string box = this->Box();
+  const std::string before = Slurp(box);
+  const Result r = this->Run({ "deform", box, "-o", box, "--moves", this->Moves(Move) });
+  ExpectError(r, 1, "is the input");
+  EXPECT_EQ(Slurp(box), before);
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, OutputThroughASymlinkOrHardLinkToTheInputIsRefused)
+{
+  const std::string box = this->Box();
+  const std::string before = Slurp(box);
+  fs::create_symlink(box, this->Path("soft.vts"));
+  fs::create_hard_link(box, this->Path("hard.vts"));
+  for (const char* name : { "soft.vts", "hard.vts" })
+  {
+    SCOPED_TRACE(name);
+    const Result r =
+      this->Run({ "deform", box, "-o", this->Path(name), "--moves", this->Moves(Move) });
+    ExpectError(r, 1, "through a link");
+    EXPECT_EQ(Slurp(box), before);
+  }
+  EXPECT_TRUE(fs::is_symlink(this->Path("soft.vts")));
+}
+
+TEST_F(Harden, OutputNamingTheMovesFileOrTissueTableIsRefused)
+{
+  const std::string moves = this->WriteText("moves.vts", Move);
+  Result r = this->Run({ "deform", this->Box(), "-o", moves, "--moves", moves });
+  ExpectError(r, 1, "is the moves file");
+  EXPECT_EQ(Slurp(moves), Move);
+}
+
+TEST_F(Harden, OutputExtensionMustMatchItsFormat)
+{
+  for (const char* name : { "out.nii", "out.txt", "out", "out.vti" })
+  {
+    SCOPED_TRACE(name);
+    const Result r =
+      this->Run({ "deform", this->Box(), "-o", this->Path(name), "--moves", this->Moves(Move) });
+    ExpectError(r, 1, "must end in .vts");
+    EXPECT_FALSE(fs::exists(this->Path(name)));
+  }
+}
+
+TEST_F(Harden, NonRegularOutputsAreNeverReplaced)
+{
+  ASSERT_EQ(::mkfifo(this->Path("fifo.vts").c_str(), 0600), 0);
+  fs::create_symlink("/dev/null", this->Path("null.vts"));
+  for (const char* name : { "fifo.vts", "null.vts" })
+  {
+    SCOPED_TRACE(name);
+    const Result r =
+      this->Run({ "deform", this->Box(), "-o", this->Path(name), "--moves", this->Moves(Move) });
+    ExpectError(r, 1, "not a regular file");
+  }
+  EXPECT_TRUE(fs::is_fifo(this->Path("fifo.vts")));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, SegmentAndDeformedImageNeverReplaceTheScan)
+{
+  const std::string ct = this->Path("ct.nii");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string before = Slurp(ct);
+  Result r = this->Run({ "segment", ct, "-o", ct, "--ct-preset" });
+  ExpectError(r, 1, "is the scan");
+  fs::create_hard_link(ct, this->Path("ct2.nii"));
+  r = this->Run({ "segment", ct, "-o", this->Path("ct2.nii"), "--ct-preset" });
+  ExpectError(r, 1, "is the scan");
+  r = this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves",
+    this->Moves("3 3 3 0 14 14\n"), "--deformed-image", ct });
+  ExpectError(r, 1, "is the scan");
+  EXPECT_EQ(Slurp(ct), before);
+  EXPECT_FALSE(fs::exists(this->Path("out.vts")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, OutputNamesNearTheFileNameLimitWork)
+{
+  // 255 bytes: the longest name a folder entry holds; the staging name does not grow it.
+  const std::string name = std::string(251, 'n') + ".vts";
+  const Result r =
+    this->Run({ "deform", this->Box(), "-o", this->Path(name), "--moves", this->Moves(Move) });
+  ExpectSuccess(r);
+  EXPECT_TRUE(fs::is_regular_file(this->Path(name)));
+  const Result tooLong = this->Run(
+    { "deform", this->Box(), "-o", this->Path("n" + name), "--moves", this->Moves(Move) });
+  ExpectError(tooLong, 1, "256 bytes");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, SegmentOutputNearTheFileNameLimitWorks)
+{
+  const std::string ct = this->Path("ct.nrrd");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string name = std::string(250, 'l') + ".nrrd";
+  const Result r = this->Run({ "segment", ct, "-o", this->Path(name), "--ct-preset" });
+  ExpectSuccess(r);
+  EXPECT_NE(ReadScan(this->Path(name)), nullptr);
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+// A signal while the tool runs leaves the old output and no temporary behind.
+TEST_F(Harden, SignalMidRunLeavesTheOldOutputAndNoTemporary)
+{
+  for (int sig : { SIGTERM, SIGINT, SIGHUP })
+  {
+    SCOPED_TRACE(sig);
+    this->WriteText("out.vts", "old contents");
+    const std::string input = this->WriteGrid(MakeGrid(40, 40, 40), "big.vts");
+    std::string moves;
+    for (int n = 0; n < 400; ++n)
+    {
+      moves += "20 20 20 " + std::to_string(19 + (n % 3)) + " 20 20\n";
+    }
+    const std::string movesPath = this->Moves(moves);
+    const pid_t pid = ::fork();
+    if (pid == 0)
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(CHAINMAIL_EXE, CHAINMAIL_EXE, "deform", input.c_str(), "-o",
+        this->Path("out.vts").c_str(), "--moves", movesPath.c_str(), "--relax", "200",
+        static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ASSERT_GT(pid, 0);
+    // Wait for the staging folder, then interrupt.
+    bool staged = false;
+    for (int n = 0; n < 20000 && !staged; ++n)
+    {
+      staged = !Leftovers(this->Dir).empty();
+      if (!staged)
+      {
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+      }
+    }
+    ::kill(pid, sig);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(staged) << "the run never staged its output";
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+    EXPECT_EQ(Slurp(this->Path("out.vts")), "old contents");
+    EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
+  }
+}
+
+// The helper itself, with a writer that fails half way.
+TEST_F(Harden, FailingWriterLeavesTheOldFileAndNoTemporary)
+{
+  const std::string path = this->WriteText("table.json", "old");
+  {
+    vtkNew<vtkChainMailOutputFile> output;
+    ASSERT_TRUE(output->Open(path)) << output->GetLastError();
+    EXPECT_NE(output->GetTemporaryPath(), path);
+    std::ofstream(output->GetTemporaryPath()) << "half of the new";
+    EXPECT_FALSE(Leftovers(this->Dir).empty());
+    // The writer fails here: no Commit().
+  }
+  EXPECT_EQ(Slurp(path), "old");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+
+  vtkNew<vtkChainMailOutputFile> output;
+  ASSERT_TRUE(output->Open(path));
+  EXPECT_FALSE(output->Commit()); // wrote nothing
+  EXPECT_NE(output->GetLastError().find("wrote nothing"), std::string::npos);
+  EXPECT_EQ(Slurp(path), "old");
+  ASSERT_TRUE(output->Open(path));
+  std::ofstream(output->GetTemporaryPath()) << "new";
+  ASSERT_TRUE(output->Commit()) << output->GetLastError();
+  EXPECT_EQ(Slurp(path), "new");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+
+  // Protected inputs, also when the writer's extra files (a .mhd's .raw) would hit one.
+  output->AddProtectedPath(this->WriteText("in.raw", "scan data"), "scan data file");
+  ASSERT_TRUE(output->Open(this->Path("in.mhd")));
+  std::ofstream(output->GetTemporaryPath()) << "header";
+  std::ofstream(fs::path(output->GetTemporaryPath()).parent_path() / "in.raw") << "x";
+  EXPECT_FALSE(output->Commit());
+  EXPECT_NE(output->GetLastError().find("scan data file"), std::string::npos)
+    << output->GetLastError();
+  EXPECT_EQ(Slurp(this->Path("in.raw")), "scan data");
+  EXPECT_FALSE(fs::exists(this->Path("in.mhd")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, TissueTableWritesAtomically)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  ASSERT_TRUE(table->ParseJSON(R"({"tissues": [{"label": 1, "compression": 0.9}]})"));
+  const std::string path = this->Path("t.json");
+  ASSERT_TRUE(table->WriteJSON(path)) << table->GetLastError();
+  vtkNew<vtkChainMailTissueTable> back;
+  EXPECT_TRUE(back->ReadJSON(path)) << back->GetLastError();
+  EXPECT_FALSE(table->WriteJSON(this->Path("no/such/t.json")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+//------------------------------------------------------------------------------
+// Messages and limits.
+
+TEST_F(Harden, ControlCharactersInNamesAreEscaped)
+{
+  const Result r = this->Deform(this->Path("bad\x1b[31m\x07.vts"), this->Moves(Move));
+  ExpectError(r, 1, "\\x1b[31m\\x07");
+  EXPECT_EQ(r.Err.find('\x1b'), std::string::npos);
+}
+
+TEST_F(Harden, TissueLabelsOutsideTheLabelRangeAreRefused)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 4294967298}]})"));
+  EXPECT_NE(table->GetLastError().find("label 4294967298 is outside"), std::string::npos)
+    << table->GetLastError();
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": -9223372036854775808}]})"));
+  EXPECT_NE(table->GetLastError().find("-9223372036854775808"), std::string::npos);
+  EXPECT_TRUE(table->ParseJSON(R"({"tissues": [{"label": 2147483647}]})"));
+}
+
+TEST_F(Harden, HugeTissueTableIsRefusedWithItsSize)
+{
+  // 17 MiB of whitespace in a valid document: refused by size, not by running out of memory.
+  const std::string path = this->WriteText(
+    "big.json", "{\"tissues\": [" + std::string(17 << 20, ' ') + "{\"label\": 1}]}");
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_FALSE(table->ReadJSON(path));
+  EXPECT_NE(table->GetLastError().find("a tissue table may have"), std::string::npos)
+    << table->GetLastError();
+  auto grid = MakeGrid(3, 3, 3);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("L");
+  labels->SetNumberOfTuples(27);
+  labels->Fill(1);
+  grid->GetPointData()->AddArray(labels);
+  const Result r = this->Deform(this->WriteGrid(grid, "g.vts"), this->Moves("1 1 1 1 1 1\n"),
+    { "--labels", "L", "--tissues", path });
+  ExpectBadInput(r, "a tissue table may have");
+}
+
+TEST_F(Harden, TissueTableThatIsAFifoDoesNotBlock)
+{
+  ASSERT_EQ(::mkfifo(this->Path("t.json").c_str(), 0600), 0);
+  auto grid = MakeGrid(3, 3, 3);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("L");
+  labels->SetNumberOfTuples(27);
+  labels->Fill(1);
+  grid->GetPointData()->AddArray(labels);
+  const Result r = this->Deform(this->WriteGrid(grid, "g.vts"), this->Moves("1 1 1 1 1 1\n"),
+    { "--labels", "L", "--tissues", this->Path("t.json") });
+  ExpectBadInput(r, "not a regular file");
+}
+
+//------------------------------------------------------------------------------
+// Corrupt, truncated or impossible scans (Testing/Data/Hostile, written by make_hostile.py).
+
+TEST_F(Harden, HostileScansAreRefusedNamingTheProblem)
+{
+  const std::string dir = std::string(CHAINMAIL_SOURCE_DIR) + "/Testing/Data/Hostile/";
+  const std::pair<const char*, const char*> cases[] = {
+    { "spacing-zero.nrrd", "invalid spacings field \"0 1 1\": value 1 is 0" },
+    { "spacing-nan.nrrd", "invalid spacings field \"nan 1 1\"" },
+    { "spacing-negative.nrrd", "value 1 is -1; spacings must be positive" },
+    { "spacing-absurd.nrrd", "absurd spacing along axis 0: 1e+300" },
+    { "direction-singular.nrrd", "singular direction matrix" },
+    { "direction-nan.nrrd", "invalid space directions field" },
+    { "gzip-huge-claim.nrrd", "claims 7.5 GiB of voxels from 17 bytes of compressed data" },
+    { "control-chars.nrrd", "couldn't parse type" },
+    { "spacing-zero.mha", "invalid ElementSpacing field \"0 1 1\"" },
+    { "spacing-text.mha", "\"abc\" is not a finite number" },
+    { "compressed-garbage.mha", "corrupt compressed voxel data (zlib:" },
+    { "compressed-short.mha", "compressed voxel data that ends early" },
+    { "compressed-huge-claim.mha", "claims 4.2 GiB of voxels from 120 bytes" },
+    { "list-missing.mhd", "names data file \"" },
+    { "list-short.mhd", "holds 10 bytes where a slice needs 32 bytes" },
+    { "header-size-corrupt.nii", "sizeof_hdr is 349, not 348" },
+    { "pixdim-zero.nii", "pixdim[1] is 0" },
+    { "pixdim-nan.nii", "pixdim[1] is nan" },
+    { "truncated.nii", "is truncated: 56 bytes of voxel data where the header promises 96" },
+  };
+  for (const auto& c : cases)
+  {
+    SCOPED_TRACE(c.first);
+    const std::string scan = dir + c.first;
+    ExpectError(this->Run({ "info", scan }), 1, c.second);
+    const Result r = this->Run({ "deform", scan, "-o", this->Path("out.vts"), "--moves",
+      this->Moves("1 1 1 1 1 1\n"), "--deformed-image", this->Path("out.nrrd") });
+    ExpectBadInput(r, c.second);
+    EXPECT_FALSE(fs::exists(this->Path("out.nrrd")));
+    EXPECT_TRUE(Leftovers(this->Dir).empty());
+  }
+}
+
+TEST_F(Harden, ScansAndDataFilesThatAreFifosDoNotBlock)
+{
+  ASSERT_EQ(::mkfifo(this->Path("scan.nrrd").c_str(), 0600), 0);
+  ExpectError(this->Run({ "info", this->Path("scan.nrrd") }), 1, "not a regular file");
+  ASSERT_EQ(::mkfifo(this->Path("voxels.raw").c_str(), 0600), 0);
+  this->WriteText("scan.nhdr",
+    "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 3\nendian: little\nencoding: raw\n"
+    "data file: voxels.raw\n");
+  ExpectError(this->Run({ "info", this->Path("scan.nhdr") }), 1,
+    "names data file \"" + this->Path("voxels.raw") + "\", which is not a regular file");
+  this->WriteText("scan.mhd",
+    "ObjectType = Image\nNDims = 3\nDimSize = 4 4 3\nElementType = MET_SHORT\n"
+    "ElementDataFile = voxels.raw\n");
+  ExpectError(this->Run({ "info", this->Path("scan.mhd") }), 1, "which is not a regular file");
+}
+
+TEST_F(Harden, SegmentThresholdsInt32ScansExactly)
+{
+  // 2^24 + 1 and 2^24 are the same float: thresholds compare the voxels themselves.
+  std::vector<std::int32_t> v(4 * 4 * 3, 0);
+  v[5] = 16777217;
+  v[6] = 16777216;
+  std::string text = "NRRD0004\ntype: int\ndimension: 3\nsizes: 4 4 3\nspacings: 1 1 1\n"
+                     "endian: little\nencoding: raw\n\n";
+  text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::int32_t));
+  const std::string scan = this->WriteText("int32.nrrd", text);
+  ExpectSuccess(this->Run(
+    { "segment", scan, "-o", this->Path("l.nrrd"), "--threshold", "16777217,16777218,1" }));
+  auto labels = ReadScan(this->Path("l.nrrd"));
+  ASSERT_NE(labels, nullptr);
+  vtkDataArray* l = labels->GetPointData()->GetScalars();
+  for (vtkIdType p = 0; p < l->GetNumberOfTuples(); ++p)
+  {
+    EXPECT_EQ(l->GetComponent(p, 0), p == 5 ? 1 : 0) << p;
+  }
+  // Methods that work in float refuse what float cannot hold.
+  ExpectError(this->Run({ "segment", scan, "-o", this->Path("o.nrrd"), "--otsu", "1" }), 1,
+    "beyond the 2^24");
+  EXPECT_FALSE(fs::exists(this->Path("o.nrrd")));
+}
+
+//------------------------------------------------------------------------------
+// Grids: short raw blocks, impossible sizes.
+
+namespace
+{
+// The file without its closing XML and `cut` bytes of the appended data before it.
+void CutAppendedData(const std::string& path, std::size_t cut)
+{
+  std::string text = Slurp(path);
+  const std::size_t end = text.rfind("</AppendedData>");
+  ASSERT_NE(end, std::string::npos);
+  std::size_t dataEnd = end;
+  while (dataEnd > 0 && (text[dataEnd - 1] == ' ' || text[dataEnd - 1] == '\n'))
+  {
+    --dataEnd;
+  }
+  text.resize(dataEnd - cut);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+}
+
+TEST_F(Harden, ShortRawAppendedBlocksAreRefused)
+{
+  // Uncompressed raw, as VTK writes it without a compressor.
+  const std::string raw = this->Path("raw.vts");
+  {
+    vtkNew<vtkXMLStructuredGridWriter> writer;
+    writer->SetInputData(MakeGrid(6, 5, 4));
+    writer->SetFileName(raw.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToNone();
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  CutAppendedData(raw, 40);
+  ExpectBadInput(this->Deform(raw, this->Moves(Move)), "is truncated");
+
+  // LZ4, as chainmail writes it: the tool's own output cut short.
+  ExpectSuccess(this->Deform(this->Box(), this->Moves(Move)));
+  fs::rename(this->Path("out.vts"), this->Path("lz4.vts"));
+  CutAppendedData(this->Path("lz4.vts"), 8);
+  ExpectBadInput(this->Deform(this->Path("lz4.vts"), this->Moves(Move)), "is truncated");
+}
+
+TEST_F(Harden, AppendedBlocksClaimingHugeSizesAreRefusedBeforeAllocating)
+{
+  ExpectSuccess(this->Deform(this->Box(), this->Moves(Move)));
+  std::string text = Slurp(this->Path("out.vts"));
+  fs::remove(this->Path("out.vts"));
+  // The first block header (blocks, block size, last block's size, ...): its one block now
+  // claims 4 GiB.
+  const std::size_t data = text.find('_', text.find("<AppendedData")) + 1;
+  const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
+  const std::uint64_t huge = wide ? (1ull << 40) : 0xffffffffull;
+  text.replace(
+    data + (wide ? 16 : 8), wide ? 8 : 4, reinterpret_cast<const char*>(&huge), wide ? 8 : 4);
+  std::ofstream(this->Path("huge.vts"), std::ios::binary) << text;
+  const Result r = this->Deform(this->Path("huge.vts"), this->Moves(Move));
+  ExpectBadInput(r, "more than");
+
+  // An Extent no memory holds, in a file of a few hundred bytes.
+  std::string big = Slurp(this->Box());
+  const std::size_t extent = big.find("Extent=\"0 4 0 3 0 2\"");
+  ASSERT_NE(extent, std::string::npos);
+  big.replace(extent, 20, "Extent=\"0 99999 0 99999 0 99999\"");
+  std::ofstream(this->Path("extent.vts"), std::ios::binary) << big;
+  ExpectBadInput(this->Deform(this->Path("extent.vts"), this->Moves(Move)), "of memory");
+}
+
+TEST_F(Harden, LargeFiniteCoordinatesVTKWroteAreRead)
+{
+  const std::string input = this->WriteGrid(MakeGrid(3, 3, 3, 1e300), "wide.vts");
+  const Result r = this->Deform(input, this->Moves("1 1 1 1e300 1e300 1e300\n"));
+  EXPECT_EQ(r.Err.find("vtk"), std::string::npos) << r.Err;
+  EXPECT_TRUE(r.Code == 0 || r.Code == 1) << r.Err;
+  if (r.Code == 1)
+  {
+    ExpectBadInput(r, "input");
+  }
+}
+
+//------------------------------------------------------------------------------
+// Coordinates the point precision cannot hold.
+
+TEST_F(Harden, TargetsAndGridsBeyondThePointPrecisionAreRefused)
+{
+  const std::string small = this->WriteGrid(MakeGrid(4, 4, 4, 1.0, true), "f.vts");
+  ExpectBadInput(this->Deform(small, this->Moves("1 1 1 1e30 1 1\n")),
+    "moves.txt:1: the target (1e+30, 1, 1) is too far from the origin for the grid's float");
+  const std::string doubles = this->WriteGrid(MakeGrid(4, 4, 4, 1.0, false), "d.vts");
+  ExpectBadInput(this->Deform(doubles, this->Moves("1 1 1 1e300 1 1\n")), "double points");
+
+  auto far = MakeGrid(4, 4, 4, 1.0, true);
+  for (vtkIdType p = 0; p < far->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    far->GetPoint(p, x);
+    x[0] += 1e7;
+    far->GetPoints()->SetPoint(p, x);
+  }
+  ExpectBadInput(this->Deform(this->WriteGrid(far, "far.vts"), this->Moves("1 1 1 1e7 1 1\n")),
+    "its float points lie up to 1e+07 from the origin");
+  // Within reach, float grids still deform (and stay float).
+  ExpectSuccess(this->Deform(small, this->Moves("1 1 1 1.5 1 1\n")));
+}
+
+//------------------------------------------------------------------------------
+// DICOM folders.
+
+TEST_F(Harden, DicomUnreadableEntriesAreSkippedWithAWarning)
+{
+  const std::string dir = this->Path("series");
+  WriteScan(MakeCTPhantom(), dir + ".dcm");
+  fs::rename(dir + ".dcm", dir);
+  fs::create_symlink(this->Path("nowhere.dcm"), dir + "/dangling.dcm");
+  fs::create_symlink(dir + "/loop2.dcm", dir + "/loop1.dcm");
+  fs::create_symlink(dir + "/loop1.dcm", dir + "/loop2.dcm");
+  const Result r = this->Run({ "info", dir });
+  EXPECT_EQ(r.Code, 0) << r.Err;
+  EXPECT_NE(r.Out.find("dimensions: 24 20 16\n"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Out.find("spacing: 0.8 0.9 1.5\n"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Err.find("chainmail: warning: skipped"), std::string::npos) << r.Err;
+  EXPECT_NE(r.Err.find("dangling.dcm"), std::string::npos) << r.Err;
+}
+
+TEST_F(Harden, DicomGapsAndDuplicatesAreRefused)
+{
+  const std::string dir = this->Path("series");
+  WriteScan(MakeCTPhantom(), dir + ".dcm");
+  fs::rename(dir + ".dcm", dir);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+  {
+    files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 16u);
+  // A missing slice in the middle.
+  fs::rename(files[7], this->Path("slice8.dcm"));
+  ExpectError(this->Run({ "info", dir }), 1, "missing slice");
+  // A duplicate of a slice, under another name.
+  fs::rename(this->Path("slice8.dcm"), files[7]);
+  fs::copy_file(files[3], dir + "/copy.dcm");
+  ExpectError(this->Run({ "info", dir }), 1, "same position");
+}
+
+TEST_F(Harden, HugeLabelsArePrintedExactlyAndRefusedForDeform)
+{
+  // A uint64 label map: 2^64 - 1 and 4294967298 must not print as -1 or wrap to 2.
+  std::vector<std::uint64_t> v(4 * 4 * 3, 1);
+  v[0] = 18446744073709551615ull;
+  v[1] = 4294967298ull;
+  std::string text = "NRRD0004\ntype: uint64\ndimension: 3\nsizes: 4 4 3\nspacings: 1 1 1\n"
+                     "endian: little\nencoding: raw\n\n";
+  text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(std::uint64_t));
+  const std::string labels = this->WriteText("labels.nrrd", text);
+  std::vector<std::int16_t> scan(4 * 4 * 3, 100);
+  std::string s = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 4 3\nspacings: 1 1 1\n"
+                  "endian: little\nencoding: raw\n\n";
+  s.append(reinterpret_cast<const char*>(scan.data()), scan.size() * sizeof(std::int16_t));
+  const std::string ct = this->WriteText("ct.nrrd", s);
+  const Result info = this->Run({ "info", ct, "--labels", labels });
+  ExpectSuccess(info);
+  EXPECT_NE(info.Out.find("label 4294967298: 1 voxels\n"), std::string::npos) << info.Out;
+  EXPECT_NE(info.Out.find("label 18446744073709551615: 1 voxels\n"), std::string::npos) << info.Out;
+  const Result r = this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves",
+    this->Moves("1 1 1 1 1 1\n"), "--labels", labels });
+  ExpectBadInput(r, "holds labels 1..18446744073709551615, outside the label range");
+}
+
+// SIGTERM while the writer is writing (the temporary file exists and grows): the old output
+// stays and nothing is left behind.
+TEST_F(Harden, SigtermMidWriteLeavesTheOldOutputAndNoTemporary)
+{
+  const std::string input = this->WriteGrid(MakeGrid(90, 90, 90), "big.vts");
+  const std::string moves = this->Moves("45 45 45 45.5 45 45\n");
+  bool caught = false;
+  for (int attempt = 0; attempt < 5 && !caught; ++attempt)
+  {
+    this->WriteText("out.vts", "old contents");
+    const pid_t pid = ::fork();
+    if (pid == 0)
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(CHAINMAIL_EXE, CHAINMAIL_EXE, "deform", input.c_str(), "-o",
+        this->Path("out.vts").c_str(), "--moves", moves.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ASSERT_GT(pid, 0);
+    // Wait for the temporary file inside the staging folder: the writer has started.
+    for (int n = 0; n < 200000 && !caught; ++n)
+    {
+      for (const std::string& name : Leftovers(this->Dir))
+      {
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(this->Path(name), ec))
+        {
+          caught = caught || e.file_size(ec) > 0;
+        }
+      }
+      int status = 0;
+      if (!caught && ::waitpid(pid, &status, WNOHANG) == pid)
+      {
+        break; // finished before we saw it writing: try again
+      }
+    }
+    if (caught)
+    {
+      ::kill(pid, SIGTERM);
+      int status = 0;
+      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+      EXPECT_EQ(Slurp(this->Path("out.vts")), "old contents");
+      EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
+    }
+  }
+  if (!caught)
+  {
+    GTEST_SKIP() << "the writer always finished before it could be interrupted";
+  }
+}
