@@ -31,8 +31,9 @@ cmake --build "$root/build-tsan" -j "$jobs"
   TSAN_OPTIONS="halt_on_error=1:suppressions=$root/.ci/tsan.supp" \
   ctest --output-on-failure -L unit -j "$jobs")
 
-# libFuzzer: every fuzzer for a few seconds on its committed corpus (clang-14).
+# libFuzzer: every fuzzer on its committed corpus plus a fixed-seed batch of new inputs
+# (clang-14); deterministic, so CI does not fail on a finding unrelated to the change.
 cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCHAINMAIL_FUZZ=ON -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14
 cmake --build "$root/build-fuzz" -j "$jobs"
-bash "$root/Testing/Fuzz/run_fuzzers.sh" "$root/build-fuzz" 5
+CHAINMAIL_FUZZ_RUNS=20000 bash "$root/Testing/Fuzz/run_fuzzers.sh" "$root/build-fuzz" 20

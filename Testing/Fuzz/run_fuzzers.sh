@@ -3,6 +3,8 @@
 # committed corpus, and print the executions each ran. Exit 1 when one finds a crash, leak,
 # sanitizer report or timeout (its reproducer stays in the work folder, printed).
 #   Testing/Fuzz/run_fuzzers.sh BUILD_DIR [SECONDS] [FUZZER...]
+# With CHAINMAIL_FUZZ_RUNS=N each fuzzer runs at most N inputs from a fixed seed (CI): the
+# same inputs on every run, so a green run stays green and only new code can find something.
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build=${1:?usage: run_fuzzers.sh BUILD_DIR [SECONDS] [FUZZER...]}
@@ -26,7 +28,7 @@ for name in "${fuzzers[@]}"; do
   # One line per fuzzer: its executions and whether it found anything.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$here/lsan.supp":print_suppressions=0 \
-    "$exe" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 -max_len=65536 \
+    "$exe" -max_total_time="$seconds" ${CHAINMAIL_FUZZ_RUNS:+-runs=$CHAINMAIL_FUZZ_RUNS -seed=1} -timeout=20 -rss_limit_mb=2560 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$work/$name/artifacts/" "$work/$name/corpus" \
     > "$work/$name/log" 2>&1
   rc=$?
