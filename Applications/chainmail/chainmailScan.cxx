@@ -1,5 +1,6 @@
 #include "chainmailScan.h"
 
+#include "chainmailFiles.h"
 #include "chainmailGrid.h"
 #include "chainmailParse.h"
 
@@ -16,11 +17,14 @@
 #include "vtkPointData.h"
 #include "vtkStructuredGrid.h"
 
+#include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sys/stat.h>
+#include <type_traits>
 
 namespace chainmail
 {
@@ -87,32 +91,66 @@ std::string Joined(const double* v, int n)
   return text;
 }
 
-// The counts of each label value.
-std::map<long long, long long> CountLabels(vtkDataArray* labels)
+// Exact text of a voxel value: chars as numbers, 64-bit integers without a detour via double.
+template <typename T>
+std::string ValueText(T v)
 {
-  std::map<long long, long long> counts;
-  const vtkIdType n = labels->GetNumberOfTuples();
-  long long last = 0, run = 0;
-  for (vtkIdType p = 0; p < n; ++p)
+  if (std::is_floating_point<T>::value)
   {
-    const long long v = static_cast<long long>(labels->GetComponent(p, 0));
-    if (run && v == last)
-    {
-      ++run;
-      continue;
-    }
-    if (run)
-    {
-      counts[last] += run;
-    }
-    last = v;
-    run = 1;
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.17g", static_cast<double>(v));
+    return text;
   }
-  if (run)
+  return std::is_signed<T>::value ? std::to_string(static_cast<long long>(v))
+                                  : std::to_string(static_cast<unsigned long long>(v));
+}
+
+// The voxel count of each label value, keyed by its exact text, in numeric order.
+template <typename T>
+std::vector<std::pair<std::string, long long>> CountValues(const T* v, vtkIdType n)
+{
+  std::map<T, long long> counts;
+  for (vtkIdType p = 0; p < n;)
   {
-    counts[last] += run;
+    vtkIdType q = p + 1;
+    while (q < n && v[q] == v[p])
+    {
+      ++q;
+    }
+    counts[v[p]] += q - p;
+    p = q;
+  }
+  std::vector<std::pair<std::string, long long>> out;
+  for (const auto& c : counts)
+  {
+    out.emplace_back(ValueText(c.first), c.second);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, long long>> CountLabels(vtkDataArray* labels)
+{
+  std::vector<std::pair<std::string, long long>> counts;
+  switch (labels->GetDataType())
+  {
+    vtkTemplateMacro(counts = CountValues(static_cast<VTK_TT*>(labels->GetVoidPointer(0)),
+                       labels->GetNumberOfTuples()));
   }
   return counts;
+}
+
+template <typename T>
+void LabelExtremes(const T* v, vtkIdType n, std::string& low, std::string& high, bool& fits)
+{
+  if (n == 0)
+  {
+    return;
+  }
+  const auto range = std::minmax_element(v, v + n);
+  low = ValueText(*range.first);
+  high = ValueText(*range.second);
+  fits = static_cast<long double>(*range.first) >= INT_MIN &&
+    static_cast<long double>(*range.second) <= INT_MAX;
 }
 
 // A filter's sentence as the tail of ours: "Crop 0..30 ... ." -> "crop 0..30 ...".
@@ -141,9 +179,13 @@ std::string UpdateQuietly(Filter* filter)
 }
 
 // Write the image of `image` with vtkChainMailScanWriter (format by extension). Throws Failure.
-void WriteImage(vtkAlgorithmOutput* image, const std::string& path)
+void WriteImage(vtkAlgorithmOutput* image, const std::string& path, const ProtectedPaths& inputs)
 {
   vtkNew<vtkChainMailScanWriter> writer;
+  for (const auto& p : inputs)
+  {
+    writer->AddProtectedPath(p.first, p.second);
+  }
   writer->SetInputConnection(image);
   writer->SetFileName(path.c_str());
   writer->Write();
@@ -151,6 +193,26 @@ void WriteImage(vtkAlgorithmOutput* image, const std::string& path)
   if (!writer->GetLastError().empty())
   {
     throw Failure(writer->GetLastError());
+  }
+}
+
+// Warnings go to stderr as "chainmail: warning: ..." lines, once each (a folder listed twice
+// warns once).
+void PrintWarnings(const std::vector<std::string>& warnings)
+{
+  static std::vector<std::string> printed;
+  for (const std::string& w : warnings)
+  {
+    if (std::find(printed.begin(), printed.end(), w) == printed.end())
+    {
+      printed.push_back(w);
+      std::string line = "chainmail: warning: " + w;
+      for (char& c : line)
+      {
+        c = (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+      }
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
   }
 }
 
@@ -163,6 +225,27 @@ void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
       " voxels; labels must be integers");
   }
 }
+}
+
+//------------------------------------------------------------------------------
+void CheckLabelRange(vtkDataArray* labels, const std::string& what)
+{
+  if (!labels || labels->GetNumberOfComponents() != 1)
+  {
+    return;
+  }
+  std::string low, high;
+  bool fits = true;
+  switch (labels->GetDataType())
+  {
+    vtkTemplateMacro(LabelExtremes(static_cast<VTK_TT*>(labels->GetVoidPointer(0)),
+      labels->GetNumberOfTuples(), low, high, fits));
+  }
+  if (!fits)
+  {
+    throw Failure(what + " holds labels " + low + ".." + high + ", outside the label range " +
+      std::to_string(INT_MIN) + ".." + std::to_string(INT_MAX));
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -193,6 +276,7 @@ vtkSmartPointer<vtkImageData> ReadScan(
     }
   }
   std::string why = UpdateQuietly(reader.Get());
+  PrintWarnings(reader->GetWarnings());
   if (!why.empty())
   {
     if (why.compare(0, path.size(), path) == 0)
@@ -218,25 +302,30 @@ vtkSmartPointer<vtkImageData> ReadScan(
 int Info(const InfoOptions& opt)
 {
   struct stat st;
+  std::string listing;
   if (::stat(opt.Scan.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
   {
     vtkNew<vtkChainMailScanReader> reader;
     reader->SetFileName(opt.Scan.c_str());
     std::vector<vtkChainMailScanReader::SeriesInfo> series;
-    if (!reader->GetSeries(series))
+    const bool listed = reader->GetSeries(series);
+    PrintWarnings(reader->GetWarnings());
+    if (!listed)
     {
       throw Failure("scan " + Quote(opt.Scan) + reader->GetLastError().substr(opt.Scan.size()));
     }
-    std::printf("series: %zu\n", series.size());
+    // Printed once the series reads: a failure leaves stdout empty.
+    listing = "series: " + std::to_string(series.size()) + "\n";
     for (std::size_t s = 0; s < series.size(); ++s)
     {
-      std::printf("series %zu: %s (%zu files%s%s%s%s)\n", s, series[s].Identifier.c_str(),
-        series[s].Files, series[s].Modality.empty() ? "" : ", ", series[s].Modality.c_str(),
-        series[s].Description.empty() ? "" : ", ", series[s].Description.c_str());
+      listing += "series " + std::to_string(s) + ": " + series[s].Identifier + " (" +
+        std::to_string(series[s].Files) + " files" +
+        (series[s].Modality.empty() ? "" : ", " + series[s].Modality) +
+        (series[s].Description.empty() ? "" : ", " + series[s].Description) + ")\n";
     }
     if (series.size() > 1 && opt.Series.empty())
     {
-      std::printf("pick a series with --series INDEX|UID for its details\n");
+      std::printf("%spick a series with --series INDEX|UID for its details\n", listing.c_str());
       return 0;
     }
   }
@@ -248,6 +337,7 @@ int Info(const InfoOptions& opt)
     labels = ReadScan(opt.Labels, "", "label map");
     CheckIntegerLabels(labels, opt.Labels);
   }
+  std::printf("%s", listing.c_str());
   int dims[3];
   scan->GetDimensions(dims);
   vtkDataArray* scalars = scan->GetPointData()->GetScalars();
@@ -278,11 +368,11 @@ int Info(const InfoOptions& opt)
     std::printf("labels: %s\n", opt.Labels.c_str());
     std::printf(
       "labels geometry: %s\n", same ? "same as the scan" : ("differs: its " + why).c_str());
-    const std::map<long long, long long> counts = CountLabels(labels->GetPointData()->GetScalars());
+    const auto counts = CountLabels(labels->GetPointData()->GetScalars());
     std::printf("label values: %zu\n", counts.size());
     for (const auto& c : counts)
     {
-      std::printf("label %lld: %lld voxels\n", c.first, c.second);
+      std::printf("label %s: %lld voxels\n", c.first.c_str(), c.second);
     }
   }
   return 0;
@@ -300,6 +390,8 @@ int Segment(const SegmentOptions& opt)
       "--seed i,j,k,lo,hi or --seed-confidence i,j,k,multiplier");
   }
   CheckScanOutput("output", opt.Output);
+  const ProtectedPaths inputs{ { opt.Scan, "scan" } };
+  CheckOutput("", opt.Output, inputs);
   vtkNew<vtkChainMailScanSegmentation> segmentation;
   for (const std::string& rule : opt.Thresholds)
   {
@@ -379,7 +471,7 @@ int Segment(const SegmentOptions& opt)
   {
     throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + AsTail(why));
   }
-  WriteImage(segmentation->GetOutputPort(), opt.Output);
+  WriteImage(segmentation->GetOutputPort(), opt.Output, inputs);
   return 0;
 }
 
@@ -393,7 +485,8 @@ void CheckScanOutput(const std::string& option, const std::string& path)
   }
 }
 
-void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path)
+void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path,
+  const ProtectedPaths& inputs)
 {
   vtkNew<vtkChainMailDeformedImage> image;
   image->SetInputData(deformed);
@@ -403,7 +496,7 @@ void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const s
   {
     throw Failure("--deformed-image " + Quote(path) + ": " + AsTail(why));
   }
-  WriteImage(image->GetOutputPort(), path);
+  WriteImage(image->GetOutputPort(), path, inputs);
 }
 
 //------------------------------------------------------------------------------
@@ -451,6 +544,7 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   {
     labels = ReadScan(opt.Labels, "", "label map");
     CheckIntegerLabels(labels, opt.Labels);
+    CheckLabelRange(labels->GetPointData()->GetScalars(), "label map " + Quote(opt.Labels));
     build->SetLabelsData(labels);
   }
   if (!opt.Stride.empty())

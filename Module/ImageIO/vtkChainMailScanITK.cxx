@@ -1,5 +1,8 @@
 #include "vtkChainMailScanITK.h"
 
+#include "vtkChainMailOutputFile.h"
+#include "vtkChainMailScanChecks.h"
+
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
@@ -9,6 +12,7 @@
 
 // itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE generates.
 #include "gdcmReader.h"
+#include "gdcmScanner.h"
 #include "gdcmTrace.h"
 #include "itkGDCMImageIO.h"
 #include "itkGDCMSeriesFileNames.h"
@@ -20,15 +24,18 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <sstream>
+#include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
 #include <zlib.h>
@@ -109,22 +116,43 @@ IOComponentEnum ITKType(int type)
   }
 }
 
-// MetaIO and NIfTI print their complaints straight to std::cerr; while a scan is read or
-// written they go here instead, so that callers see one message: ours.
+// MetaIO prints its complaints to std::cerr, niftilib and GDCM with fprintf(stderr); while
+// a scan is read or written both go nowhere, so that callers see one message: ours.
 class QuietStderr
 {
 public:
   QuietStderr()
     : Saved(std::cerr.rdbuf(this->Text.rdbuf()))
   {
+    std::fflush(stderr);
+    this->SavedFd = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (this->SavedFd >= 0 && null >= 0)
+    {
+      ::dup2(null, 2);
+    }
+    if (null >= 0)
+    {
+      ::close(null);
+    }
   }
-  ~QuietStderr() { std::cerr.rdbuf(this->Saved); }
+  ~QuietStderr()
+  {
+    std::cerr.rdbuf(this->Saved);
+    std::fflush(stderr);
+    if (this->SavedFd >= 0)
+    {
+      ::dup2(this->SavedFd, 2);
+      ::close(this->SavedFd);
+    }
+  }
   QuietStderr(const QuietStderr&) = delete;
   QuietStderr& operator=(const QuietStderr&) = delete;
 
 private:
   std::ostringstream Text;
   std::streambuf* Saved;
+  int SavedFd = -1;
 };
 
 // ITK's exception text without the file/line preamble: the description is what users need.
@@ -143,6 +171,19 @@ std::string Describe(const itk::ExceptionObject& e)
   {
     const std::size_t end = what.find("): ");
     what = end == std::string::npos ? what.substr(prefix.size()) : what.substr(end + 3);
+  }
+  // NRRD chains its complaints ("[nrrd] nrrdLoad: trouble ... [nrrd] _nrrdReadNrrdParse_type:
+  // couldn't parse type"): the last one says what is wrong.
+  const std::size_t biff = what.rfind("[nrrd] ");
+  if (biff != std::string::npos)
+  {
+    std::string last = what.substr(biff + 7);
+    const std::size_t colon = last.find(": ");
+    if (colon != std::string::npos && last.find(' ') > colon)
+    {
+      last = last.substr(colon + 2);
+    }
+    what = last;
   }
   return what.empty() ? std::string("ITK could not read it") : what;
 }
@@ -209,74 +250,6 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   return true;
 }
 
-std::string UniqueSuffix()
-{
-  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-  return std::to_string(::getpid()) + "-" + std::to_string(now % 1000000007);
-}
-
-// A directory beside `final` for files written before they are renamed into place.
-fs::path MakeStaging(const fs::path& final, std::string& error)
-{
-  const fs::path parent = final.has_parent_path() ? final.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(parent, ec))
-  {
-    error = "directory " + parent.string() + " does not exist";
-    return fs::path();
-  }
-  fs::path staging = parent / ("." + final.filename().string() + ".tmp-" + UniqueSuffix());
-  if (!fs::create_directory(staging, ec))
-  {
-    error = "cannot create a file in " + parent.string() + " (" + ec.message() + ")";
-    return fs::path();
-  }
-  return staging;
-}
-
-// Move every file of `staging` into `destination`, then remove `staging`.
-bool Publish(const fs::path& staging, const fs::path& destination, std::string& error,
-  const std::string& replacedPrefix = std::string())
-{
-  std::error_code ec;
-  std::vector<fs::path> files;
-  for (const fs::directory_entry& entry : fs::directory_iterator(staging, ec))
-  {
-    files.push_back(entry.path());
-  }
-  // Headers (.mhd, .nhdr) last, so that a header never points at data not yet in place.
-  std::stable_partition(files.begin(), files.end(),
-    [](const fs::path& f) { return f.extension() != ".mhd" && f.extension() != ".nhdr"; });
-  // A series written again under the same prefix replaces the old files, or a shorter one
-  // would leave the old tail behind as a second series.
-  if (!replacedPrefix.empty())
-  {
-    for (const fs::directory_entry& entry : fs::directory_iterator(destination, ec))
-    {
-      const std::string name = entry.path().filename().string();
-      if (entry.is_regular_file(ec) &&
-        name.compare(0, replacedPrefix.size(), replacedPrefix) == 0 &&
-        entry.path().extension() == ".dcm")
-      {
-        fs::remove(entry.path(), ec);
-      }
-    }
-  }
-  bool ok = true;
-  for (const fs::path& file : files)
-  {
-    fs::rename(file, destination / file.filename(), ec);
-    if (ec)
-    {
-      error = "cannot rename into " + destination.string() + " (" + ec.message() + ")";
-      ok = false;
-      break;
-    }
-  }
-  fs::remove_all(staging, ec);
-  return ok;
-}
-
 // Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
 // NIfTI readers print a warning and return a partly filled image for a truncated file;
 // NRRD throws by itself.
@@ -300,56 +273,56 @@ bool DataComplete(const std::string& path, const std::string& format, double vox
       FormatBytes(need);
     return true;
   };
-  std::ifstream in(path, std::ios::binary);
   if (format == "MetaImage")
   {
-    // Keys are "Name = value" lines up to ElementDataFile, which comes last.
-    std::string line, dataFile;
-    bool compressed = false;
-    double compressedSize = -1;
-    while (std::getline(in, line))
+    return vtkChainMailScanChecks::CheckMetaImageData(path, bytes, error);
+  }
+  if (format == "NRRD")
+  {
+    // NRRD reports a short raw block itself; a compressed one must not claim more than its
+    // bytes can expand to.
+    std::ifstream header(path, std::ios::binary);
+    std::string line, encoding;
+    bool detached = false;
+    std::streamoff dataStart = -1;
+    for (std::size_t read = 0; read < (1u << 20) && std::getline(header, line);)
     {
-      const std::size_t eq = line.find('=');
-      if (eq == std::string::npos)
+      read += line.size() + 1;
+      if (line.empty() || line == "\r")
       {
-        continue;
-      }
-      auto trim = [](std::string t)
-      {
-        const std::size_t b = t.find_first_not_of(" \t\r");
-        const std::size_t e = t.find_last_not_of(" \t\r");
-        return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
-      };
-      const std::string key = trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-      if (key == "CompressedData")
-      {
-        compressed = value == "True" || value == "true";
-      }
-      else if (key == "CompressedDataSize")
-      {
-        compressedSize = std::atof(value.c_str());
-      }
-      else if (key == "ElementDataFile")
-      {
-        dataFile = value;
+        dataStart = header.tellg();
         break;
       }
+      if (line.compare(0, 10, "encoding: ") == 0)
+      {
+        encoding = line.substr(10);
+      }
+      if (line.compare(0, 10, "data file:") == 0 || line.compare(0, 9, "datafile:") == 0)
+      {
+        detached = true;
+      }
     }
-    const double need = compressed ? compressedSize : bytes;
-    if (need < 0 || dataFile.empty() || dataFile == "LIST" ||
-      dataFile.find('%') != std::string::npos)
+    const bool packed = encoding.compare(0, 2, "gz") == 0 || encoding.compare(0, 2, "bz") == 0;
+    if (!packed)
     {
       return true;
     }
-    if (dataFile == "LOCAL")
+    double available = -1;
+    if (detached)
     {
-      const std::streamoff offset = in.tellg();
-      return offset < 0 || !shortBy(fileSize - static_cast<double>(offset), need);
+      available = 0;
+      for (const std::string& f : vtkChainMailScanChecks::DataFiles(path, "NRRD"))
+      {
+        available += static_cast<double>(fs::file_size(f, ec));
+      }
     }
-    const fs::path data = fs::path(path).parent_path() / dataFile;
-    const double have = static_cast<double>(fs::file_size(data, ec));
-    return ec || !shortBy(have, need);
+    else if (dataStart >= 0)
+    {
+      available = fileSize - static_cast<double>(dataStart);
+    }
+    return available < 0 || vtkChainMailScanChecks::CheckCompressionRatio(bytes, available, error);
   }
+  std::ifstream in(path, std::ios::binary);
   if (format == "NIfTI")
   {
     // The header gives what the file stores: bitpix and vox_offset. (ITK reports the voxels
@@ -393,10 +366,12 @@ bool DataComplete(const std::string& path, const std::string& format, double vox
       field(168, 8, &voxOffset);
       offset = static_cast<double>(voxOffset);
     }
-    if (offset < 0 || bitpix <= 0)
+    if (!(offset >= 0) || bitpix <= 0)
     {
       gzclose(gz);
-      return true; // ITK has judged the header
+      // CheckHeader has refused a corrupt header size; what is left is a header ITK took.
+      error = "has a corrupt NIfTI header (bitpix " + std::to_string(bitpix) + ")";
+      return false;
     }
     const double need = std::max(offset, static_cast<double>(sizeofHeader)) + voxels * bitpix / 8.0;
     const bool compressed = !gzdirect(gz);
@@ -404,6 +379,11 @@ bool DataComplete(const std::string& path, const std::string& format, double vox
     {
       gzclose(gz);
       return !shortBy(fileSize - offset, voxels * bitpix / 8.0);
+    }
+    if (!vtkChainMailScanChecks::CheckCompressionRatio(need, fileSize, error))
+    {
+      gzclose(gz);
+      return false;
     }
     // A complete gzip stream ends with its uncompressed size modulo 2^32. When that does not
     // match (several gzip members, or a cut file), count what decompresses.
@@ -655,6 +635,11 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
             "DICOM directory";
     return false;
   }
+  // Fields ITK would take silently (a zero pixdim read as 1), and data files that would block.
+  if (!vtkChainMailScanChecks::CheckHeader(path, format, error))
+  {
+    return false;
+  }
   try
   {
     itk::ImageIOBase::Pointer io =
@@ -709,10 +694,6 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
     {
       voxelCount *= static_cast<double>(n);
     }
-    if (!DataComplete(path, format, voxelCount, io->GetComponentSize(), error))
-    {
-      return false;
-    }
     Geometry g;
     const unsigned int used = std::min(nd, 3u);
     for (unsigned int a = 0; a < used; ++a)
@@ -725,6 +706,14 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
       {
         g.Direction[3 * r + a] = axis[r];
       }
+    }
+    if (!vtkChainMailScanChecks::CheckGeometry(g.Spacing, g.Origin, g.Direction, error))
+    {
+      return false;
+    }
+    if (!DataComplete(path, format, voxelCount, io->GetComponentSize(), error))
+    {
+      return false;
     }
     vtkSmartPointer<vtkDataArray> scalars =
       vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(vtkType));
@@ -757,22 +746,212 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
 }
 
 //------------------------------------------------------------------------------
-bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error)
+namespace
+{
+// The folder GDCM lists: the series folder itself, or, when some of its entries cannot be
+// read (a dangling link, a link loop, a FIFO), a scratch folder of links to the readable
+// ones. GDCM gives up on the whole folder at such an entry, or drops slices silently.
+class SeriesFolder
+{
+public:
+  SeriesFolder(const std::string& directory, std::vector<std::string>* warnings)
+    : Path(directory)
+  {
+    std::error_code ec;
+    std::vector<std::string> good;
+    bool skipped = false;
+    for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec))
+    {
+      const std::string name = entry.path().filename().string();
+      struct stat st;
+      const char* why = nullptr;
+      if (::stat(entry.path().c_str(), &st) != 0)
+      {
+        why = errno == ELOOP ? "a loop of symbolic links"
+          : errno == ENOENT  ? "a dangling symbolic link"
+                             : std::strerror(errno);
+      }
+      else if (S_ISDIR(st.st_mode))
+      {
+        continue; // not part of this series
+      }
+      else if (!S_ISREG(st.st_mode))
+      {
+        why = "not a regular file";
+      }
+      else if (::access(entry.path().c_str(), R_OK) != 0)
+      {
+        why = "not readable";
+      }
+      if (why)
+      {
+        skipped = true;
+        if (warnings)
+        {
+          warnings->push_back("skipped " + name + " in the DICOM folder: " + why);
+        }
+        continue;
+      }
+      good.push_back(name);
+    }
+    if (ec)
+    {
+      this->Error = "cannot list the directory (" + ec.message() + ")";
+      return;
+    }
+    this->Files = good.size();
+    if (!skipped)
+    {
+      return;
+    }
+    this->Scratch = vtkChainMailOutputFile::MakeScratchFolder(this->Error);
+    if (this->Scratch.empty())
+    {
+      return;
+    }
+    const fs::path absolute = fs::absolute(directory, ec);
+    for (const std::string& name : good)
+    {
+      fs::create_symlink(absolute / name, fs::path(this->Scratch) / name, ec);
+    }
+    this->Path = this->Scratch;
+  }
+  ~SeriesFolder() { vtkChainMailOutputFile::RemoveScratchFolder(this->Scratch); }
+  SeriesFolder(const SeriesFolder&) = delete;
+  SeriesFolder& operator=(const SeriesFolder&) = delete;
+
+  std::string Path;  // what GDCM lists
+  std::string Error; // set when the folder cannot be listed
+  std::size_t Files = 0;
+
+private:
+  std::string Scratch;
+};
+
+// Slice positions along the series' normal: refuse duplicates, gaps and uneven spacing,
+// which ITK would stack at a uniform spacing without a word.
+bool CheckSlicePositions(const std::vector<std::string>& files, std::string& error)
+{
+  if (files.size() < 2)
+  {
+    return true;
+  }
+  const gdcm::Tag ipp(0x0020, 0x0032), iop(0x0020, 0x0037);
+  gdcm::Scanner scanner;
+  scanner.AddTag(ipp);
+  scanner.AddTag(iop);
+  if (!scanner.Scan(files))
+  {
+    return true; // WholePixelData and ITK judge unreadable files
+  }
+  auto numbers = [](const char* text, int n, double* out)
+  {
+    if (!text)
+    {
+      return false;
+    }
+    std::string t = text;
+    std::replace(t.begin(), t.end(), '\\', ' ');
+    std::istringstream in(t);
+    for (int k = 0; k < n; ++k)
+    {
+      if (!(in >> out[k]) || !std::isfinite(out[k]))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  double orientation[6];
+  if (!numbers(scanner.GetValue(files.front().c_str(), iop), 6, orientation))
+  {
+    return true; // no orientation: ITK orders by instance number
+  }
+  const double normal[3] = { orientation[1] * orientation[5] - orientation[2] * orientation[4],
+    orientation[2] * orientation[3] - orientation[0] * orientation[5],
+    orientation[0] * orientation[4] - orientation[1] * orientation[3] };
+  std::vector<std::pair<double, std::string>> at;
+  std::size_t withPosition = 0;
+  for (const std::string& f : files)
+  {
+    double p[3];
+    if (numbers(scanner.GetValue(f.c_str(), ipp), 3, p))
+    {
+      ++withPosition;
+      at.emplace_back(
+        p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2], fs::path(f).filename().string());
+    }
+    else if (withPosition > 0 || &f != &files.front())
+    {
+      error = "has a DICOM slice without a valid position (0020,0032): " +
+        fs::path(f).filename().string();
+      return false;
+    }
+  }
+  if (withPosition == 0)
+  {
+    return true;
+  }
+  if (withPosition != files.size())
+  {
+    error = "has a DICOM slice without a valid position (0020,0032): " +
+      fs::path(files.front()).filename().string();
+    return false;
+  }
+  std::sort(at.begin(), at.end());
+  std::vector<double> steps;
+  for (std::size_t n = 1; n < at.size(); ++n)
+  {
+    steps.push_back(at[n].first - at[n - 1].first);
+  }
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double typical = sorted[sorted.size() / 2];
+  char text[160];
+  for (std::size_t n = 0; n < steps.size(); ++n)
+  {
+    if (steps[n] <= 1e-3 * std::max(typical, 1e-6))
+    {
+      error =
+        "has two DICOM slices at the same position: " + at[n].second + " and " + at[n + 1].second;
+      return false;
+    }
+  }
+  for (std::size_t n = 0; n < steps.size(); ++n)
+  {
+    if (steps[n] > 1.5 * typical)
+    {
+      std::snprintf(
+        text, sizeof(text), "a gap of %g where the slices are %g apart", steps[n], typical);
+      error = "has a missing slice between " + at[n].second + " and " + at[n + 1].second + " (" +
+        text + ")";
+      return false;
+    }
+    if (std::fabs(steps[n] - typical) > 0.01 * typical)
+    {
+      std::snprintf(text, sizeof(text), "%g, where the others are %g", steps[n], typical);
+      error = "has unevenly spaced DICOM slices: " + at[n].second + " and " + at[n + 1].second +
+        " are " + text + " apart";
+      return false;
+    }
+  }
+  return true;
+}
+}
+
+bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error,
+  std::vector<std::string>* warnings)
 {
   QuietStderr quiet;
   series.clear();
   gdcm::Trace::WarningOff(); // GDCM's warnings go to std::cerr; ours are the messages
-  std::error_code ec;
-  std::size_t files = 0;
-  for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec))
+  const SeriesFolder folder(directory, warnings);
+  if (!folder.Error.empty())
   {
-    files += entry.is_regular_file(ec) ? 1 : 0;
-  }
-  if (ec)
-  {
-    error = "cannot list the directory (" + ec.message() + ")";
+    error = folder.Error;
     return false;
   }
+  const std::size_t files = folder.Files;
   if (files == 0)
   {
     error = "is an empty directory; expected a DICOM series";
@@ -783,7 +962,7 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
     auto names = itk::GDCMSeriesFileNames::New();
     names->SetGlobalWarningDisplay(false);
     names->SetUseSeriesDetails(true);
-    names->SetDirectory(directory);
+    names->SetDirectory(folder.Path);
     for (const std::string& uid : names->GetSeriesUIDs())
     {
       Series s;
@@ -824,10 +1003,11 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
 }
 
 bool ReadSeries(const std::string& directory, const std::string& uid, int index, double maxBytes,
-  vtkImageData* image, std::string& seriesIdentifier, std::string& error)
+  vtkImageData* image, std::string& seriesIdentifier, std::string& error,
+  std::vector<std::string>* warnings)
 {
   std::vector<Series> series;
-  if (!ListSeries(directory, series, error))
+  if (!ListSeries(directory, series, error, warnings))
   {
     return false;
   }
@@ -884,13 +1064,22 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
   }
   seriesIdentifier = series[pick].Identifier;
   QuietStderr quiet;
+  const SeriesFolder folder(directory, nullptr); // ListSeries has warned
   try
   {
     auto names = itk::GDCMSeriesFileNames::New();
     names->SetGlobalWarningDisplay(false);
     names->SetUseSeriesDetails(true);
-    names->SetDirectory(directory);
+    names->SetDirectory(folder.Path);
     const std::vector<std::string> files = names->GetFileNames(seriesIdentifier);
+    if (files.empty() || !CheckSlicePositions(files, error))
+    {
+      if (error.empty())
+      {
+        error = "series " + seriesIdentifier + " has no files left to read";
+      }
+      return false;
+    }
     auto io = itk::GDCMImageIO::New();
     io->SetFileName(files.front());
     io->ReadImageInformation();
@@ -968,22 +1157,14 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
     error = std::string("cannot write voxels of type ") + scalars->GetDataTypeAsString();
     return false;
   }
-  const fs::path final(path);
-  fs::path staging = MakeStaging(final, error);
-  if (staging.empty())
-  {
-    return false;
-  }
   try
   {
-    const fs::path target = staging / final.filename();
+    const fs::path target(path);
     itk::ImageIOBase::Pointer io =
       itk::ImageIOFactory::CreateImageIO(target.c_str(), itk::IOFileModeEnum::WriteMode);
     if (!io)
     {
       error = "no ITK writer for " + format;
-      std::error_code ec;
-      fs::remove_all(staging, ec);
       return false;
     }
     int dims[3];
@@ -1014,11 +1195,9 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
   catch (const itk::ExceptionObject& e)
   {
     error = Describe(e);
-    std::error_code ec;
-    fs::remove_all(staging, ec);
     return false;
   }
-  return Publish(staging, final.has_parent_path() ? final.parent_path() : fs::path("."), error);
+  return true;
 }
 
 bool WriteSeries(vtkImageData* image, const std::string& directory, const std::string& prefix,
@@ -1032,18 +1211,7 @@ bool WriteSeries(vtkImageData* image, const std::string& directory, const std::s
       scalars->GetDataTypeAsString();
     return false;
   }
-  std::error_code ec;
-  fs::path final(directory);
-  if (!fs::exists(final, ec) && !fs::create_directory(final, ec))
-  {
-    error = "cannot create directory " + directory + " (" + ec.message() + ")";
-    return false;
-  }
-  fs::path staging = MakeStaging(final / "series", error);
-  if (staging.empty())
-  {
-    return false;
-  }
+  const fs::path staging(directory);
   try
   {
     switch (type)
@@ -1061,9 +1229,8 @@ bool WriteSeries(vtkImageData* image, const std::string& directory, const std::s
   catch (const itk::ExceptionObject& e)
   {
     error = Describe(e);
-    fs::remove_all(staging, ec);
     return false;
   }
-  return Publish(staging, final, error, prefix);
+  return true;
 }
 }

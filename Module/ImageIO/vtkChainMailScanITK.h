@@ -38,24 +38,33 @@ std::string FormatBytes(double bytes);
  */
 bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std::string& error);
 
-/** The DICOM series in `directory`, in ITK's order. False with `error` when none. */
-bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error);
+/**
+ * The DICOM series in `directory`, in ITK's order. False with `error` when none. Entries that
+ * cannot be read (dangling links, loops, FIFOs) are skipped, each with a line in `warnings`.
+ */
+bool ListSeries(const std::string& directory, std::vector<Series>& series, std::string& error,
+  std::vector<std::string>* warnings = nullptr);
 
 /**
  * Read one DICOM series of `directory`: the one whose identifier is or starts with `uid`
- * when `uid` is not empty, else the `index`-th (index < 0: the only one).
+ * when `uid` is not empty, else the `index`-th (index < 0: the only one). Duplicate slice
+ * positions, missing slices and uneven spacing are refused.
  */
 bool ReadSeries(const std::string& directory, const std::string& uid, int index, double maxBytes,
-  vtkImageData* image, std::string& seriesIdentifier, std::string& error);
+  vtkImageData* image, std::string& seriesIdentifier, std::string& error,
+  std::vector<std::string>* warnings = nullptr);
 
 // The writers take an image whose point scalars have one component (the caller checks).
 
-/** Write `image`'s scalars to a NRRD, MetaImage or NIfTI file (format from the extension). */
+/**
+ * Write `image`'s scalars to a NRRD, MetaImage or NIfTI file (format from the extension), in
+ * place: the caller stages it (vtkChainMailOutputFile).
+ */
 bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std::string& error);
 
 /**
- * Write `image` as a DICOM series into `directory` (created when missing), one file per
- * slice named <prefix>0001.dcm, ...; 8- and 16-bit integer voxels only.
+ * Write `image` as a DICOM series into the existing `directory` (the caller's staging
+ * folder), one file per slice named <prefix>0001.dcm, ...; 8- and 16-bit integer voxels only.
  */
 bool WriteSeries(vtkImageData* image, const std::string& directory, const std::string& prefix,
   const std::string& modality, const std::string& description, std::string& error);
