@@ -573,6 +573,20 @@ void ChainMailMainWindow::UpdateSliceImages()
     view->SetImage(image);
     view->SetCursor(this->Cursor);
   }
+  this->ShowPlanesOnly();
+}
+
+void ChainMailMainWindow::ShowPlanesOnly()
+{
+  // The deformed image computes only the three planes shown, on every move and during the
+  // drag (1-3 s a move over the whole head otherwise); a new plane is computed when shown.
+  vtkChainMailSession* s = this->SessionObject;
+  int shown[3];
+  const bool set = s->GetSliceIndices(shown);
+  if (!set || !std::equal(shown, shown + 3, this->Cursor))
+  {
+    s->SetSliceIndices(this->Cursor[0], this->Cursor[1], this->Cursor[2]);
+  }
 }
 
 void ChainMailMainWindow::UpdateLabelOverlay()
@@ -707,6 +721,7 @@ void ChainMailMainWindow::SetCursor(int i, int j, int k)
     view->SetCursor(this->Cursor);
   }
   this->Slices[0]->GetCursor(this->Cursor);
+  this->ShowPlanesOnly();
   this->StatusText->setText(
     QString("cursor %1, %2, %3").arg(this->Cursor[0]).arg(this->Cursor[1]).arg(this->Cursor[2]));
   this->ScheduleRender();

@@ -129,6 +129,7 @@ private:
   void StoreRecentFiles();
   void FillRecentMenu();
   void ShowError(const QString& title, const QString& message);
+  void ShowPlanesOnly();
   void UpdateSliceImages();
   void UpdateLabelOverlay();
   void UpdateActions();

@@ -10,6 +10,7 @@
 #include "ChainMailSliceView.h"
 #include "ChainMailViewerReporter.h"
 
+#include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailGeometryFilter.h"
 #include "vtkChainMailMoveList.h"
@@ -722,4 +723,53 @@ TEST_F(Viewer, TheScreenshotNeverOverwritesAnInputAndSaysWhyAWriteFailed)
   {
     EXPECT_FALSE(name.contains(".tmp")) << name.toStdString();
   }
+}
+
+//------------------------------------------------------------------------------
+// The slice views make the deformed image compute only their three planes, which match the
+// whole-volume resampling exactly; moving the cursor follows.
+TEST_F(Viewer, SliceViewsComputeOnlyTheirPlanesAndTheyMatchTheWholeVolume)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()));
+  this->Window->SetCursor(64, 70, 30);
+  int shown[3];
+  ASSERT_TRUE(this->Session()->GetSliceIndices(shown));
+  EXPECT_EQ(shown[0], 64);
+  EXPECT_EQ(shown[1], 70);
+  EXPECT_EQ(shown[2], 30);
+  ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"));
+  EXPECT_LT(this->Session()->GetLastMoveStatistics().SliceVoxels, 100000);
+  vtkImageData* image = this->Session()->GetDeformedImage()->GetOutput();
+  int dims[3];
+  image->GetDimensions(dims);
+  auto plane = [&](int axis, int index)
+  {
+    std::vector<double> v;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i)
+        {
+          const int ijk[3] = { i, j, k };
+          if (ijk[axis] == index)
+          {
+            v.push_back(image->GetScalarComponentAsDouble(i, j, k, 0));
+          }
+        }
+    return v;
+  };
+  std::vector<double> planes[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    planes[a] = plane(a, shown[a]);
+  }
+  this->Session()->ClearSliceIndices();
+  this->Session()->GetDeformedImage()->Update();
+  for (int a = 0; a < 3; ++a)
+  {
+    EXPECT_EQ(plane(a, shown[a]), planes[a]) << "axis " << a;
+  }
+  this->Window->SetCursor(60, 70, 30);
+  ASSERT_TRUE(this->Session()->GetSliceIndices(shown));
+  EXPECT_EQ(shown[0], 60);
 }
