@@ -418,9 +418,10 @@ int Deform(const Options& opt)
 
   // Coordinates the point precision cannot resolve to a thousandth of a rest length would
   // give links that break their limits (or inf) with exit 0: refuse them, naming the fix.
+  // The rule is the lattice's (vtkChainMailLattice::IsResolvable, which Move() also applies
+  // for the viewer and Python); checked here first to fail before any move, with the line.
   const bool floatPoints = grid->GetPoints()->GetDataType() == VTK_FLOAT;
-  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52);
-  const double finest = 1e-3 * restLength;
+  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52); // for the message
   double bounds[6];
   grid->GetBounds(bounds);
   double reach = 0.0;
@@ -438,7 +439,8 @@ int Deform(const Options& opt)
   const std::string remedy = floatPoints
     ? "write the grid with double (Float64) points or move it nearer the origin"
     : "move the grid nearer the origin";
-  if (reach * epsilon > finest)
+  std::string unresolved;
+  if (!vtkChainMailLattice::IsResolvable(reach, restLength, floatPoints, unresolved))
   {
     throw Failure("input " + Quote(opt.Input) + ": its " + precision + " points lie up to " +
       number(reach) + " from the origin, where " + precision + " resolves only " +
@@ -449,7 +451,7 @@ int Deform(const Options& opt)
   {
     const double far =
       std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
-    if (far * epsilon > finest)
+    if (!vtkChainMailLattice::IsResolvable(far, restLength, floatPoints, unresolved))
     {
       throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": the target (" +
         number(m.Target[0]) + ", " + number(m.Target[1]) + ", " + number(m.Target[2]) +
