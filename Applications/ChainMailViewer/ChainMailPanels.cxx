@@ -531,14 +531,18 @@ void ChainMailTissuePanel::Refresh()
   for (int row = 0; row < table->GetNumberOfTissues(); ++row)
   {
     const auto& t = table->GetTissue(row);
+    // Items are updated in place: Refresh may run inside the cellChanged of one of them.
     auto set = [&](int column, const QString& text, bool editable = true)
     {
-      auto* item = new QTableWidgetItem(text);
-      if (!editable)
+      QTableWidgetItem* item = this->Rows->item(row, column);
+      if (!item)
       {
-        item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+        item = new QTableWidgetItem(text);
+        this->Rows->setItem(row, column, item);
       }
-      this->Rows->setItem(row, column, item);
+      item->setText(text);
+      item->setFlags(
+        editable ? item->flags() | Qt::ItemIsEditable : item->flags() & ~Qt::ItemIsEditable);
       return item;
     };
     set(ColLabel, QString::number(t.Label), false);
@@ -559,10 +563,19 @@ void ChainMailTissuePanel::Refresh()
 
 void ChainMailTissuePanel::CellEdited(int row, int column)
 {
-  if (this->Updating)
+  // Updating: Refresh() writes the cells. Handling: the question's modal dialog takes the
+  // focus from the cell's editor, which commits the same text again; one answer is enough.
+  if (this->Updating || this->Handling)
   {
     return;
   }
+  this->Handling = true;
+  this->ApplyCell(row, column);
+  this->Handling = false;
+}
+
+void ChainMailTissuePanel::ApplyCell(int row, int column)
+{
   vtkChainMailTissueTable* table = this->Session()->GetTissueTable();
   const vtkChainMailTissueTable::Tissue* old =
     table->FindTissue(this->Rows->item(row, ColLabel)->text().toInt());
@@ -619,16 +632,28 @@ void ChainMailTissuePanel::CellEdited(int row, int column)
   else if (!this->Session()->SetTissue(t))
   {
     why = this->Session()->GetLastError();
-    ok = why.find("violat") != std::string::npos &&
-      this->Window->Reporter()->Ask(this, "Tissue " + QString::number(t.Label),
-        Q(why) + "\n\nReturn the object to rest and apply the change?", false) &&
-      this->Session()->SetTissue(t, true);
-    why = ok ? "" : this->Session()->GetLastError();
+    ok = false;
+    if (why.find("violat") != std::string::npos)
+    {
+      if (this->Window->Reporter()->Ask(this, "Tissue " + QString::number(t.Label),
+            Q(why) + "\n\nReturn the object to rest and apply the change?", false))
+      {
+        ok = this->Session()->SetTissue(t, true);
+        why = ok ? "" : this->Session()->GetLastError();
+      }
+      else
+      {
+        why.clear(); // declined: the answer was the user's, no error to report
+      }
+    }
   }
   if (!ok)
   {
-    this->Window->Reporter()->Error(this, "Tissue " + QString::number(t.Label), Q(why));
-    this->Refresh(); // show the table as it is
+    if (!why.empty())
+    {
+      this->Window->Reporter()->Error(this, "Tissue " + QString::number(t.Label), Q(why));
+    }
+    this->Refresh(); // the cell shows the table's value again
   }
 }
 

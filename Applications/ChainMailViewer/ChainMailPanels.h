@@ -97,10 +97,12 @@ public:
 
 private:
   void CellEdited(int row, int column);
+  void ApplyCell(int row, int column);
   void PickColor(int row);
 
   QTableWidget* Rows;
   bool Updating = false;
+  bool Handling = false;
 };
 
 // Build settings: stride or target count, crop box or the labels' bounding box.

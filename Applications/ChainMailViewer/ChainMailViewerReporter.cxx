@@ -43,6 +43,10 @@ void ChainMailRecordingReporter::Error(QWidget*, const QString& title, const QSt
 bool ChainMailRecordingReporter::Ask(QWidget*, const QString& title, const QString& question, bool)
 {
   this->Questions << title + ": " + question;
+  if (this->WhileAsking)
+  {
+    this->WhileAsking();
+  }
   return this->Answer;
 }
 

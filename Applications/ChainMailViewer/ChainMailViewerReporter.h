@@ -7,6 +7,8 @@
 #include <QString>
 #include <QStringList>
 
+#include <functional>
+
 class QWidget;
 
 class ChainMailViewerReporter
@@ -58,6 +60,9 @@ public:
     const QStringList& choices, int fallback) override;
   QStringList Messages;
   QStringList Questions;
+  // Run inside Ask, as events are while a modal dialog is open (a table editor losing focus
+  // commits its text again, say).
+  std::function<void()> WhileAsking;
   bool Answer = false;
   int Choice = 0;
 };

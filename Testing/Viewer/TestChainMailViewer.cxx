@@ -773,3 +773,41 @@ TEST_F(Viewer, SliceViewsComputeOnlyTheirPlanesAndTheyMatchTheWholeVolume)
   ASSERT_TRUE(this->Session()->GetSliceIndices(shown));
   EXPECT_EQ(shown[0], 60);
 }
+
+//------------------------------------------------------------------------------
+// Declining "return the object to rest and apply?" reverts the cell, with no error dialog,
+// even when the editor commits its text again while the question is open.
+TEST_F(Viewer, DecliningATissueEditRevertsTheCellWithoutASecondDialog)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()));
+  ASSERT_TRUE(this->Window->PlayMoves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt"));
+  const std::vector<double> before = Positions(this->Session());
+  QTableWidget* table = this->Window->TissuePanel()->Table();
+  int row = -1;
+  for (int r = 0; r < table->rowCount(); ++r)
+  {
+    if (table->item(r, 0)->text().toInt() == 5) // grey matter, stretch 1.1, elastic 1.0
+    {
+      row = r;
+    }
+  }
+  ASSERT_GE(row, 0);
+  const QString old = table->item(row, 4)->text();
+  const double oldStretch = this->Session()->GetTissueTable()->FindTissue(5)->Stretch[2];
+  this->Reporter->Answer = false;
+  int asked = 0;
+  this->Reporter->WhileAsking = [&]()
+  {
+    ++asked;
+    table->item(row, 4)->setText("1.001"); // the editor's second commit
+  };
+  table->item(row, 4)->setText("1.001");
+  EXPECT_EQ(asked, 1);
+  EXPECT_EQ(this->Reporter->Questions.size(), 1);
+  EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_EQ(table->item(row, 4)->text(), old);
+  EXPECT_EQ(this->Session()->GetTissueTable()->FindTissue(5)->Stretch[2], oldStretch);
+  EXPECT_EQ(Positions(this->Session()), before);
+  this->Reporter->WhileAsking = nullptr;
+}
