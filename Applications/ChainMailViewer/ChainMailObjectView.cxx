@@ -143,6 +143,25 @@ void ChainMailObjectView::FinishObject()
   this->Preparing = false;
   this->Helper->AddToRenderer(this->Renderer);
   this->Grab->SetEnabled(1);
+  // A new object (another scan, crop or session) gets the camera fitted to it; a rebuild of
+  // the same box (other materials or stride) keeps the camera the user chose.
+  double bounds[6];
+  this->Session->GetRestGrid()->GetBounds(bounds);
+  double size = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    size = std::max(size, bounds[2 * a + 1] - bounds[2 * a]);
+  }
+  bool same = this->FittedBounds[0] <= this->FittedBounds[1];
+  for (int n = 0; n < 6 && same; ++n)
+  {
+    same = std::fabs(bounds[n] - this->FittedBounds[n]) <= 0.05 * size;
+  }
+  if (!same)
+  {
+    std::copy_n(bounds, 6, this->FittedBounds);
+    this->ResetCamera();
+  }
 }
 
 void ChainMailObjectView::ConstraintsChanged()

@@ -87,6 +87,7 @@ private:
   bool Preparing = false;
   vtkNew<vtkGenericOpenGLRenderWindow> Window;
   vtkNew<vtkRenderer> Renderer;
+  double FittedBounds[6] = { 1, 0, 1, 0, 1, 0 }; // the object's rest box the camera fits
   vtkNew<ChainMailVisibleLabels> Visible;
   vtkNew<vtkChainMailRenderHelper> Helper;
   vtkNew<vtkInteractorStyleTrackballCamera> Style;

@@ -10,9 +10,11 @@
 #include "ChainMailSliceView.h"
 #include "ChainMailViewerReporter.h"
 
+#include "vtkCamera.h"
 #include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailGeometryFilter.h"
+#include "vtkChainMailGrabWidget.h"
 #include "vtkChainMailMoveList.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailScanSegmentation.h"
@@ -23,6 +25,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkStructuredGrid.h"
 
@@ -810,4 +813,56 @@ TEST_F(Viewer, DecliningATissueEditRevertsTheCellWithoutASecondDialog)
   EXPECT_EQ(this->Session()->GetTissueTable()->FindTissue(5)->Stretch[2], oldStretch);
   EXPECT_EQ(Positions(this->Session()), before);
   this->Reporter->WhileAsking = nullptr;
+}
+
+//------------------------------------------------------------------------------
+// An object that arrives after start-up (labels opened and built in the GUI) gets the camera
+// fitted to it; a rebuild of the same box keeps the camera the user set.
+TEST_F(Viewer, TheCameraFitsAnObjectBuiltAfterStartUpAndStaysOnARebuild)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ChainMailViewerOptions options;
+  options.Scan = this->Scan;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_FALSE(this->Session()->HasObject());
+  bool finished = false, ok = false;
+  auto done = [&](bool result)
+  {
+    ok = result;
+    finished = true;
+  };
+  this->Window->OpenLabels(QString::fromStdString(this->Labels), done);
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(ok);
+  finished = false;
+  this->Window->BuildObject(done);
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+  ChainMailObjectView* view = this->Window->ObjectView();
+  ASSERT_TRUE(WaitFor([&]() { return view->GetGrabWidget()->GetEnabled() != 0; }));
+
+  double bounds[6], focal[3];
+  this->Session()->GetRestGrid()->GetBounds(bounds);
+  vtkCamera* camera = view->GetRenderer()->GetActiveCamera();
+  camera->GetFocalPoint(focal);
+  for (int a = 0; a < 3; ++a)
+  {
+    const double size = bounds[2 * a + 1] - bounds[2 * a];
+    EXPECT_NEAR(focal[a], 0.5 * (bounds[2 * a] + bounds[2 * a + 1]), 0.1 * size + 1e-6)
+      << "axis " << a;
+  }
+  // The user's camera survives a rebuild of the same scan and labels.
+  camera->Azimuth(40.0);
+  double position[3];
+  camera->GetPosition(position);
+  finished = false;
+  this->Window->BuildObject(done);
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(WaitFor([&]() { return view->GetGrabWidget()->GetEnabled() != 0; }));
+  double after[3];
+  camera->GetPosition(after);
+  for (int a = 0; a < 3; ++a)
+  {
+    EXPECT_DOUBLE_EQ(after[a], position[a]);
+  }
 }
