@@ -1565,6 +1565,30 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       }
       ++in.LabelsGeneration;
       this->Emit(LabelsChangedEvent);
+      if (task->GetKind() == vtkChainMailSessionTask::SEGMENT &&
+        t.Segmentation.Method == vtkChainMailScanSegmentation::CT_PRESET &&
+        in.Tissues->GetNumberOfTissues() == 0)
+      {
+        // The CT preset's labels (fat, soft tissue, bone) get the shipped CT table (distinct
+        // colours, rigid bone) when the user has none, instead of uniform default tissue.
+        for (const std::string& dir :
+          { std::string(CHAINMAIL_SOURCE_DATA_DIR), std::string(CHAINMAIL_INSTALL_DATA_DIR) })
+        {
+          auto ct = vtkSmartPointer<vtkChainMailTissueTable>::New();
+          std::error_code ec;
+          if (std::filesystem::exists(dir + "/tissues/ct.json", ec) &&
+            ct->ReadJSON(dir + "/tissues/ct.json"))
+          {
+            in.Tissues = ct;
+            break;
+          }
+        }
+        if (in.Tissues->GetNumberOfTissues() > 0)
+        {
+          this->UpdateLookupTable();
+          this->Emit(TissuesChangedEvent);
+        }
+      }
       break;
 
     case vtkChainMailSessionTask::BUILD:

@@ -1241,3 +1241,39 @@ TEST(Session, AFailingMoveIsReportedOnceAsFileColonLine)
   EXPECT_EQ(s->GetLastError().rfind(moves + ":2: element (999, 0, 0)", 0), 0u) << s->GetLastError();
   EXPECT_EQ(s->GetLastError().find("line"), std::string::npos) << s->GetLastError();
 }
+
+//------------------------------------------------------------------------------
+TEST(Session, TheCTPresetWithoutATableGetsTheShippedCTTable)
+{
+  const PhantomFiles f = WritePhantomFiles("session-ct-table");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(s->LoadScan(f.Scan)) << s->GetLastError();
+  EXPECT_EQ(s->GetTissueTable()->GetNumberOfTissues(), 0);
+  vtkChainMailSession::SegmentationSettings seg;
+  seg.Method = vtkChainMailScanSegmentation::CT_PRESET;
+  s->SetSegmentationSettings(seg);
+  ASSERT_TRUE(s->Segment()) << s->GetLastError();
+  vtkChainMailTissueTable* table = s->GetTissueTable();
+  ASSERT_EQ(table->GetNumberOfTissues(), 3);
+  const vtkChainMailTissueTable::Tissue* bone = table->FindTissue(3);
+  ASSERT_NE(bone, nullptr);
+  EXPECT_EQ(bone->Name, "bone");
+  EXPECT_EQ(bone->Compression[0], 1.0);
+  EXPECT_EQ(bone->Stretch[0], 1.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    for (int b = a + 1; b < 3; ++b)
+    {
+      const double* ca = table->GetTissue(a).Color;
+      const double* cb = table->GetTissue(b).Color;
+      EXPECT_FALSE(ca[0] == cb[0] && ca[1] == cb[1] && ca[2] == cb[2]);
+    }
+  }
+  // A table the user loaded stays.
+  ASSERT_TRUE(s->LoadTissueTable(f.Tissues)) << s->GetLastError();
+  vtkChainMailTissueTable::Tissue custom = *s->GetTissueTable()->FindTissue(1);
+  custom.Name = "my fat";
+  ASSERT_TRUE(s->SetTissue(custom));
+  ASSERT_TRUE(s->Segment()) << s->GetLastError();
+  EXPECT_EQ(s->GetTissueTable()->FindTissue(1)->Name, "my fat");
+}
