@@ -222,6 +222,12 @@ void ChainMailSliceView::SetLabels(vtkImageData* labels, vtkLookupTable* colors)
   this->UpdateSlice();
 }
 
+bool ChainMailSliceView::ShowsLabels() const
+{
+  return this->LabelsDisplay && this->LabelSlice->GetVisibility() &&
+    this->Stack->HasImage(this->LabelSlice);
+}
+
 void ChainMailSliceView::SetOverlayOpacity(double opacity)
 {
   this->LabelSlice->GetProperty()->SetOpacity(std::min(std::max(opacity, 0.0), 1.0));

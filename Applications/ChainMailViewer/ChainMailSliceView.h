@@ -41,6 +41,8 @@ public:
   // The label overlay (same dimensions as the image) and its colours (entry i: label i).
   void SetLabels(vtkImageData* labels, vtkLookupTable* colors);
   void SetOverlayOpacity(double opacity);
+  // Whether the label overlay is drawn.
+  bool ShowsLabels() const;
   double OverlayOpacity() const;
   // Grey-level window of the scan.
   void SetWindowLevel(double window, double level);

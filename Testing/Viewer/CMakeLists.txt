@@ -14,6 +14,7 @@ add_executable(chainmail_viewer_tests
   TestChainMailViewer.cxx)
 target_link_libraries(chainmail_viewer_tests PRIVATE
   ChainMailViewerLib
+  chainmail_scan_test_utilities
   Qt5::Test
   VTK::IOImage
   VTK::ImagingCore

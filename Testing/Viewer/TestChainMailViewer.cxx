@@ -6,6 +6,7 @@
 #include "ChainMailMainWindow.h"
 #include "ChainMailObjectView.h"
 #include "ChainMailPanels.h"
+#include "ChainMailScanPhantom.h"
 #include "ChainMailSessionGrabRepresentation.h"
 #include "ChainMailSliceView.h"
 #include "ChainMailViewerReporter.h"
@@ -864,5 +865,44 @@ TEST_F(Viewer, TheCameraFitsAnObjectBuiltAfterStartUpAndStaysOnARebuild)
   for (int a = 0; a < 3; ++a)
   {
     EXPECT_DOUBLE_EQ(after[a], position[a]);
+  }
+}
+
+//------------------------------------------------------------------------------
+// Scan only, CT preset, Build (the Segment panel's path): the slice views keep the label
+// overlay over the built object, coloured by the shipped CT table.
+TEST_F(Viewer, AfterSegmentingAndBuildingTheSlicesKeepTheLabelOverlay)
+{
+  const std::string dir = TempDirectory("ct-build");
+  const std::string scan = dir + "/ct.nii.gz";
+  chainmail_test::WriteScan(chainmail_test::MakeCTPhantom(), scan);
+  ChainMailViewerOptions options;
+  options.Scan = scan;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  vtkChainMailSession::SegmentationSettings seg = this->Session()->GetSegmentationSettings();
+  seg.Method = vtkChainMailScanSegmentation::CT_PRESET;
+  this->Session()->SetSegmentationSettings(seg);
+  bool finished = false, ok = false;
+  auto done = [&](bool result)
+  {
+    ok = result;
+    finished = true;
+  };
+  this->Window->Segment(done);
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+  for (int v = 0; v < 3; ++v)
+  {
+    EXPECT_TRUE(this->Window->SliceView(v)->ShowsLabels()) << "view " << v << " after segmenting";
+  }
+  EXPECT_EQ(this->Session()->GetTissueTable()->GetNumberOfTissues(), 3);
+  finished = false;
+  this->Window->BuildObject(done);
+  ASSERT_TRUE(WaitFor([&]() { return finished; }));
+  ASSERT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Session()->HasObject());
+  for (int v = 0; v < 3; ++v)
+  {
+    EXPECT_TRUE(this->Window->SliceView(v)->ShowsLabels()) << "view " << v << " after building";
   }
 }
