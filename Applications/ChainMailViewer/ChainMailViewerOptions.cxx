@@ -158,5 +158,11 @@ bool ChainMailViewerOptions::Parse(const std::vector<std::string>& args, std::st
       return false;
     }
   }
+  if (!this->Labels.empty() && this->Scan.empty())
+  {
+    // Pairing them with the default head (or a session's scan) would be a silent guess.
+    error = "the label map \"" + this->Labels + "\" needs its scan: name the scan too (-g SCAN)";
+    return false;
+  }
   return true;
 }

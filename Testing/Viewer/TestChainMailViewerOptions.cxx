@@ -71,6 +71,12 @@ TEST(ViewerOptions, UsageErrorsNameTheProblem)
   EXPECT_NE(why.find("more than one scan"), std::string::npos);
   Parse({ "--size", "10x10" }, false, &why);
   EXPECT_NE(why.find("WIDTHxHEIGHT"), std::string::npos);
+  // Labels without a scan are not paired with the default head.
+  Parse({ "-s", "labels.nii.gz" }, false, &why);
+  EXPECT_NE(why.find("needs its scan"), std::string::npos) << why;
+  Parse({ "--session", "s.json", "--labels", "labels.nii.gz" }, false, &why);
+  EXPECT_NE(why.find("needs its scan"), std::string::npos) << why;
+  Parse({ "scan.nii.gz", "-s", "labels.nii.gz" });
 }
 
 // Scripted runs print each error once, on one line, without vtkLogger's colour codes.
