@@ -32,6 +32,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMimeData>
+#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSaveFile>
@@ -55,6 +56,30 @@
 
 namespace
 {
+// The status message: asks for no width (a long message must not push the numbers beside
+// it) and draws what fits, elided, the whole text in its tooltip.
+class ElidedLabel : public QLabel
+{
+public:
+  explicit ElidedLabel(QWidget* parent)
+    : QLabel(parent)
+  {
+    this->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  }
+  QSize minimumSizeHint() const override { return QSize(0, QLabel::minimumSizeHint().height()); }
+  QSize sizeHint() const override { return QSize(80, QLabel::sizeHint().height()); }
+
+protected:
+  void paintEvent(QPaintEvent*) override
+  {
+    QPainter painter(this);
+    const QRect r = this->contentsRect();
+    const QString shown = this->fontMetrics().elidedText(this->text(), Qt::ElideRight, r.width());
+    painter.drawText(r, Qt::AlignVCenter | Qt::AlignLeft, shown);
+    this->setToolTip(shown == this->text() ? QString() : this->text());
+  }
+};
+
 QString Q(const std::string& s)
 {
   return QString::fromStdString(s);
@@ -398,7 +423,8 @@ void ChainMailMainWindow::BuildMenus()
 
 void ChainMailMainWindow::BuildStatusBar()
 {
-  this->StatusText = new QLabel(this);
+  this->StatusText = new ElidedLabel(this);
+  this->StatusText->setObjectName("StatusMessage");
   this->ElementsText = new QLabel(this);
   this->TimingText = new QLabel(this);
   this->FpsText = new QLabel(this);
@@ -414,7 +440,6 @@ void ChainMailMainWindow::BuildStatusBar()
   this->TimingText->setMinimumWidth(this->fontMetrics().horizontalAdvance(
     "move: deform 0000.0 ms, geometry 000.0 ms, slices 0000.0 ms, render 000.0 ms"));
   this->FpsText->setMinimumWidth(this->fontMetrics().horizontalAdvance("000 fps"));
-  this->StatusText->setMinimumWidth(80);
   this->statusBar()->addWidget(this->StatusText, 1);
   this->statusBar()->addPermanentWidget(this->ElementsText);
   this->statusBar()->addPermanentWidget(this->TimingText);

@@ -37,8 +37,10 @@
 #include <QDropEvent>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QLabel>
 #include <QMimeData>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTableWidget>
 #include <QTest>
@@ -905,4 +907,26 @@ TEST_F(Viewer, AfterSegmentingAndBuildingTheSlicesKeepTheLabelOverlay)
   {
     EXPECT_TRUE(this->Window->SliceView(v)->ShowsLabels()) << "view " << v << " after building";
   }
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, ALongStatusMessageNeverCoversTheElementCount)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions(), 1000, 700));
+  QLabel* message = this->Window->findChild<QLabel*>("StatusMessage");
+  ASSERT_NE(message, nullptr);
+  QLabel* elements = nullptr;
+  for (QLabel* label : this->Window->statusBar()->findChildren<QLabel*>())
+  {
+    if (label->text().contains("elements"))
+    {
+      elements = label;
+    }
+  }
+  ASSERT_NE(elements, nullptr);
+  message->setText(QString("a very long message that says a great deal ").repeated(12));
+  WaitFor([]() { return false; }, 200);
+  EXPECT_LE(message->geometry().right(), elements->geometry().left());
+  EXPECT_GE(elements->width(), elements->fontMetrics().horizontalAdvance(elements->text()));
 }
