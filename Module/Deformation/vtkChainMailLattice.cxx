@@ -110,6 +110,7 @@ void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) c
 
 void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
 {
+  this->Field.Valid = false; // the kept distances come from the old limits
   const size_t m = this->Materials.size();
   this->PairBoxes.resize(m * m * 3);
   const double* h = this->RestLength;

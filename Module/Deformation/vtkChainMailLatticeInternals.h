@@ -263,6 +263,29 @@ public:
     void SetBound(double b) { std::memcpy(this->BoundBits, &b, sizeof(b)); }
   };
   std::vector<SearchSlot> Search;
+  // The last exact search's distance field, kept in Search for the next move of the same
+  // element in the same component and direction (a drag): its bounds depend only on the
+  // materials and the grabbed element, never on the state. Each search takes three stamps:
+  // Run (offered, not yet looked at), Run + 1 (moved: its distance is exact and it offered
+  // it to every neighbour), Run + 2 (looked at, did not move). Any other search, a dry run,
+  // a stamp wrap or a material change drops it.
+  struct DistanceField
+  {
+    bool Valid = false;
+    vtkIdType Grabbed = -1;
+    int Component = -1;
+    double Sign = 0.0;
+    uint32_t Run = 0;
+    Box3 Expanded; // ijk bounds of the elements at Run + 1
+  };
+  DistanceField Field;
+  std::vector<chainmail::QueueEntry> Seeds; // a reused field's frontier, by key
+  uint32_t NextSearchRun()
+  {
+    const uint32_t run = this->NextStamp();
+    this->CurrentStamp += 2;
+    return run;
+  }
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
   uint32_t CurrentStamp = 0;
   // The exact search's bucket queue (Dial's, over reduced keys): circular buckets, the
@@ -332,6 +355,7 @@ public:
       std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
       std::fill(this->Search.begin(), this->Search.end(), SearchSlot{ { 0, 0 }, 0 });
       this->CurrentStamp = 0;
+      this->Field.Valid = false;
     }
     return ++this->CurrentStamp;
   }

@@ -414,9 +414,19 @@ struct DryRun
   double Step;  // the largest fraction found so far
 };
 
+//
+// The bounds are kept relative to the grabbed element's (V - sign * grabbed, a sum of link
+// weights), so that they do not depend on the target. With `reuse`, the field of the last
+// search (same element, component and side; in.Field) is the start: it holds the exact
+// distance of every element that moved in it (an element moves only if every element on
+// its shortest path does, so those were all searched), and a tentative one of their
+// neighbours. One pass over the moved elements' box clamps the moved ones onto their new
+// bound and queues the neighbours, from which the search goes on wherever the move now
+// reaches further. Nothing of that depends on the state, so moves, relaxation or a new
+// state in between leave it valid.
 template <typename T, typename Touch>
 bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
-  double grabbed, Touch&& touch, DryRun* dry = nullptr)
+  double grabbed, Touch&& touch, DryRun* dry = nullptr, bool reuse = false)
 {
   const size_t m = in.Materials.size();
   // Weights and reduced weights, [((dir * m + mp) * m + me) * 3 + axis] * 2 (+ 1).
@@ -508,23 +518,80 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
-  const double key0 = sign * grabbed - sign * R[3 * g + c];
-  slot[g].SetBound(sign * grabbed);
-  slot[g].Visit = run;
+  const double base = sign * grabbed;
+  const double key0 = -sign * R[3 * g + c];
   long cur = 0;
   size_t pending = 0;
-  in.Now.push_back(chainmail::QueueEntry{ sign * grabbed, key0, g });
+  Internals::DistanceField& field = in.Field;
+  std::vector<chainmail::QueueEntry>& seeds = in.Seeds;
+  seeds.clear();
+  size_t seedAt = 0;
+  if (reuse)
+  {
+    const Box3 box = field.Expanded.Dilated(1, in.Dims);
+    for (int k = box.Min[2]; k <= box.Max[2]; ++k)
+    {
+      for (int j = box.Min[1]; j <= box.Max[1]; ++j)
+      {
+        const vtkIdType row = j * s1 + k * s2;
+        for (int i = box.Min[0]; i <= box.Max[0]; ++i)
+        {
+          const vtkIdType e = row + i;
+          Internals::SearchSlot& se = slot[e];
+          const uint32_t state = se.Visit - run;
+          if (state == 1)
+          {
+            const double v = base + se.GetBound();
+            T& xe = X[3 * e + c];
+            if (e != g && sign * static_cast<double>(xe) > v)
+            {
+              if (pinned && pinned[e])
+              {
+                return false;
+              }
+              touch(e, i, j, k);
+              xe = static_cast<T>(sign * v);
+            }
+          }
+          else if (state == 0 || state == 2)
+          {
+            se.Visit = run;
+            const double d = se.GetBound();
+            seeds.push_back(chainmail::QueueEntry{ d, d - sign * R[3 * e + c], e });
+          }
+        }
+      }
+    }
+    std::sort(seeds.begin(), seeds.end(),
+      [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b) { return a.Key < b.Key; });
+  }
+  else
+  {
+    field.Expanded.SetEmpty();
+    slot[g].SetBound(0.0);
+    slot[g].Visit = run;
+    in.Now.push_back(chainmail::QueueEntry{ 0.0, key0, g });
+  }
+  // The field stays usable only after a search that moves (a dry run leaves the moved
+  // elements unmarked where it stops early).
+  field.Valid = !dry;
+  field.Grabbed = g;
+  field.Component = c;
+  field.Sign = sign;
+  field.Run = run;
 
   // Settle one element: move it onto its bound, then offer the bound on to its neighbours.
   // False: a pinned element would move.
   auto settle = [&](const chainmail::QueueEntry& entry) -> bool
   {
     const vtkIdType e = entry.Id;
-    const double v = entry.Value;
-    if (v != slot[e].GetBound())
+    Internals::SearchSlot& se = slot[e];
+    const double d = entry.Value;
+    if (d != se.GetBound() || se.Visit == run + 1)
     {
-      return true; // stale: a tighter path reached e since
+      return true; // stale: a tighter path reached e since, or e went on at this bound
     }
+    const double v = base + d;
     int i, j, k;
     if (small)
     {
@@ -545,6 +612,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       const double old = sign * static_cast<double>(X[3 * e + c]);
       if (e != g && old <= v)
       {
+        se.Visit = run + 2;
         return true;
       }
       // At fraction s the bound is v + (1 - s) * Delta; it must stay at or above the wall
@@ -560,6 +628,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       T& xe = X[3 * e + c];
       if (sign * static_cast<double>(xe) <= v)
       {
+        se.Visit = run + 2;
         return true; // the old position satisfies the bound: so will everything past it
       }
       if (pinned && pinned[e])
@@ -569,6 +638,8 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       touch(e, i, j, k);
       xe = static_cast<T>(sign * v);
     }
+    se.Visit = run + 1;
+    field.Expanded.Add(i, j, k);
     const int me = material[e];
     const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
     const double key = entry.Key;
@@ -580,9 +651,9 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         return;
       }
       const double* wn = we[dir] + (mn * 3 + a) * 2;
-      const double candidate = v + wn[0];
+      const double candidate = d + wn[0];
       Internals::SearchSlot& sn = slot[n];
-      if (sn.Visit != run || candidate < sn.GetBound())
+      if (sn.Visit - run > 2u || candidate < sn.GetBound())
       {
         sn.Visit = run;
         sn.SetBound(candidate);
@@ -641,16 +712,55 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     }
     return true;
   };
+  // A reused field's frontier joins the queue as the search reaches its keys.
+  auto inject = [&]()
+  {
+    for (; seedAt < seeds.size(); ++seedAt)
+    {
+      const chainmail::QueueEntry& entry = seeds[seedAt];
+      const double b = (entry.Key - key0) * inverse;
+      if (!(b < static_cast<double>(cur + nb - 1)))
+      {
+        break;
+      }
+      if (!(b >= static_cast<double>(cur + 1)))
+      {
+        in.Now.push_back(entry);
+        continue;
+      }
+      const long at = static_cast<long>(b) & mask;
+      in.Buckets[at].push_back(entry);
+      in.BucketSorts[at] |= floods[material[entry.Id]];
+      ++pending;
+    }
+  };
+  inject();
   if (!drainNow())
   {
     return false;
   }
-  while (pending > 0)
+  while (pending > 0 || seedAt < seeds.size())
   {
+    if (pending == 0)
+    {
+      const double b = (seeds[seedAt].Key - key0) * inverse;
+      cur = std::max(cur, static_cast<long>(b) - 1);
+      inject();
+      if (!drainNow())
+      {
+        return false;
+      }
+      continue;
+    }
     std::vector<chainmail::QueueEntry>& bucket = in.Buckets[cur & mask];
     if (bucket.empty())
     {
       ++cur;
+      inject();
+      if (!drainNow())
+      {
+        return false;
+      }
       continue;
     }
     // Nothing lands in this bucket while it is settled (later keys go further on, equal or
@@ -673,6 +783,11 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     bucket.clear();
     in.BucketSorts[cur & mask] = 0;
     ++cur;
+    inject();
+    if (!drainNow())
+    {
+      return false;
+    }
   }
   return true;
 }
@@ -725,7 +840,11 @@ Internals::Outcome GeneralSweep(
     }
     x[c] = p[c];
     const double sign = p[c] < start[c] ? 1.0 : -1.0;
-    if (!BoundSearch(in, X, R, g, c, sign, in.NextStamp(), static_cast<double>(p[c]), touch))
+    const Internals::DistanceField& field = in.Field;
+    const bool reuse =
+      field.Valid && field.Grabbed == g && field.Component == c && field.Sign == sign;
+    const uint32_t run = reuse ? field.Run : in.NextSearchRun();
+    if (!BoundSearch(in, X, R, g, c, sign, run, static_cast<double>(p[c]), touch, nullptr, reuse))
     {
       return Internals::Blocked;
     }
@@ -1024,7 +1143,7 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
         dry.Wall =
           !this->HasWalls ? -HUGE_VAL : (sign > 0 ? this->Walls[2 * c] : -this->Walls[2 * c + 1]);
         BoundSearch(
-          *this, X, R, g, c, sign, this->NextStamp(), static_cast<double>(p[c]), none, &dry);
+          *this, X, R, g, c, sign, this->NextSearchRun(), static_cast<double>(p[c]), none, &dry);
       }
       return std::max(0.0, dry.Step);
     });

@@ -513,6 +513,138 @@ TEST(Tissue, ThinRigidShellAroundSoftCoreEqualsTheExactDefinition)
   }
 }
 
+// Drags: the same element moved on and on in one direction, so that each step can start
+// from the previous step's distances, with relaxation (the state changes, the distances do
+// not), tissue-table edits (the distances change), Reset, turns and other elements in
+// between. Every step must still equal the exact definition.
+TEST(Tissue, DragsWithRelaxationAndTableEditsEqualTheExactDefinition)
+{
+  std::mt19937 rng(2024);
+  int compared = 0, edits = 0;
+  for (int variant = 0; variant < 6; ++variant)
+  {
+    const bool useFloat = variant % 2 == 1;
+    Grid grid;
+    grid.Dims[0] = 15;
+    grid.Dims[1] = 13;
+    grid.Dims[2] = 9;
+    grid.Spacing = { { 0.96, 0.96, 1.5 } };
+    Limits soft;
+    soft.Compression = { { 0.7, 0.7, 0.7 } };
+    soft.Stretch = { { 1.4, 1.4, 1.4 } };
+    soft.Shear = { { 0.25, 0.25, 0.25 } };
+    std::vector<Limits> byLabel = { Limits(), soft, RandomLimits(rng), Rigid() };
+    auto lattice = MakeLattice(grid, Limits(), useFloat);
+    auto tableOf = [&](const std::vector<Limits>& limits)
+    {
+      auto table = vtkSmartPointer<vtkChainMailTissueTable>::New();
+      for (int l = 1; l <= 3; ++l)
+      {
+        EXPECT_TRUE(table->SetTissue(MakeTissue(l, limits[l], 0.7)));
+      }
+      return table;
+    };
+    // Variants 0, 1: a skull-like shell (scalp, rigid shell, core); the others: random
+    // labels with holes.
+    std::vector<int> label(grid.Size(), 0);
+    for (int k = 0; k < grid.Dims[2]; ++k)
+    {
+      for (int j = 0; j < grid.Dims[1]; ++j)
+      {
+        for (int i = 0; i < grid.Dims[0]; ++i)
+        {
+          const double q[3] = { (i - 7.0) / 7.0, (j - 6.0) / 6.0, (k - 4.0) / 4.0 };
+          const double depth = (1.0 - std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2])) * 6.0;
+          const unsigned r = rng() % 10;
+          label[grid.Id(i, j, k)] = variant < 2
+            ? (depth < 0 ? 0 : (depth < 1.5 ? 1 : (depth < 2.5 ? 3 : 2)))
+            : (r < 2 ? 0 : (r < 6 ? 1 : (r < 8 ? 2 : 3)));
+        }
+      }
+    }
+    ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), tableOf(byLabel), nullptr))
+      << lattice->GetLastError();
+    const double tolerance = useFloat ? 64 * 1.2e-7 * 40.0 : 1e-9;
+    long g = -1;
+    do
+    {
+      g = rng() % grid.Size();
+    } while (!label[g]);
+    int axis = 0;
+    double stepLength = -0.5;
+    for (int step = 0; step < 60; ++step)
+    {
+      const unsigned what = rng() % 12;
+      if (what == 0)
+      {
+        // Loosen or stiffen one tissue; a stiffening the state does not allow is refused.
+        std::vector<Limits> edited = byLabel;
+        const int l = 1 + static_cast<int>(rng() % 2);
+        const bool looser = rng() % 3 != 0;
+        std::uniform_real_distribution<double> f(looser ? 1.0 : 0.8, 1.25);
+        for (int a = 0; a < 3; ++a)
+        {
+          edited[l].Compression[a] = std::min(1.0, edited[l].Compression[a] / f(rng));
+          edited[l].Stretch[a] = std::max(1.0, edited[l].Stretch[a] * f(rng));
+          edited[l].Shear[a] = edited[l].Shear[a] * f(rng);
+        }
+        if (lattice->SetMaterials(Labels(grid, label), tableOf(edited), nullptr))
+        {
+          byLabel = edited;
+          ++edits;
+        }
+      }
+      else if (what == 1)
+      {
+        lattice->Reset();
+      }
+      else if (what == 2)
+      {
+        do // another element for a while
+        {
+          g = rng() % grid.Size();
+        } while (!label[g]);
+      }
+      else if (what == 3)
+      {
+        axis = static_cast<int>(rng() % 3); // turn
+        stepLength = rng() % 2 ? 0.5 : -0.5;
+      }
+      if (what % 3 == 1)
+      {
+        lattice->Relax(1 + static_cast<int>(rng() % 4), 1e-6, g);
+      }
+      Vec3 target = Positions(lattice->GetPoints())[g];
+      target[axis] += stepLength;
+      if (what == 4)
+      {
+        target[(axis + 1) % 3] += 0.3; // a diagonal step: two components
+      }
+      if (useFloat)
+      {
+        for (double& v : target)
+        {
+          v = static_cast<float>(v);
+        }
+      }
+      const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+        static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+        static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+      const std::vector<Vec3> before = Positions(lattice->GetPoints());
+      ASSERT_EQ(1.0, lattice->Move(ijk[0], ijk[1], ijk[2], target.data()));
+      const std::vector<Vec3> after = Positions(lattice->GetPoints());
+      const std::vector<Vec3> expected = ExactDefinition(grid, byLabel, label, before, g, target);
+      long where = -1;
+      ASSERT_LE(MaxDifference(after, expected, where), tolerance)
+        << "variant " << variant << " step " << step << " element " << where;
+      ASSERT_LE(MaxViolationMixed(grid, byLabel, label, after), useFloat ? 1e-5 : 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_EQ(360, compared);
+  EXPECT_GT(edits, 5);
+}
+
 // A rigid inclusion inside soft tissue moves as a body while the tissue around deforms.
 TEST(Tissue, RigidInclusionStaysRigid)
 {
