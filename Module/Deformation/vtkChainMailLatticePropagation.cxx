@@ -555,9 +555,14 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
           }
           else if (state == 0 || state == 2)
           {
-            se.Visit = run;
+            // Only a neighbour that its kept bound moves now starts a search: any other
+            // can only move through a tighter bound, which a moved neighbour then offers.
             const double d = se.GetBound();
-            seeds.push_back(chainmail::QueueEntry{ d, d - sign * R[3 * e + c], e });
+            if (sign * static_cast<double>(X[3 * e + c]) > base + d)
+            {
+              se.Visit = run;
+              seeds.push_back(chainmail::QueueEntry{ d, d - sign * R[3 * e + c], e });
+            }
           }
         }
       }
