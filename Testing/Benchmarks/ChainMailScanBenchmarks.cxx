@@ -148,6 +148,7 @@ void BM_HeadPhantomDrag(benchmark::State& state)
     ++gi;
   }
   double seconds = 0.0, worst = 0.0, moved = 0.0, cpu = 0.0, cpuWorst = 0.0;
+  double firstCpu = 0.0, firstCpuWorst = 0.0; // the first drag: no distances kept yet
   int steps = 0;
   for (auto _ : state)
   {
@@ -167,6 +168,11 @@ void BM_HeadPhantomDrag(benchmark::State& state)
       const double dc = ThreadSeconds() - c0;
       cpu += dc;
       cpuWorst = std::max(cpuWorst, dc);
+      if (steps < 16)
+      {
+        firstCpu += dc;
+        firstCpuWorst = std::max(firstCpuWorst, dc);
+      }
       const double dt = Seconds(t0, t1);
       dragSeconds += dt;
       worst = std::max(worst, dt);
@@ -189,6 +195,9 @@ void BM_HeadPhantomDrag(benchmark::State& state)
   state.counters["max_ms_step"] = 1e3 * worst;
   state.counters["cpu_ms_per_step"] = 1e3 * cpu / steps;
   state.counters["cpu_max_ms_step"] = 1e3 * cpuWorst;
+  // The second drag starts from the first one's distances (the same element and direction).
+  state.counters["first_cpu_ms_per_step"] = 1e3 * firstCpu / std::min(steps, 16);
+  state.counters["first_cpu_max_ms_step"] = 1e3 * firstCpuWorst;
   state.counters["moved_per_step"] = moved / steps;
   state.counters["ns_per_moved"] = moved > 0 ? 1e9 * seconds / moved : 0.0;
 }
