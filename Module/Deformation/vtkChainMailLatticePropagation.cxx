@@ -577,8 +577,8 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     slot[g].Visit = run;
     in.Now.push_back(chainmail::QueueEntry{ 0.0, key0, g });
   }
-  // The field stays usable only after a search that moves (a dry run leaves the moved
-  // elements unmarked where it stops early).
+  // A dry run drops the field: the move that follows it goes a fraction of the step and
+  // searches afresh from the restored state.
   field.Valid = !dry;
   field.Grabbed = g;
   field.Component = c;
@@ -748,8 +748,9 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   {
     if (pending == 0)
     {
+      // Jump to the next seed's bucket (it then goes to the Now list, whatever the ring).
       const double b = (seeds[seedAt].Key - key0) * inverse;
-      cur = std::max(cur, static_cast<long>(b) - 1);
+      cur = std::max(cur, static_cast<long>(std::floor(b)));
       inject();
       if (!drainNow())
       {
