@@ -9,6 +9,7 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -189,6 +190,9 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     this->Search.assign(this->N, SearchSlot{ { 0, 0 }, 0 });
     this->RowReachA.assign(this->Dims[1], -1);
     this->RowReachB.assign(this->Dims[1], -1);
+    this->ExpandedLo.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], INT_MAX);
+    this->ExpandedHi.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], -1);
+    this->Field.Expanded.SetEmpty();
     this->CurrentStamp = 0;
   }
 }

@@ -278,6 +278,9 @@ public:
     uint32_t Run = 0;
     Box3 Expanded; // ijk bounds of the elements at Run + 1
   };
+  // Per row (j, k), the i extent of the field's moved elements, so that the pass of a reused
+  // field walks the rows' extents rather than the whole box (8 bytes per row).
+  std::vector<int> ExpandedLo, ExpandedHi;
   DistanceField Field;
   std::vector<chainmail::QueueEntry> Seeds; // a reused field's frontier, by key
   uint32_t NextSearchRun()

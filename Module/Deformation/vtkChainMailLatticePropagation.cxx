@@ -4,6 +4,7 @@
 #include "vtkChainMailLatticeInternals.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -524,6 +525,8 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   size_t pending = 0;
   Internals::DistanceField& field = in.Field;
   std::vector<chainmail::QueueEntry>& seeds = in.Seeds;
+  int* rowLo = in.ExpandedLo.data();
+  int* rowHi = in.ExpandedHi.data();
   seeds.clear();
   size_t seedAt = 0;
   if (reuse)
@@ -534,7 +537,37 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       for (int j = box.Min[1]; j <= box.Max[1]; ++j)
       {
         const vtkIdType row = j * s1 + k * s2;
-        for (int i = box.Min[0]; i <= box.Max[0]; ++i)
+        // The moved elements of this row and the four rows beside it, and one more on each
+        // side: every moved element and every neighbour of one.
+        const size_t r = static_cast<size_t>(j) + static_cast<size_t>(k) * nj;
+        int lo = rowLo[r], hi = rowHi[r];
+        auto unite = [&](size_t q)
+        {
+          lo = std::min(lo, rowLo[q]);
+          hi = std::max(hi, rowHi[q]);
+        };
+        if (j > 0)
+        {
+          unite(r - 1);
+        }
+        if (j + 1 < nj)
+        {
+          unite(r + 1);
+        }
+        if (k > 0)
+        {
+          unite(r - nj);
+        }
+        if (k + 1 < nk)
+        {
+          unite(r + nj);
+        }
+        if (hi < 0)
+        {
+          continue;
+        }
+        const int i1 = std::min(ni - 1, hi + 1);
+        for (int i = std::max(0, lo - 1); i <= i1; ++i)
         {
           const vtkIdType e = row + i;
           Internals::SearchSlot& se = slot[e];
@@ -572,6 +605,15 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   }
   else
   {
+    const Box3& old = field.Expanded;
+    for (int k = old.Min[2]; k <= old.Max[2]; ++k)
+    {
+      for (int j = old.Min[1]; j <= old.Max[1]; ++j)
+      {
+        rowLo[j + static_cast<size_t>(k) * nj] = INT_MAX;
+        rowHi[j + static_cast<size_t>(k) * nj] = -1;
+      }
+    }
     field.Expanded.SetEmpty();
     slot[g].SetBound(0.0);
     slot[g].Visit = run;
@@ -645,6 +687,9 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     }
     se.Visit = run + 1;
     field.Expanded.Add(i, j, k);
+    const size_t r = static_cast<size_t>(j) + static_cast<size_t>(k) * nj;
+    rowLo[r] = std::min(rowLo[r], i);
+    rowHi[r] = std::max(rowHi[r], i);
     const int me = material[e];
     const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
     const double key = entry.Key;
