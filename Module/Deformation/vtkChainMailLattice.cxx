@@ -192,7 +192,8 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     this->RowReachB.assign(this->Dims[1], -1);
     this->ExpandedLo.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], INT_MAX);
     this->ExpandedHi.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], -1);
-    this->Field.Expanded.SetEmpty();
+    this->Field.FirstRow = std::numeric_limits<vtkIdType>::max();
+    this->Field.LastRow = -1;
     this->CurrentStamp = 0;
   }
 }

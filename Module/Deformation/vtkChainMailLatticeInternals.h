@@ -265,10 +265,10 @@ public:
   std::vector<SearchSlot> Search;
   // The last exact search's distance field, kept in Search for the next move of the same
   // element in the same component and direction (a drag): its bounds depend only on the
-  // materials and the grabbed element, never on the state. Each search takes three stamps:
-  // Run (offered, not yet looked at), Run + 1 (moved: its distance is exact and it offered
-  // it to every neighbour), Run + 2 (looked at, did not move). Any other search, a dry run,
-  // a stamp wrap or a material change drops it.
+  // materials and the grabbed element, never on the state. Each search takes two stamps:
+  // Run (offered a distance, did not move) and Run + 1 (moved: its distance is exact and it
+  // offered it to every neighbour). Any other search, a dry run, a stamp wrap or a material
+  // change drops it.
   struct DistanceField
   {
     bool Valid = false;
@@ -276,17 +276,19 @@ public:
     int Component = -1;
     double Sign = 0.0;
     uint32_t Run = 0;
-    Box3 Expanded; // ijk bounds of the elements at Run + 1
+    double Frame = 0.0; // bounds are kept as Frame + distance (Frame: sign * first target)
+    // Rows (j + k * Dims[1]) that hold elements at Run + 1, and per row their i extent
+    // (ExpandedLo/Hi), so that the pass of a reused field walks only those extents.
+    vtkIdType FirstRow = std::numeric_limits<vtkIdType>::max();
+    vtkIdType LastRow = -1;
   };
-  // Per row (j, k), the i extent of the field's moved elements, so that the pass of a reused
-  // field walks the rows' extents rather than the whole box (8 bytes per row).
-  std::vector<int> ExpandedLo, ExpandedHi;
   DistanceField Field;
+  std::vector<int> ExpandedLo, ExpandedHi;  // 8 bytes per row
   std::vector<chainmail::QueueEntry> Seeds; // a reused field's frontier, by key
   uint32_t NextSearchRun()
   {
     const uint32_t run = this->NextStamp();
-    this->CurrentStamp += 2;
+    this->CurrentStamp += 1;
     return run;
   }
   std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row

@@ -416,8 +416,7 @@ struct DryRun
 };
 
 //
-// The bounds are kept relative to the grabbed element's (V - sign * grabbed, a sum of link
-// weights), so that they do not depend on the target. With `reuse`, the field of the last
+// With `reuse`, the field of the last
 // search (same element, component and side; in.Field) is the start: it holds the exact
 // distance of every element that moved in it (an element moves only if every element on
 // its shortest path does, so those were all searched), and a tentative one of their
@@ -519,11 +518,14 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
-  const double base = sign * grabbed;
-  const double key0 = -sign * R[3 * g + c];
+  // Bounds are kept in the frame of the search that started the field (sign * its target),
+  // so a fresh search adds exactly as before and a reused one shifts by the target's move.
+  Internals::DistanceField& field = in.Field;
+  const double frame = reuse ? field.Frame : sign * grabbed;
+  const double shift = sign * grabbed - frame;
+  const double key0 = frame - sign * R[3 * g + c];
   long cur = 0;
   size_t pending = 0;
-  Internals::DistanceField& field = in.Field;
   std::vector<chainmail::QueueEntry>& seeds = in.Seeds;
   int* rowLo = in.ExpandedLo.data();
   int* rowHi = in.ExpandedHi.data();
@@ -531,71 +533,70 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   size_t seedAt = 0;
   if (reuse)
   {
-    const Box3 box = field.Expanded.Dilated(1, in.Dims);
-    for (int k = box.Min[2]; k <= box.Max[2]; ++k)
+    const vtkIdType rows = static_cast<vtkIdType>(nj) * nk;
+    const vtkIdType r1 = std::min(rows - 1, field.LastRow + nj);
+    for (vtkIdType r = std::max<vtkIdType>(0, field.FirstRow - nj); r <= r1; ++r)
     {
-      for (int j = box.Min[1]; j <= box.Max[1]; ++j)
+      const int k = static_cast<int>(r / nj),
+                j = static_cast<int>(r - static_cast<vtkIdType>(k) * nj);
+      const vtkIdType row = r * ni;
+      // The moved elements of this row and the four rows beside it, and one more on each
+      // side: every moved element and every neighbour of one.
+      int lo = rowLo[r], hi = rowHi[r];
+      auto unite = [&](vtkIdType q)
       {
-        const vtkIdType row = j * s1 + k * s2;
-        // The moved elements of this row and the four rows beside it, and one more on each
-        // side: every moved element and every neighbour of one.
-        const size_t r = static_cast<size_t>(j) + static_cast<size_t>(k) * nj;
-        int lo = rowLo[r], hi = rowHi[r];
-        auto unite = [&](size_t q)
+        lo = std::min(lo, rowLo[q]);
+        hi = std::max(hi, rowHi[q]);
+      };
+      if (j > 0)
+      {
+        unite(r - 1);
+      }
+      if (j + 1 < nj)
+      {
+        unite(r + 1);
+      }
+      if (k > 0)
+      {
+        unite(r - nj);
+      }
+      if (k + 1 < nk)
+      {
+        unite(r + nj);
+      }
+      if (hi < 0)
+      {
+        continue;
+      }
+      const int i1 = std::min(ni - 1, hi + 1);
+      for (int i = std::max(0, lo - 1); i <= i1; ++i)
+      {
+        const vtkIdType e = row + i;
+        Internals::SearchSlot& se = slot[e];
+        const uint32_t state = se.Visit - run;
+        if (state == 1)
         {
-          lo = std::min(lo, rowLo[q]);
-          hi = std::max(hi, rowHi[q]);
-        };
-        if (j > 0)
-        {
-          unite(r - 1);
-        }
-        if (j + 1 < nj)
-        {
-          unite(r + 1);
-        }
-        if (k > 0)
-        {
-          unite(r - nj);
-        }
-        if (k + 1 < nk)
-        {
-          unite(r + nj);
-        }
-        if (hi < 0)
-        {
-          continue;
-        }
-        const int i1 = std::min(ni - 1, hi + 1);
-        for (int i = std::max(0, lo - 1); i <= i1; ++i)
-        {
-          const vtkIdType e = row + i;
-          Internals::SearchSlot& se = slot[e];
-          const uint32_t state = se.Visit - run;
-          if (state == 1)
+          const double v = se.GetBound() + shift;
+          T& xe = X[3 * e + c];
+          if (e != g && sign * static_cast<double>(xe) > v)
           {
-            const double v = base + se.GetBound();
-            T& xe = X[3 * e + c];
-            if (e != g && sign * static_cast<double>(xe) > v)
+            if (pinned && pinned[e])
             {
-              if (pinned && pinned[e])
-              {
-                return false;
-              }
-              touch(e, i, j, k);
-              xe = static_cast<T>(sign * v);
+              return false;
             }
+            touch(e, i, j, k);
+            xe = static_cast<T>(sign * v);
           }
-          else if (state == 0 || state == 2)
+        }
+        else if (state == 0)
+        {
+          // Only a neighbour that its kept bound moves now starts a search: any other
+          // can only move through a tighter bound, which a moved neighbour then offers.
+          const double d = se.GetBound();
+          if (sign * static_cast<double>(X[3 * e + c]) > d + shift)
           {
-            // Only a neighbour that its kept bound moves now starts a search: any other
-            // can only move through a tighter bound, which a moved neighbour then offers.
-            const double d = se.GetBound();
-            if (sign * static_cast<double>(X[3 * e + c]) > base + d)
-            {
-              se.Visit = run;
-              seeds.push_back(chainmail::QueueEntry{ d, d - sign * R[3 * e + c], e });
-            }
+            se.Visit = run;
+            seeds.push_back(chainmail::QueueEntry{ d, d - sign * R[3 * e + c], e });
           }
         }
       }
@@ -605,19 +606,16 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   }
   else
   {
-    const Box3& old = field.Expanded;
-    for (int k = old.Min[2]; k <= old.Max[2]; ++k)
+    for (vtkIdType r = field.FirstRow; r <= field.LastRow; ++r)
     {
-      for (int j = old.Min[1]; j <= old.Max[1]; ++j)
-      {
-        rowLo[j + static_cast<size_t>(k) * nj] = INT_MAX;
-        rowHi[j + static_cast<size_t>(k) * nj] = -1;
-      }
+      rowLo[r] = INT_MAX;
+      rowHi[r] = -1;
     }
-    field.Expanded.SetEmpty();
-    slot[g].SetBound(0.0);
+    field.FirstRow = std::numeric_limits<vtkIdType>::max();
+    field.LastRow = -1;
+    slot[g].SetBound(frame);
     slot[g].Visit = run;
-    in.Now.push_back(chainmail::QueueEntry{ 0.0, key0, g });
+    in.Now.push_back(chainmail::QueueEntry{ frame, key0, g });
   }
   // A dry run drops the field: the move that follows it goes a fraction of the step and
   // searches afresh from the restored state.
@@ -626,6 +624,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   field.Component = c;
   field.Sign = sign;
   field.Run = run;
+  field.Frame = frame;
 
   // Settle one element: move it onto its bound, then offer the bound on to its neighbours.
   // False: a pinned element would move.
@@ -638,7 +637,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     {
       return true; // stale: a tighter path reached e since, or e went on at this bound
     }
-    const double v = base + d;
+    const double v = d + shift;
     int i, j, k;
     if (small)
     {
@@ -659,7 +658,6 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       const double old = sign * static_cast<double>(X[3 * e + c]);
       if (e != g && old <= v)
       {
-        se.Visit = run + 2;
         return true;
       }
       // At fraction s the bound is v + (1 - s) * Delta; it must stay at or above the wall
@@ -675,7 +673,6 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       T& xe = X[3 * e + c];
       if (sign * static_cast<double>(xe) <= v)
       {
-        se.Visit = run + 2;
         return true; // the old position satisfies the bound: so will everything past it
       }
       if (pinned && pinned[e])
@@ -686,10 +683,11 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       xe = static_cast<T>(sign * v);
     }
     se.Visit = run + 1;
-    field.Expanded.Add(i, j, k);
-    const size_t r = static_cast<size_t>(j) + static_cast<size_t>(k) * nj;
+    const vtkIdType r = e / ni;
     rowLo[r] = std::min(rowLo[r], i);
     rowHi[r] = std::max(rowHi[r], i);
+    field.FirstRow = std::min(field.FirstRow, r);
+    field.LastRow = std::max(field.LastRow, r);
     const int me = material[e];
     const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
     const double key = entry.Key;
@@ -703,7 +701,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       const double* wn = we[dir] + (mn * 3 + a) * 2;
       const double candidate = d + wn[0];
       Internals::SearchSlot& sn = slot[n];
-      if (sn.Visit - run > 2u || candidate < sn.GetBound())
+      if (sn.Visit - run > 1u || candidate < sn.GetBound())
       {
         sn.Visit = run;
         sn.SetBound(candidate);
