@@ -683,7 +683,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       xe = static_cast<T>(sign * v);
     }
     se.Visit = run + 1;
-    const vtkIdType r = e / ni;
+    const vtkIdType r = j + static_cast<vtkIdType>(k) * nj;
     rowLo[r] = std::min(rowLo[r], i);
     rowHi[r] = std::max(rowHi[r], i);
     field.FirstRow = std::min(field.FirstRow, r);
