@@ -4,6 +4,7 @@
 #include "vtkChainMailLatticeInternals.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -417,9 +418,18 @@ struct DryRun
   double Step;  // the largest fraction found so far
 };
 
+//
+// With `reuse`, the field of the last
+// search (same element, component and side; in.Field) is the start: it holds the exact
+// distance of every element that moved in it (an element moves only if every element on
+// its shortest path does, so those were all searched), and a tentative one of their
+// neighbours. One pass over the moved elements' box clamps the moved ones onto their new
+// bound and queues the neighbours, from which the search goes on wherever the move now
+// reaches further. Nothing of that depends on the state, so moves, relaxation or a new
+// state in between leave it valid.
 template <typename T, typename Touch>
 bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
-  double grabbed, Touch&& touch, DryRun* dry = nullptr)
+  double grabbed, Touch&& touch, DryRun* dry = nullptr, bool reuse = false)
 {
   const size_t m = in.Materials.size();
   // Weights and reduced weights, [((dir * m + mp) * m + me) * 3 + axis] * 2 (+ 1).
@@ -511,23 +521,126 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
-  const double key0 = sign * grabbed - sign * R[3 * g + c];
-  slot[g].SetBound(sign * grabbed);
-  slot[g].Visit = run;
+  // Bounds are kept in the frame of the search that started the field (sign * its target),
+  // so a fresh search adds exactly as before and a reused one shifts by the target's move.
+  Internals::DistanceField& field = in.Field;
+  const double frame = reuse ? field.Frame : sign * grabbed;
+  const double shift = sign * grabbed - frame;
+  const double key0 = frame - sign * R[3 * g + c];
   long cur = 0;
   size_t pending = 0;
-  in.Now.push_back(chainmail::QueueEntry{ sign * grabbed, key0, g });
+  std::vector<chainmail::QueueEntry>& seeds = in.Seeds;
+  int* rowLo = in.ExpandedLo.data();
+  int* rowHi = in.ExpandedHi.data();
+  seeds.clear();
+  size_t seedAt = 0;
+  if (reuse)
+  {
+    const vtkIdType rows = static_cast<vtkIdType>(nj) * nk;
+    const vtkIdType r1 = std::min(rows - 1, field.LastRow + nj);
+    for (vtkIdType r = std::max<vtkIdType>(0, field.FirstRow - nj); r <= r1; ++r)
+    {
+      const int k = static_cast<int>(r / nj),
+                j = static_cast<int>(r - static_cast<vtkIdType>(k) * nj);
+      const vtkIdType row = r * ni;
+      // The moved elements of this row and the four rows beside it, and one more on each
+      // side: every moved element and every neighbour of one.
+      int lo = rowLo[r], hi = rowHi[r];
+      auto unite = [&](vtkIdType q)
+      {
+        lo = std::min(lo, rowLo[q]);
+        hi = std::max(hi, rowHi[q]);
+      };
+      if (j > 0)
+      {
+        unite(r - 1);
+      }
+      if (j + 1 < nj)
+      {
+        unite(r + 1);
+      }
+      if (k > 0)
+      {
+        unite(r - nj);
+      }
+      if (k + 1 < nk)
+      {
+        unite(r + nj);
+      }
+      if (hi < 0)
+      {
+        continue;
+      }
+      const int i1 = std::min(ni - 1, hi + 1);
+      for (int i = std::max(0, lo - 1); i <= i1; ++i)
+      {
+        const vtkIdType e = row + i;
+        Internals::SearchSlot& se = slot[e];
+        const uint32_t state = se.Visit - run;
+        if (state == 1)
+        {
+          const double v = se.GetBound() + shift;
+          T& xe = X[3 * e + c];
+          if (e != g && sign * static_cast<double>(xe) > v)
+          {
+            if (pinned && pinned[e])
+            {
+              return false;
+            }
+            touch(e, i, j, k);
+            xe = static_cast<T>(sign * v);
+          }
+        }
+        else if (state == 0)
+        {
+          // Only a neighbour that its kept bound moves now starts a search: any other
+          // can only move through a tighter bound, which a moved neighbour then offers.
+          const double d = se.GetBound();
+          if (sign * static_cast<double>(X[3 * e + c]) > d + shift)
+          {
+            se.Visit = run;
+            seeds.push_back(chainmail::QueueEntry{ d, d - sign * R[3 * e + c], e });
+          }
+        }
+      }
+    }
+    std::sort(seeds.begin(), seeds.end(),
+      [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b) { return a.Key < b.Key; });
+  }
+  else
+  {
+    for (vtkIdType r = field.FirstRow; r <= field.LastRow; ++r)
+    {
+      rowLo[r] = INT_MAX;
+      rowHi[r] = -1;
+    }
+    field.FirstRow = std::numeric_limits<vtkIdType>::max();
+    field.LastRow = -1;
+    slot[g].SetBound(frame);
+    slot[g].Visit = run;
+    in.Now.push_back(chainmail::QueueEntry{ frame, key0, g });
+  }
+  // A dry run drops the field: the move that follows it goes a fraction of the step and
+  // searches afresh from the restored state.
+  field.Valid = !dry;
+  field.Grabbed = g;
+  field.Component = c;
+  field.Sign = sign;
+  field.Run = run;
+  field.Frame = frame;
 
   // Settle one element: move it onto its bound, then offer the bound on to its neighbours.
   // False: a pinned element would move.
   auto settle = [&](const chainmail::QueueEntry& entry) -> bool
   {
     const vtkIdType e = entry.Id;
-    const double v = entry.Value;
-    if (v != slot[e].GetBound())
+    Internals::SearchSlot& se = slot[e];
+    const double d = entry.Value;
+    if (d != se.GetBound() || se.Visit == run + 1)
     {
-      return true; // stale: a tighter path reached e since
+      return true; // stale: a tighter path reached e since, or e went on at this bound
     }
+    const double v = d + shift;
     int i, j, k;
     if (small)
     {
@@ -572,6 +685,12 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       touch(e, i, j, k);
       xe = static_cast<T>(sign * v);
     }
+    se.Visit = run + 1;
+    const vtkIdType r = j + static_cast<vtkIdType>(k) * nj;
+    rowLo[r] = std::min(rowLo[r], i);
+    rowHi[r] = std::max(rowHi[r], i);
+    field.FirstRow = std::min(field.FirstRow, r);
+    field.LastRow = std::max(field.LastRow, r);
     const int me = material[e];
     const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
     const double key = entry.Key;
@@ -583,9 +702,9 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         return;
       }
       const double* wn = we[dir] + (mn * 3 + a) * 2;
-      const double candidate = v + wn[0];
+      const double candidate = d + wn[0];
       Internals::SearchSlot& sn = slot[n];
-      if (sn.Visit != run || candidate < sn.GetBound())
+      if (sn.Visit - run > 1u || candidate < sn.GetBound())
       {
         sn.Visit = run;
         sn.SetBound(candidate);
@@ -644,16 +763,56 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     }
     return true;
   };
+  // A reused field's frontier joins the queue as the search reaches its keys.
+  auto inject = [&]()
+  {
+    for (; seedAt < seeds.size(); ++seedAt)
+    {
+      const chainmail::QueueEntry& entry = seeds[seedAt];
+      const double b = (entry.Key - key0) * inverse;
+      if (!(b < static_cast<double>(cur + nb - 1)))
+      {
+        break;
+      }
+      if (!(b >= static_cast<double>(cur + 1)))
+      {
+        in.Now.push_back(entry);
+        continue;
+      }
+      const long at = static_cast<long>(b) & mask;
+      in.Buckets[at].push_back(entry);
+      in.BucketSorts[at] |= floods[material[entry.Id]];
+      ++pending;
+    }
+  };
+  inject();
   if (!drainNow())
   {
     return false;
   }
-  while (pending > 0)
+  while (pending > 0 || seedAt < seeds.size())
   {
+    if (pending == 0)
+    {
+      // Jump to the next seed's bucket (it then goes to the Now list, whatever the ring).
+      const double b = (seeds[seedAt].Key - key0) * inverse;
+      cur = std::max(cur, static_cast<long>(std::floor(b)));
+      inject();
+      if (!drainNow())
+      {
+        return false;
+      }
+      continue;
+    }
     std::vector<chainmail::QueueEntry>& bucket = in.Buckets[cur & mask];
     if (bucket.empty())
     {
       ++cur;
+      inject();
+      if (!drainNow())
+      {
+        return false;
+      }
       continue;
     }
     // Nothing lands in this bucket while it is settled (later keys go further on, equal or
@@ -676,6 +835,11 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     bucket.clear();
     in.BucketSorts[cur & mask] = 0;
     ++cur;
+    inject();
+    if (!drainNow())
+    {
+      return false;
+    }
   }
   return true;
 }
@@ -728,7 +892,11 @@ Internals::Outcome GeneralSweep(
     }
     x[c] = p[c];
     const double sign = p[c] < start[c] ? 1.0 : -1.0;
-    if (!BoundSearch(in, X, R, g, c, sign, in.NextStamp(), static_cast<double>(p[c]), touch))
+    const Internals::DistanceField& field = in.Field;
+    const bool reuse =
+      field.Valid && field.Grabbed == g && field.Component == c && field.Sign == sign;
+    const uint32_t run = reuse ? field.Run : in.NextSearchRun();
+    if (!BoundSearch(in, X, R, g, c, sign, run, static_cast<double>(p[c]), touch, nullptr, reuse))
     {
       return Internals::Blocked;
     }
@@ -1027,7 +1195,7 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
         dry.Wall =
           !this->HasWalls ? -HUGE_VAL : (sign > 0 ? this->Walls[2 * c] : -this->Walls[2 * c + 1]);
         BoundSearch(
-          *this, X, R, g, c, sign, this->NextStamp(), static_cast<double>(p[c]), none, &dry);
+          *this, X, R, g, c, sign, this->NextSearchRun(), static_cast<double>(p[c]), none, &dry);
       }
       return std::max(0.0, dry.Step);
     });
