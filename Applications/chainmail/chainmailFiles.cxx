@@ -357,8 +357,11 @@ void CheckAppendedData(const std::string& path)
     return static_cast<double>(v);
   };
   // Every appended DataArray: its block must lie inside the file, and hold what it claims.
-  for (std::size_t at = xml.find("<DataArray"); at != std::string::npos && at < appended;
-       at = xml.find("<DataArray", at + 1))
+  // Field data's string arrays are written as <Array>, every other array as <DataArray>.
+  auto nextArray = [&xml](std::size_t from)
+  { return std::min(xml.find("<DataArray", from), xml.find("<Array ", from)); };
+  for (std::size_t at = nextArray(0); at != std::string::npos && at < appended;
+       at = nextArray(at + 1))
   {
     const std::string tag = xml.substr(at, xml.find('>', at) - at);
     // VTK reads an array with an offset as appended, whatever its format attribute says.

@@ -435,10 +435,15 @@ TEST_F(Harden, AppendedBlocksClaimingHugeSizesAreRefusedBeforeAllocating)
 {
   ExpectSuccess(this->Deform(this->Box(), this->Moves(Move)));
   std::string text = Slurp(this->Path("out.vts"));
+  const std::string original = text;
   fs::remove(this->Path("out.vts"));
-  // The first block header (blocks, block size, last block's size, ...): its one block now
-  // claims 4 GiB.
-  const std::size_t data = text.find('_', text.find("<AppendedData")) + 1;
+  // The points' block header (blocks, block size, last block's size, ...): its one block now
+  // claims 4 GiB. (Field data may come first in the appended data: find the points' offset.)
+  const std::size_t pointsArray = text.find("<DataArray", text.find("<Points"));
+  const std::size_t offsetAt = text.find("offset=\"", pointsArray) + 8;
+  ASSERT_LT(offsetAt, text.find('>', pointsArray));
+  const std::size_t data = text.find('_', text.find("<AppendedData")) + 1 +
+    std::stoull(text.substr(offsetAt, text.find('"', offsetAt) - offsetAt));
   const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
   const std::uint64_t huge = wide ? (1ull << 40) : 0xffffffffull;
   text.replace(
@@ -446,6 +451,16 @@ TEST_F(Harden, AppendedBlocksClaimingHugeSizesAreRefusedBeforeAllocating)
   std::ofstream(this->Path("huge.vts"), std::ios::binary) << text;
   const Result r = this->Deform(this->Path("huge.vts"), this->Moves(Move));
   ExpectBadInput(r, "more than");
+
+  // The same claim in the first block, the field data's string array (an <Array>, not a
+  // <DataArray>, in the XML).
+  std::string names = original;
+  ASSERT_NE(names.find("<Array "), std::string::npos);
+  const std::size_t first = names.find('_', names.find("<AppendedData")) + 1;
+  names.replace(
+    first + (wide ? 16 : 8), wide ? 8 : 4, reinterpret_cast<const char*>(&huge), wide ? 8 : 4);
+  std::ofstream(this->Path("names.vts"), std::ios::binary) << names;
+  ExpectBadInput(this->Deform(this->Path("names.vts"), this->Moves(Move)), "more than");
 
   // An Extent no memory holds, in a file of a few hundred bytes.
   std::string big = Slurp(this->Box());
