@@ -9,6 +9,7 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -116,6 +117,7 @@ void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) c
 
 void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
 {
+  this->Field.Valid = false; // the kept distances come from the old limits
   const size_t m = this->Materials.size();
   this->PairBoxes.resize(m * m * 3);
   const double* h = this->RestLength;
@@ -194,6 +196,10 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     this->Search.assign(this->N, SearchSlot{ { 0, 0 }, 0 });
     this->RowReachA.assign(this->Dims[1], -1);
     this->RowReachB.assign(this->Dims[1], -1);
+    this->ExpandedLo.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], INT_MAX);
+    this->ExpandedHi.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], -1);
+    this->Field.FirstRow = std::numeric_limits<vtkIdType>::max();
+    this->Field.LastRow = -1;
     this->CurrentStamp = 0;
   }
 }
