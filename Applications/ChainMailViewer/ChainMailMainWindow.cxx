@@ -736,6 +736,22 @@ void ChainMailMainWindow::SetActiveView(int view)
   this->ScheduleRender();
 }
 
+void ChainMailMainWindow::SetSliceWindowLevel(double window, double level)
+{
+  for (auto* view : this->Slices)
+  {
+    if (window > 0.0)
+    {
+      view->SetWindowLevel(window, level);
+    }
+    else
+    {
+      view->AutoWindowLevel();
+    }
+  }
+  this->ScheduleRender();
+}
+
 void ChainMailMainWindow::SetCursor(int i, int j, int k)
 {
   this->Cursor[0] = i;

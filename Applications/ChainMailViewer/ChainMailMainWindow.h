@@ -53,7 +53,10 @@ public:
   ChainMailObjectView* ObjectView() const { return this->View3D; }
   // 0 sagittal, 1 coronal, 2 axial (the voxel axis normal to the slices).
   ChainMailSliceView* SliceView(int axis) const { return this->Slices[axis]; }
+  // Window/level of the slice views; window <= 0: each image's full range.
+  void SetSliceWindowLevel(double window, double level);
   ChainMailSegmentationPanel* SegmentationPanel() const { return this->SegmentPanel; }
+  ChainMailDataPanel* DataPanelWidget() const { return this->DataPanel; }
   ChainMailTissuePanel* TissuePanel() const { return this->TissuesPanel; }
   ChainMailBuildPanel* BuildPanel() const { return this->BuildSettingsPanel; }
   ChainMailDeformPanel* DeformPanel() const { return this->DeformationPanel; }

@@ -112,6 +112,16 @@ ChainMailDataPanel::ChainMailDataPanel(ChainMailMainWindow* window, QWidget* par
   this->Opacity->setRange(0, 100);
   this->Opacity->setValue(40);
   layout->addRow("Label opacity:", this->Opacity);
+  this->WindowLevel = new QComboBox(this);
+  this->WindowLevel->addItems(
+    { "Full range", "CT soft tissue (W400 L40)", "CT bone (W2000 L500)" });
+  layout->addRow("Slice window:", this->WindowLevel);
+  connect(this->WindowLevel, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+    [this](int n)
+    {
+      const double presets[3][2] = { { 0, 0 }, { 400, 40 }, { 2000, 500 } };
+      this->Window->SetSliceWindowLevel(presets[n][0], presets[n][1]);
+    });
   connect(this->Opacity, &QSlider::valueChanged, this,
     [this](int v) { this->Window->SetOverlayOpacity(0.01 * v); });
   layout->addRow(new QLabel("Open files from the File menu or drop them on the window.", this));

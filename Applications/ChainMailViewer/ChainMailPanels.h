@@ -39,9 +39,12 @@ public:
   explicit ChainMailDataPanel(ChainMailMainWindow* window, QWidget* parent = nullptr);
   void Refresh() override;
   QSlider* OpacitySlider() const { return this->Opacity; }
+  // Slice window/level: full range, CT soft tissue (W400/L40), CT bone (W2000/L500).
+  QComboBox* WindowLevelChoice() const { return this->WindowLevel; }
 
 private:
   QLabel* ScanText;
+  QComboBox* WindowLevel;
   QLabel* LabelsText;
   QLabel* TissuesText;
   QSlider* Opacity;

@@ -182,7 +182,9 @@ void ChainMailSliceView::SetImage(vtkImageData* image)
   {
     double range[2];
     image->GetScalarRange(range);
-    this->SetWindowLevel(std::max(range[1] - range[0], 1e-6), 0.5 * (range[0] + range[1]));
+    this->AutoWindow[0] = std::max(range[1] - range[0], 1e-6);
+    this->AutoWindow[1] = 0.5 * (range[0] + range[1]);
+    this->AutoWindowLevel();
     for (int a = 0; a < 3; ++a)
     {
       this->Cursor[a] = dims[a] / 2;
@@ -236,6 +238,17 @@ void ChainMailSliceView::SetOverlayOpacity(double opacity)
 double ChainMailSliceView::OverlayOpacity() const
 {
   return this->LabelSlice->GetProperty()->GetOpacity();
+}
+
+void ChainMailSliceView::GetWindowLevel(double& window, double& level) const
+{
+  window = this->ImageSlice->GetProperty()->GetColorWindow();
+  level = this->ImageSlice->GetProperty()->GetColorLevel();
+}
+
+void ChainMailSliceView::AutoWindowLevel()
+{
+  this->SetWindowLevel(this->AutoWindow[0], this->AutoWindow[1]);
 }
 
 void ChainMailSliceView::SetWindowLevel(double window, double level)

@@ -46,6 +46,9 @@ public:
   double OverlayOpacity() const;
   // Grey-level window of the scan.
   void SetWindowLevel(double window, double level);
+  void GetWindowLevel(double& window, double& level) const;
+  // Back to the image's full range (what a new image starts with).
+  void AutoWindowLevel();
 
   // The cursor (voxel indices); moves this view's slice to cursor[Axis()].
   void SetCursor(const int ijk[3]);
@@ -97,6 +100,7 @@ private:
   vtkNew<vtkImageSlice> ImageSlice;
   vtkNew<vtkImageSliceMapper> LabelMapper;
   vtkNew<vtkImageSlice> LabelSlice;
+  double AutoWindow[2] = { 1, 0.5 }; // window, level of the image's full range
   vtkNew<vtkImageStack> Stack;
   vtkNew<vtkPoints> CursorPoints;
   vtkNew<vtkPolyData> CursorLines;

@@ -33,6 +33,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDir>
 #include <QDropEvent>
 #include <QElapsedTimer>
@@ -929,4 +930,33 @@ TEST_F(Viewer, ALongStatusMessageNeverCoversTheElementCount)
   WaitFor([]() { return false; }, 200);
   EXPECT_LE(message->geometry().right(), elements->geometry().left());
   EXPECT_GE(elements->width(), elements->fontMetrics().horizontalAdvance(elements->text()));
+}
+
+//------------------------------------------------------------------------------
+TEST_F(Viewer, TheSliceWindowPresetsSetEveryViewsWindowLevel)
+{
+  const std::string dir = TempDirectory("ct-window");
+  const std::string scan = dir + "/ct.nii.gz";
+  chainmail_test::WriteScan(chainmail_test::MakeCTPhantom(), scan);
+  ChainMailViewerOptions options;
+  options.Scan = scan;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  double full[2], w = 0, l = 0;
+  this->Window->SliceView(2)->GetWindowLevel(full[0], full[1]);
+  QComboBox* choice = this->Window->DataPanelWidget()->WindowLevelChoice();
+  choice->setCurrentIndex(2);
+  for (int v = 0; v < 3; ++v)
+  {
+    this->Window->SliceView(v)->GetWindowLevel(w, l);
+    EXPECT_EQ(w, 2000.0);
+    EXPECT_EQ(l, 500.0);
+  }
+  choice->setCurrentIndex(1);
+  this->Window->SliceView(0)->GetWindowLevel(w, l);
+  EXPECT_EQ(w, 400.0);
+  EXPECT_EQ(l, 40.0);
+  choice->setCurrentIndex(0);
+  this->Window->SliceView(1)->GetWindowLevel(w, l);
+  EXPECT_EQ(w, full[0]);
+  EXPECT_EQ(l, full[1]);
 }
