@@ -175,8 +175,8 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     name, stride, static_cast<long long>(s->GetNumberOfElements()), buildMs, moves,
     median(&Sample::Deform), median(&Sample::Geometry), median(&Sample::Resample),
     median(&Sample::SliceDraw), median(&Sample::Render), median(&Sample::Total),
-    median(&Sample::Geometry) + median(&Sample::Resample),
-    median(&Sample::Moved), median(&Sample::Voxels));
+    median(&Sample::Geometry) + median(&Sample::Resample), median(&Sample::Moved),
+    median(&Sample::Voxels));
   std::fflush(stdout);
   return true;
 }
