@@ -43,49 +43,15 @@ void ChainMailSessionGrabRepresentation::StartWidgetInteraction(double e[2])
 
 void ChainMailSessionGrabRepresentation::WidgetInteraction(double e[2])
 {
-  if (!this->SessionDragging || this->GrabbedElement < 0 || !this->Renderer)
+  if (this->SessionDragging)
   {
-    return;
+    this->Superclass::WidgetInteraction(e); // the drag plane; the move comes back below
   }
-  // The base class's drag plane: the element's display depth, motion since the grab.
-  double world[4];
-  vtkInteractorObserver::ComputeDisplayToWorld(this->Renderer, e[0], e[1], this->Depth, world);
-  double delta[3];
-  for (int c = 0; c < 3; ++c)
-  {
-    delta[c] = world[c] - this->StartWorld[c];
-  }
-  if (this->Constrained)
-  {
-    if (this->ConstraintAxis < 0 && (delta[0] != 0.0 || delta[1] != 0.0 || delta[2] != 0.0))
-    {
-      int axis = 0;
-      for (int c = 1; c < 3; ++c)
-      {
-        if (std::abs(delta[c]) > std::abs(delta[axis]))
-        {
-          axis = c;
-        }
-      }
-      this->ConstraintAxis = axis;
-    }
-    for (int c = 0; c < 3; ++c)
-    {
-      if (c != this->ConstraintAxis)
-      {
-        delta[c] = 0.0;
-      }
-    }
-  }
-  double target[3];
-  for (int c = 0; c < 3; ++c)
-  {
-    target[c] = this->StartElement[c] + delta[c];
-  }
-  this->LastFraction = this->Session->DragTo(target[0], target[1], target[2]);
-  std::copy_n(target, 3, this->LastTarget);
-  ++this->NumberOfMoves;
-  this->BuildRepresentation();
+}
+
+double ChainMailSessionGrabRepresentation::MoveGrabbedElement(const int*, const double target[3])
+{
+  return this->Session->DragTo(target[0], target[1], target[2]);
 }
 
 void ChainMailSessionGrabRepresentation::EndWidgetInteraction(double e[2])

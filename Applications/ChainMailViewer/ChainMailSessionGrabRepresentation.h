@@ -27,6 +27,9 @@ protected:
   ChainMailSessionGrabRepresentation() = default;
   ~ChainMailSessionGrabRepresentation() override = default;
 
+  // The drag goes to the session (one undo step per drag), not straight to the filter.
+  double MoveGrabbedElement(const int ijk[3], const double target[3]) override;
+
   vtkChainMailSession* Session = nullptr;
   bool SessionDragging = false;
 

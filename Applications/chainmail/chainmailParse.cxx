@@ -1,5 +1,7 @@
 #include "chainmailParse.h"
 
+#include "vtkChainMailOutputFile.h"
+
 #include "chainmailFiles.h"
 
 #include <cerrno>
@@ -102,29 +104,7 @@ const char* RangeRule(LimitKind kind, double v)
 //------------------------------------------------------------------------------
 std::string Quote(const std::string& text)
 {
-  constexpr std::size_t MaxLength = 80;
-  std::string out = "\"";
-  for (std::size_t n = 0; n < text.size(); ++n)
-  {
-    if (n == MaxLength)
-    {
-      out += "...";
-      break;
-    }
-    const unsigned char c = static_cast<unsigned char>(text[n]);
-    // Control bytes would break the one-line message (or the terminal).
-    if (c < 0x20 || c == 0x7f)
-    {
-      char hex[8];
-      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
-      out += hex;
-    }
-    else
-    {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
+  return vtkChainMailOutputFile::Quote(text); // one escaping rule for every message
 }
 
 void ParseLimit(const std::string& option, const std::string& text, LimitKind kind, double out[3])

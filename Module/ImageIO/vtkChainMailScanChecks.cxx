@@ -359,7 +359,12 @@ bool CheckNifti(const std::string& path, std::string& error)
     std::memcpy(out, b, n);
   };
   long long dims = 0;
+  long long dim[8] = { 0 };
   double pixdim[8];
+  // The orientation fields ITK turns into a direction matrix (it asserts on non-finite ones):
+  // quatern_b, c, d, qoffset_x, y, z, then srow_x, srow_y, srow_z.
+  int qformCode = 0, sformCode = 0;
+  double orientation[18];
   if (size == 348)
   {
     std::int16_t d0;
@@ -370,6 +375,20 @@ bool CheckNifti(const std::string& path, std::string& error)
       float f;
       field(76 + 4 * i, 4, &f);
       pixdim[i] = f;
+      std::int16_t d;
+      field(40 + 2 * i, 2, &d);
+      dim[i] = d;
+    }
+    std::int16_t code;
+    field(252, 2, &code);
+    qformCode = code;
+    field(254, 2, &code);
+    sformCode = code;
+    for (int i = 0; i < 18; ++i)
+    {
+      float f;
+      field(256 + 4 * i, 4, &f);
+      orientation[i] = f;
     }
   }
   else
@@ -385,12 +404,47 @@ bool CheckNifti(const std::string& path, std::string& error)
     for (int i = 0; i < 8; ++i)
     {
       field(104 + 8 * i, 8, &pixdim[i]);
+      std::int64_t d;
+      field(16 + 8 * i, 8, &d);
+      dim[i] = d;
+    }
+    std::int32_t code;
+    field(344, 4, &code);
+    qformCode = code;
+    field(348, 4, &code);
+    sformCode = code;
+    for (int i = 0; i < 18; ++i)
+    {
+      field(352 + 8 * i, 8, &orientation[i]);
     }
   }
   if (dims < 1 || dims > 7)
   {
     error = "has a corrupt NIfTI header: dim[0] is " + std::to_string(dims) + ", not 1..7";
     return false;
+  }
+  for (long long i = 1; i <= dims; ++i)
+  {
+    if (dim[i] < 1)
+    {
+      error = "has a corrupt NIfTI header: dim[" + std::to_string(i) + "] is " +
+        std::to_string(dim[i]) + "; every axis needs at least one voxel";
+      return false;
+    }
+  }
+  const char* orientationNames[] = { "quatern_b", "quatern_c", "quatern_d", "qoffset_x",
+    "qoffset_y", "qoffset_z", "srow_x", "srow_y", "srow_z" };
+  for (int i = 0; i < 18; ++i)
+  {
+    const bool used = i < 6 ? qformCode > 0 : sformCode > 0;
+    if (used && !std::isfinite(orientation[i]))
+    {
+      const std::string name = i < 6
+        ? orientationNames[i]
+        : std::string(orientationNames[6 + (i - 6) / 4]) + "[" + std::to_string((i - 6) % 4) + "]";
+      error = "has an invalid NIfTI orientation: " + name + " is not finite";
+      return false;
+    }
   }
   for (long long i = 1; i <= std::min<long long>(dims, 3); ++i)
   {

@@ -264,10 +264,15 @@ void vtkChainMailGrabRepresentation::WidgetInteraction(double e[2])
   }
   int ijk[3];
   this->ElementIjk(this->GrabbedElement, ijk);
-  this->LastFraction = this->ChainMailFilter->MoveElement(ijk[0], ijk[1], ijk[2], target);
+  this->LastFraction = this->MoveGrabbedElement(ijk, target);
   std::copy_n(target, 3, this->LastTarget);
   ++this->NumberOfMoves;
   this->BuildRepresentation();
+}
+
+double vtkChainMailGrabRepresentation::MoveGrabbedElement(const int ijk[3], const double target[3])
+{
+  return this->ChainMailFilter->MoveElement(ijk[0], ijk[1], ijk[2], target);
 }
 
 void vtkChainMailGrabRepresentation::EndWidgetInteraction(double*)

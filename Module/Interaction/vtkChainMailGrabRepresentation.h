@@ -140,6 +140,11 @@ protected:
   bool ElementPosition(vtkIdType id, double x[3]);
   void UpdatePinnedMarkers();
   void ElementIjk(vtkIdType id, int ijk[3]);
+  /**
+   * Move the grabbed element (i, j, k) toward the drag's target; returns the fraction reached.
+   * Calls vtkChainMailFilter::MoveElement; a subclass routes it elsewhere (an undo history).
+   */
+  virtual double MoveGrabbedElement(const int ijk[3], const double target[3]);
 
   vtkChainMailFilter* ChainMailFilter = nullptr;
   vtkActor* PickActor = nullptr;

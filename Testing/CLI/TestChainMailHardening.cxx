@@ -332,6 +332,8 @@ TEST_F(Harden, HostileScansAreRefusedNamingTheProblem)
     { "pixdim-zero.nii", "pixdim[1] is 0" },
     { "pixdim-nan.nii", "pixdim[1] is nan" },
     { "truncated.nii", "is truncated: 56 bytes of voxel data where the header promises 96" },
+    { "dim-zero.nii", "dim[3] is 0; every axis needs at least one voxel" },
+    { "srow-nan.nii", "invalid NIfTI orientation: srow_x[0] is not finite" }, // ITK asserted
   };
   for (const auto& c : cases)
   {

@@ -27,15 +27,18 @@ def mha(name, payload=DATA, dims='4 4 3', spacing='1 1 1', extra='',
     open(name, 'wb').write(head.encode() + payload)
 
 
-def nii(name, sizeof=348, pixdim=(1, 1, 1), cut=0):
+def nii(name, sizeof=348, pixdim=(1, 1, 1), cut=0, dims=(4, 4, 3), srow=None):
     h = bytearray(348)
     struct.pack_into('<i', h, 0, sizeof)
-    struct.pack_into('<8h', h, 40, 3, 4, 4, 3, 1, 1, 1, 1)
+    struct.pack_into('<8h', h, 40, 3, *dims, 1, 1, 1, 1)
     struct.pack_into('<h', h, 70, 4)   # datatype int16
     struct.pack_into('<h', h, 72, 16)  # bitpix
     struct.pack_into('<8f', h, 76, 1, *pixdim, 1, 1, 1, 1)
     struct.pack_into('<f', h, 108, 352.0)
     struct.pack_into('<f', h, 112, 1.0)
+    if srow is not None:  # sform_code 1 and srow_x, srow_y, srow_z
+        struct.pack_into('<h', h, 254, 1)
+        struct.pack_into('<12f', h, 280, *srow)
     h[344:348] = b'n+1\0'
     b = bytes(h) + b'\0' * 4 + DATA
     open(name, 'wb').write(b[:len(b) - cut])
@@ -73,3 +76,5 @@ nii('pixdim-zero.nii', pixdim=(0, 1, 1))
 nii('pixdim-nan.nii', pixdim=(float('nan'), 1, 1))
 nii('header-size-corrupt.nii', sizeof=349, cut=40)
 nii('truncated.nii', cut=40)
+nii('dim-zero.nii', dims=(4, 4, 0))
+nii('srow-nan.nii', srow=(float('nan'), 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0))
