@@ -79,7 +79,10 @@ option(CHAINMAIL_BUILD_VIEWER
 if (CHAINMAIL_BUILD_VIEWER AND CHAINMAIL_ENABLE_INTERACTION)
   find_package(Qt5 5.12 QUIET COMPONENTS Widgets OpenGL Test)
 endif ()
-find_package(VTK 9.1 REQUIRED COMPONENTS ${chainmail_vtk_components} IOXML IOLegacy)
+# FiltersExtraction (vtkExtractGrid) is for the unit tests only; it is found here because it
+# brings MPI, whose imported targets must be visible from the top directory (VTK::mpi).
+find_package(VTK 9.1 REQUIRED COMPONENTS ${chainmail_vtk_components} IOXML IOLegacy
+  FiltersExtraction)
 if (CHAINMAIL_BUILD_VIEWER AND CHAINMAIL_ENABLE_INTERACTION AND Qt5Widgets_FOUND)
   find_package(VTK 9.1 QUIET OPTIONAL_COMPONENTS GUISupportQt RenderingImage ImagingCore IOImage
     CommonSystem)
@@ -94,9 +97,11 @@ if (NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the wrapping is built for")
 endif ()
 find_package(VTK 9.1 QUIET COMPONENTS Python WrappingPythonCore)
-# Off in the sanitizer build: an instrumented module cannot load into Debian's python3.
+# Off in the sanitizer builds: an instrumented module cannot load into Debian's python3 (and
+# the TSan and fuzz builds find too few VTK components for VTK's Python, which needs MPI).
 set(chainmail_python_default OFF)
-if (VTK_Python_FOUND AND VTK_WrappingPythonCore_FOUND AND NOT CHAINMAIL_SANITIZE)
+if (VTK_Python_FOUND AND VTK_WrappingPythonCore_FOUND AND NOT CHAINMAIL_SANITIZE AND
+    NOT CHAINMAIL_TSAN AND NOT CHAINMAIL_FUZZ)
   set(chainmail_python_default ON)
 endif ()
 option(CHAINMAIL_WRAP_PYTHON "Wrap the ChainMail modules for Python (package chainmail)"

@@ -1,6 +1,3 @@
-# vtkExtractGrid, downstream of the filter in the pipeline tests.
-find_package(VTK 9.1 REQUIRED COMPONENTS FiltersExtraction)
-
 add_executable(chainmail_unit_tests
   ChainMailTestUtilities.cxx
   TestChainMailLattice.cxx
