@@ -3,7 +3,9 @@
 #include "chainmailFiles.h"
 #include "chainmailParse.h"
 
+#ifndef CHAINMAIL_NO_IMAGEIO // the fuzz build has no ChainMail::ImageIO (Debian's ITK vs Clang)
 #include "vtkChainMailImageToGrid.h"
+#endif
 #include "vtkErrorCode.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
@@ -90,6 +92,10 @@ bool Failed(vtkAlgorithm* algorithm)
 // over.
 vtkSmartPointer<vtkStructuredGrid> ImageToGrid(vtkImageData* image, const std::string& path)
 {
+#ifdef CHAINMAIL_NO_IMAGEIO
+  (void)image;
+  throw Failure("cannot use input file " + Quote(path) + ": .vti input needs ChainMail::ImageIO");
+#else
   vtkNew<vtkChainMailImageToGrid> convert;
   convert->SetInputData(image);
   convert->GenerateElementArraysOff();
@@ -105,6 +111,7 @@ vtkSmartPointer<vtkStructuredGrid> ImageToGrid(vtkImageData* image, const std::s
   auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
   grid->ShallowCopy(convert->GetOutput());
   return grid;
+#endif
 }
 
 template <typename Reader>

@@ -141,8 +141,11 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
     return false;
   }
   std::vector<Tissue> tissues = this->Tissues;
-  for (const auto& [label, e] : entries)
+  for (const auto& entry : entries)
   {
+    // Not a structured binding: C++17 lambdas cannot capture those (Clang refuses).
+    const int label = entry.first;
+    const Entry& e = entry.second;
     if (label == 0)
     {
       continue; // ITK-SNAP's "Clear Label": not part of the object

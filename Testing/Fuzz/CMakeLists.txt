@@ -12,6 +12,9 @@ function(chainmail_fuzzer name)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_include_directories(${name} PRIVATE
     ${PROJECT_SOURCE_DIR}/Applications/chainmail ${CMAKE_CURRENT_SOURCE_DIR})
+  # The CLI's grid reader turns .vti input into a grid through ChainMail::ImageIO, which the
+  # fuzz build leaves out: .vti input is then refused, .vts fuzzed as before.
+  target_compile_definitions(${name} PRIVATE CHAINMAIL_NO_IMAGEIO)
   target_link_libraries(${name} PRIVATE
     ChainMail::Deformation
     VTK::CommonCore
