@@ -754,6 +754,37 @@ namespace
 class SeriesFolder
 {
 public:
+  // A Part-10 file ("DICM" at 128) whose file meta group, by its own group length, runs past
+  // the end of the file.
+  static bool CutFileMetaHeader(const std::string& path, off_t size)
+  {
+    if (size < 132)
+    {
+      return false; // no preamble: not a Part-10 file (GDCM reads or refuses it)
+    }
+    unsigned char head[144] = { 0 };
+    std::ifstream in(path, std::ios::binary);
+    in.read(reinterpret_cast<char*>(head), sizeof(head));
+    if (std::memcmp(head + 128, "DICM", 4) != 0)
+    {
+      return false;
+    }
+    if (size < 144)
+    {
+      return true;
+    }
+    // (0002,0000) UL, explicit VR little endian, as Part 10 requires; else nothing to check.
+    if (head[132] != 2 || head[133] != 0 || head[134] != 0 || head[135] != 0 || head[136] != 'U' ||
+      head[137] != 'L')
+    {
+      return false;
+    }
+    const std::uint32_t length = static_cast<std::uint32_t>(head[140]) |
+      (static_cast<std::uint32_t>(head[141]) << 8) | (static_cast<std::uint32_t>(head[142]) << 16) |
+      (static_cast<std::uint32_t>(head[143]) << 24);
+    return 144.0 + length > static_cast<double>(size);
+  }
+
   SeriesFolder(const std::string& directory, std::vector<std::string>* warnings)
     : Path(directory)
   {
@@ -782,6 +813,10 @@ public:
       else if (::access(entry.path().c_str(), R_OK) != 0)
       {
         why = "not readable";
+      }
+      else if (CutFileMetaHeader(entry.path().string(), st.st_size))
+      {
+        why = "its file meta header is cut short"; // GDCM asserts on such a file
       }
       if (why)
       {

@@ -329,8 +329,7 @@ TEST_F(Harden, HostileScansAreRefusedNamingTheProblem)
     { "list-missing.mhd", "names data file \"" },
     { "list-short.mhd", "holds 10 bytes where a slice needs 32 bytes" },
     { "header-size-corrupt.nii", "sizeof_hdr is 349, not 348" },
-    { "pixdim-zero.nii", "pixdim[1] is 0" },
-    { "pixdim-nan.nii", "pixdim[1] is nan" },
+    { "pixdim-zero.nii", "pixdim[1] is 0" }, { "pixdim-nan.nii", "pixdim[1] is nan" },
     { "truncated.nii", "is truncated: 56 bytes of voxel data where the header promises 96" },
     { "dim-zero.nii", "dim[3] is 0; every axis needs at least one voxel" },
     { "srow-nan.nii", "invalid NIfTI orientation: srow_x[0] is not finite" }, // ITK asserted
@@ -548,6 +547,39 @@ TEST_F(Harden, DicomGapsAndDuplicatesAreRefused)
   fs::rename(this->Path("slice8.dcm"), files[7]);
   fs::copy_file(files[3], dir + "/copy.dcm");
   ExpectError(this->Run({ "info", dir }), 1, "same position");
+}
+
+TEST_F(Harden, DicomSlicesCutInTheirFileMetaHeaderAreSkippedNotFatal)
+{
+  // GDCM asserts (aborts the process) on a Part-10 file cut inside its file meta group.
+  const std::string dir = this->Path("series");
+  WriteScan(MakeCTPhantom(), dir + ".dcm");
+  fs::rename(dir + ".dcm", dir);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+  {
+    files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 16u);
+  for (const std::size_t cut : { 132u, 140u, 200u })
+  {
+    SCOPED_TRACE(cut);
+    std::string bytes = Slurp(files[7]);
+    ASSERT_GT(bytes.size(), cut);
+    const std::string saved = bytes;
+    bytes.resize(cut);
+    std::ofstream(files[7], std::ios::binary | std::ios::trunc) << bytes;
+    // The warning line, then the one error line.
+    const Result r = this->Run({ "info", dir });
+    EXPECT_EQ(r.Code, 1) << r.Err;
+    EXPECT_NE(r.Err.find("chainmail: warning: skipped"), std::string::npos) << r.Err;
+    EXPECT_NE(r.Err.find("file meta header is cut short"), std::string::npos) << r.Err;
+    EXPECT_NE(r.Err.find("\nchainmail: scan"), std::string::npos) << r.Err;
+    EXPECT_NE(r.Err.find("missing slice"), std::string::npos) << r.Err;
+    std::ofstream(files[7], std::ios::binary | std::ios::trunc) << saved;
+  }
+  EXPECT_EQ(this->Run({ "info", dir }).Code, 0);
 }
 
 TEST_F(Harden, HugeLabelsArePrintedExactlyAndRefusedForDeform)
