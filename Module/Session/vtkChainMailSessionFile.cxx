@@ -1,6 +1,8 @@
 // File helpers of ChainMail::Session: atomic writes, base64, zlib, checksums.
 #include "vtkChainMailSessionInternals.h"
 
+#include "vtkChainMailOutputFile.h"
+
 #include "vtkPlane.h"
 #include "vtkPointData.h"
 #include "vtkSphere.h"
@@ -26,26 +28,7 @@ namespace session
 {
 std::string Quote(const std::string& text)
 {
-  std::string out = "\"";
-  for (const char c : text.substr(0, 200))
-  {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f)
-    {
-      char buf[8];
-      std::snprintf(buf, sizeof(buf), "\\x%02x", u);
-      out += buf;
-    }
-    else
-    {
-      out += c;
-    }
-  }
-  if (text.size() > 200)
-  {
-    out += "...";
-  }
-  return out + "\"";
+  return vtkChainMailOutputFile::Quote(text); // one escaping rule for every message
 }
 
 bool ReadTextFile(
