@@ -15,11 +15,42 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
 #include <sstream>
+#include <vector>
 
 vtkStandardNewMacro(vtkChainMailFilter);
+
+namespace
+{
+// The input's modification time but for the pinned array's: an edit of the pins is not a new
+// rest shape, so it must not throw the deformation away.
+vtkMTimeType RestShapeTime(vtkStructuredGrid* input, vtkDataArray* pins)
+{
+  if (!pins)
+  {
+    return input->GetMTime();
+  }
+  vtkPointData* pd = input->GetPointData();
+  vtkMTimeType t = std::max(input->vtkObject::GetMTime(), pd->vtkObject::GetMTime());
+  t = std::max(t, input->GetCellData()->GetMTime());
+  if (input->GetPoints())
+  {
+    t = std::max(t, input->GetPoints()->GetMTime());
+  }
+  for (int n = 0; n < pd->GetNumberOfArrays(); ++n)
+  {
+    vtkAbstractArray* array = pd->GetAbstractArray(n);
+    if (array && array != pins)
+    {
+      t = std::max(t, array->GetMTime());
+    }
+  }
+  return t;
+}
+}
 
 //------------------------------------------------------------------------------
 vtkChainMailFilter::vtkChainMailFilter() = default;
@@ -30,6 +61,21 @@ vtkChainMailFilter::~vtkChainMailFilter()
   this->SetLabelArrayName(nullptr);
   this->SetMaskArrayName(nullptr);
   this->SetTissueTable(nullptr);
+}
+
+void vtkChainMailFilter::SetPinnedMask(vtkDataArray* mask)
+{
+  if (this->PinnedMask != mask)
+  {
+    this->PinnedMask = mask;
+    this->AppliedPins.Valid = false;
+    this->Modified();
+  }
+}
+
+vtkIdType vtkChainMailFilter::GetNumberOfPinned() const
+{
+  return this->Lattice->GetNumberOfPinned();
 }
 
 vtkCxxSetObjectMacro(vtkChainMailFilter, TissueTable, vtkChainMailTissueTable);
@@ -106,6 +152,14 @@ vtkMTimeType vtkChainMailFilter::GetMTime()
   if (this->TissueTable)
   {
     t = std::max(t, this->TissueTable->GetMTime());
+  }
+  // Pins edited in place: the input's array behind a reader's output, the caller's mask.
+  for (vtkDataArray* pins : { this->AppliedPinnedArray.GetPointer(), this->PinnedMask.Get() })
+  {
+    if (pins)
+    {
+      t = std::max(t, pins->GetMTime());
+    }
   }
   for (const auto& other : this->Colliders)
   {
@@ -219,12 +273,14 @@ bool vtkChainMailFilter::ApplyLimits()
 bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
 {
   this->LastError.clear();
-  const std::string pinnedName = this->PinnedArrayName ? this->PinnedArrayName : "";
   int dims[3];
   input->GetDimensions(dims);
   const int* built = this->Lattice->GetDimensions();
-  const bool rebuild = !this->Lattice->IsInitialized() || input->GetMTime() > this->BuildTime ||
-    !std::equal(dims, dims + 3, built);
+  vtkDataArray* pins = this->PinnedArrayName && *this->PinnedArrayName
+    ? input->GetPointData()->GetArray(this->PinnedArrayName)
+    : nullptr;
+  const bool rebuild = !this->Lattice->IsInitialized() ||
+    RestShapeTime(input, pins) > this->BuildTime || !std::equal(dims, dims + 3, built);
   if (rebuild)
   {
     this->Displacement = nullptr;
@@ -243,7 +299,7 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     {
       return this->Fail("Cannot deform this grid: " + this->Lattice->GetLastError());
     }
-    this->AppliedPinnedName = "\x01"; // force pins and constraints to be read
+    this->AppliedPins.Valid = false; // force pins and constraints to be read
     this->AppliedMaterials = this->MaterialsKey();
     this->AppliedConstraintTime = vtkTimeStamp();
     this->BuildTime.Modified();
@@ -253,35 +309,102 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     return false;
   }
   this->Lattice->SetRelaxationRate(this->RelaxationRate);
-  if (!this->ApplyMaterials(input))
+  if (!this->ApplyMaterials(input) || !this->ApplyPins(input))
   {
     return false;
   }
-
-  if (pinnedName != this->AppliedPinnedName)
-  {
-    vtkDataArray* mask = nullptr;
-    if (!pinnedName.empty())
-    {
-      mask = input->GetPointData()->GetArray(pinnedName.c_str());
-      if (!mask)
-      {
-        return this->Fail("The input has no point-data array named \"" + pinnedName + "\".");
-      }
-      const int type = mask->GetDataType();
-      if (type == VTK_FLOAT || type == VTK_DOUBLE || mask->GetNumberOfComponents() != 1)
-      {
-        return this->Fail(
-          "The pinned array \"" + pinnedName + "\" must be an integer array of one component.");
-      }
-    }
-    if (!this->Lattice->SetPinned(mask))
-    {
-      return this->Fail("Bad pinned array: " + this->Lattice->GetLastError());
-    }
-    this->AppliedPinnedName = pinnedName;
-  }
   return this->ApplyConstraints();
+}
+
+bool vtkChainMailFilter::ApplyPins(vtkStructuredGrid* input)
+{
+  PinSources now;
+  now.Valid = true;
+  vtkDataArray* array = nullptr;
+  if (this->PinnedArrayName && *this->PinnedArrayName)
+  {
+    array = input->GetPointData()->GetArray(this->PinnedArrayName);
+    const std::string name = array ? std::string() : this->PinnedArrayName; // no move allocates
+    if (!array)
+    {
+      return this->Fail("The input has no point-data array named \"" + name + "\".");
+    }
+    const int type = array->GetDataType();
+    if (type == VTK_FLOAT || type == VTK_DOUBLE || array->GetNumberOfComponents() != 1)
+    {
+      return this->Fail(std::string("The pinned array \"") + this->PinnedArrayName +
+        "\" must be an integer array of one component.");
+    }
+  }
+  now.Array = array;
+  now.ArrayTime = array ? array->GetMTime() : 0;
+  bool anchored = false;
+  for (int n = 0; this->TissueTable && n < this->TissueTable->GetNumberOfTissues(); ++n)
+  {
+    anchored = anchored || this->TissueTable->GetTissue(n).Anchored;
+  }
+  vtkDataArray* labels = anchored && this->LabelArrayName
+    ? input->GetPointData()->GetArray(this->LabelArrayName)
+    : nullptr;
+  now.Labels = labels;
+  now.LabelsTime = labels ? labels->GetMTime() : 0;
+  now.TableTime = labels ? this->TissueTable->GetMTime() : 0;
+  vtkDataArray* mask = this->PinnedMask;
+  now.MaskTime = mask ? mask->GetMTime() : 0;
+  if (now == this->AppliedPins)
+  {
+    return true; // every move but the first after an edit
+  }
+  const vtkIdType n = input->GetNumberOfPoints();
+  if (mask && (mask->GetNumberOfTuples() != n || mask->GetNumberOfComponents() != 1))
+  {
+    return this->Fail("The pinned mask has " + std::to_string(mask->GetNumberOfTuples()) +
+      " tuples of " + std::to_string(mask->GetNumberOfComponents()) + " components; it needs " +
+      std::to_string(n) + " of 1.");
+  }
+  vtkDataArray* pinned = nullptr;
+  if (array && array->GetNumberOfTuples() != n)
+  {
+    pinned = array; // the lattice says what is wrong with it
+  }
+  else if (array || labels || mask)
+  {
+    if (!this->PinUnion)
+    {
+      this->PinUnion = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      this->PinUnion->SetName("Pinned");
+    }
+    this->PinUnion->SetNumberOfTuples(n);
+    unsigned char* out = this->PinUnion->GetPointer(0);
+    std::vector<double> anchoredLabels; // only when the sources change, never in a move
+    for (int t = 0; labels && t < this->TissueTable->GetNumberOfTissues(); ++t)
+    {
+      const auto& tissue = this->TissueTable->GetTissue(t);
+      if (tissue.Anchored)
+      {
+        anchoredLabels.push_back(tissue.Label);
+      }
+    }
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      bool on =
+        (array && array->GetComponent(id, 0) != 0.0) || (mask && mask->GetComponent(id, 0) != 0.0);
+      if (!on && labels)
+      {
+        const double label = labels->GetComponent(id, 0);
+        on = std::find(anchoredLabels.begin(), anchoredLabels.end(), label) != anchoredLabels.end();
+      }
+      out[id] = on ? 1 : 0;
+    }
+    pinned = this->PinUnion;
+  }
+  if (!this->Lattice->SetPinned(pinned))
+  {
+    return this->Fail("Bad pinned array: " + this->Lattice->GetLastError());
+  }
+  this->AppliedPins = now;
+  this->AppliedPinnedArray = array;
+  return true;
 }
 
 std::string vtkChainMailFilter::MaterialsKey() const
@@ -649,6 +772,8 @@ void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "MaskArrayName: " << (this->MaskArrayName ? this->MaskArrayName : "(none)")
      << "\n";
+  os << indent << "PinnedMask: " << this->PinnedMask.Get() << "\n";
+  os << indent << "NumberOfPinned: " << this->GetNumberOfPinned() << "\n";
   os << indent << "TissueTable: " << this->TissueTable << "\n";
   os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
   os << indent << "NumberOfObstacles: " << this->Obstacles.size() << "\n";

@@ -28,7 +28,11 @@
  * 1.2, 0.1 (soft tissue). Compression = Stretch = 1, Shear = 0 is rigid.
  *
  * PinnedArrayName names an integer point-data array of the input; elements where it is
- * non-zero never move, and a move they block ends at the largest permissible step.
+ * non-zero never move, and a move they block ends at the largest permissible step. The
+ * pinned elements are the union of that array, the elements of the tissue table's anchored
+ * tissues (vtkChainMailTissueTable::Tissue::Anchored) and the PinnedMask (the viewer's
+ * pin tool); an edit of any of them (the array or mask modified in place, the table edited,
+ * PinnedArrayName changed) applies from the next move, without resetting the deformation.
  *
  * @sa vtkChainMailLattice
  */
@@ -51,6 +55,7 @@ class vtkDataArray;
 class vtkDoubleArray;
 class vtkImplicitFunction;
 class vtkIntArray;
+class vtkUnsignedCharArray;
 
 class CHAINMAILDEFORMATION_EXPORT vtkChainMailFilter : public vtkStructuredGridAlgorithm
 {
@@ -95,6 +100,19 @@ public:
   vtkSetStringMacro(PinnedArrayName);
   vtkGetStringMacro(PinnedArrayName);
   ///@}
+
+  ///@{
+  /**
+   * Per-element pins held by the caller, not by the input (an interactive pin tool): a
+   * one-component array with one tuple per input point, non-zero = pinned, part of the
+   * union above. Referenced, not copied: Modified() on it applies from the next move.
+   */
+  void SetPinnedMask(vtkDataArray* mask);
+  vtkDataArray* GetPinnedMask() const { return this->PinnedMask; }
+  ///@}
+
+  /** Elements pinned now (the union of the pinned array, anchored tissues and mask). */
+  vtkIdType GetNumberOfPinned() const;
 
   ///@{
   /**
@@ -218,6 +236,8 @@ protected:
   bool FindMaterialArrays(vtkStructuredGrid* input, vtkDataArray*& labels, vtkDataArray*& mask);
   std::string MaterialsKey() const;
   bool ApplyConstraints();
+  // Feed the lattice the union of the pin sources when one of them changed.
+  bool ApplyPins(vtkStructuredGrid* input);
   // Drop colliders that were deleted; true when the lattice's constraints are current.
   bool RefreshColliders();
   // Write the displacement of what moved since the last call (all of it when `full`).
@@ -244,10 +264,30 @@ protected:
 
   vtkNew<vtkChainMailLattice> Lattice;
   vtkSmartPointer<vtkDataArray> Displacement;
-  vtkTimeStamp BuildTime;        // when the lattice was last built from the input
-  std::string AppliedPinnedName; // the pins the lattice holds
-  std::string AppliedMaterials;  // labels, mask and table the lattice holds
-  vtkTimeStamp ConstraintTime;   // when obstacles or walls last changed
+  vtkTimeStamp BuildTime; // when the lattice was last built from the input
+  vtkSmartPointer<vtkDataArray> PinnedMask;
+  vtkSmartPointer<vtkUnsignedCharArray> PinUnion; // what the lattice was given
+  // What the pins the lattice holds were made of: each source and its modification time.
+  struct PinSources
+  {
+    vtkDataArray* Array = nullptr; // compared only, never dereferenced
+    vtkMTimeType ArrayTime = 0;
+    vtkDataArray* Labels = nullptr; // compared only
+    vtkMTimeType LabelsTime = 0;
+    vtkMTimeType TableTime = 0;
+    vtkMTimeType MaskTime = 0;
+    bool Valid = false;
+    bool operator==(const PinSources& o) const
+    {
+      return Valid && o.Valid && Array == o.Array && ArrayTime == o.ArrayTime &&
+        Labels == o.Labels && LabelsTime == o.LabelsTime && TableTime == o.TableTime &&
+        MaskTime == o.MaskTime;
+    }
+  };
+  PinSources AppliedPins;
+  vtkWeakPointer<vtkDataArray> AppliedPinnedArray; // its in-place edits count in GetMTime
+  std::string AppliedMaterials;                    // labels, mask and table the lattice holds
+  vtkTimeStamp ConstraintTime;                     // when obstacles or walls last changed
   vtkTimeStamp AppliedConstraintTime;
   bool CollidersPending = false; // a collider had no lattice yet: add it before moving
   std::string LastError;

@@ -282,6 +282,15 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       }
       t.Visible = entry["visible"].get<bool>();
     }
+    if (entry.contains("anchored"))
+    {
+      if (!entry["anchored"].is_boolean())
+      {
+        this->LastError = Label(t) + ": anchored must be true or false";
+        return false;
+      }
+      t.Anchored = entry["anchored"].get<bool>();
+    }
     if (!Validate(t, this->LastError))
     {
       return false;
@@ -352,6 +361,10 @@ std::string vtkChainMailTissueTable::ToJSON() const
     {
       tissues.back()["visible"] = false; // only when hidden: older readers see the same text
     }
+    if (t.Anchored)
+    {
+      tissues.back()["anchored"] = true; // likewise only when set
+    }
   }
   return json{ { "tissues", tissues } }.dump(2) + "\n";
 }
@@ -389,6 +402,7 @@ void vtkChainMailTissueTable::PrintSelf(ostream& os, vtkIndent indent)
   for (const Tissue& t : this->Tissues)
   {
     os << indent.GetNextIndent() << Label(t) << ": compression " << t.Compression[0] << ", stretch "
-       << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation " << t.Relaxation << "\n";
+       << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation " << t.Relaxation
+       << (t.Anchored ? ", anchored" : "") << "\n";
   }
 }

@@ -16,7 +16,9 @@
  *                   "elastic_shear": 0.0, "relaxation": 0.5}]}
  *
  * Each ratio is a number or an [i, j, k] triple; "visible" (true or false, default true) says
- * whether views draw the tissue. Only "label" is required; missing keys
+ * whether views draw the tissue; "anchored" (true or false, default false) pins every element
+ * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins). Only
+ * "label" is required; missing keys
  * take the defaults of Tissue below, unknown keys are ignored.
  */
 
@@ -51,6 +53,8 @@ public:
     // Drawn in 3D views (JSON "visible", ITK-SNAP's VIS column); a hidden tissue still
     // deforms, like the air around a scanned head.
     bool Visible = true;
+    // Every element of the tissue is pinned (JSON "anchored"): the skull under a scalp.
+    bool Anchored = false;
   };
 
   /**
@@ -90,6 +94,10 @@ public:
    * the default material for a label the table lacks; materials of existing tissues stay.
    * A bad line fails naming its number and the problem, and leaves the table unchanged.
    * Writing emits label 0 and every tissue (through a temporary file, renamed into place).
+   * The format has no column for "anchored": writing lists the anchored labels in a comment
+   * line `# ChainMail anchored: L1 L2 ...` (ITK-SNAP skips it), and parsing a file with that
+   * line sets each listed tissue's Anchored flag and clears it for the other listed labels; a
+   * file without it (one ITK-SNAP saved) leaves the flags as they are.
    */
   bool ReadITKSnapLabels(const std::string& path);
   bool ParseITKSnapLabels(const std::string& text);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 namespace
 {
@@ -50,6 +51,9 @@ std::string Shown(const std::string& line)
     s.begin(), s.end(), [](char c) { return c < 0x20 && c != '\t'; }, '?');
   return "\"" + s + (line.size() > 80 ? "...\"" : "\"");
 }
+
+// ITK-SNAP has no column for it: the anchored labels travel in a comment ITK-SNAP skips.
+const char AnchoredComment[] = "# ChainMail anchored:";
 }
 
 bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
@@ -65,9 +69,30 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
   std::istringstream in(text);
   std::string line;
   int count = 0;
+  bool hasAnchored = false;
+  std::vector<long> anchored;
   for (int number = 1; std::getline(in, line); ++number)
   {
     const size_t first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos &&
+      line.compare(first, sizeof(AnchoredComment) - 1, AnchoredComment) == 0)
+    {
+      hasAnchored = true;
+      size_t pos = first + sizeof(AnchoredComment) - 1;
+      std::string token;
+      long label;
+      while (NextToken(line, pos, token))
+      {
+        if (!ToLong(token, 1, 65535, label))
+        {
+          this->LastError = "ITK-SNAP label line " + std::to_string(number) +
+            ": the anchored label " + Shown(token) + " is not an integer 1..65535";
+          return false;
+        }
+        anchored.push_back(label);
+      }
+      continue;
+    }
     if (first == std::string::npos || line[first] == '#')
     {
       continue;
@@ -162,6 +187,10 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
     it->Name = e.Name;
     std::copy_n(e.Color, 3, it->Color);
     it->Visible = e.Visible;
+    if (hasAnchored)
+    {
+      it->Anchored = std::find(anchored.begin(), anchored.end(), label) != anchored.end();
+    }
   }
   std::sort(tissues.begin(), tissues.end(),
     [](const Tissue& a, const Tissue& b) { return a.Label < b.Label; });
@@ -229,6 +258,15 @@ std::string vtkChainMailTissueTable::ToITKSnapLabels() const
   std::vector<Tissue> sorted = this->Tissues;
   std::sort(sorted.begin(), sorted.end(),
     [](const Tissue& a, const Tissue& b) { return a.Label < b.Label; });
+  std::string anchored;
+  for (const Tissue& t : sorted)
+  {
+    anchored += t.Anchored ? " " + std::to_string(t.Label) : std::string();
+  }
+  if (!anchored.empty())
+  {
+    out << AnchoredComment << anchored << "\n";
+  }
   for (const Tissue& t : sorted)
   {
     int rgb[3];

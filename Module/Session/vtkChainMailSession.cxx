@@ -831,16 +831,16 @@ bool vtkChainMailSession::PlayMovesFile(const std::string& path, int relaxSweeps
 
 bool vtkChainMailSession::ApplyPins()
 {
+  // The tool's pins are the filter's PinnedMask: the filter pins their union with the
+  // anchored tissues (issue 14), so a table edit keeps them and they keep the anchored ones.
   vtkInternals& in = *this->Internals;
-  vtkChainMailLattice* lattice = in.Filter->GetLattice();
-  const bool any = lattice->GetNumberOfPinned() > 0 ||
-    std::any_of(in.Pins->GetPointer(0), in.Pins->GetPointer(0) + in.Pins->GetNumberOfTuples(),
-      [](unsigned char v) { return v != 0; });
-  if (!lattice->SetPinned(any ? in.Pins.GetPointer() : nullptr))
-  {
-    return this->Fail("cannot pin: " + lattice->GetLastError());
-  }
+  in.Filter->SetPinnedMask(in.Pins);
   in.Pins->Modified();
+  in.Filter->Update();
+  if (!in.Filter->GetLastError().empty())
+  {
+    return this->Fail("cannot pin: " + in.Filter->GetLastError());
+  }
   this->Emit(ConstraintsChangedEvent);
   return true;
 }
@@ -916,7 +916,7 @@ void vtkChainMailSession::ClearPins()
 
 vtkIdType vtkChainMailSession::GetNumberOfPinned() const
 {
-  return this->Internals->Filter ? this->Internals->Filter->GetLattice()->GetNumberOfPinned() : 0;
+  return this->Internals->Filter ? this->Internals->Filter->GetNumberOfPinned() : 0;
 }
 
 vtkUnsignedCharArray* vtkChainMailSession::GetPinnedMask() const

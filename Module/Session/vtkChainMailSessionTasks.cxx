@@ -392,6 +392,7 @@ bool BuildObject(vtkChainMailSessionTask* task, vtkImageData* scan, vtkImageData
   out.Pins->SetName("Pinned");
   out.Pins->SetNumberOfTuples(out.Rest->GetNumberOfPoints());
   out.Pins->FillValue(0);
+  out.Filter->SetPinnedMask(out.Pins); // pinned with the anchored tissues (issue 14)
 
   out.Deformed = vtkSmartPointer<vtkChainMailDeformedImage>::New();
   out.Deformed->SetInputConnection(out.Filter->GetOutputPort());
@@ -682,10 +683,15 @@ bool vtkChainMailSessionTask::Execute()
         }
         built.Pins->SetValue(id, 1);
       }
-      if (!d.Pins.empty() && !lattice->SetPinned(built.Pins))
+      if (!d.Pins.empty())
       {
-        why = "the session's pins: " + lattice->GetLastError();
-        return false;
+        built.Pins->Modified(); // the filter's PinnedMask
+        built.Filter->Update();
+        if (!built.Filter->GetLastError().empty())
+        {
+          why = "the session's pins: " + built.Filter->GetLastError();
+          return false;
+        }
       }
       for (const auto* stack : { &d.Undo, &d.Redo })
       {

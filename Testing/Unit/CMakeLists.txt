@@ -2,7 +2,8 @@ add_executable(chainmail_unit_tests
   ChainMailTestUtilities.cxx
   TestChainMailLattice.cxx
   TestChainMailFilter.cxx
-  TestChainMailTissue.cxx)
+  TestChainMailTissue.cxx
+  TestChainMailAnchored.cxx)
 target_link_libraries(chainmail_unit_tests PRIVATE
   ChainMail::Deformation
   VTK::CommonCore
