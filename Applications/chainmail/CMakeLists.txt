@@ -3,6 +3,7 @@ add_executable(chainmail
   chainmailFiles.cxx
   chainmailGrid.cxx
   chainmailParse.cxx
+  chainmailPins.cxx
   chainmailScan.cxx)
 target_link_libraries(chainmail PRIVATE
   ChainMail::Deformation

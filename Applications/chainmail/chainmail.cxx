@@ -1,8 +1,9 @@
 // chainmail: deform a structured grid by scripted 3D ChainMail moves.
 //
 //   chainmail deform INPUT -o OUTPUT.vts --moves MOVES.txt
-//     [--compression C] [--stretch S] [--shear H] [--pinned ARRAYNAME]
-//     [--labels ARRAYNAME [--tissues TABLE.json]] [--relax N] [--release-relax N]
+//     [--compression C] [--stretch S] [--shear H] [--pinned ARRAYNAME|IMAGE]
+//     [--labels ARRAYNAME [--tissues TABLE.json]] [--pin-labels L1,L2,...]
+//     [--relax N] [--release-relax N]
 //     [--walls xmin,xmax,ymin,ymax,zmin,zmax] [--sphere cx,cy,cz,r ...]
 //     [--plane ox,oy,oz,nx,ny,nz ...] [--stats]
 //
@@ -11,6 +12,7 @@
 #include "chainmailFiles.h"
 #include "chainmailGrid.h"
 #include "chainmailParse.h"
+#include "chainmailPins.h"
 #include "chainmailScan.h"
 
 #include "vtkAbstractArray.h"
@@ -52,6 +54,8 @@ struct Options
   bool LimitsGiven = false; // any of --compression/--stretch/--shear on the command line
   std::string Pinned;
   bool UsePinned = false; // --pinned given, even as "" (which then names no array)
+  std::string PinLabels;  // --pin-labels: labels whose tissues are anchored
+  bool UsePinLabels = false;
   std::string Labels;
   bool UseLabels = false;
   std::string Tissues;
@@ -252,10 +256,11 @@ int Deform(const Options& opt)
   chainmail::ScanGridOptions scanOptions;
   if (scanInput)
   {
-    if (opt.UsePinned)
+    if (opt.UsePinned && opt.Pinned.empty())
     {
-      throw Failure("--pinned names a point-data array of a .vts or .vti input; a scan has none");
+      throw Failure("--pinned needs a pin image file for a scan input (non-zero = pinned)");
     }
+    scanOptions.Pinned = opt.UsePinned ? opt.Pinned : std::string();
     scanOptions.Scan = opt.Input;
     scanOptions.Series = opt.Series;
     scanOptions.Labels = opt.UseLabels ? opt.Labels : std::string();
@@ -306,6 +311,10 @@ int Deform(const Options& opt)
   {
     inputs.emplace_back(opt.Labels, "label map");
   }
+  if (scanInput && opt.UsePinned)
+  {
+    inputs.emplace_back(opt.Pinned, "pin image");
+  }
   if (chainmail::Extension(opt.Output) != ".vts")
   {
     throw Failure(
@@ -341,7 +350,7 @@ int Deform(const Options& opt)
   int dims[3];
   grid->GetDimensions(dims);
   CheckIndices(moves, opt, dims);
-  if (opt.UsePinned)
+  if (opt.UsePinned && !scanInput)
   {
     CheckIntegerArray(grid, "--pinned", opt.Pinned, opt.Input);
   }
@@ -354,6 +363,13 @@ int Deform(const Options& opt)
       "--labels " + Quote(opt.Labels));
   }
 
+  if (opt.UsePinLabels)
+  {
+    chainmail::AnchorLabels(opt.PinLabels,
+      opt.UseLabels ? grid->GetPointData()->GetArray(labelArray.c_str()) : nullptr, opt.Tissues,
+      tissues, compression, stretch, shear);
+  }
+
   vtkNew<vtkChainMailFilter> filter;
   filter->SetInputData(grid);
   if (!tissues)
@@ -364,7 +380,7 @@ int Deform(const Options& opt)
   }
   if (opt.UsePinned)
   {
-    filter->SetPinnedArrayName(opt.Pinned.c_str());
+    filter->SetPinnedArrayName(scanInput ? "Pinned" : opt.Pinned.c_str());
   }
   if (opt.UseLabels)
   {
@@ -531,7 +547,7 @@ int Deform(const Options& opt)
     {
       std::printf(" build_ms=%.3f", buildMs);
     }
-    std::printf("\n");
+    std::printf(" pinned=%lld\n", static_cast<long long>(filter->GetNumberOfPinned()));
   }
   return 0;
 }
@@ -585,8 +601,9 @@ int main(int argc, char** argv)
   CLI::Option* pinned =
     deform
       ->add_option("--pinned", opt.Pinned,
-        "Integer point-data array of INPUT; elements where it is non-zero never move")
-      ->type_name("ARRAYNAME");
+        "Integer point-data array of INPUT; elements where it is non-zero never move. For a "
+        "scan input, an integer image on the scan's geometry (non-zero = pinned)")
+      ->type_name("ARRAYNAME|IMAGE");
   CLI::Option* labels =
     deform
       ->add_option("--labels", opt.Labels,
@@ -599,6 +616,13 @@ int main(int argc, char** argv)
         "Tissue table (JSON, see Data/README.md): limits, elastic range and relaxation rate per "
         "label of --labels; replaces --compression/--stretch/--shear")
       ->type_name("TABLE.json");
+  CLI::Option* pinLabels =
+    deform
+      ->add_option("--pin-labels", opt.PinLabels,
+        "Anchor these labels of --labels (comma-separated): their elements never move, with "
+        "the --pinned ones (the tissue table's \"anchored\"; each label must be present and, "
+        "with --tissues, in the table)")
+      ->type_name("L1,L2,...");
   deform
     ->add_option("--relax", opt.Relax,
       "Relaxation sweeps after every move, the grabbed element held at its target")
@@ -654,8 +678,9 @@ int main(int argc, char** argv)
   deform->add_flag("--stats", opt.Stats,
     "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time of "
     "the moves); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
-    "energy at the end); for a scan input, \" build_ms=B\" ends the line (reading the scan and "
-    "building its grid)");
+    "energy at the end); for a scan input, \" build_ms=B\" follows (reading the scan and "
+    "building its grid); \" pinned=P\" ends it: the elements pinned (--pinned, --pin-labels and "
+    "the table's anchored tissues)");
 
   chainmail::InfoOptions info;
   CLI::App* infoCommand = app.add_subcommand("info", "Describe a scan (and its label map)");
@@ -732,6 +757,7 @@ int main(int argc, char** argv)
   }
 
   opt.UsePinned = pinned->count() > 0;
+  opt.UsePinLabels = pinLabels->count() > 0;
   opt.UseLabels = labels->count() > 0;
   opt.UseTissues = tissues->count() > 0;
   opt.UseWalls = walls->count() > 0;

@@ -216,14 +216,53 @@ void PrintWarnings(const std::vector<std::string>& warnings)
   }
 }
 
-void CheckIntegerLabels(vtkImageData* labels, const std::string& path)
+void CheckIntegerLabels(
+  vtkImageData* labels, const std::string& path, const std::string& role = "label map")
 {
   vtkDataArray* scalars = labels->GetPointData()->GetScalars();
   if (scalars->GetDataType() == VTK_FLOAT || scalars->GetDataType() == VTK_DOUBLE)
   {
-    throw Failure("label map " + Quote(path) + " holds " + scalars->GetDataTypeAsString() +
-      " voxels; labels must be integers");
+    throw Failure(role + " " + Quote(path) + " holds " + scalars->GetDataTypeAsString() +
+      " voxels; " + (role == "label map" ? "labels" : "its values") + " must be integers");
   }
+}
+
+// --pinned IMAGE of a scan input: an integer image on the scan's geometry (the label map's
+// check), non-zero = pinned, gathered onto the grid's elements as `build` gathered the scan
+// (same region, stride and axis order) into a "Pinned" point-data array.
+void AddPinImage(const std::string& path, vtkImageData* scan, vtkChainMailImageToGrid* build,
+  vtkStructuredGrid* grid)
+{
+  const std::string what = "--pinned " + Quote(path);
+  vtkSmartPointer<vtkImageData> pins = ReadScan(path, "", "pin image");
+  CheckIntegerLabels(pins, path, "pin image");
+  std::string why;
+  if (!vtkChainMailImageToGrid::SameGeometry(scan, pins, build->GetGeometryTolerance(), why))
+  {
+    throw Failure(what + ": the pin image does not match the scan: its " + why);
+  }
+  vtkNew<vtkChainMailImageToGrid> gather;
+  gather->SetInputData(pins);
+  gather->GenerateElementArraysOff();
+  gather->PassPointDataOn();
+  gather->SetVOI(build->GetRegion());
+  gather->SetStride(build->GetStrideUsed());
+  gather->SetAlignAxes(build->GetAlignAxes());
+  why = AsTail(UpdateQuietly(gather.Get()));
+  vtkPointData* gathered = gather->GetOutput()->GetPointData();
+  vtkDataArray* values = gathered->GetNumberOfArrays() == 1 ? gathered->GetArray(0) : nullptr;
+  if (!why.empty() || !values)
+  {
+    throw Failure(what + ": " + (why.empty() ? std::string("the image has no voxel values") : why));
+  }
+  vtkSmartPointer<vtkDataArray> pinned = values;
+  if (values->GetNumberOfTuples() != grid->GetNumberOfPoints())
+  {
+    throw Failure(what + ": the pin image gives " + std::to_string(values->GetNumberOfTuples()) +
+      " elements, the scan " + std::to_string(grid->GetNumberOfPoints()));
+  }
+  pinned->SetName("Pinned");
+  grid->GetPointData()->AddArray(pinned);
 }
 }
 
@@ -579,6 +618,10 @@ vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(
   }
   auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
   grid->ShallowCopy(build->GetOutput());
+  if (!opt.Pinned.empty())
+  {
+    AddPinImage(opt.Pinned, scan, build, grid);
+  }
   ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return grid;
 }

@@ -62,6 +62,7 @@ struct ScanGridOptions
   std::string Crop;   // "i0,i1,j0,j1,k0,k1"; empty: the whole scan
   bool ResampleLabels = false;
   vtkChainMailTissueTable* Tissues = nullptr;
+  std::string Pinned; // a pin image on the scan's geometry (--pinned); empty: none
 };
 // Parse --stride / --crop (throws Failure), so that they fail before anything is read.
 void CheckScanGridOptions(const ScanGridOptions& opt);

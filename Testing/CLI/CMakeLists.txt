@@ -2,7 +2,7 @@
 # directory, runs the built binary and checks exit status, stdout, stderr and the output.
 
 add_executable(TestChainMailCLI TestChainMailCLI.cxx TestChainMailScanCLI.cxx
-  TestChainMailHardening.cxx)
+  TestChainMailHardening.cxx TestChainMailAnchoredCLI.cxx)
 target_link_libraries(TestChainMailCLI PRIVATE
   chainmail_scan_test_utilities
   ChainMail::Deformation

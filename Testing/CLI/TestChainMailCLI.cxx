@@ -54,10 +54,10 @@ void ExpectPoint(vtkStructuredGrid* grid, vtkIdType id, const double expected[3]
 
 const char* const GoodMove = "2 1 1 2.1 1.05 1.1\n";
 const std::regex StatsLine(
-  "moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ max_ms=[0-9.]+\\n");
+  "moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ max_ms=[0-9.]+ pinned=\\d+\\n");
 // With relaxation: relax_ms (%.3f) and energy (%.6g) follow.
 const std::regex RelaxStatsLine("moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ "
-                                "max_ms=[0-9.]+ relax_ms=\\d+\\.\\d{3} energy=[0-9.e+-]+\\n");
+                                "max_ms=[0-9.]+ relax_ms=\\d+\\.\\d{3} energy=[0-9.e+-]+ pinned=\\d+\\n");
 
 // The energy=E of a relaxation stats line, or -1.
 double StatsEnergy(const std::string& out)
@@ -404,7 +404,7 @@ TEST_F(CLI, StatsLineFormat)
   // Three decimals, as %.3f prints them.
   EXPECT_TRUE(std::regex_search(r.Out,
     std::regex("total_ms=\\d+\\.\\d{3} mean_ms=\\d+\\.\\d{3} "
-               "max_ms=\\d+\\.\\d{3}\\n")))
+               "max_ms=\\d+\\.\\d{3} pinned=0\\n")))
     << r.Out;
 }
 

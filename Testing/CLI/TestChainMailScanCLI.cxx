@@ -61,7 +61,7 @@ protected:
 };
 
 const std::regex ScanStats("moves=1 moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ max_ms=[0-9.]+ "
-                           "build_ms=[0-9.]+\\n");
+                           "build_ms=[0-9.]+ pinned=\\d+\\n");
 }
 
 TEST_F(ScanCLI, InfoDescribesEveryFormat)

@@ -1,0 +1,25 @@
+// Anchored tissues for the chainmail tool (issue 14): --pin-labels.
+
+#ifndef chainmailPins_h
+#define chainmailPins_h
+
+#include "vtkSmartPointer.h"
+
+#include <string>
+
+class vtkChainMailTissueTable;
+class vtkDataArray;
+
+namespace chainmail
+{
+// --pin-labels L1,L2,...: anchor the tissues of these labels of `labels` (the grid's label
+// array). Each must be a positive integer that some element has and, with a tissue table,
+// one of its tissues. Without a table one is made with the uniform limits (compression,
+// stretch, shear) for every label present, which deforms exactly as those limits do, so that
+// the labels can be anchored. Throws Failure naming the option and the label.
+void AnchorLabels(const std::string& text, vtkDataArray* labels, const std::string& tablePath,
+  vtkSmartPointer<vtkChainMailTissueTable>& table, const double compression[3],
+  const double stretch[3], const double shear[3]);
+}
+
+#endif
