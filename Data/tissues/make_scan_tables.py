@@ -11,13 +11,16 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def tissue(label, name, color, c, s, h, elastic=(1.0, 1.0, 0.0), relaxation=0.5, visible=True):
+def tissue(label, name, color, c, s, h, elastic=(1.0, 1.0, 0.0), relaxation=0.5, visible=True,
+           anchored=False):
     t = {"label": label, "name": name, "color": [round(x, 3) for x in color],
             "compression": c, "stretch": s, "shear": h,
             "elastic_compression": elastic[0], "elastic_stretch": elastic[1],
             "elastic_shear": elastic[2], "relaxation": relaxation}
     if not visible:
         t["visible"] = False  # deforms with the object, not drawn in 3D
+    if anchored:
+        t["anchored"] = True  # every element pinned: bone attached to the body
     return t
 
 
@@ -31,11 +34,12 @@ def write(name, tissues):
 write("ct.json", [
     tissue(1, "fat", (1.0, 0.9, 0.5), 0.75, 1.3, 0.15, (0.95, 1.05, 0.03), 0.3),
     tissue(2, "soft tissue", (0.9, 0.6, 0.5), 0.85, 1.15, 0.08, (0.98, 1.02, 0.01), 0.5),
-    tissue(3, "bone", (0.95, 0.95, 0.9), 1.0, 1.0, 0.0, (1.0, 1.0, 0.0), 0.0),
+    tissue(3, "bone", (0.95, 0.95, 0.9), 1.0, 1.0, 0.0, (1.0, 1.0, 0.0), 0.0, anchored=True),
 ])
 
 # insighttoolkit5-examples' k-means segmentation of the T1 head (labels by mean T1 intensity
-# and by lying inside the skull-stripped brain or not).
+# and by lying inside the skull-stripped brain or not). Nothing anchored: label 2 is not only the
+# skull but also the head's outer layer (Data/README.md, "Anchored tissues").
 write("mr_head_kmeans.json", [
     tissue(1, "air around the head", (0.1, 0.1, 0.1), 0.3, 3.0, 1.0, (0.3, 3.0, 1.0), 0.0,
            visible=False),

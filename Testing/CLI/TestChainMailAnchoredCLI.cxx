@@ -166,45 +166,59 @@ TEST_F(AnchoredCLI, ScanPinLabelsAndPinImage)
     bone += out->GetPointData()->GetArray("Label")->GetComponent(id, 0) == 3;
   }
   ASSERT_GT(bone, 10);
-  const long pinnedByTable = PinnedOf(r.Out); // ct.json anchors its bone
-  EXPECT_TRUE(pinnedByTable == 0 || pinnedByTable == bone) << r.Out;
+  EXPECT_EQ(bone, PinnedOf(r.Out)) << r.Out; // ct.json anchors its bone
+  EXPECT_EQ(0, MovedWithLabel(out, 3));
 
-  std::vector<std::string> args = base;
-  args.insert(args.end(), { "--pin-labels", "3" });
-  r = this->Deform(ct, moves, args);
+  // The same with the bone free in the table, anchored by --pin-labels instead.
+  std::string free = Slurp(this->Table("ct.json"));
+  const std::string key = ",\n   \"anchored\": true";
+  ASSERT_NE(free.find(key), std::string::npos);
+  free.erase(free.find(key), key.size());
+  const std::string freeTable = this->WriteText("ct_free.json", free);
+  r = this->Deform(ct, moves, { "--labels", labels, "--tissues", freeTable, "--stats" });
+  ExpectSuccess(r);
+  EXPECT_EQ(0, PinnedOf(r.Out)) << r.Out;
+  EXPECT_GT(MovedWithLabel(this->ReadOutput(), 3), 0); // free bone follows the pull
+  r = this->Deform(
+    ct, moves, { "--labels", labels, "--tissues", freeTable, "--pin-labels", "3", "--stats" });
   ExpectSuccess(r);
   EXPECT_EQ(bone, PinnedOf(r.Out)) << r.Out;
   EXPECT_EQ(0, MovedWithLabel(this->ReadOutput(), 3));
 
-  // A pin image on the scan's geometry: its non-zero voxels (the bone's) are the pins, with
-  // --stride and --crop gathered like the scan.
+  // A pin image on the scan's geometry: its non-zero voxels (the fat's) are the pins, with
+  // --stride gathered like the scan, in union with the table's anchored bone.
   vtkSmartPointer<vtkImageData> pins = PhantomLabels(MakeCTPhantom());
   vtkDataArray* values = pins->GetPointData()->GetScalars();
-  long strided = 0;
   for (vtkIdType v = 0; v < values->GetNumberOfTuples(); ++v)
   {
-    values->SetComponent(v, 0, values->GetComponent(v, 0) == 3 ? 7 : 0);
+    values->SetComponent(v, 0, values->GetComponent(v, 0) == 1 ? 7 : 0);
   }
   WriteScan(pins, this->Path("pins.nii.gz"));
-  args = base;
-  args.insert(args.end(), { "--pinned", this->Path("pins.nii.gz"), "--stride", "2" });
-  r = this->Deform(ct, this->Moves("7 5 4 40 14 14\n"), args);
-  ExpectSuccess(r);
-  out = this->ReadOutput();
-  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  for (const std::string& table : { freeTable, this->Table("ct.json") })
   {
-    strided += out->GetPointData()->GetArray("Label")->GetComponent(id, 0) == 3;
+    r = this->Deform(ct, this->Moves("7 5 4 40 14 14\n"),
+      { "--labels", labels, "--tissues", table, "--pinned", this->Path("pins.nii.gz"), "--stride",
+        "2", "--stats" });
+    ExpectSuccess(r);
+    out = this->ReadOutput();
+    long fat = 0, boneStrided = 0;
+    for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+    {
+      const double label = out->GetPointData()->GetArray("Label")->GetComponent(id, 0);
+      fat += label == 1;
+      boneStrided += label == 3;
+    }
+    ASSERT_GT(fat, 0);
+    EXPECT_EQ(fat + (table == freeTable ? 0 : boneStrided), PinnedOf(r.Out)) << r.Out;
+    EXPECT_EQ(0, MovedWithLabel(out, 1));
+    ASSERT_NE(nullptr, out->GetPointData()->GetArray("Pinned"));
   }
-  ASSERT_GT(strided, 0);
-  EXPECT_EQ(strided, PinnedOf(r.Out)) << r.Out;
-  EXPECT_EQ(0, MovedWithLabel(out, 3));
-  ASSERT_NE(nullptr, out->GetPointData()->GetArray("Pinned"));
 
   // A pin image of another geometry, of float voxels, missing, or not named at all.
   fs::remove(this->Path("out.vts"));
   pins->SetOrigin(-9.5, 5, 2);
   WriteScan(pins, this->Path("shifted.nrrd"));
-  args = base;
+  std::vector<std::string> args = base;
   args.insert(args.end(), { "--pinned", this->Path("shifted.nrrd") });
   this->ExpectBadInput(
     this->Deform(ct, moves, args), "the pin image does not match the scan: its origin -9.5,5,2");

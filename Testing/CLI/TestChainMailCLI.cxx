@@ -1367,7 +1367,7 @@ TEST_F(CLI, PlasticTissueKeepsItsShapeAfterRelease)
   const Result r = this->Deform(input, moves, relax);
   ExpectSuccess(r);
   EXPECT_TRUE(std::regex_match(r.Out, RelaxStatsLine)) << r.Out;
-  EXPECT_NE(r.Out.find(" energy=0\n"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Out.find(" energy=0 pinned="), std::string::npos) << r.Out;
   auto out = this->ReadOutput();
   EXPECT_EQ(MaxDifference(out, this->ReadOutput("plain.vts")), 0.0);
   EXPECT_GT(MaxDeviationFromTranslation(out, grid), 0.1); // still deformed

@@ -188,9 +188,15 @@ TEST_F(ScanCLI, DeformBuildsTheGridFromScanAndLabels)
   const std::string ct = this->CT("ct.nrrd");
   const std::string labels = this->Labels("labels.nii.gz");
   // Element (6, 4, 3) of the grid of voxels 2, 4, ... is voxel (14, 10, 7): soft tissue.
+  // ct.json's limits with its bone free (the shipped table anchors it, which would stop
+  // this move short of its target next to the rod).
+  std::string table = Slurp(this->Table("ct.json"));
+  const std::string key = ",\n   \"anchored\": true";
+  ASSERT_NE(table.find(key), std::string::npos);
+  table.erase(table.find(key), key.size());
   const Result r = this->Deform(ct, this->Moves("6 4 3 2 14 13\n"),
-    { "--labels", labels, "--tissues", this->Table("ct.json"), "--stride", "2", "--crop",
-      "2,21,2,17,1,14", "--stats" });
+    { "--labels", labels, "--tissues", this->WriteText("ct_free.json", table), "--stride", "2",
+      "--crop", "2,21,2,17,1,14", "--stats" });
   ExpectSuccess(r);
   EXPECT_TRUE(std::regex_match(r.Out, ScanStats)) << r.Out;
   vtkSmartPointer<vtkStructuredGrid> grid = this->ReadOutput();
@@ -298,7 +304,7 @@ TEST_F(ScanCLI, DeformRejectsBadScans)
     "--crop \"0,30,0,5,0,5\": crop 0..30 along axis 0 is outside the image's 0..23");
   bad(ct, { "--crop", "5,2,0,5,0,5" }, "is empty");
   bad(ct, { "--crop", "labels" }, "--crop labels needs --labels");
-  bad(ct, { "--pinned", "P" }, "a scan has none");
+  bad(ct, { "--pinned", "P" }, "pin image \"P\" does not exist"); // a scan pins by image
   bad(ct, { "--labels", this->Path("missing.nrrd") }, "label map");
   bad(ct, { "--tissues", this->Table("ct.json") }, "--tissues needs --labels");
   // A label the table does not have.
