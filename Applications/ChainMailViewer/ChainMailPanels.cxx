@@ -424,6 +424,7 @@ enum TissueColumns
   ColElasticStretch,
   ColElasticShear,
   ColRelaxation,
+  ColAnchored, // issue 14: every element of the tissue pinned
   ColCount
 };
 }
@@ -434,7 +435,7 @@ ChainMailTissuePanel::ChainMailTissuePanel(ChainMailMainWindow* window, QWidget*
   auto* layout = new QVBoxLayout(this);
   this->Rows = new QTableWidget(0, ColCount, this);
   this->Rows->setHorizontalHeaderLabels({ "label", "name", "colour", "compression", "stretch",
-    "shear", "elastic compr.", "elastic stretch", "elastic shear", "relaxation" });
+    "shear", "elastic compr.", "elastic stretch", "elastic shear", "relaxation", "anchored" });
   this->Rows->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(
     new QLabel("Edits apply to the live object. Limits: one ratio, or i, j, k.", this));
@@ -567,6 +568,11 @@ void ChainMailTissuePanel::Refresh()
     set(ColElasticStretch, Triple(t.ElasticStretch));
     set(ColElasticShear, Triple(t.ElasticShear));
     set(ColRelaxation, QString::number(t.Relaxation));
+    QTableWidgetItem* anchored = set(ColAnchored, "", false);
+    anchored->setFlags(anchored->flags() | Qt::ItemIsUserCheckable);
+    anchored->setCheckState(t.Anchored ? Qt::Checked : Qt::Unchecked);
+    anchored->setToolTip("Pin every element of this tissue (bone attached to the body); "
+                         "single elements: the pin tool");
   }
   this->Updating = false;
 }
@@ -622,6 +628,9 @@ void ChainMailTissuePanel::ApplyCell(int row, int column)
       break;
     case ColRelaxation:
       t.Relaxation = text.toDouble(&ok);
+      break;
+    case ColAnchored:
+      t.Anchored = this->Rows->item(row, column)->checkState() == Qt::Checked;
       break;
     default:
       return;

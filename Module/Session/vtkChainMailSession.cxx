@@ -916,7 +916,15 @@ void vtkChainMailSession::ClearPins()
 
 vtkIdType vtkChainMailSession::GetNumberOfPinned() const
 {
-  return this->Internals->Filter ? this->Internals->Filter->GetNumberOfPinned() : 0;
+  // The tool's pins; the filter's count adds the anchored tissues.
+  const vtkInternals& in = *this->Internals;
+  if (!in.Filter || !in.Pins)
+  {
+    return 0;
+  }
+  const unsigned char* pins = in.Pins->GetPointer(0);
+  return static_cast<vtkIdType>(
+    std::count_if(pins, pins + in.Pins->GetNumberOfTuples(), [](unsigned char v) { return v; }));
 }
 
 vtkUnsignedCharArray* vtkChainMailSession::GetPinnedMask() const

@@ -308,6 +308,10 @@ public:
   bool TogglePin(int i, int j, int k);
   bool IsPinned(int i, int j, int k) const;
   void ClearPins();
+  /**
+   * Elements the pin tool pinned. The filter pins them with the anchored tissues of the table
+   * (Tissue::Anchored, set with SetTissue): GetFilter()->GetNumberOfPinned() counts both.
+   */
   vtkIdType GetNumberOfPinned() const;
   /** One unsigned char per element, 1 = pinned (nullptr without an object): a view's input. */
   vtkUnsignedCharArray* GetPinnedMask() const;

@@ -5,14 +5,17 @@
 // limits after the timed loop.
 
 #include "ChainMailBenchmarkCommon.h"
+#include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
 
 #include "vtkFloatArray.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkSmartPointer.h"
+#include "vtkStructuredGrid.h"
 
 #include <benchmark/benchmark.h>
 
@@ -378,4 +381,93 @@ void BM_TwoTissueSoak(benchmark::State& state)
   state.counters["attempts"] = attempts / moves;
 }
 BENCHMARK(BM_TwoTissueSoak)->Iterations(3000)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// Issue 14: the same head with its skull anchored (the table's "anchored"), dragged through
+// the filter as an application does (MoveElement + Update) at full resolution: the scalp stops
+// against the skull instead of dragging it along. 16 steps of 0.5 mm outward per iteration.
+void BM_AnchoredSkullScalpDrag(benchmark::State& state)
+{
+  const int stride = static_cast<int>(state.range(0));
+  Phantom ph;
+  MakeHeadPhantom(ph, stride);
+  auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
+  grid->SetDimensions(ph.Dims);
+  grid->SetPoints(ph.Points);
+  ph.Labels->SetName("Label");
+  grid->GetPointData()->AddArray(ph.Labels);
+  vtkSmartPointer<vtkChainMailTissueTable> table = CtTable();
+  vtkChainMailTissueTable::Tissue bone = *table->FindTissue(BoneLabel);
+  bone.Anchored = true;
+  table->SetTissue(bone);
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(grid);
+  filter->SetLabelArrayName("Label");
+  filter->SetTissueTable(table);
+  filter->Update();
+  vtkChainMailLattice* lattice = filter->GetLattice();
+  if (!lattice->IsInitialized() || filter->GetNumberOfPinned() == 0)
+  {
+    state.SkipWithError(("no anchored skull: " + filter->GetLastError()).c_str());
+    return;
+  }
+  const int j = ph.Dims[1] / 2, k = ph.Dims[2] / 2;
+  int gi = 0;
+  while (gi < ph.Dims[0] && ph.Labels->GetValue(lattice->ElementId(gi, j, k)) == 0)
+  {
+    ++gi;
+  }
+  double seconds = 0.0, worst = 0.0, cpu = 0.0, cpuWorst = 0.0, moved = 0.0, reached = 0.0;
+  int steps = 0;
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    filter->Reset();
+    filter->Update();
+    double x[3];
+    lattice->GetPoints()->GetPoint(lattice->ElementId(gi, j, k), x);
+    const double startX = x[0];
+    state.ResumeTiming();
+    double dragSeconds = 0.0;
+    for (int s = 0; s < 16; ++s)
+    {
+      x[0] -= 0.5;
+      const double c0 = ThreadSeconds();
+      const auto t0 = Clock::now();
+      filter->MoveElement(gi, j, k, x);
+      filter->Update();
+      const auto t1 = Clock::now();
+      const double dc = ThreadSeconds() - c0;
+      cpu += dc;
+      cpuWorst = std::max(cpuWorst, dc);
+      dragSeconds += Seconds(t0, t1);
+      worst = std::max(worst, Seconds(t0, t1));
+      moved += lattice->GetLastMovedCount();
+      ++steps;
+    }
+    state.SetIterationTime(dragSeconds);
+    seconds += dragSeconds;
+    double end[3];
+    lattice->GetPoints()->GetPoint(lattice->ElementId(gi, j, k), end);
+    reached = startX - end[0];
+  }
+  if (!CheckState(state, lattice))
+  {
+    return;
+  }
+  state.counters["elements"] = static_cast<double>(lattice->GetNumberOfElements());
+  state.counters["pinned"] = static_cast<double>(filter->GetNumberOfPinned());
+  state.counters["ms_per_step"] = 1e3 * seconds / steps;
+  state.counters["max_ms_step"] = 1e3 * worst;
+  state.counters["cpu_ms_per_step"] = 1e3 * cpu / steps;
+  state.counters["cpu_max_ms_step"] = 1e3 * cpuWorst;
+  state.counters["moved_per_step"] = moved / steps;
+  state.counters["scalp_mm"] = reached; // how far the scalp went before the skull held it
+}
+BENCHMARK(BM_AnchoredSkullScalpDrag)
+  ->ArgName("stride")
+  ->Arg(1)
+  ->Arg(2)
+  ->Iterations(4)
+  ->UseManualTime()
+  ->Unit(benchmark::kMillisecond);
 }

@@ -1,7 +1,8 @@
 # ChainMail::Session: the viewer's logic, without a display (runs in the sanitizer build).
 add_executable(chainmail_session_tests
   TestChainMailSession.cxx
-  TestChainMailSessionParts.cxx)
+  TestChainMailSessionParts.cxx
+  TestChainMailSessionAnchored.cxx)
 target_link_libraries(chainmail_session_tests PRIVATE
   chainmail_scan_test_utilities
   ChainMail::Session
