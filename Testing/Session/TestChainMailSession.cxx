@@ -138,6 +138,12 @@ TEST(Session, PhantomLoadSegmentBuildDrag)
 
   int ijk[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.25, 0.5, 0.5, ijk));
+  // This drag carries the bone rod along: ct.json anchors bone (issue 14, tested in
+  // TestChainMailSessionAnchored.cxx), so free it here.
+  vtkChainMailTissueTable::Tissue rod = *s->GetTissueTable()->FindTissue(3);
+  ASSERT_TRUE(rod.Anchored);
+  rod.Anchored = false;
+  ASSERT_TRUE(s->SetTissue(rod)) << s->GetLastError();
   double before[3], after[3];
   Position(s, ijk, before);
   const double offset[3] = { -1.5, 0.5, 0.8 };
