@@ -920,9 +920,13 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   }
   ++this->LastAttemptCount;
   bool blocked = fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done;
-  if (blocked && !in.Uniform && !dry)
+  // Blocked by pins alone, the general path bisects (below): each trial stops at the first pin
+  // it would move, while a dry run searches everything the full step reaches, which for a
+  // scalp dragged against an anchored skull is the whole scalp (issue 14: 277 ms against
+  // 0.02 ms a step on 7 M elements).
+  if (blocked && !in.Uniform && !dry && in.HasWalls)
   {
-    // The general path blocked by pins or walls: a dry run of the exact search says how far
+    // The general path blocked by walls (and pins): a dry run of the exact search says how far
     // the move may go (1 where obstacles or other objects constrain: those bisect below).
     in.Restore();
     const double largest = in.LargestExactStep(i, j, k, target);
