@@ -324,10 +324,10 @@ bool vtkChainMailFilter::ApplyPins(vtkStructuredGrid* input)
   if (this->PinnedArrayName && *this->PinnedArrayName)
   {
     array = input->GetPointData()->GetArray(this->PinnedArrayName);
-    const std::string name = array ? std::string() : this->PinnedArrayName; // no move allocates
     if (!array)
     {
-      return this->Fail("The input has no point-data array named \"" + name + "\".");
+      return this->Fail(
+        std::string("The input has no point-data array named \"") + this->PinnedArrayName + "\".");
     }
     const int type = array->GetDataType();
     if (type == VTK_FLOAT || type == VTK_DOUBLE || array->GetNumberOfComponents() != 1)

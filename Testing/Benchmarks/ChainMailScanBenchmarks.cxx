@@ -428,21 +428,19 @@ void BM_AnchoredSkullScalpDrag(benchmark::State& state)
     const double startX = x[0];
     state.ResumeTiming();
     double dragSeconds = 0.0;
-    for (int s = 0; s < 16; ++s)
+    for (int s = 1; s <= 16; ++s, ++steps)
     {
-      x[0] -= 0.5;
-      const double c0 = ThreadSeconds();
-      const auto t0 = Clock::now();
-      filter->MoveElement(gi, j, k, x);
-      filter->Update();
-      const auto t1 = Clock::now();
-      const double dc = ThreadSeconds() - c0;
-      cpu += dc;
-      cpuWorst = std::max(cpuWorst, dc);
-      dragSeconds += Seconds(t0, t1);
-      worst = std::max(worst, Seconds(t0, t1));
+      const double target[3] = { startX - 0.5 * s, x[1], x[2] };
+      const auto wall0 = Clock::now();
+      const double cpu0 = ThreadSeconds();
+      filter->MoveElement(gi, j, k, target);
+      filter->Update(); // what a view pulls
+      const double stepCpu = ThreadSeconds() - cpu0, stepWall = Seconds(wall0, Clock::now());
+      cpu += stepCpu;
+      dragSeconds += stepWall;
+      cpuWorst = std::max(cpuWorst, stepCpu);
+      worst = std::max(worst, stepWall);
       moved += lattice->GetLastMovedCount();
-      ++steps;
     }
     state.SetIterationTime(dragSeconds);
     seconds += dragSeconds;

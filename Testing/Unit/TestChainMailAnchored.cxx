@@ -41,7 +41,8 @@ Tissue WithLimits(int label, const Limits& limits, bool anchored)
   return t;
 }
 
-// A grid with a "Label" array: label 2 on a random ~15% of the elements, 1 elsewhere.
+// A grid with a "Label" array (label 2 on a random ~15% of the elements, 1 elsewhere) and a
+// "Pinned" array of zeros.
 vtkSmartPointer<vtkStructuredGrid> LabelledGrid(
   const Grid& grid, std::mt19937& rng, std::vector<int>& labels)
 {
@@ -56,7 +57,35 @@ vtkSmartPointer<vtkStructuredGrid> LabelledGrid(
     array->SetValue(id, labels[id]);
   }
   sg->GetPointData()->AddArray(array);
+  vtkNew<vtkUnsignedCharArray> pinned;
+  pinned->SetName("Pinned");
+  pinned->SetNumberOfTuples(grid.Size());
+  pinned->FillValue(0);
+  sg->GetPointData()->AddArray(pinned);
   return sg;
+}
+
+vtkUnsignedCharArray* PinnedOf(vtkStructuredGrid* input)
+{
+  return vtkUnsignedCharArray::SafeDownCast(input->GetPointData()->GetArray("Pinned"));
+}
+
+// A filter over `input` ("Label": tissue 1 free, tissue 2 anchored, both of `limits`), pinned
+// also by the array `pinnedName` (nullptr: none), brought up to date.
+vtkSmartPointer<vtkChainMailFilter> AnchoredFilter(
+  vtkStructuredGrid* input, const Limits& limits, const char* pinnedName)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_TRUE(table->SetTissue(WithLimits(1, limits, false)));
+  EXPECT_TRUE(table->SetTissue(WithLimits(2, limits, true)));
+  auto filter = vtkSmartPointer<vtkChainMailFilter>::New();
+  filter->SetInputData(input);
+  filter->SetLabelArrayName("Label");
+  filter->SetTissueTable(table);
+  filter->SetPinnedArrayName(pinnedName);
+  filter->Update();
+  EXPECT_TRUE(filter->GetLastError().empty()) << filter->GetLastError();
+  return filter;
 }
 
 Vec3 Offset(std::mt19937& rng, const Grid& grid, const Vec3& from)
@@ -158,22 +187,8 @@ TEST(Anchored, AnchoredElementsNeverMove)
     const Limits limits = RandomLimits(rng);
     std::vector<int> labels;
     auto input = LabelledGrid(grid, rng, labels);
-    vtkNew<vtkUnsignedCharArray> pinnedArray;
-    pinnedArray->SetName("Pinned");
-    pinnedArray->SetNumberOfTuples(grid.Size());
-    pinnedArray->FillValue(0);
-    pinnedArray->SetValue(0, 1);
-    input->GetPointData()->AddArray(pinnedArray);
-    vtkNew<vtkChainMailTissueTable> table;
-    ASSERT_TRUE(table->SetTissue(WithLimits(1, limits, false)));
-    ASSERT_TRUE(table->SetTissue(WithLimits(2, limits, true)));
-    vtkNew<vtkChainMailFilter> filter;
-    filter->SetInputData(input);
-    filter->SetLabelArrayName("Label");
-    filter->SetTissueTable(table);
-    filter->SetPinnedArrayName(trial % 2 ? "Pinned" : nullptr);
-    filter->Update();
-    ASSERT_TRUE(filter->GetLastError().empty()) << filter->GetLastError();
+    PinnedOf(input)->SetValue(0, 1);
+    auto filter = AnchoredFilter(input, limits, trial % 2 ? "Pinned" : nullptr);
     long expected = trial % 2 && labels[0] != 2 ? 1 : 0;
     for (int label : labels)
     {
@@ -232,9 +247,7 @@ TEST(Anchored, BlockedDragReachesTheLargestPermissibleStep)
     const Limits limits = RandomLimits(rng);
     std::vector<int> labels;
     auto input = LabelledGrid(grid, rng, labels);
-    vtkNew<vtkUnsignedCharArray> pinnedArray;
-    pinnedArray->SetName("Pinned");
-    pinnedArray->SetNumberOfTuples(grid.Size());
+    vtkUnsignedCharArray* pinnedArray = PinnedOf(input);
     std::vector<char> pinned(grid.Size(), 0);
     for (long id = 0; id < grid.Size(); ++id)
     {
@@ -242,17 +255,7 @@ TEST(Anchored, BlockedDragReachesTheLargestPermissibleStep)
       pinnedArray->SetValue(id, byArray ? 1 : 0);
       pinned[id] = byArray || labels[id] == 2;
     }
-    input->GetPointData()->AddArray(pinnedArray);
-    vtkNew<vtkChainMailTissueTable> table;
-    ASSERT_TRUE(table->SetTissue(WithLimits(1, limits, false)));
-    ASSERT_TRUE(table->SetTissue(WithLimits(2, limits, true)));
-    vtkNew<vtkChainMailFilter> filter;
-    filter->SetInputData(input);
-    filter->SetLabelArrayName("Label");
-    filter->SetTissueTable(table);
-    filter->SetPinnedArrayName("Pinned");
-    filter->Update();
-    ASSERT_TRUE(filter->GetLastError().empty()) << filter->GetLastError();
+    auto filter = AnchoredFilter(input, limits, "Pinned");
     for (int move = 0; move < 5; ++move)
     {
       const int g[3] = { static_cast<int>(rng() % grid.Dims[0]),
@@ -296,11 +299,7 @@ TEST(Anchored, EditsOfEachSourceApplyToTheNextMove)
     labels[id] = id < 36 ? 2 : 1; // the k = 0 layer is "bone"
     labelArray->SetValue(id, labels[id]);
   }
-  vtkNew<vtkUnsignedCharArray> pinnedArray;
-  pinnedArray->SetName("Pinned");
-  pinnedArray->SetNumberOfTuples(grid.Size());
-  pinnedArray->FillValue(0);
-  input->GetPointData()->AddArray(pinnedArray);
+  vtkUnsignedCharArray* pinnedArray = PinnedOf(input);
   vtkNew<vtkChainMailTissueTable> table;
   const Limits limits;
   ASSERT_TRUE(table->SetTissue(WithLimits(1, limits, false)));
