@@ -458,6 +458,12 @@ TEST(ImageToGrid, TissueColoursAndDeformation)
   vtkNew<vtkChainMailTissueTable> table;
   ASSERT_TRUE(table->ReadJSON(CHAINMAIL_SOURCE_DIR "/Data/tissues/ct.json"))
     << table->GetLastError();
+  // The pull below carries the rigid bone rod along: free the bone ct.json anchors (issue 14;
+  // the anchored case is tested in Testing/Unit/TestChainMailAnchored.cxx).
+  vtkChainMailTissueTable::Tissue rod = *table->FindTissue(3);
+  ASSERT_TRUE(rod.Anchored);
+  rod.Anchored = false;
+  ASSERT_TRUE(table->SetTissue(rod));
   vtkNew<vtkChainMailScanSegmentation> segment;
   segment->SetMethodToCTPreset();
   segment->SetInputData(ct);
