@@ -960,3 +960,63 @@ TEST_F(Viewer, TheSliceWindowPresetsSetEveryViewsWindowLevel)
   EXPECT_EQ(w, full[0]);
   EXPECT_EQ(l, full[1]);
 }
+
+//------------------------------------------------------------------------------
+// Issue 14: the tissue editor's "anchored" checkbox pins every element of its tissue on the
+// live object (the default MR head anchors nothing: Data/README.md), the pin tool's pins stay.
+TEST_F(Viewer, TheAnchoredCheckboxPinsItsTissueOnTheLiveObject)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()))
+    << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_TRUE(this->Session()->HasObject());
+  vtkChainMailFilter* filter = this->Session()->GetFilter();
+  filter->Update();
+  EXPECT_EQ(filter->GetNumberOfPinned(), 0);
+  QTableWidget* table = this->Window->TissuePanel()->Table();
+  int column = -1;
+  for (int c = 0; c < table->columnCount(); ++c)
+  {
+    if (table->horizontalHeaderItem(c)->text() == "anchored")
+    {
+      column = c;
+    }
+  }
+  ASSERT_GE(column, 0);
+  const int label = 2; // "skull, dark scalp"
+  auto row = [&]()
+  {
+    for (int r = 0; r < table->rowCount(); ++r)
+    {
+      if (table->item(r, 0)->text().toInt() == label)
+      {
+        return r;
+      }
+    }
+    return -1;
+  };
+  ASSERT_GE(row(), 0);
+  vtkDataArray* labels = this->Session()->GetRestGrid()->GetPointData()->GetArray("Label");
+  vtkIdType count = 0;
+  for (vtkIdType id = 0; id < labels->GetNumberOfTuples(); ++id)
+  {
+    count += labels->GetComponent(id, 0) == label;
+  }
+  ASSERT_GT(count, 0);
+  int d[3];
+  this->Session()->GetDimensions(d);
+  ASSERT_TRUE(this->Session()->SetPinned(d[0] / 2, d[1] / 2, d[2] / 2, true));
+  const bool toolPinIsLabel =
+    labels->GetComponent(filter->GetLattice()->ElementId(d[0] / 2, d[1] / 2, d[2] / 2), 0) == label;
+
+  table->item(row(), column)->setCheckState(Qt::Checked);
+  EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_TRUE(this->Session()->GetTissueTable()->FindTissue(label)->Anchored);
+  EXPECT_EQ(filter->GetNumberOfPinned(), count + (toolPinIsLabel ? 0 : 1));
+  EXPECT_EQ(table->item(row(), column)->checkState(), Qt::Checked); // the refreshed cell
+
+  table->item(row(), column)->setCheckState(Qt::Unchecked);
+  EXPECT_FALSE(this->Session()->GetTissueTable()->FindTissue(label)->Anchored);
+  EXPECT_EQ(filter->GetNumberOfPinned(), 1);
+  EXPECT_EQ(this->Session()->GetNumberOfPinned(), 1);
+}
