@@ -56,8 +56,9 @@ const char* const GoodMove = "2 1 1 2.1 1.05 1.1\n";
 const std::regex StatsLine(
   "moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ max_ms=[0-9.]+ pinned=\\d+\\n");
 // With relaxation: relax_ms (%.3f) and energy (%.6g) follow.
-const std::regex RelaxStatsLine("moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ "
-                                "max_ms=[0-9.]+ relax_ms=\\d+\\.\\d{3} energy=[0-9.e+-]+ pinned=\\d+\\n");
+const std::regex RelaxStatsLine(
+  "moves=\\d+ moved=\\d+ total_ms=[0-9.]+ mean_ms=[0-9.]+ "
+  "max_ms=[0-9.]+ relax_ms=\\d+\\.\\d{3} energy=[0-9.e+-]+ pinned=\\d+\\n");
 
 // The energy=E of a relaxation stats line, or -1.
 double StatsEnergy(const std::string& out)
