@@ -219,7 +219,7 @@ public:
   /** Number of colliders still alive (deleted ones are not counted). */
   int GetNumberOfColliders() const;
 
-  /** Includes the tissue table's and the colliders' rebuilds (see the class comment). */
+  /** Includes the tissue table's, the pins' (array and mask) and the colliders' rebuilds. */
   vtkMTimeType GetMTime() override;
 
 protected:
