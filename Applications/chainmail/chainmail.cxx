@@ -41,6 +41,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 namespace
 {
 struct Options
@@ -144,7 +146,10 @@ void CheckIntegerArray(
   const std::string what = std::string(option) + " " + Quote(name) + ": ";
   if (!array)
   {
-    throw Failure(what + "input " + Quote(input) + " has no point-data array of that name");
+    struct stat st;
+    const bool isFile = std::string(option) == "--pinned" && stat(name.c_str(), &st) == 0;
+    throw Failure(what + "input " + Quote(input) + " has no point-data array of that name" +
+      (isFile ? " (a pin image applies to scan inputs only; a grid names its array)" : ""));
   }
   if (!IsIntegerType(array->GetDataType()) || array->GetNumberOfComponents() != 1)
   {
@@ -187,6 +192,11 @@ vtkSmartPointer<vtkChainMailTissueTable> ReadTissues(const std::string& path)
       why = why.substr(path.size() + 2);
     }
     throw Failure("tissue table " + Quote(path) + ": " + why);
+  }
+  for (const std::string& warning : table->GetWarnings())
+  {
+    std::fprintf(
+      stderr, "chainmail: warning: tissue table %s: %s\n", Quote(path).c_str(), warning.c_str());
   }
   return table;
 }

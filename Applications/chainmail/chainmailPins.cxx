@@ -29,7 +29,12 @@ void AnchorLabels(const std::string& text, vtkDataArray* labels, const std::stri
     errno = 0;
     char* end = nullptr;
     const long value = std::strtol(item.c_str(), &end, 10);
-    if (item.empty() || item[0] == ' ' || *end || errno || value < 1 || value > INT_MAX)
+    if (!item.empty() && item[0] != ' ' && !*end && (errno == ERANGE || value > INT_MAX))
+    {
+      throw Failure(what + ": label " + Quote(item) + " is too large (labels go up to " +
+        std::to_string(INT_MAX) + ")");
+    }
+    if (item.empty() || item[0] == ' ' || *end || errno || value < 1)
     {
       throw Failure(what + ": " + Quote(item) +
         " is not a label (a positive integer; label 0 is not part of the object)");

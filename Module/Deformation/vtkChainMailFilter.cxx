@@ -351,6 +351,7 @@ bool vtkChainMailFilter::ApplyPins(vtkStructuredGrid* input)
   now.TableTime = labels ? this->TissueTable->GetMTime() : 0;
   vtkDataArray* mask = this->PinnedMask;
   now.MaskTime = mask ? mask->GetMTime() : 0;
+  now.Materials = this->MaterialsApplied;
   if (now == this->AppliedPins)
   {
     return true; // every move but the first after an edit
@@ -468,6 +469,7 @@ bool vtkChainMailFilter::ApplyMaterials(vtkStructuredGrid* input)
     return this->Fail("Bad tissue labels: " + this->Lattice->GetLastError());
   }
   this->AppliedMaterials = key;
+  ++this->MaterialsApplied;
   return true;
 }
 

@@ -276,17 +276,19 @@ protected:
     vtkMTimeType LabelsTime = 0;
     vtkMTimeType TableTime = 0;
     vtkMTimeType MaskTime = 0;
+    unsigned long Materials = 0; // which elements exist decides which pins count
     bool Valid = false;
     bool operator==(const PinSources& o) const
     {
       return Valid && o.Valid && Array == o.Array && ArrayTime == o.ArrayTime &&
         Labels == o.Labels && LabelsTime == o.LabelsTime && TableTime == o.TableTime &&
-        MaskTime == o.MaskTime;
+        MaskTime == o.MaskTime && Materials == o.Materials;
     }
   };
   PinSources AppliedPins;
   vtkWeakPointer<vtkDataArray> AppliedPinnedArray; // its in-place edits count in GetMTime
   std::string AppliedMaterials;                    // labels, mask and table the lattice holds
+  unsigned long MaterialsApplied = 0;              // counts SetMaterials calls
   vtkTimeStamp ConstraintTime;                     // when obstacles or walls last changed
   vtkTimeStamp AppliedConstraintTime;
   bool CollidersPending = false; // a collider had no lattice yet: add it before moving

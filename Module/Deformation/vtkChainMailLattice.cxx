@@ -676,7 +676,8 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
   in.NumberOfPinned = 0;
   for (vtkIdType id = 0; id < in.N; ++id)
   {
-    if (mask->GetComponent(id, 0) != 0.0)
+    // A pin where there is no element (label 0, masked out) holds nothing and is not counted.
+    if (mask->GetComponent(id, 0) != 0.0 && in.Exists(id))
     {
       in.Pinned[id] = 1;
       ++in.NumberOfPinned;

@@ -218,6 +218,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     return false;
   }
   std::vector<Tissue> tissues;
+  std::vector<std::string> warnings;
   std::unordered_set<int> seen;
   for (const json& entry : doc["tissues"])
   {
@@ -291,6 +292,21 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       }
       t.Anchored = entry["anchored"].get<bool>();
     }
+    // Unknown keys are kept for tables of later versions, but a misspelt one ("anchor")
+    // silently leaves its default: each is reported. Keys that start with '_' are comments.
+    static const char* const known[] = { "label", "name", "compression", "stretch", "shear",
+      "elastic_compression", "elastic_stretch", "elastic_shear", "relaxation", "visible",
+      "anchored", "color" };
+    for (const auto& item : entry.items())
+    {
+      const std::string& key = item.key();
+      if (!key.empty() && key[0] != '_' &&
+        std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) ==
+          std::end(known))
+      {
+        warnings.push_back(Label(t) + ": unknown key " + json(key).dump() + " ignored");
+      }
+    }
     if (!Validate(t, this->LastError))
     {
       return false;
@@ -304,6 +320,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     tissues.push_back(t);
   }
   this->Tissues = tissues;
+  this->Warnings = warnings;
   this->LastError.clear();
   this->Modified();
   return true;

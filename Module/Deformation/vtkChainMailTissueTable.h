@@ -107,12 +107,20 @@ public:
 
   const std::string& GetLastError() const { return this->LastError; }
 
+  /**
+   * What the last successful ParseJSON / ReadJSON accepted but ignored: each unknown key of a
+   * tissue (kept for tables of later versions; a misspelt "anchor" would otherwise pass
+   * unseen). Keys starting with '_' are comments and not reported.
+   */
+  const std::vector<std::string>& GetWarnings() const { return this->Warnings; }
+
 protected:
   vtkChainMailTissueTable();
   ~vtkChainMailTissueTable() override;
 
   std::vector<Tissue> Tissues;
   mutable std::string LastError;
+  std::vector<std::string> Warnings;
 
 private:
   vtkChainMailTissueTable(const vtkChainMailTissueTable&) = delete;

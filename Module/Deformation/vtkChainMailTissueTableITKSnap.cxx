@@ -165,6 +165,15 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
     this->LastError = "the ITK-SNAP label description has no label lines";
     return false;
   }
+  for (long label : anchored)
+  {
+    if (!entries.count(static_cast<int>(label)))
+    {
+      this->LastError = "the ChainMail anchored comment names label " + std::to_string(label) +
+        ", which the ITK-SNAP label description does not list";
+      return false;
+    }
+  }
   std::vector<Tissue> tissues = this->Tissues;
   for (const auto& entry : entries)
   {

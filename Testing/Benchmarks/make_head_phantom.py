@@ -12,6 +12,8 @@ Usage: make_head_phantom.py OUTDIR, then in OUTDIR:
   chainmail segment head.mha -o labels.nrrd --threshold -300,300,1 --threshold 300,4000,3
   chainmail deform head.mha --labels labels.nrrd --tissues tissues.json --moves moves1.txt \
     --stride 1 -o out.vts --stats
+Add --pin-labels 3 to anchor the skull (issue 14): the scalp then stops against it instead
+of dragging the whole head (Documentation/Performance.md, "Anchored tissues").
 """
 import array
 import math

@@ -128,11 +128,14 @@ TEST_F(AnchoredCLI, BadPinLabelsAreOneLineErrors)
 {
   const std::string grid = this->LayeredGrid();
   const std::string moves = this->Pull();
-  for (const char* bad : { "2,x", "0", "-2", "2,", "", "1.5", "2 ", "99999999999" })
+  for (const char* bad : { "2,x", "0", "-2", "2,", "", "1.5", "2 " })
   {
     this->ExpectBadInput(
       this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", bad }), "is not a label");
   }
+  this->ExpectBadInput(
+    this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", "99999999999" }),
+    "label \"99999999999\" is too large (labels go up to 2147483647)");
   this->ExpectBadInput(this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", "1,9" }),
     "--pin-labels \"1,9\": no element has label 9");
   const std::string table = this->WriteText("t.json", R"({"tissues": [{"label": 1}]})");
@@ -147,6 +150,14 @@ TEST_F(AnchoredCLI, BadPinLabelsAreOneLineErrors)
     "tissue 2: anchored must be true or false");
   ExpectError(
     this->Deform(grid, moves, { "--labels", "Label", "--pin-labels" }), 2, "--pin-labels");
+
+  // A misspelt key runs (tables of later versions stay readable) but is reported.
+  const std::string typo =
+    this->WriteText("typo.json", R"({"tissues": [{"label": 1}, {"label": 2, "anchor": true}]})");
+  const auto r = this->Deform(grid, moves, { "--labels", "Label", "--tissues", typo });
+  EXPECT_EQ(0, r.Code) << r.Err;
+  EXPECT_EQ(0u, r.Err.find("chainmail: warning: tissue table ")) << r.Err;
+  EXPECT_NE(std::string::npos, r.Err.find("tissue 2: unknown key \"anchor\" ignored\n")) << r.Err;
 }
 
 TEST_F(AnchoredCLI, ScanPinLabelsAndPinImage)

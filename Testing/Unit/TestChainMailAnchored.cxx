@@ -168,6 +168,68 @@ TEST(Anchored, ITKSnapLabelsKeepTheFlagInAComment)
 
   EXPECT_FALSE(other->ParseITKSnapLabels("# ChainMail anchored: 3 x\n1 1 1 1 1 1 1 \"a\"\n"));
   EXPECT_NE(std::string::npos, other->GetLastError().find("anchored label"));
+
+  // The comment may name only labels the file lists: a stray one is refused, flags unchanged.
+  EXPECT_FALSE(other->ParseITKSnapLabels("# ChainMail anchored: 9\n1 1 1 1 1 1 1 \"a\"\n"));
+  EXPECT_NE(std::string::npos, other->GetLastError().find("label 9")) << other->GetLastError();
+  EXPECT_TRUE(other->FindTissue(3)->Anchored);
+}
+
+// A misspelt key would leave the tissue free: it is reported (kept for later versions);
+// "_" keys are comments.
+TEST(Anchored, MisspeltKeysAreReported)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  for (const char* key : { "anchor", "Anchored", "compresion" })
+  {
+    const std::string doc =
+      std::string(R"({"tissues": [{"label": 3, "name": "bone", ")") + key + R"(": true}]})";
+    ASSERT_TRUE(table->ParseJSON(doc)) << key << table->GetLastError();
+    ASSERT_EQ(1u, table->GetWarnings().size()) << key;
+    EXPECT_NE(std::string::npos, table->GetWarnings()[0].find("tissue 3")) << key;
+    EXPECT_NE(std::string::npos, table->GetWarnings()[0].find(std::string("\"") + key + "\""))
+      << table->GetWarnings()[0];
+    EXPECT_FALSE(table->FindTissue(3)->Anchored);
+  }
+  ASSERT_TRUE(table->ParseJSON(
+    R"({"tissues": [{"label": 3, "_why": "bone is attached to the body", "anchored": true}]})"))
+    << table->GetLastError();
+  EXPECT_TRUE(table->GetWarnings().empty());
+  EXPECT_TRUE(table->FindTissue(3)->Anchored);
+}
+
+// Pins where there is no element (label 0) hold nothing and are not counted.
+TEST(Anchored, PinsOutsideTheObjectAreNotCounted)
+{
+  const Grid grid{ { 6, 5, 4 }, { 1, 1, 1 } };
+  auto sg = MakeStructuredGrid(grid);
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("Label");
+  labels->SetNumberOfTuples(grid.Size());
+  vtkNew<vtkUnsignedCharArray> pinned;
+  pinned->SetName("Pinned");
+  pinned->SetNumberOfTuples(grid.Size());
+  pinned->FillValue(1); // everything, air included
+  long inObject = 0;
+  for (long id = 0; id < grid.Size(); ++id)
+  {
+    labels->SetValue(id, id % 3 == 0 ? 0 : 1);
+    inObject += id % 3 == 0 ? 0 : 1;
+  }
+  sg->GetPointData()->AddArray(labels);
+  sg->GetPointData()->AddArray(pinned);
+  auto filter = AnchoredFilter(sg, Limits{}, "Pinned");
+  EXPECT_EQ(inObject, filter->GetNumberOfPinned());
+
+  // Anchoring label 1 pins the same elements; air is never counted.
+  pinned->FillValue(0);
+  pinned->Modified();
+  vtkChainMailTissueTable* table = filter->GetTissueTable();
+  Tissue t = *table->FindTissue(1);
+  t.Anchored = true;
+  ASSERT_TRUE(table->SetTissue(t));
+  filter->Update();
+  EXPECT_EQ(inObject, filter->GetNumberOfPinned());
 }
 
 //------------------------------------------------------------------------------
