@@ -44,11 +44,17 @@ bool vtkChainMailFilter::Fail(const std::string& message)
 void vtkChainMailFilter::SetElasticLimits(
   const double compression[3], const double stretch[3], const double shear[3])
 {
-  vtkNew<vtkChainMailLattice> check;
-  if (!check->SetLimits(this->Compression, this->Stretch, this->Shear) ||
-    !check->SetElasticLimits(compression, stretch, shear))
+  vtkChainMailTissueTable::Tissue candidate;
+  std::copy_n(this->Compression, 3, candidate.Compression);
+  std::copy_n(this->Stretch, 3, candidate.Stretch);
+  std::copy_n(this->Shear, 3, candidate.Shear);
+  std::copy_n(compression, 3, candidate.ElasticCompression);
+  std::copy_n(stretch, 3, candidate.ElasticStretch);
+  std::copy_n(shear, 3, candidate.ElasticShear);
+  std::string why;
+  if (!vtkChainMailLattice::ValidateLimits(candidate, why))
   {
-    vtkErrorMacro("Invalid elastic limits: " << check->GetLastError());
+    vtkErrorMacro("Invalid elastic limits: " << why);
     return;
   }
   std::copy_n(compression, 3, this->ElasticCompression);
@@ -143,17 +149,19 @@ void vtkChainMailFilter::RemoveWalls()
 void vtkChainMailFilter::SetLimit(double* member, const char* name, double i, double j, double k)
 {
   const double v[3] = { i, j, k };
-  // Validate through the lattice's own rule, against the other current limits.
-  double c[3], s[3], h[3];
-  std::copy_n(this->Compression, 3, c);
-  std::copy_n(this->Stretch, 3, s);
-  std::copy_n(this->Shear, 3, h);
-  double* candidate = member == this->Compression ? c : (member == this->Stretch ? s : h);
-  std::copy_n(v, 3, candidate);
-  vtkNew<vtkChainMailLattice> check;
-  if (!check->SetLimits(c, s, h))
+  // Validate through the lattice's own rule, against the other current limits (with the
+  // default elastic range: the current one is clipped to the new limits below).
+  vtkChainMailTissueTable::Tissue candidate;
+  std::copy_n(this->Compression, 3, candidate.Compression);
+  std::copy_n(this->Stretch, 3, candidate.Stretch);
+  std::copy_n(this->Shear, 3, candidate.Shear);
+  std::copy_n(v, 3,
+    member == this->Compression ? candidate.Compression
+                                : (member == this->Stretch ? candidate.Stretch : candidate.Shear));
+  std::string why;
+  if (!vtkChainMailLattice::ValidateLimits(candidate, why))
   {
-    vtkErrorMacro("Invalid " << name << ": " << check->GetLastError());
+    vtkErrorMacro("Invalid " << name << ": " << why);
     return;
   }
   if (!std::equal(v, v + 3, member))

@@ -25,23 +25,6 @@ namespace
 constexpr double FractionTolerance = 1e-3; // the blocked-step search stops within 0.1%
 const char AxisName[3] = { 'i', 'j', 'k' };
 
-bool ValidLimits(const double c[3], const double s[3], const double h[3], std::string& why)
-{
-  vtkChainMailTissueTable::Tissue t;
-  std::copy_n(c, 3, t.Compression);
-  std::copy_n(s, 3, t.Stretch);
-  std::copy_n(h, 3, t.Shear);
-  std::fill_n(t.ElasticCompression, 3, 1.0);
-  std::fill_n(t.ElasticStretch, 3, 1.0);
-  std::fill_n(t.ElasticShear, 3, 0.0);
-  if (!vtkChainMailTissueTable::Validate(t, why))
-  {
-    why = why.substr(why.find(": ") + 2); // the uniform material has no label to name
-    return false;
-  }
-  return true;
-}
-
 chainmail::Material MaterialFrom(const vtkChainMailTissueTable::Tissue& t)
 {
   chainmail::Material m;
@@ -89,18 +72,8 @@ vtkChainMailLattice::vtkInternals::vtkInternals(const int dims[3], vtkPoints* re
   this->UseFloat = rest->GetDataType() == VTK_FLOAT;
   this->X = state->GetVoidPointer(0);
   this->R = rest->GetData()->GetVoidPointer(0);
-  this->Base.assign(this->Stride[2], 0);
-  this->Ping.assign(this->Stride[2], 0);
-  this->Pong.assign(this->Stride[2], 0);
-  this->AttemptBox.SetEmpty();
-  this->DirtyBox.SetEmpty();
-  this->RelaxBox.SetEmpty();
-  const size_t rows = static_cast<size_t>(this->Dims[1]) * this->Dims[2];
-  this->RowLo.assign(rows, 0);
-  this->RowHi.assign(rows, -1);
-  this->DirtyRows.clear();
-  this->DirtyRows.reserve(rows);
-  this->DirtyRowsOnly = true;
+  this->Sweep.Allocate(this->Stride[2]);
+  this->Changes.Allocate(this->Dims);
 }
 
 void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) const
@@ -115,12 +88,11 @@ void vtkChainMailLattice::vtkInternals::GetPosition(vtkIdType id, double x[3]) c
     });
 }
 
-void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
+void chainmail::PairLimits::Build(const double h[3])
 {
-  this->Field.Valid = false; // the kept distances come from the old limits
   const size_t m = this->Materials.size();
-  this->PairBoxes.resize(m * m * 3);
-  const double* h = this->RestLength;
+  this->Boxes.resize(m * m * 3);
+  this->LargestLinkReach = 0.0;
   for (size_t u = 1; u < m; ++u)
   {
     for (size_t v = 1; v < m; ++v)
@@ -136,7 +108,7 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
         const double ec = mean(a.ElasticCompression, b.ElasticCompression);
         const double es = mean(a.ElasticStretch, b.ElasticStretch);
         const double esh = mean(a.ElasticShear, b.ElasticShear);
-        LinkBox& box = this->PairBoxes[(u * m + v) * 3 + axis];
+        LinkBox& box = this->Boxes[(u * m + v) * 3 + axis];
         for (int comp = 0; comp < 3; ++comp)
         {
           const bool along = comp == axis;
@@ -145,6 +117,8 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
           box.ElasticLo[comp] = along ? ec * h[axis] : -esh * h[axis];
           box.ElasticHi[comp] = along ? es * h[axis] : esh * h[axis];
         }
+        this->LargestLinkReach =
+          std::max(this->LargestLinkReach, box.Hi[0] + box.Hi[1] + box.Hi[2]);
       }
     }
   }
@@ -160,15 +134,17 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
         for (int axis = 0; axis < 3; ++axis)
         {
           const size_t at = (((dir * m + u) * m + v) * 3 + axis) * 6;
-          const LinkBox& box = this->PairBoxes[(u * m + v) * 3 + axis];
+          double lo[3] = { 0, 0, 0 }, hi[3] = { 0, 0, 0 }; // 0: a link to no element
+          if (u && v)
+          {
+            chainmail::OrientLinkBox(this->PairBox(u, v, axis), dir == 1, false, lo, hi);
+          }
           for (int c = 0; c < 3; ++c)
           {
-            const double lo = (u && v) ? (dir == 0 ? box.Lo[c] : -box.Hi[c]) : 0.0;
-            const double hi = (u && v) ? (dir == 0 ? box.Hi[c] : -box.Lo[c]) : 0.0;
-            this->OrientedD[at + c] = lo;
-            this->OrientedD[at + 3 + c] = hi;
-            this->OrientedF[at + c] = static_cast<float>(lo);
-            this->OrientedF[at + 3 + c] = static_cast<float>(hi);
+            this->OrientedD[at + c] = lo[c];
+            this->OrientedD[at + 3 + c] = hi[c];
+            this->OrientedF[at + c] = static_cast<float>(lo[c]);
+            this->OrientedF[at + 3 + c] = static_cast<float>(hi[c]);
           }
         }
       }
@@ -188,19 +164,17 @@ void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
     }
     single = single && (mat == first || mat == 0);
   }
-  this->Uniform = full && single;
-  this->UniformMaterial = first ? first : 1;
-  if (!this->Uniform && this->Stamp.size() != static_cast<size_t>(this->N))
+  this->FastPath = full && single;
+  this->SoleMaterial = first ? first : 1;
+}
+
+void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
+{
+  this->Search.Field.Valid = false; // the kept distances come from the old limits
+  this->Limits.Build(this->RestLength);
+  if (!this->Limits.FastPath)
   {
-    this->Stamp.assign(this->N, 0);
-    this->Search.assign(this->N, SearchSlot{ { 0, 0 }, 0 });
-    this->RowReachA.assign(this->Dims[1], -1);
-    this->RowReachB.assign(this->Dims[1], -1);
-    this->ExpandedLo.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], INT_MAX);
-    this->ExpandedHi.assign(static_cast<size_t>(this->Dims[1]) * this->Dims[2], -1);
-    this->Field.FirstRow = std::numeric_limits<vtkIdType>::max();
-    this->Field.LastRow = -1;
-    this->CurrentStamp = 0;
+    this->Search.Allocate(this->N, this->Dims);
   }
 }
 
@@ -240,7 +214,7 @@ bool vtkChainMailLattice::IsElement(vtkIdType id) const
 
 bool vtkChainMailLattice::IsUniform() const
 {
-  return this->Internals && this->Internals->Uniform;
+  return this->Internals && this->Internals->Limits.FastPath;
 }
 
 //------------------------------------------------------------------------------
@@ -282,16 +256,16 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
   }
   vtkDataArray* restData = restPoints->GetData();
   std::unique_ptr<vtkInternals> in(new vtkInternals(dims, restPoints));
-  in->PinnedTime.Modified(); // a new lattice: whatever was shown of the old pins is stale
+  in->Pins.Time.Modified(); // a new lattice: whatever was shown of the old pins is stale
 
   // Materials first: points outside the object (label 0, mask 0) are not checked.
   std::vector<chainmail::Material> materials;
-  if (!BuildMaterials(*in, labels, table, mask, this->UniformMaterial(), materials, in->MaterialOf,
-        this->LastError))
+  if (!BuildMaterials(*in, labels, table, mask, this->DefaultMaterial(), materials,
+        in->Limits.MaterialOf, this->LastError))
   {
     return false;
   }
-  in->Materials = materials;
+  in->Limits.Materials = materials;
   double extent = 0.0;
   for (vtkIdType id = 0; id < n; ++id)
   {
@@ -372,7 +346,7 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
   std::copy_n(dims, 3, this->Dimensions);
   std::copy_n(in->RestLength, 3, this->RestLength);
   this->HasTissueTable = table != nullptr;
-  if (!in->Uniform)
+  if (!in->Limits.FastPath)
   {
     in->ReserveMoveLog();
   }
@@ -397,8 +371,8 @@ namespace
 bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
   std::vector<chainmail::Material>& materials, std::vector<uint16_t>& materialOf, std::string& why)
 {
-  std::swap(in.Materials, materials);
-  std::swap(in.MaterialOf, materialOf);
+  std::swap(in.Limits.Materials, materials);
+  std::swap(in.Limits.MaterialOf, materialOf);
   in.BuildPairBoxes();
   const Violation v = in.MaxViolation();
   // Links at a limit are off by rounding of the coordinates: allow for it, as Initialize does.
@@ -415,8 +389,8 @@ bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
     err << "the current shape violates the limits: the link from " << ElementName(in, v.Element)
         << " along " << AxisName[v.Axis] << " is off by " << v.Amount << " of its rest length";
     why = err.str();
-    std::swap(in.Materials, materials);
-    std::swap(in.MaterialOf, materialOf);
+    std::swap(in.Limits.Materials, materials);
+    std::swap(in.Limits.MaterialOf, materialOf);
     in.BuildPairBoxes();
     return false;
   }
@@ -424,15 +398,33 @@ bool ReplaceMaterials(vtkChainMailLattice::vtkInternals& in,
 }
 }
 
+bool vtkChainMailLattice::ValidateLimits(
+  const vtkChainMailTissueTable::Tissue& limits, std::string& why)
+{
+  vtkChainMailTissueTable::Tissue t = limits;
+  t.Label = 1;
+  if (!vtkChainMailTissueTable::Validate(t, why))
+  {
+    why = why.substr(why.find(": ") + 2); // the default material has no label to name
+    return false;
+  }
+  return true;
+}
+
 bool vtkChainMailLattice::SetLimits(
   const double compression[3], const double stretch[3], const double shear[3])
 {
   this->LastError.clear();
-  if (!ValidLimits(compression, stretch, shear, this->LastError))
+  // The new limits with the default (fully elastic) range: the current range is clipped.
+  vtkChainMailTissueTable::Tissue limits;
+  std::copy_n(compression, 3, limits.Compression);
+  std::copy_n(stretch, 3, limits.Stretch);
+  std::copy_n(shear, 3, limits.Shear);
+  if (!ValidateLimits(limits, this->LastError))
   {
     return false;
   }
-  vtkChainMailTissueTable::Tissue candidate = this->Uniform;
+  vtkChainMailTissueTable::Tissue candidate = this->DefaultTissue;
   std::copy_n(compression, 3, candidate.Compression);
   std::copy_n(stretch, 3, candidate.Stretch);
   std::copy_n(shear, 3, candidate.Shear);
@@ -445,46 +437,45 @@ bool vtkChainMailLattice::SetLimits(
   if (this->Internals && !this->HasTissueTable)
   {
     std::vector<chainmail::Material> materials(
-      this->Internals->Materials.size(), MaterialFrom(candidate));
-    std::vector<uint16_t> materialOf = this->Internals->MaterialOf;
+      this->Internals->Limits.Materials.size(), MaterialFrom(candidate));
+    std::vector<uint16_t> materialOf = this->Internals->Limits.MaterialOf;
     if (!ReplaceMaterials(*this->Internals, materials, materialOf, this->LastError))
     {
       this->LastError += " (Reset() first)";
       return false;
     }
   }
-  this->Uniform = candidate;
+  this->DefaultTissue = candidate;
   this->Modified();
   return true;
 }
 
 void vtkChainMailLattice::GetLimits(double compression[3], double stretch[3], double shear[3]) const
 {
-  std::copy_n(this->Uniform.Compression, 3, compression);
-  std::copy_n(this->Uniform.Stretch, 3, stretch);
-  std::copy_n(this->Uniform.Shear, 3, shear);
+  std::copy_n(this->DefaultTissue.Compression, 3, compression);
+  std::copy_n(this->DefaultTissue.Stretch, 3, stretch);
+  std::copy_n(this->DefaultTissue.Shear, 3, shear);
 }
 
 bool vtkChainMailLattice::SetElasticLimits(
   const double compression[3], const double stretch[3], const double shear[3])
 {
-  vtkChainMailTissueTable::Tissue candidate = this->Uniform;
+  vtkChainMailTissueTable::Tissue candidate = this->DefaultTissue;
   std::copy_n(compression, 3, candidate.ElasticCompression);
   std::copy_n(stretch, 3, candidate.ElasticStretch);
   std::copy_n(shear, 3, candidate.ElasticShear);
-  if (!vtkChainMailTissueTable::Validate(candidate, this->LastError))
+  if (!ValidateLimits(candidate, this->LastError))
   {
-    this->LastError = this->LastError.substr(this->LastError.find(": ") + 2);
     return false;
   }
-  this->Uniform = candidate;
+  this->DefaultTissue = candidate;
   if (this->Internals && !this->HasTissueTable)
   {
     // Elastic ranges do not constrain the state: no check, just a new equilibrium.
-    std::fill(this->Internals->Materials.begin() + 1, this->Internals->Materials.end(),
-      MaterialFrom(candidate));
+    std::fill(this->Internals->Limits.Materials.begin() + 1,
+      this->Internals->Limits.Materials.end(), MaterialFrom(candidate));
     this->Internals->BuildPairBoxes();
-    this->Internals->RelaxBox = Box3{ { 0, 0, 0 },
+    this->Internals->Changes.RelaxBox = Box3{ { 0, 0, 0 },
       { this->Dimensions[0] - 1, this->Dimensions[1] - 1, this->Dimensions[2] - 1 } };
   }
   this->Modified();
@@ -494,20 +485,20 @@ bool vtkChainMailLattice::SetElasticLimits(
 void vtkChainMailLattice::GetElasticLimits(
   double compression[3], double stretch[3], double shear[3]) const
 {
-  std::copy_n(this->Uniform.ElasticCompression, 3, compression);
-  std::copy_n(this->Uniform.ElasticStretch, 3, stretch);
-  std::copy_n(this->Uniform.ElasticShear, 3, shear);
+  std::copy_n(this->DefaultTissue.ElasticCompression, 3, compression);
+  std::copy_n(this->DefaultTissue.ElasticStretch, 3, stretch);
+  std::copy_n(this->DefaultTissue.ElasticShear, 3, shear);
 }
 
 void vtkChainMailLattice::SetRelaxationRate(double rate)
 {
   rate = std::min(1.0, std::max(0.0, rate));
-  this->Uniform.Relaxation = rate;
+  this->DefaultTissue.Relaxation = rate;
   if (this->Internals && !this->HasTissueTable)
   {
-    for (size_t m = 1; m < this->Internals->Materials.size(); ++m)
+    for (size_t m = 1; m < this->Internals->Limits.Materials.size(); ++m)
     {
-      this->Internals->Materials[m].Relaxation = rate;
+      this->Internals->Limits.Materials[m].Relaxation = rate;
     }
   }
   this->Modified();
@@ -617,7 +608,7 @@ bool vtkChainMailLattice::SetMaterials(
   std::vector<chainmail::Material> materials;
   std::vector<uint16_t> materialOf;
   if (!BuildMaterials(
-        in, labels, table, mask, this->UniformMaterial(), materials, materialOf, this->LastError))
+        in, labels, table, mask, this->DefaultMaterial(), materials, materialOf, this->LastError))
   {
     return false;
   }
@@ -626,7 +617,7 @@ bool vtkChainMailLattice::SetMaterials(
     return false;
   }
   this->HasTissueTable = table != nullptr;
-  if (!in.Uniform)
+  if (!in.Limits.FastPath)
   {
     in.ReserveMoveLog();
   }
@@ -634,9 +625,9 @@ bool vtkChainMailLattice::SetMaterials(
   return true;
 }
 
-chainmail::Material vtkChainMailLattice::UniformMaterial() const
+chainmail::Material vtkChainMailLattice::DefaultMaterial() const
 {
-  return MaterialFrom(this->Uniform);
+  return MaterialFrom(this->DefaultTissue);
 }
 
 double vtkChainMailLattice::GetMaxLimitViolation() const
@@ -656,10 +647,10 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
   vtkInternals& in = *this->Internals;
   if (!mask)
   {
-    in.Pinned.clear();
-    in.PinnedIds.clear();
-    in.NumberOfPinned = 0;
-    in.PinnedTime.Modified();
+    in.Pins.Flags.clear();
+    in.Pins.Ids.clear();
+    in.Pins.Count = 0;
+    in.Pins.Time.Modified();
     this->Modified();
     return true;
   }
@@ -671,41 +662,41 @@ bool vtkChainMailLattice::SetPinned(vtkDataArray* mask)
     this->LastError = err.str();
     return false;
   }
-  in.Pinned.assign(in.N, 0);
-  in.PinnedIds.clear();
-  in.NumberOfPinned = 0;
+  in.Pins.Flags.assign(in.N, 0);
+  in.Pins.Ids.clear();
+  in.Pins.Count = 0;
   for (vtkIdType id = 0; id < in.N; ++id)
   {
     if (mask->GetComponent(id, 0) != 0.0)
     {
-      in.Pinned[id] = 1;
-      ++in.NumberOfPinned;
-      in.PinnedIds.push_back(id);
+      in.Pins.Flags[id] = 1;
+      ++in.Pins.Count;
+      in.Pins.Ids.push_back(id);
     }
   }
-  if (in.NumberOfPinned > 0)
+  if (in.Pins.Count > 0)
   {
     in.ReserveMoveLog();
   }
-  in.PinnedTime.Modified();
+  in.Pins.Time.Modified();
   this->Modified();
   return true;
 }
 
 bool vtkChainMailLattice::IsPinned(vtkIdType id) const
 {
-  return this->Internals && !this->Internals->Pinned.empty() && id >= 0 &&
-    id < this->Internals->N && this->Internals->Pinned[id];
+  return this->Internals && !this->Internals->Pins.Flags.empty() && id >= 0 &&
+    id < this->Internals->N && this->Internals->Pins.Flags[id];
 }
 
 vtkIdType vtkChainMailLattice::GetNumberOfPinned() const
 {
-  return this->Internals ? this->Internals->NumberOfPinned : 0;
+  return this->Internals ? this->Internals->Pins.Count : 0;
 }
 
 vtkMTimeType vtkChainMailLattice::GetPinnedTime() const
 {
-  return this->Internals ? this->Internals->PinnedTime.GetMTime() : 0;
+  return this->Internals ? this->Internals->Pins.Time.GetMTime() : 0;
 }
 
 //------------------------------------------------------------------------------
@@ -717,14 +708,14 @@ bool vtkChainMailLattice::AddObstacle(vtkImplicitFunction* obstacle)
     this->LastError = !obstacle ? "no obstacle given" : "the lattice is not initialized";
     return false;
   }
-  this->Internals->Obstacles.emplace_back(obstacle);
+  this->Internals->Constraints.Obstacles.emplace_back(obstacle);
   if (this->Internals->RestCollides(this->LastError))
   {
-    this->Internals->Obstacles.pop_back();
+    this->Internals->Constraints.Obstacles.pop_back();
     return false;
   }
   this->Internals->ReserveMoveLog();
-  this->Internals->ObjectBoundsValid = false;
+  this->Internals->Constraints.ObjectBoundsValid = false;
   this->Modified();
   return true;
 }
@@ -747,19 +738,19 @@ bool vtkChainMailLattice::SetWalls(const double bounds[6])
     }
   }
   vtkInternals& in = *this->Internals;
-  const bool had = in.HasWalls;
+  const bool had = in.Constraints.HasWalls;
   double old[6];
-  std::copy_n(in.Walls, 6, old);
-  std::copy_n(bounds, 6, in.Walls);
-  in.HasWalls = true;
+  std::copy_n(in.Constraints.Walls, 6, old);
+  std::copy_n(bounds, 6, in.Constraints.Walls);
+  in.Constraints.HasWalls = true;
   if (in.RestCollides(this->LastError))
   {
-    in.HasWalls = had;
-    std::copy_n(old, 6, in.Walls);
+    in.Constraints.HasWalls = had;
+    std::copy_n(old, 6, in.Constraints.Walls);
     return false;
   }
   in.ReserveMoveLog();
-  in.ObjectBoundsValid = false;
+  in.Constraints.ObjectBoundsValid = false;
   this->Modified();
   return true;
 }
@@ -778,14 +769,14 @@ bool vtkChainMailLattice::AddCollider(vtkChainMailLattice* other)
     this->LastError = "collisions between objects need 3D lattices (cells with volume)";
     return false;
   }
-  this->Internals->Colliders.push_back(other);
+  this->Internals->Constraints.Colliders.push_back(other);
   if (this->Internals->RestCollides(this->LastError))
   {
-    this->Internals->Colliders.pop_back();
+    this->Internals->Constraints.Colliders.pop_back();
     return false;
   }
   this->Internals->ReserveMoveLog();
-  this->Internals->ObjectBoundsValid = false;
+  this->Internals->Constraints.ObjectBoundsValid = false;
   this->Modified();
   return true;
 }
@@ -794,17 +785,17 @@ void vtkChainMailLattice::RemoveAllConstraints()
 {
   if (this->Internals)
   {
-    this->Internals->Obstacles.clear();
-    this->Internals->Colliders.clear();
-    this->Internals->HasWalls = false;
-    this->Internals->ObjectBoundsValid = false; // not kept while nothing needed them
+    this->Internals->Constraints.Obstacles.clear();
+    this->Internals->Constraints.Colliders.clear();
+    this->Internals->Constraints.HasWalls = false;
+    this->Internals->Constraints.ObjectBoundsValid = false; // not kept while nothing needed them
     this->Modified();
   }
 }
 
 int vtkChainMailLattice::GetNumberOfObstacles() const
 {
-  return this->Internals ? static_cast<int>(this->Internals->Obstacles.size()) : 0;
+  return this->Internals ? static_cast<int>(this->Internals->Constraints.Obstacles.size()) : 0;
 }
 
 //------------------------------------------------------------------------------
@@ -884,8 +875,8 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   double fraction = 1.0;
   double step[3] = { target[0], target[1], target[2] };
   const double exact = in.LargestPinnedStep(i, j, k, target);
-  in.Moved = 0;
-  in.AttemptBox.SetEmpty();
+  in.Changes.AttemptMoved = 0;
+  in.Changes.AttemptBox.SetEmpty();
   if (exact < 1.0)
   {
     // Pins alone limit this move and the closed form says how far: go there, short by 0.01%
@@ -902,8 +893,8 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   // propagation: a dry run of the exact search first says how far the move may go.
   bool dry = false;
   const int g[3] = { i, j, k };
-  if (!in.Uniform && in.HasWalls && in.Obstacles.empty() && in.Colliders.empty() &&
-    in.MayCollide(target, g))
+  if (!in.Limits.FastPath && in.Constraints.HasWalls && in.Constraints.Obstacles.empty() &&
+    in.Constraints.Colliders.empty() && in.MayCollide(target, g))
   {
     dry = true;
     const double largest = in.LargestExactStep(i, j, k, target);
@@ -920,7 +911,7 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   }
   ++this->LastAttemptCount;
   bool blocked = fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done;
-  if (blocked && !in.Uniform && !dry)
+  if (blocked && !in.Limits.FastPath && !dry)
   {
     // The general path blocked by pins or walls: a dry run of the exact search says how far
     // the move may go (1 where obstacles or other objects constrain: those bisect below).
@@ -969,12 +960,13 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
       fraction = 0.0;
     }
   }
-  this->LastMovedCount = in.Moved;
-  if (in.Moved > 0)
+  this->LastMovedCount = in.Changes.AttemptMoved;
+  if (in.Changes.AttemptMoved > 0)
   {
-    in.DirtyBox.Add(in.AttemptBox);
-    in.DirtyRowsOnly = in.DirtyRowsOnly && in.Uniform; // only the fast path marks rows
-    in.RelaxBox.Add(in.AttemptBox);
+    in.Changes.DirtyBox.Add(in.Changes.AttemptBox);
+    in.Changes.DirtyRowsOnly =
+      in.Changes.DirtyRowsOnly && in.Limits.FastPath; // only the fast path marks rows
+    in.Changes.RelaxBox.Add(in.Changes.AttemptBox);
     in.State->Modified();
     this->Modified();
   }
@@ -989,11 +981,11 @@ void vtkChainMailLattice::Reset()
   }
   vtkInternals& in = *this->Internals;
   in.Dispatch([&](auto* X, const auto* R) { std::copy_n(R, 3 * in.N, X); });
-  in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
-  in.DirtyRowsOnly = false;
-  in.RelaxBox.SetEmpty();
-  in.HashTime = 0;
-  in.ObjectBoundsValid = false;
+  in.Changes.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
+  in.Changes.DirtyRowsOnly = false;
+  in.Changes.RelaxBox.SetEmpty();
+  in.Hash.Time = 0;
+  in.Constraints.ObjectBoundsValid = false;
   in.State->Modified();
   this->Modified();
 }
@@ -1008,19 +1000,19 @@ int vtkChainMailLattice::Relax(int maxSweeps, double tolerance, vtkIdType held)
   }
   vtkInternals& in = *this->Internals;
   int sweeps = 0;
-  while (sweeps < maxSweeps && !in.RelaxBox.IsEmpty())
+  while (sweeps < maxSweeps && !in.Changes.RelaxBox.IsEmpty())
   {
     this->LastRelaxationMove = in.RelaxSweep(held);
     ++sweeps;
     if (this->LastRelaxationMove < tolerance)
     {
-      in.RelaxBox.SetEmpty();
+      in.Changes.RelaxBox.SetEmpty();
     }
   }
   if (sweeps > 0)
   {
-    in.HashTime = 0;
-    in.ObjectBoundsValid = false;
+    in.Hash.Time = 0;
+    in.Constraints.ObjectBoundsValid = false;
     in.State->Modified();
     this->Modified();
   }
@@ -1029,7 +1021,7 @@ int vtkChainMailLattice::Relax(int maxSweeps, double tolerance, vtkIdType held)
 
 void vtkChainMailLattice::GetRelaxationRegion(int extent[6]) const
 {
-  const Box3 box = this->Internals ? this->Internals->RelaxBox : Box3::Empty();
+  const Box3 box = this->Internals ? this->Internals->Changes.RelaxBox : Box3::Empty();
   for (int a = 0; a < 3; ++a)
   {
     extent[2 * a] = box.IsEmpty() ? 0 : box.Min[a];
@@ -1059,11 +1051,11 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
   }
   if (full)
   {
-    in.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
-    in.DirtyRowsOnly = false;
+    in.Changes.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
+    in.Changes.DirtyRowsOnly = false;
   }
-  const Box3 box = in.DirtyBox;
-  if (!box.IsEmpty() && in.DirtyRowsOnly)
+  const Box3 box = in.Changes.DirtyBox;
+  if (!box.IsEmpty() && in.Changes.DirtyRowsOnly)
   {
     // Only the fast path moved elements: write the rows' spans it marked.
     in.Dispatch(
@@ -1071,10 +1063,11 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
       {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(X)>>;
         T* out = static_cast<T*>(displacement->GetVoidPointer(0));
-        for (const vtkIdType r : in.DirtyRows)
+        for (const vtkIdType r : in.Changes.DirtyRows)
         {
           const vtkIdType row = 3 * r * in.Stride[1];
-          for (vtkIdType c = row + 3 * in.RowLo[r]; c < row + 3 * (in.RowHi[r] + 1); ++c)
+          for (vtkIdType c = row + 3 * in.Changes.RowLo[r]; c < row + 3 * (in.Changes.RowHi[r] + 1);
+               ++c)
           {
             out[c] = X[c] - R[c];
           }
@@ -1103,14 +1096,14 @@ void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool fu
       });
     displacement->Modified();
   }
-  in.DirtyBox.SetEmpty();
-  for (const vtkIdType r : in.DirtyRows)
+  in.Changes.DirtyBox.SetEmpty();
+  for (const vtkIdType r : in.Changes.DirtyRows)
   {
-    in.RowLo[r] = 0;
-    in.RowHi[r] = -1;
+    in.Changes.RowLo[r] = 0;
+    in.Changes.RowHi[r] = -1;
   }
-  in.DirtyRows.clear();
-  in.DirtyRowsOnly = true;
+  in.Changes.DirtyRows.clear();
+  in.Changes.DirtyRowsOnly = true;
 }
 
 //------------------------------------------------------------------------------
@@ -1122,13 +1115,13 @@ void vtkChainMailLattice::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
      << this->Dimensions[2] << "\n";
   print3("RestLength", this->RestLength);
-  print3("Compression", this->Uniform.Compression);
-  print3("Stretch", this->Uniform.Stretch);
-  print3("Shear", this->Uniform.Shear);
-  print3("ElasticCompression", this->Uniform.ElasticCompression);
-  print3("ElasticStretch", this->Uniform.ElasticStretch);
-  print3("ElasticShear", this->Uniform.ElasticShear);
-  os << indent << "RelaxationRate: " << this->Uniform.Relaxation << "\n";
+  print3("Compression", this->DefaultTissue.Compression);
+  print3("Stretch", this->DefaultTissue.Stretch);
+  print3("Shear", this->DefaultTissue.Shear);
+  print3("ElasticCompression", this->DefaultTissue.ElasticCompression);
+  print3("ElasticStretch", this->DefaultTissue.ElasticStretch);
+  print3("ElasticShear", this->DefaultTissue.ElasticShear);
+  os << indent << "RelaxationRate: " << this->DefaultTissue.Relaxation << "\n";
   os << indent << "TissueTable: " << (this->HasTissueTable ? "yes" : "no") << "\n";
   os << indent << "Uniform: " << (this->IsUniform() ? "yes" : "no") << "\n";
   os << indent << "NumberOfPinned: " << this->GetNumberOfPinned() << "\n";

@@ -71,7 +71,7 @@ public:
 
   ///@{
   /**
-   * Elastic range of the uniform material (used when no tissue table is set): the dead
+   * Elastic range of the default material (used when no tissue table is set): the dead
    * zone of relaxation, ratios like the limits and inside them. 1, 1, 0 (the default) is
    * fully elastic; equal to the limits is fully plastic. Relaxation rate in [0, 1].
    */
@@ -79,15 +79,22 @@ public:
     const double compression[3], const double stretch[3], const double shear[3]);
   void GetElasticLimits(double compression[3], double stretch[3], double shear[3]) const;
   void SetRelaxationRate(double rate);
-  double GetRelaxationRate() const { return this->Uniform.Relaxation; }
+  double GetRelaxationRate() const { return this->DefaultTissue.Relaxation; }
   ///@}
+
+  /**
+   * The one check of a set of limits and elastic range without a tissue table (the rule of
+   * vtkChainMailTissueTable::Validate, reported without a tissue label): SetLimits,
+   * SetElasticLimits and vtkChainMailFilter's setters all go through it.
+   */
+  static bool ValidateLimits(const vtkChainMailTissueTable::Tissue& limits, std::string& why);
 
   /**
    * Per-element materials and non-convex objects. An element exists where `labels` (an
    * integer point-data array) is non-zero and `mask` is non-zero (either may be nullptr);
    * links join existing neighbours only. With a tissue table each label takes its tissue's
    * limits, elastic range and relaxation rate; a link between two tissues takes the mean of
-   * each ratio. Without a table every element has the uniform limits. Returns false (and
+   * each ratio. Without a table every element has the default limits. Returns false (and
    * keeps the previous materials) for a label missing from the table, arrays of the wrong
    * size, or a current state that violates the new limits. Rest lengths stay those that
    * Initialize() measured.
@@ -236,7 +243,7 @@ protected:
 
   int Dimensions[3] = { 0, 0, 0 };
   // The material of every element when no tissue table is set (the Tissue defaults).
-  vtkChainMailTissueTable::Tissue Uniform;
+  vtkChainMailTissueTable::Tissue DefaultTissue;
   double RestLength[3] = { 0, 0, 0 };
   double LastRelaxationMove = 0.0;
   vtkIdType LastMovedCount = 0;
@@ -249,7 +256,7 @@ private:
 
   std::unique_ptr<vtkInternals> Internals;
   bool HasTissueTable = false;
-  chainmail::Material UniformMaterial() const;
+  chainmail::Material DefaultMaterial() const;
 };
 
 #endif

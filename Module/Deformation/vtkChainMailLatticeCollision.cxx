@@ -258,7 +258,7 @@ bool Internals::CellContains(vtkIdType minCorner, const double p[3]) const
 void Internals::BuildHash()
 {
   const vtkMTimeType now = this->State->GetMTime();
-  if (this->HashTime == now && !this->HashStart.empty())
+  if (this->Hash.Time == now && !this->Hash.Start.empty())
   {
     return;
   }
@@ -298,23 +298,23 @@ void Internals::BuildHash()
   {
     cell = std::max(cell, (hi[c] - lo[c]) / 256.0); // bound the bucket count
   }
-  this->HashCell = cell;
+  this->Hash.Cell = cell;
   vtkIdType buckets = 1;
   for (int c = 0; c < 3; ++c)
   {
-    this->HashOrigin[c] = lo[c];
-    this->HashDims[c] = std::max(1, static_cast<int>((hi[c] - lo[c]) / cell) + 1);
-    buckets *= this->HashDims[c];
+    this->Hash.Origin[c] = lo[c];
+    this->Hash.Dims[c] = std::max(1, static_cast<int>((hi[c] - lo[c]) / cell) + 1);
+    buckets *= this->Hash.Dims[c];
   }
-  this->HashStart.assign(buckets + 1, 0);
+  this->Hash.Start.assign(buckets + 1, 0);
   auto bucketOf = [&](const double x[3])
   {
     vtkIdType b = 0;
     for (int c = 2; c >= 0; --c)
     {
-      const int q = std::min(this->HashDims[c] - 1,
-        std::max(0, static_cast<int>((x[c] - this->HashOrigin[c]) / this->HashCell)));
-      b = b * this->HashDims[c] + q;
+      const int q = std::min(this->Hash.Dims[c] - 1,
+        std::max(0, static_cast<int>((x[c] - this->Hash.Origin[c]) / this->Hash.Cell)));
+      b = b * this->Hash.Dims[c] + q;
     }
     return b;
   };
@@ -324,25 +324,25 @@ void Internals::BuildHash()
     {
       double x[3];
       this->GetPosition(id, x);
-      ++this->HashStart[bucketOf(x) + 1];
+      ++this->Hash.Start[bucketOf(x) + 1];
     }
   }
   for (vtkIdType b = 0; b < buckets; ++b)
   {
-    this->HashStart[b + 1] += this->HashStart[b];
+    this->Hash.Start[b + 1] += this->Hash.Start[b];
   }
-  this->HashIds.resize(this->HashStart[buckets]);
-  std::vector<vtkIdType> fill(this->HashStart.begin(), this->HashStart.end() - 1);
+  this->Hash.Ids.resize(this->Hash.Start[buckets]);
+  std::vector<vtkIdType> fill(this->Hash.Start.begin(), this->Hash.Start.end() - 1);
   for (vtkIdType id = 0; id < this->N; ++id)
   {
     if (this->Exists(id))
     {
       double x[3];
       this->GetPosition(id, x);
-      this->HashIds[fill[bucketOf(x)]++] = id;
+      this->Hash.Ids[fill[bucketOf(x)]++] = id;
     }
   }
-  this->HashTime = now;
+  this->Hash.Time = now;
 }
 
 template <typename F>
@@ -351,14 +351,14 @@ void Internals::ForElementsNear(const double lo[3], const double hi[3], F&& f) c
   int q0[3], q1[3];
   for (int c = 0; c < 3; ++c)
   {
-    const double a = (lo[c] - this->HashOrigin[c]) / this->HashCell;
-    const double b = (hi[c] - this->HashOrigin[c]) / this->HashCell;
-    if (b < -1.0 || a > this->HashDims[c] + 1.0)
+    const double a = (lo[c] - this->Hash.Origin[c]) / this->Hash.Cell;
+    const double b = (hi[c] - this->Hash.Origin[c]) / this->Hash.Cell;
+    if (b < -1.0 || a > this->Hash.Dims[c] + 1.0)
     {
       return;
     }
     q0[c] = std::max(0, static_cast<int>(std::floor(a)));
-    q1[c] = std::min(this->HashDims[c] - 1, static_cast<int>(std::floor(b)));
+    q1[c] = std::min(this->Hash.Dims[c] - 1, static_cast<int>(std::floor(b)));
   }
   for (int z = q0[2]; z <= q1[2]; ++z)
   {
@@ -367,10 +367,10 @@ void Internals::ForElementsNear(const double lo[3], const double hi[3], F&& f) c
       for (int x = q0[0]; x <= q1[0]; ++x)
       {
         const vtkIdType b =
-          x + this->HashDims[0] * (y + static_cast<vtkIdType>(this->HashDims[1]) * z);
-        for (vtkIdType n = this->HashStart[b]; n < this->HashStart[b + 1]; ++n)
+          x + this->Hash.Dims[0] * (y + static_cast<vtkIdType>(this->Hash.Dims[1]) * z);
+        for (vtkIdType n = this->Hash.Start[b]; n < this->Hash.Start[b + 1]; ++n)
         {
-          if (f(this->HashIds[n]))
+          if (f(this->Hash.Ids[n]))
           {
             return;
           }
@@ -387,8 +387,8 @@ namespace
 bool InsideCells(const Internals& other, const double p[3])
 {
   // A cell's min corner is within one bucket size of any point inside the cell.
-  const double lo[3] = { p[0] - other.HashCell, p[1] - other.HashCell, p[2] - other.HashCell };
-  const double hi[3] = { p[0] + other.HashCell, p[1] + other.HashCell, p[2] + other.HashCell };
+  const double lo[3] = { p[0] - other.Hash.Cell, p[1] - other.Hash.Cell, p[2] - other.Hash.Cell };
+  const double hi[3] = { p[0] + other.Hash.Cell, p[1] + other.Hash.Cell, p[2] + other.Hash.Cell };
   bool inside = false;
   other.ForElementsNear(lo, hi,
     [&](vtkIdType corner)
@@ -453,7 +453,7 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
 
 void Internals::BuildColliderHashes() const
 {
-  for (vtkChainMailLattice* other : this->Colliders)
+  for (vtkChainMailLattice* other : this->Constraints.Colliders)
   {
     if (other->Internals)
     {
@@ -465,24 +465,24 @@ void Internals::BuildColliderHashes() const
 // Called from vtkSMPTools::For (relaxation): it only reads, the hashes built beforehand.
 bool Internals::PositionCollides(const double x[3]) const
 {
-  if (this->HasWalls)
+  if (this->Constraints.HasWalls)
   {
     for (int c = 0; c < 3; ++c)
     {
-      if (x[c] < this->Walls[2 * c] || x[c] > this->Walls[2 * c + 1])
+      if (x[c] < this->Constraints.Walls[2 * c] || x[c] > this->Constraints.Walls[2 * c + 1])
       {
         return true;
       }
     }
   }
-  for (const auto& f : this->Obstacles)
+  for (const auto& f : this->Constraints.Obstacles)
   {
     if (f->FunctionValue(x) < 0.0)
     {
       return true;
     }
   }
-  for (vtkChainMailLattice* other : this->Colliders)
+  for (vtkChainMailLattice* other : this->Constraints.Colliders)
   {
     if (!other->Internals)
     {
@@ -499,7 +499,7 @@ bool Internals::PositionCollides(const double x[3]) const
 
 void Internals::ComputeObjectBounds()
 {
-  double* b = this->ObjectBounds;
+  double* b = this->Constraints.ObjectBounds;
   b[0] = b[2] = b[4] = HUGE_VAL;
   b[1] = b[3] = b[5] = -HUGE_VAL;
   this->Dispatch(
@@ -514,19 +514,19 @@ void Internals::ComputeObjectBounds()
         }
       }
     });
-  this->ObjectBoundsValid = true;
-  this->ObjectBoundsInflated = false;
+  this->Constraints.ObjectBoundsValid = true;
+  this->Constraints.ObjectBoundsInflated = false;
 }
 
 bool Internals::MayCollide(const double p[3], const int g[3])
 {
-  if (!this->Colliders.empty())
+  if (!this->Constraints.Colliders.empty())
   {
     return true;
   }
   for (int attempt = 0; attempt < 2; ++attempt)
   {
-    if (!this->ObjectBoundsValid)
+    if (!this->Constraints.ObjectBoundsValid)
     {
       this->ComputeObjectBounds();
     }
@@ -534,41 +534,44 @@ bool Internals::MayCollide(const double p[3], const int g[3])
     // along lattice paths. A path's lower bounds along c add up to at most its net offset
     // times h (compression <= 1 <= stretch), for any tissue and any path, so the object laid
     // out at its rest spacing around the target bounds the reach.
-    double* r = this->ReachBounds;
+    double* r = this->Constraints.ReachBounds;
     for (int c = 0; c < 3; ++c)
     {
       const double h = this->RestLength[c];
-      r[2 * c] = std::min(this->ObjectBounds[2 * c], p[c] - g[c] * h);
-      r[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], p[c] + (this->Dims[c] - 1 - g[c]) * h);
+      r[2 * c] = std::min(this->Constraints.ObjectBounds[2 * c], p[c] - g[c] * h);
+      r[2 * c + 1] =
+        std::max(this->Constraints.ObjectBounds[2 * c + 1], p[c] + (this->Dims[c] - 1 - g[c]) * h);
     }
     const double lo[3] = { r[0], r[2], r[4] }, hi[3] = { r[1], r[3], r[5] };
     bool may = false;
-    for (int c = 0; c < 3 && this->HasWalls; ++c)
+    for (int c = 0; c < 3 && this->Constraints.HasWalls; ++c)
     {
-      may = may || lo[c] < this->Walls[2 * c] || hi[c] > this->Walls[2 * c + 1];
+      may =
+        may || lo[c] < this->Constraints.Walls[2 * c] || hi[c] > this->Constraints.Walls[2 * c + 1];
     }
-    for (size_t f = 0; f < this->Obstacles.size() && !may; ++f)
+    for (size_t f = 0; f < this->Constraints.Obstacles.size() && !may; ++f)
     {
-      may = MayReach(this->Obstacles[f], lo, hi);
+      may = MayReach(this->Constraints.Obstacles[f], lo, hi);
     }
-    if (!may || !this->ObjectBoundsInflated)
+    if (!may || !this->Constraints.ObjectBoundsInflated)
     {
       return may;
     }
     // The bounds grew from reach estimates: measure them again before giving up the skip.
-    this->ObjectBoundsValid = false;
-    this->ObjectBoundsInflated = false;
+    this->Constraints.ObjectBoundsValid = false;
+    this->Constraints.ObjectBoundsInflated = false;
   }
   return true;
 }
 
 bool Internals::MovedCollide()
 {
-  if (this->Obstacles.empty() && !this->HasWalls && this->Colliders.empty())
+  if (this->Constraints.Obstacles.empty() && !this->Constraints.HasWalls &&
+    this->Constraints.Colliders.empty())
   {
     return false;
   }
-  const size_t n = this->MovedCount;
+  const size_t n = this->Log.Size;
   if (n == 0)
   {
     return false;
@@ -579,42 +582,44 @@ bool Internals::MovedCollide()
       double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
       for (size_t m = 0; m < n; ++m)
       {
-        const auto* x = X + 3 * this->MovedIds[m];
+        const auto* x = X + 3 * this->Log.Ids[m];
         for (int c = 0; c < 3; ++c)
         {
           lo[c] = std::min(lo[c], static_cast<double>(x[c]));
           hi[c] = std::max(hi[c], static_cast<double>(x[c]));
         }
       }
-      for (int c = 0; c < 3 && this->ObjectBoundsValid; ++c)
+      for (int c = 0; c < 3 && this->Constraints.ObjectBoundsValid; ++c)
       {
-        this->ObjectBounds[2 * c] = std::min(this->ObjectBounds[2 * c], lo[c]);
-        this->ObjectBounds[2 * c + 1] = std::max(this->ObjectBounds[2 * c + 1], hi[c]);
+        this->Constraints.ObjectBounds[2 * c] =
+          std::min(this->Constraints.ObjectBounds[2 * c], lo[c]);
+        this->Constraints.ObjectBounds[2 * c + 1] =
+          std::max(this->Constraints.ObjectBounds[2 * c + 1], hi[c]);
       }
       auto anyMoved = [&](auto&& test)
       {
         for (size_t m = 0; m < n; ++m)
         {
-          const auto* xm = X + 3 * this->MovedIds[m];
+          const auto* xm = X + 3 * this->Log.Ids[m];
           const double x[3] = { static_cast<double>(xm[0]), static_cast<double>(xm[1]),
             static_cast<double>(xm[2]) };
-          if (test(x, this->MovedIds[m]))
+          if (test(x, this->Log.Ids[m]))
           {
             return true;
           }
         }
         return false;
       };
-      if (this->HasWalls)
+      if (this->Constraints.HasWalls)
       {
-        const double* w = this->Walls;
+        const double* w = this->Constraints.Walls;
         if (lo[0] < w[0] || hi[0] > w[1] || lo[1] < w[2] || hi[1] > w[3] || lo[2] < w[4] ||
           hi[2] > w[5])
         {
           return true; // the box of moved elements is exact: one of them is outside
         }
       }
-      for (const auto& f : this->Obstacles)
+      for (const auto& f : this->Constraints.Obstacles)
       {
         if (MayReach(f, lo, hi) &&
           anyMoved([&](const double* x, vtkIdType) { return f->FunctionValue(x) < 0.0; }))
@@ -622,7 +627,7 @@ bool Internals::MovedCollide()
           return true;
         }
       }
-      for (vtkChainMailLattice* other : this->Colliders)
+      for (vtkChainMailLattice* other : this->Constraints.Colliders)
       {
         if (!other->Internals)
         {
@@ -630,22 +635,13 @@ bool Internals::MovedCollide()
         }
         vtkInternals& o = *other->Internals;
         o.BuildHash();
-        const double* ol = o.HashOrigin;
+        const double* ol = o.Hash.Origin;
         bool apart = false;
         // Pad by both objects' cell sizes: a moved element's cells reach that far from it.
-        double cell = 0.0;
-        for (size_t m = 1; m < this->Materials.size(); ++m)
-        {
-          for (int a = 0; a < 3; ++a)
-          {
-            const chainmail::Material& mat = this->Materials[m];
-            cell = std::max(cell, (mat.Stretch[a] + 2.0 * mat.Shear[a]) * this->RestLength[a]);
-          }
-        }
-        const double pad = o.HashCell + 3.0 * cell;
+        const double pad = o.Hash.Cell + 3.0 * this->Limits.LargestLinkReach;
         for (int c = 0; c < 3; ++c)
         {
-          const double ohi = ol[c] + o.HashDims[c] * o.HashCell;
+          const double ohi = ol[c] + o.Hash.Dims[c] * o.Hash.Cell;
           apart = apart || hi[c] + pad < ol[c] || lo[c] - pad > ohi;
         }
         if (apart)
@@ -674,7 +670,7 @@ bool Internals::RestCollides(std::string& why) const
     double x[3];
     this->GetPosition(id, x);
     bool hit = this->PositionCollides(x);
-    for (vtkChainMailLattice* other : this->Colliders)
+    for (vtkChainMailLattice* other : this->Constraints.Colliders)
     {
       hit = hit || (other->Internals && CellsAroundContainOther(*this, id, *other->Internals));
     }

@@ -10,6 +10,7 @@
 #include "vtkTimeStamp.h"
 
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -110,6 +111,298 @@ struct QueueEntry
   double Key;
   vtkIdType Id;
 };
+
+// A link box is stated for the link from an element to its neighbour along +axis; seen
+// from the neighbour (toward -axis) it is negated and swapped. The one place that orients a
+// box: the bounds on x(n) - x(e) for n one step from e toward -axis when `minus`, else
+// toward +axis; `elastic` picks the elastic range instead of the deformation limits.
+inline void OrientLinkBox(const LinkBox& box, bool minus, bool elastic, double lo[3], double hi[3])
+{
+  const double* l = elastic ? box.ElasticLo : box.Lo;
+  const double* h = elastic ? box.ElasticHi : box.Hi;
+  for (int c = 0; c < 3; ++c)
+  {
+    lo[c] = minus ? -h[c] : l[c];
+    hi[c] = minus ? -l[c] : h[c];
+  }
+}
+
+// Materials and the link limits between them (vtkChainMailLattice.cxx builds them).
+// MaterialOf is empty for a full lattice of material 1; otherwise one entry per element,
+// 0 where there is no element.
+struct PairLimits
+{
+  std::vector<Material> Materials; // [0] unused
+  std::vector<uint16_t> MaterialOf;
+  std::vector<LinkBox> Boxes; // [(mu * M + mv) * 3 + axis]
+  // A full lattice whose links all have the same limits: the fast path applies.
+  bool FastPath = true;
+  int SoleMaterial = 1; // the material index of every element when FastPath
+  // The largest sum of a box's upper bounds (stretch plus both shears, times h) over all
+  // pairs and axes: how far a cell of links can reach from one of its corners.
+  double LargestLinkReach = 0.0;
+  // The boxes oriented (OrientLinkBox) per direction, [((dir * M + mp) * M + me) * 3 + axis]
+  // * 6, lo[3] then hi[3], in the points' precision: the sweeps' table.
+  std::vector<float> OrientedF;
+  std::vector<double> OrientedD;
+
+  bool Exists(vtkIdType id) const { return this->MaterialOf.empty() || this->MaterialOf[id]; }
+  int MaterialIndex(vtkIdType id) const
+  {
+    return this->MaterialOf.empty() ? 1 : this->MaterialOf[id];
+  }
+  const LinkBox& PairBox(int mu, int mv, int axis) const
+  {
+    return this->Boxes[(mu * this->Materials.size() + mv) * 3 + axis];
+  }
+  // The box of the link from `from` to its neighbour `to` along +axis.
+  const LinkBox& Link(vtkIdType from, vtkIdType to, int axis) const
+  {
+    return this->PairBox(this->MaterialIndex(from), this->MaterialIndex(to), axis);
+  }
+  const float* Oriented(const float*, int dir, int mp, int me, int axis) const
+  {
+    const size_t m = this->Materials.size();
+    return this->OrientedF.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
+  }
+  const double* Oriented(const double*, int dir, int mp, int me, int axis) const
+  {
+    const size_t m = this->Materials.size();
+    return this->OrientedD.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
+  }
+  // Boxes, the oriented tables and LargestLinkReach from the materials and the rest
+  // lengths; FastPath.
+  void Build(const double restLength[3]);
+};
+
+// Pinned elements: a flag per element (empty when none) and their ids.
+struct PinSet
+{
+  std::vector<unsigned char> Flags;
+  std::vector<vtkIdType> Ids;
+  vtkIdType Count = 0;
+  vtkTimeStamp Time; // set by SetPinned and at construction
+};
+
+// What else constrains a move: obstacles, walls and other objects.
+struct Constraints
+{
+  // The object stays where each function is >= 0, and inside the walls.
+  std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
+  bool HasWalls = false;
+  double Walls[6] = { 0, 0, 0, 0, 0, 0 };
+  std::vector<vtkChainMailLattice*> Colliders; // not owned: the scene keeps them
+  // World bounds of the object (xmin, xmax, ...), kept conservative across moves so that a
+  // move whose reach cannot meet any obstacle skips the moved list and the checks.
+  double ObjectBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  double ReachBounds[6] = { 0, -1, 0, -1, 0, -1 }; // of the last MayCollide query
+  bool ObjectBoundsValid = false;
+  bool ObjectBoundsInflated = false; // grown by reach bounds rather than exact moved bounds
+  bool Any() const
+  {
+    return !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
+  }
+};
+
+// The moved list of one propagation attempt: ids and old positions, for undo.
+// Allocated once for every element and left uninitialised, so that pages a move never
+// reaches cost no memory; Size entries are in use.
+struct MoveLog
+{
+  std::unique_ptr<vtkIdType[]> Ids;
+  std::unique_ptr<float[]> OldF; // old positions in the points' precision
+  std::unique_ptr<double[]> OldD;
+  size_t Size = 0;
+  // Whether the exact search must log what it moves: only a pin or a collision check can
+  // undo it (the octant sweep always logs, since a conflict undoes it).
+  bool ExactSearch = true;
+  float* Old(float*) { return this->OldF.get(); }
+  double* Old(double*) { return this->OldD.get(); }
+  // Once, when something can first block a move.
+  void Reserve(vtkIdType n, bool useFloat)
+  {
+    if (this->Ids)
+    {
+      return;
+    }
+    this->Ids.reset(new vtkIdType[n]);
+    if (useFloat)
+    {
+      this->OldF.reset(new float[3 * n]);
+    }
+    else
+    {
+      this->OldD.reset(new double[3 * n]);
+    }
+  }
+};
+
+// What changed: by the current attempt, and since the displacement update and relaxation
+// last looked.
+struct ChangeTracking
+{
+  vtkIdType AttemptMoved = 0; // elements the current attempt moved (not MoveLog::Size)
+  bool HitPin = false;        // the fast sweep met a pinned element
+  Box3 AttemptBox;
+  Box3 DirtyBox; // changed since the last displacement update
+  // The rows (j, k) the fast path changed since the last displacement update, each with the
+  // span of i that changed, so that the displacement costs what moved rather than its box.
+  // Valid while nothing else changed the state (DirtyRowsOnly); sized once, at Initialize.
+  std::vector<int> RowLo, RowHi;    // per row j + k * dims[1]; RowHi < RowLo when clean
+  std::vector<vtkIdType> DirtyRows; // the rows marked, each once
+  bool DirtyRowsOnly = true;
+  int RowsPerPlane = 0; // dims[1]
+  Box3 RelaxBox;        // may be out of equilibrium
+
+  void Allocate(const int dims[3])
+  {
+    this->AttemptBox.SetEmpty();
+    this->DirtyBox.SetEmpty();
+    this->RelaxBox.SetEmpty();
+    this->RowsPerPlane = dims[1];
+    const size_t rows = static_cast<size_t>(dims[1]) * dims[2];
+    this->RowLo.assign(rows, 0);
+    this->RowHi.assign(rows, -1);
+    this->DirtyRows.clear();
+    this->DirtyRows.reserve(rows);
+    this->DirtyRowsOnly = true;
+  }
+  void MarkRow(int j, int k, int lo, int hi)
+  {
+    const vtkIdType r = j + static_cast<vtkIdType>(k) * this->RowsPerPlane;
+    if (this->RowHi[r] < this->RowLo[r])
+    {
+      this->DirtyRows.push_back(r);
+      this->RowLo[r] = lo;
+      this->RowHi[r] = hi;
+    }
+    else
+    {
+      this->RowLo[r] = std::min(this->RowLo[r], lo);
+      this->RowHi[r] = std::max(this->RowHi[r], hi);
+    }
+  }
+};
+
+// Per element, the exact search's bound and the stamp of the search that set it, packed
+// in 12 bytes (the double kept as bits, so the slot needs only 4-byte alignment): one
+// cache line per neighbour looked at, and 4 bytes per element less than 16.
+struct SearchSlot
+{
+  uint32_t BoundBits[2];
+  uint32_t Visit;
+  double GetBound() const
+  {
+    double b;
+    std::memcpy(&b, this->BoundBits, sizeof(b));
+    return b;
+  }
+  void SetBound(double b) { std::memcpy(this->BoundBits, &b, sizeof(b)); }
+};
+
+// The last exact search's distance field, kept in the slots for the next move of the same
+// element in the same component and direction (a drag): its bounds depend only on the
+// materials and the grabbed element, never on the state. Each search takes two stamps:
+// Run (offered a distance, did not move) and Run + 1 (moved: its distance is exact and it
+// offered it to every neighbour). Any other search, a dry run, a stamp wrap or a material
+// change drops it.
+struct DistanceField
+{
+  bool Valid = false;
+  vtkIdType Grabbed = -1;
+  int Component = -1;
+  double Sign = 0.0;
+  uint32_t Run = 0;
+  double Frame = 0.0; // bounds are kept as Frame + distance (Frame: sign * first target)
+  // Rows (j + k * Dims[1]) that hold elements at Run + 1, and per row their i extent
+  // (ExpandedLo/Hi), so that the pass of a reused field walks only those extents.
+  vtkIdType FirstRow = std::numeric_limits<vtkIdType>::max();
+  vtkIdType LastRow = -1;
+};
+
+// The general path's scratch (vtkChainMailLatticePropagation.cxx): stamps of the current
+// attempt, the exact search's slots, its kept field and its bucket queue. They keep their
+// capacity between moves, so a move allocates only while they first grow.
+struct SearchScratch
+{
+  std::vector<uint32_t> Stamp;
+  std::vector<SearchSlot> Slots;
+  DistanceField Field;
+  std::vector<int> ExpandedLo, ExpandedHi; // 8 bytes per row
+  std::vector<QueueEntry> Seeds;           // a reused field's frontier, by key
+  std::vector<int> RowReachA, RowReachB;   // the octant sweep's row extents, one per row
+  uint32_t CurrentStamp = 0;
+  // The exact search's bucket queue (Dial's, over reduced keys): circular buckets, the
+  // elements found at the current key, and the per-run weights of one component and side.
+  std::vector<std::vector<QueueEntry>> Buckets;
+  std::vector<QueueEntry> Now;
+  std::vector<double> RunWeights;
+  std::vector<unsigned char> BucketSorts, RunFloods;
+  // Moves left before the octant sweep is tried again after it met a conflict (the exact
+  // search gives the same result; the sweep is only the cheaper way when it succeeds).
+  int SkipOctantSweep = 0;
+
+  // Sized once, when the lattice first leaves the fast path.
+  void Allocate(vtkIdType n, const int dims[3])
+  {
+    if (this->Stamp.size() == static_cast<size_t>(n))
+    {
+      return;
+    }
+    this->Stamp.assign(n, 0);
+    this->Slots.assign(n, SearchSlot{ { 0, 0 }, 0 });
+    this->RowReachA.assign(dims[1], -1);
+    this->RowReachB.assign(dims[1], -1);
+    this->ExpandedLo.assign(static_cast<size_t>(dims[1]) * dims[2], INT_MAX);
+    this->ExpandedHi.assign(static_cast<size_t>(dims[1]) * dims[2], -1);
+    this->Field.FirstRow = std::numeric_limits<vtkIdType>::max();
+    this->Field.LastRow = -1;
+    this->CurrentStamp = 0;
+  }
+  // A fresh stamp for "touched in this pass" marks, clearing them when the counter wraps.
+  // (It wraps early, so that the seven stamps of one general-path move never straddle it.)
+  uint32_t NextStamp()
+  {
+    if (this->CurrentStamp >= 0xFFFFFFF0u)
+    {
+      std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
+      std::fill(this->Slots.begin(), this->Slots.end(), SearchSlot{ { 0, 0 }, 0 });
+      this->CurrentStamp = 0;
+      this->Field.Valid = false;
+    }
+    return ++this->CurrentStamp;
+  }
+  uint32_t NextSearchRun()
+  {
+    const uint32_t run = this->NextStamp();
+    this->CurrentStamp += 1;
+    return run;
+  }
+};
+
+// Flags of the fast path's plane sweep, one plane each.
+struct SweepFlags
+{
+  std::vector<unsigned char> Base, Ping, Pong;
+  int BaseBox[4] = { 0, -1, 0, -1 };
+  void Allocate(vtkIdType planeSize)
+  {
+    this->Base.assign(planeSize, 0);
+    this->Ping.assign(planeSize, 0);
+    this->Pong.assign(planeSize, 0);
+  }
+};
+
+// Spatial hash of element positions, for other objects' collision queries
+// (vtkChainMailLatticeCollision.cxx).
+struct SpatialHash
+{
+  std::vector<vtkIdType> Start, Ids;
+  double Origin[3] = { 0, 0, 0 };
+  double Cell = 1.0;
+  int Dims[3] = { 0, 0, 0 };
+  vtkMTimeType Time = 0;
+};
 }
 
 //------------------------------------------------------------------------------
@@ -151,53 +444,22 @@ public:
   }
 
   double RestLength[3] = { 0, 0, 0 };
-  double Eps = 0.0; // absolute slack for rounding in the general path's violation tests
+  double Eps = 0.0;           // absolute slack for rounding in the general path's violation tests
+  bool RestIsRegular = false; // every rest link is exactly (h_a along a)
 
-  // Materials: MaterialOf is empty for a full lattice of material 1; otherwise one entry
-  // per element, 0 where there is no element.
-  std::vector<chainmail::Material> Materials; // [0] unused
-  std::vector<uint16_t> MaterialOf;
-  std::vector<LinkBox> PairBoxes; // [(mu * M + mv) * 3 + axis]
-  bool Uniform = true;            // full lattice, one set of limits: the fast path applies
-  bool RestIsRegular = false;     // every rest link is exactly (h_a along a)
+  chainmail::PairLimits Limits;
+  chainmail::PinSet Pins;
+  chainmail::Constraints Constraints;
+  chainmail::MoveLog Log;
+  chainmail::ChangeTracking Changes;
+  chainmail::SearchScratch Search;
+  chainmail::SweepFlags Sweep;
+  chainmail::SpatialHash Hash;
 
-  bool Exists(vtkIdType id) const { return this->MaterialOf.empty() || this->MaterialOf[id]; }
-  int MaterialIndex(vtkIdType id) const
-  {
-    return this->MaterialOf.empty() ? 1 : this->MaterialOf[id];
-  }
-  const LinkBox& PairBox(int mu, int mv, int axis) const
-  {
-    return this->PairBoxes[(mu * this->Materials.size() + mv) * 3 + axis];
-  }
-  // The box of the link from `from` to its neighbour along +axis.
-  const LinkBox& Link(vtkIdType from, vtkIdType to, int axis) const
-  {
-    return this->PairBox(this->MaterialIndex(from), this->MaterialIndex(to), axis);
-  }
+  // Limits.Build(), then what depends on the limits: the kept distance field and, off the
+  // fast path, the search's scratch.
   void BuildPairBoxes();
-  // The pair boxes as bounds on x(e) - x(p) for e one step from p along +axis (dir 0) or
-  // -axis (dir 1), lo[3] then hi[3], in the points' precision: the octant sweep's table.
-  std::vector<float> OrientedF;
-  std::vector<double> OrientedD;
-  const float* Oriented(const float*, int dir, int mp, int me, int axis) const
-  {
-    const size_t m = this->Materials.size();
-    return this->OrientedF.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
-  }
-  const double* Oriented(const double*, int dir, int mp, int me, int axis) const
-  {
-    const size_t m = this->Materials.size();
-    return this->OrientedD.data() + (((dir * m + mp) * m + me) * 3 + axis) * 6;
-  }
 
-  int UniformMaterial = 1; // the material of every element when Uniform
-
-  // Pins and the element held by relaxation.
-  std::vector<unsigned char> Pinned;
-  std::vector<vtkIdType> PinnedIds;
-  vtkIdType NumberOfPinned = 0;
-  vtkTimeStamp PinnedTime; // set by SetPinned and at construction
   // The largest t in [0, 1] for which moving element g to start + t (target - start) moves
   // no pinned element, from the closed form: each pin allows a box of targets. Only where
   // the closed form holds (fast path, nothing but pins constraining); 1 otherwise.
@@ -206,135 +468,14 @@ public:
   // 1 where obstacles or other objects constrain (those bisect).
   double LargestExactStep(int gi, int gj, int gk, const double target[3]);
 
-  // Obstacles: the object stays where each function is >= 0, and inside the walls.
-  std::vector<vtkSmartPointer<vtkImplicitFunction>> Obstacles;
-  bool HasWalls = false;
-  double Walls[6] = { 0, 0, 0, 0, 0, 0 };
-  std::vector<vtkChainMailLattice*> Colliders; // not owned: the scene keeps them
-  // World bounds of the object (xmin, xmax, ...), kept conservative across moves so that a
-  // move whose reach cannot meet any obstacle skips the moved list and the checks.
-  double ObjectBounds[6] = { 0, -1, 0, -1, 0, -1 };
-  double ReachBounds[6] = { 0, -1, 0, -1, 0, -1 }; // of the last MayCollide query
-  bool ObjectBoundsValid = false;
-  bool ObjectBoundsInflated = false; // grown by reach bounds rather than exact moved bounds
   void ComputeObjectBounds();
   // Whether a move of the grabbed element to p could bring any element into a constraint.
   bool MayCollide(const double p[3], const int g[3]);
-  bool HasConstraints() const
-  {
-    return this->NumberOfPinned > 0 || !this->Obstacles.empty() || this->HasWalls ||
-      !this->Colliders.empty();
-  }
+  bool HasConstraints() const { return this->Pins.Count > 0 || this->Constraints.Any(); }
+  void ReserveMoveLog() { this->Log.Reserve(this->N, this->UseFloat); }
 
-  // The moved list of one propagation attempt: ids and old positions, for undo.
-  // Allocated once for every element and left uninitialised, so that pages a move never
-  // reaches cost no memory; MovedCount entries are in use.
-  std::unique_ptr<vtkIdType[]> MovedIds;
-  std::unique_ptr<float[]> MovedOldF; // old positions in the points' precision
-  std::unique_ptr<double[]> MovedOldD;
-  size_t MovedCount = 0;
-  // Whether the exact search must log what it moves: only a pin or a collision check can
-  // undo it (the octant sweep always logs, since a conflict undoes it).
-  bool LogExactSearch = true;
-  void ReserveMoveLog(); // once, when something can first block a move
-  float* MovedOld(float*) { return this->MovedOldF.get(); }
-  double* MovedOld(double*) { return this->MovedOldD.get(); }
-  vtkIdType Moved = 0;
-  bool HitPin = false; // the fast sweep met a pinned element
-  Box3 AttemptBox;
-  Box3 DirtyBox; // changed since the last displacement update
-  // The rows (j, k) the fast path changed since the last displacement update, each with the
-  // span of i that changed, so that the displacement costs what moved rather than its box.
-  // Valid while nothing else changed the state (DirtyRowsOnly); sized once, at Initialize.
-  std::vector<int> RowLo, RowHi;    // per row j + k * Dims[1]; RowHi < RowLo when clean
-  std::vector<vtkIdType> DirtyRows; // the rows marked, each once
-  bool DirtyRowsOnly = true;
-  void MarkRow(int j, int k, int lo, int hi)
-  {
-    const vtkIdType r = j + static_cast<vtkIdType>(k) * this->Dims[1];
-    if (this->RowHi[r] < this->RowLo[r])
-    {
-      this->DirtyRows.push_back(r);
-      this->RowLo[r] = lo;
-      this->RowHi[r] = hi;
-    }
-    else
-    {
-      this->RowLo[r] = std::min(this->RowLo[r], lo);
-      this->RowHi[r] = std::max(this->RowHi[r], hi);
-    }
-  }
-  Box3 RelaxBox; // may be out of equilibrium
-
-  // General propagation: stamps of the current attempt and the candidate heap.
-  std::vector<uint32_t> Stamp;
-  // Per element, the exact search's bound and the stamp of the search that set it, packed
-  // in 12 bytes (the double kept as bits, so the slot needs only 4-byte alignment): one
-  // cache line per neighbour looked at, and 4 bytes per element less than 16.
-  struct SearchSlot
-  {
-    uint32_t BoundBits[2];
-    uint32_t Visit;
-    double GetBound() const
-    {
-      double b;
-      std::memcpy(&b, this->BoundBits, sizeof(b));
-      return b;
-    }
-    void SetBound(double b) { std::memcpy(this->BoundBits, &b, sizeof(b)); }
-  };
-  std::vector<SearchSlot> Search;
-  // The last exact search's distance field, kept in Search for the next move of the same
-  // element in the same component and direction (a drag): its bounds depend only on the
-  // materials and the grabbed element, never on the state. Each search takes two stamps:
-  // Run (offered a distance, did not move) and Run + 1 (moved: its distance is exact and it
-  // offered it to every neighbour). Any other search, a dry run, a stamp wrap or a material
-  // change drops it.
-  struct DistanceField
-  {
-    bool Valid = false;
-    vtkIdType Grabbed = -1;
-    int Component = -1;
-    double Sign = 0.0;
-    uint32_t Run = 0;
-    double Frame = 0.0; // bounds are kept as Frame + distance (Frame: sign * first target)
-    // Rows (j + k * Dims[1]) that hold elements at Run + 1, and per row their i extent
-    // (ExpandedLo/Hi), so that the pass of a reused field walks only those extents.
-    vtkIdType FirstRow = std::numeric_limits<vtkIdType>::max();
-    vtkIdType LastRow = -1;
-  };
-  DistanceField Field;
-  std::vector<int> ExpandedLo, ExpandedHi;  // 8 bytes per row
-  std::vector<chainmail::QueueEntry> Seeds; // a reused field's frontier, by key
-  uint32_t NextSearchRun()
-  {
-    const uint32_t run = this->NextStamp();
-    this->CurrentStamp += 1;
-    return run;
-  }
-  std::vector<int> RowReachA, RowReachB; // the octant sweep's row extents, one per row
-  uint32_t CurrentStamp = 0;
-  // The exact search's bucket queue (Dial's, over reduced keys): circular buckets, the
-  // elements found at the current key, and the per-run weights of one component and side.
-  // They keep their capacity between moves, so a move allocates only while they first grow.
-  std::vector<std::vector<chainmail::QueueEntry>> Buckets;
-  std::vector<chainmail::QueueEntry> Now;
-  std::vector<double> RunWeights;
-  std::vector<unsigned char> BucketSorts, RunFloods;
-  // Moves left before the octant sweep is tried again after it met a conflict (the exact
-  // search gives the same result; the sweep is only the cheaper way when it succeeds).
-  int SkipOctantSweep = 0;
-
-  // Flags of the fast path's plane sweep.
-  std::vector<unsigned char> Base, Ping, Pong;
-  int BaseBox[4] = { 0, -1, 0, -1 };
-
-  // Spatial hash of element positions, for other objects' collision queries.
-  std::vector<vtkIdType> HashStart, HashIds;
-  double HashOrigin[3] = { 0, 0, 0 };
-  double HashCell = 1.0;
-  int HashDims[3] = { 0, 0, 0 };
-  vtkMTimeType HashTime = 0;
+  // Forwarded because every translation unit asks them.
+  bool Exists(vtkIdType id) const { return this->Limits.Exists(id); }
 
   void Ijk(vtkIdType id, int ijk[3]) const
   {
@@ -370,20 +511,6 @@ public:
         }
       }
     }
-  }
-
-  // A fresh stamp for "touched in this pass" marks, clearing them when the counter wraps.
-  // (It wraps early, so that the seven stamps of one general-path move never straddle it.)
-  uint32_t NextStamp()
-  {
-    if (this->CurrentStamp >= 0xFFFFFFF0u)
-    {
-      std::fill(this->Stamp.begin(), this->Stamp.end(), 0);
-      std::fill(this->Search.begin(), this->Search.end(), SearchSlot{ { 0, 0 }, 0 });
-      this->CurrentStamp = 0;
-      this->Field.Valid = false;
-    }
-    return ++this->CurrentStamp;
   }
 
   // Propagation (vtkChainMailLatticePropagation.cxx).

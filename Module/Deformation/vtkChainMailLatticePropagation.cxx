@@ -25,9 +25,9 @@ template <typename T>
 inline void Record(Internals& in, T* X, vtkIdType id)
 {
   // The arrays are sized once (Propagate), so a move never allocates.
-  const size_t n = in.MovedCount++;
-  in.MovedIds[n] = id;
-  T* old = in.MovedOld(X) + 3 * n;
+  const size_t n = in.Log.Size++;
+  in.Log.Ids[n] = id;
+  T* old = in.Log.Old(X) + 3 * n;
   old[0] = X[3 * id];
   old[1] = X[3 * id + 1];
   old[2] = X[3 * id + 2];
@@ -67,9 +67,9 @@ public:
     }
     if (Checked)
     {
-      if (!this->In.Pinned.empty() && this->In.Pinned[child])
+      if (!this->In.Pins.Flags.empty() && this->In.Pins.Flags[child])
       {
-        this->In.HitPin = true;
+        this->In.Changes.HitPin = true;
         return false;
       }
       Record(this->In, this->X, child);
@@ -77,7 +77,7 @@ public:
     c[0] = n[0];
     c[1] = n[1];
     c[2] = n[2];
-    ++this->In.Moved;
+    ++this->In.Changes.AttemptMoved;
     return true;
   }
 
@@ -122,7 +122,7 @@ public:
       }
       cf[i] = m;
     }
-    this->In.Moved += moved;
+    this->In.Changes.AttemptMoved += moved;
     rowLo = first;
     rowHi = last;
   }
@@ -226,15 +226,16 @@ public:
     Internals& in = this->In;
     const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
     const vtkIdType nij = in.Stride[2];
-    unsigned char* base = in.Base.data();
+    unsigned char* base = in.Sweep.Base.data();
 
     // Clear what the previous sweep left in the grabbed plane's flags.
-    for (int j = in.BaseBox[2]; j <= in.BaseBox[3]; ++j)
+    for (int j = in.Sweep.BaseBox[2]; j <= in.Sweep.BaseBox[3]; ++j)
     {
-      std::fill_n(base + j * ni + in.BaseBox[0], in.BaseBox[1] - in.BaseBox[0] + 1, 0);
+      std::fill_n(
+        base + j * ni + in.Sweep.BaseBox[0], in.Sweep.BaseBox[1] - in.Sweep.BaseBox[0] + 1, 0);
     }
-    in.BaseBox[0] = in.BaseBox[2] = 0;
-    in.BaseBox[1] = in.BaseBox[3] = -1;
+    in.Sweep.BaseBox[0] = in.Sweep.BaseBox[2] = 0;
+    in.Sweep.BaseBox[1] = in.Sweep.BaseBox[3] = -1;
 
     const vtkIdType g = gi + gj * static_cast<vtkIdType>(ni) + gk * nij;
     T* x = this->X + 3 * g;
@@ -246,14 +247,14 @@ public:
     }
     if (Checked)
     {
-      if (!in.Pinned.empty() && in.Pinned[g])
+      if (!in.Pins.Flags.empty() && in.Pins.Flags[g])
       {
         return false;
       }
       Record(in, this->X, g);
     }
     std::copy_n(p, 3, x);
-    in.Moved = 1;
+    in.Changes.AttemptMoved = 1;
 
     // The grabbed row.
     const vtkIdType row = g - gi;
@@ -266,11 +267,11 @@ public:
     {
       --ilo;
     }
-    if (Checked && in.HitPin)
+    if (Checked && in.Changes.HitPin)
     {
       return false;
     }
-    in.MarkRow(gj, gk, ilo, ihi);
+    in.Changes.MarkRow(gj, gk, ilo, ihi);
     std::fill_n(base + gj * ni + ilo, ihi - ilo + 1, 1);
     int pb[4] = { ilo, ihi, gj, gj }; // bounding box of moved elements in the grabbed plane
 
@@ -300,20 +301,20 @@ public:
         b = nb;
         if (a <= b)
         {
-          in.MarkRow(j, gk, a, b);
+          in.Changes.MarkRow(j, gk, a, b);
           pb[0] = std::min(pb[0], a);
           pb[1] = std::max(pb[1], b);
           pb[2] = std::min(pb[2], j);
           pb[3] = std::max(pb[3], j);
         }
-        if (Checked && in.HitPin)
+        if (Checked && in.Changes.HitPin)
         {
-          std::copy_n(pb, 4, in.BaseBox);
+          std::copy_n(pb, 4, in.Sweep.BaseBox);
           return false;
         }
       }
     }
-    std::copy_n(pb, 4, in.BaseBox);
+    std::copy_n(pb, 4, in.Sweep.BaseBox);
     Box3 moved{ { pb[0], pb[2], gk }, { pb[1], pb[3], gk } };
 
     // Planes k != gk are sponsored by the plane toward gk, element by element: a dense,
@@ -323,7 +324,7 @@ public:
       const int dk = dir == 0 ? 1 : -1;
       const T* off = this->Off[2][dir];
       const unsigned char* prev = base;
-      unsigned char* cur = in.Ping.data();
+      unsigned char* cur = in.Sweep.Ping.data();
       int box[4] = { pb[0], pb[1], pb[2], pb[3] };
       for (int k = gk + dk; k >= 0 && k < nk && box[0] <= box[1]; k += dk)
       {
@@ -355,14 +356,14 @@ public:
           }
           if (rowHi >= 0)
           {
-            in.MarkRow(j, k, rowLo, rowHi);
+            in.Changes.MarkRow(j, k, rowLo, rowHi);
             nb[0] = std::min(nb[0], rowLo);
             nb[1] = std::max(nb[1], rowHi);
             nb[2] = std::min(nb[2], j);
             nb[3] = j;
           }
         }
-        if (Checked && in.HitPin)
+        if (Checked && in.Changes.HitPin)
         {
           return false;
         }
@@ -372,10 +373,10 @@ public:
           moved.Add(Box3{ { box[0], box[2], k }, { box[1], box[3], k } });
         }
         prev = cur;
-        cur = cur == in.Ping.data() ? in.Pong.data() : in.Ping.data();
+        cur = cur == in.Sweep.Ping.data() ? in.Sweep.Pong.data() : in.Sweep.Ping.data();
       }
     }
-    in.AttemptBox = moved;
+    in.Changes.AttemptBox = moved;
     return true;
   }
 
@@ -420,7 +421,7 @@ struct DryRun
 
 //
 // With `reuse`, the field of the last
-// search (same element, component and side; in.Field) is the start: it holds the exact
+// search (same element, component and side; in.Search.Field) is the start: it holds the exact
 // distance of every element that moved in it (an element moves only if every element on
 // its shortest path does, so those were all searched), and a tentative one of their
 // neighbours. One pass over the moved elements' box clamps the moved ones onto their new
@@ -431,9 +432,9 @@ template <typename T, typename Touch>
 bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
   double grabbed, Touch&& touch, DryRun* dry = nullptr, bool reuse = false)
 {
-  const size_t m = in.Materials.size();
+  const size_t m = in.Limits.Materials.size();
   // Weights and reduced weights, [((dir * m + mp) * m + me) * 3 + axis] * 2 (+ 1).
-  std::vector<double>& w = in.RunWeights;
+  std::vector<double>& w = in.Search.RunWeights;
   w.resize(2 * m * m * 3 * 2);
   double least = HUGE_VAL, most = 0.0;
   for (int dir = 0; dir < 2; ++dir)
@@ -445,7 +446,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         for (int a = 0; a < 3; ++a)
         {
           const size_t at = (((dir * m + mp) * m + me) * 3 + a) * 2;
-          const double* box = in.Oriented(static_cast<const double*>(nullptr), dir,
+          const double* box = in.Limits.Oriented(static_cast<const double*>(nullptr), dir,
             static_cast<int>(mp), static_cast<int>(me), a);
           w[at] = sign > 0 ? box[3 + c] : -box[c];
           // The rest offset's component c: +-h along the link's own axis, 0 across it.
@@ -482,20 +483,20 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     nb *= 2;
   }
   const long mask = nb - 1;
-  if (static_cast<long>(in.Buckets.size()) < nb)
+  if (static_cast<long>(in.Search.Buckets.size()) < nb)
   {
-    in.Buckets.resize(nb);
-    in.BucketSorts.resize(nb);
+    in.Search.Buckets.resize(nb);
+    in.Search.BucketSorts.resize(nb);
   }
   for (long b = 0; b < nb; ++b)
   {
-    in.Buckets[b].clear();
-    in.BucketSorts[b] = 0;
+    in.Search.Buckets[b].clear();
+    in.Search.BucketSorts[b] = 0;
   }
   // Materials with a link of zero reduced weight: an element of one can start a rigid
   // flood, and only a bucket holding such an element needs its keys in order.
-  in.RunFloods.assign(m, 0);
-  unsigned char* floods = in.RunFloods.data();
+  in.Search.RunFloods.assign(m, 0);
+  unsigned char* floods = in.Search.RunFloods.data();
   for (int dir = 0; dir < 2; ++dir)
   {
     for (size_t mp = 1; mp < m; ++mp)
@@ -512,26 +513,26 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       }
     }
   }
-  in.Now.clear();
+  in.Search.Now.clear();
 
-  Internals::SearchSlot* slot = in.Search.data();
-  const uint16_t* material = in.MaterialOf.data();
-  const unsigned char* pinned = in.Pinned.empty() ? nullptr : in.Pinned.data();
+  chainmail::SearchSlot* slot = in.Search.Slots.data();
+  const uint16_t* material = in.Limits.MaterialOf.data();
+  const unsigned char* pinned = in.Pins.Flags.empty() ? nullptr : in.Pins.Flags.data();
   const vtkIdType s1 = in.Stride[1], s2 = in.Stride[2];
   const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
   const bool small = in.N <= static_cast<vtkIdType>(0xFFFFFFFFu);
 
   // Bounds are kept in the frame of the search that started the field (sign * its target),
   // so a fresh search adds exactly as before and a reused one shifts by the target's move.
-  Internals::DistanceField& field = in.Field;
+  chainmail::DistanceField& field = in.Search.Field;
   const double frame = reuse ? field.Frame : sign * grabbed;
   const double shift = sign * grabbed - frame;
   const double key0 = frame - sign * R[3 * g + c];
   long cur = 0;
   size_t pending = 0;
-  std::vector<chainmail::QueueEntry>& seeds = in.Seeds;
-  int* rowLo = in.ExpandedLo.data();
-  int* rowHi = in.ExpandedHi.data();
+  std::vector<chainmail::QueueEntry>& seeds = in.Search.Seeds;
+  int* rowLo = in.Search.ExpandedLo.data();
+  int* rowHi = in.Search.ExpandedHi.data();
   seeds.clear();
   size_t seedAt = 0;
   if (reuse)
@@ -575,7 +576,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       for (int i = std::max(0, lo - 1); i <= i1; ++i)
       {
         const vtkIdType e = row + i;
-        Internals::SearchSlot& se = slot[e];
+        chainmail::SearchSlot& se = slot[e];
         const uint32_t state = se.Visit - run;
         if (state == 1)
         {
@@ -618,7 +619,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     field.LastRow = -1;
     slot[g].SetBound(frame);
     slot[g].Visit = run;
-    in.Now.push_back(chainmail::QueueEntry{ frame, key0, g });
+    in.Search.Now.push_back(chainmail::QueueEntry{ frame, key0, g });
   }
   // A dry run drops the field: the move that follows it goes a fraction of the step and
   // searches afresh from the restored state.
@@ -634,7 +635,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   auto settle = [&](const chainmail::QueueEntry& entry) -> bool
   {
     const vtkIdType e = entry.Id;
-    Internals::SearchSlot& se = slot[e];
+    chainmail::SearchSlot& se = slot[e];
     const double d = entry.Value;
     if (d != se.GetBound() || se.Visit == run + 1)
     {
@@ -703,7 +704,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       }
       const double* wn = we[dir] + (mn * 3 + a) * 2;
       const double candidate = d + wn[0];
-      Internals::SearchSlot& sn = slot[n];
+      chainmail::SearchSlot& sn = slot[n];
       if (sn.Visit - run > 1u || candidate < sn.GetBound())
       {
         sn.Visit = run;
@@ -712,13 +713,13 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         const double b = (nkey - key0) * inverse;
         if (!(b >= static_cast<double>(cur + 1)))
         {
-          in.Now.push_back(chainmail::QueueEntry{ candidate, nkey, n });
+          in.Search.Now.push_back(chainmail::QueueEntry{ candidate, nkey, n });
           return;
         }
         const long at =
           (b < static_cast<double>(cur + nb - 1) ? static_cast<long>(b) : cur + nb - 1) & mask;
-        in.Buckets[at].push_back(chainmail::QueueEntry{ candidate, nkey, n });
-        in.BucketSorts[at] |= floods[mn];
+        in.Search.Buckets[at].push_back(chainmail::QueueEntry{ candidate, nkey, n });
+        in.Search.BucketSorts[at] |= floods[mn];
         ++pending;
       }
     };
@@ -752,10 +753,10 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   };
   auto drainNow = [&]() -> bool
   {
-    while (!in.Now.empty())
+    while (!in.Search.Now.empty())
     {
-      const chainmail::QueueEntry entry = in.Now.back();
-      in.Now.pop_back();
+      const chainmail::QueueEntry entry = in.Search.Now.back();
+      in.Search.Now.pop_back();
       if (!settle(entry))
       {
         return false;
@@ -776,12 +777,12 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       }
       if (!(b >= static_cast<double>(cur + 1)))
       {
-        in.Now.push_back(entry);
+        in.Search.Now.push_back(entry);
         continue;
       }
       const long at = static_cast<long>(b) & mask;
-      in.Buckets[at].push_back(entry);
-      in.BucketSorts[at] |= floods[material[entry.Id]];
+      in.Search.Buckets[at].push_back(entry);
+      in.Search.BucketSorts[at] |= floods[material[entry.Id]];
       ++pending;
     }
   };
@@ -804,7 +805,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       }
       continue;
     }
-    std::vector<chainmail::QueueEntry>& bucket = in.Buckets[cur & mask];
+    std::vector<chainmail::QueueEntry>& bucket = in.Search.Buckets[cur & mask];
     if (bucket.empty())
     {
       ++cur;
@@ -818,7 +819,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     // Nothing lands in this bucket while it is settled (later keys go further on, equal or
     // earlier ones to the Now list), so it is sorted once, and only where the order
     // matters: without rigid floods, entries of one bucket cannot tighten each other.
-    if (bucket.size() > 1 && in.BucketSorts[cur & mask])
+    if (bucket.size() > 1 && in.Search.BucketSorts[cur & mask])
     {
       std::sort(bucket.begin(), bucket.end(),
         [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b)
@@ -833,7 +834,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
       }
     }
     bucket.clear();
-    in.BucketSorts[cur & mask] = 0;
+    in.Search.BucketSorts[cur & mask] = 0;
     ++cur;
     inject();
     if (!drainNow())
@@ -864,22 +865,22 @@ Internals::Outcome GeneralSweep(
   {
     return Internals::Done;
   }
-  if (!in.Pinned.empty() && in.Pinned[g])
+  if (!in.Pins.Flags.empty() && in.Pins.Flags[g])
   {
     return Internals::Blocked;
   }
-  const uint32_t moveStamp = in.NextStamp();
+  const uint32_t moveStamp = in.Search.NextStamp();
   auto touch = [&](vtkIdType id, int i, int j, int k)
   {
-    if (in.Stamp[id] != moveStamp)
+    if (in.Search.Stamp[id] != moveStamp)
     {
-      in.Stamp[id] = moveStamp;
-      if (in.LogExactSearch)
+      in.Search.Stamp[id] = moveStamp;
+      if (in.Log.ExactSearch)
       {
         Record(in, X, id);
       }
-      ++in.Moved;
-      in.AttemptBox.Add(i, j, k);
+      ++in.Changes.AttemptMoved;
+      in.Changes.AttemptBox.Add(i, j, k);
     }
   };
   touch(g, gi, gj, gk);
@@ -892,10 +893,10 @@ Internals::Outcome GeneralSweep(
     }
     x[c] = p[c];
     const double sign = p[c] < start[c] ? 1.0 : -1.0;
-    const Internals::DistanceField& field = in.Field;
+    const chainmail::DistanceField& field = in.Search.Field;
     const bool reuse =
       field.Valid && field.Grabbed == g && field.Component == c && field.Sign == sign;
-    const uint32_t run = reuse ? field.Run : in.NextSearchRun();
+    const uint32_t run = reuse ? field.Run : in.Search.NextSearchRun();
     if (!BoundSearch(in, X, R, g, c, sign, run, static_cast<double>(p[c]), touch, nullptr, reuse))
     {
       return Internals::Blocked;
@@ -933,7 +934,7 @@ inline SweepResult PlaceBetweenPredecessors(
     std::numeric_limits<T>::max() };
   const int d[3] = { di, dj, dk };
   // The general path always has per-element materials (a full lattice of one is uniform).
-  const uint16_t* material = in.MaterialOf.data();
+  const uint16_t* material = in.Limits.MaterialOf.data();
   const int me = material[e];
   for (int a = 0; a < 3; ++a)
   {
@@ -947,7 +948,7 @@ inline SweepResult PlaceBetweenPredecessors(
     {
       continue;
     }
-    const T* box = in.Oriented(X, s[a] > 0 ? 0 : 1, mp, me, a);
+    const T* box = in.Limits.Oriented(X, s[a] > 0 ? 0 : 1, mp, me, a);
     const T* xp = X + 3 * pr;
     for (int c = 0; c < 3; ++c)
     {
@@ -970,15 +971,15 @@ inline SweepResult PlaceBetweenPredecessors(
   {
     return SweepResult::Done;
   }
-  if (in.Stamp[e] != stamp)
+  if (in.Search.Stamp[e] != stamp)
   {
-    if (!in.Pinned.empty() && in.Pinned[e])
+    if (!in.Pins.Flags.empty() && in.Pins.Flags[e])
     {
       return SweepResult::Blocked;
     }
-    in.Stamp[e] = stamp;
+    in.Search.Stamp[e] = stamp;
     Record(in, X, e);
-    ++in.Moved;
+    ++in.Changes.AttemptMoved;
   }
   std::copy_n(n, 3, xe);
   return SweepResult::Done;
@@ -996,20 +997,20 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
   {
     return SweepResult::Done;
   }
-  if (!in.Pinned.empty() && in.Pinned[g])
+  if (!in.Pins.Flags.empty() && in.Pins.Flags[g])
   {
     return SweepResult::Blocked;
   }
-  const uint32_t stamp = in.NextStamp();
-  in.Stamp[g] = stamp;
+  const uint32_t stamp = in.Search.NextStamp();
+  in.Search.Stamp[g] = stamp;
   Record(in, X, g);
-  in.Moved = 1;
-  in.AttemptBox.Add(gi, gj, gk);
+  in.Changes.AttemptMoved = 1;
+  in.Changes.AttemptBox.Add(gi, gj, gk);
   std::copy_n(p, 3, x);
 
   // Per octant: how far from gi each row of the previous plane moved (-1: not at all).
-  std::vector<int>& prevReach = in.RowReachA;
-  std::vector<int>& curReach = in.RowReachB;
+  std::vector<int>& prevReach = in.Search.RowReachA;
+  std::vector<int>& curReach = in.Search.RowReachB;
   for (int oct = 0; oct < 8; ++oct)
   {
     const int s[3] = { oct & 1 ? -1 : 1, oct & 2 ? -1 : 1, oct & 4 ? -1 : 1 };
@@ -1061,9 +1062,9 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
             reach = 0;
             continue;
           }
-          const bool predMoved = (di > 0 && in.Stamp[e - s[0]] == stamp) ||
-            (dj > 0 && in.Stamp[e - s[1] * in.Stride[1]] == stamp) ||
-            (dk > 0 && in.Stamp[e - s[2] * in.Stride[2]] == stamp);
+          const bool predMoved = (di > 0 && in.Search.Stamp[e - s[0]] == stamp) ||
+            (dj > 0 && in.Search.Stamp[e - s[1] * in.Stride[1]] == stamp) ||
+            (dk > 0 && in.Search.Stamp[e - s[2] * in.Stride[2]] == stamp);
           if (!predMoved)
           {
             if (di > limit)
@@ -1072,7 +1073,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
             }
             continue;
           }
-          if (in.MaterialOf[e])
+          if (in.Limits.MaterialOf[e])
           {
             const SweepResult r = PlaceBetweenPredecessors(in, X, e, di, dj, dk, s, stamp);
             if (r != SweepResult::Done)
@@ -1081,7 +1082,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
             }
           }
           // Moved in this attempt, here or in an octant swept before: its successors follow.
-          if (in.Stamp[e] == stamp)
+          if (in.Search.Stamp[e] == stamp)
           {
             reach = di;
           }
@@ -1093,8 +1094,8 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
           planeRows = dj;
           // The row's moved span (elements placed here or by an earlier octant): from the
           // grabbed element's column out to the reach.
-          in.AttemptBox.Add(gi, j, k);
-          in.AttemptBox.Add(gi + s[0] * reach, j, k);
+          in.Changes.AttemptBox.Add(gi, j, k);
+          in.Changes.AttemptBox.Add(gi + s[0] * reach, j, k);
         }
       }
       std::swap(prevReach, curReach);
@@ -1111,8 +1112,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
 //------------------------------------------------------------------------------
 double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[3]) const
 {
-  if (!this->Uniform || this->PinnedIds.empty() || !this->Obstacles.empty() || this->HasWalls ||
-    !this->Colliders.empty())
+  if (!this->Limits.FastPath || this->Pins.Ids.empty() || this->Constraints.Any())
   {
     return 1.0;
   }
@@ -1121,7 +1121,7 @@ double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[
   double start[3];
   this->GetPosition(gid, start);
   double t = 1.0;
-  for (vtkIdType q : this->PinnedIds)
+  for (vtkIdType q : this->Pins.Ids)
   {
     int o[3];
     this->Ijk(q, o);
@@ -1131,8 +1131,8 @@ double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[
     for (int a = 0; a < 3; ++a)
     {
       const int d = o[a] - g[a];
-      const double* off = this->Oriented(static_cast<const double*>(nullptr), d > 0 ? 0 : 1,
-        this->UniformMaterial, this->UniformMaterial, a);
+      const double* off = this->Limits.Oriented(static_cast<const double*>(nullptr), d > 0 ? 0 : 1,
+        this->Limits.SoleMaterial, this->Limits.SoleMaterial, a);
       for (int c = 0; c < 3; ++c)
       {
         lo[c] += std::abs(d) * off[c];
@@ -1165,13 +1165,13 @@ double Internals::LargestPinnedStep(int gi, int gj, int gk, const double target[
 // move costs about two searches instead of a bisection of them.
 double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3])
 {
-  if (this->Uniform || !this->Obstacles.empty() || !this->Colliders.empty() ||
-    (this->NumberOfPinned == 0 && !this->HasWalls))
+  if (this->Limits.FastPath || !this->Constraints.Obstacles.empty() ||
+    !this->Constraints.Colliders.empty() || (this->Pins.Count == 0 && !this->Constraints.HasWalls))
   {
     return 1.0;
   }
   const vtkIdType g = gi + gj * this->Stride[1] + gk * this->Stride[2];
-  if (!this->Pinned.empty() && this->Pinned[g])
+  if (!this->Pins.Flags.empty() && this->Pins.Flags[g])
   {
     return 0.0;
   }
@@ -1192,10 +1192,11 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
         }
         const double sign = p[c] < start ? 1.0 : -1.0;
         dry.Delta = std::abs(static_cast<double>(p[c]) - start);
-        dry.Wall =
-          !this->HasWalls ? -HUGE_VAL : (sign > 0 ? this->Walls[2 * c] : -this->Walls[2 * c + 1]);
-        BoundSearch(
-          *this, X, R, g, c, sign, this->NextSearchRun(), static_cast<double>(p[c]), none, &dry);
+        dry.Wall = !this->Constraints.HasWalls
+          ? -HUGE_VAL
+          : (sign > 0 ? this->Constraints.Walls[2 * c] : -this->Constraints.Walls[2 * c + 1]);
+        BoundSearch(*this, X, R, g, c, sign, this->Search.NextSearchRun(),
+          static_cast<double>(p[c]), none, &dry);
       }
       return std::max(0.0, dry.Step);
     });
@@ -1205,14 +1206,14 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
 {
   // Record the moved list only when something could make the move impermissible.
   const int g[3] = { gi, gj, gk };
-  const bool collisions = !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
+  const bool collisions = this->Constraints.Any();
   const bool mayCollide = collisions && this->MayCollide(target, g);
-  const bool checked = this->NumberOfPinned > 0 || mayCollide || !this->Uniform;
-  this->Moved = 0;
-  this->HitPin = false;
-  this->MovedCount = 0;
-  this->AttemptBox.SetEmpty();
-  this->LogExactSearch = this->NumberOfPinned > 0 || mayCollide;
+  const bool checked = this->Pins.Count > 0 || mayCollide || !this->Limits.FastPath;
+  this->Changes.AttemptMoved = 0;
+  this->Changes.HitPin = false;
+  this->Log.Size = 0;
+  this->Changes.AttemptBox.SetEmpty();
+  this->Log.ExactSearch = this->Pins.Count > 0 || mayCollide;
   if (checked)
   {
     this->ReserveMoveLog(); // normally done already, when the constraint was set
@@ -1221,15 +1222,16 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
     [&](auto* X, const auto* R)
     {
       using T = std::remove_pointer_t<decltype(X)>;
-      const int m = this->UniformMaterial;
-      const T* const off[3][2] = { { this->Oriented(X, 0, m, m, 0), this->Oriented(X, 1, m, m, 0) },
-        { this->Oriented(X, 0, m, m, 1), this->Oriented(X, 1, m, m, 1) },
-        { this->Oriented(X, 0, m, m, 2), this->Oriented(X, 1, m, m, 2) } };
-      if (!this->Uniform)
+      const int m = this->Limits.SoleMaterial;
+      const T* const off[3][2] = { { this->Limits.Oriented(X, 0, m, m, 0),
+                                     this->Limits.Oriented(X, 1, m, m, 0) },
+        { this->Limits.Oriented(X, 0, m, m, 1), this->Limits.Oriented(X, 1, m, m, 1) },
+        { this->Limits.Oriented(X, 0, m, m, 2), this->Limits.Oriented(X, 1, m, m, 2) } };
+      if (!this->Limits.FastPath)
       {
-        if (this->SkipOctantSweep > 0)
+        if (this->Search.SkipOctantSweep > 0)
         {
-          --this->SkipOctantSweep;
+          --this->Search.SkipOctantSweep;
           return GeneralSweep(*this, X, R, gi, gj, gk, target);
         }
         const SweepResult sweep = OctantSweep(*this, X, gi, gj, gk, target);
@@ -1238,7 +1240,7 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
           return sweep == SweepResult::Done ? Internals::Done : Internals::Blocked;
         }
         // Conflicts come from the object's shape, so the next moves likely meet them too.
-        this->SkipOctantSweep = 15;
+        this->Search.SkipOctantSweep = 15;
         this->Restore();
         return GeneralSweep(*this, X, R, gi, gj, gk, target);
       }
@@ -1255,30 +1257,14 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
     // No moved list to take exact bounds from: the reach bound stands in for them.
     for (int c = 0; c < 3; ++c)
     {
-      this->ObjectBounds[2 * c] = std::min(this->ObjectBounds[2 * c], this->ReachBounds[2 * c]);
-      this->ObjectBounds[2 * c + 1] =
-        std::max(this->ObjectBounds[2 * c + 1], this->ReachBounds[2 * c + 1]);
+      this->Constraints.ObjectBounds[2 * c] =
+        std::min(this->Constraints.ObjectBounds[2 * c], this->Constraints.ReachBounds[2 * c]);
+      this->Constraints.ObjectBounds[2 * c + 1] = std::max(
+        this->Constraints.ObjectBounds[2 * c + 1], this->Constraints.ReachBounds[2 * c + 1]);
     }
-    this->ObjectBoundsInflated = true;
+    this->Constraints.ObjectBoundsInflated = true;
   }
   return mayCollide && this->MovedCollide() ? Blocked : Done;
-}
-
-void Internals::ReserveMoveLog()
-{
-  if (this->MovedIds)
-  {
-    return;
-  }
-  this->MovedIds.reset(new vtkIdType[this->N]);
-  if (this->UseFloat)
-  {
-    this->MovedOldF.reset(new float[3 * this->N]);
-  }
-  else
-  {
-    this->MovedOldD.reset(new double[3 * this->N]);
-  }
 }
 
 void Internals::Restore()
@@ -1286,15 +1272,15 @@ void Internals::Restore()
   this->Dispatch(
     [&](auto* X, const auto*)
     {
-      const auto* old = this->MovedOld(X);
-      for (size_t n = this->MovedCount; n-- > 0;)
+      const auto* old = this->Log.Old(X);
+      for (size_t n = this->Log.Size; n-- > 0;)
       {
-        std::copy_n(old + 3 * n, 3, X + 3 * this->MovedIds[n]);
+        std::copy_n(old + 3 * n, 3, X + 3 * this->Log.Ids[n]);
       }
     });
-  this->MovedCount = 0;
-  this->Moved = 0;
-  this->AttemptBox.SetEmpty();
+  this->Log.Size = 0;
+  this->Changes.AttemptMoved = 0;
+  this->Changes.AttemptBox.SetEmpty();
 }
 
 Violation Internals::MaxViolation() const
@@ -1306,7 +1292,7 @@ Violation Internals::MaxViolation() const
       this->ForEachLink(
         [&](vtkIdType e, vtkIdType n, int a)
         {
-          const LinkBox& box = this->Link(e, n, a);
+          const LinkBox& box = this->Limits.Link(e, n, a);
           for (int c = 0; c < 3; ++c)
           {
             const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * e + c]);

@@ -44,14 +44,15 @@ template <typename T>
 inline void LinkPull(const Internals& in, const T* X, const T* R, vtkIdType e, vtkIdType n,
   int axis, int dir, const LinkBox& box, double pull[3])
 {
+  double elo[3], ehi[3];
+  chainmail::OrientLinkBox(box, dir < 0, true, elo, ehi);
   for (int c = 0; c < 3; ++c)
   {
     const double d = static_cast<double>(X[3 * n + c]) - static_cast<double>(X[3 * e + c]);
     const double r = static_cast<double>(R[3 * n + c]) - static_cast<double>(R[3 * e + c]);
     const double rest = c == axis ? dir * in.RestLength[axis] : 0.0;
-    // The elastic box for the step toward -axis is the negated +axis box.
-    const double lo = r - rest + (dir > 0 ? box.ElasticLo[c] : -box.ElasticHi[c]);
-    const double hi = r - rest + (dir > 0 ? box.ElasticHi[c] : -box.ElasticLo[c]);
+    const double lo = r - rest + elo[c];
+    const double hi = r - rest + ehi[c];
     // Rounding at a limit must not count as leaving the dead zone of a plastic material.
     pull[c] = d < lo - in.Eps ? d - lo : (d > hi + in.Eps ? d - hi : 0.0);
   }
@@ -114,12 +115,12 @@ struct HalfSweep : SweepTally
         for (; i <= this->Region.Max[0]; i += 2)
         {
           const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
-          if (e == this->Held || !in.Exists(e) || (!in.Pinned.empty() && in.Pinned[e]))
+          if (e == this->Held || !in.Exists(e) || (!in.Pins.Flags.empty() && in.Pins.Flags[e]))
           {
             continue;
           }
-          const int me = in.MaterialIndex(e);
-          const double alpha = in.Materials[me].Relaxation;
+          const int me = in.Limits.MaterialIndex(e);
+          const double alpha = in.Limits.Materials[me].Relaxation;
           if (alpha <= 0.0)
           {
             continue;
@@ -143,17 +144,17 @@ struct HalfSweep : SweepTally
                 continue;
               }
               ++links;
-              const LinkBox& box = in.PairBox(me, in.MaterialIndex(n), a);
+              const LinkBox& box = in.Limits.PairBox(me, in.Limits.MaterialIndex(n), a);
               double pull[3];
               LinkPull(in, this->X, this->R, e, n, a, dir, box, pull);
+              double l[3], h[3];
+              chainmail::OrientLinkBox(box, dir < 0, false, l, h);
               for (int c = 0; c < 3; ++c)
               {
                 sum[c] += pull[c];
                 // Keep the deformation limit: x(n) - x(e) stays in the link box.
-                const double l = dir > 0 ? box.Lo[c] : -box.Hi[c];
-                const double h = dir > 0 ? box.Hi[c] : -box.Lo[c];
-                lo[c] = std::max(lo[c], this->X[3 * n + c] - h);
-                hi[c] = std::min(hi[c], this->X[3 * n + c] - l);
+                lo[c] = std::max(lo[c], this->X[3 * n + c] - h[c]);
+                hi[c] = std::min(hi[c], this->X[3 * n + c] - l[c]);
               }
             }
           }
@@ -220,16 +221,18 @@ struct RegularHalfSweep : SweepTally
   {
     for (int a = 0; a < 3; ++a)
     {
-      for (int c = 0; c < 3; ++c)
+      for (int dir = 0; dir < 2; ++dir)
       {
-        this->Elastic[a][0][c] = static_cast<T>(box[a]->ElasticLo[c]);
-        this->Elastic[a][0][3 + c] = static_cast<T>(box[a]->ElasticHi[c]);
-        this->Elastic[a][1][c] = static_cast<T>(-box[a]->ElasticHi[c]);
-        this->Elastic[a][1][3 + c] = static_cast<T>(-box[a]->ElasticLo[c]);
-        this->Limit[a][0][c] = static_cast<T>(box[a]->Lo[c]);
-        this->Limit[a][0][3 + c] = static_cast<T>(box[a]->Hi[c]);
-        this->Limit[a][1][c] = static_cast<T>(-box[a]->Hi[c]);
-        this->Limit[a][1][3 + c] = static_cast<T>(-box[a]->Lo[c]);
+        double el[3], eh[3], l[3], h[3];
+        chainmail::OrientLinkBox(*box[a], dir == 1, true, el, eh);
+        chainmail::OrientLinkBox(*box[a], dir == 1, false, l, h);
+        for (int c = 0; c < 3; ++c)
+        {
+          this->Elastic[a][dir][c] = static_cast<T>(el[c]);
+          this->Elastic[a][dir][3 + c] = static_cast<T>(eh[c]);
+          this->Limit[a][dir][c] = static_cast<T>(l[c]);
+          this->Limit[a][dir][3 + c] = static_cast<T>(h[c]);
+        }
       }
     }
 #ifdef __SSE2__
@@ -270,7 +273,7 @@ struct RegularHalfSweep : SweepTally
 #ifdef __SSE2__
         if constexpr (std::is_same<T, float>::value)
         {
-          if (interiorRow && in.Pinned.empty())
+          if (interiorRow && in.Pins.Flags.empty())
           {
             i = this->InteriorRowSSE2(i, j, k, alpha, maxMove, moved);
           }
@@ -279,7 +282,7 @@ struct RegularHalfSweep : SweepTally
         for (; i <= this->Region.Max[0]; i += 2)
         {
           const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
-          if (e == this->Held || (!in.Pinned.empty() && in.Pinned[e]))
+          if (e == this->Held || (!in.Pins.Flags.empty() && in.Pins.Flags[e]))
           {
             continue;
           }
@@ -499,12 +502,12 @@ struct RegularHalfSweep : SweepTally
 
 double Internals::RelaxSweep(vtkIdType held)
 {
-  const Box3 region = this->RelaxBox.Dilated(1, this->Dims);
+  const Box3 region = this->Changes.RelaxBox.Dilated(1, this->Dims);
   if (region.IsEmpty())
   {
     return 0.0;
   }
-  const bool collisions = !this->Obstacles.empty() || this->HasWalls || !this->Colliders.empty();
+  const bool collisions = this->Constraints.Any();
   this->BuildColliderHashes(); // before the parallel sweeps read them
   double maxMove = 0.0;
   Box3 moved = Box3::Empty();
@@ -512,19 +515,19 @@ double Internals::RelaxSweep(vtkIdType held)
     [&](auto* X, const auto* R)
     {
       using T = std::remove_pointer_t<decltype(X)>;
-      if (this->Uniform && this->RestIsRegular && !collisions)
+      if (this->Limits.FastPath && this->RestIsRegular && !collisions)
       {
-        const LinkBox* box[3] = { &this->PairBox(1, 1, 0), &this->PairBox(1, 1, 1),
-          &this->PairBox(1, 1, 2) };
-        if (!this->MaterialOf.empty())
+        const LinkBox* box[3] = { &this->Limits.PairBox(1, 1, 0), &this->Limits.PairBox(1, 1, 1),
+          &this->Limits.PairBox(1, 1, 2) };
+        if (!this->Limits.MaterialOf.empty())
         {
-          const int m = this->MaterialIndex(0);
+          const int m = this->Limits.MaterialIndex(0);
           for (int a = 0; a < 3; ++a)
           {
-            box[a] = &this->PairBox(m, m, a);
+            box[a] = &this->Limits.PairBox(m, m, a);
           }
         }
-        const double alpha = this->Materials[this->MaterialIndex(0)].Relaxation;
+        const double alpha = this->Limits.Materials[this->Limits.MaterialIndex(0)].Relaxation;
         if (alpha <= 0.0)
         {
           return;
@@ -544,9 +547,9 @@ double Internals::RelaxSweep(vtkIdType held)
         sweep.Collect(maxMove, moved);
       }
     });
-  this->RelaxBox = moved;
-  this->DirtyBox.Add(moved);
-  this->DirtyRowsOnly = false;
+  this->Changes.RelaxBox = moved;
+  this->Changes.DirtyBox.Add(moved);
+  this->Changes.DirtyRowsOnly = false;
   return maxMove;
 }
 
@@ -560,7 +563,7 @@ double Internals::Energy() const
         [&](vtkIdType e, vtkIdType n, int a)
         {
           double pull[3];
-          LinkPull(*this, X, R, e, n, a, 1, this->Link(e, n, a), pull);
+          LinkPull(*this, X, R, e, n, a, 1, this->Limits.Link(e, n, a), pull);
           energy += pull[0] * pull[0] + pull[1] * pull[1] + pull[2] * pull[2];
         });
     });

@@ -90,7 +90,7 @@ LocalWorst LocalViolation(const vtkChainMailLattice::vtkInternals& in, const T* 
           {
             continue;
           }
-          const chainmail::LinkBox& link = in.Link(e, nb, a);
+          const chainmail::LinkBox& link = in.Limits.Link(e, nb, a);
           for (int c = 0; c < 3; ++c)
           {
             const double d = static_cast<double>(X[3 * nb + c]) - static_cast<double>(X[3 * e + c]);
@@ -220,11 +220,11 @@ bool vtkChainMailLattice::SetState(vtkIdList* ids, vtkDataArray* positions)
   }
   // As after a move: the displacement and relaxation regions grow by what changed, and the
   // object bounds and collision hash are recomputed when next needed.
-  in.DirtyBox.Add(box);
-  in.DirtyRowsOnly = false; // the changed elements are not on the fast path's row marks
-  in.RelaxBox.Add(box);
-  in.HashTime = 0;
-  in.ObjectBoundsValid = false;
+  in.Changes.DirtyBox.Add(box);
+  in.Changes.DirtyRowsOnly = false; // the changed elements are not on the fast path's row marks
+  in.Changes.RelaxBox.Add(box);
+  in.Hash.Time = 0;
+  in.Constraints.ObjectBoundsValid = false;
   in.State->GetData()->Modified();
   in.State->Modified();
   this->Modified();
