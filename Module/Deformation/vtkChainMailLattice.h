@@ -154,13 +154,13 @@ public:
   double GetFinestRestLength() const;
 
   /**
-   * Elastic relaxation (ALGORITHM.md section 3): red-black sweeps in which every element
-   * moves, by its relaxation rate, toward where its links' elastic ranges want it; links
-   * inside their elastic range pull with no force. Grabbed (`held`, -1 for none) and pinned
-   * elements do not move; every deformation limit and constraint keeps holding. Runs at
-   * most `maxSweeps` sweeps, stopping early once the largest element move of a sweep is
-   * below `tolerance` (world units); sweeps only the region that is not at rest.
-   * Deterministic for any number of threads (vtkSMPTools). Returns the sweeps done.
+   * Elastic relaxation (Documentation/Algorithm.md, "Elastic relaxation"): red-black sweeps in
+   * which every element moves, by its relaxation rate, toward where its links' elastic ranges want
+   * it; links inside their elastic range pull with no force. Grabbed (`held`, -1 for none) and
+   * pinned elements do not move; every deformation limit and constraint keeps holding. Runs at most
+   * `maxSweeps` sweeps, stopping early once the largest element move of a sweep is below
+   * `tolerance` (world units); sweeps only the region that is not at rest. Deterministic for any
+   * number of threads (vtkSMPTools). Returns the sweeps done.
    */
   int Relax(int maxSweeps, double tolerance, vtkIdType held = -1);
 

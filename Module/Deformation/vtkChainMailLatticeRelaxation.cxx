@@ -1,6 +1,7 @@
-// Elastic relaxation (Gibson 1997, section 3.4; ALGORITHM.md section 3) as red-black
-// projected gradient sweeps: elements of one colour share no link, so each half-sweep
-// updates them in parallel from fixed neighbours, deterministically for any thread count.
+// Elastic relaxation (Gibson 1997, section 3.4; Documentation/Algorithm.md, "Elastic
+// relaxation") as red-black projected gradient sweeps: elements of one colour share no link,
+// so each half-sweep updates them in parallel from fixed neighbours, deterministically for
+// any thread count.
 #include "vtkChainMailLatticeInternals.h"
 
 #include "vtkImplicitFunction.h"

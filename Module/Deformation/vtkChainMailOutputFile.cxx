@@ -1,5 +1,6 @@
 #include "vtkChainMailOutputFile.h"
 
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 
 #include <algorithm>
@@ -9,6 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+
+#include <fstream>
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -403,6 +406,32 @@ void vtkChainMailOutputFile::Discard()
   this->Staging.clear();
   this->Temporary.clear();
   this->CreatedDirectory = false;
+}
+
+bool vtkChainMailOutputFile::WriteText(
+  const std::string& path, const std::string& text, std::string& error)
+{
+  vtkNew<vtkChainMailOutputFile> output;
+  if (!output->Open(path))
+  {
+    error = output->GetLastError();
+    return false;
+  }
+  {
+    std::ofstream out(output->GetTemporaryPath(), std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush())
+    {
+      error.clear();
+      return false; // the output discards the temporary
+    }
+  }
+  if (!output->Commit())
+  {
+    error = output->GetLastError();
+    return false;
+  }
+  return true;
 }
 
 bool vtkChainMailOutputFile::Commit()

@@ -86,6 +86,12 @@ public:
   static std::string MakeScratchFolder(std::string& error);
   static void RemoveScratchFolder(const std::string& path);
 
+  /**
+   * Write `text` to `path` whole or not at all: Open(), the staged file, Commit(). False with
+   * `error` set to the reason (empty when writing the staged file itself failed).
+   */
+  static bool WriteText(const std::string& path, const std::string& text, std::string& error);
+
   /** Quoted, control characters escaped, long names shortened: "name". */
   static std::string Quote(const std::string& text);
 

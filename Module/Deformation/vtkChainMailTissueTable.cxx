@@ -358,24 +358,15 @@ std::string vtkChainMailTissueTable::ToJSON() const
 
 bool vtkChainMailTissueTable::WriteJSON(const std::string& path) const
 {
-  vtkNew<vtkChainMailOutputFile> output;
-  if (!output->Open(path))
+  return this->WriteText(path, this->ToJSON());
+}
+
+bool vtkChainMailTissueTable::WriteText(const std::string& path, const std::string& text) const
+{
+  std::string why;
+  if (!vtkChainMailOutputFile::WriteText(path, text, why))
   {
-    this->LastError = "cannot write " + path + ": " + output->GetLastError();
-    return false;
-  }
-  {
-    std::ofstream out(output->GetTemporaryPath(), std::ios::binary | std::ios::trunc);
-    out << this->ToJSON();
-    if (!out.flush())
-    {
-      this->LastError = "cannot write " + path;
-      return false; // the output discards the temporary
-    }
-  }
-  if (!output->Commit())
-  {
-    this->LastError = "cannot write " + path + ": " + output->GetLastError();
+    this->LastError = "cannot write " + path + (why.empty() ? "" : ": " + why);
     return false;
   }
   return true;

@@ -109,6 +109,9 @@ protected:
 private:
   vtkChainMailTissueTable(const vtkChainMailTissueTable&) = delete;
   void operator=(const vtkChainMailTissueTable&) = delete;
+
+  // Both writers: through vtkChainMailOutputFile, LastError set on failure.
+  bool WriteText(const std::string& path, const std::string& text) const;
 };
 
 #endif

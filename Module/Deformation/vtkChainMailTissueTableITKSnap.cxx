@@ -244,22 +244,5 @@ std::string vtkChainMailTissueTable::ToITKSnapLabels() const
 
 bool vtkChainMailTissueTable::WriteITKSnapLabels(const std::string& path) const
 {
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << this->ToITKSnapLabels();
-    if (!out.flush())
-    {
-      this->LastError = "cannot write " + path;
-      std::remove(temp.c_str());
-      return false;
-    }
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0)
-  {
-    this->LastError = "cannot write " + path;
-    std::remove(temp.c_str());
-    return false;
-  }
-  return true;
+  return this->WriteText(path, this->ToITKSnapLabels());
 }

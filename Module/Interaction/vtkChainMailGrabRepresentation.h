@@ -5,9 +5,9 @@
  * Holds the vtkChainMailFilter to deform and the actor that shows it (PickActor, e.g.
  * vtkChainMailRenderHelper::GetActor). Picking is on what is rendered: a vtkCellPicker
  * restricted to PickActor finds the cell under the cursor, its point closest to the pick
- * position, and that point's "ElementId" (vtkChainMailGeometryFilter's point array; without
- * it the point id is the element id). So every render mode picks, surface-only ones
- * included.
+ * position, and that point's "ElementId" (vtkChainMailGeometryFilter's point array; geometry
+ * without it is no ChainMail rendering and picks no element). So every render mode picks,
+ * surface-only ones included.
  *
  * The hovered element gets a sphere (HoverProperty); a grabbed one turns GrabProperty.
  * Pinned elements are shown as points (PinnedProperty).

@@ -1,5 +1,5 @@
 """A VTK pipeline from VTK's own sources, deformed by vtkChainMailFilter, checked against
-the closed form of ALGORITHM.md (every element ends at clamp(rest, T + R(offset))) with
+the closed form of Documentation/Algorithm.md (every element ends at clamp(rest, T + R(offset))) with
 numpy, independently of the C++ code under test."""
 import sys
 

@@ -1,5 +1,5 @@
 // Independent oracles for the ChainMail tests: they re-derive limits and the closed form
-// from ALGORITHM.md instead of asking the code under test.
+// from the spec (Documentation/Algorithm.md) instead of asking the code under test.
 #ifndef ChainMailTestUtilities_h
 #define ChainMailTestUtilities_h
 
@@ -47,7 +47,8 @@ std::vector<Vec3> Positions(vtkPoints* points);
 // Largest violation of any link of `x`, relative to the rest length of its axis.
 double MaxViolation(const Grid& grid, const Limits& limits, const std::vector<Vec3>& x);
 
-// ALGORITHM.md section 2: every element ends at clamp(old, P + R(offset)).
+// Documentation/Algorithm.md, "Why checking only the sponsor is enough: the closed form":
+// every element ends at clamp(old, P + R(offset)).
 std::vector<Vec3> ClosedForm(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
   int gi, int gj, int gk, const Vec3& target);
 

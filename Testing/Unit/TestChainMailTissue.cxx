@@ -228,7 +228,8 @@ TEST(Tissue, RandomInhomogeneousNonConvexHoldLimits)
   EXPECT_GT(completed, 300);
 }
 
-// The exact per-component definition (ALGORITHM.md 4b), computed independently: every
+// The exact per-component definition (Documentation/Algorithm.md, "What the general path
+// computes"), computed independently: every
 // coordinate of x(n) - x(e) over a link lies in [lo, hi], so per component the grabbed
 // element's connected component goes to clamp(old, t + L, t + U), L and U the longest and
 // shortest constraint paths from g (Bellman-Ford with a FIFO queue, in double); every other
