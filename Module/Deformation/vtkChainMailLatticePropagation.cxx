@@ -19,6 +19,15 @@ using chainmail::LinkBox;
 using chainmail::Violation;
 using Internals = vtkChainMailLattice::vtkInternals;
 
+// The search's per-neighbour step, six call sites per settled element: GCC stops inlining
+// it once the settle grows, which cost 17 % of the soak (a call and its captures reloaded
+// per neighbour).
+#if defined(__GNUC__)
+#define CHAINMAIL_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define CHAINMAIL_ALWAYS_INLINE
+#endif
+
 namespace
 {
 template <typename T>
@@ -621,9 +630,9 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     slot[g].Visit = run;
     in.Search.Now.push_back(chainmail::QueueEntry{ frame, key0, g });
   }
-  // A dry run drops the field: the move that follows it goes a fraction of the step and
-  // searches afresh from the restored state.
-  field.Valid = !dry;
+  // A dry run leaves a complete field too (it moves nothing, so it stops where the real
+  // search would); LargestExactStep keeps it only for a full step, whose search it is.
+  field.Valid = true;
   field.Grabbed = g;
   field.Component = c;
   field.Sign = sign;
@@ -695,7 +704,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     const int me = material[e];
     const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
     const double key = entry.Key;
-    auto offer = [&](vtkIdType n, int dir, int a)
+    auto offer = [&](vtkIdType n, int dir, int a) CHAINMAIL_ALWAYS_INLINE
     {
       const int mn = material[n];
       if (!mn)
@@ -1183,7 +1192,9 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
         static_cast<T>(target[2]) };
       DryRun dry{ 0.0, 0.0, 1.0 };
       auto none = [](vtkIdType, int, int, int) {};
-      for (int c = 0; c < 3; ++c)
+      // Last component first: the field of the last dry run (component 0) is the start of
+      // the move's first search.
+      for (int c = 2; c >= 0; --c)
       {
         const double start = X[3 * g + c];
         if (static_cast<double>(p[c]) == start)
@@ -1198,6 +1209,10 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
         BoundSearch(*this, X, R, g, c, sign, this->Search.NextSearchRun(),
           static_cast<double>(p[c]), none, &dry);
       }
+      // A move short of the full step searches afresh: the kept bounds shifted onto its
+      // target would round differently from that search, and a replay must give the same.
+      chainmail::DistanceField& field = this->Search.Field;
+      field.Valid = field.Valid && dry.Step >= 1.0;
       return std::max(0.0, dry.Step);
     });
 }
