@@ -582,6 +582,16 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         continue;
       }
       const int i1 = std::min(ni - 1, hi + 1);
+      // The row's moved span goes into the attempt's box once, not element by element.
+      int movedLo = INT_MAX, movedHi = -1;
+      auto addSpan = [&]()
+      {
+        if (movedHi >= 0)
+        {
+          in.Changes.AttemptBox.Add(movedLo, j, k);
+          in.Changes.AttemptBox.Add(movedHi, j, k);
+        }
+      };
       for (int i = std::max(0, lo - 1); i <= i1; ++i)
       {
         const vtkIdType e = row + i;
@@ -595,10 +605,13 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
           {
             if (pinned && pinned[e])
             {
+              addSpan();
               return false;
             }
-            touch(e, i, j, k);
+            touch(e, i, j, k, false);
             xe = static_cast<T>(sign * v);
+            movedLo = std::min(movedLo, i);
+            movedHi = i;
           }
         }
         else if (state == 0)
@@ -613,6 +626,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
           }
         }
       }
+      addSpan();
     }
     std::sort(seeds.begin(), seeds.end(),
       [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b) { return a.Key < b.Key; });
@@ -879,7 +893,8 @@ Internals::Outcome GeneralSweep(
     return Internals::Blocked;
   }
   const uint32_t moveStamp = in.Search.NextStamp();
-  auto touch = [&](vtkIdType id, int i, int j, int k)
+  // `box` false: the caller adds the element's row span to the attempt's box itself.
+  auto touch = [&](vtkIdType id, int i, int j, int k, bool box = true)
   {
     if (in.Search.Stamp[id] != moveStamp)
     {
@@ -889,7 +904,10 @@ Internals::Outcome GeneralSweep(
         Record(in, X, id);
       }
       ++in.Changes.AttemptMoved;
-      in.Changes.AttemptBox.Add(i, j, k);
+      if (box)
+      {
+        in.Changes.AttemptBox.Add(i, j, k);
+      }
     }
   };
   touch(g, gi, gj, gk);
@@ -1191,7 +1209,7 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
       const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
         static_cast<T>(target[2]) };
       DryRun dry{ 0.0, 0.0, 1.0 };
-      auto none = [](vtkIdType, int, int, int) {};
+      auto none = [](vtkIdType, int, int, int, bool = true) {};
       // Last component first: the field of the last dry run (component 0) is the start of
       // the move's first search.
       for (int c = 2; c >= 0; --c)
