@@ -304,8 +304,8 @@ struct SearchSlot
 // element in the same component and direction (a drag): its bounds depend only on the
 // materials and the grabbed element, never on the state. Each search takes two stamps:
 // Run (offered a distance, did not move) and Run + 1 (moved: its distance is exact and it
-// offered it to every neighbour). Any other search, a dry run, a stamp wrap or a material
-// change drops it.
+// offered it to every neighbour). Any other search, a dry run short of the full step, a
+// stamp wrap or a material change drops it.
 struct DistanceField
 {
   bool Valid = false;
