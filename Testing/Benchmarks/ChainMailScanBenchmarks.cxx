@@ -377,11 +377,5 @@ void BM_TwoTissueSoak(benchmark::State& state)
   state.counters["cpu_ms_free"] = blocked < moves ? 1e3 * freeCpu / (moves - blocked) : 0.0;
   state.counters["attempts"] = attempts / moves;
 }
-// CHAINMAIL_SOAK_MOVES shortens the run (the first N moves of the same sequence), for
-// callgrind.
-BENCHMARK(BM_TwoTissueSoak)
-  ->Iterations(
-    std::getenv("CHAINMAIL_SOAK_MOVES") ? std::atoi(std::getenv("CHAINMAIL_SOAK_MOVES")) : 3000)
-  ->UseManualTime()
-  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TwoTissueSoak)->Iterations(3000)->UseManualTime()->Unit(benchmark::kMillisecond);
 }
