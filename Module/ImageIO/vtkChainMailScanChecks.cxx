@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -17,20 +18,31 @@
 
 namespace vtkChainMailScanChecks
 {
-namespace
-{
-// "1.5 GiB" (as vtkChainMailScanITK::FormatBytes; this file stays free of ITK's side).
 std::string FormatBytes(double bytes)
 {
-  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB" };
+  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB" };
   int u = 0;
-  while (bytes >= 1024.0 && u < 5)
+  while (bytes >= 1024.0 && u < 6)
   {
     bytes /= 1024.0;
     ++u;
   }
   char text[64];
   std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+  return text;
+}
+
+namespace
+{
+// gzerror()'s text without the "path: " it starts with (the message names the file).
+std::string GzText(gzFile gz, const std::string& path, int& code)
+{
+  const char* message = gzerror(gz, &code);
+  std::string text = message && *message ? message : "error " + std::to_string(code);
+  if (text.compare(0, path.size() + 2, path + ": ") == 0)
+  {
+    text = text.substr(path.size() + 2);
+  }
   return text;
 }
 
@@ -183,9 +195,15 @@ Header ReadNrrdHeader(const std::string& path)
     }
     std::string key = line.substr(0, colon);
     const std::string value = Trim(line.substr(colon + 2));
-    if (key == "datafile")
+    // NRRD spells some keys with or without their blank.
+    for (const char* spelled : { "data file", "line skip", "byte skip" })
     {
-      key = "data file";
+      std::string joined = spelled;
+      joined.erase(joined.find(' '), 1);
+      if (key == joined)
+      {
+        key = spelled;
+      }
     }
     h.Fields.emplace_back(key, value);
     if (key == "data file")
@@ -313,20 +331,49 @@ bool CheckRegular(const std::string& file, std::string& error)
   return true;
 }
 
-bool CheckNifti(const std::string& path, std::string& error)
+// The NIfTI-1 or NIfTI-2 header fields the checks need, in host byte order.
+struct NiftiHeader
+{
+  int Version = 0;  // 1 or 2
+  int Read = 0;     // bytes of header read
+  bool Gzip = false;
+  long long Dims = 0;
+  long long Dim[8] = { 0 };
+  double Pixdim[8] = { 0 };
+  int Datatype = 0, Bitpix = 0;
+  double VoxOffset = 0, SclSlope = 0, SclInter = 0;
+  // The orientation fields ITK turns into a direction matrix (it asserts on non-finite ones):
+  // quatern_b, c, d, qoffset_x, y, z, then srow_x, srow_y, srow_z.
+  int QformCode = 0, SformCode = 0;
+  double Orientation[18] = { 0 };
+  std::string Magic;
+};
+
+// False with `error` when the file is too short or its sizeof_hdr is neither 348 nor 540
+// (either byte order). zlib reads plain and gzip files alike.
+bool ReadNiftiHeader(const std::string& path, NiftiHeader& n, std::string& error)
 {
   gzFile gz = gzopen(path.c_str(), "rb");
   if (!gz)
   {
-    return true; // ITK reports what it cannot open
+    error.clear();
+    return false; // ITK reports what it cannot open
   }
   unsigned char head[548] = { 0 };
   const int got = gzread(gz, head, sizeof(head));
+  n.Gzip = !gzdirect(gz);
+  int zerr = Z_OK;
+  const std::string zlibText = GzText(gz, path, zerr);
   gzclose(gz);
+  if (got < 0)
+  {
+    error = "is corrupt: its gzip stream cannot be decompressed (zlib: " + zlibText + ")";
+    return false;
+  }
+  n.Read = std::max(got, 0);
   if (got < 348)
   {
-    error = "is not a NIfTI file: " + std::to_string(std::max(got, 0)) +
-      " bytes where a header needs 348";
+    error = "is not a NIfTI file: " + std::to_string(n.Read) + " bytes where a header needs 348";
     return false;
   }
   std::int32_t size;
@@ -348,96 +395,198 @@ bool CheckNifti(const std::string& path, std::string& error)
       ", not 348 (NIfTI-1) or 540 (NIfTI-2)";
     return false;
   }
-  auto field = [&](int at, int n, void* out)
+  auto field = [&](int at, int bytes, void* out)
   {
     unsigned char b[8];
-    std::memcpy(b, head + at, n);
+    std::memcpy(b, head + at, bytes);
     if (swapped)
     {
-      std::reverse(b, b + n);
+      std::reverse(b, b + bytes);
     }
-    std::memcpy(out, b, n);
+    std::memcpy(out, b, bytes);
   };
-  long long dims = 0;
-  long long dim[8] = { 0 };
-  double pixdim[8];
-  // The orientation fields ITK turns into a direction matrix (it asserts on non-finite ones):
-  // quatern_b, c, d, qoffset_x, y, z, then srow_x, srow_y, srow_z.
-  int qformCode = 0, sformCode = 0;
-  double orientation[18];
+  std::int16_t i16;
   if (size == 348)
   {
-    std::int16_t d0;
-    field(40, 2, &d0);
-    dims = d0;
+    n.Version = 1;
+    field(40, 2, &i16);
+    n.Dims = i16;
     for (int i = 0; i < 8; ++i)
     {
       float f;
       field(76 + 4 * i, 4, &f);
-      pixdim[i] = f;
-      std::int16_t d;
-      field(40 + 2 * i, 2, &d);
-      dim[i] = d;
+      n.Pixdim[i] = f;
+      field(40 + 2 * i, 2, &i16);
+      n.Dim[i] = i16;
     }
-    std::int16_t code;
-    field(252, 2, &code);
-    qformCode = code;
-    field(254, 2, &code);
-    sformCode = code;
+    field(70, 2, &i16);
+    n.Datatype = i16;
+    field(72, 2, &i16);
+    n.Bitpix = i16;
+    float f;
+    field(108, 4, &f);
+    n.VoxOffset = f;
+    field(112, 4, &f);
+    n.SclSlope = f;
+    field(116, 4, &f);
+    n.SclInter = f;
+    field(252, 2, &i16);
+    n.QformCode = i16;
+    field(254, 2, &i16);
+    n.SformCode = i16;
     for (int i = 0; i < 18; ++i)
     {
-      float f;
       field(256 + 4 * i, 4, &f);
-      orientation[i] = f;
+      n.Orientation[i] = f;
     }
+    n.Magic.assign(reinterpret_cast<const char*>(head + 344), 4);
+    return true;
   }
-  else
+  if (got < 540)
   {
-    if (got < 540)
-    {
-      error = "is not a NIfTI-2 file: " + std::to_string(got) + " bytes where a header needs 540";
-      return false;
-    }
-    std::int64_t d0;
-    field(16, 8, &d0);
-    dims = d0;
-    for (int i = 0; i < 8; ++i)
-    {
-      field(104 + 8 * i, 8, &pixdim[i]);
-      std::int64_t d;
-      field(16 + 8 * i, 8, &d);
-      dim[i] = d;
-    }
-    std::int32_t code;
-    field(344, 4, &code);
-    qformCode = code;
-    field(348, 4, &code);
-    sformCode = code;
-    for (int i = 0; i < 18; ++i)
-    {
-      field(352 + 8 * i, 8, &orientation[i]);
-    }
-  }
-  if (dims < 1 || dims > 7)
-  {
-    error = "has a corrupt NIfTI header: dim[0] is " + std::to_string(dims) + ", not 1..7";
+    error = "is not a NIfTI-2 file: " + std::to_string(got) + " bytes where a header needs 540";
     return false;
   }
-  for (long long i = 1; i <= dims; ++i)
+  n.Version = 2;
+  std::int64_t i64;
+  field(16, 8, &i64);
+  n.Dims = i64;
+  for (int i = 0; i < 8; ++i)
   {
-    if (dim[i] < 1)
+    field(104 + 8 * i, 8, &n.Pixdim[i]);
+    field(16 + 8 * i, 8, &i64);
+    n.Dim[i] = i64;
+  }
+  field(12, 2, &i16);
+  n.Datatype = i16;
+  field(14, 2, &i16);
+  n.Bitpix = i16;
+  field(168, 8, &i64);
+  n.VoxOffset = static_cast<double>(i64);
+  field(176, 8, &n.SclSlope);
+  field(184, 8, &n.SclInter);
+  std::int32_t i32;
+  field(344, 4, &i32);
+  n.QformCode = i32;
+  field(348, 4, &i32);
+  n.SformCode = i32;
+  for (int i = 0; i < 18; ++i)
+  {
+    field(352 + 8 * i, 8, &n.Orientation[i]);
+  }
+  n.Magic.assign(reinterpret_cast<const char*>(head + 4), 8);
+  return true;
+}
+
+// Bits per voxel of a NIfTI datatype code, 0 for an unknown code (ITK judges those).
+int NiftiBits(int datatype)
+{
+  switch (datatype)
+  {
+    case 2:    // uint8
+    case 256:  // int8
+      return 8;
+    case 4:    // int16
+    case 512:  // uint16
+      return 16;
+    case 128:  // RGB24
+      return 24;
+    case 8:    // int32
+    case 16:   // float32
+    case 768:  // uint32
+    case 2304: // RGBA32
+      return 32;
+    case 32:   // complex64
+    case 64:   // float64
+    case 1024: // int64
+    case 1280: // uint64
+      return 64;
+    case 1536: // float128
+    case 1792: // complex128
+      return 128;
+    case 2048: // complex256
+      return 256;
+    default:
+      return 0;
+  }
+}
+
+std::string Number(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+bool CheckNifti(const std::string& path, std::string& error)
+{
+  NiftiHeader n;
+  if (!ReadNiftiHeader(path, n, error))
+  {
+    return error.empty();
+  }
+  // A .nii holds its voxels: "n+1" / "n+2". Anything else ITK reads as Analyze 7.5 (no
+  // orientation, other defaults) or looks for a separate .img.
+  const std::string single = n.Version == 1 ? std::string("n+1\0", 4)
+                                            : std::string("n+2\0\r\n\032\n", 8);
+  if (n.Magic != single)
+  {
+    const std::string pair = n.Version == 1 ? std::string("ni1\0", 4)
+                                            : std::string("ni2\0\r\n\032\n", 8);
+    error = "has an invalid NIfTI magic field " + Shown(n.Magic) +
+      (n.Magic == pair ? " (a header of a separate .img file)" : "") + "; a NIfTI-" +
+      std::to_string(n.Version) + " .nii file has " + Shown(single);
+    return false;
+  }
+  if (n.Dims < 1 || n.Dims > 7)
+  {
+    error = "has a corrupt NIfTI header: dim[0] is " + std::to_string(n.Dims) + ", not 1..7";
+    return false;
+  }
+  for (long long i = 1; i <= n.Dims; ++i)
+  {
+    if (n.Dim[i] < 1)
     {
       error = "has a corrupt NIfTI header: dim[" + std::to_string(i) + "] is " +
-        std::to_string(dim[i]) + "; every axis needs at least one voxel";
+        std::to_string(n.Dim[i]) + "; every axis needs at least one voxel";
       return false;
     }
+  }
+  const int bits = NiftiBits(n.Datatype);
+  if (bits > 0 && n.Bitpix != bits)
+  {
+    error = "has a corrupt NIfTI header: bitpix is " + std::to_string(n.Bitpix) +
+      " where datatype " + std::to_string(n.Datatype) + " has " + std::to_string(bits) + " bits";
+    return false;
+  }
+  if (n.Bitpix <= 0 || n.Bitpix % 8 != 0)
+  {
+    error = "has a corrupt NIfTI header: bitpix is " + std::to_string(n.Bitpix) +
+      "; it must be a positive multiple of 8";
+    return false;
+  }
+  const double headerBytes = n.Version == 1 ? 352 : 544;
+  if (!std::isfinite(n.VoxOffset) || n.VoxOffset < headerBytes ||
+    n.VoxOffset != std::floor(n.VoxOffset) || n.VoxOffset > 1e15)
+  {
+    error = "has an invalid NIfTI vox_offset " + Number(n.VoxOffset) +
+      "; the voxels of a single-file NIfTI-" + std::to_string(n.Version) + " start at byte " +
+      Number(headerBytes) + " or later";
+    return false;
+  }
+  if (!std::isfinite(n.SclSlope) || (n.SclSlope != 0 && !std::isfinite(n.SclInter)))
+  {
+    const bool slope = !std::isfinite(n.SclSlope);
+    error = std::string("has an invalid NIfTI ") + (slope ? "scl_slope " : "scl_inter ") +
+      Number(slope ? n.SclSlope : n.SclInter) + "; the intensity scaling must be finite";
+    return false;
   }
   const char* orientationNames[] = { "quatern_b", "quatern_c", "quatern_d", "qoffset_x",
     "qoffset_y", "qoffset_z", "srow_x", "srow_y", "srow_z" };
   for (int i = 0; i < 18; ++i)
   {
-    const bool used = i < 6 ? qformCode > 0 : sformCode > 0;
-    if (used && !std::isfinite(orientation[i]))
+    const bool used = i < 6 ? n.QformCode > 0 : n.SformCode > 0;
+    if (used && !std::isfinite(n.Orientation[i]))
     {
       const std::string name = i < 6
         ? orientationNames[i]
@@ -446,12 +595,12 @@ bool CheckNifti(const std::string& path, std::string& error)
       return false;
     }
   }
-  for (long long i = 1; i <= std::min<long long>(dims, 3); ++i)
+  for (long long i = 1; i <= std::min<long long>(n.Dims, 3); ++i)
   {
-    if (!std::isfinite(pixdim[i]) || pixdim[i] == 0)
+    if (!std::isfinite(n.Pixdim[i]) || n.Pixdim[i] == 0)
     {
       char num[32];
-      std::snprintf(num, sizeof(num), "%g", pixdim[i]);
+      std::snprintf(num, sizeof(num), "%g", n.Pixdim[i]);
       error = "has an invalid NIfTI voxel size: pixdim[" + std::to_string(i) + "] is " + num +
         "; voxel sizes must be finite and non-zero";
       return false;
@@ -466,7 +615,7 @@ bool Inflate(std::istream& in, double available, double limit, double& decoded, 
 {
   z_stream z;
   std::memset(&z, 0, sizeof(z));
-  if (inflateInit(&z) != Z_OK)
+  if (inflateInit2(&z, 15 + 32) != Z_OK) // zlib or gzip header
   {
     why = "zlib cannot start";
     return false;
@@ -495,6 +644,13 @@ bool Inflate(std::istream& in, double available, double limit, double& decoded, 
     z.avail_out = static_cast<uInt>(output.size());
     status = inflate(&z, Z_NO_FLUSH);
     decoded += static_cast<double>(output.size() - z.avail_out);
+    if (status == Z_STREAM_END && decoded < limit && (z.avail_in > 0 || left > 0))
+    {
+      // Another gzip member follows (what gzread reads on): decode it too.
+      inflateReset(&z);
+      status = Z_OK;
+      continue;
+    }
     if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR)
     {
       why = std::string("has corrupt compressed voxel data (zlib: ") +
@@ -508,6 +664,11 @@ bool Inflate(std::istream& in, double available, double limit, double& decoded, 
     }
   }
   inflateEnd(&z);
+  if (status != Z_STREAM_END && decoded >= limit)
+  {
+    why = "has compressed voxel data that is cut: its stream ends before its checksum";
+    return false;
+  }
   if (status != Z_STREAM_END && decoded <= limit)
   {
     why = "has compressed voxel data that ends early: it decodes to " + FormatBytes(decoded) +
@@ -776,5 +937,278 @@ bool CheckMetaImageData(const std::string& path, double bytes, std::string& erro
     return false;
   }
   return true;
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// An ascii NRRD's value type: integer bits (signed or not), or 0 for float / double.
+struct AsciiType
+{
+  int Bits = -1; // -1: not a type checked here
+  bool Signed = false;
+  bool Float = false;
+};
+
+AsciiType NrrdType(std::string name)
+{
+  std::transform(name.begin(), name.end(), name.begin(),
+    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::string words;
+  std::istringstream in(name);
+  for (std::string w; in >> w;)
+  {
+    words += (words.empty() ? "" : " ") + w;
+  }
+  AsciiType t;
+  const std::pair<const char*, int> types[] = { { "signed char", -8 }, { "int8", -8 },
+    { "int8_t", -8 }, { "uchar", 8 }, { "unsigned char", 8 }, { "uint8", 8 }, { "uint8_t", 8 },
+    { "short", -16 }, { "short int", -16 }, { "signed short", -16 },
+    { "signed short int", -16 }, { "int16", -16 }, { "int16_t", -16 }, { "ushort", 16 },
+    { "unsigned short", 16 }, { "unsigned short int", 16 }, { "uint16", 16 },
+    { "uint16_t", 16 }, { "int", -32 }, { "signed int", -32 }, { "int32", -32 },
+    { "int32_t", -32 }, { "uint", 32 }, { "unsigned int", 32 }, { "uint32", 32 },
+    { "uint32_t", 32 }, { "longlong", -64 }, { "long long", -64 }, { "long long int", -64 },
+    { "signed long long", -64 }, { "signed long long int", -64 }, { "int64", -64 },
+    { "int64_t", -64 }, { "ulonglong", 64 }, { "unsigned long long", 64 },
+    { "unsigned long long int", 64 }, { "uint64", 64 }, { "uint64_t", 64 } };
+  for (const auto& k : types)
+  {
+    if (words == k.first)
+    {
+      t.Bits = std::abs(k.second);
+      t.Signed = k.second < 0;
+      return t;
+    }
+  }
+  if (words == "float" || words == "double")
+  {
+    t.Bits = words == "float" ? 32 : 64;
+    t.Float = true;
+  }
+  return t;
+}
+
+// Every ascii value fits its type: NrrdIO's sscanf wraps 300 into a uchar as 44.
+bool CheckAsciiValues(std::istream& in, const std::string& typeName, double count,
+  double& seen, std::string& error)
+{
+  const AsciiType t = NrrdType(typeName);
+  if (t.Bits < 0)
+  {
+    return true;
+  }
+  std::string token;
+  auto check = [&]() -> bool
+  {
+    seen += 1;
+    errno = 0;
+    char* end = nullptr;
+    bool ok = true;
+    std::string range;
+    if (t.Float)
+    {
+      const double v = std::strtod(token.c_str(), &end);
+      const double most = t.Bits == 32 ? 3.4028234663852886e38 : 1.7976931348623157e308;
+      const bool finiteText = token.find_first_of("nNiI") == std::string::npos;
+      ok = end == token.c_str() + token.size() && !(finiteText && !(std::fabs(v) <= most));
+      range = t.Bits == 32 ? "finite, at most 3.4e+38 in magnitude"
+                           : "finite, at most 1.8e+308 in magnitude";
+    }
+    else if (t.Signed)
+    {
+      const long long v = std::strtoll(token.c_str(), &end, 10);
+      const long long most = t.Bits == 64 ? INT64_MAX : (1LL << (t.Bits - 1)) - 1;
+      ok = end == token.c_str() + token.size() && errno != ERANGE && v <= most && v >= -most - 1;
+      range = std::to_string(-most - 1) + ".." + std::to_string(most);
+    }
+    else
+    {
+      const unsigned long long v = std::strtoull(token.c_str(), &end, 10);
+      const unsigned long long most = t.Bits == 64 ? UINT64_MAX : (1ULL << t.Bits) - 1;
+      ok = end == token.c_str() + token.size() && errno != ERANGE && v <= most &&
+        token.find('-') == std::string::npos;
+      range = "0.." + std::to_string(most);
+    }
+    if (!ok)
+    {
+      char which[32];
+      std::snprintf(which, sizeof(which), "%.0f", seen);
+      error = "has an ascii value " + Shown(token) + " (value " + which +
+        ") that is not a number of its type " + Shown(typeName) + " (" + range + ")";
+    }
+    return ok;
+  };
+  for (int c; seen < count && (c = in.get()) != EOF;)
+  {
+    if (std::isspace(c) || c == ',')
+    {
+      if (!token.empty() && !check())
+      {
+        return false;
+      }
+      token.clear();
+    }
+    else if (token.size() < 400)
+    {
+      token += static_cast<char>(c);
+    }
+  }
+  return token.empty() || seen >= count || check();
+}
+
+// Where a NRRD's data starts in `file` (header path for attached data): after `lineSkip`
+// lines and `byteSkip` bytes (the skips apply to the decoded stream for gzip).
+double FileStart(const Header& h, const std::string& file, const std::string& path)
+{
+  return file == path ? static_cast<double>(h.DataOffset) : 0.0;
+}
+
+long long Skip(const Header& h, const char* key)
+{
+  const std::string* v = h.Find(key);
+  return v ? std::atoll(v->c_str()) : 0;
+}
+}
+
+bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
+{
+  const Header h = ReadNrrdHeader(path);
+  const std::string* encodingField = h.Find("encoding");
+  if (!encodingField)
+  {
+    return true; // NrrdIO refuses a header without one
+  }
+  std::string encoding = *encodingField;
+  std::transform(encoding.begin(), encoding.end(), encoding.begin(),
+    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool gzip = encoding == "gz" || encoding == "gzip";
+  const bool bzip2 = encoding == "bz2" || encoding == "bzip2";
+  const bool ascii = encoding == "ascii" || encoding == "text" || encoding == "txt";
+  if (!gzip && !bzip2 && !ascii)
+  {
+    return true; // raw and hex: NrrdIO reports a short block itself
+  }
+  std::vector<std::string> files = DataFiles(path, "NRRD");
+  if (files.empty())
+  {
+    if (h.DataOffset < 0)
+    {
+      return true;
+    }
+    files.push_back(path);
+  }
+  double available = 0;
+  for (const std::string& f : files)
+  {
+    available += std::max(0.0, FileSize(f) - FileStart(h, f, path));
+  }
+  if (!ascii)
+  {
+    // A compressed stream must not claim more than its bytes can expand to.
+    if (!CheckCompressionRatio(bytes, available, error))
+    {
+      return false;
+    }
+    if (bzip2)
+    {
+      return true; // NrrdIO here is built without bzip2 and refuses it
+    }
+  }
+  const long long lineSkip = std::max(0LL, Skip(h, "line skip"));
+  const long long byteSkip = std::max(0LL, Skip(h, "byte skip"));
+  const std::string* type = h.Find("type");
+  double total = 0;
+  for (const std::string& f : files)
+  {
+    std::ifstream in(f, std::ios::binary);
+    const double start = FileStart(h, f, path);
+    in.seekg(static_cast<std::streamoff>(start));
+    if (gzip)
+    {
+      // Decoded whole, CRC included: NrrdIO stops when it has its bytes and takes a corrupt
+      // stream's output as voxels.
+      double decoded = 0;
+      const double skip = static_cast<double>(byteSkip);
+      if (!Inflate(in, FileSize(f) - start, bytes - total + skip, decoded, error))
+      {
+        return false;
+      }
+      total += std::max(0.0, decoded - skip);
+      continue;
+    }
+    for (long long l = 0; l < lineSkip && in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+         ++l)
+    {
+    }
+    in.ignore(static_cast<std::streamsize>(byteSkip));
+    if (type && !CheckAsciiValues(in, *type, bytes, total, error))
+    {
+      return false;
+    }
+  }
+  if (gzip && total < bytes)
+  {
+    error = "has compressed voxel data that decodes to " + FormatBytes(total) + ", not the " +
+      FormatBytes(bytes) + " the header promises";
+    return false;
+  }
+  return true;
+}
+
+bool CheckNiftiData(const std::string& path, double voxels, std::string& error)
+{
+  NiftiHeader n;
+  if (!ReadNiftiHeader(path, n, error))
+  {
+    return error.empty();
+  }
+  if (!(n.VoxOffset >= 0) || n.Bitpix <= 0)
+  {
+    error = "has a corrupt NIfTI header (bitpix " + std::to_string(n.Bitpix) + ")";
+    return false;
+  }
+  // The header gives what the file stores (ITK reports the voxels after scl_slope).
+  const double voxelBytes = voxels * n.Bitpix / 8.0;
+  const double fileSize = FileSize(path);
+  auto whole = [&](double have)
+  {
+    if (have >= voxelBytes)
+    {
+      return true;
+    }
+    error = "is truncated: " + FormatBytes(std::max(have, 0.0)) +
+      " of voxel data where the header promises " + FormatBytes(voxelBytes);
+    return false;
+  };
+  if (!n.Gzip)
+  {
+    return whole(fileSize - n.VoxOffset);
+  }
+  if (!CheckCompressionRatio(n.VoxOffset + voxelBytes, fileSize, error))
+  {
+    return false;
+  }
+  // Decoded whole: niftilib takes a corrupt stream's output as voxels.
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz)
+  {
+    return true;
+  }
+  double total = 0;
+  std::vector<unsigned char> chunk(1 << 20);
+  for (int got; (got = gzread(gz, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0;)
+  {
+    total += got;
+  }
+  int zerr = Z_OK;
+  const std::string zlibText = GzText(gz, path, zerr);
+  gzclose(gz);
+  if (zerr != Z_OK && zerr != Z_STREAM_END && zerr != Z_BUF_ERROR)
+  {
+    error = "is corrupt: its gzip stream cannot be decompressed (zlib: " + zlibText + ")";
+    return false;
+  }
+  return whole(total - n.VoxOffset);
 }
 }

@@ -15,7 +15,8 @@ namespace vtkChainMailScanChecks
  * Before ITK opens `path` (format "NRRD", "MetaImage" or "NIfTI"): every data file the
  * header names exists and is a regular file (a FIFO would block the reader), the spacing,
  * origin and direction fields are finite numbers (spacing > 0), and a NIfTI header has a
- * valid size and non-zero pixdim. False with `error` naming the field.
+ * valid size, a single-file magic, vox_offset after the header, bitpix matching datatype,
+ * finite scl_slope / scl_inter and non-zero pixdim. False with `error` naming the field.
  */
 bool CheckHeader(const std::string& path, const std::string& format, std::string& error);
 
@@ -37,6 +38,21 @@ bool CheckMetaImageData(const std::string& path, double bytes, std::string& erro
  * size (zlib's limit): refuse a header that claims more, before anything is allocated.
  */
 bool CheckCompressionRatio(double needed, double available, std::string& error);
+
+/**
+ * NRRD voxel data: a gzip block decodes whole (CRC included) to at least `bytes`, and
+ * every ascii value fits the header's type. False with `error` set.
+ */
+bool CheckNrrdData(const std::string& path, double bytes, std::string& error);
+
+/**
+ * NIfTI voxel data: the `voxels` of bitpix bits each are there after vox_offset, and a
+ * gzip file decompresses without error. False with `error` set.
+ */
+bool CheckNiftiData(const std::string& path, double voxels, std::string& error);
+
+/** "1.5 GiB" */
+std::string FormatBytes(double bytes);
 
 /** The files a MetaImage or NRRD header names for its data (empty for data in the file). */
 std::vector<std::string> DataFiles(const std::string& path, const std::string& format);

@@ -250,169 +250,24 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   return true;
 }
 
-// Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
-// NIfTI readers print a warning and return a partly filled image for a truncated file;
-// NRRD throws by itself.
+// Whether the file holds all voxel data its header promises, decodable. ITK's MetaImage and
+// NIfTI readers print a warning and return a partly filled image for a truncated file, and
+// NrrdIO and niftilib take a corrupt gzip stream's output as voxels; the checks themselves
+// are in vtkChainMailScanChecks (no ITK there, so the fuzzers drive them).
 bool DataComplete(const std::string& path, const std::string& format, double voxels,
   double componentBytes, std::string& error)
 {
-  const double bytes = voxels * componentBytes;
-  std::error_code ec;
-  const double fileSize = static_cast<double>(fs::file_size(path, ec));
-  if (ec)
-  {
-    return true; // the reader itself reports unreadable files
-  }
-  auto shortBy = [&](double have, double need)
-  {
-    if (have >= need)
-    {
-      return false;
-    }
-    error = "is truncated: " + FormatBytes(have) + " of voxel data where the header promises " +
-      FormatBytes(need);
-    return true;
-  };
   if (format == "MetaImage")
   {
-    return vtkChainMailScanChecks::CheckMetaImageData(path, bytes, error);
+    return vtkChainMailScanChecks::CheckMetaImageData(path, voxels * componentBytes, error);
   }
   if (format == "NRRD")
   {
-    // NRRD reports a short raw block itself; a compressed one must not claim more than its
-    // bytes can expand to.
-    std::ifstream header(path, std::ios::binary);
-    std::string line, encoding;
-    bool detached = false;
-    std::streamoff dataStart = -1;
-    for (std::size_t read = 0; read < (1u << 20) && std::getline(header, line);)
-    {
-      read += line.size() + 1;
-      if (line.empty() || line == "\r")
-      {
-        dataStart = header.tellg();
-        break;
-      }
-      if (line.compare(0, 10, "encoding: ") == 0)
-      {
-        encoding = line.substr(10);
-      }
-      if (line.compare(0, 10, "data file:") == 0 || line.compare(0, 9, "datafile:") == 0)
-      {
-        detached = true;
-      }
-    }
-    const bool packed = encoding.compare(0, 2, "gz") == 0 || encoding.compare(0, 2, "bz") == 0;
-    if (!packed)
-    {
-      return true;
-    }
-    double available = -1;
-    if (detached)
-    {
-      available = 0;
-      for (const std::string& f : vtkChainMailScanChecks::DataFiles(path, "NRRD"))
-      {
-        available += static_cast<double>(fs::file_size(f, ec));
-      }
-    }
-    else if (dataStart >= 0)
-    {
-      available = fileSize - static_cast<double>(dataStart);
-    }
-    return available < 0 || vtkChainMailScanChecks::CheckCompressionRatio(bytes, available, error);
+    return vtkChainMailScanChecks::CheckNrrdData(path, voxels * componentBytes, error);
   }
-  std::ifstream in(path, std::ios::binary);
   if (format == "NIfTI")
   {
-    // The header gives what the file stores: bitpix and vox_offset. (ITK reports the voxels
-    // after scl_slope/scl_inter, often float where the file holds int16.) zlib reads plain
-    // and gzip files alike.
-    in.close();
-    gzFile gz = gzopen(path.c_str(), "rb");
-    if (!gz)
-    {
-      return true;
-    }
-    unsigned char head[552] = { 0 };
-    const int got = gzread(gz, head, sizeof(head));
-    std::int32_t sizeofHeader = 0;
-    std::memcpy(&sizeofHeader, head, 4);
-    const bool swapped = sizeofHeader != 348 && sizeofHeader != 540;
-    auto field = [&](int at, int n, void* out)
-    {
-      unsigned char b[8];
-      std::memcpy(b, head + at, n);
-      if (swapped)
-      {
-        std::reverse(b, b + n);
-      }
-      std::memcpy(out, b, n);
-    };
-    field(0, 4, &sizeofHeader);
-    std::int16_t bitpix = 0;
-    double offset = -1;
-    if (got >= 348 && sizeofHeader == 348)
-    {
-      float voxOffset;
-      field(72, 2, &bitpix);
-      field(108, 4, &voxOffset);
-      offset = voxOffset;
-    }
-    else if (got >= 540 && sizeofHeader == 540)
-    {
-      std::int64_t voxOffset;
-      field(14, 2, &bitpix);
-      field(168, 8, &voxOffset);
-      offset = static_cast<double>(voxOffset);
-    }
-    if (!(offset >= 0) || bitpix <= 0)
-    {
-      gzclose(gz);
-      // CheckHeader has refused a corrupt header size; what is left is a header ITK took.
-      error = "has a corrupt NIfTI header (bitpix " + std::to_string(bitpix) + ")";
-      return false;
-    }
-    const double need = std::max(offset, static_cast<double>(sizeofHeader)) + voxels * bitpix / 8.0;
-    const bool compressed = !gzdirect(gz);
-    if (!compressed)
-    {
-      gzclose(gz);
-      return !shortBy(fileSize - offset, voxels * bitpix / 8.0);
-    }
-    if (!vtkChainMailScanChecks::CheckCompressionRatio(need, fileSize, error))
-    {
-      gzclose(gz);
-      return false;
-    }
-    // A complete gzip stream ends with its uncompressed size modulo 2^32. When that does not
-    // match (several gzip members, or a cut file), count what decompresses.
-    unsigned char tail[4] = { 0, 0, 0, 0 };
-    std::ifstream raw(path, std::ios::binary);
-    raw.seekg(-4, std::ios::end);
-    raw.read(reinterpret_cast<char*>(tail), 4);
-    const std::uint32_t isize =
-      tail[0] | (tail[1] << 8) | (tail[2] << 16) | (static_cast<std::uint32_t>(tail[3]) << 24);
-    if (raw && isize == static_cast<std::uint32_t>(std::fmod(need, 4294967296.0)))
-    {
-      gzclose(gz);
-      return true;
-    }
-    double total = got > 0 ? got : 0;
-    std::vector<unsigned char> chunk(1 << 20);
-    for (int n; (n = gzread(gz, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0;)
-    {
-      total += n;
-    }
-    int zerr = Z_OK;
-    gzerror(gz, &zerr);
-    gzclose(gz);
-    if (zerr != Z_OK && zerr != Z_STREAM_END && zerr != Z_BUF_ERROR)
-    {
-      error = "is corrupt: its gzip stream cannot be decompressed";
-      return false;
-    }
-    return !shortBy(total - offset, voxels * bitpix / 8.0);
+    return vtkChainMailScanChecks::CheckNiftiData(path, voxels, error);
   }
   return true;
 }
@@ -612,16 +467,7 @@ double PhysicalMemoryBytes()
 
 std::string FormatBytes(double bytes)
 {
-  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB" };
-  int u = 0;
-  while (bytes >= 1024.0 && u < 5)
-  {
-    bytes /= 1024.0;
-    ++u;
-  }
-  char text[64];
-  std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
-  return text;
+  return vtkChainMailScanChecks::FormatBytes(bytes);
 }
 
 //------------------------------------------------------------------------------
