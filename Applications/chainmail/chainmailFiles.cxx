@@ -166,6 +166,47 @@ std::string Bytes(double b)
   std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", b, units[u]);
   return text;
 }
+
+bool IsBase64(unsigned char c)
+{
+  return std::isalnum(c) || c == '+' || c == '/' || c == '=';
+}
+
+// Base64 read one character at a time (blanks skipped): the alphabet, and '=' only as the
+// padding that ends a group of four ("xx==", "xxx=").
+struct Base64Text
+{
+  std::size_t Count = 0;
+  bool Padding = false;
+  bool OneStream = false; // uncompressed inline array: header and data in one stream
+  bool Padded = false;
+
+  bool Add(unsigned char c)
+  {
+    const std::size_t place = this->Count++ % 4;
+    if (!IsBase64(c) || (this->OneStream && this->Padded && c != '='))
+    {
+      return false;
+    }
+    this->Padded = this->Padded || c == '=';
+    if (c == '=')
+    {
+      this->Padding = true;
+      return place >= 2;
+    }
+    const bool ok = !this->Padding || place == 0;
+    this->Padding = false;
+    return ok;
+  }
+};
+
+// A byte of file content for a message: printable, or as \xNN.
+std::string ShownByte(unsigned char c)
+{
+  char text[16];
+  std::snprintf(text, sizeof(text), c >= 0x20 && c < 0x7f ? "'%c'" : "'\\x%02x'", c);
+  return text;
+}
 }
 
 void CheckAppendedData(const std::string& path)
@@ -271,6 +312,46 @@ void CheckAppendedData(const std::string& path)
       }
     }
   }
+  const std::size_t vtkFile = xml.find("<VTKFile");
+  const std::string fileTag = vtkFile == std::string::npos
+    ? std::string()
+    : xml.substr(vtkFile, xml.find('>', vtkFile) - vtkFile);
+  // Inline binary arrays: VTK's base64 decoder takes any character as data (a '!' decodes
+  // to zeros), so every one must be of the alphabet, in whole groups of four.
+  for (std::size_t at = xml.find("<DataArray"), lastArray = appended; at != std::string::npos &&
+       at < lastArray;
+       at = xml.find("<DataArray", at + 1))
+  {
+    const std::size_t close = xml.find('>', at);
+    if (close == std::string::npos)
+    {
+      break;
+    }
+    const std::string tag = xml.substr(at, close - at);
+    if (Attribute(tag, "format") != "binary" || (!tag.empty() && tag.back() == '/'))
+    {
+      continue;
+    }
+    const std::size_t end = std::min(xml.find('<', close), xml.size());
+    const std::string name = Attribute(tag, "Name");
+    const std::string array = "array " + Quote(name.empty() ? Attribute(tag, "type") : name);
+    Base64Text text;
+    text.OneStream = Attribute(fileTag, "compressor").empty();
+    for (std::size_t c = close + 1; c < end; ++c)
+    {
+      const unsigned char ch = static_cast<unsigned char>(xml[c]);
+      if (!std::isspace(ch) && !text.Add(ch))
+      {
+        throw Failure(what + " is corrupt: " + array + " has " + ShownByte(ch) + " at byte " +
+          std::to_string(c) + ", which is not base64 there");
+      }
+    }
+    if (text.Count % 4 != 0)
+    {
+      throw Failure(what + " is corrupt: " + array + " has " + std::to_string(text.Count) +
+        " base64 characters, not whole groups of 4");
+    }
+  }
   if (appended == std::string::npos)
   {
     return; // ASCII or inline data: the XML parser sees it whole
@@ -282,10 +363,6 @@ void CheckAppendedData(const std::string& path)
   {
     return; // VTK refuses other encodings itself
   }
-  const std::size_t vtkFile = xml.find("<VTKFile");
-  const std::string fileTag = vtkFile == std::string::npos
-    ? std::string()
-    : xml.substr(vtkFile, xml.find('>', vtkFile) - vtkFile);
   const int headerBytes = Attribute(fileTag, "header_type") == "UInt64" ? 8 : 4;
   const bool swap = Attribute(fileTag, "byte_order") == "BigEndian";
   const std::string compressor = Attribute(fileTag, "compressor");
@@ -305,6 +382,36 @@ void CheckAppendedData(const std::string& path)
     throw Failure(what + " is corrupt: its appended data does not start with '_'");
   }
   const double base = static_cast<double>(underscore + 1);
+  if (base64)
+  {
+    // As for inline arrays: every character up to </AppendedData> must be base64.
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(base));
+    double position = base;
+    bool done = false;
+    Base64Text text;
+    while (!done && in)
+    {
+      in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+      const std::streamsize got = in.gcount();
+      for (std::streamsize c = 0; c < got; ++c, ++position)
+      {
+        const unsigned char ch = static_cast<unsigned char>(chunk[static_cast<std::size_t>(c)]);
+        if (ch == '<')
+        {
+          done = true;
+          break;
+        }
+        if (!std::isspace(ch) && !text.Add(ch))
+        {
+          char at[32];
+          std::snprintf(at, sizeof(at), "%.0f", position);
+          throw Failure(what + " is corrupt: its base64 appended data has " + ShownByte(ch) +
+            " at byte " + at + ", which is not base64 there");
+        }
+      }
+    }
+  }
   auto read = [&](double at) -> double
   {
     unsigned char b[8] = { 0 };
