@@ -34,6 +34,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <new>
 #include <regex>
 #include <string>
@@ -312,9 +313,12 @@ int Deform(const Options& opt)
       "output " + Quote(opt.Output) + " must end in .vts: deform writes a VTK XML structured grid");
   }
   chainmail::CheckOutput("", opt.Output, inputs);
+  // The deformed image must not be the grid output either (links, "a/../b").
+  chainmail::ProtectedPaths imageInputs = inputs;
+  imageInputs.emplace_back(opt.Output, "output");
   if (!opt.DeformedImage.empty())
   {
-    chainmail::CheckOutput("--deformed-image", opt.DeformedImage, inputs);
+    chainmail::CheckOutput("--deformed-image", opt.DeformedImage, imageInputs);
   }
   const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
   vtkSmartPointer<vtkChainMailTissueTable> tissues;
@@ -323,6 +327,11 @@ int Deform(const Options& opt)
     tissues = ReadTissues(opt.Tissues);
   }
   chainmail::OutputFile output(opt.Output, inputs);
+  std::unique_ptr<chainmail::OutputFile> imageOutput;
+  if (!opt.DeformedImage.empty())
+  {
+    imageOutput.reset(new chainmail::OutputFile(opt.DeformedImage, imageInputs));
+  }
 
   vtkSmartPointer<vtkStructuredGrid> grid;
   vtkSmartPointer<vtkImageData> scan;
@@ -509,14 +518,18 @@ int Deform(const Options& opt)
   const bool relaxed = relaxSweeps > 0 || releaseSweeps > 0;
   const double energy = relaxed ? filter->GetEnergy() : 0.0;
 
-  // Each output is written whole or not at all, and the grid is committed last: a failed
-  // deformed image leaves no grid behind.
+  // Both outputs are written whole, then committed as one: a failure or a signal leaves
+  // either both new or both old.
   chainmail::WriteGrid(filter->GetOutput(), output.TempPath(), opt.Output);
-  if (!opt.DeformedImage.empty())
+  if (imageOutput)
   {
-    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage, inputs);
+    chainmail::WriteDeformedImage(filter->GetOutput(), scan, opt.DeformedImage, *imageOutput);
+    chainmail::OutputFile::CommitTogether(output, *imageOutput);
   }
-  output.Commit();
+  else
+  {
+    output.Commit();
+  }
 
   if (opt.Stats)
   {

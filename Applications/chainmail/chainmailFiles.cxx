@@ -105,6 +105,16 @@ void OutputFile::Commit()
   }
 }
 
+void OutputFile::CommitTogether(OutputFile& a, OutputFile& b)
+{
+  vtkChainMailOutputFile* both[] = { a.File, b.File };
+  std::string why;
+  if (!vtkChainMailOutputFile::CommitAll(both, 2, why))
+  {
+    throw Failure(why);
+  }
+}
+
 void CheckOutput(const std::string& option, const std::string& path, const ProtectedPaths& inputs)
 {
   vtkNew<vtkChainMailOutputFile> file;
@@ -318,9 +328,8 @@ void CheckAppendedData(const std::string& path)
     : xml.substr(vtkFile, xml.find('>', vtkFile) - vtkFile);
   // Inline binary arrays: VTK's base64 decoder takes any character as data (a '!' decodes
   // to zeros), so every one must be of the alphabet, in whole groups of four.
-  for (std::size_t at = xml.find("<DataArray"), lastArray = appended; at != std::string::npos &&
-       at < lastArray;
-       at = xml.find("<DataArray", at + 1))
+  for (std::size_t at = xml.find("<DataArray"), lastArray = appended;
+       at != std::string::npos && at < lastArray; at = xml.find("<DataArray", at + 1))
   {
     const std::size_t close = xml.find('>', at);
     if (close == std::string::npos)

@@ -45,6 +45,9 @@ public:
   const std::string& TempPath() const;
   // Rename the temporary file over the final path; throws Failure (temp removed) on error.
   void Commit();
+  // Commit `a` and `b` as one (vtkChainMailOutputFile::CommitAll): both or neither.
+  static void CommitTogether(OutputFile& a, OutputFile& b);
+  vtkChainMailOutputFile* Get() const { return this->File; }
 
 private:
   vtkChainMailOutputFile* File;

@@ -485,8 +485,8 @@ void CheckScanOutput(const std::string& option, const std::string& path)
   }
 }
 
-void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path,
-  const ProtectedPaths& inputs)
+void WriteDeformedImage(
+  vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path, OutputFile& output)
 {
   vtkNew<vtkChainMailDeformedImage> image;
   image->SetInputData(deformed);
@@ -496,7 +496,16 @@ void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const s
   {
     throw Failure("--deformed-image " + Quote(path) + ": " + AsTail(why));
   }
-  WriteImage(image->GetOutputPort(), path, inputs);
+  vtkNew<vtkChainMailScanWriter> writer;
+  writer->SetStagedOutput(output.Get());
+  writer->SetInputConnection(image->GetOutputPort());
+  writer->SetFileName(path.c_str());
+  writer->Write();
+  TakeVTKError();
+  if (!writer->GetLastError().empty())
+  {
+    throw Failure(writer->GetLastError());
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -16,6 +16,7 @@ class vtkStructuredGrid;
 
 namespace chainmail
 {
+class OutputFile;
 // A directory (DICOM series) or a file with a scan extension (.nrrd, .nhdr, .mha, .mhd, .nii,
 // .nii.gz).
 bool IsScanPath(const std::string& path);
@@ -76,10 +77,10 @@ void CheckLabelRange(vtkDataArray* labels, const std::string& what);
 // Throw Failure unless `path` names a scan file format that can be written.
 void CheckScanOutput(const std::string& option, const std::string& path);
 
-// Write the scan resampled through the deformed grid (vtkChainMailDeformedImage) to `path`.
-// `inputs` are the files it must not replace.
-void WriteDeformedImage(vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path,
-  const std::vector<std::pair<std::string, std::string>>& inputs);
+// Write the scan resampled through the deformed grid (vtkChainMailDeformedImage) into
+// `output`, opened for `path`, without committing it (the caller commits it with the grid).
+void WriteDeformedImage(
+  vtkStructuredGrid* deformed, vtkImageData* scan, const std::string& path, OutputFile& output);
 }
 
 #endif

@@ -152,6 +152,22 @@ std::string BaseName(const std::string& path)
   return slash == std::string::npos ? p : p.substr(slash + 1);
 }
 
+// The absolute path without links, "." or "..": of the file itself when it exists, else of
+// its folder plus its name (an output not written yet).
+std::string Canonical(const std::string& path)
+{
+  char buffer[PATH_MAX];
+  if (::realpath(path.c_str(), buffer))
+  {
+    return buffer;
+  }
+  if (::realpath(Parent(path).c_str(), buffer))
+  {
+    return std::string(buffer) + "/" + BaseName(path);
+  }
+  return std::string();
+}
+
 bool EndsWith(const std::string& s, const char* suffix)
 {
   const std::size_t n = std::strlen(suffix);
@@ -251,19 +267,28 @@ bool vtkChainMailOutputFile::CheckAs(
   }
   struct stat st;
   const bool exists = ::stat(path.c_str(), &st) == 0;
+  const int statError = errno;
+  // The same file by device and inode (symbolic and hard links), or, for names not written
+  // yet (another output of the run), by canonical path ("a/../b", links to a folder).
+  const std::string canonical = Canonical(path);
+  for (const Protected& p : this->ProtectedPaths)
+  {
+    struct stat in;
+    const bool protectedExists = ::stat(p.Path.c_str(), &in) == 0;
+    const bool same = exists && protectedExists
+      ? in.st_dev == st.st_dev && in.st_ino == st.st_ino
+      : !canonical.empty() && canonical == Canonical(p.Path);
+    if (same)
+    {
+      error = what + " is the " + p.Role + " " + Quote(p.Path) +
+        (p.Path == path ? "" : " (the same file through a link or another spelling)") +
+        "; it would be overwritten, choose another output name";
+      return false;
+    }
+  }
+  errno = statError;
   if (exists)
   {
-    for (const Protected& p : this->ProtectedPaths)
-    {
-      struct stat in;
-      if (::stat(p.Path.c_str(), &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino)
-      {
-        error = what + " is the " + p.Role + " " + Quote(p.Path) +
-          (p.Path == path ? "" : " (the same file through a link)") +
-          "; it would be overwritten, choose another output name";
-        return false;
-      }
-    }
     if (directory)
     {
       if (!S_ISDIR(st.st_mode))
@@ -407,6 +432,41 @@ void vtkChainMailOutputFile::Discard()
 
 bool vtkChainMailOutputFile::Commit()
 {
+  std::string error;
+  vtkChainMailOutputFile* self[] = { this };
+  return CommitAll(self, 1, error);
+}
+
+bool vtkChainMailOutputFile::CommitAll(
+  vtkChainMailOutputFile* const* outputs, int count, std::string& error)
+{
+  // Signals wait until every output is in place: an interrupt cannot leave one new output
+  // beside an old one (or a .mhd without its data file).
+  const BlockSignals block;
+  error.clear();
+  bool ok = true;
+  for (int n = 0; n < count && ok; ++n)
+  {
+    ok = outputs[n]->Prepare();
+    error = outputs[n]->LastError;
+  }
+  for (int n = 0; n < count && ok; ++n)
+  {
+    ok = outputs[n]->MoveIntoPlace();
+    error = outputs[n]->LastError;
+  }
+  if (!ok)
+  {
+    for (int n = 0; n < count; ++n)
+    {
+      outputs[n]->Discard();
+    }
+  }
+  return ok;
+}
+
+bool vtkChainMailOutputFile::Prepare()
+{
   this->LastError.clear();
   if (this->Staging.empty())
   {
@@ -439,6 +499,13 @@ bool vtkChainMailOutputFile::Commit()
       return false;
     }
   }
+  return true;
+}
+
+bool vtkChainMailOutputFile::MoveIntoPlace()
+{
+  const std::string destination = this->Directory ? this->Final : Parent(this->Final);
+  const std::vector<std::string> files = StagedFiles(this->Staging);
   if (this->Directory && !this->ReplacedPrefix.empty())
   {
     if (DIR* d = ::opendir(destination.c_str()))

@@ -36,7 +36,8 @@ public:
 
   /**
    * A file (or folder) the output must not replace; `role` names it in the message
-   * ("input", "moves file"). Paths that do not exist are ignored.
+   * ("input", "moves file", "output"). Compared by device and inode when both exist, else by
+   * canonical path (another output of the run that is not written yet).
    */
   void AddProtectedPath(const std::string& path, const std::string& role = "input");
   void ClearProtectedPaths();
@@ -73,6 +74,15 @@ public:
   /** Move the staged files into place and remove the staging folder. False on error. */
   bool Commit();
 
+  /**
+   * Commit `count` outputs as one: every one is checked first (none moves when one fails,
+   * all are discarded), then all move into place with SIGINT / SIGTERM / SIGHUP held back,
+   * so that a signal never leaves a new output beside an old one. False with `error` set.
+   * (Only a crash or SIGKILL between two renames can still do that: POSIX has no atomic
+   * rename of two files.)
+   */
+  static bool CommitAll(vtkChainMailOutputFile* const* outputs, int count, std::string& error);
+
   /** Remove the staging folder and everything in it (done by the destructor too). */
   void Discard();
 
@@ -98,6 +108,8 @@ private:
   void operator=(const vtkChainMailOutputFile&) = delete;
 
   bool CheckAs(const std::string& path, bool directory, std::string& error) const;
+  bool Prepare();       // the checks of Commit(), nothing moved
+  bool MoveIntoPlace(); // the renames of Commit()
 
   struct Protected
   {

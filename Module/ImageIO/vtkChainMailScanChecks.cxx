@@ -334,8 +334,8 @@ bool CheckRegular(const std::string& file, std::string& error)
 // The NIfTI-1 or NIfTI-2 header fields the checks need, in host byte order.
 struct NiftiHeader
 {
-  int Version = 0;  // 1 or 2
-  int Read = 0;     // bytes of header read
+  int Version = 0; // 1 or 2
+  int Read = 0;    // bytes of header read
   bool Gzip = false;
   long long Dims = 0;
   long long Dim[8] = { 0 };
@@ -483,13 +483,13 @@ int NiftiBits(int datatype)
 {
   switch (datatype)
   {
-    case 2:    // uint8
-    case 256:  // int8
+    case 2:   // uint8
+    case 256: // int8
       return 8;
-    case 4:    // int16
-    case 512:  // uint16
+    case 4:   // int16
+    case 512: // uint16
       return 16;
-    case 128:  // RGB24
+    case 128: // RGB24
       return 24;
     case 8:    // int32
     case 16:   // float32
@@ -527,12 +527,12 @@ bool CheckNifti(const std::string& path, std::string& error)
   }
   // A .nii holds its voxels: "n+1" / "n+2". Anything else ITK reads as Analyze 7.5 (no
   // orientation, other defaults) or looks for a separate .img.
-  const std::string single = n.Version == 1 ? std::string("n+1\0", 4)
-                                            : std::string("n+2\0\r\n\032\n", 8);
+  const std::string single =
+    n.Version == 1 ? std::string("n+1\0", 4) : std::string("n+2\0\r\n\032\n", 8);
   if (n.Magic != single)
   {
-    const std::string pair = n.Version == 1 ? std::string("ni1\0", 4)
-                                            : std::string("ni2\0\r\n\032\n", 8);
+    const std::string pair =
+      n.Version == 1 ? std::string("ni1\0", 4) : std::string("ni2\0\r\n\032\n", 8);
     error = "has an invalid NIfTI magic field " + Shown(n.Magic) +
       (n.Magic == pair ? " (a header of a separate .img file)" : "") + "; a NIfTI-" +
       std::to_string(n.Version) + " .nii file has " + Shown(single);
@@ -963,15 +963,15 @@ AsciiType NrrdType(std::string name)
   AsciiType t;
   const std::pair<const char*, int> types[] = { { "signed char", -8 }, { "int8", -8 },
     { "int8_t", -8 }, { "uchar", 8 }, { "unsigned char", 8 }, { "uint8", 8 }, { "uint8_t", 8 },
-    { "short", -16 }, { "short int", -16 }, { "signed short", -16 },
-    { "signed short int", -16 }, { "int16", -16 }, { "int16_t", -16 }, { "ushort", 16 },
-    { "unsigned short", 16 }, { "unsigned short int", 16 }, { "uint16", 16 },
-    { "uint16_t", 16 }, { "int", -32 }, { "signed int", -32 }, { "int32", -32 },
-    { "int32_t", -32 }, { "uint", 32 }, { "unsigned int", 32 }, { "uint32", 32 },
-    { "uint32_t", 32 }, { "longlong", -64 }, { "long long", -64 }, { "long long int", -64 },
-    { "signed long long", -64 }, { "signed long long int", -64 }, { "int64", -64 },
-    { "int64_t", -64 }, { "ulonglong", 64 }, { "unsigned long long", 64 },
-    { "unsigned long long int", 64 }, { "uint64", 64 }, { "uint64_t", 64 } };
+    { "short", -16 }, { "short int", -16 }, { "signed short", -16 }, { "signed short int", -16 },
+    { "int16", -16 }, { "int16_t", -16 }, { "ushort", 16 }, { "unsigned short", 16 },
+    { "unsigned short int", 16 }, { "uint16", 16 }, { "uint16_t", 16 }, { "int", -32 },
+    { "signed int", -32 }, { "int32", -32 }, { "int32_t", -32 }, { "uint", 32 },
+    { "unsigned int", 32 }, { "uint32", 32 }, { "uint32_t", 32 }, { "longlong", -64 },
+    { "long long", -64 }, { "long long int", -64 }, { "signed long long", -64 },
+    { "signed long long int", -64 }, { "int64", -64 }, { "int64_t", -64 }, { "ulonglong", 64 },
+    { "unsigned long long", 64 }, { "unsigned long long int", 64 }, { "uint64", 64 },
+    { "uint64_t", 64 } };
   for (const auto& k : types)
   {
     if (words == k.first)
@@ -990,8 +990,8 @@ AsciiType NrrdType(std::string name)
 }
 
 // Every ascii value fits its type: NrrdIO's sscanf wraps 300 into a uchar as 44.
-bool CheckAsciiValues(std::istream& in, const std::string& typeName, double count,
-  double& seen, std::string& error)
+bool CheckAsciiValues(
+  std::istream& in, const std::string& typeName, double count, double& seen, std::string& error)
 {
   const AsciiType t = NrrdType(typeName);
   if (t.Bits < 0)
@@ -1137,8 +1137,8 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
       total += std::max(0.0, decoded - skip);
       continue;
     }
-    for (long long l = 0; l < lineSkip && in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-         ++l)
+    for (long long l = 0;
+         l < lineSkip && in.ignore(std::numeric_limits<std::streamsize>::max(), '\n'); ++l)
     {
     }
     in.ignore(static_cast<std::streamsize>(byteSkip));

@@ -64,16 +64,25 @@ void vtkChainMailScanWriter::WriteData()
   }
   else
   {
-    // Staged beside the output and renamed into place only when whole.
-    vtkNew<vtkChainMailOutputFile> output;
-    output->SetDirectory(this->DICOMSeries);
-    for (const auto& p : this->ProtectedPaths)
+    // Staged beside the output and renamed into place only when whole (by the caller, for a
+    // staged output).
+    vtkSmartPointer<vtkChainMailOutputFile> output = this->StagedOutput;
+    if (!output)
     {
-      output->AddProtectedPath(p.first, p.second);
+      output = vtkSmartPointer<vtkChainMailOutputFile>::New();
+      output->SetDirectory(this->DICOMSeries);
+      for (const auto& p : this->ProtectedPaths)
+      {
+        output->AddProtectedPath(p.first, p.second);
+      }
     }
-    if (!output->Open(this->FileName))
+    if (!this->StagedOutput && !output->Open(this->FileName))
     {
       this->LastError = output->GetLastError();
+    }
+    else if (output->GetTemporaryPath().empty())
+    {
+      why = "the staged output is not open";
     }
     else
     {
@@ -88,7 +97,7 @@ void vtkChainMailScanWriter::WriteData()
       {
         ok = vtkChainMailScanITK::WriteFile(image, output->GetTemporaryPath(), this->Compress, why);
       }
-      if (ok && !output->Commit())
+      if (ok && !this->StagedOutput && !output->Commit())
       {
         ok = false;
         this->LastError = output->GetLastError();
@@ -104,6 +113,15 @@ void vtkChainMailScanWriter::WriteData()
     }
     this->SetErrorCode(vtkErrorCode::CannotOpenFileError);
     vtkErrorMacro(<< this->LastError);
+  }
+}
+
+void vtkChainMailScanWriter::SetStagedOutput(vtkChainMailOutputFile* output)
+{
+  if (this->StagedOutput != output)
+  {
+    this->StagedOutput = output;
+    this->Modified();
   }
 }
 
@@ -124,4 +142,5 @@ void vtkChainMailScanWriter::PrintSelf(ostream& os, vtkIndent indent)
      << "SeriesDescription: " << (this->SeriesDescription ? this->SeriesDescription : "(none)")
      << "\n";
   os << indent << "Compress: " << this->Compress << "\n";
+  os << indent << "StagedOutput: " << (this->StagedOutput ? "set" : "(none)") << "\n";
 }

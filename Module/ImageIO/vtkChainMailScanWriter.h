@@ -17,11 +17,13 @@
 #define vtkChainMailScanWriter_h
 
 #include "ChainMailImageIOModule.h" // For export macro
+#include "vtkSmartPointer.h"        // For vtkSmartPointer
 #include "vtkWriter.h"
 
 #include <string> // For std::string
 #include <vector> // For std::vector
 
+class vtkChainMailOutputFile;
 class vtkImageData;
 
 class CHAINMAILIMAGEIO_EXPORT vtkChainMailScanWriter : public vtkWriter
@@ -69,6 +71,13 @@ public:
    */
   void AddProtectedPath(const std::string& path, const std::string& role = "input");
 
+  /**
+   * Write into this opened output's temporary path and leave the commit to the caller, which
+   * commits it together with its other outputs (vtkChainMailOutputFile::CommitAll). Null (the
+   * default): the writer stages and commits FileName itself.
+   */
+  void SetStagedOutput(vtkChainMailOutputFile* output);
+
   /** Why the last write failed; empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }
 
@@ -87,6 +96,7 @@ protected:
   bool Compress = false;
   std::string LastError;
   std::vector<std::pair<std::string, std::string>> ProtectedPaths;
+  vtkSmartPointer<vtkChainMailOutputFile> StagedOutput;
 
 private:
   vtkChainMailScanWriter(const vtkChainMailScanWriter&) = delete;
