@@ -161,9 +161,26 @@ std::string Canonical(const std::string& path)
   {
     return buffer;
   }
-  if (::realpath(Parent(path).c_str(), buffer))
+  // A dangling symbolic link names the file it would create (another output, perhaps).
+  std::string name = path;
+  for (int depth = 0; depth < 8; ++depth)
   {
-    return std::string(buffer) + "/" + BaseName(path);
+    struct stat st;
+    if (::lstat(name.c_str(), &st) != 0 || !S_ISLNK(st.st_mode))
+    {
+      break;
+    }
+    const ssize_t n = ::readlink(name.c_str(), buffer, sizeof(buffer) - 1);
+    if (n <= 0)
+    {
+      break;
+    }
+    const std::string target(buffer, static_cast<std::size_t>(n));
+    name = target[0] == '/' ? target : Parent(name) + "/" + target;
+  }
+  if (::realpath(Parent(name).c_str(), buffer))
+  {
+    return std::string(buffer) + "/" + BaseName(name);
   }
   return std::string();
 }

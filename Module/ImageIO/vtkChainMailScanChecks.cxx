@@ -314,6 +314,55 @@ bool CheckNumbers(const Header& h, const std::string& key, bool positive, std::s
   return true;
 }
 
+// Sizes: whole numbers in 1..2^31-1 (VTK's extent is int). ITK parses them into size_t,
+// so 2^64 + 4 wraps to 4.
+bool CheckSizes(const Header& h, const std::string& key, std::string& error)
+{
+  const std::string* value = h.Find(key);
+  if (!value)
+  {
+    return true;
+  }
+  std::istringstream words(*value);
+  for (std::string w; words >> w;)
+  {
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(w.c_str(), &end, 10);
+    if (end != w.c_str() + w.size() || errno == ERANGE || v < 1 || v > 2147483647LL)
+    {
+      error = "has an invalid " + key + " field " + Shown(*value) + ": " + Shown(w) +
+        " is not a size (a whole number in 1..2147483647)";
+      return false;
+    }
+  }
+  return true;
+}
+
+// NRRD: "line skip" >= 0, "byte skip" >= -1 (-1: the data is at the end of the file).
+bool CheckSkips(const Header& h, std::string& error)
+{
+  for (const char* key : { "line skip", "byte skip" })
+  {
+    const std::string* value = h.Find(key);
+    if (!value)
+    {
+      continue;
+    }
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(value->c_str(), &end, 10);
+    const long long least = std::strcmp(key, "byte skip") == 0 ? -1 : 0;
+    if (end == value->c_str() || *end || errno == ERANGE || v < least)
+    {
+      error = "has an invalid " + std::string(key) + " field " + Shown(*value) + "; it must be " +
+        (least < 0 ? "-1 (data at the end) or a byte count >= 0" : "a line count >= 0");
+      return false;
+    }
+  }
+  return true;
+}
+
 bool CheckRegular(const std::string& file, std::string& error)
 {
   struct stat st;
@@ -735,6 +784,10 @@ bool CheckHeader(const std::string& path, const std::string& format, std::string
   }
   const bool meta = format == "MetaImage";
   const Header h = meta ? ReadMetaHeader(path) : ReadNrrdHeader(path);
+  if (!CheckSizes(h, meta ? "DimSize" : "sizes", error) || (!meta && !CheckSkips(h, error)))
+  {
+    return false;
+  }
   if (meta)
   {
     for (const char* key : { "ElementSpacing", "ElementSize" })

@@ -35,3 +35,14 @@ target_link_libraries(chainmail_make_phantom PRIVATE
   VTK::CommonDataModel
   VTK::IOXML)
 target_compile_options(chainmail_make_phantom PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+
+# Hostile sweep (issue 12): about 400 generated bad inputs in six classes (.vts, NRRD, NIfTI,
+# MetaImage, moves/tables/options, outputs that alias inputs or each other); each must give
+# one "chainmail: " line, exit 1 or 2, no output and no temporary left.
+find_program(CHAINMAIL_PYTHON3 NAMES python3)
+if (CHAINMAIL_PYTHON3)
+  add_test(NAME Harden.HostileSweep
+    COMMAND ${CHAINMAIL_PYTHON3} ${PROJECT_SOURCE_DIR}/Testing/Scripts/hostile_sweep.py
+      $<TARGET_FILE:chainmail>)
+  set_tests_properties(Harden.HostileSweep PROPERTIES LABELS cli TIMEOUT 180)
+endif ()
