@@ -206,10 +206,39 @@ void vtkChainMailTissueTable::SetUniform(
 //------------------------------------------------------------------------------
 bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
 {
-  json doc = json::parse(text, nullptr, false);
-  if (doc.is_discarded())
+  json doc;
+  try
   {
-    this->LastError = "invalid JSON";
+    doc = json::parse(text);
+  }
+  catch (const json::exception& e)
+  {
+    // "[json.exception.parse_error.101] parse error at line 1, column 46: syntax error while
+    // parsing value - number overflow parsing '1e400'": keep the position and the reason.
+    const std::string what = e.what();
+    const std::size_t at = what.find(" at line ");
+    // "[json.exception.out_of_range.406] number overflow parsing '1e400'" has no position.
+    const std::size_t dash = what.rfind(" - "), bracket = what.find("] ");
+    const std::string reason = dash != std::string::npos ? what.substr(dash + 3)
+      : bracket != std::string::npos                     ? what.substr(bracket + 2)
+                                                         : std::string();
+    std::string where =
+      at == std::string::npos ? std::string() : what.substr(at, what.find(':', at) - at);
+    const std::size_t quote = reason.find('\'');
+    if (where.empty() && quote != std::string::npos)
+    {
+      // Locate the quoted token ("1e400") in the text for the position.
+      const std::string token = reason.substr(quote + 1, reason.find('\'', quote + 1) - quote - 1);
+      const std::size_t found = token.empty() ? std::string::npos : text.find(token);
+      if (found != std::string::npos)
+      {
+        const std::size_t lineStart = text.rfind('\n', found);
+        const long line = 1 + std::count(text.begin(), text.begin() + found, '\n');
+        const std::size_t column = found - (lineStart == std::string::npos ? 0 : lineStart + 1) + 1;
+        where = " at line " + std::to_string(line) + ", column " + std::to_string(column);
+      }
+    }
+    this->LastError = "invalid JSON" + where + (reason.empty() ? std::string() : ": " + reason);
     return false;
   }
   if (!doc.is_object() || !doc.contains("tissues") || !doc["tissues"].is_array())

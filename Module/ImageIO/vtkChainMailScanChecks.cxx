@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <utility>
@@ -29,7 +30,7 @@ std::string FormatBytes(double bytes)
   }
   char text[64];
   std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
-  return text;
+  return bytes == 1 && u == 0 ? std::string("1 byte") : std::string(text);
 }
 
 namespace
@@ -233,7 +234,8 @@ std::vector<std::string> PatternFiles(const std::string& value, std::string& err
   if (!(words >> format >> lo >> hi >> step) || step == 0 || !small(lo) || !small(hi) ||
     !small(step) || (hi - lo) / step < 0 || (hi - lo) / step > 100000)
   {
-    error = "its data file pattern " + Shown(value) + " is not \"format min max step\"";
+    error = "has a data file pattern " + Shown(value) + " that is not \"format min max step\" " +
+      "(at most 100000 files)";
     return files;
   }
   // Only one integer conversion: the pattern comes from the file.
@@ -243,7 +245,7 @@ std::vector<std::string> PatternFiles(const std::string& value, std::string& err
     format.find('%', pct + 1) != std::string::npos ||
     format.find_first_not_of("0123456789", pct + 1) != conv)
   {
-    error = "its data file pattern " + Shown(format) + " is not a name with one %d";
+    error = "has a data file pattern " + Shown(format) + " that is not a name with one %d";
     return files;
   }
   for (long long n = lo; step > 0 ? n <= hi : n >= hi; n += step)
@@ -333,6 +335,60 @@ bool CheckSizes(const Header& h, const std::string& key, std::string& error)
     {
       error = "has an invalid " + key + " field " + Shown(*value) + ": " + Shown(w) +
         " is not a size (a whole number in 1..2147483647)";
+      return false;
+    }
+  }
+  return true;
+}
+
+// MetaImage: NDims, as many DimSize values, a known ElementType (MetaIO's own complaint is
+// "File cannot be read ... Reason: Success").
+bool CheckMetaFields(const Header& h, std::string& error)
+{
+  const std::string* ndims = h.Find("NDims");
+  long long n = -1;
+  if (ndims)
+  {
+    char* end = nullptr;
+    n = std::strtoll(ndims->c_str(), &end, 10);
+    if (end == ndims->c_str() || *end || n < 1 || n > 10)
+    {
+      error = "has an invalid NDims field " + Shown(*ndims) + "; expected 1..10";
+      return false;
+    }
+  }
+  const std::string* dims = h.Find("DimSize");
+  if (ndims && dims)
+  {
+    std::istringstream words(*dims);
+    long long count = 0;
+    for (std::string w; words >> w;)
+    {
+      ++count;
+    }
+    if (count != n)
+    {
+      error = "has a DimSize field " + Shown(*dims) + " of " + std::to_string(count) +
+        " value(s) where NDims is " + std::to_string(n);
+      return false;
+    }
+  }
+  const std::string* type = h.Find("ElementType");
+  if (type)
+  {
+    static const char* const known[] = { "MET_CHAR", "MET_UCHAR", "MET_SHORT", "MET_USHORT",
+      "MET_INT", "MET_UINT", "MET_LONG", "MET_ULONG", "MET_LONG_LONG", "MET_ULONG_LONG",
+      "MET_FLOAT", "MET_DOUBLE" };
+    std::string base = *type;
+    const std::size_t array = base.find("_ARRAY");
+    if (array != std::string::npos)
+    {
+      base = base.substr(0, array);
+    }
+    if (std::find_if(std::begin(known), std::end(known),
+          [&base](const char* k) { return base == k; }) == std::end(known))
+    {
+      error = "has an unknown ElementType " + Shown(*type) + " (MET_UCHAR, MET_SHORT, ...)";
       return false;
     }
   }
@@ -784,7 +840,22 @@ bool CheckHeader(const std::string& path, const std::string& format, std::string
   }
   const bool meta = format == "MetaImage";
   const Header h = meta ? ReadMetaHeader(path) : ReadNrrdHeader(path);
+  const std::string* dimension = h.Find("dimension");
+  if (!meta && dimension)
+  {
+    char* end = nullptr;
+    const long long n = std::strtoll(dimension->c_str(), &end, 10);
+    if (end == dimension->c_str() || *end || n < 1 || n > 16)
+    {
+      error = "has an invalid dimension field " + Shown(*dimension) + "; expected 1..16";
+      return false;
+    }
+  }
   if (!CheckSizes(h, meta ? "DimSize" : "sizes", error) || (!meta && !CheckSkips(h, error)))
+  {
+    return false;
+  }
+  if (meta && !CheckMetaFields(h, error))
   {
     return false;
   }
@@ -1138,9 +1209,10 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
   const bool gzip = encoding == "gz" || encoding == "gzip";
   const bool bzip2 = encoding == "bz2" || encoding == "bzip2";
   const bool ascii = encoding == "ascii" || encoding == "text" || encoding == "txt";
-  if (!gzip && !bzip2 && !ascii)
+  const bool raw = encoding == "raw";
+  if (!gzip && !bzip2 && !ascii && !raw)
   {
-    return true; // raw and hex: NrrdIO reports a short block itself
+    return true; // hex: NrrdIO reports a short block itself
   }
   std::vector<std::string> files = DataFiles(path, "NRRD");
   if (files.empty())
@@ -1156,6 +1228,20 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
   {
     available += std::max(0.0, FileSize(f) - FileStart(h, f, path));
   }
+  const long long lineSkip = std::max(0LL, Skip(h, "line skip"));
+  const long long byteSkip = Skip(h, "byte skip");
+  if (raw)
+  {
+    // Said as for the other formats (NrrdIO: "fread got only 54 1-sized things, not 64").
+    const double skipped = static_cast<double>(std::max(0LL, byteSkip)) * files.size();
+    if (lineSkip == 0 && byteSkip >= 0 && available - skipped < bytes)
+    {
+      error = "is truncated: " + FormatBytes(std::max(0.0, available - skipped)) +
+        " of voxel data where the header promises " + FormatBytes(bytes);
+      return false;
+    }
+    return true;
+  }
   if (!ascii)
   {
     // A compressed stream must not claim more than its bytes can expand to.
@@ -1168,8 +1254,6 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
       return true; // NrrdIO here is built without bzip2 and refuses it
     }
   }
-  const long long lineSkip = std::max(0LL, Skip(h, "line skip"));
-  const long long byteSkip = std::max(0LL, Skip(h, "byte skip"));
   const std::string* type = h.Find("type");
   double total = 0;
   for (const std::string& f : files)
@@ -1182,7 +1266,7 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
       // Decoded whole, CRC included: NrrdIO stops when it has its bytes and takes a corrupt
       // stream's output as voxels.
       double decoded = 0;
-      const double skip = static_cast<double>(byteSkip);
+      const double skip = static_cast<double>(std::max(0LL, byteSkip));
       if (!Inflate(in, FileSize(f) - start, bytes - total + skip, decoded, error))
       {
         return false;
@@ -1194,7 +1278,7 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
          l < lineSkip && in.ignore(std::numeric_limits<std::streamsize>::max(), '\n'); ++l)
     {
     }
-    in.ignore(static_cast<std::streamsize>(byteSkip));
+    in.ignore(static_cast<std::streamsize>(std::max(0LL, byteSkip)));
     if (type && !CheckAsciiValues(in, *type, bytes, total, error))
     {
       return false;

@@ -230,21 +230,21 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   const double bytes = voxels * static_cast<double>(componentBytes);
   if (bytes > maxBytes)
   {
-    error = what + " of " + Dims(dims) + " voxels needs " + FormatBytes(bytes) +
-      ", more than the " + FormatBytes(maxBytes) + " allowed (physical memory by default)";
+    error = "has " + Dims(dims) + " voxels, which need " + FormatBytes(bytes) + ", more than the " +
+      FormatBytes(maxBytes) + " allowed (physical memory by default)";
     return false;
   }
   for (std::size_t d : dims)
   {
     if (d > static_cast<std::size_t>(VTK_INT_MAX))
     {
-      error = what + " has " + Dims(dims) + " voxels, more than VTK holds along an axis";
+      error = "has " + Dims(dims) + " voxels, more than VTK holds along an axis";
       return false;
     }
   }
   if (voxels > static_cast<double>(VTK_ID_MAX) || (!dims.empty() && voxels < 1))
   {
-    error = what + " has " + Dims(dims) + " voxels";
+    error = "has " + Dims(dims) + " voxels, too many for VTK (" + what + ")";
     return false;
   }
   return true;
@@ -642,6 +642,7 @@ public:
       const std::string name = entry.path().filename().string();
       struct stat st;
       const char* why = nullptr;
+      std::string shortText;
       if (::stat(entry.path().c_str(), &st) != 0)
       {
         why = errno == ELOOP ? "a loop of symbolic links"
@@ -659,6 +660,13 @@ public:
       else if (::access(entry.path().c_str(), R_OK) != 0)
       {
         why = "not readable";
+      }
+      else if (st.st_size < 132)
+      {
+        // GDCM drops it without a word: a slice cut this short would vanish from the series.
+        shortText = std::to_string(st.st_size) +
+          " bytes, too short for a DICOM file (128-byte preamble and \"DICM\"); a cut slice?";
+        why = shortText.c_str();
       }
       else if (CutFileMetaHeader(entry.path().string(), st.st_size))
       {

@@ -345,6 +345,8 @@ def run(case):
             return "%s: timed out" % name
         problems = []
         err = r.stderr.decode("utf-8", "replace")
+        if os.environ.get("SWEEP_SHOW"):
+            print("%-28s %s" % (name, err.strip()[:230]))
         lines = err.split("\n")
         if lines and lines[-1] == "":
             lines.pop()
