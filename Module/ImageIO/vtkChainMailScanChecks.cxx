@@ -887,6 +887,11 @@ bool CheckHeader(const std::string& path, const std::string& format, std::string
     }
   }
   const std::string* value = h.Find(meta ? "ElementDataFile" : "data file");
+  if (meta && value && value->empty())
+  {
+    error = "has an empty ElementDataFile field; expected LOCAL or a data file name";
+    return false;
+  }
   if (value && value->find('%') != std::string::npos)
   {
     if (PatternFiles(*value, error).empty())

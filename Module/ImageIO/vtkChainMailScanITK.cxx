@@ -185,6 +185,12 @@ std::string Describe(const itk::ExceptionObject& e)
     }
     what = last;
   }
+  // MetaIO's "File cannot be read: PATH for reading. Reason: Success": its header parser gave
+  // up (the path is in the caller's message already).
+  if (what.find("File cannot be read") != std::string::npos)
+  {
+    what = "MetaIO cannot parse its header";
+  }
   return what.empty() ? std::string("ITK could not read it") : what;
 }
 
@@ -230,21 +236,21 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   const double bytes = voxels * static_cast<double>(componentBytes);
   if (bytes > maxBytes)
   {
-    error = "has " + Dims(dims) + " voxels, which need " + FormatBytes(bytes) + ", more than the " +
-      FormatBytes(maxBytes) + " allowed (physical memory by default)";
+    error = "is " + what + " of " + Dims(dims) + " voxels that needs " + FormatBytes(bytes) +
+      ", more than the " + FormatBytes(maxBytes) + " allowed (physical memory by default)";
     return false;
   }
   for (std::size_t d : dims)
   {
     if (d > static_cast<std::size_t>(VTK_INT_MAX))
     {
-      error = "has " + Dims(dims) + " voxels, more than VTK holds along an axis";
+      error = "is " + what + " of " + Dims(dims) + " voxels, more than VTK holds along an axis";
       return false;
     }
   }
   if (voxels > static_cast<double>(VTK_ID_MAX) || (!dims.empty() && voxels < 1))
   {
-    error = "has " + Dims(dims) + " voxels, too many for VTK (" + what + ")";
+    error = "is " + what + " of " + Dims(dims) + " voxels, too many for VTK";
     return false;
   }
   return true;
@@ -325,7 +331,7 @@ bool ReadSeriesAs(
   reader->SetFileNames(files);
   reader->UpdateOutputInformation();
   const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
-  if (!CheckSize("the DICOM series", { size[0], size[1], size[2] }, sizeof(T), maxBytes, error))
+  if (!CheckSize("a DICOM series", { size[0], size[1], size[2] }, sizeof(T), maxBytes, error))
   {
     return false;
   }
@@ -531,7 +537,7 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
         ", which VTK cannot hold";
       return false;
     }
-    if (!CheckSize("the image", dims, io->GetComponentSize(), maxBytes, error))
+    if (!CheckSize("an image", dims, io->GetComponentSize(), maxBytes, error))
     {
       return false;
     }
@@ -631,6 +637,21 @@ public:
     return 144.0 + length > static_cast<double>(size);
   }
 
+  // A name a slice would have: no extension, or .dcm / .ima / .dicom (not readme.txt).
+  static bool LooksLikeSlice(const std::string& name)
+  {
+    const std::size_t dot = name.find_last_of('.');
+    if (dot == std::string::npos || dot == 0)
+    {
+      return true;
+    }
+    std::string ext = name.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext == "dcm" || ext == "ima" || ext == "dicom" ||
+      ext.find_first_not_of("0123456789") == std::string::npos;
+  }
+
   SeriesFolder(const std::string& directory, std::vector<std::string>* warnings)
     : Path(directory)
   {
@@ -661,7 +682,7 @@ public:
       {
         why = "not readable";
       }
-      else if (st.st_size < 132)
+      else if (st.st_size < 132 && LooksLikeSlice(name))
       {
         // GDCM drops it without a word: a slice cut this short would vanish from the series.
         shortText = std::to_string(st.st_size) +
@@ -974,7 +995,7 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
     io->ReadImageInformation();
     const std::vector<std::size_t> seriesDims = { io->GetDimensions(0), io->GetDimensions(1),
       files.size() };
-    if (!CheckSize("the DICOM series", seriesDims, io->GetComponentSize(), maxBytes, error))
+    if (!CheckSize("a DICOM series", seriesDims, io->GetComponentSize(), maxBytes, error))
     {
       return false;
     }
