@@ -3,7 +3,9 @@
 
 add_executable(TestChainMailCLI TestChainMailCLI.cxx TestChainMailScanCLI.cxx
   TestChainMailHardening.cxx)
+find_package(ZLIB REQUIRED) # Harden tests write gzip data themselves
 target_link_libraries(TestChainMailCLI PRIVATE
+  ZLIB::ZLIB
   chainmail_scan_test_utilities
   ChainMail::Deformation
   GTest::gtest_main

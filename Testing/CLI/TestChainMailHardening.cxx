@@ -13,10 +13,13 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstring>
+#include <limits>
 #include <thread>
 
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <zlib.h>
 
 using namespace chainmail_cli;
 using namespace chainmail_test;
@@ -658,4 +661,152 @@ TEST_F(Harden, SigtermMidWriteLeavesTheOldOutputAndNoTemporary)
   {
     GTEST_SKIP() << "the writer always finished before it could be interrupted";
   }
+}
+
+//------------------------------------------------------------------------------
+// Issue 12, third round: paired outputs, aliases by spelling, corrupt encoded data.
+
+TEST_F(Harden, PairedOutputsCommitTogetherOrNotAtAll)
+{
+  // Two staged outputs; the second cannot be committed (its name became a folder): neither
+  // moves, both old files stay, no staging folder is left.
+  const std::string grid = this->WriteText("grid.vts", "old grid");
+  const std::string image = this->WriteText("image.nrrd", "old image");
+  vtkNew<vtkChainMailOutputFile> a, b;
+  ASSERT_TRUE(a->Open(grid)) << a->GetLastError();
+  ASSERT_TRUE(b->Open(image)) << b->GetLastError();
+  std::ofstream(a->GetTemporaryPath()) << "new grid";
+  std::ofstream(b->GetTemporaryPath()) << "new image";
+  fs::remove(image);
+  fs::create_directory(image);
+  vtkChainMailOutputFile* both[] = { a, b };
+  std::string why;
+  EXPECT_FALSE(vtkChainMailOutputFile::CommitAll(both, 2, why));
+  EXPECT_NE(why.find("is a directory"), std::string::npos) << why;
+  EXPECT_EQ(Slurp(grid), "old grid");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+  fs::remove(image);
+
+  // Both whole: both move.
+  ASSERT_TRUE(a->Open(grid));
+  ASSERT_TRUE(b->Open(image));
+  std::ofstream(a->GetTemporaryPath()) << "new grid";
+  std::ofstream(b->GetTemporaryPath()) << "new image";
+  EXPECT_TRUE(vtkChainMailOutputFile::CommitAll(both, 2, why)) << why;
+  EXPECT_EQ(Slurp(grid), "new grid");
+  EXPECT_EQ(Slurp(image), "new image");
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, OutputsAliasingEachOtherOrAnInputBySpellingAreRefused)
+{
+  const std::string ct = this->Path("ct.nii");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string moves = this->Moves("3 3 3 0 14 14\n");
+  fs::create_directory(this->Path("sub"));
+  // "sub/../ct.nii" is the scan; a dangling link naming the grid output is the grid output.
+  Result r = this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves", moves,
+    "--deformed-image", this->Path("sub/../ct.nii") });
+  ExpectError(r, 1, "is the scan");
+  fs::create_symlink("out.vts", this->Path("image.nii"));
+  r = this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves", moves, "--deformed-image",
+    this->Path("image.nii") });
+  ExpectError(r, 1, "is the output");
+  EXPECT_FALSE(fs::exists(this->Path("out.vts")));
+  EXPECT_TRUE(fs::is_symlink(this->Path("image.nii")));
+  // Both outputs written together when they are distinct.
+  fs::remove(this->Path("image.nii"));
+  ExpectSuccess(this->Run({ "deform", ct, "-o", this->Path("out.vts"), "--moves", moves,
+    "--deformed-image", this->Path("image.nii") }));
+  EXPECT_TRUE(fs::exists(this->Path("out.vts")));
+  EXPECT_TRUE(fs::exists(this->Path("image.nii")));
+  EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, CorruptBase64AndCompressedScanDataAreRefused)
+{
+  // Inline base64 with a '!' in the points: VTK's decoder would take it as data.
+  const std::string inlined = this->Path("inline.vts");
+  {
+    vtkNew<vtkXMLStructuredGridWriter> writer;
+    writer->SetInputData(MakeGrid(6, 5, 4));
+    writer->SetFileName(inlined.c_str());
+    writer->SetDataModeToBinary();
+    writer->SetCompressorTypeToNone();
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  ExpectSuccess(this->Deform(inlined, this->Moves(Move)));
+  fs::remove(this->Path("out.vts"));
+  std::string text = Slurp(inlined);
+  const std::size_t points = text.find("format=\"binary\"", text.find("<Points"));
+  ASSERT_NE(points, std::string::npos);
+  text[text.find('>', points) + 40] = '!';
+  std::ofstream(inlined, std::ios::binary | std::ios::trunc) << text;
+  ExpectBadInput(this->Deform(inlined, this->Moves(Move)), "which is not base64");
+
+  // A gzip NRRD whose stored (level-0) block has one bit flipped: only the CRC tells.
+  const std::string scan = this->Path("scan.nrrd");
+  WriteScan(MakeCTPhantom(), scan);
+  ExpectSuccess(this->Run({ "info", scan }));
+  const std::string nrrd = Slurp(scan);
+  const std::size_t data = nrrd.find("\n\n") + 2;
+  std::string raw = nrrd.substr(data);
+  // Re-encode as gzip level 0 with the header's encoding changed.
+  std::string header = nrrd.substr(0, data);
+  const std::size_t encoding = header.find("encoding: ");
+  ASSERT_NE(encoding, std::string::npos);
+  header.replace(encoding, header.find('\n', encoding) - encoding, "encoding: gzip");
+  if (header.find("encoding: gzip") != std::string::npos &&
+    nrrd.find("encoding: raw") != std::string::npos)
+  {
+    z_stream z{};
+    ASSERT_EQ(deflateInit2(&z, 0, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY), Z_OK);
+    std::string out(deflateBound(&z, raw.size()) + 64, '\0');
+    z.next_in = reinterpret_cast<Bytef*>(&raw[0]);
+    z.avail_in = static_cast<uInt>(raw.size());
+    z.next_out = reinterpret_cast<Bytef*>(&out[0]);
+    z.avail_out = static_cast<uInt>(out.size());
+    ASSERT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+    out.resize(z.total_out);
+    deflateEnd(&z);
+    const std::string gz = this->Path("gz.nrrd");
+    std::ofstream(gz, std::ios::binary) << header << out;
+    ExpectSuccess(this->Run({ "info", gz }));
+    out[out.size() / 2] = static_cast<char>(out[out.size() / 2] ^ 1);
+    std::ofstream(gz, std::ios::binary | std::ios::trunc) << header << out;
+    ExpectBadInput(this->Run({ "info", gz }), "incorrect data check");
+  }
+  else
+  {
+    ADD_FAILURE() << "the phantom NRRD is not raw-encoded: " << header;
+  }
+}
+
+TEST_F(Harden, NiftiFieldsAndAsciiNrrdOverflowAreRefusedNamingTheField)
+{
+  const std::string ct = this->Path("ct.nii");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string good = Slurp(ct);
+  auto patched = [&](std::size_t at, const void* bytes, std::size_t n)
+  {
+    std::string t = good;
+    std::memcpy(&t[at], bytes, n);
+    const std::string path = this->Path("patched.nii");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << t;
+    return path;
+  };
+  const float voxOffset = 348, nan = std::numeric_limits<float>::quiet_NaN();
+  ExpectBadInput(this->Run({ "info", patched(108, &voxOffset, 4) }), "vox_offset");
+  ExpectBadInput(this->Run({ "info", patched(344, "ni1\0", 4) }), "magic");
+  ExpectBadInput(this->Run({ "info", patched(344, "xyz\0", 4) }), "magic");
+  ExpectBadInput(this->Run({ "info", patched(112, &nan, 4) }), "scl_slope");
+  const std::int16_t bitpix = 8;
+  ExpectBadInput(this->Run({ "info", patched(72, &bitpix, 2) }), "bitpix");
+
+  const std::string ascii = this->WriteText("ascii.nrrd",
+    "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n1 2 3 300 5 6 7 8\n");
+  ExpectBadInput(this->Run({ "info", ascii }), "\"300\" (value 4)");
+  const std::string wrapped = this->WriteText("wrapped.nrrd",
+    "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 18446744073709551618\nencoding: raw\n\n");
+  ExpectBadInput(this->Run({ "info", wrapped }), "is not a size");
 }

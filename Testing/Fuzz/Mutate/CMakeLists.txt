@@ -1,6 +1,7 @@
 # Mutation driver of the scan reader (issue 12), built with the project's compiler: Debian's
 # ITK headers refuse Clang, so libFuzzer cannot reach ITK's parsers. A short fixed-seed run is
 # a test; longer runs: bin/chainmail_mutate_scan --seconds 3600 Testing/Fuzz/corpus/scan
+find_package(ZLIB REQUIRED)
 add_executable(chainmail_mutate_scan MutateScan.cxx)
 target_link_libraries(chainmail_mutate_scan PRIVATE
   ChainMail::ImageIO
