@@ -88,6 +88,17 @@ std::string Beside(const std::string& header, const std::string& name)
   return header.substr(0, slash + 1) + name;
 }
 
+// Where the data after the header line just read starts: the stream's position, or the end
+// of the file when that line ended the file (no newline, no data).
+std::streamoff DataStart(std::istream& in, const std::string& path)
+{
+  const std::streamoff at = in.tellg();
+  struct stat st;
+  return at >= 0                     ? at
+    : ::stat(path.c_str(), &st) == 0 ? static_cast<std::streamoff>(st.st_size)
+                                     : -1;
+}
+
 // A header: its "key<sep>value" fields in order, and the lines after a LIST data file.
 struct Header
 {
@@ -129,7 +140,7 @@ Header ReadMetaHeader(const std::string& path)
     if (key == "ElementDataFile")
     {
       h.Complete = true;
-      h.DataOffset = in.tellg();
+      h.DataOffset = DataStart(in, path);
       std::istringstream words(value);
       std::string first;
       words >> first;
@@ -182,7 +193,7 @@ Header ReadNrrdHeader(const std::string& path)
     if (line.empty())
     {
       h.Complete = true;
-      h.DataOffset = in.tellg();
+      h.DataOffset = DataStart(in, path);
       break;
     }
     if (line[0] == '#' || line.find(":=") != std::string::npos)
@@ -1346,7 +1357,12 @@ bool CheckNiftiData(const std::string& path, double voxels, std::string& error)
   int zerr = Z_OK;
   const std::string zlibText = GzText(gz, path, zerr);
   gzclose(gz);
-  if (zerr != Z_OK && zerr != Z_STREAM_END && zerr != Z_BUF_ERROR)
+  if (zerr == Z_BUF_ERROR)
+  {
+    error = "is truncated: its gzip stream ends before its checksum";
+    return false;
+  }
+  if (zerr != Z_OK && zerr != Z_STREAM_END)
   {
     error = "is corrupt: its gzip stream cannot be decompressed (zlib: " + zlibText + ")";
     return false;

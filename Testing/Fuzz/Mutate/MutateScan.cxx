@@ -41,7 +41,8 @@ struct Seed
 {
   std::string Extension; // ".nrrd", ".mha", ".nii", ".nii.gz"
   std::string Bytes;
-  bool Whole = false; // a valid file without trailing slack: any cut of 8+ bytes must fail
+  bool Whole = false;  // a valid file without trailing slack: any cut of 8+ bytes must fail
+  bool Refuse = false; // a past finding ("refuse-*" in the corpus): must be refused as it is
 };
 
 std::string Gzip(const std::string& data, int windowBits)
@@ -138,10 +139,12 @@ void AddCorpus(const std::string& dir, std::vector<Seed>& seeds)
   std::sort(names.begin(), names.end());
   for (const std::string& name : names)
   {
-    const char* ext = name.find("nii") != std::string::npos ? ".nii"
-      : name.find("mha") != std::string::npos               ? ".mha"
-      : name.find("nrrd") != std::string::npos              ? ".nrrd"
-                                                            : nullptr;
+    const bool gz = name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0;
+    const char* ext = gz                       ? ".nii.gz"
+      : name.find("nii") != std::string::npos  ? ".nii"
+      : name.find("mha") != std::string::npos  ? ".mha"
+      : name.find("nrrd") != std::string::npos ? ".nrrd"
+                                               : nullptr;
     if (!ext)
     {
       continue;
@@ -151,7 +154,7 @@ void AddCorpus(const std::string& dir, std::vector<Seed>& seeds)
     text << in.rdbuf();
     if (!text.str().empty())
     {
-      seeds.push_back({ ext, text.str(), false });
+      seeds.push_back({ ext, text.str(), false, name.rfind("refuse-", 0) == 0 });
     }
   }
 }
@@ -363,9 +366,23 @@ int main(int argc, char* argv[])
     return 2;
   }
   d.Work = work;
-  // The seeds themselves must be read whole.
+  // The seeds themselves must be read whole, past findings refused.
   for (const Seed& s : d.Seeds)
   {
+    if (s.Refuse)
+    {
+      const std::string path = d.Work + "/finding" + s.Extension;
+      std::ofstream(path, std::ios::binary) << s.Bytes;
+      vtkNew<vtkChainMailScanReader> reader;
+      reader->SetFileName(path.c_str());
+      reader->Update();
+      std::remove(path.c_str());
+      if (reader->GetLastError().empty())
+      {
+        d.Finding("a past finding is accepted again", s.Extension, s.Bytes);
+      }
+      continue;
+    }
     if (!s.Whole)
     {
       continue;
