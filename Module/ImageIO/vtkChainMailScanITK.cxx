@@ -38,7 +38,6 @@
 #include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
-#include <zlib.h>
 
 namespace fs = std::filesystem;
 

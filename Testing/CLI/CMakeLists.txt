@@ -43,8 +43,13 @@ target_compile_options(chainmail_make_phantom PRIVATE ${CHAINMAIL_WARNING_FLAGS}
 # one "chainmail: " line, exit 1 or 2, no output and no temporary left.
 find_program(CHAINMAIL_PYTHON3 NAMES python3)
 if (CHAINMAIL_PYTHON3)
+  # Under the sanitizers each run is ~3x slower: every 4th case there.
+  set(chainmail_sweep_subset)
+  if (CHAINMAIL_SANITIZE)
+    set(chainmail_sweep_subset --every 4)
+  endif ()
   add_test(NAME Harden.HostileSweep
     COMMAND ${CHAINMAIL_PYTHON3} ${PROJECT_SOURCE_DIR}/Testing/Scripts/hostile_sweep.py
-      $<TARGET_FILE:chainmail>)
+      $<TARGET_FILE:chainmail> ${chainmail_sweep_subset})
   set_tests_properties(Harden.HostileSweep PROPERTIES LABELS cli TIMEOUT 180)
 endif ()

@@ -1,11 +1,12 @@
 // libFuzzer: scan files through ChainMail::ImageIO's own checks, the ones that run before ITK
-// opens a file (header fields, data files, NIfTI header) and after it (geometry, MetaImage
-// voxel data, compression ratio). The first byte picks the format (.nrrd, .nhdr, .mha, .mhd,
-// .nii); the rest is the file. (Debian's ITK headers do not compile with Clang, so ITK's own
-// parsers are not under the fuzzer; the CLI tests and Testing/Data/Hostile cover them.)
+// opens a file (header fields, data files, NIfTI header) and after it (geometry, MetaImage,
+// NRRD and NIfTI voxel data, compression ratio). The first byte picks the format (.nrrd, .nhdr,
+// .mha, .mhd, .nii); the rest is the file. (Debian's ITK headers do not compile with Clang, so
+// ITK's own parsers are not under the fuzzer; the CLI tests and Testing/Data/Hostile cover them.)
 #include "vtkChainMailScanChecks.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -42,6 +43,20 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     error.clear();
     if (!vtkChainMailScanChecks::CheckMetaImageData(path, bytes % (4u << 20), error) &&
       error.empty())
+    {
+      std::abort();
+    }
+  }
+  // NRRD data (gzip decoded whole, ascii values in range) and NIfTI data likewise.
+  if (ok && size > 8 && (pick < 2 || pick == 4))
+  {
+    std::uint32_t bytes;
+    std::memcpy(&bytes, data + size - 4, 4);
+    const double count = bytes % (4u << 20);
+    error.clear();
+    const bool whole = pick < 2 ? vtkChainMailScanChecks::CheckNrrdData(path, count, error)
+                                : vtkChainMailScanChecks::CheckNiftiData(path, count, error);
+    if (!whole && (error.empty() || error.find('\n') != std::string::npos))
     {
       std::abort();
     }

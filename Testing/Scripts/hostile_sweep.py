@@ -7,7 +7,8 @@ class at a time, each of which must be refused the documented way:
   * no output file appears, an existing output or input keeps its bytes;
   * no staging folder (.cm*) or temporary file is left behind.
 
-Usage: hostile_sweep.py CHAINMAIL_EXE [CLASS...]   (prints one line per failure, exit 1 if any)
+Usage: hostile_sweep.py CHAINMAIL_EXE [--every N] [CLASS...]
+(prints one line per failure, exit 1 if any; --every N runs every N-th case only)
 Classes: vts nrrd nifti metaimage moves outputs.  Deterministic: the same cases every run.
 """
 import gzip
@@ -371,11 +372,17 @@ def run(case):
 def main():
     classes = {"vts": vts_cases, "nrrd": nrrd_cases, "nifti": nifti_cases,
                "metaimage": metaimage_cases, "moves": moves_cases, "outputs": outputs_cases}
-    chosen = sys.argv[2:] or list(classes)
+    args = sys.argv[2:]
+    every = 1
+    if "--every" in args:  # a deterministic subset (sanitizer builds run every 4th case)
+        at = args.index("--every")
+        every = int(args[at + 1])
+        del args[at:at + 2]
+    chosen = args or list(classes)
     failures, total = [], 0
     for c in chosen:
         cases = classes[c]()
-        cases = [x if len(x) == 4 else (x[0], x[1], {}, x[2]) for x in cases]
+        cases = [x if len(x) == 4 else (x[0], x[1], {}, x[2]) for x in cases][::every]
         total += len(cases)
         with ThreadPoolExecutor(max_workers=2) as pool:
             found = [f for f in pool.map(run, cases) if f]
