@@ -184,6 +184,34 @@ std::string Describe(const itk::ExceptionObject& e)
     }
     what = last;
   }
+  // NrrdIO's own words for the commonest header faults, said as a user reads them.
+  struct Plain
+  {
+    const char* Nrrd;
+    const char* Said;
+  };
+  static const Plain plain[] = {
+    { "don't yet have a valid dimension", "a per-axis field comes before a valid \"dimension\"" },
+    { "don't yet have a valid space dimension",
+      "a space field comes before a \"space\" or \"space dimension\" field" },
+    { "didn't see \": \" or \":=\" in line", "a header line is not \"key: value\"" },
+    { "hit end of header, but no \"data file\" given",
+      "its header runs to the end of the file: no blank line before the data, no data file" },
+    { "couldn't parse element", "its ascii data has a value that is not a number: element" },
+    { "couldn't parse encoding", "unknown encoding" },
+    { "Sorry, bzip2 encoding not available in NrrdIO",
+      "bzip2 encoding is not supported (ITK's NrrdIO is built without it); use gzip" },
+    { "parsed ", "a per-axis field has " },
+  };
+  for (const Plain& p : plain)
+  {
+    const std::size_t at = what.find(p.Nrrd);
+    if (at != std::string::npos)
+    {
+      what = p.Said + what.substr(at + std::strlen(p.Nrrd));
+      break;
+    }
+  }
   // MetaIO's "File cannot be read: PATH for reading. Reason: Success": its header parser gave
   // up (the path is in the caller's message already).
   if (what.find("File cannot be read") != std::string::npos)
