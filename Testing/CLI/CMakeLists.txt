@@ -3,9 +3,7 @@
 
 add_executable(TestChainMailCLI TestChainMailCLI.cxx TestChainMailScanCLI.cxx
   TestChainMailHardening.cxx)
-find_package(ZLIB REQUIRED) # Harden tests write gzip data themselves
 target_link_libraries(TestChainMailCLI PRIVATE
-  ZLIB::ZLIB
   chainmail_scan_test_utilities
   ChainMail::Deformation
   GTest::gtest_main
@@ -37,6 +35,10 @@ target_link_libraries(chainmail_make_phantom PRIVATE
   VTK::CommonDataModel
   VTK::IOXML)
 target_compile_options(chainmail_make_phantom PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+
+# The Harden tests write gzip data themselves.
+find_package(ZLIB REQUIRED)
+target_link_libraries(TestChainMailCLI PRIVATE ZLIB::ZLIB)
 
 # Hostile sweep (issue 12): about 400 generated bad inputs in six classes (.vts, NRRD, NIfTI,
 # MetaImage, moves/tables/options, outputs that alias inputs or each other); each must give
