@@ -810,3 +810,55 @@ TEST_F(Harden, NiftiFieldsAndAsciiNrrdOverflowAreRefusedNamingTheField)
     "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 18446744073709551618\nencoding: raw\n\n");
   ExpectBadInput(this->Run({ "info", wrapped }), "is not a size");
 }
+
+TEST_F(Harden, SignalsNeverLeaveANewDeformedImageBesideAnOldGrid)
+{
+  // SIGTERM at delays spread over the end of a run (writes and commit): afterwards either
+  // both outputs are old or both are new, and nothing is left behind.
+  const std::string ct = this->Path("ct.nii");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string moves = this->Moves("3 3 3 0 14 14\n4 4 4 1 15 15\n");
+  const std::string grid = this->Path("out.vts"), image = this->Path("image.nii");
+  auto start = [&]()
+  {
+    const pid_t pid = ::fork();
+    if (pid == 0)
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(CHAINMAIL_EXE, CHAINMAIL_EXE, "deform", ct.c_str(), "-o", grid.c_str(), "--moves",
+        moves.c_str(), "--relax", "20", "--deformed-image", image.c_str(),
+        static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    return pid;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t first = start();
+  ASSERT_GT(first, 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(first, &status, 0), first);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  const double runMs =
+    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  int interrupted = 0;
+  for (int n = 0; n < 12; ++n)
+  {
+    SCOPED_TRACE(n);
+    this->WriteText("out.vts", "old grid");
+    this->WriteText("image.nii", "old image");
+    const pid_t pid = start();
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(
+      std::chrono::microseconds(static_cast<long>(runMs * (0.4 + 0.06 * n) * 1000)));
+    ::kill(pid, SIGTERM);
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    interrupted += WIFSIGNALED(status) ? 1 : 0;
+    const bool oldGrid = Slurp(grid) == "old grid", oldImage = Slurp(image) == "old image";
+    EXPECT_EQ(oldGrid, oldImage) << "grid " << (oldGrid ? "old" : "new") << ", image "
+                                 << (oldImage ? "old" : "new");
+    EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
+  }
+  RecordProperty("interrupted", interrupted);
+}
