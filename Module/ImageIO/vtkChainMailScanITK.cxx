@@ -38,7 +38,6 @@
 #include <sys/stat.h>
 #include <system_error>
 #include <unistd.h>
-#include <zlib.h>
 
 namespace fs = std::filesystem;
 
@@ -185,6 +184,40 @@ std::string Describe(const itk::ExceptionObject& e)
     }
     what = last;
   }
+  // NrrdIO's own words for the commonest header faults, said as a user reads them.
+  struct Plain
+  {
+    const char* Nrrd;
+    const char* Said;
+  };
+  static const Plain plain[] = {
+    { "don't yet have a valid dimension", "a per-axis field comes before a valid \"dimension\"" },
+    { "don't yet have a valid space dimension",
+      "a space field comes before a \"space\" or \"space dimension\" field" },
+    { "didn't see \": \" or \":=\" in line", "a header line is not \"key: value\"" },
+    { "hit end of header, but no \"data file\" given",
+      "its header runs to the end of the file: no blank line before the data, no data file" },
+    { "couldn't parse element", "its ascii data has a value that is not a number: element" },
+    { "couldn't parse encoding", "unknown encoding" },
+    { "Sorry, bzip2 encoding not available in NrrdIO",
+      "bzip2 encoding is not supported (ITK's NrrdIO is built without it); use gzip" },
+    { "parsed ", "a per-axis field has " },
+  };
+  for (const Plain& p : plain)
+  {
+    const std::size_t at = what.find(p.Nrrd);
+    if (at != std::string::npos)
+    {
+      what = p.Said + what.substr(at + std::strlen(p.Nrrd));
+      break;
+    }
+  }
+  // MetaIO's "File cannot be read: PATH for reading. Reason: Success": its header parser gave
+  // up (the path is in the caller's message already).
+  if (what.find("File cannot be read") != std::string::npos)
+  {
+    what = "MetaIO cannot parse its header";
+  }
   return what.empty() ? std::string("ITK could not read it") : what;
 }
 
@@ -230,7 +263,7 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   const double bytes = voxels * static_cast<double>(componentBytes);
   if (bytes > maxBytes)
   {
-    error = what + " of " + Dims(dims) + " voxels needs " + FormatBytes(bytes) +
+    error = "is " + what + " of " + Dims(dims) + " voxels that needs " + FormatBytes(bytes) +
       ", more than the " + FormatBytes(maxBytes) + " allowed (physical memory by default)";
     return false;
   }
@@ -238,181 +271,36 @@ bool CheckSize(const std::string& what, const std::vector<std::size_t>& dims,
   {
     if (d > static_cast<std::size_t>(VTK_INT_MAX))
     {
-      error = what + " has " + Dims(dims) + " voxels, more than VTK holds along an axis";
+      error = "is " + what + " of " + Dims(dims) + " voxels, more than VTK holds along an axis";
       return false;
     }
   }
   if (voxels > static_cast<double>(VTK_ID_MAX) || (!dims.empty() && voxels < 1))
   {
-    error = what + " has " + Dims(dims) + " voxels";
+    error = "is " + what + " of " + Dims(dims) + " voxels, too many for VTK";
     return false;
   }
   return true;
 }
 
-// Whether the file holds all `bytes` of voxel data its header promises. ITK's MetaImage and
-// NIfTI readers print a warning and return a partly filled image for a truncated file;
-// NRRD throws by itself.
+// Whether the file holds all voxel data its header promises, decodable. ITK's MetaImage and
+// NIfTI readers print a warning and return a partly filled image for a truncated file, and
+// NrrdIO and niftilib take a corrupt gzip stream's output as voxels; the checks themselves
+// are in vtkChainMailScanChecks (no ITK there, so the fuzzers drive them).
 bool DataComplete(const std::string& path, const std::string& format, double voxels,
   double componentBytes, std::string& error)
 {
-  const double bytes = voxels * componentBytes;
-  std::error_code ec;
-  const double fileSize = static_cast<double>(fs::file_size(path, ec));
-  if (ec)
-  {
-    return true; // the reader itself reports unreadable files
-  }
-  auto shortBy = [&](double have, double need)
-  {
-    if (have >= need)
-    {
-      return false;
-    }
-    error = "is truncated: " + FormatBytes(have) + " of voxel data where the header promises " +
-      FormatBytes(need);
-    return true;
-  };
   if (format == "MetaImage")
   {
-    return vtkChainMailScanChecks::CheckMetaImageData(path, bytes, error);
+    return vtkChainMailScanChecks::CheckMetaImageData(path, voxels * componentBytes, error);
   }
   if (format == "NRRD")
   {
-    // NRRD reports a short raw block itself; a compressed one must not claim more than its
-    // bytes can expand to.
-    std::ifstream header(path, std::ios::binary);
-    std::string line, encoding;
-    bool detached = false;
-    std::streamoff dataStart = -1;
-    for (std::size_t read = 0; read < (1u << 20) && std::getline(header, line);)
-    {
-      read += line.size() + 1;
-      if (line.empty() || line == "\r")
-      {
-        dataStart = header.tellg();
-        break;
-      }
-      if (line.compare(0, 10, "encoding: ") == 0)
-      {
-        encoding = line.substr(10);
-      }
-      if (line.compare(0, 10, "data file:") == 0 || line.compare(0, 9, "datafile:") == 0)
-      {
-        detached = true;
-      }
-    }
-    const bool packed = encoding.compare(0, 2, "gz") == 0 || encoding.compare(0, 2, "bz") == 0;
-    if (!packed)
-    {
-      return true;
-    }
-    double available = -1;
-    if (detached)
-    {
-      available = 0;
-      for (const std::string& f : vtkChainMailScanChecks::DataFiles(path, "NRRD"))
-      {
-        available += static_cast<double>(fs::file_size(f, ec));
-      }
-    }
-    else if (dataStart >= 0)
-    {
-      available = fileSize - static_cast<double>(dataStart);
-    }
-    return available < 0 || vtkChainMailScanChecks::CheckCompressionRatio(bytes, available, error);
+    return vtkChainMailScanChecks::CheckNrrdData(path, voxels * componentBytes, error);
   }
-  std::ifstream in(path, std::ios::binary);
   if (format == "NIfTI")
   {
-    // The header gives what the file stores: bitpix and vox_offset. (ITK reports the voxels
-    // after scl_slope/scl_inter, often float where the file holds int16.) zlib reads plain
-    // and gzip files alike.
-    in.close();
-    gzFile gz = gzopen(path.c_str(), "rb");
-    if (!gz)
-    {
-      return true;
-    }
-    unsigned char head[552] = { 0 };
-    const int got = gzread(gz, head, sizeof(head));
-    std::int32_t sizeofHeader = 0;
-    std::memcpy(&sizeofHeader, head, 4);
-    const bool swapped = sizeofHeader != 348 && sizeofHeader != 540;
-    auto field = [&](int at, int n, void* out)
-    {
-      unsigned char b[8];
-      std::memcpy(b, head + at, n);
-      if (swapped)
-      {
-        std::reverse(b, b + n);
-      }
-      std::memcpy(out, b, n);
-    };
-    field(0, 4, &sizeofHeader);
-    std::int16_t bitpix = 0;
-    double offset = -1;
-    if (got >= 348 && sizeofHeader == 348)
-    {
-      float voxOffset;
-      field(72, 2, &bitpix);
-      field(108, 4, &voxOffset);
-      offset = voxOffset;
-    }
-    else if (got >= 540 && sizeofHeader == 540)
-    {
-      std::int64_t voxOffset;
-      field(14, 2, &bitpix);
-      field(168, 8, &voxOffset);
-      offset = static_cast<double>(voxOffset);
-    }
-    if (!(offset >= 0) || bitpix <= 0)
-    {
-      gzclose(gz);
-      // CheckHeader has refused a corrupt header size; what is left is a header ITK took.
-      error = "has a corrupt NIfTI header (bitpix " + std::to_string(bitpix) + ")";
-      return false;
-    }
-    const double need = std::max(offset, static_cast<double>(sizeofHeader)) + voxels * bitpix / 8.0;
-    const bool compressed = !gzdirect(gz);
-    if (!compressed)
-    {
-      gzclose(gz);
-      return !shortBy(fileSize - offset, voxels * bitpix / 8.0);
-    }
-    if (!vtkChainMailScanChecks::CheckCompressionRatio(need, fileSize, error))
-    {
-      gzclose(gz);
-      return false;
-    }
-    // A complete gzip stream ends with its uncompressed size modulo 2^32. When that does not
-    // match (several gzip members, or a cut file), count what decompresses.
-    unsigned char tail[4] = { 0, 0, 0, 0 };
-    std::ifstream raw(path, std::ios::binary);
-    raw.seekg(-4, std::ios::end);
-    raw.read(reinterpret_cast<char*>(tail), 4);
-    const std::uint32_t isize =
-      tail[0] | (tail[1] << 8) | (tail[2] << 16) | (static_cast<std::uint32_t>(tail[3]) << 24);
-    if (raw && isize == static_cast<std::uint32_t>(std::fmod(need, 4294967296.0)))
-    {
-      gzclose(gz);
-      return true;
-    }
-    double total = got > 0 ? got : 0;
-    std::vector<unsigned char> chunk(1 << 20);
-    for (int n; (n = gzread(gz, chunk.data(), static_cast<unsigned>(chunk.size()))) > 0;)
-    {
-      total += n;
-    }
-    int zerr = Z_OK;
-    gzerror(gz, &zerr);
-    gzclose(gz);
-    if (zerr != Z_OK && zerr != Z_STREAM_END && zerr != Z_BUF_ERROR)
-    {
-      error = "is corrupt: its gzip stream cannot be decompressed";
-      return false;
-    }
-    return !shortBy(total - offset, voxels * bitpix / 8.0);
+    return vtkChainMailScanChecks::CheckNiftiData(path, voxels, error);
   }
   return true;
 }
@@ -470,7 +358,7 @@ bool ReadSeriesAs(
   reader->SetFileNames(files);
   reader->UpdateOutputInformation();
   const auto size = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
-  if (!CheckSize("the DICOM series", { size[0], size[1], size[2] }, sizeof(T), maxBytes, error))
+  if (!CheckSize("a DICOM series", { size[0], size[1], size[2] }, sizeof(T), maxBytes, error))
   {
     return false;
   }
@@ -612,16 +500,7 @@ double PhysicalMemoryBytes()
 
 std::string FormatBytes(double bytes)
 {
-  const char* units[] = { "bytes", "KiB", "MiB", "GiB", "TiB", "PiB" };
-  int u = 0;
-  while (bytes >= 1024.0 && u < 5)
-  {
-    bytes /= 1024.0;
-    ++u;
-  }
-  char text[64];
-  std::snprintf(text, sizeof(text), u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
-  return text;
+  return vtkChainMailScanChecks::FormatBytes(bytes);
 }
 
 //------------------------------------------------------------------------------
@@ -685,7 +564,7 @@ bool ReadFile(const std::string& path, double maxBytes, vtkImageData* image, std
         ", which VTK cannot hold";
       return false;
     }
-    if (!CheckSize("the image", dims, io->GetComponentSize(), maxBytes, error))
+    if (!CheckSize("an image", dims, io->GetComponentSize(), maxBytes, error))
     {
       return false;
     }
@@ -785,6 +664,21 @@ public:
     return 144.0 + length > static_cast<double>(size);
   }
 
+  // A name a slice would have: no extension, or .dcm / .ima / .dicom (not readme.txt).
+  static bool LooksLikeSlice(const std::string& name)
+  {
+    const std::size_t dot = name.find_last_of('.');
+    if (dot == std::string::npos || dot == 0)
+    {
+      return true;
+    }
+    std::string ext = name.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext == "dcm" || ext == "ima" || ext == "dicom" ||
+      ext.find_first_not_of("0123456789") == std::string::npos;
+  }
+
   SeriesFolder(const std::string& directory, std::vector<std::string>* warnings)
     : Path(directory)
   {
@@ -796,6 +690,7 @@ public:
       const std::string name = entry.path().filename().string();
       struct stat st;
       const char* why = nullptr;
+      std::string shortText;
       if (::stat(entry.path().c_str(), &st) != 0)
       {
         why = errno == ELOOP ? "a loop of symbolic links"
@@ -813,6 +708,13 @@ public:
       else if (::access(entry.path().c_str(), R_OK) != 0)
       {
         why = "not readable";
+      }
+      else if (st.st_size < 132 && LooksLikeSlice(name))
+      {
+        // GDCM drops it without a word: a slice cut this short would vanish from the series.
+        shortText = std::to_string(st.st_size) +
+          " bytes, too short for a DICOM file (128-byte preamble and \"DICM\"); a cut slice?";
+        why = shortText.c_str();
       }
       else if (CutFileMetaHeader(entry.path().string(), st.st_size))
       {
@@ -1120,7 +1022,7 @@ bool ReadSeries(const std::string& directory, const std::string& uid, int index,
     io->ReadImageInformation();
     const std::vector<std::size_t> seriesDims = { io->GetDimensions(0), io->GetDimensions(1),
       files.size() };
-    if (!CheckSize("the DICOM series", seriesDims, io->GetComponentSize(), maxBytes, error))
+    if (!CheckSize("a DICOM series", seriesDims, io->GetComponentSize(), maxBytes, error))
     {
       return false;
     }
