@@ -13,8 +13,7 @@
 #include <cstdlib>
 
 #ifdef __SSE2__
-#include "vtkChainMailLatticeRelaxationAVX.h"
-#include <emmintrin.h> // the float relaxation kernel for interior rows
+#include "vtkChainMailLatticeRelaxationKernels.h"
 #endif
 
 using chainmail::Box3;
@@ -26,16 +25,26 @@ namespace
 #ifdef __SSE2__
 // CHAINMAIL_NO_AVX (set to anything) keeps the SSE2 kernel, CHAINMAIL_NO_AVX512 the 8-lane
 // one at most, for tests and comparisons.
+// CHAINMAIL_AVX_KERNEL / CHAINMAIL_AVX512_KERNEL: the compiler took the unit's flag
+// (CMakeLists.txt), so the kernel exists.
 bool HaveAVX()
 {
+#ifdef CHAINMAIL_AVX_KERNEL
   static const bool have = __builtin_cpu_supports("avx");
   return have && !std::getenv("CHAINMAIL_NO_AVX");
+#else
+  return false;
+#endif
 }
 
 bool HaveAVX512()
 {
+#ifdef CHAINMAIL_AVX512_KERNEL
   static const bool have = __builtin_cpu_supports("avx512f");
   return have && HaveAVX() && !std::getenv("CHAINMAIL_NO_AVX512");
+#else
+  return false;
+#endif
 }
 #endif
 
@@ -207,6 +216,7 @@ struct RegularHalfSweep : SweepTally
 #ifdef __SSE2__
   bool UseAVX = false;
   bool UseAVX512 = false;
+  chainmail::RelaxRowSSE2Constants SSE2;
   chainmail::RelaxRowAVXConstants AVX;
   chainmail::RelaxRowAVX512Constants AVX512;
 #endif
@@ -241,18 +251,25 @@ struct RegularHalfSweep : SweepTally
     {
       this->UseAVX = HaveAVX();
       this->UseAVX512 = HaveAVX512();
+#ifdef CHAINMAIL_AVX512_KERNEL
       if (this->UseAVX512)
       {
         chainmail::PrepareRelaxRowAVX512(reinterpret_cast<const float(*)[6]>(this->Elastic),
           reinterpret_cast<const float(*)[6]>(this->Limit), static_cast<float>(in.Eps),
           static_cast<float>(alpha), in.Stride[1], in.Stride[2], this->AVX512);
       }
+#endif
+      chainmail::PrepareRelaxRowSSE2(reinterpret_cast<const float(*)[6]>(this->Elastic),
+        reinterpret_cast<const float(*)[6]>(this->Limit), static_cast<float>(in.Eps),
+        static_cast<float>(alpha), in.Stride[1], in.Stride[2], this->SSE2);
+#ifdef CHAINMAIL_AVX_KERNEL
       if (this->UseAVX)
       {
         chainmail::PrepareRelaxRowAVX(reinterpret_cast<const float(*)[6]>(this->Elastic),
           reinterpret_cast<const float(*)[6]>(this->Limit), static_cast<float>(in.Eps),
           static_cast<float>(alpha), in.Stride[1], in.Stride[2], this->AVX);
       }
+#endif
     }
 #endif
   }
@@ -333,116 +350,42 @@ struct RegularHalfSweep : SweepTally
       scalar(0);
       i = 2;
     }
+    // Sixteen, then eight, then four lanes at a time while they fit; a held element's block
+    // goes the scalar way.
+    const vtkIdType rowStart = j * in.Stride[1] + k * in.Stride[2];
+    const vtkIdType heldInRow = this->Held - rowStart;
+    const int held = heldInRow >= 0 && heldInRow < in.Dims[0] ? static_cast<int>(heldInRow) : -1;
+    int movedMin = std::numeric_limits<int>::max(), movedMax = -1;
+#ifdef CHAINMAIL_AVX512_KERNEL
+    if (this->UseAVX512)
+    {
+      i = chainmail::RelaxRowAVX512(
+        this->X, rowStart, i, last, held, this->AVX512, &maxMove, &movedMin, &movedMax);
+    }
+#endif
+#ifdef CHAINMAIL_AVX_KERNEL
     if (this->UseAVX)
     {
-      // Sixteen, then eight lanes at a time while they fit; this kernel takes the rest (and a
-      // held block).
-      const vtkIdType rowStart = j * in.Stride[1] + k * in.Stride[2];
-      const vtkIdType heldInRow = this->Held - rowStart;
-      const int held = heldInRow >= 0 && heldInRow < in.Dims[0] ? static_cast<int>(heldInRow) : -1;
-      int movedMin = std::numeric_limits<int>::max(), movedMax = -1;
-      if (this->UseAVX512)
-      {
-        i = chainmail::RelaxRowAVX512(
-          this->X, rowStart, i, last, held, this->AVX512, &maxMove, &movedMin, &movedMax);
-      }
       i = chainmail::RelaxRowAVX(
         this->X, rowStart, i, last, held, this->AVX, &maxMove, &movedMin, &movedMax);
-      if (movedMax >= 0)
-      {
-        moved.Add(movedMin, j, k);
-        moved.Add(movedMax, j, k);
-      }
     }
-    const vtkIdType offsets[6] = { 3, -3, 3 * in.Stride[1], -3 * in.Stride[1], 3 * in.Stride[2],
-      -3 * in.Stride[2] };
-    __m128 elasticLo[6][3], elasticHi[6][3], limitLo[6][3], limitHi[6][3];
-    for (int d = 0; d < 6; ++d)
+#endif
+    for (;;)
     {
-      const float* el = this->Elastic[d / 2][d % 2];
-      const float* li = this->Limit[d / 2][d % 2];
-      for (int v = 0; v < 3; ++v)
+      i = chainmail::RelaxRowSSE2(
+        this->X, rowStart, i, last, held, this->SSE2, &maxMove, &movedMin, &movedMax);
+      if (i + 3 > last)
       {
-        float r[4][4];
-        for (int q = 0; q < 4; ++q)
-        {
-          const int c = (4 * v + q) % 3;
-          r[0][q] = el[c] - eps;
-          r[1][q] = el[3 + c] + eps;
-          r[2][q] = li[c];
-          r[3][q] = li[3 + c];
-        }
-        elasticLo[d][v] = _mm_loadu_ps(r[0]);
-        elasticHi[d][v] = _mm_loadu_ps(r[1]);
-        limitLo[d][v] = _mm_loadu_ps(r[2]);
-        limitHi[d][v] = _mm_loadu_ps(r[3]);
+        break;
       }
+      scalar(i); // the held element stays; its block goes the scalar way
+      scalar(i + 2);
+      i += 4;
     }
-    // Lanes of this colour: elements 0 and 2 of a block that starts on this colour.
-    __m128 mine[3];
-    for (int v = 0; v < 3; ++v)
+    if (movedMax >= 0)
     {
-      alignas(16) uint32_t bits[4];
-      for (int q = 0; q < 4; ++q)
-      {
-        bits[q] = ((4 * v + q) / 3) % 2 == 0 ? 0xffffffffu : 0u;
-      }
-      mine[v] = _mm_load_ps(reinterpret_cast<const float*>(bits));
-    }
-    const __m128 rate = _mm_set1_ps(alpha / 6.0f);
-    const __m128 signBits = _mm_set1_ps(-0.0f);
-    for (; i + 3 <= last; i += 4)
-    {
-      const vtkIdType e = i + j * in.Stride[1] + k * in.Stride[2];
-      if (this->Held >= e && this->Held < e + 4)
-      {
-        scalar(i); // the held element stays; its block goes the scalar way
-        scalar(i + 2);
-        continue;
-      }
-      float* x = this->X + 3 * e;
-      __m128 old[3], sum[3], lo[3], hi[3];
-      for (int v = 0; v < 3; ++v)
-      {
-        old[v] = _mm_loadu_ps(x + 4 * v);
-        sum[v] = _mm_setzero_ps();
-        lo[v] = _mm_set1_ps(-std::numeric_limits<float>::max());
-        hi[v] = _mm_set1_ps(std::numeric_limits<float>::max());
-      }
-      for (int d = 0; d < 6; ++d)
-      {
-        for (int v = 0; v < 3; ++v)
-        {
-          const __m128 n = _mm_loadu_ps(x + offsets[d] + 4 * v);
-          const __m128 dd = _mm_sub_ps(n, old[v]);
-          const __m128 inside = _mm_min_ps(_mm_max_ps(dd, elasticLo[d][v]), elasticHi[d][v]);
-          sum[v] = _mm_add_ps(sum[v], _mm_sub_ps(dd, inside));
-          lo[v] = _mm_max_ps(lo[v], _mm_sub_ps(n, limitHi[d][v]));
-          hi[v] = _mm_min_ps(hi[v], _mm_sub_ps(n, limitLo[d][v]));
-        }
-      }
-      __m128 change = _mm_setzero_ps();
-      for (int v = 0; v < 3; ++v)
-      {
-        const __m128 step = _mm_add_ps(old[v], _mm_mul_ps(rate, sum[v]));
-        const __m128 clamped = _mm_min_ps(_mm_max_ps(step, lo[v]), hi[v]);
-        // Keep a lane where its limits leave no room, where nothing pulls, or of the other
-        // colour.
-        const __m128 take = _mm_and_ps(
-          _mm_and_ps(_mm_cmple_ps(lo[v], hi[v]), _mm_cmpneq_ps(sum[v], _mm_setzero_ps())), mine[v]);
-        const __m128 next = _mm_or_ps(_mm_and_ps(take, clamped), _mm_andnot_ps(take, old[v]));
-        change = _mm_max_ps(change, _mm_andnot_ps(signBits, _mm_sub_ps(next, old[v])));
-        _mm_storeu_ps(x + 4 * v, next);
-      }
-      alignas(16) float lanes[4];
-      _mm_store_ps(lanes, change);
-      const double most = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
-      if (most > 0.0)
-      {
-        maxMove = std::max(maxMove, most);
-        moved.Add(i, j, k);
-        moved.Add(i + 2, j, k);
-      }
+      moved.Add(movedMin, j, k);
+      moved.Add(movedMax, j, k);
     }
     return i;
   }

@@ -1,6 +1,8 @@
-// Compiled with -mavx (see CMakeLists.txt): plain loops and intrinsics only, no inline
-// functions shared with other translation units.
-#include "vtkChainMailLatticeRelaxationAVX.h"
+// Compiled with -mavx or /arch:AVX (see CMakeLists.txt): plain loops and intrinsics
+// only, no inline functions shared with other translation units.
+#include "vtkChainMailLatticeRelaxationKernels.h"
+
+#ifdef __AVX__ // else the compiler took no -mavx (or its equivalent): nothing here
 
 #include <immintrin.h>
 
@@ -115,3 +117,4 @@ int RelaxRowAVX(float* x, long long rowStart, int i, int last, int held,
   return i;
 }
 }
+#endif

@@ -1,6 +1,8 @@
-// Compiled with -mavx512f (see CMakeLists.txt): plain loops and intrinsics only, no inline
-// functions shared with other translation units.
-#include "vtkChainMailLatticeRelaxationAVX.h"
+// Compiled with -mavx512f or /arch:AVX512 (see CMakeLists.txt): plain loops and intrinsics only, no
+// inline functions shared with other translation units.
+#include "vtkChainMailLatticeRelaxationKernels.h"
+
+#ifdef __AVX512F__ // else the compiler took no -mavx512f (or its equivalent): nothing here
 
 // GCC 12's AVX-512 headers start some casts and extracts from an undefined vector and then
 // warn about it (-Wmaybe-uninitialized) where they are inlined: a known false positive.
@@ -121,3 +123,4 @@ int RelaxRowAVX512(float* x, long long rowStart, int i, int last, int held,
   return i;
 }
 }
+#endif
