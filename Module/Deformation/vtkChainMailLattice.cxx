@@ -402,10 +402,11 @@ bool vtkChainMailLattice::ValidateLimits(
   const vtkChainMailTissueTable::Tissue& limits, std::string& why)
 {
   vtkChainMailTissueTable::Tissue t = limits;
-  t.Label = 1;
-  if (!vtkChainMailTissueTable::Validate(t, why))
+  t.Label = 1; // the default material has no label to check or name
+  vtkChainMailTissueTable::Problem problem;
+  if (!vtkChainMailTissueTable::Check(t, problem))
   {
-    why = why.substr(why.find(": ") + 2); // the default material has no label to name
+    why = problem.Describe();
     return false;
   }
   return true;

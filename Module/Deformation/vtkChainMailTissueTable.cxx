@@ -82,15 +82,17 @@ vtkChainMailTissueTable::vtkChainMailTissueTable() = default;
 vtkChainMailTissueTable::~vtkChainMailTissueTable() = default;
 
 //------------------------------------------------------------------------------
-bool vtkChainMailTissueTable::Validate(const Tissue& t, std::string& why)
+bool vtkChainMailTissueTable::Check(const Tissue& t, Problem& problem)
 {
-  std::ostringstream err;
-  const char axis[3] = { 'i', 'j', 'k' };
+  problem = Problem();
   if (t.Label <= 0)
   {
-    err << "tissue label " << t.Label << ": labels must be > 0 (0 is not part of the object)";
+    problem.Field = "label";
+    problem.Value = t.Label;
+    problem.Rule = "> 0 (0 is not part of the object)";
+    return false;
   }
-  for (int a = 0; a < 3 && err.str().empty(); ++a)
+  for (int a = 0; a < 3; ++a)
   {
     const char* field = nullptr;
     const char* rule = nullptr;
@@ -121,23 +123,69 @@ bool vtkChainMailTissueTable::Validate(const Tissue& t, std::string& why)
     }
     if (field)
     {
-      err << Label(t) << ": " << field << " along " << axis[a] << " is " << value << ", must be "
-          << rule;
+      problem.Field = field;
+      problem.Axis = a;
+      problem.Value = value;
+      problem.Rule = rule;
+      return false;
     }
   }
-  if (err.str().empty() && !InRange(t.Relaxation, 0.0, 1.0))
+  if (!InRange(t.Relaxation, 0.0, 1.0))
   {
-    err << Label(t) << ": relaxation is " << t.Relaxation << ", must be in [0, 1]";
+    problem.Field = "relaxation";
+    problem.Value = t.Relaxation;
+    problem.Rule = "in [0, 1]";
+    return false;
   }
-  for (int c = 0; c < 3 && err.str().empty(); ++c)
+  for (int c = 0; c < 3; ++c)
   {
     if (!InRange(t.Color[c], 0.0, 1.0))
     {
-      err << Label(t) << ": color components must be in [0, 1]";
+      problem.Field = "color";
+      problem.Value = t.Color[c];
+      problem.Rule = "in [0, 1]";
+      return false;
     }
   }
-  why = err.str();
-  return why.empty();
+  return true;
+}
+
+std::string vtkChainMailTissueTable::Problem::Describe() const
+{
+  std::ostringstream os;
+  if (this->Field == "label")
+  {
+    os << "labels must be " << this->Rule;
+  }
+  else if (this->Field == "color")
+  {
+    os << "color components must be " << this->Rule;
+  }
+  else
+  {
+    os << this->Field;
+    if (this->Axis >= 0)
+    {
+      const char axis[3] = { 'i', 'j', 'k' };
+      os << " along " << axis[this->Axis];
+    }
+    os << " is " << this->Value << ", must be " << this->Rule;
+  }
+  return os.str();
+}
+
+bool vtkChainMailTissueTable::Validate(const Tissue& t, std::string& why)
+{
+  Problem problem;
+  if (Check(t, problem))
+  {
+    why.clear();
+    return true;
+  }
+  // The label problem names the bad label itself, the others the tissue.
+  why = (problem.Field == "label" ? "tissue label " + std::to_string(t.Label) : Label(t)) + ": " +
+    problem.Describe();
+  return false;
 }
 
 bool vtkChainMailTissueTable::SetTissue(const Tissue& tissue)

@@ -54,7 +54,26 @@ public:
   };
 
   /**
-   * Check a tissue; on failure `why` names the label and the field.
+   * What is wrong with a tissue, kept apart until it is shown: the field ("compression",
+   * "relaxation", "color", "label"), its lattice axis (0..2, -1 for none), the value and the
+   * rule it breaks ("in (0, 1]").
+   */
+  struct Problem
+  {
+    std::string Field;
+    int Axis = -1;
+    double Value = 0.0;
+    std::string Rule;
+    /** The problem without the tissue: "compression along i is 0, must be in (0, 1]". */
+    std::string Describe() const;
+  };
+
+  /** Check a tissue; false with `problem` set at its first broken rule. */
+  static bool Check(const Tissue& tissue, Problem& problem);
+
+  /**
+   * Check a tissue; on failure `why` names the label and the field (Check's problem, formatted
+   * with the tissue's label and name).
    */
   static bool Validate(const Tissue& tissue, std::string& why);
 
