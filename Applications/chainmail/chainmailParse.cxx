@@ -30,10 +30,18 @@ std::string Trim(const std::string& s)
   return s.substr(b, e - b + 1);
 }
 
-// strtod accepting only a whole token: "1.5x", "" and " " are not numbers.
+// strtod accepting only a whole decimal token: "1.5x", "", " " and hexadecimal ("0x10",
+// "0x1p4", which strtod would take) are not numbers; "inf" and "nan" parse, to be refused as
+// not finite.
 bool ToDouble(const std::string& token, double& value)
 {
   if (token.empty() || std::strchr(Space, token[0]))
+  {
+    return false;
+  }
+  const std::size_t digits = token[0] == '+' || token[0] == '-' ? 1 : 0;
+  if (token.size() > digits + 1 && token[digits] == '0' &&
+    (token[digits + 1] == 'x' || token[digits + 1] == 'X'))
   {
     return false;
   }

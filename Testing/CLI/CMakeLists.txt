@@ -35,3 +35,14 @@ target_link_libraries(chainmail_make_phantom PRIVATE
   VTK::CommonDataModel
   VTK::IOXML)
 target_compile_options(chainmail_make_phantom PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+
+# The generators parse their command line: --help prints the usage (it once named the output
+# file), a missing or extra argument is a usage error.
+foreach (generator IN ITEMS make_block make_phantom)
+  add_test(NAME Generators.${generator}.HelpPrintsUsage COMMAND chainmail_${generator} --help)
+  set_tests_properties(Generators.${generator}.HelpPrintsUsage PROPERTIES
+    LABELS cli PASS_REGULAR_EXPRESSION "Usage:.*OUTPUT")
+  add_test(NAME Generators.${generator}.NoOutputIsAUsageError COMMAND chainmail_${generator})
+  set_tests_properties(Generators.${generator}.NoOutputIsAUsageError PROPERTIES
+    LABELS cli WILL_FAIL TRUE)
+endforeach ()

@@ -852,6 +852,22 @@ TEST_F(CLI, MovesNonNumberTarget)
   this->ExpectBadInput(this->Deform(this->Box(), moves), moves + ":1: expected");
 }
 
+TEST_F(CLI, MovesHexadecimalTargetIsMalformed)
+{
+  // strtod reads hexadecimal floats; the moves file, like every number option, takes decimal.
+  for (const char* hex : { "0x10", "-0X1p4", "+0x2" })
+  {
+    const std::string moves = this->Moves(std::string("2 1 1 ") + hex + " 1 1\n");
+    this->ExpectBadInput(this->Deform(this->Box(), moves), moves + ":1: expected");
+  }
+}
+
+TEST_F(CLI, LimitHexadecimalIsNotANumber)
+{
+  this->ExpectBadInput(
+    this->Deform(this->Box(), this->Moves(GoodMove), { "--stretch", "0x2" }), "not a number");
+}
+
 TEST_F(CLI, MovesTrailingCommentIsMalformed)
 {
   const std::string moves = this->Moves("2 1 1 2.1 1 1 # drag\n");

@@ -2,6 +2,8 @@
 // char point array "Pinned" set on the bottom face (k = 0). Run once, commit the output:
 //   make_block Data/block.vts
 
+#include "GeneratorOptions.h"
+
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -9,14 +11,17 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLStructuredGridWriter.h"
 
-#include <cstdio>
+#include <string>
 
 int main(int argc, char** argv)
 {
-  if (argc != 2)
+  std::string output;
+  int status = 0;
+  if (!chainmail::ParseGeneratorOutput(argc, argv, "make_block",
+        "Write the shipped Data/block.vts: a 16x16x8 block with the bottom face pinned.", output,
+        status))
   {
-    std::fprintf(stderr, "usage: make_block OUTPUT.vts\n");
-    return 2;
+    return status;
   }
   const int dims[3] = { 16, 16, 8 };
   vtkNew<vtkPoints> points;
@@ -41,7 +46,7 @@ int main(int argc, char** argv)
 
   vtkNew<vtkXMLStructuredGridWriter> writer;
   writer->SetInputData(grid);
-  writer->SetFileName(argv[1]);
+  writer->SetFileName(output.c_str());
   // ASCII: small for integer coordinates and readable in a diff.
   writer->SetDataModeToAscii();
   return writer->Write() ? 0 : 1;

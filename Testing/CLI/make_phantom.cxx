@@ -4,6 +4,8 @@
 // array "Pinned" on the object's bottom face. Run once, commit the output:
 //   make_phantom Data/phantom.vts
 
+#include "GeneratorOptions.h"
+
 #include "vtkIntArray.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -12,7 +14,7 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkXMLStructuredGridWriter.h"
 
-#include <cstdio>
+#include <string>
 
 namespace
 {
@@ -54,10 +56,13 @@ int Label(int i, int j, int k)
 
 int main(int argc, char** argv)
 {
-  if (argc != 2)
+  std::string output;
+  int status = 0;
+  if (!chainmail::ParseGeneratorOutput(argc, argv, "make_phantom",
+        "Write the shipped Data/phantom.vts: a 20x20x10 abdomen-like phantom with tissue labels.",
+        output, status))
   {
-    std::fprintf(stderr, "usage: make_phantom OUTPUT.vts\n");
-    return 2;
+    return status;
   }
   vtkNew<vtkPoints> points;
   points->SetDataTypeToFloat();
@@ -86,7 +91,7 @@ int main(int argc, char** argv)
 
   vtkNew<vtkXMLStructuredGridWriter> writer;
   writer->SetInputData(grid);
-  writer->SetFileName(argv[1]);
+  writer->SetFileName(output.c_str());
   // ASCII: small for integer coordinates and readable in a diff.
   writer->SetDataModeToAscii();
   return writer->Write() ? 0 : 1;
