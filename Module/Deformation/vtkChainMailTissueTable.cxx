@@ -239,18 +239,6 @@ const vtkChainMailTissueTable::Tissue* vtkChainMailTissueTable::FindTissue(int l
   return nullptr;
 }
 
-void vtkChainMailTissueTable::SetUniform(
-  const double compression[3], const double stretch[3], const double shear[3])
-{
-  Tissue t;
-  t.Name = "uniform";
-  std::copy_n(compression, 3, t.Compression);
-  std::copy_n(stretch, 3, t.Stretch);
-  std::copy_n(shear, 3, t.Shear);
-  this->Tissues.assign(1, t);
-  this->Modified();
-}
-
 //------------------------------------------------------------------------------
 bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
 {

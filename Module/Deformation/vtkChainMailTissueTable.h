@@ -86,9 +86,6 @@ public:
   /** The tissue with `label`, or nullptr. */
   const Tissue* FindTissue(int label) const;
 
-  /** One material for the whole object, from uniform limits (label 1). */
-  void SetUniform(const double compression[3], const double stretch[3], const double shear[3]);
-
   ///@{
   /** Read or parse the JSON form; on failure the table is unchanged and GetLastError says why. */
   bool ReadJSON(const std::string& path);

@@ -366,6 +366,60 @@ TEST(ImageToGrid, FlippedDirectionGivesAxesAlongWorldAxes)
   EXPECT_TRUE(chainmail->GetLattice()->IsInitialized()) << chainmail->GetLastError();
 }
 
+TEST(ImageToGrid, AlignAxesOffKeepsTheImageOrder)
+{
+  PhantomGeometry g;
+  const double d[9] = { -1, 0, 0, 0, 0, 1, 0, -1, 0 };
+  std::copy(d, d + 9, g.Direction);
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom(g);
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->AlignAxesOff();
+  build->Update();
+  vtkStructuredGrid* grid = build->GetOutput();
+  int dims[3], image[3];
+  grid->GetDimensions(dims);
+  ct->GetDimensions(image);
+  EXPECT_EQ(dims[0], image[0]);
+  EXPECT_EQ(dims[1], image[1]);
+  EXPECT_EQ(dims[2], image[2]);
+  EXPECT_EQ(build->GetGridAxis()[0], 1);
+  EXPECT_EQ(build->GetGridAxis()[1], 2);
+  EXPECT_EQ(build->GetGridAxis()[2], 3);
+  // Grid point p is voxel p, at the voxel's world position (image i runs along -x).
+  double a[3], b[3];
+  for (const vtkIdType p : { vtkIdType(0), vtkIdType(5), ct->GetNumberOfPoints() - 1 })
+  {
+    grid->GetPoint(p, a);
+    ct->GetPoint(p, b);
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_NEAR(a[c], b[c], 1e-4) << p << " " << c;
+    }
+  }
+  grid->GetPoint(0, a);
+  grid->GetPoint(1, b);
+  EXPECT_LT(b[0] - a[0], -0.5);
+}
+
+TEST(ImageToGrid, GeometryToleranceIsRelativeToTheSpacing)
+{
+  vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
+  vtkSmartPointer<vtkImageData> labels = PhantomLabels(ct);
+  labels->SetSpacing(0.8, 0.9, 1.5 * (1 + 1e-2)); // 1% off along k
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(ct);
+  build->SetLabelsData(labels);
+  build->Update();
+  EXPECT_NE(build->GetLastError().find("spacing"), std::string::npos) << build->GetLastError();
+  build->SetGeometryTolerance(2e-2);
+  build->Update();
+  EXPECT_EQ(build->GetLastError(), "");
+  EXPECT_EQ(build->GetOutput()->GetNumberOfPoints(), ct->GetNumberOfPoints());
+  build->SetGeometryTolerance(5.0); // clamped to 1
+  EXPECT_EQ(build->GetGeometryTolerance(), 1.0);
+}
+
 TEST(ImageToGrid, LabelGeometryIsChecked)
 {
   vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
