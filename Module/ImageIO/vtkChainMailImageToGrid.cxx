@@ -47,9 +47,319 @@ vtkIdType Kept(int n, int s)
   return n <= 0 ? 0 : (n - 1) / s + 1;
 }
 
-// The scan's own arrays on the elements (voxel(p) is the voxel of grid point p).
-template <typename VoxelOf>
-void PassArrays(vtkImageData* scan, vtkStructuredGrid* output, const VoxelOf& voxel, bool whole)
+// Where the grid lies in the scan: the voxel region, the stride and the axis order, and the
+// voxel of each grid point.
+struct GridLayout
+{
+  int Region[6];
+  int Stride[3];
+  int Kept[3];
+  int Perm[3];  // grid axis Perm[a] (world x, y or z) runs along image axis a...
+  bool Flip[3]; // ...reversed when Flip[a]
+  int Dims[3];
+
+  vtkIdType Count() const
+  {
+    return static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
+  }
+  bool ImageOrder() const
+  {
+    return this->Perm[0] == 0 && this->Perm[1] == 1 && this->Perm[2] == 2 && !this->Flip[0] &&
+      !this->Flip[1] && !this->Flip[2];
+  }
+  // The voxel of grid point p.
+  void Voxel(vtkIdType p, int ijk[3]) const
+  {
+    const vtkIdType gx = this->Dims[0], gxy = static_cast<vtkIdType>(this->Dims[0]) * this->Dims[1];
+    const int g[3] = { static_cast<int>(p % gx), static_cast<int>((p / gx) % this->Dims[1]),
+      static_cast<int>(p / gxy) };
+    for (int a = 0; a < 3; ++a)
+    {
+      const int t = this->Flip[a] ? this->Kept[a] - 1 - g[this->Perm[a]] : g[this->Perm[a]];
+      ijk[a] = this->Region[2 * a] + t * this->Stride[a];
+    }
+  }
+  // What the filter reports of the last build.
+  void Report(int region[6], int strideUsed[3], int gridAxis[3]) const
+  {
+    std::copy(this->Region, this->Region + 6, region);
+    std::copy(this->Stride, this->Stride + 3, strideUsed);
+    for (int a = 0; a < 3; ++a)
+    {
+      gridAxis[a] = this->Flip[a] ? -(this->Perm[a] + 1) : this->Perm[a] + 1;
+    }
+  }
+};
+
+// The whole image, or the VOI when `useVOI`; a message for a VOI outside the image.
+std::string RegionOf(const int dims[3], bool useVOI, const int voi[6], int region[6])
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    region[2 * a] = 0;
+    region[2 * a + 1] = dims[a] - 1;
+  }
+  for (int a = 0; a < 3 && useVOI; ++a)
+  {
+    const int lo = voi[2 * a], hi = voi[2 * a + 1];
+    if (lo < 0 || hi >= dims[a] || lo > hi)
+    {
+      return "Crop " + std::to_string(lo) + ".." + std::to_string(hi) + " along axis " +
+        std::to_string(a) + " is outside the image's 0.." + std::to_string(dims[a] - 1) + ".";
+    }
+    region[2 * a] = lo;
+    region[2 * a + 1] = hi;
+  }
+  return std::string();
+}
+
+// The scan's one-component intensity and the label map's integer labels (nullptr without a
+// map); a message for anything else.
+std::string CheckScalars(
+  vtkImageData* scan, vtkImageData* labelMap, vtkDataArray*& intensity, vtkDataArray*& labels)
+{
+  intensity = scan->GetPointData()->GetScalars();
+  labels = nullptr;
+  if (!intensity)
+  {
+    return "The scan has no scalars.";
+  }
+  if (intensity->GetNumberOfComponents() != 1)
+  {
+    return "The scan has " + std::to_string(intensity->GetNumberOfComponents()) +
+      " components per voxel; one is needed.";
+  }
+  if (labelMap)
+  {
+    labels = labelMap->GetPointData()->GetScalars();
+    if (!labels || labels->GetNumberOfComponents() != 1 || labelMap->GetNumberOfPoints() == 0)
+    {
+      return "The label map has no scalars of one component.";
+    }
+    if (labels->GetDataType() == VTK_FLOAT || labels->GetDataType() == VTK_DOUBLE)
+    {
+      return std::string("The label map holds ") + labels->GetDataTypeAsString() +
+        " values; labels must be integers.";
+    }
+  }
+  return std::string();
+}
+
+// The label-map tuple of each scan voxel: the map's own voxel, or with Resample the one
+// nearest in world space (-1 outside the map: label 0).
+struct LabelLookup
+{
+  vtkIdType Sx = 0, Sxy = 0; // the scan's
+  bool Resample = false;
+  double ToLabel[12] = { 0 }; // scan voxel index -> label continuous index
+  int LabelDims[3] = { 0, 0, 0 };
+
+  LabelLookup(vtkImageData* scan)
+  {
+    int dims[3];
+    scan->GetDimensions(dims);
+    this->Sx = dims[0];
+    this->Sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
+  }
+  void ResampleFrom(vtkImageData* scan, vtkImageData* labelMap)
+  {
+    this->Resample = true;
+    labelMap->GetDimensions(this->LabelDims);
+    vtkNew<vtkMatrix4x4> m;
+    vtkMatrix4x4::Multiply4x4(
+      labelMap->GetPhysicalToIndexMatrix(), scan->GetIndexToPhysicalMatrix(), m);
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        this->ToLabel[4 * r + c] = m->GetElement(r, c);
+      }
+    }
+  }
+  vtkIdType Tuple(int i, int j, int k) const
+  {
+    if (!this->Resample)
+    {
+      return i + j * this->Sx + k * this->Sxy;
+    }
+    vtkIdType idx[3];
+    for (int r = 0; r < 3; ++r)
+    {
+      const double* t = this->ToLabel + 4 * r;
+      const double c = t[0] * i + t[1] * j + t[2] * k + t[3];
+      idx[r] = static_cast<vtkIdType>(std::floor(c + 0.5));
+      if (idx[r] < 0 || idx[r] >= this->LabelDims[r])
+      {
+        return -1;
+      }
+    }
+    const vtkIdType lx = this->LabelDims[0];
+    const vtkIdType lxy = static_cast<vtkIdType>(this->LabelDims[0]) * this->LabelDims[1];
+    return idx[0] + idx[1] * lx + idx[2] * lxy;
+  }
+};
+
+// Shrink `region` to the box of the non-zero labels in it; false when there are none.
+bool CropToNonZeroLabels(vtkDataArray* labels, const LabelLookup& lookup, int region[6])
+{
+  int box[6] = { VTK_INT_MAX, VTK_INT_MIN, VTK_INT_MAX, VTK_INT_MIN, VTK_INT_MAX, VTK_INT_MIN };
+  for (int k = region[4]; k <= region[5]; ++k)
+  {
+    for (int j = region[2]; j <= region[3]; ++j)
+    {
+      for (int i = region[0]; i <= region[1]; ++i)
+      {
+        const vtkIdType t = lookup.Tuple(i, j, k);
+        if (t >= 0 && labels->GetComponent(t, 0) != 0)
+        {
+          const int ijk[3] = { i, j, k };
+          for (int a = 0; a < 3; ++a)
+          {
+            box[2 * a] = std::min(box[2 * a], ijk[a]);
+            box[2 * a + 1] = std::max(box[2 * a + 1], ijk[a]);
+          }
+        }
+      }
+    }
+  }
+  if (box[0] > box[1])
+  {
+    return false;
+  }
+  std::copy(box, box + 6, region);
+  return true;
+}
+
+// Float points at the voxels' world positions.
+vtkSmartPointer<vtkPoints> VoxelPoints(vtkImageData* scan, const GridLayout& layout)
+{
+  const vtkIdType n = layout.Count();
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToFloat();
+  points->SetNumberOfPoints(n);
+  float* x = static_cast<vtkFloatArray*>(points->GetData())->GetPointer(0);
+  vtkMatrix4x4* m = scan->GetIndexToPhysicalMatrix();
+  double a[12];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      a[4 * r + c] = m->GetElement(r, c);
+    }
+  }
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType p = begin; p < end; ++p)
+      {
+        int ijk[3];
+        layout.Voxel(p, ijk);
+        for (int r = 0; r < 3; ++r)
+        {
+          x[3 * p + r] = static_cast<float>(
+            a[4 * r] * ijk[0] + a[4 * r + 1] * ijk[1] + a[4 * r + 2] * ijk[2] + a[4 * r + 3]);
+        }
+      }
+    });
+  return points;
+}
+
+// `from` (one component) at each grid point's voxel: tupleOf(ijk) is its tuple, -1 for 0.
+template <typename TupleOf>
+vtkSmartPointer<vtkDataArray> Sampled(
+  vtkDataArray* from, const GridLayout& layout, const TupleOf& tupleOf)
+{
+  const vtkIdType n = layout.Count();
+  vtkSmartPointer<vtkDataArray> out = vtkSmartPointer<vtkDataArray>::Take(from->NewInstance());
+  out->SetNumberOfTuples(n);
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType p = begin; p < end; ++p)
+      {
+        int ijk[3];
+        layout.Voxel(p, ijk);
+        const vtkIdType t = tupleOf(ijk);
+        if (t >= 0)
+        {
+          out->SetTuple(p, t, from);
+        }
+        else
+        {
+          out->SetComponent(p, 0, 0.0);
+        }
+      }
+    });
+  return out;
+}
+
+// "Color" (the tissue's colour, else the intensity as grey over the scan's range) and, with
+// labels, "Mask" (label != 0), for n elements.
+void AddColourAndMask(vtkDataArray* intensity, vtkDataArray* scanIntensity, vtkDataArray* labels,
+  vtkChainMailTissueTable* table, vtkIdType n, vtkPointData* out)
+{
+  double range[2];
+  scanIntensity->GetRange(range, 0);
+  const double scale = range[1] > range[0] ? 255.0 / (range[1] - range[0]) : 0.0;
+  std::unordered_map<long long, std::array<unsigned char, 3>> palette;
+  if (table && labels)
+  {
+    for (int t = 0; t < table->GetNumberOfTissues(); ++t)
+    {
+      const vtkChainMailTissueTable::Tissue& tissue = table->GetTissue(t);
+      std::array<unsigned char, 3> rgb;
+      for (int c = 0; c < 3; ++c)
+      {
+        rgb[c] = static_cast<unsigned char>(
+          std::lround(255.0 * std::min(1.0, std::max(0.0, tissue.Color[c]))));
+      }
+      palette[tissue.Label] = rgb;
+    }
+  }
+  vtkNew<vtkUnsignedCharArray> color;
+  color->SetName("Color");
+  color->SetNumberOfComponents(3);
+  color->SetNumberOfTuples(n);
+  vtkNew<vtkUnsignedCharArray> mask;
+  if (labels)
+  {
+    mask->SetName("Mask");
+    mask->SetNumberOfTuples(n);
+  }
+  unsigned char* rgb = color->GetPointer(0);
+  unsigned char* inside = labels ? mask->GetPointer(0) : nullptr;
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType p = begin; p < end; ++p)
+      {
+        const long long label = labels ? static_cast<long long>(labels->GetComponent(p, 0)) : 0;
+        if (inside)
+        {
+          inside[p] = label != 0;
+        }
+        auto found = palette.empty() ? palette.end() : palette.find(label);
+        if (found != palette.end())
+        {
+          std::copy(found->second.begin(), found->second.end(), rgb + 3 * p);
+        }
+        else
+        {
+          const double v = (intensity->GetComponent(p, 0) - range[0]) * scale;
+          std::fill(rgb + 3 * p, rgb + 3 * p + 3,
+            static_cast<unsigned char>(std::min(255.0, std::max(0.0, std::round(v)))));
+        }
+      }
+    });
+  out->AddArray(color);
+  if (labels)
+  {
+    out->AddArray(mask);
+  }
+}
+
+// The scan's own arrays on the elements.
+void PassArrays(vtkImageData* scan, vtkStructuredGrid* output, const GridLayout& layout, bool whole)
 {
   int dims[3];
   scan->GetDimensions(dims);
@@ -76,7 +386,7 @@ void PassArrays(vtkImageData* scan, vtkStructuredGrid* output, const VoxelOf& vo
     for (vtkIdType p = 0; p < n; ++p)
     {
       int ijk[3];
-      voxel(p, ijk);
+      layout.Voxel(p, ijk);
       copy->SetTuple(p, ijk[0] + ijk[1] * sx + ijk[2] * sxy, array);
     }
     copy->SetName(array->GetName());
@@ -403,37 +713,17 @@ bool vtkChainMailImageToGrid::BuildGeometry(vtkImageData* scan, vtkStructuredGri
   // same region, stride and axes as the full build.
   int dims[3];
   scan->GetDimensions(dims);
-  int region[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
-  for (int a = 0; a < 3 && this->UseVOI; ++a)
+  GridLayout layout;
+  const std::string why = RegionOf(dims, this->UseVOI, this->VOI, layout.Region);
+  if (!why.empty())
   {
-    const int lo = this->VOI[2 * a], hi = this->VOI[2 * a + 1];
-    if (lo < 0 || hi >= dims[a] || lo > hi)
-    {
-      this->LastError = "Crop " + std::to_string(lo) + ".." + std::to_string(hi) + " along axis " +
-        std::to_string(a) + " is outside the image's 0.." + std::to_string(dims[a] - 1) + ".";
-      return false;
-    }
-    region[2 * a] = lo;
-    region[2 * a + 1] = hi;
+    this->LastError = why;
+    return false;
   }
-  int stride[3], kept[3], perm[3], gdims[3];
-  bool flip[3];
-  this->Layout(region, scan->GetDirectionMatrix()->GetData(), stride, kept, perm, flip, gdims);
-  const bool imageOrder =
-    perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] && !flip[2];
-  const vtkIdType n = static_cast<vtkIdType>(gdims[0]) * gdims[1] * gdims[2];
-  const bool whole = n == scan->GetNumberOfPoints() && imageOrder;
-  const vtkIdType gx = gdims[0], gxy = static_cast<vtkIdType>(gdims[0]) * gdims[1];
-  auto voxel = [&](vtkIdType p, int ijk[3])
-  {
-    const int g[3] = { static_cast<int>(p % gx), static_cast<int>((p / gx) % gdims[1]),
-      static_cast<int>(p / gxy) };
-    for (int a = 0; a < 3; ++a)
-    {
-      const int t = flip[a] ? kept[a] - 1 - g[perm[a]] : g[perm[a]];
-      ijk[a] = region[2 * a] + t * stride[a];
-    }
-  };
+  this->Layout(layout.Region, scan->GetDirectionMatrix()->GetData(), layout.Stride, layout.Kept,
+    layout.Perm, layout.Flip, layout.Dims);
+  const vtkIdType n = layout.Count();
+  const bool whole = n == scan->GetNumberOfPoints() && layout.ImageOrder();
   try
   {
     vtkNew<vtkPoints> points;
@@ -442,16 +732,16 @@ bool vtkChainMailImageToGrid::BuildGeometry(vtkImageData* scan, vtkStructuredGri
     for (vtkIdType p = 0; p < n; ++p)
     {
       int ijk[3];
-      voxel(p, ijk);
+      layout.Voxel(p, ijk);
       double x[3];
       scan->TransformIndexToPhysicalPoint(ijk, x);
       points->SetPoint(p, x);
     }
-    output->SetExtent(0, gdims[0] - 1, 0, gdims[1] - 1, 0, gdims[2] - 1);
+    output->SetExtent(0, layout.Dims[0] - 1, 0, layout.Dims[1] - 1, 0, layout.Dims[2] - 1);
     output->SetPoints(points);
     if (this->PassPointData)
     {
-      PassArrays(scan, output, voxel, whole);
+      PassArrays(scan, output, layout, whole);
     }
   }
   catch (const std::bad_alloc&)
@@ -459,12 +749,7 @@ bool vtkChainMailImageToGrid::BuildGeometry(vtkImageData* scan, vtkStructuredGri
     this->LastError = "The grid does not fit in memory.";
     return false;
   }
-  std::copy(region, region + 6, this->Region);
-  std::copy(stride, stride + 3, this->StrideUsed);
-  for (int a = 0; a < 3; ++a)
-  {
-    this->GridAxis[a] = flip[a] ? -(perm[a] + 1) : perm[a] + 1;
-  }
+  layout.Report(this->Region, this->StrideUsed, this->GridAxis);
   return true;
 }
 
@@ -481,33 +766,16 @@ bool vtkChainMailImageToGrid::Build(
   {
     return fail("The scan has no voxels.");
   }
-  vtkDataArray* intensity = scan->GetPointData()->GetScalars();
   if (!this->GenerateElementArrays)
   {
     return this->BuildGeometry(scan, output);
   }
-  if (!intensity)
-  {
-    return fail("The scan has no scalars.");
-  }
-  if (intensity->GetNumberOfComponents() != 1)
-  {
-    return fail("The scan has " + std::to_string(intensity->GetNumberOfComponents()) +
-      " components per voxel; one is needed.");
-  }
+  vtkDataArray* intensity = nullptr;
   vtkDataArray* labels = nullptr;
-  if (labelMap)
+  std::string why = CheckScalars(scan, labelMap, intensity, labels);
+  if (!why.empty())
   {
-    labels = labelMap->GetPointData()->GetScalars();
-    if (!labels || labels->GetNumberOfComponents() != 1 || labelMap->GetNumberOfPoints() == 0)
-    {
-      return fail("The label map has no scalars of one component.");
-    }
-    if (labels->GetDataType() == VTK_FLOAT || labels->GetDataType() == VTK_DOUBLE)
-    {
-      return fail(std::string("The label map holds ") + labels->GetDataTypeAsString() +
-        " values; labels must be integers.");
-    }
+    return fail(why);
   }
   int dims[3];
   scan->GetDimensions(dims);
@@ -519,197 +787,66 @@ bool vtkChainMailImageToGrid::Build(
         " must be at least 1.");
     }
   }
-  int region[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
-  if (this->UseVOI)
+  GridLayout layout;
+  why = RegionOf(dims, this->UseVOI, this->VOI, layout.Region);
+  if (!why.empty())
   {
-    for (int a = 0; a < 3; ++a)
-    {
-      const int lo = this->VOI[2 * a], hi = this->VOI[2 * a + 1];
-      if (lo < 0 || hi >= dims[a] || lo > hi)
-      {
-        return fail("Crop " + std::to_string(lo) + ".." + std::to_string(hi) + " along axis " +
-          std::to_string(a) + " is outside the image's 0.." + std::to_string(dims[a] - 1) + ".");
-      }
-      region[2 * a] = lo;
-      region[2 * a + 1] = hi;
-    }
+    return fail(why);
   }
 
   // Labels per scan voxel: the map's own voxel, or the one nearest in world space.
-  const vtkIdType sx = dims[0], sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
-  bool resample = false;
-  double toLabel[12] = { 0 }; // scan voxel index -> label continuous index
-  int labelDims[3] = { 0, 0, 0 };
-  if (labels)
+  LabelLookup lookup(scan);
+  if (labels && !SameGeometry(scan, labelMap, this->GeometryTolerance, why))
   {
-    std::string why;
-    if (!SameGeometry(scan, labelMap, this->GeometryTolerance, why))
+    if (!this->ResampleLabels)
     {
-      if (!this->ResampleLabels)
-      {
-        return fail("The label map does not match the scan: its " + why +
-          " (resample the labels to use it anyway).");
-      }
-      resample = true;
-      labelMap->GetDimensions(labelDims);
-      vtkMatrix4x4* a = scan->GetIndexToPhysicalMatrix();
-      vtkMatrix4x4* b = labelMap->GetPhysicalToIndexMatrix();
-      vtkNew<vtkMatrix4x4> m;
-      vtkMatrix4x4::Multiply4x4(b, a, m);
-      for (int r = 0; r < 3; ++r)
-      {
-        for (int c = 0; c < 4; ++c)
-        {
-          toLabel[4 * r + c] = m->GetElement(r, c);
-        }
-      }
+      return fail("The label map does not match the scan: its " + why +
+        " (resample the labels to use it anyway).");
     }
+    lookup.ResampleFrom(scan, labelMap);
   }
-  const vtkIdType lx = labelDims[0], lxy = static_cast<vtkIdType>(labelDims[0]) * labelDims[1];
-  // Label-map tuple of scan voxel (i, j, k); -1 outside a resampled map (label 0).
-  auto labelTuple = [&](int i, int j, int k) -> vtkIdType
+  if (this->CropToLabels && labels && !CropToNonZeroLabels(labels, lookup, layout.Region))
   {
-    if (!resample)
-    {
-      return i + j * sx + k * sxy;
-    }
-    vtkIdType idx[3];
-    for (int r = 0; r < 3; ++r)
-    {
-      const double c =
-        toLabel[4 * r] * i + toLabel[4 * r + 1] * j + toLabel[4 * r + 2] * k + toLabel[4 * r + 3];
-      idx[r] = static_cast<vtkIdType>(std::floor(c + 0.5));
-      if (idx[r] < 0 || idx[r] >= labelDims[r])
-      {
-        return -1;
-      }
-    }
-    return idx[0] + idx[1] * lx + idx[2] * lxy;
-  };
-
-  if (this->CropToLabels && labels)
-  {
-    int box[6] = { VTK_INT_MAX, VTK_INT_MIN, VTK_INT_MAX, VTK_INT_MIN, VTK_INT_MAX, VTK_INT_MIN };
-    for (int k = region[4]; k <= region[5]; ++k)
-    {
-      for (int j = region[2]; j <= region[3]; ++j)
-      {
-        for (int i = region[0]; i <= region[1]; ++i)
-        {
-          const vtkIdType t = labelTuple(i, j, k);
-          if (t >= 0 && labels->GetComponent(t, 0) != 0)
-          {
-            const int ijk[3] = { i, j, k };
-            for (int a = 0; a < 3; ++a)
-            {
-              box[2 * a] = std::min(box[2 * a], ijk[a]);
-              box[2 * a + 1] = std::max(box[2 * a + 1], ijk[a]);
-            }
-          }
-        }
-      }
-    }
-    if (box[0] > box[1])
-    {
-      return fail("The label map has no non-zero label in the region: nothing to crop to.");
-    }
-    std::copy(box, box + 6, region);
+    return fail("The label map has no non-zero label in the region: nothing to crop to.");
   }
 
-  int stride[3], kept[3], perm[3], gdims[3];
-  bool flip[3];
-  this->Layout(region, scan->GetDirectionMatrix()->GetData(), stride, kept, perm, flip, gdims);
-  const bool imageOrder =
-    perm[0] == 0 && perm[1] == 1 && perm[2] == 2 && !flip[0] && !flip[1] && !flip[2];
-  auto count = [&region](const int s[3])
-  {
-    double n = 1;
-    for (int a = 0; a < 3; ++a)
-    {
-      n *= static_cast<double>(Kept(region[2 * a + 1] - region[2 * a] + 1, s[a]));
-    }
-    return n;
-  };
-  const double elements = count(stride);
+  // The layout, within the memory budget.
+  this->Layout(layout.Region, scan->GetDirectionMatrix()->GetData(), layout.Stride, layout.Kept,
+    layout.Perm, layout.Flip, layout.Dims);
+  const double elements =
+    static_cast<double>(layout.Dims[0]) * layout.Dims[1] * static_cast<double>(layout.Dims[2]);
   const double perElement = 3.0 * sizeof(float) + intensity->GetDataTypeSize() + 3 +
     (labels ? labels->GetDataTypeSize() + 1 : 0);
   const double maxBytes =
     this->MaximumBytes > 0 ? this->MaximumBytes : vtkChainMailScanITK::PhysicalMemoryBytes();
   if (elements * perElement > maxBytes)
   {
-    return fail("A grid of " + std::to_string(gdims[0]) + "x" + std::to_string(gdims[1]) + "x" +
-      std::to_string(gdims[2]) + " elements needs " +
+    return fail("A grid of " + std::to_string(layout.Dims[0]) + "x" +
+      std::to_string(layout.Dims[1]) + "x" + std::to_string(layout.Dims[2]) + " elements needs " +
       vtkChainMailScanITK::FormatBytes(elements * perElement) + ", more than the " +
       vtkChainMailScanITK::FormatBytes(maxBytes) + " allowed; use a stride or a crop.");
   }
-  const vtkIdType n = static_cast<vtkIdType>(elements);
-  const bool whole = n == scan->GetNumberOfPoints() && imageOrder;
+  const vtkIdType n = layout.Count();
+  const bool whole = n == scan->GetNumberOfPoints() && layout.ImageOrder();
 
   try
   {
     // Points at the voxels' world positions.
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToFloat();
-    points->SetNumberOfPoints(n);
-    float* x = static_cast<vtkFloatArray*>(points->GetData())->GetPointer(0);
-    vtkMatrix4x4* m = scan->GetIndexToPhysicalMatrix();
-    double a[12];
-    for (int r = 0; r < 3; ++r)
-    {
-      for (int c = 0; c < 4; ++c)
-      {
-        a[4 * r + c] = m->GetElement(r, c);
-      }
-    }
-    const vtkIdType gx = gdims[0], gxy = static_cast<vtkIdType>(gdims[0]) * gdims[1];
-    // The voxel of grid point p.
-    auto voxel = [&](vtkIdType p, int ijk[3])
-    {
-      const int g[3] = { static_cast<int>(p % gx), static_cast<int>((p / gx) % gdims[1]),
-        static_cast<int>(p / gxy) };
-      for (int a = 0; a < 3; ++a)
-      {
-        const int t = flip[a] ? kept[a] - 1 - g[perm[a]] : g[perm[a]];
-        ijk[a] = region[2 * a] + t * stride[a];
-      }
-    };
-    vtkSMPTools::For(0, n,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        for (vtkIdType p = begin; p < end; ++p)
-        {
-          int ijk[3];
-          voxel(p, ijk);
-          for (int r = 0; r < 3; ++r)
-          {
-            x[3 * p + r] = static_cast<float>(
-              a[4 * r] * ijk[0] + a[4 * r + 1] * ijk[1] + a[4 * r + 2] * ijk[2] + a[4 * r + 3]);
-          }
-        }
-      });
-    output->SetExtent(0, gdims[0] - 1, 0, gdims[1] - 1, 0, gdims[2] - 1);
-    output->SetPoints(points);
+    output->SetExtent(0, layout.Dims[0] - 1, 0, layout.Dims[1] - 1, 0, layout.Dims[2] - 1);
+    output->SetPoints(VoxelPoints(scan, layout));
 
     // Intensity (shared with the scan at full resolution), labels, mask.
-    vtkSmartPointer<vtkDataArray> outIntensity =
-      vtkSmartPointer<vtkDataArray>::Take(intensity->NewInstance());
+    const vtkIdType sx = dims[0], sxy = static_cast<vtkIdType>(dims[0]) * dims[1];
+    vtkSmartPointer<vtkDataArray> outIntensity;
     if (whole)
     {
+      outIntensity = vtkSmartPointer<vtkDataArray>::Take(intensity->NewInstance());
       outIntensity->ShallowCopy(intensity);
     }
     else
     {
-      outIntensity->SetNumberOfTuples(n);
-      vtkSMPTools::For(0, n,
-        [&](vtkIdType begin, vtkIdType end)
-        {
-          for (vtkIdType p = begin; p < end; ++p)
-          {
-            int ijk[3];
-            voxel(p, ijk);
-            outIntensity->SetTuple(p, ijk[0] + ijk[1] * sx + ijk[2] * sxy, intensity);
-          }
-        });
+      outIntensity = Sampled(intensity, layout,
+        [sx, sxy](const int ijk[3]) { return ijk[0] + ijk[1] * sx + ijk[2] * sxy; });
     }
     outIntensity->SetName("Intensity");
     output->GetPointData()->AddArray(outIntensity);
@@ -717,112 +854,33 @@ bool vtkChainMailImageToGrid::Build(
     vtkSmartPointer<vtkDataArray> outLabels;
     if (labels)
     {
-      outLabels = vtkSmartPointer<vtkDataArray>::Take(labels->NewInstance());
-      if (whole && !resample)
+      if (whole && !lookup.Resample)
       {
+        outLabels = vtkSmartPointer<vtkDataArray>::Take(labels->NewInstance());
         outLabels->ShallowCopy(labels);
       }
       else
       {
-        outLabels->SetNumberOfTuples(n);
-        vtkSMPTools::For(0, n,
-          [&](vtkIdType begin, vtkIdType end)
-          {
-            for (vtkIdType p = begin; p < end; ++p)
-            {
-              int ijk[3];
-              voxel(p, ijk);
-              const vtkIdType t = labelTuple(ijk[0], ijk[1], ijk[2]);
-              if (t >= 0)
-              {
-                outLabels->SetTuple(p, t, labels);
-              }
-              else
-              {
-                outLabels->SetComponent(p, 0, 0.0);
-              }
-            }
-          });
+        outLabels = Sampled(labels, layout,
+          [&lookup](const int ijk[3]) { return lookup.Tuple(ijk[0], ijk[1], ijk[2]); });
       }
       outLabels->SetName("Label");
       output->GetPointData()->AddArray(outLabels);
     }
 
     // Element colours: tissue colour, or the intensity as grey over the scan's range.
-    double range[2];
-    intensity->GetRange(range, 0);
-    const double scale = range[1] > range[0] ? 255.0 / (range[1] - range[0]) : 0.0;
-    std::unordered_map<long long, std::array<unsigned char, 3>> palette;
-    if (this->TissueTable && outLabels)
-    {
-      for (int t = 0; t < this->TissueTable->GetNumberOfTissues(); ++t)
-      {
-        const vtkChainMailTissueTable::Tissue& tissue = this->TissueTable->GetTissue(t);
-        std::array<unsigned char, 3> rgb;
-        for (int c = 0; c < 3; ++c)
-        {
-          rgb[c] = static_cast<unsigned char>(
-            std::lround(255.0 * std::min(1.0, std::max(0.0, tissue.Color[c]))));
-        }
-        palette[tissue.Label] = rgb;
-      }
-    }
-    vtkNew<vtkUnsignedCharArray> color;
-    color->SetName("Color");
-    color->SetNumberOfComponents(3);
-    color->SetNumberOfTuples(n);
-    vtkNew<vtkUnsignedCharArray> mask;
-    if (outLabels)
-    {
-      mask->SetName("Mask");
-      mask->SetNumberOfTuples(n);
-    }
-    unsigned char* rgb = color->GetPointer(0);
-    unsigned char* inside = outLabels ? mask->GetPointer(0) : nullptr;
-    vtkSMPTools::For(0, n,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        for (vtkIdType p = begin; p < end; ++p)
-        {
-          const long long label =
-            outLabels ? static_cast<long long>(outLabels->GetComponent(p, 0)) : 0;
-          if (inside)
-          {
-            inside[p] = label != 0;
-          }
-          auto found = palette.empty() ? palette.end() : palette.find(label);
-          if (found != palette.end())
-          {
-            std::copy(found->second.begin(), found->second.end(), rgb + 3 * p);
-          }
-          else
-          {
-            const double v = (outIntensity->GetComponent(p, 0) - range[0]) * scale;
-            std::fill(rgb + 3 * p, rgb + 3 * p + 3,
-              static_cast<unsigned char>(std::min(255.0, std::max(0.0, std::round(v)))));
-          }
-        }
-      });
-    output->GetPointData()->AddArray(color);
-    if (outLabels)
-    {
-      output->GetPointData()->AddArray(mask);
-    }
+    AddColourAndMask(
+      outIntensity, intensity, outLabels, this->TissueTable, n, output->GetPointData());
     if (this->PassPointData)
     {
-      PassArrays(scan, output, voxel, whole);
+      PassArrays(scan, output, layout, whole);
     }
   }
   catch (const std::bad_alloc&)
   {
     return fail("The grid does not fit in memory.");
   }
-  std::copy(region, region + 6, this->Region);
-  std::copy(stride, stride + 3, this->StrideUsed);
-  for (int a = 0; a < 3; ++a)
-  {
-    this->GridAxis[a] = flip[a] ? -(perm[a] + 1) : perm[a] + 1;
-  }
+  layout.Report(this->Region, this->StrideUsed, this->GridAxis);
   return true;
 }
 
