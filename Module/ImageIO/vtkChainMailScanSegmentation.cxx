@@ -225,6 +225,115 @@ void KeepLargest(LabelImage* labelImage, vtkIdType n)
     }
   }
 }
+
+// The scan as a float image, smoothed when sigma > 0.
+FloatImage::Pointer IntensityImage(vtkImageData* input, vtkDataArray* scalars, double sigma)
+{
+  const vtkIdType n = input->GetNumberOfPoints();
+  FloatImage::Pointer intensity = MakeImage<FloatImage>(input);
+  float* f = intensity->GetBufferPointer();
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType p = begin; p < end; ++p)
+      {
+        f[p] = static_cast<float>(scalars->GetComponent(p, 0));
+      }
+    });
+  if (sigma > 0)
+  {
+    auto smooth = itk::DiscreteGaussianImageFilter<FloatImage, FloatImage>::New();
+    smooth->SetInput(intensity);
+    smooth->SetVariance(sigma * sigma);
+    smooth->SetUseImageSpacing(true);
+    smooth->SetMaximumKernelWidth(64);
+    smooth->Update();
+    intensity = smooth->GetOutput();
+  }
+  return intensity;
+}
+
+// The region grown from one seed (ConnectedThreshold, or ConfidenceConnected with `confidence`).
+struct Growth
+{
+  int Seed[3];
+  double Lower, Upper; // ConnectedThreshold
+  double Multiplier;   // ConfidenceConnected
+  int Iterations;
+  unsigned short Label;
+};
+
+void GrowRegion(
+  FloatImage* intensity, bool confidence, const Growth& g, unsigned short* labels, vtkIdType n)
+{
+  LabelImage::IndexType seed;
+  for (int a = 0; a < 3; ++a)
+  {
+    seed[a] = g.Seed[a];
+  }
+  if (!confidence)
+  {
+    auto grow = itk::ConnectedThresholdImageFilter<FloatImage, LabelImage>::New();
+    grow->SetInput(intensity);
+    grow->SetLower(static_cast<float>(g.Lower));
+    grow->SetUpper(static_cast<float>(g.Upper));
+    grow->SetReplaceValue(g.Label);
+    grow->AddSeed(seed);
+    grow->Update();
+    CopyRegion(grow->GetOutput(), labels, n);
+  }
+  else
+  {
+    auto grow = itk::ConfidenceConnectedImageFilter<FloatImage, LabelImage>::New();
+    grow->SetInput(intensity);
+    grow->SetMultiplier(g.Multiplier);
+    grow->SetNumberOfIterations(g.Iterations);
+    grow->SetInitialNeighborhoodRadius(1);
+    grow->SetReplaceValue(g.Label);
+    grow->AddSeed(seed);
+    grow->Update();
+    CopyRegion(grow->GetOutput(), labels, n);
+  }
+}
+
+void OtsuClasses(
+  FloatImage* intensity, int thresholds, int bins, unsigned short* labels, vtkIdType n)
+{
+  auto otsu = itk::OtsuMultipleThresholdsImageFilter<FloatImage, LabelImage>::New();
+  otsu->SetInput(intensity);
+  otsu->SetNumberOfThresholds(thresholds);
+  otsu->SetNumberOfHistogramBins(bins);
+  otsu->SetLabelOffset(0);
+  otsu->Update();
+  CopyRegion(otsu->GetOutput(), labels, n);
+}
+
+// The labels in the type RequestInformation announced: unsigned short when some label can
+// exceed 255, else unsigned char.
+vtkSmartPointer<vtkDataArray> LabelArray(const unsigned short* labels, vtkIdType n, bool wide)
+{
+  vtkSmartPointer<vtkDataArray> out;
+  if (wide)
+  {
+    auto array = vtkSmartPointer<vtkUnsignedShortArray>::New();
+    array->SetNumberOfTuples(n);
+    std::copy(labels, labels + n, array->GetPointer(0));
+    out = array;
+  }
+  else
+  {
+    auto array = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    array->SetNumberOfTuples(n);
+    unsigned char* o = array->GetPointer(0);
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      o[p] = static_cast<unsigned char>(labels[p]);
+    }
+    out = array;
+  }
+  out->SetName("Label");
+  return out;
+}
 }
 
 //------------------------------------------------------------------------------
@@ -283,172 +392,127 @@ int vtkChainMailScanSegmentation::RequestInformation(
   return 1;
 }
 
+std::string vtkChainMailScanSegmentation::CheckInput(vtkImageData* input) const
+{
+  vtkDataArray* scalars = input ? input->GetPointData()->GetScalars() : nullptr;
+  if (!scalars || input->GetNumberOfPoints() == 0)
+  {
+    return "The input image has no scalars.";
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    return "The input image has " + std::to_string(scalars->GetNumberOfComponents()) +
+      " components per voxel; segmentation needs one.";
+  }
+  if (this->Method == THRESHOLDS && this->Rules.empty())
+  {
+    return "No threshold rules: add at least one (AddThreshold).";
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  const bool growing = this->Method == CONNECTED_THRESHOLD || this->Method == CONFIDENCE_CONNECTED;
+  for (int a = 0; a < 3 && growing; ++a)
+  {
+    if (this->Seed[a] < 0 || this->Seed[a] >= dims[a])
+    {
+      return "Seed (" + std::to_string(this->Seed[0]) + "," + std::to_string(this->Seed[1]) + "," +
+        std::to_string(this->Seed[2]) + ") is outside the image of " + std::to_string(dims[0]) +
+        "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " voxels.";
+    }
+  }
+  // Thresholds without smoothing compare the voxels themselves, in double: exact for every
+  // voxel type up to 2^53. The other methods run in float, which holds integers exactly only
+  // up to 2^24: a scan beyond that would be segmented wrongly without a word.
+  double range[2];
+  scalars->GetRange(range, 0);
+  const double largest = std::max(std::fabs(range[0]), std::fabs(range[1]));
+  const int type = scalars->GetDataType();
+  const bool wide = type != VTK_FLOAT && type != VTK_CHAR && type != VTK_SIGNED_CHAR &&
+    type != VTK_UNSIGNED_CHAR && type != VTK_SHORT && type != VTK_UNSIGNED_SHORT;
+  if (wide && !this->ExactThresholds() && largest > 16777216.0)
+  {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.17g", largest);
+    return std::string("The scan's ") + scalars->GetDataTypeAsString() + " voxels reach " + text +
+      ", beyond the 2^24 that this method's float arithmetic holds exactly; use --threshold "
+      "without --smooth, or rescale the scan.";
+  }
+  if (this->ExactThresholds() && largest > 9007199254740992.0)
+  {
+    return "The scan's voxels exceed 2^53, which thresholds cannot compare exactly.";
+  }
+  return std::string();
+}
+
+bool vtkChainMailScanSegmentation::ExactThresholds() const
+{
+  return (this->Method == THRESHOLDS || this->Method == CT_PRESET) && !(this->SmoothingSigma > 0);
+}
+
+void vtkChainMailScanSegmentation::Threshold(
+  vtkDataArray* scalars, const float* f, unsigned short* labels, vtkIdType n) const
+{
+  std::vector<Rule> rules = this->Rules;
+  if (this->Method == CT_PRESET)
+  {
+    const double inf = std::numeric_limits<double>::infinity();
+    rules = { { -400, -30, 1 }, { -30, 300, 2 }, { 300, inf, 3 } };
+  }
+  const bool exact = this->ExactThresholds();
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
+    {
+      for (vtkIdType p = begin; p < end; ++p)
+      {
+        unsigned short label = 0;
+        const double v = exact ? scalars->GetComponent(p, 0) : f[p];
+        for (const Rule& r : rules)
+        {
+          if (v >= r.Lo && v < r.Hi)
+          {
+            label = static_cast<unsigned short>(r.Label);
+          }
+        }
+        labels[p] = label;
+      }
+    });
+}
+
 int vtkChainMailScanSegmentation::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkImageData* input = vtkImageData::GetData(inputVector[0]);
   vtkImageData* output = vtkImageData::GetData(outputVector);
   output->Initialize();
-  this->LastError.clear();
-  auto fail = [this](const std::string& why)
+  this->LastError = this->CheckInput(input);
+  if (!this->LastError.empty())
   {
-    this->LastError = why;
-    vtkErrorMacro(<< why);
+    vtkErrorMacro(<< this->LastError);
     return 1;
-  };
-  vtkDataArray* scalars = input ? input->GetPointData()->GetScalars() : nullptr;
-  if (!scalars || input->GetNumberOfPoints() == 0)
-  {
-    return fail("The input image has no scalars.");
   }
-  if (scalars->GetNumberOfComponents() != 1)
-  {
-    return fail("The input image has " + std::to_string(scalars->GetNumberOfComponents()) +
-      " components per voxel; segmentation needs one.");
-  }
-  if (this->Method == THRESHOLDS && this->Rules.empty())
-  {
-    return fail("No threshold rules: add at least one (AddThreshold).");
-  }
-  int dims[3];
-  input->GetDimensions(dims);
-  const bool growing = this->Method == CONNECTED_THRESHOLD || this->Method == CONFIDENCE_CONNECTED;
-  if (growing)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      if (this->Seed[a] < 0 || this->Seed[a] >= dims[a])
-      {
-        return fail("Seed (" + std::to_string(this->Seed[0]) + "," + std::to_string(this->Seed[1]) +
-          "," + std::to_string(this->Seed[2]) + ") is outside the image of " +
-          std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
-          " voxels.");
-      }
-    }
-  }
+  vtkDataArray* scalars = input->GetPointData()->GetScalars();
   const vtkIdType n = input->GetNumberOfPoints();
-  // Thresholds without smoothing compare the voxels themselves, in double: exact for every
-  // voxel type up to 2^53. The other methods run in float, which holds integers exactly only
-  // up to 2^24: a scan beyond that would be segmented wrongly without a word.
-  const bool exactThresholds =
-    (this->Method == THRESHOLDS || this->Method == CT_PRESET) && !(this->SmoothingSigma > 0);
-  {
-    double range[2];
-    scalars->GetRange(range, 0);
-    const double largest = std::max(std::fabs(range[0]), std::fabs(range[1]));
-    const int type = scalars->GetDataType();
-    const bool wide = type != VTK_FLOAT && type != VTK_CHAR && type != VTK_SIGNED_CHAR &&
-      type != VTK_UNSIGNED_CHAR && type != VTK_SHORT && type != VTK_UNSIGNED_SHORT;
-    if (wide && !exactThresholds && largest > 16777216.0)
-    {
-      char text[64];
-      std::snprintf(text, sizeof(text), "%.17g", largest);
-      return fail(std::string("The scan's ") + scalars->GetDataTypeAsString() + " voxels reach " +
-        text +
-        ", beyond the 2^24 that this method's float arithmetic holds exactly; use --threshold "
-        "without --smooth, or rescale the scan.");
-    }
-    if (exactThresholds && largest > 9007199254740992.0)
-    {
-      return fail("The scan's voxels exceed 2^53, which thresholds cannot compare exactly.");
-    }
-  }
   try
   {
-    FloatImage::Pointer intensity = MakeImage<FloatImage>(input);
-    float* f = intensity->GetBufferPointer();
-    vtkSMPTools::For(0, n,
-      [&](vtkIdType begin, vtkIdType end)
-      {
-        for (vtkIdType p = begin; p < end; ++p)
-        {
-          f[p] = static_cast<float>(scalars->GetComponent(p, 0));
-        }
-      });
-    if (this->SmoothingSigma > 0)
-    {
-      auto smooth = itk::DiscreteGaussianImageFilter<FloatImage, FloatImage>::New();
-      smooth->SetInput(intensity);
-      smooth->SetVariance(this->SmoothingSigma * this->SmoothingSigma);
-      smooth->SetUseImageSpacing(true);
-      smooth->SetMaximumKernelWidth(64);
-      smooth->Update();
-      intensity = smooth->GetOutput();
-      f = intensity->GetBufferPointer();
-    }
-
+    FloatImage::Pointer intensity = IntensityImage(input, scalars, this->SmoothingSigma);
     LabelImage::Pointer labelImage = MakeImage<LabelImage>(input);
     unsigned short* labels = labelImage->GetBufferPointer();
-    std::vector<Rule> rules = this->Rules;
-    if (this->Method == CT_PRESET)
-    {
-      const double inf = std::numeric_limits<double>::infinity();
-      rules = { { -400, -30, 1 }, { -30, 300, 2 }, { 300, inf, 3 } };
-    }
     switch (this->Method)
     {
       case THRESHOLDS:
       case CT_PRESET:
-        vtkSMPTools::For(0, n,
-          [&](vtkIdType begin, vtkIdType end)
-          {
-            for (vtkIdType p = begin; p < end; ++p)
-            {
-              unsigned short label = 0;
-              const double v = exactThresholds ? scalars->GetComponent(p, 0) : f[p];
-              for (const Rule& r : rules)
-              {
-                if (v >= r.Lo && v < r.Hi)
-                {
-                  label = static_cast<unsigned short>(r.Label);
-                }
-              }
-              labels[p] = label;
-            }
-          });
+        this->Threshold(scalars, intensity->GetBufferPointer(), labels, n);
         break;
       case OTSU:
-      {
-        auto otsu = itk::OtsuMultipleThresholdsImageFilter<FloatImage, LabelImage>::New();
-        otsu->SetInput(intensity);
-        otsu->SetNumberOfThresholds(this->NumberOfOtsuThresholds);
-        otsu->SetNumberOfHistogramBins(this->NumberOfHistogramBins);
-        otsu->SetLabelOffset(0);
-        otsu->Update();
-        CopyRegion(otsu->GetOutput(), labels, n);
+        OtsuClasses(
+          intensity, this->NumberOfOtsuThresholds, this->NumberOfHistogramBins, labels, n);
         break;
-      }
       default:
       {
-        LabelImage::IndexType seed;
-        for (int a = 0; a < 3; ++a)
-        {
-          seed[a] = this->Seed[a];
-        }
-        const auto label = static_cast<unsigned short>(this->SeedLabel);
-        if (this->Method == CONNECTED_THRESHOLD)
-        {
-          auto grow = itk::ConnectedThresholdImageFilter<FloatImage, LabelImage>::New();
-          grow->SetInput(intensity);
-          grow->SetLower(static_cast<float>(this->SeedLower));
-          grow->SetUpper(static_cast<float>(this->SeedUpper));
-          grow->SetReplaceValue(label);
-          grow->AddSeed(seed);
-          grow->Update();
-          CopyRegion(grow->GetOutput(), labels, n);
-        }
-        else
-        {
-          auto grow = itk::ConfidenceConnectedImageFilter<FloatImage, LabelImage>::New();
-          grow->SetInput(intensity);
-          grow->SetMultiplier(this->ConfidenceMultiplier);
-          grow->SetNumberOfIterations(this->ConfidenceIterations);
-          grow->SetInitialNeighborhoodRadius(1);
-          grow->SetReplaceValue(label);
-          grow->AddSeed(seed);
-          grow->Update();
-          CopyRegion(grow->GetOutput(), labels, n);
-        }
+        const Growth g{ { this->Seed[0], this->Seed[1], this->Seed[2] }, this->SeedLower,
+          this->SeedUpper, this->ConfidenceMultiplier, this->ConfidenceIterations,
+          static_cast<unsigned short>(this->SeedLabel) };
+        GrowRegion(intensity, this->Method == CONFIDENCE_CONNECTED, g, labels, n);
       }
     }
     intensity = nullptr;
@@ -460,40 +524,20 @@ int vtkChainMailScanSegmentation::RequestData(
     {
       KeepLargest(labelImage, n);
     }
-
-    // The type RequestInformation announced: from the labels the method can give.
-    vtkSmartPointer<vtkDataArray> out;
-    if (this->LargestLabel() > 255)
-    {
-      auto wide = vtkSmartPointer<vtkUnsignedShortArray>::New();
-      wide->SetNumberOfTuples(n);
-      std::copy(labels, labels + n, wide->GetPointer(0));
-      out = wide;
-    }
-    else
-    {
-      auto narrow = vtkSmartPointer<vtkUnsignedCharArray>::New();
-      narrow->SetNumberOfTuples(n);
-      unsigned char* o = narrow->GetPointer(0);
-      for (vtkIdType p = 0; p < n; ++p)
-      {
-        o[p] = static_cast<unsigned char>(labels[p]);
-      }
-      out = narrow;
-    }
-    out->SetName("Label");
     output->CopyStructure(input);
-    output->GetPointData()->SetScalars(out);
+    output->GetPointData()->SetScalars(LabelArray(labels, n, this->LargestLabel() > 255));
   }
   catch (const itk::ExceptionObject& e)
   {
     output->Initialize();
-    return fail(std::string("ITK failed: ") + e.GetDescription());
+    this->LastError = std::string("ITK failed: ") + e.GetDescription();
+    vtkErrorMacro(<< this->LastError);
   }
   catch (const std::bad_alloc&)
   {
     output->Initialize();
-    return fail("The segmentation does not fit in memory.");
+    this->LastError = "The segmentation does not fit in memory.";
+    vtkErrorMacro(<< this->LastError);
   }
   return 1;
 }

@@ -31,6 +31,9 @@
 #include <string> // For std::string
 #include <vector> // For std::vector
 
+class vtkDataArray;
+class vtkImageData;
+
 class CHAINMAILIMAGEIO_EXPORT vtkChainMailScanSegmentation : public vtkImageAlgorithm
 {
 public:
@@ -116,6 +119,13 @@ protected:
   // The largest label the method can give: decides the output's type.
   int LargestLabel() const;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  // Why `input` cannot be segmented with the current settings; empty when it can.
+  std::string CheckInput(vtkImageData* input) const;
+  // Thresholds compare the voxels themselves (no smoothing), not their float copy.
+  bool ExactThresholds() const;
+  // THRESHOLDS and CT_PRESET: the label of the last rule each voxel (or its float copy `f`)
+  // falls in.
+  void Threshold(vtkDataArray* scalars, const float* f, unsigned short* labels, vtkIdType n) const;
 
   struct Rule
   {
