@@ -19,6 +19,15 @@ using chainmail::LinkBox;
 using chainmail::Violation;
 using Internals = vtkChainMailLattice::vtkInternals;
 
+// The search's per-neighbour step, six call sites per settled element: GCC stops inlining
+// it once the settle grows, which cost 17 % of the soak (a call and its captures reloaded
+// per neighbour).
+#if defined(__GNUC__)
+#define CHAINMAIL_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define CHAINMAIL_ALWAYS_INLINE
+#endif
+
 namespace
 {
 template <typename T>
@@ -573,6 +582,16 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
         continue;
       }
       const int i1 = std::min(ni - 1, hi + 1);
+      // The row's moved span goes into the attempt's box once, not element by element.
+      int movedLo = INT_MAX, movedHi = -1;
+      auto addSpan = [&]()
+      {
+        if (movedHi >= 0)
+        {
+          in.Changes.AttemptBox.Add(movedLo, j, k);
+          in.Changes.AttemptBox.Add(movedHi, j, k);
+        }
+      };
       for (int i = std::max(0, lo - 1); i <= i1; ++i)
       {
         const vtkIdType e = row + i;
@@ -586,10 +605,13 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
           {
             if (pinned && pinned[e])
             {
+              addSpan();
               return false;
             }
-            touch(e, i, j, k);
+            touch(e, i, j, k, false);
             xe = static_cast<T>(sign * v);
+            movedLo = std::min(movedLo, i);
+            movedHi = i;
           }
         }
         else if (state == 0)
@@ -604,6 +626,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
           }
         }
       }
+      addSpan();
     }
     std::sort(seeds.begin(), seeds.end(),
       [](const chainmail::QueueEntry& a, const chainmail::QueueEntry& b) { return a.Key < b.Key; });
@@ -621,9 +644,9 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     slot[g].Visit = run;
     in.Search.Now.push_back(chainmail::QueueEntry{ frame, key0, g });
   }
-  // A dry run drops the field: the move that follows it goes a fraction of the step and
-  // searches afresh from the restored state.
-  field.Valid = !dry;
+  // A dry run leaves a complete field too (it moves nothing, so it stops where the real
+  // search would); LargestExactStep keeps it only for a full step, whose search it is.
+  field.Valid = true;
   field.Grabbed = g;
   field.Component = c;
   field.Sign = sign;
@@ -695,7 +718,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     const int me = material[e];
     const double* we[2] = { w.data() + me * m * 6, w.data() + (m + me) * m * 6 };
     const double key = entry.Key;
-    auto offer = [&](vtkIdType n, int dir, int a)
+    auto offer = [&](vtkIdType n, int dir, int a) CHAINMAIL_ALWAYS_INLINE
     {
       const int mn = material[n];
       if (!mn)
@@ -870,7 +893,8 @@ Internals::Outcome GeneralSweep(
     return Internals::Blocked;
   }
   const uint32_t moveStamp = in.Search.NextStamp();
-  auto touch = [&](vtkIdType id, int i, int j, int k)
+  // `box` false: the caller adds the element's row span to the attempt's box itself.
+  auto touch = [&](vtkIdType id, int i, int j, int k, bool box = true)
   {
     if (in.Search.Stamp[id] != moveStamp)
     {
@@ -880,7 +904,10 @@ Internals::Outcome GeneralSweep(
         Record(in, X, id);
       }
       ++in.Changes.AttemptMoved;
-      in.Changes.AttemptBox.Add(i, j, k);
+      if (box)
+      {
+        in.Changes.AttemptBox.Add(i, j, k);
+      }
     }
   };
   touch(g, gi, gj, gk);
@@ -1182,8 +1209,10 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
       const T p[3] = { static_cast<T>(target[0]), static_cast<T>(target[1]),
         static_cast<T>(target[2]) };
       DryRun dry{ 0.0, 0.0, 1.0 };
-      auto none = [](vtkIdType, int, int, int) {};
-      for (int c = 0; c < 3; ++c)
+      auto none = [](vtkIdType, int, int, int, bool = true) {};
+      // Last component first: the field of the last dry run (component 0) is the start of
+      // the move's first search.
+      for (int c = 2; c >= 0; --c)
       {
         const double start = X[3 * g + c];
         if (static_cast<double>(p[c]) == start)
@@ -1198,6 +1227,10 @@ double Internals::LargestExactStep(int gi, int gj, int gk, const double target[3
         BoundSearch(*this, X, R, g, c, sign, this->Search.NextSearchRun(),
           static_cast<double>(p[c]), none, &dry);
       }
+      // A move short of the full step searches afresh: the kept bounds shifted onto its
+      // target would round differently from that search, and a replay must give the same.
+      chainmail::DistanceField& field = this->Search.Field;
+      field.Valid = field.Valid && dry.Step >= 1.0;
       return std::max(0.0, dry.Step);
     });
 }

@@ -254,6 +254,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     return false;
   }
   std::vector<Tissue> tissues;
+  std::vector<std::string> warnings;
   std::unordered_set<int> seen;
   for (const json& entry : doc["tissues"])
   {
@@ -318,6 +319,30 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       }
       t.Visible = entry["visible"].get<bool>();
     }
+    if (entry.contains("anchored"))
+    {
+      if (!entry["anchored"].is_boolean())
+      {
+        this->LastError = Label(t) + ": anchored must be true or false";
+        return false;
+      }
+      t.Anchored = entry["anchored"].get<bool>();
+    }
+    // Unknown keys are kept for tables of later versions, but a misspelt one ("anchor")
+    // silently leaves its default: each is reported. Keys that start with '_' are comments.
+    static const char* const known[] = { "label", "name", "compression", "stretch", "shear",
+      "elastic_compression", "elastic_stretch", "elastic_shear", "relaxation", "visible",
+      "anchored", "color" };
+    for (const auto& item : entry.items())
+    {
+      const std::string& key = item.key();
+      if (!key.empty() && key[0] != '_' &&
+        std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) ==
+          std::end(known))
+      {
+        warnings.push_back(Label(t) + ": unknown key " + json(key).dump() + " ignored");
+      }
+    }
     if (!Validate(t, this->LastError))
     {
       return false;
@@ -331,6 +356,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     tissues.push_back(t);
   }
   this->Tissues = tissues;
+  this->Warnings = warnings;
   this->LastError.clear();
   this->Modified();
   return true;
@@ -388,6 +414,10 @@ std::string vtkChainMailTissueTable::ToJSON() const
     {
       tissues.back()["visible"] = false; // only when hidden: older readers see the same text
     }
+    if (t.Anchored)
+    {
+      tissues.back()["anchored"] = true; // likewise only when set
+    }
   }
   return json{ { "tissues", tissues } }.dump(2) + "\n";
 }
@@ -416,6 +446,7 @@ void vtkChainMailTissueTable::PrintSelf(ostream& os, vtkIndent indent)
   for (const Tissue& t : this->Tissues)
   {
     os << indent.GetNextIndent() << Label(t) << ": compression " << t.Compression[0] << ", stretch "
-       << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation " << t.Relaxation << "\n";
+       << t.Stretch[0] << ", shear " << t.Shear[0] << ", relaxation " << t.Relaxation
+       << (t.Anchored ? ", anchored" : "") << "\n";
   }
 }
