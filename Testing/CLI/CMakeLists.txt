@@ -55,3 +55,14 @@ if (CHAINMAIL_PYTHON3)
       $<TARGET_FILE:chainmail> ${chainmail_sweep_subset})
   set_tests_properties(Harden.HostileSweep PROPERTIES LABELS cli TIMEOUT 180)
 endif ()
+
+# The generators parse their command line: --help prints the usage (it once named the output
+# file), a missing or extra argument is a usage error.
+foreach (generator IN ITEMS make_block make_phantom)
+  add_test(NAME Generators.${generator}.HelpPrintsUsage COMMAND chainmail_${generator} --help)
+  set_tests_properties(Generators.${generator}.HelpPrintsUsage PROPERTIES
+    LABELS cli PASS_REGULAR_EXPRESSION "Usage:.*OUTPUT")
+  add_test(NAME Generators.${generator}.NoOutputIsAUsageError COMMAND chainmail_${generator})
+  set_tests_properties(Generators.${generator}.NoOutputIsAUsageError PROPERTIES
+    LABELS cli WILL_FAIL TRUE)
+endforeach ()
