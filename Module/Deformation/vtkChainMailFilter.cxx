@@ -11,6 +11,7 @@
 #include "vtkIntArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
@@ -247,6 +248,9 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     this->AppliedMaterials = this->MaterialsKey();
     this->AppliedConstraintTime = vtkTimeStamp();
     this->BuildTime.Modified();
+    this->ChangeLog.clear();
+    this->ChangeTime.Modified();
+    this->ChangeLogStart = this->ChangeTime.GetMTime();
   }
   else if (!this->ApplyLimits())
   {
@@ -412,8 +416,92 @@ bool vtkChainMailFilter::RefreshColliders()
   return this->ApplyConstraints();
 }
 
+void vtkChainMailFilter::RecordChange()
+{
+  ChangeRecord r;
+  this->Lattice->GetDisplacementRegion(r.Extent);
+  if (r.Extent[0] > r.Extent[1] || r.Extent[2] > r.Extent[3] || r.Extent[4] > r.Extent[5])
+  {
+    return;
+  }
+  this->ChangeTime.Modified();
+  r.Time = this->ChangeTime.GetMTime();
+  // Bounded: the two oldest merge into one (a larger extent, never a missed element).
+  if (this->ChangeLog.size() >= 64)
+  {
+    ChangeRecord& a = this->ChangeLog[0];
+    const ChangeRecord& b = this->ChangeLog[1];
+    for (int c = 0; c < 3; ++c)
+    {
+      a.Extent[2 * c] = std::min(a.Extent[2 * c], b.Extent[2 * c]);
+      a.Extent[2 * c + 1] = std::max(a.Extent[2 * c + 1], b.Extent[2 * c + 1]);
+    }
+    a.Time = b.Time;
+    this->ChangeLog.erase(this->ChangeLog.begin() + 1);
+  }
+  this->ChangeLog.push_back(r);
+}
+
+bool vtkChainMailFilter::GetChangedExtent(vtkMTimeType since, int extent[6]) const
+{
+  for (int c = 0; c < 3; ++c)
+  {
+    extent[2 * c] = 0;
+    extent[2 * c + 1] = -1;
+  }
+  if (since == 0 || since < this->ChangeLogStart || !this->Lattice->IsInitialized())
+  {
+    return false;
+  }
+  auto add = [extent](const int e[6])
+  {
+    if (e[0] > e[1] || e[2] > e[3] || e[4] > e[5])
+    {
+      return;
+    }
+    const bool empty = extent[0] > extent[1];
+    for (int c = 0; c < 3; ++c)
+    {
+      extent[2 * c] = empty ? e[2 * c] : std::min(extent[2 * c], e[2 * c]);
+      extent[2 * c + 1] = empty ? e[2 * c + 1] : std::max(extent[2 * c + 1], e[2 * c + 1]);
+    }
+  };
+  for (const ChangeRecord& r : this->ChangeLog)
+  {
+    if (r.Time > since)
+    {
+      add(r.Extent);
+    }
+  }
+  // Changes made on the lattice itself and not yet logged (SetState before an Update).
+  int pending[6];
+  this->Lattice->GetDisplacementRegion(pending);
+  add(pending);
+  return true;
+}
+
+vtkChainMailFilter* vtkChainMailFilter::FindSource(vtkAlgorithm* consumer, vtkPointSet* grid)
+{
+  vtkAlgorithm* a = consumer;
+  for (int depth = 0; a && grid && depth < 16; ++depth)
+  {
+    if (a->GetNumberOfInputPorts() < 1 || a->GetNumberOfInputConnections(0) < 1)
+    {
+      return nullptr;
+    }
+    a = a->GetInputAlgorithm(0, 0);
+    if (vtkChainMailFilter* filter = vtkChainMailFilter::SafeDownCast(a))
+    {
+      return grid->GetPoints() && grid->GetPoints() == filter->Lattice->GetPoints() ? filter
+                                                                                    : nullptr;
+    }
+  }
+  return nullptr;
+}
+
 void vtkChainMailFilter::SyncDisplacement(bool full)
 {
+  this->RecordChange();
   vtkPoints* state = this->Lattice->GetPoints();
   if (!state || !this->ComputeDisplacement)
   {

@@ -51,6 +51,7 @@ class vtkDataArray;
 class vtkDoubleArray;
 class vtkImplicitFunction;
 class vtkIntArray;
+class vtkPointSet;
 
 class CHAINMAILDEFORMATION_EXPORT vtkChainMailFilter : public vtkStructuredGridAlgorithm
 {
@@ -187,6 +188,26 @@ public:
   /** Elements moved by the last MoveElement(). */
   vtkIdType GetLastMovedCount() const;
 
+  ///@{
+  /**
+   * What moved, for consumers that update in proportion to it (vtkChainMailDeformedImage,
+   * vtkChainMailGeometryFilter). GetChangeTime() grows with every change of the solver state.
+   * GetChangedExtent(since, extent) sets the lattice-index extent (imin, imax, jmin, jmax,
+   * kmin, kmax) holding every element that may have moved since GetChangeTime() returned
+   * `since` (empty, imin > imax, when none did) and returns true; it returns false when the
+   * filter cannot tell (`since` is 0 or older than the lattice's last build): treat every
+   * element as moved then.
+   */
+  vtkMTimeType GetChangeTime() const { return this->ChangeTime.GetMTime(); }
+  bool GetChangedExtent(vtkMTimeType since, int extent[6]) const;
+  ///@}
+
+  /**
+   * The vtkChainMailFilter upstream of `consumer`'s first input (through pass-through filters)
+   * whose solver state `grid` shows, its very vtkPoints; nullptr when there is none.
+   */
+  static vtkChainMailFilter* FindSource(vtkAlgorithm* consumer, vtkPointSet* grid);
+
   /** The solver, for embedding code that needs more than moves (limit checks, ...). */
   vtkChainMailLattice* GetLattice() { return this->Lattice; }
 
@@ -223,6 +244,8 @@ protected:
   // Write the displacement of what moved since the last call (all of it when `full`).
   void SyncDisplacement(bool full);
   bool Fail(const std::string& message);
+  // Log the lattice's region not yet written to the displacement (before that write).
+  void RecordChange();
   void SetLimit(double* member, const char* name, double i, double j, double k);
 
   double Compression[3] = { 0.8, 0.8, 0.8 };
@@ -251,6 +274,16 @@ protected:
   vtkTimeStamp AppliedConstraintTime;
   bool CollidersPending = false; // a collider had no lattice yet: add it before moving
   std::string LastError;
+
+  // The log behind GetChangedExtent: changed extents with the time each was recorded.
+  struct ChangeRecord
+  {
+    vtkMTimeType Time;
+    int Extent[6];
+  };
+  std::vector<ChangeRecord> ChangeLog;
+  vtkTimeStamp ChangeTime;
+  vtkMTimeType ChangeLogStart = 0; // the lattice's build: older queries cannot be answered
 
 private:
   vtkChainMailFilter(const vtkChainMailFilter&) = delete;

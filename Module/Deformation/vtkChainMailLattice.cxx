@@ -1043,6 +1043,16 @@ double vtkChainMailLattice::GetEnergy() const
 }
 
 //------------------------------------------------------------------------------
+void vtkChainMailLattice::GetDisplacementRegion(int extent[6]) const
+{
+  const bool empty = !this->Internals || this->Internals->DirtyBox.IsEmpty();
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[2 * a] = empty ? 0 : this->Internals->DirtyBox.Min[a];
+    extent[2 * a + 1] = empty ? -1 : this->Internals->DirtyBox.Max[a];
+  }
+}
+
 void vtkChainMailLattice::UpdateDisplacement(vtkDataArray* displacement, bool full)
 {
   if (!this->Internals || !displacement)

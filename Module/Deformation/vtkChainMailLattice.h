@@ -211,6 +211,12 @@ public:
    */
   void UpdateDisplacement(vtkDataArray* displacement, bool full);
 
+  /**
+   * The lattice-index region (imin, imax, jmin, jmax, kmin, kmax) that changed since the
+   * last UpdateDisplacement(): what the next one writes. Empty (imin > imax) when nothing did.
+   */
+  void GetDisplacementRegion(int extent[6]) const;
+
   ///@{
   /**
    * Set element positions directly (undo, session files): every element (`positions`: 3

@@ -1,5 +1,6 @@
 #include "vtkChainMailDeformedImage.h"
 
+#include "vtkChainMailFilter.h"
 #include "vtkChainMailImageIOPipeline.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -237,8 +238,7 @@ int vtkChainMailDeformedImage::RequestData(
   {
     vtkErrorMacro(<< this->LastError);
     this->Image->Initialize();
-    this->DisplacedIds.clear();
-    this->DisplacedBy.clear();
+    this->Applied = nullptr;
     this->RestSample.clear();
     this->Cells.clear();
     this->CellSlot.clear();
@@ -517,6 +517,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   int dims[3];
   scan->GetDimensions(dims);
   const Box wholeBox{ 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+  const int wholeGrid[6] = { 0, gd[0] - 1, 0, gd[1] - 1, 0, gd[2] - 1 };
 
   double background = this->BackgroundValue;
   if (this->BackgroundFromScan)
@@ -550,16 +551,17 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       std::abs(restSample[c] - this->RestSample[c]) <= 1e-5 * (1.0 + std::abs(restSample[c]));
   }
   const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scanTime ||
-    !sameRest || this->AppliedBackground != background;
+    !sameRest || this->AppliedBackground != background ||
+    this->AppliedInterpolation != this->InterpolationMode;
   const vtkIdType gx = gd[0], gxy = static_cast<vtkIdType>(gd[0]) * gd[1];
   const vtkIdType numberOfCells = gxy * gd[2];
   if (full)
   {
     this->Image->DeepCopy(scan);
-    this->DisplacedIds.clear();
-    this->DisplacedBy.clear();
+    this->Applied = nullptr;
     this->ScanTime = scanTime;
     this->AppliedBackground = background;
+    this->AppliedInterpolation = this->InterpolationMode;
     std::copy(gd, gd + 3, this->GridDims);
     this->RestSample.swap(restSample);
     this->GridTime = 0;
@@ -574,6 +576,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   vtkPoints* points = grid->GetPoints();
   const IndexTransform index(scan);
   this->LastUpdatedVoxels = 0;
+  this->LastScannedPoints = 0;
 
   // The points moved since the last update. The pass over every point is skipped when
   // neither the points nor the displacement changed (the other slices of the same move).
@@ -582,101 +585,98 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   if (gridTime != this->GridTime)
   {
     this->GridTime = gridTime;
-    // Scratch kept between updates (no reallocation in a move); after the swap below they
-    // hold the previous state.
-    std::vector<vtkIdType>& ids = this->SpareIds;
-    std::vector<double>& by = this->SpareBy;
-    ids.clear();
-    by.clear();
-    if (displacement)
+    // The points whose displacement changed since the last update: compared with the
+    // displacement that update used, over the extent the filter logged as moved since then
+    // (in proportion to the move), or over every point when it cannot tell.
+    std::vector<vtkIdType>& changed = this->Changed;
+    changed.clear();
+    int extent[6] = { 0, gd[0] - 1, 0, gd[1] - 1, 0, gd[2] - 1 };
+    vtkChainMailFilter* source = vtkChainMailFilter::FindSource(this, grid);
+    const bool fresh = !this->Applied || !displacement ||
+      this->Applied->GetDataType() != displacement->GetDataType() ||
+      this->Applied->GetNumberOfTuples() != n;
+    if (fresh && displacement)
     {
-      // This scan runs at every update over every point: read float and double arrays
-      // directly rather than through GetTuple (about 4x faster at 1M points).
-      auto scanDisplaced = [&](const auto* x)
+      // Zeros: every displaced point counts as changed (the image was a copy of the scan).
+      this->Applied.TakeReference(displacement->NewInstance());
+      this->Applied->SetNumberOfComponents(3);
+      this->Applied->SetNumberOfTuples(n);
+      this->Applied->Fill(0.0);
+      // A new array: only the image's previous state tells what it was computed for.
+      for (const DeformedCell& c : this->Cells)
       {
-        using Value = std::remove_cv_t<std::remove_pointer_t<decltype(x)>>;
-        using Bits = std::conditional_t<sizeof(Value) == 4, std::uint32_t, std::uint64_t>;
-        const Bits magnitude = ~(Bits(1) << (8 * sizeof(Bits) - 1));
-        // Mostly zeros: skip blocks of 16 points whose bits (but signs: -0 is 0) are all 0,
-        // a test the compiler vectorises.
-        const vtkIdType block = 16;
-        for (vtkIdType start = 0; start < n; start += block)
+        for (int corner = 0; corner < 8; ++corner)
         {
-          const vtkIdType end = std::min(n, start + block);
-          Bits any = 0;
-          for (vtkIdType v = 3 * start; v < 3 * end; ++v)
+          changed.push_back(
+            c.Id + ((corner & 1) ? 1 : 0) + ((corner & 2) ? gx : 0) + ((corner & 4) ? gxy : 0));
+        }
+      }
+    }
+    else if (!displacement && this->Applied)
+    {
+      for (const DeformedCell& c : this->Cells)
+      {
+        changed.push_back(c.Id);
+      }
+      this->Applied = nullptr;
+    }
+    if (displacement &&
+      (full || fresh || !source || !source->GetChangedExtent(this->SourceTime, extent)))
+    {
+      std::copy_n(wholeGrid, 6, extent);
+    }
+    this->SourceTime = source ? source->GetChangeTime() : 0;
+    if (displacement && extent[0] <= extent[1] && extent[2] <= extent[3] && extent[4] <= extent[5])
+    {
+      auto compare = [&](const auto* x, auto* applied)
+      {
+        for (int k = std::max(0, extent[4]); k <= std::min(gd[2] - 1, extent[5]); ++k)
+        {
+          for (int j = std::max(0, extent[2]); j <= std::min(gd[1] - 1, extent[3]); ++j)
           {
-            Bits b;
-            std::memcpy(&b, x + v, sizeof(b));
-            any |= b & magnitude;
-          }
-          if (any == 0)
-          {
-            continue;
-          }
-          for (vtkIdType p = start; p < end; ++p)
-          {
-            const Value* xp = x + 3 * p;
-            if (xp[0] != 0 || xp[1] != 0 || xp[2] != 0)
+            const vtkIdType row = j * gx + k * gxy;
+            for (vtkIdType p = row + std::max(0, extent[0]);
+                 p <= row + std::min(gd[0] - 1, extent[1]); ++p)
             {
-              ids.push_back(p);
-              by.insert(by.end(), { double(xp[0]), double(xp[1]), double(xp[2]) });
+              const auto* xp = x + 3 * p;
+              auto* ap = applied + 3 * p;
+              if (xp[0] != ap[0] || xp[1] != ap[1] || xp[2] != ap[2])
+              {
+                changed.push_back(p);
+                ap[0] = xp[0];
+                ap[1] = xp[1];
+                ap[2] = xp[2];
+              }
             }
+            this->LastScannedPoints += std::min(gd[0] - 1, extent[1]) - std::max(0, extent[0]) + 1;
           }
         }
       };
       const int type = displacement->GetDataType();
-      if ((type == VTK_FLOAT || type == VTK_DOUBLE) && displacement->HasStandardMemoryLayout())
+      if (type == VTK_FLOAT && displacement->HasStandardMemoryLayout())
       {
-        if (type == VTK_FLOAT)
-        {
-          scanDisplaced(static_cast<const float*>(displacement->GetVoidPointer(0)));
-        }
-        else
-        {
-          scanDisplaced(static_cast<const double*>(displacement->GetVoidPointer(0)));
-        }
+        compare(static_cast<const float*>(displacement->GetVoidPointer(0)),
+          static_cast<float*>(this->Applied->GetVoidPointer(0)));
+      }
+      else if (type == VTK_DOUBLE && displacement->HasStandardMemoryLayout())
+      {
+        compare(static_cast<const double*>(displacement->GetVoidPointer(0)),
+          static_cast<double*>(this->Applied->GetVoidPointer(0)));
       }
       else
       {
         for (vtkIdType p = 0; p < n; ++p)
         {
-          double d[3];
+          double d[3], was[3];
           displacement->GetTuple(p, d);
-          if (d[0] != 0 || d[1] != 0 || d[2] != 0)
+          this->Applied->GetTuple(p, was);
+          if (!std::equal(d, d + 3, was))
           {
-            ids.push_back(p);
-            by.insert(by.end(), d, d + 3);
+            changed.push_back(p);
+            this->Applied->SetTuple(p, d);
           }
         }
-      }
-    }
-    // Points whose displacement changed since the last update (merge of both sorted lists).
-    std::vector<vtkIdType>& changed = this->Changed;
-    changed.clear();
-    {
-      std::size_t a = 0, b = 0;
-      const std::vector<vtkIdType>& old = this->DisplacedIds;
-      while (a < old.size() || b < ids.size())
-      {
-        if (b == ids.size() || (a < old.size() && old[a] < ids[b]))
-        {
-          changed.push_back(old[a++]);
-        }
-        else if (a == old.size() || ids[b] < old[a])
-        {
-          changed.push_back(ids[b++]);
-        }
-        else
-        {
-          if (!std::equal(
-                by.begin() + 3 * b, by.begin() + 3 * b + 3, this->DisplacedBy.begin() + 3 * a))
-          {
-            changed.push_back(ids[b]);
-          }
-          ++a;
-          ++b;
-        }
+        this->LastScannedPoints = n;
       }
     }
     if (!changed.empty())
@@ -744,8 +744,6 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
           }
         }
       }
-      this->DisplacedIds.swap(ids);
-      this->DisplacedBy.swap(by);
       if (!IsEmpty(changedBox))
       {
         this->Pending.push_back(changedBox);
@@ -859,8 +857,20 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
   this->LastUpdatedVoxels +=
     static_cast<vtkIdType>(box[1] - box[0] + 1) * (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
 
+  const bool nearest = this->AppliedInterpolation == NearestNeighbor;
   auto sample = [&](const Vec& x)
   {
+    if (nearest)
+    {
+      vtkIdType v = 0;
+      const vtkIdType step[3] = { 1, sx, sxy };
+      for (int c = 0; c < 3; ++c)
+      {
+        const double clamped = std::min<double>(dims[c] - 1, std::max(0.0, x[c]));
+        v += static_cast<vtkIdType>(std::floor(clamped + 0.5)) * step[c];
+      }
+      return values->GetComponent(v, 0);
+    }
     double f[3];
     int i0[3];
     for (int c = 0; c < 3; ++c)
@@ -951,7 +961,10 @@ void vtkChainMailDeformedImage::PrintSelf(ostream& os, vtkIndent indent)
      << (this->BackgroundFromScan ? std::string("(scan minimum)")
                                   : std::to_string(this->BackgroundValue))
      << "\n";
+  os << indent << "InterpolationMode: "
+     << (this->InterpolationMode == NearestNeighbor ? "NearestNeighbor" : "Linear") << "\n";
   os << indent << "LastUpdatedVoxels: " << this->LastUpdatedVoxels << "\n";
+  os << indent << "LastScannedPoints: " << this->LastScannedPoints << "\n";
   os << indent << "Slices: ";
   if (this->SlicesEnabled)
   {

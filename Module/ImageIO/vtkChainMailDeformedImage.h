@@ -31,13 +31,15 @@
 
 #include "ChainMailImageIOModule.h" // For export macro
 #include "vtkImageAlgorithm.h"
-#include "vtkNew.h" // For vtkNew
+#include "vtkNew.h"          // For vtkNew
+#include "vtkSmartPointer.h" // For vtkSmartPointer
 
 #include <algorithm> // For std::copy_n
 #include <array>     // For std::array
 #include <string>    // For std::string
 #include <vector>    // For std::vector
 
+class vtkDataArray;
 class vtkImageData;
 class vtkStructuredGrid;
 
@@ -57,6 +59,24 @@ public:
   void SetBackgroundValue(double value);
   double GetBackgroundValue() const { return this->BackgroundValue; }
   void UseScanMinimumAsBackground();
+  ///@}
+
+  enum InterpolationModes
+  {
+    Linear = 0,
+    NearestNeighbor
+  };
+
+  ///@{
+  /**
+   * How a deformed voxel samples the scan at its rest position: trilinear (the default), or
+   * the nearest voxel, for label images (no label between two labels). A change recomputes
+   * the whole image at the next update.
+   */
+  vtkSetClampMacro(InterpolationMode, int, Linear, NearestNeighbor);
+  vtkGetMacro(InterpolationMode, int);
+  void SetInterpolationModeToLinear() { this->SetInterpolationMode(Linear); }
+  void SetInterpolationModeToNearestNeighbor() { this->SetInterpolationMode(NearestNeighbor); }
   ///@}
 
   ///@{
@@ -85,6 +105,13 @@ public:
   /** Voxels recomputed by the last update (for the incremental update's cost). */
   vtkIdType GetLastUpdatedVoxels() const { return this->LastUpdatedVoxels; }
 
+  /**
+   * Grid points whose displacement the last update compared with the previous one: the
+   * extent the upstream vtkChainMailFilter logged as moved (GetChangedExtent), or every point
+   * when there is no such filter or it cannot tell.
+   */
+  vtkIdType GetLastScannedPoints() const { return this->LastScannedPoints; }
+
   /** Why the last update failed; empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }
 
@@ -111,15 +138,18 @@ protected:
   vtkIdType LastUpdatedVoxels = 0;
   std::string LastError;
 
-  // State of the last update: the image, and the displaced points (sorted ids, with their
-  // displacement) it was computed for.
+  // State of the last update: the image, and the displacement it was computed for (in the
+  // displacement's type; nullptr before the first update or without one).
   vtkNew<vtkImageData> Image;
-  std::vector<vtkIdType> DisplacedIds;
-  std::vector<double> DisplacedBy;
+  vtkSmartPointer<vtkDataArray> Applied;
+  vtkMTimeType SourceTime = 0; // the upstream vtkChainMailFilter's change time then
+  vtkIdType LastScannedPoints = 0;
   vtkMTimeType ScanTime = 0;
   int GridDims[3] = { 0, 0, 0 };
   std::vector<double> RestSample; // rest positions of every (n / 61)-th point
   double AppliedBackground = 0.0;
+  int InterpolationMode = Linear;
+  int AppliedInterpolation = Linear;
   vtkMTimeType GridTime = 0; // of the points and displacement the state was computed for
 
   // The bound index: every deformed cell (by its lowest corner's id) with the voxel boxes
@@ -136,8 +166,7 @@ protected:
   std::vector<unsigned int> CellStamp; // cells seen in this update's bookkeeping
   unsigned int Stamp = 0;
 
-  std::vector<vtkIdType> SpareIds, Changed; // scratch of Execute
-  std::vector<double> SpareBy;
+  std::vector<vtkIdType> Changed;  // scratch of Execute
   std::vector<unsigned char> Mark; // ComputeRegion's per-voxel state (kept: no reallocation)
 
   // Changed voxels not yet recomputed.

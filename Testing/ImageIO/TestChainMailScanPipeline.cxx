@@ -557,6 +557,71 @@ TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
       }
 }
 
+TEST(DeformedImage, NearestNeighborModeMovesLabelsWithoutMixingThem)
+{
+  // A label image (labels 1, 4, 7 by column), rigid object over columns 2..12, shifted by
+  // 2.4 voxels along +x: each moved voxel takes the label of the voxel its rest place is
+  // nearest to; trilinear sampling would make labels that are not in the image.
+  vtkNew<vtkImageData> labels;
+  labels->SetDimensions(20, 10, 8);
+  labels->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto label = [](int i) { return 1 + 3 * (i % 3); };
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 20; ++i)
+      {
+        labels->GetPointData()->GetScalars()->SetComponent(i + 20 * (j + 10 * k), 0, label(i));
+      }
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(labels);
+  build->SetVOI(2, 12, 0, 9, 0, 7);
+  vtkNew<vtkChainMailFilter> chainmail;
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetCompression(1.0);
+  chainmail->SetStretch(1.0);
+  chainmail->SetShear(0.0);
+  vtkNew<vtkChainMailDeformedImage> nearest, linear;
+  for (vtkChainMailDeformedImage* d : { nearest.Get(), linear.Get() })
+  {
+    d->SetInputConnection(chainmail->GetOutputPort());
+    d->SetScanData(labels);
+    d->SetBackgroundValue(0);
+  }
+  nearest->SetInterpolationModeToNearestNeighbor();
+  nearest->Update();
+  linear->Update();
+  double x[3];
+  chainmail->Update();
+  chainmail->GetOutput()->GetPoint(0, x);
+  ASSERT_EQ(chainmail->MoveElement(0, 0, 0, x[0] + 2.4, x[1], x[2]), 1.0);
+  nearest->Update();
+  linear->Update();
+  vtkDataArray* out = nearest->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* mixed = linear->GetOutput()->GetPointData()->GetScalars();
+  ASSERT_EQ(out->GetDataType(), VTK_UNSIGNED_CHAR);
+  int notALabel = 0;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 20; ++i)
+      {
+        const vtkIdType v = i + 20 * (j + 10 * k);
+        // Covered after the shift: 4.4 .. 14.4; left behind: 2 .. 4.
+        const int expected = i >= 5 && i <= 14 ? label(i - 2) : (i >= 2 && i <= 4 ? 0 : label(i));
+        ASSERT_EQ(out->GetComponent(v, 0), expected) << i << " " << j << " " << k;
+        const int m = static_cast<int>(mixed->GetComponent(v, 0));
+        notALabel += m != 0 && m != 1 && m != 4 && m != 7;
+      }
+  EXPECT_GT(notALabel, 0);
+  // Back to linear: recomputed in full, the same voxels as the linear filter's.
+  nearest->SetInterpolationModeToLinear();
+  nearest->Update();
+  out = nearest->GetOutput()->GetPointData()->GetScalars();
+  for (vtkIdType v = 0; v < out->GetNumberOfTuples(); ++v)
+  {
+    ASSERT_EQ(out->GetComponent(v, 0), mixed->GetComponent(v, 0)) << v;
+  }
+}
+
 TEST(DeformedImage, IncrementalUpdateEqualsFullRecompute)
 {
   vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
@@ -587,6 +652,9 @@ TEST(DeformedImage, IncrementalUpdateEqualsFullRecompute)
     incremental->Update();
     EXPECT_GT(incremental->GetLastUpdatedVoxels(), 0);
     EXPECT_LT(incremental->GetLastUpdatedVoxels(), total);
+    // Only the extent the filter logged as moved is compared, not every point.
+    EXPECT_GE(incremental->GetLastScannedPoints(), chainmail->GetLastMovedCount());
+    EXPECT_LT(incremental->GetLastScannedPoints(), grid->GetNumberOfPoints());
 
     vtkNew<vtkChainMailDeformedImage> fresh;
     fresh->SetInputConnection(chainmail->GetOutputPort());
