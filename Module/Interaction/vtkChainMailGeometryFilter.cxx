@@ -44,14 +44,16 @@ vtkSmartPointer<vtkCellArray> MakeCells(const std::vector<vtkIdType>& connectivi
   return cells;
 }
 
-// Copy the shown elements' coordinates into `out`, recording the output points that changed.
+// Copy the coordinates of the shown elements `candidates` (output point ids, all of them when
+// null) into `out`, recording the output points that changed.
 template <typename T>
-void Gather(const T* x, const std::vector<vtkIdType>& elements, float* out, bool all,
-  std::vector<vtkIdType>& changed)
+void Gather(const T* x, const std::vector<vtkIdType>& elements,
+  const std::vector<vtkIdType>* candidates, float* out, bool all, std::vector<vtkIdType>& changed)
 {
-  const vtkIdType n = static_cast<vtkIdType>(elements.size());
-  for (vtkIdType p = 0; p < n; ++p)
+  const vtkIdType n = static_cast<vtkIdType>(candidates ? candidates->size() : elements.size());
+  for (vtkIdType c = 0; c < n; ++c)
   {
+    const vtkIdType p = candidates ? (*candidates)[c] : c;
     const T* src = x + 3 * elements[p];
     float* dst = out + 3 * p;
     const float v[3] = { static_cast<float>(src[0]), static_cast<float>(src[1]),
@@ -382,6 +384,16 @@ bool vtkChainMailGeometryFilter::BuildTopology(
     }
   }
   const vtkIdType np = static_cast<vtkIdType>(this->Elements.size());
+  const vtkIdType rows = static_cast<vtkIdType>(dims[1]) * dims[2];
+  this->RowStart.assign(rows + 1, np);
+  for (vtkIdType p = np; p-- > 0;)
+  {
+    this->RowStart[this->Elements[p] / dims[0]] = p;
+  }
+  for (vtkIdType r = rows; r-- > 0;)
+  {
+    this->RowStart[r] = std::min(this->RowStart[r], this->RowStart[r + 1]);
+  }
   this->ElementIds->SetNumberOfValues(np);
   std::copy(this->Elements.begin(), this->Elements.end(), this->ElementIds->GetPointer(0));
   this->OutPoints = vtkSmartPointer<vtkPoints>::New();
@@ -472,35 +484,67 @@ void vtkChainMailGeometryFilter::GatherStaticArrays(vtkStructuredGrid* input, bo
 void vtkChainMailGeometryFilter::UpdatePoints(vtkStructuredGrid* input, bool all)
 {
   this->ChangedPoints.clear();
+  // Compare only the shown elements in the extent that the filter upstream logged as moved
+  // since the last update (a move costs what it moved, not the surface), else all of them.
+  vtkChainMailFilter* source = vtkChainMailFilter::FindSource(this, input);
+  int extent[6];
+  const std::vector<vtkIdType>* candidates = nullptr;
+  if (!all && source && source->GetChangedExtent(this->SourceTime, extent))
+  {
+    this->Candidates.clear();
+    const int* d = this->BuiltDims;
+    for (int k = std::max(0, extent[4]); k <= std::min(d[2] - 1, extent[5]); ++k)
+    {
+      for (int j = std::max(0, extent[2]); j <= std::min(d[1] - 1, extent[3]); ++j)
+      {
+        const vtkIdType row = j + static_cast<vtkIdType>(d[1]) * k, first = row * d[0];
+        for (vtkIdType p = this->RowStart[row]; p < this->RowStart[row + 1]; ++p)
+        {
+          const vtkIdType i = this->Elements[p] - first;
+          if (i >= extent[0] && i <= extent[1])
+          {
+            this->Candidates.push_back(p);
+          }
+        }
+      }
+    }
+    candidates = &this->Candidates;
+  }
+  this->SourceTime = source ? source->GetChangeTime() : 0;
+  this->LastComparedPointCount =
+    static_cast<vtkIdType>(candidates ? candidates->size() : this->Elements.size());
   vtkDataArray* x = input->GetPoints()->GetData();
   float* out = vtkFloatArray::FastDownCast(this->OutPoints->GetData())->GetPointer(0);
   if (auto* f = vtkFloatArray::FastDownCast(x))
   {
-    Gather(f->GetPointer(0), this->Elements, out, all, this->ChangedPoints);
+    Gather(f->GetPointer(0), this->Elements, candidates, out, all, this->ChangedPoints);
   }
-  else if (auto* d = vtkDoubleArray::FastDownCast(x))
+  else if (auto* dx = vtkDoubleArray::FastDownCast(x))
   {
-    Gather(d->GetPointer(0), this->Elements, out, all, this->ChangedPoints);
+    Gather(dx->GetPointer(0), this->Elements, candidates, out, all, this->ChangedPoints);
   }
   else
   {
     // Points of another type: copy them to double first (rare; not the solver's state).
     vtkNew<vtkDoubleArray> copy;
     copy->DeepCopy(x);
-    Gather(copy->GetPointer(0), this->Elements, out, all, this->ChangedPoints);
+    Gather(copy->GetPointer(0), this->Elements, candidates, out, all, this->ChangedPoints);
   }
   this->LastUpdatedPointCount = static_cast<vtkIdType>(this->ChangedPoints.size());
-  if (this->ChangedPoints.empty())
+  if (!this->ChangedPoints.empty())
   {
-    return;
+    this->OutPoints->Modified();
   }
-  this->OutPoints->Modified();
 
   vtkDataArray* disp = input->GetPointData()->GetArray(DisplacementName);
-  if (!disp || disp->GetNumberOfComponents() != 3 ||
+  if (!this->PassDisplacement || !disp || disp->GetNumberOfComponents() != 3 ||
     disp->GetNumberOfTuples() != input->GetNumberOfPoints())
   {
     this->OutDisplacement = nullptr;
+    return;
+  }
+  if (this->ChangedPoints.empty() && this->OutDisplacement)
+  {
     return;
   }
   if (!this->OutDisplacement)

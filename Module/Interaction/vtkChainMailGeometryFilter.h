@@ -88,6 +88,23 @@ public:
   vtkGetStringMacro(MaskArrayName);
   ///@}
 
+  ///@{
+  /**
+   * Whether the compact modes gather the input's "Displacement" (default on). Off, the output
+   * has none and a move costs no displacement reads: for views not coloured by it.
+   */
+  vtkSetMacro(PassDisplacement, bool);
+  vtkGetMacro(PassDisplacement, bool);
+  vtkBooleanMacro(PassDisplacement, bool);
+  ///@}
+
+  /**
+   * Shown elements the last execution compared with their previous positions: those in the
+   * extent the upstream vtkChainMailFilter logged as moved (vtkChainMailFilter::
+   * GetChangedExtent), or every shown element when there is no such filter or it cannot tell.
+   */
+  vtkGetMacro(LastComparedPointCount, vtkIdType);
+
   /** How many times the topology was built (for tests and profiling). */
   vtkGetMacro(TopologyBuildCount, int);
 
@@ -115,6 +132,9 @@ protected:
   char* MaskArrayName = nullptr;
   int TopologyBuildCount = 0;
   vtkIdType LastUpdatedPointCount = 0;
+  vtkIdType LastComparedPointCount = 0;
+  bool PassDisplacement = true;
+  vtkMTimeType SourceTime = 0; // the upstream vtkChainMailFilter's change time at the last update
 
   // The topology key: what the cached cells were built from.
   int BuiltMode = -1;
@@ -127,6 +147,7 @@ protected:
   // The cached output.
   bool SharesPoints = false;            // Points and Links show the input's points
   std::vector<vtkIdType> Elements;      // output point -> input point (compact modes)
+  std::vector<vtkIdType> RowStart;      // per input row (j, k) + 1: its first output point
   vtkSmartPointer<vtkPoints> OutPoints; // compact modes: float copies of the shown elements
   vtkSmartPointer<vtkCellArray> Verts;
   vtkSmartPointer<vtkCellArray> Lines;
@@ -149,6 +170,7 @@ protected:
   std::vector<vtkIdType> PointQuads;
   // Scratch of an incremental update: changed points, dirty quads, stamps.
   std::vector<vtkIdType> ChangedPoints;
+  std::vector<vtkIdType> Candidates; // the shown elements in the moved extent
   std::vector<vtkIdType> DirtyQuads;
   std::vector<unsigned int> QuadStamp, PointStamp;
   unsigned int Stamp = 0;

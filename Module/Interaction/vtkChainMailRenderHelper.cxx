@@ -111,6 +111,8 @@ void vtkChainMailRenderHelper::Update()
   // The colour bar is in the renderer from AddToRenderer on; it shows when it means something.
   this->ScalarBar->SetVisibility(this->ColorMode == DisplacementMagnitude);
 
+  // The surface carries "Displacement" only to be coloured by it (a read per moved point).
+  this->Geometry->SetPassDisplacement(this->ColorMode == DisplacementMagnitude);
   this->Geometry->Update();
   vtkPointData* pd = this->Geometry->GetOutput()->GetPointData();
   int colorMode = this->ColorMode;

@@ -9,7 +9,9 @@
 #include "vtkChainMailLattice.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkNew.h"
 #include "vtkPassThrough.h"
@@ -401,4 +403,56 @@ TEST(GeometryFilter, IncrementalCells2DAndPhantomMatchAFullRebuild)
   EXPECT_EQ(surface->GetTopologyBuildCount(), 1);
   // The labels pass through to the surface, for tissue colours.
   EXPECT_NE(surface->GetOutput()->GetPointData()->GetArray("Label"), nullptr);
+}
+
+TEST(GeometryFilter, MovesCompareOnlyTheExtentTheFilterLoggedAndStayExact)
+{
+  // A local move of a corner of a 24^3 block moves a small region: only the shown elements
+  // in the extent the filter logged are compared, through a pass-through filter too, and
+  // the result equals a full rebuild, also after a state set on the lattice directly.
+  auto grid = MakeGrid(24, 24, 24);
+  auto filter = MakeFilter(grid);
+  vtkNew<vtkPassThrough> pass;
+  pass->SetInputConnection(filter->GetOutputPort());
+  vtkNew<vtkChainMailGeometryFilter> geometry;
+  geometry->SetInputConnection(pass->GetOutputPort());
+  geometry->Update();
+  const vtkIdType shown = geometry->GetOutput()->GetNumberOfPoints();
+  for (int step = 1; step <= 4; ++step)
+  {
+    ASSERT_GT(filter->MoveElement(0, 0, 0, -0.1 * step, -0.05 * step, 0.0), 0.0);
+    geometry->Update();
+    EXPECT_GT(geometry->GetLastUpdatedPointCount(), 0);
+    EXPECT_GE(geometry->GetLastComparedPointCount(), geometry->GetLastUpdatedPointCount());
+    EXPECT_LT(geometry->GetLastComparedPointCount(), shown / 4);
+    ExpectSameGeometry(
+      geometry->GetOutput(), Geometry(filter, vtkChainMailGeometryFilter::Surface)->GetOutput());
+  }
+  // Undo-like: the far corner set on the lattice itself, then the pipeline updated.
+  vtkNew<vtkIdList> ids;
+  vtkNew<vtkDoubleArray> positions;
+  positions->SetNumberOfComponents(3);
+  const vtkIdType far = filter->GetLattice()->ElementId(23, 23, 23);
+  ids->InsertNextId(far);
+  double x[3];
+  filter->GetLattice()->GetPoints()->GetPoint(far, x);
+  positions->InsertNextTuple3(x[0] + 0.05, x[1] + 0.05, x[2]);
+  ASSERT_TRUE(filter->GetLattice()->SetState(ids, positions));
+  filter->Modified();
+  geometry->Update();
+  EXPECT_GT(geometry->GetLastUpdatedPointCount(), 0);
+  ExpectSameGeometry(
+    geometry->GetOutput(), Geometry(filter, vtkChainMailGeometryFilter::Surface)->GetOutput());
+
+  // No Displacement unless asked for; asked for again, it is the input's.
+  geometry->PassDisplacementOff();
+  geometry->Update();
+  EXPECT_EQ(geometry->GetOutput()->GetPointData()->GetArray("Displacement"), nullptr);
+  ASSERT_GT(filter->MoveElement(0, 0, 0, -0.5, -0.25, 0.0), 0.0);
+  geometry->Update();
+  EXPECT_EQ(geometry->GetOutput()->GetPointData()->GetArray("Displacement"), nullptr);
+  geometry->PassDisplacementOn();
+  geometry->Update();
+  ExpectSameGeometry(
+    geometry->GetOutput(), Geometry(filter, vtkChainMailGeometryFilter::Surface)->GetOutput());
 }
