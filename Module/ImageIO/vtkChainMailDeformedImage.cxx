@@ -401,7 +401,10 @@ struct IndexTransform
         this->M[4 * r + c] = m->GetElement(r, c);
       }
     }
+    this->Aligned = this->M[1] == 0 && this->M[2] == 0 && this->M[4] == 0 && this->M[6] == 0 &&
+      this->M[8] == 0 && this->M[9] == 0;
   }
+  bool Aligned; // index c depends on world c only (a diagonal direction matrix)
   Vec operator()(const double x[3]) const
   {
     Vec v;
@@ -485,6 +488,67 @@ bool CellHexes(const TupleReader& points, const TupleReader& displacement,
     }
     now[k] = index(x);
     rest[k] = index(r);
+  }
+  return displaced;
+}
+}
+
+namespace
+{
+// The voxel boxes of `cell`'s deformed hexahedron and, when `restBox` is given, of its rest
+// one; returns whether a corner is displaced. For axis-aligned scans (the usual case) only
+// each axis's extremes are transformed: the same boxes as VoxelBox of CellHexes (the
+// transform is monotonic per axis, and its rounding too), for a fraction of the cost.
+bool CellBoxes(const TupleReader& points, const TupleReader& displacement,
+  const IndexTransform& index, vtkIdType cell, vtkIdType gx, vtkIdType gxy, const int dims[3],
+  Box& nowBox, Box* restBox)
+{
+  if (!index.Aligned)
+  {
+    Hex now, rest;
+    const bool displaced = CellHexes(points, displacement, index, cell, gx, gxy, now, rest);
+    nowBox = VoxelBox(now, dims);
+    if (restBox)
+    {
+      *restBox = VoxelBox(rest, dims);
+    }
+    return displaced;
+  }
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  double rlo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double rhi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  bool displaced = false;
+  for (int k = 0; k < 8; ++k)
+  {
+    const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
+    double x[3], d[3];
+    points.Get(p, x);
+    displacement.Get(p, d);
+    displaced = displaced || d[0] != 0 || d[1] != 0 || d[2] != 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::min(lo[c], x[c]);
+      hi[c] = std::max(hi[c], x[c]);
+      const double r = x[c] - d[c];
+      rlo[c] = std::min(rlo[c], r);
+      rhi[c] = std::max(rhi[c], r);
+    }
+  }
+  auto box = [&](const double* l, const double* u, Box& b)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const double a = index.M[5 * c], shift = index.M[4 * c + 3];
+      const double v0 = a * l[c] + shift, v1 = a * u[c] + shift;
+      b[2 * c] = std::max(0, VoxelAtOrAbove(std::min(v0, v1), dims[c]));
+      b[2 * c + 1] = std::min(dims[c] - 1, VoxelAtOrBelow(std::max(v0, v1), dims[c]));
+    }
+  };
+  box(lo, hi, nowBox);
+  if (restBox)
+  {
+    box(rlo, rhi, *restBox);
   }
   return displaced;
 }
@@ -713,11 +777,15 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
                 continue;
               }
               this->CellStamp[cell] = this->Stamp;
-              Hex now, rest;
-              const bool deformed =
-                CellHexes(pointReader, displacementReader, index, cell, gx, gxy, now, rest);
-              const Box nowBox = VoxelBox(now, dims), restBox = VoxelBox(rest, dims);
               int& slot = this->CellSlot[cell];
+              // A cell's rest box never changes: computed once, when it first deforms.
+              Box nowBox, restBox;
+              const bool deformed = CellBoxes(pointReader, displacementReader, index, cell, gx, gxy,
+                dims, nowBox, slot >= 0 ? nullptr : &restBox);
+              if (slot >= 0)
+              {
+                restBox = this->Cells[slot].Rest;
+              }
               changedBox = Union(changedBox, slot >= 0 ? this->Cells[slot].Now : restBox);
               changedBox = Union(Union(changedBox, nowBox), restBox);
               if (deformed)

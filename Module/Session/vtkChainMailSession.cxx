@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -39,6 +40,18 @@ vtkSmartPointer<vtkImageData> Detached(vtkImageData* image)
 double Since(Clock::time_point start)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// CPU time of the calling thread in ms (wall time where the platform has no such clock).
+double ThreadCpuMs()
+{
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+#else
+  return std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count();
+#endif
 }
 
 std::string Lower(std::string s)
@@ -634,10 +647,12 @@ void vtkChainMailSession::AfterStateChange(bool timeSlices)
   if (this->UpdateDeformedImage && in.Deformed)
   {
     const Clock::time_point start = Clock::now();
+    const double cpu = ThreadCpuMs();
     in.Deformed->Update();
     if (timeSlices)
     {
       this->Statistics.SliceMs = Since(start);
+      this->Statistics.SliceCpuMs = ThreadCpuMs() - cpu;
       this->Statistics.SliceVoxels = in.Deformed->GetLastUpdatedVoxels();
     }
   }
@@ -756,6 +771,7 @@ double vtkChainMailSession::DragTo(double x, double y, double z)
   this->Statistics.MovedCount = in.Filter->GetLastMovedCount();
   this->Statistics.Fraction = fraction;
   this->Statistics.SliceMs = 0.0;
+  this->Statistics.SliceCpuMs = 0.0;
   this->Statistics.SliceVoxels = 0;
   this->AfterStateChange(true);
   return fraction;

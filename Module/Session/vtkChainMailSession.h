@@ -397,6 +397,7 @@ public:
   {
     double DeformationMs = 0.0; // the ChainMail move
     double SliceMs = 0.0;       // the deformed image's update
+    double SliceCpuMs = 0.0;    // the same, in this thread's CPU time (the machine may be busy)
     double GeometryMs = 0.0;    // recorded by the GUI (RecordGeometryTime)
     double RenderMs = 0.0;      // recorded by the GUI (RecordRenderTime)
     double RelaxMs = 0.0;       // the last RelaxStep()

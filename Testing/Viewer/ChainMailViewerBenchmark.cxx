@@ -34,6 +34,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -54,10 +55,19 @@ double Now()
   return vtkTimerLog::GetUniversalTime() * 1000.0;
 }
 
+// CPU time of this thread (the machine is shared: wall time includes waiting).
+double ThreadCpuMs()
+{
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
 struct Sample
 {
   double Deform = 0, Geometry = 0, Resample = 0, SliceDraw = 0, Render = 0, Total = 0;
   double Moved = 0, Voxels = 0;
+  double GeometryCpu = 0, ResampleCpu = 0;
 };
 
 // Build `scan` + `labels` + `tissues` at `stride`, then `moves` drag steps of the element at
@@ -137,7 +147,9 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     double a = Now();
     s->DragTo(x[0], x[1], x[2] + lift); // also hands the deformed scan to the slice views
     double b = Now();
+    const double cpu = ThreadCpuMs();
     view->GetHelper()->GetGeometryFilter()->Update();
+    smp.GeometryCpu = ThreadCpuMs() - cpu;
     double c = Now();
     for (int axis = 0; axis < 3; ++axis)
     {
@@ -149,6 +161,7 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     const auto& st = s->GetLastMoveStatistics();
     smp.Deform = st.DeformationMs;
     smp.Resample = st.SliceMs;
+    smp.ResampleCpu = st.SliceCpuMs;
     smp.Geometry = c - b;
     smp.SliceDraw = e - c;
     smp.Render = f - e;
@@ -171,12 +184,14 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
   std::printf(
     "%-26s stride %d  %9lld elements  build %7.0f ms | per move (median of %d): deform %6.2f"
     "  geometry %6.2f  resample %6.2f  slice draw %6.2f  3D render %6.2f  total %6.2f ms"
-    "  (geometry+resample %6.2f; moved %.0f elements, resampled %.0f voxels)\n",
+    "  (geometry+resample %6.2f; moved %.0f elements, resampled %.0f voxels)\n"
+    "%-26s CPU ms per move: geometry %6.2f  resample %6.2f  geometry+resample %6.2f\n",
     name, stride, static_cast<long long>(s->GetNumberOfElements()), buildMs, moves,
     median(&Sample::Deform), median(&Sample::Geometry), median(&Sample::Resample),
     median(&Sample::SliceDraw), median(&Sample::Render), median(&Sample::Total),
     median(&Sample::Geometry) + median(&Sample::Resample), median(&Sample::Moved),
-    median(&Sample::Voxels));
+    median(&Sample::Voxels), "", median(&Sample::GeometryCpu), median(&Sample::ResampleCpu),
+    median(&Sample::GeometryCpu) + median(&Sample::ResampleCpu));
   std::fflush(stdout);
   return true;
 }
