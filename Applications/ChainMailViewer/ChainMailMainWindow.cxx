@@ -212,6 +212,10 @@ void ChainMailMainWindow::BuildViews()
         {
           this->StatusText->setText("Updating the slices ...");
           deformed->Update();
+          if (vtkChainMailDeformedImage* labels = this->SessionObject->GetDeformedLabels())
+          {
+            labels->Update();
+          }
           this->StatusText->setText(QString());
         }
         this->UpdateSliceImages();
@@ -599,6 +603,7 @@ void ChainMailMainWindow::UpdateSliceImages()
     view->SetCursor(this->Cursor);
   }
   this->ShowPlanesOnly();
+  this->UpdateLabelOverlay();
 }
 
 void ChainMailMainWindow::ShowPlanesOnly()
@@ -617,6 +622,12 @@ void ChainMailMainWindow::ShowPlanesOnly()
 void ChainMailMainWindow::UpdateLabelOverlay()
 {
   vtkImageData* labels = this->SessionObject->GetLabels();
+  // Over the deformed anatomy, the labels deformed with it (the tissue moved onto a voxel).
+  vtkChainMailDeformedImage* deformed = this->SessionObject->GetDeformedLabels();
+  if (this->ShowingDeformed && deformed && deformed->GetOutput()->GetNumberOfPoints() > 0)
+  {
+    labels = deformed->GetOutput();
+  }
   vtkLookupTable* colors = this->SessionObject->GetTissueLookupTable();
   for (auto* view : this->Slices)
   {

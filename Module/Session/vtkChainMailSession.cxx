@@ -572,6 +572,52 @@ vtkChainMailDeformedImage* vtkChainMailSession::GetDeformedImage() const
   return this->Internals->Deformed;
 }
 
+vtkChainMailDeformedImage* vtkChainMailSession::GetDeformedLabels() const
+{
+  return this->Internals->DeformedLabels;
+}
+
+vtkChainMailDeformedImage* vtkChainMailSession::SyncDeformedLabels()
+{
+  vtkInternals& in = *this->Internals;
+  int scanDims[3] = { 0, 0, 0 }, labelDims[3] = { -1, -1, -1 };
+  if (in.Scan)
+  {
+    in.Scan->GetDimensions(scanDims);
+  }
+  if (in.Labels)
+  {
+    in.Labels->GetDimensions(labelDims);
+  }
+  if (!in.Filter || !in.Deformed || !std::equal(scanDims, scanDims + 3, labelDims))
+  {
+    in.DeformedLabels = nullptr;
+    in.DeformedLabelsOf = nullptr;
+    return nullptr;
+  }
+  if (!in.DeformedLabels || in.DeformedLabelsOf != in.Labels.Get() ||
+    in.DeformedLabels->GetInputAlgorithm(0, 0) != in.Filter.Get())
+  {
+    in.DeformedLabels = vtkSmartPointer<vtkChainMailDeformedImage>::New();
+    in.DeformedLabels->SetInputConnection(in.Filter->GetOutputPort());
+    // The labels on the scan's grid (the deformation is in the scan's world space).
+    vtkNew<vtkImageData> labels;
+    labels->ShallowCopy(in.Labels);
+    labels->SetOrigin(in.Scan->GetOrigin());
+    labels->SetSpacing(in.Scan->GetSpacing());
+    labels->SetDirectionMatrix(in.Scan->GetDirectionMatrix());
+    in.DeformedLabels->SetScanData(labels);
+    in.DeformedLabels->SetInterpolationModeToNearestNeighbor();
+    in.DeformedLabels->SetBackgroundValue(0);
+    in.DeformedLabelsOf = in.Labels;
+    if (this->SliceIndicesSet)
+    {
+      in.DeformedLabels->SetSlices(this->SliceIndices);
+    }
+  }
+  return in.DeformedLabels;
+}
+
 void vtkChainMailSession::DropObject(bool emit)
 {
   vtkInternals& in = *this->Internals;
@@ -579,6 +625,8 @@ void vtkChainMailSession::DropObject(bool emit)
   in.Rest = nullptr;
   in.Filter = nullptr;
   in.Deformed = nullptr;
+  in.DeformedLabels = nullptr;
+  in.DeformedLabelsOf = nullptr;
   in.Pins = nullptr;
   in.Shadow = nullptr;
   in.RelaxPending = false;
@@ -608,6 +656,10 @@ void vtkChainMailSession::SetSliceIndices(int i, int j, int k)
   if (this->UpdateDeformedImage && in.Deformed && in.Filter)
   {
     in.Deformed->Update();
+    if (in.DeformedLabels)
+    {
+      in.DeformedLabels->Update();
+    }
   }
 }
 
@@ -625,18 +677,21 @@ bool vtkChainMailSession::GetSliceIndices(int ijk[3]) const
 
 void vtkChainMailSession::ApplySliceIndices()
 {
-  vtkChainMailDeformedImage* deformed = this->Internals->Deformed;
-  if (!deformed)
+  for (vtkChainMailDeformedImage* deformed :
+    { this->Internals->Deformed.Get(), this->Internals->DeformedLabels.Get() })
   {
-    return;
-  }
-  if (this->SliceIndicesSet)
-  {
-    deformed->SetSlices(this->SliceIndices);
-  }
-  else
-  {
-    deformed->ClearSlices();
+    if (!deformed)
+    {
+      continue;
+    }
+    if (this->SliceIndicesSet)
+    {
+      deformed->SetSlices(this->SliceIndices);
+    }
+    else
+    {
+      deformed->ClearSlices();
+    }
   }
 }
 
@@ -649,6 +704,10 @@ void vtkChainMailSession::AfterStateChange(bool timeSlices)
     const Clock::time_point start = Clock::now();
     const double cpu = ThreadCpuMs();
     in.Deformed->Update();
+    if (vtkChainMailDeformedImage* labels = this->SyncDeformedLabels())
+    {
+      labels->Update();
+    }
     if (timeSlices)
     {
       this->Statistics.SliceMs = Since(start);

@@ -117,6 +117,10 @@ public:
   vtkSmartPointer<vtkStructuredGrid> Rest;
   vtkSmartPointer<vtkChainMailFilter> Filter;
   vtkSmartPointer<vtkChainMailDeformedImage> Deformed;
+  // The label map through the same deformation (nearest neighbour), made at the first
+  // state change; for the labels it was made from (compared by address only).
+  vtkSmartPointer<vtkChainMailDeformedImage> DeformedLabels;
+  vtkImageData* DeformedLabelsOf = nullptr;
   vtkSmartPointer<vtkUnsignedCharArray> Pins;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> ObstacleFunctions;
   // The build settings, labels and tissues the object was built with (for session files).

@@ -27,6 +27,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -557,6 +558,89 @@ TEST(Session, SliceIndicesComputeTheShownPlanesExactly)
   image->Update();
   EXPECT_EQ(image->GetPendingVoxels(), 0);
   EXPECT_EQ(planesDiffer(true), 0);
+}
+
+TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
+{
+  // After a drag the label overlay is the label map deformed like the scan: the voxel the
+  // grabbed element moved onto shows its tissue, and the shown planes equal a fresh
+  // nearest-neighbour resampling of the labels; undo brings the rest labels back.
+  const PhantomFiles f = WritePhantomFiles("session-deformed-labels");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
+  double x[3], ijk[3];
+  Position(s, e, x);
+  s->GetScan()->TransformPhysicalPointToContinuousIndex(x, ijk);
+  EXPECT_EQ(s->GetDeformedLabels(), nullptr); // nothing moved yet: the labels themselves
+  const double o[3] = { 2.0, -1.0, 1.0 };
+  int slices[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    double target[3] = { x[0] + o[0], x[1] + o[1], x[2] + o[2] }, t[3];
+    s->GetScan()->TransformPhysicalPointToContinuousIndex(target, t);
+    slices[c] = static_cast<int>(std::lround(t[c]));
+  }
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
+  DragBy(s, e, o);
+  vtkChainMailDeformedImage* deformed = s->GetDeformedLabels();
+  ASSERT_NE(deformed, nullptr);
+  vtkImageData* shown = deformed->GetOutput();
+  vtkImageData* rest = s->GetLabels();
+  int dims[3];
+  rest->GetDimensions(dims);
+  ASSERT_EQ(shown->GetNumberOfPoints(), rest->GetNumberOfPoints());
+  ASSERT_EQ(shown->GetScalarType(), rest->GetScalarType());
+  // Where the grabbed element is now (on all three planes), its tissue.
+  double now[3], at[3];
+  Position(s, e, now);
+  s->GetScan()->TransformPhysicalPointToContinuousIndex(now, at);
+  const int v[3] = { static_cast<int>(std::lround(at[0])), static_cast<int>(std::lround(at[1])),
+    static_cast<int>(std::lround(at[2])) };
+  ASSERT_TRUE(std::equal(v, v + 3, slices));
+  EXPECT_EQ(shown->GetScalarComponentAsDouble(v[0], v[1], v[2], 0), 2.0);
+  auto planes = [&](vtkImageData* a, vtkImageData* b)
+  {
+    long differ = 0;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i)
+        {
+          if (i == slices[0] || j == slices[1] || k == slices[2])
+          {
+            differ += a->GetScalarComponentAsDouble(i, j, k, 0) !=
+              b->GetScalarComponentAsDouble(i, j, k, 0);
+          }
+        }
+    return differ;
+  };
+  EXPECT_GT(planes(shown, rest), 0); // the overlay moved
+  vtkNew<vtkChainMailDeformedImage> fresh;
+  fresh->SetInputData(0, s->GetDeformedGrid());
+  vtkNew<vtkImageData> labels; // on the scan's grid, as the session resamples them
+  labels->ShallowCopy(rest);
+  labels->SetOrigin(s->GetScan()->GetOrigin());
+  labels->SetSpacing(s->GetScan()->GetSpacing());
+  labels->SetDirectionMatrix(s->GetScan()->GetDirectionMatrix());
+  fresh->SetScanData(labels);
+  fresh->SetInterpolationModeToNearestNeighbor();
+  fresh->SetBackgroundValue(0);
+  fresh->Update();
+  EXPECT_EQ(planes(shown, fresh->GetOutput()), 0);
+  // Nearest neighbour: only labels of the map (or 0 where the object left).
+  std::set<double> known;
+  for (vtkIdType p = 0; p < rest->GetNumberOfPoints(); ++p)
+  {
+    known.insert(rest->GetPointData()->GetScalars()->GetComponent(p, 0));
+  }
+  known.insert(0.0);
+  for (vtkIdType p = 0; p < shown->GetNumberOfPoints(); ++p)
+  {
+    ASSERT_TRUE(known.count(shown->GetPointData()->GetScalars()->GetComponent(p, 0))) << p;
+  }
+  ASSERT_TRUE(s->Undo());
+  EXPECT_EQ(planes(deformed->GetOutput(), rest), 0);
 }
 
 TEST(Session, SetStateThenMovesMatchMoves)
