@@ -898,7 +898,9 @@ void ChainMailMainWindow::OnTaskFinished()
   this->Progress->hide();
   this->CancelButton->hide();
   bool ok = false;
-  if (task->GetState() == vtkChainMailSessionTask::ABORTED)
+  const bool superseded = this->Superseded;
+  this->Superseded = false;
+  if (task->GetState() == vtkChainMailSessionTask::ABORTED || superseded)
   {
     this->StatusText->setText(Q(task->GetDescription()) + ": cancelled; nothing changed");
   }
@@ -932,6 +934,13 @@ void ChainMailMainWindow::OnTaskFinished()
   if (done)
   {
     done(ok);
+  }
+  if (this->SegmentQueued && !this->IsBusy())
+  {
+    this->SegmentQueued = false;
+    Done next = this->QueuedSegmentDone;
+    this->QueuedSegmentDone = Done();
+    this->Segment(next);
   }
 }
 
@@ -1065,7 +1074,24 @@ void ChainMailMainWindow::BuildObject(const Done& done)
 
 void ChainMailMainWindow::Segment(const Done& done)
 {
+  if (this->IsSegmenting())
+  {
+    if (this->SegmentQueued && this->QueuedSegmentDone)
+    {
+      this->QueuedSegmentDone(false); // superseded before it started
+    }
+    this->SegmentQueued = true;
+    this->QueuedSegmentDone = done;
+    this->Superseded = true;
+    this->CancelTask();
+    return;
+  }
   this->RunTask(this->SessionObject->NewSegmentTask(), done);
+}
+
+bool ChainMailMainWindow::IsSegmenting() const
+{
+  return this->Running && this->Running->GetKind() == vtkChainMailSessionTask::SEGMENT;
 }
 
 bool ChainMailMainWindow::ConfirmOverwrite(const QString& path, bool& overwrite)

@@ -75,7 +75,10 @@ public:
   bool OpenTissues(const QString& path);
   void OpenSession(const QString& path, const Done& done = Done());
   void BuildObject(const Done& done = Done());
+  // A segmentation still running is cancelled (its result dropped, its `done` told false) and
+  // this one starts once it has stopped: the live preview follows the latest settings.
   void Segment(const Done& done = Done());
+  bool IsSegmenting() const;
   void SaveSession(const QString& path, const Done& done = Done());
   void SaveObject(const QString& path, const Done& done = Done());
   void SaveDeformedScan(const QString& path, const Done& done = Done());
@@ -184,6 +187,9 @@ private:
   // The running task.
   vtkSmartPointer<vtkChainMailSessionTask> Running;
   Done RunningDone;
+  bool Superseded = false;    // the running task's result is no longer wanted
+  bool SegmentQueued = false; // a segmentation waits for the cancelled one to stop
+  Done QueuedSegmentDone;
   QThread* Worker = nullptr;
   // The 3D view's surface of a new object, built off the GUI thread; the task's `done` waits.
   QThread* Preparer = nullptr;

@@ -269,7 +269,8 @@ ChainMailSegmentationPanel::ChainMailSegmentationPanel(ChainMailMainWindow* wind
   connect(this->PreviewTimer, &QTimer::timeout, this,
     [this]()
     {
-      if (this->Window->IsBusy())
+      // A running segmentation is replaced (Segment cancels it); other tasks are waited for.
+      if (this->Window->IsBusy() && !this->Window->IsSegmenting())
       {
         this->PreviewTimer->start(); // after the running task
         return;

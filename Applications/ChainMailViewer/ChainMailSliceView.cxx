@@ -224,6 +224,11 @@ void ChainMailSliceView::SetLabels(vtkImageData* labels, vtkLookupTable* colors)
   this->UpdateSlice();
 }
 
+vtkImageData* ChainMailSliceView::LabelImage() const
+{
+  return this->LabelsDisplay;
+}
+
 bool ChainMailSliceView::ShowsLabels() const
 {
   return this->LabelsDisplay && this->LabelSlice->GetVisibility() &&

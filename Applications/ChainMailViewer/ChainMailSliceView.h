@@ -43,6 +43,8 @@ public:
   void SetOverlayOpacity(double opacity);
   // Whether the label overlay is drawn.
   bool ShowsLabels() const;
+  // The label image the overlay shows (in index space; shares the labels' scalars), or null.
+  vtkImageData* LabelImage() const;
   double OverlayOpacity() const;
   // Grey-level window of the scan.
   void SetWindowLevel(double window, double level);

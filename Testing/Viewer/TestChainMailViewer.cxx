@@ -235,6 +235,57 @@ TEST_F(Viewer, StartsOnTheDefaultDatasetAndDragsWithTheMouse)
   view->RenderNow();
   EXPECT_GT(DifferentPixels(before, view->grabFramebuffer()), 200);
 
+  // The slice views overlay the labels deformed with the object, on the planes through the
+  // grabbed element's new place: there they differ from the labels at rest, and they are a
+  // fresh nearest-neighbour resampling of the label map through the deformation.
+  vtkImageData* scan = this->Session()->GetScan();
+  double ijk[3];
+  scan->TransformPhysicalPointToContinuousIndex(&after[3 * grabbed], ijk);
+  int voxel[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    voxel[c] = static_cast<int>(std::lround(ijk[c]));
+  }
+  this->Window->SetCursor(voxel[0], voxel[1], voxel[2]);
+  vtkChainMailDeformedImage* deformedLabels = this->Session()->GetDeformedLabels();
+  ASSERT_NE(deformedLabels, nullptr);
+  vtkImageData* shown = deformedLabels->GetOutput();
+  for (int v = 0; v < 3; ++v)
+  {
+    ASSERT_NE(this->Window->SliceView(v)->LabelImage(), nullptr);
+    EXPECT_EQ(this->Window->SliceView(v)->LabelImage()->GetPointData()->GetScalars(),
+      shown->GetPointData()->GetScalars())
+      << "view " << v;
+  }
+  vtkNew<vtkChainMailDeformedImage> fresh;
+  fresh->SetInputData(0, this->Session()->GetDeformedGrid());
+  vtkNew<vtkImageData> labelMap;
+  labelMap->ShallowCopy(this->Session()->GetLabels());
+  labelMap->SetOrigin(scan->GetOrigin());
+  labelMap->SetSpacing(scan->GetSpacing());
+  labelMap->SetDirectionMatrix(scan->GetDirectionMatrix());
+  fresh->SetScanData(labelMap);
+  fresh->SetInterpolationModeToNearestNeighbor();
+  fresh->SetBackgroundValue(0);
+  fresh->SetSlices(voxel);
+  fresh->Update();
+  int dims[3];
+  scan->GetDimensions(dims);
+  vtkIdType movedLabels = 0, wrongLabels = 0;
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i)
+      {
+        if (i == voxel[0] || j == voxel[1] || k == voxel[2])
+        {
+          const double value = shown->GetScalarComponentAsDouble(i, j, k, 0);
+          movedLabels += value != labelMap->GetScalarComponentAsDouble(i, j, k, 0);
+          wrongLabels += value != fresh->GetOutput()->GetScalarComponentAsDouble(i, j, k, 0);
+        }
+      }
+  EXPECT_GT(movedLabels, 0);
+  EXPECT_EQ(wrongLabels, 0);
+
   // One undo step for the whole drag: back to rest exactly.
   ASSERT_TRUE(this->Session()->Undo());
   EXPECT_EQ(Positions(this->Session()), rest);
@@ -324,6 +375,69 @@ TEST_F(Viewer, SegmentsWithAThresholdAndWithASeedClickedOnASlice)
   }
   EXPECT_GT(grown, 100);
   EXPECT_LE(grown, inRange);
+  EXPECT_EQ(wrong, 0);
+}
+
+//------------------------------------------------------------------------------
+// A new segmentation while one runs (the live preview following edits): the running one is
+// cancelled and never committed, the new one runs at once and its labels are the ones kept.
+TEST_F(Viewer, ANewSegmentationCancelsTheRunningOne)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ChainMailViewerOptions options;
+  options.Scan = this->Scan;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  vtkImageData* scan = this->Session()->GetScan();
+  ChainMailSegmentationPanel* panel = this->Window->SegmentationPanel();
+  panel->SetLivePreview(false);
+  panel->SetMethod(vtkChainMailScanSegmentation::THRESHOLDS);
+  auto committed = std::make_shared<std::vector<bool>>(); // each task's end, in order
+  QObject::connect(this->Window.get(), &ChainMailMainWindow::TaskFinished, this->Window.get(),
+    [committed](bool result) { committed->push_back(result); });
+  panel->SetThresholds({ { 60, 256, 2 } });
+  panel->Apply();
+  ASSERT_TRUE(this->Window->IsSegmenting());
+  // Two more requests before the first one's end reached the GUI thread: the first is
+  // cancelled, the second superseded before it started (told at once), the third runs.
+  int secondCalls = 0, thirdCalls = 0;
+  bool secondOk = true, thirdOk = false;
+  vtkChainMailSession::SegmentationSettings settings = this->Session()->GetSegmentationSettings();
+  settings.Thresholds = { { 100, 256, 3 } };
+  this->Session()->SetSegmentationSettings(settings);
+  this->Window->Segment(
+    [&](bool result)
+    {
+      secondOk = result;
+      ++secondCalls;
+    });
+  settings.Thresholds = { { 120, 256, 4 } };
+  this->Session()->SetSegmentationSettings(settings);
+  this->Window->Segment(
+    [&](bool result)
+    {
+      thirdOk = result;
+      ++thirdCalls;
+    });
+  EXPECT_EQ(secondCalls, 1);
+  EXPECT_FALSE(secondOk);
+  ASSERT_TRUE(WaitFor([&]() { return thirdCalls == 1; }));
+  EXPECT_TRUE(thirdOk) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_EQ(*committed, std::vector<bool>({ false, true })); // the first was never committed
+  EXPECT_TRUE(this->Reporter->Messages.isEmpty())
+    << this->Reporter->Messages.join("\n").toStdString(); // no "another operation" dialog
+  vtkImageData* labels = this->Session()->GetLabels();
+  ASSERT_NE(labels, nullptr);
+  vtkDataArray* values = scan->GetPointData()->GetScalars();
+  vtkDataArray* result = labels->GetPointData()->GetScalars();
+  vtkIdType wrong = 0, in = 0;
+  for (vtkIdType p = 0; p < scan->GetNumberOfPoints(); ++p)
+  {
+    const double v = values->GetTuple1(p);
+    const bool inside = v >= 120 && v < 256;
+    in += inside;
+    wrong += result->GetTuple1(p) != (inside ? 4 : 0);
+  }
+  EXPECT_GT(in, 100);
   EXPECT_EQ(wrong, 0);
 }
 
