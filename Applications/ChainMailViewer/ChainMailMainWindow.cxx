@@ -212,10 +212,6 @@ void ChainMailMainWindow::BuildViews()
         {
           this->StatusText->setText("Updating the slices ...");
           deformed->Update();
-          if (vtkChainMailDeformedImage* labels = this->SessionObject->GetDeformedLabels())
-          {
-            labels->Update();
-          }
           this->StatusText->setText(QString());
         }
         this->UpdateSliceImages();
@@ -623,10 +619,10 @@ void ChainMailMainWindow::UpdateLabelOverlay()
 {
   vtkImageData* labels = this->SessionObject->GetLabels();
   // Over the deformed anatomy, the labels deformed with it (the tissue moved onto a voxel).
-  vtkChainMailDeformedImage* deformed = this->SessionObject->GetDeformedLabels();
-  if (this->ShowingDeformed && deformed && deformed->GetOutput()->GetNumberOfPoints() > 0)
+  vtkImageData* deformed = this->SessionObject->GetDeformedLabels();
+  if (this->ShowingDeformed && deformed)
   {
-    labels = deformed->GetOutput();
+    labels = deformed;
   }
   vtkLookupTable* colors = this->SessionObject->GetTissueLookupTable();
   for (auto* view : this->Slices)

@@ -132,7 +132,8 @@ bool IsIntegral(int type)
 //------------------------------------------------------------------------------
 vtkChainMailDeformedImage::vtkChainMailDeformedImage()
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
+  this->SetNumberOfOutputPorts(2);
 }
 
 vtkChainMailDeformedImage::~vtkChainMailDeformedImage() = default;
@@ -165,30 +166,50 @@ int vtkChainMailDeformedImage::FillInputPortInformation(int port, vtkInformation
 {
   info->Set(
     vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkStructuredGrid" : "vtkImageData");
+  if (port == 2)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
   return 1;
+}
+
+void vtkChainMailDeformedImage::SetLabelsData(vtkImageData* labels)
+{
+  this->SetInputData(2, labels);
+}
+
+vtkImageData* vtkChainMailDeformedImage::GetLabelsOutput()
+{
+  return vtkImageData::SafeDownCast(this->GetOutputDataObject(1));
 }
 
 int vtkChainMailDeformedImage::RequestInformation(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  // The output is the scan's grid.
+  // Both outputs are on the scan's grid; each has its input's voxel type.
   vtkInformation* scanInfo = inputVector[1]->GetInformationObject(0);
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   if (!scanInfo)
   {
     return 1;
   }
-  outInfo->CopyEntry(scanInfo, vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
-  outInfo->CopyEntry(scanInfo, vtkDataObject::SPACING());
-  outInfo->CopyEntry(scanInfo, vtkDataObject::ORIGIN());
-  outInfo->CopyEntry(scanInfo, vtkDataObject::DIRECTION());
-  vtkChainMailImageIOPipeline::ZeroBasedInformation(outInfo); // as RequestData indexes it
-  vtkInformation* scalarInfo = vtkDataObject::GetActiveFieldInformation(
-    scanInfo, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
-  if (scalarInfo)
+  for (int port = 0; port < 2; ++port)
   {
-    vtkDataObject::SetPointDataActiveScalarInfo(
-      outInfo, scalarInfo->Get(vtkDataObject::FIELD_ARRAY_TYPE()), 1);
+    vtkInformation* outInfo = outputVector->GetInformationObject(port);
+    vtkInformation* valuesInfo = port == 0 ? scanInfo : inputVector[2]->GetInformationObject(0);
+    outInfo->CopyEntry(scanInfo, vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
+    outInfo->CopyEntry(scanInfo, vtkDataObject::SPACING());
+    outInfo->CopyEntry(scanInfo, vtkDataObject::ORIGIN());
+    outInfo->CopyEntry(scanInfo, vtkDataObject::DIRECTION());
+    vtkChainMailImageIOPipeline::ZeroBasedInformation(outInfo); // as RequestData indexes it
+    vtkInformation* scalarInfo = valuesInfo
+      ? vtkDataObject::GetActiveFieldInformation(
+          valuesInfo, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS)
+      : nullptr;
+    if (scalarInfo)
+    {
+      vtkDataObject::SetPointDataActiveScalarInfo(
+        outInfo, scalarInfo->Get(vtkDataObject::FIELD_ARRAY_TYPE()), 1);
+    }
   }
   return 1;
 }
@@ -196,69 +217,25 @@ int vtkChainMailDeformedImage::RequestInformation(
 int vtkChainMailDeformedImage::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  vtkChainMailImageIOPipeline::RequestWholeInputs(inputVector, 2);
+  vtkChainMailImageIOPipeline::RequestWholeInputs(inputVector, 3);
   return 1;
 }
 
-int vtkChainMailDeformedImage::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+namespace
 {
-  vtkStructuredGrid* grid = vtkStructuredGrid::GetData(inputVector[0]);
-  vtkImageData* scanInput = vtkImageData::GetData(inputVector[1]);
-  vtkSmartPointer<vtkImageData> scan =
-    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  vtkImageData* output = vtkImageData::GetData(outputVector);
-  this->LastError.clear();
-  // The requested extent, in the zero-based index space of RequestInformation.
-  int request[6] = { 0, -1, 0, -1, 0, -1 };
-  bool whole = true;
-  if (scan)
-  {
-    int dims[3];
-    scan->GetDimensions(dims);
-    for (int c = 0; c < 3; ++c)
-    {
-      request[2 * c] = 0;
-      request[2 * c + 1] = dims[c] - 1;
-    }
-    if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
-    {
-      int asked[6];
-      outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), asked);
-      for (int c = 0; c < 3; ++c)
-      {
-        request[2 * c] = std::max(0, asked[2 * c]);
-        request[2 * c + 1] = std::min(dims[c] - 1, asked[2 * c + 1]);
-        whole = whole && request[2 * c] == 0 && request[2 * c + 1] == dims[c] - 1;
-      }
-    }
-  }
-  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0, request, whole))
-  {
-    vtkErrorMacro(<< this->LastError);
-    this->Image->Initialize();
-    this->Applied = nullptr;
-    this->RestSample.clear();
-    this->Cells.clear();
-    this->CellSlot.clear();
-    this->CellStamp.clear();
-    this->Pending.clear();
-    output->Initialize();
-    return 1;
-  }
-  if (whole)
-  {
-    output->ShallowCopy(this->Image);
-    return 1;
-  }
-  // A sub-extent (one slice): a copy of it, the size of the request.
+// `output` = the extent `request` of `image` (its geometry, a copy of those voxels).
+void CopyExtent(vtkImageData* image, const int request[6], vtkImageData* output)
+{
   output->Initialize();
-  output->SetExtent(request);
-  output->SetSpacing(this->Image->GetSpacing());
-  output->SetOrigin(this->Image->GetOrigin());
-  output->SetDirectionMatrix(this->Image->GetDirectionMatrix());
-  vtkDataArray* from = this->Image->GetPointData()->GetScalars();
+  output->SetExtent(const_cast<int*>(request));
+  output->SetSpacing(image->GetSpacing());
+  output->SetOrigin(image->GetOrigin());
+  output->SetDirectionMatrix(image->GetDirectionMatrix());
+  vtkDataArray* from = image->GetPointData()->GetScalars();
+  if (!from)
+  {
+    return;
+  }
   vtkSmartPointer<vtkDataArray> to = vtk::TakeSmartPointer(from->NewInstance());
   to->SetName(from->GetName());
   to->SetNumberOfComponents(1);
@@ -267,7 +244,7 @@ int vtkChainMailDeformedImage::RequestData(
   {
     to->SetNumberOfTuples(nx * (request[3] - request[2] + 1) * (request[5] - request[4] + 1));
     int dims[3];
-    this->Image->GetDimensions(dims);
+    image->GetDimensions(dims);
     vtkIdType at = 0;
     for (int k = request[4]; k <= request[5]; ++k)
     {
@@ -279,6 +256,101 @@ int vtkChainMailDeformedImage::RequestData(
     }
   }
   output->GetPointData()->SetScalars(to);
+}
+}
+
+int vtkChainMailDeformedImage::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkStructuredGrid* grid = vtkStructuredGrid::GetData(inputVector[0]);
+  vtkImageData* scanInput = vtkImageData::GetData(inputVector[1]);
+  vtkSmartPointer<vtkImageData> scan =
+    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
+  vtkImageData* labelsInput = vtkImageData::GetData(inputVector[2]);
+  vtkSmartPointer<vtkImageData> labels =
+    labelsInput ? vtkChainMailImageIOPipeline::ZeroBased(labelsInput) : nullptr;
+  vtkImageData* outputs[2] = { vtkImageData::GetData(outputVector, 0),
+    vtkImageData::GetData(outputVector, 1) };
+  this->LastError.clear();
+  // Each output's requested extent, in the zero-based index space of RequestInformation; the
+  // update computes their union.
+  int asked[2][6], request[6] = { 0, -1, 0, -1, 0, -1 };
+  bool whole[2] = { true, true };
+  if (scan)
+  {
+    int dims[3];
+    scan->GetDimensions(dims);
+    for (int port = 0; port < 2; ++port)
+    {
+      vtkInformation* outInfo = outputVector->GetInformationObject(port);
+      int e[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+      if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+      {
+        outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), e);
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        asked[port][2 * c] = std::max(0, e[2 * c]);
+        asked[port][2 * c + 1] = std::min(dims[c] - 1, e[2 * c + 1]);
+        whole[port] =
+          whole[port] && asked[port][2 * c] == 0 && asked[port][2 * c + 1] == dims[c] - 1;
+      }
+    }
+    const int use = whole[0] || !labels ? 0 : (whole[1] ? 1 : -1);
+    for (int c = 0; c < 6; ++c)
+    {
+      request[c] = use >= 0
+        ? asked[use][c]
+        : (c % 2 ? std::max(asked[0][c], asked[1][c]) : std::min(asked[0][c], asked[1][c]));
+    }
+  }
+  const bool wholeRequest = whole[0] || (labels && whole[1]);
+  if (labels)
+  {
+    int scanDims[3], labelDims[3];
+    scan->GetDimensions(scanDims);
+    labels->GetDimensions(labelDims);
+    vtkDataArray* values = labels->GetPointData()->GetScalars();
+    if (!std::equal(scanDims, scanDims + 3, labelDims) || !values ||
+      values->GetNumberOfComponents() != 1)
+    {
+      vtkErrorMacro(<< "The labels (input 2) need one component on the scan's grid; ignored.");
+      labels = nullptr;
+    }
+  }
+  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0, labels,
+        labelsInput ? labelsInput->GetMTime() : 0, request, wholeRequest))
+  {
+    vtkErrorMacro(<< this->LastError);
+    this->Image->Initialize();
+    this->Labels->Initialize();
+    this->Applied = nullptr;
+    this->RestSample.clear();
+    this->Cells.clear();
+    this->CellSlot.clear();
+    this->CellStamp.clear();
+    this->Pending.clear();
+    outputs[0]->Initialize();
+    outputs[1]->Initialize();
+    return 1;
+  }
+  vtkImageData* images[2] = { this->Image, this->Labels };
+  for (int port = 0; port < 2; ++port)
+  {
+    if (port == 1 && !labels)
+    {
+      outputs[1]->Initialize();
+    }
+    else if (whole[port])
+    {
+      outputs[port]->ShallowCopy(images[port]);
+    }
+    else
+    {
+      // A sub-extent (one slice): a copy of it, the size of the request.
+      CopyExtent(images[port], asked[port], outputs[port]);
+    }
+  }
   return 1;
 }
 
@@ -556,7 +628,8 @@ bool CellBoxes(const TupleReader& points, const TupleReader& displacement,
 
 //------------------------------------------------------------------------------
 bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* scan,
-  vtkMTimeType scanTime, const int request[6], bool wholeRequest)
+  vtkMTimeType scanTime, vtkImageData* labels, vtkMTimeType labelsTime, const int request[6],
+  bool wholeRequest)
 {
   vtkDataArray* values = scan ? scan->GetPointData()->GetScalars() : nullptr;
   if (!values || values->GetNumberOfComponents() != 1)
@@ -616,12 +689,22 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   }
   const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scanTime ||
     !sameRest || this->AppliedBackground != background ||
-    this->AppliedInterpolation != this->InterpolationMode;
+    this->AppliedInterpolation != this->InterpolationMode ||
+    (labels ? labelsTime : 0) != this->LabelsTime;
   const vtkIdType gx = gd[0], gxy = static_cast<vtkIdType>(gd[0]) * gd[1];
   const vtkIdType numberOfCells = gxy * gd[2];
   if (full)
   {
     this->Image->DeepCopy(scan);
+    if (labels)
+    {
+      this->Labels->DeepCopy(labels);
+    }
+    else
+    {
+      this->Labels->Initialize();
+    }
+    this->LabelsTime = labels ? labelsTime : 0;
     this->Applied = nullptr;
     this->ScanTime = scanTime;
     this->AppliedBackground = background;
@@ -887,21 +970,27 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   }
   for (std::size_t r = 0; r < regions.size(); ++r)
   {
-    this->ComputeRegion(grid, scan, regions[r], fill, crossing[r]);
+    this->ComputeRegion(grid, scan, labels, regions[r], fill, crossing[r]);
   }
   if (!regions.empty())
   {
     out->Modified();
+    if (labels)
+    {
+      this->Labels->GetPointData()->GetScalars()->Modified();
+    }
   }
   return true;
 }
 
 //------------------------------------------------------------------------------
 void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan,
-  const Box& box, double fill, std::vector<vtkIdType>& crossing)
+  vtkImageData* labels, const Box& box, double fill, std::vector<vtkIdType>& crossing)
 {
   vtkDataArray* values = scan->GetPointData()->GetScalars();
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
+  vtkDataArray* labelValues = labels ? labels->GetPointData()->GetScalars() : nullptr;
+  vtkDataArray* labelOut = labels ? this->Labels->GetPointData()->GetScalars() : nullptr;
   vtkDataArray* displacement = grid->GetPointData()->GetArray("Displacement");
   vtkPoints* points = grid->GetPoints();
   const bool integral = IsIntegral(out->GetDataType());
@@ -919,25 +1008,33 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
       {
         const vtkIdType v = i + j * sx + k * sxy;
         out->SetComponent(v, 0, values->GetComponent(v, 0));
+        if (labelOut)
+        {
+          labelOut->SetComponent(v, 0, labelValues->GetComponent(v, 0));
+        }
       }
     }
   }
   this->LastUpdatedVoxels +=
     static_cast<vtkIdType>(box[1] - box[0] + 1) * (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
 
+  auto nearestVoxel = [&](const Vec& x)
+  {
+    vtkIdType v = 0;
+    const vtkIdType step[3] = { 1, sx, sxy };
+    for (int c = 0; c < 3; ++c)
+    {
+      const double clamped = std::min<double>(dims[c] - 1, std::max(0.0, x[c]));
+      v += static_cast<vtkIdType>(std::floor(clamped + 0.5)) * step[c];
+    }
+    return v;
+  };
   const bool nearest = this->AppliedInterpolation == NearestNeighbor;
   auto sample = [&](const Vec& x)
   {
     if (nearest)
     {
-      vtkIdType v = 0;
-      const vtkIdType step[3] = { 1, sx, sxy };
-      for (int c = 0; c < 3; ++c)
-      {
-        const double clamped = std::min<double>(dims[c] - 1, std::max(0.0, x[c]));
-        v += static_cast<vtkIdType>(std::floor(clamped + 0.5)) * step[c];
-      }
-      return values->GetComponent(v, 0);
+      return values->GetComponent(nearestVoxel(x), 0);
     }
     double f[3];
     int i0[3];
@@ -1010,14 +1107,27 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
     rasterize(nowHex[c], b, 1,
       [&](vtkIdType v, const Vec& rst)
       {
-        const double value = sample(Trilinear(rest, rst[0], rst[1], rst[2]));
+        const Vec from = Trilinear(rest, rst[0], rst[1], rst[2]);
+        const double value = sample(from);
         out->SetComponent(v, 0, integral ? std::round(value) : value);
+        if (labelOut)
+        {
+          labelOut->SetComponent(v, 0, labelValues->GetComponent(nearestVoxel(from), 0));
+        }
       });
   }
   for (std::size_t c = 0; c < crossing.size(); ++c)
   {
     const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Rest, box);
-    rasterize(restHex[c], b, 2, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
+    rasterize(restHex[c], b, 2,
+      [&](vtkIdType v, const Vec&)
+      {
+        out->SetComponent(v, 0, fill);
+        if (labelOut)
+        {
+          labelOut->SetComponent(v, 0, 0);
+        }
+      });
   }
 }
 

@@ -55,6 +55,19 @@ public:
   void SetScanData(vtkImageData* scan);
 
   ///@{
+  /**
+   * An optional label map on the scan's grid (input port 2). Output port 1 is then the label
+   * map deformed in the same pass as the scan (each voxel the label nearest to the rest
+   * position it shows, 0 where the object left), for an overlay over the deformed anatomy:
+   * the bookkeeping and the cell inversions serve both images. Requests, slices and pending
+   * voxels apply to both. A label map of other dimensions is ignored with an error.
+   */
+  void SetLabelsConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(2, output); }
+  void SetLabelsData(vtkImageData* labels);
+  vtkImageData* GetLabelsOutput();
+  ///@}
+
+  ///@{
   /** Value of voxels the object left; the scan's minimum unless set. */
   void SetBackgroundValue(double value);
   double GetBackgroundValue() const { return this->BackgroundValue; }
@@ -127,11 +140,11 @@ protected:
   using Box = std::array<int, 6>; // voxel index extent, inclusive
 
   bool Execute(vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime,
-    const int request[6], bool wholeRequest);
+    vtkImageData* labels, vtkMTimeType labelsTime, const int request[6], bool wholeRequest);
   // Recompute the voxels of `region` from the scan and the deformed cells crossing it
   // (`crossing`, any order; sorted here).
-  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, const Box& region, double fill,
-    std::vector<vtkIdType>& crossing);
+  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, vtkImageData* labels,
+    const Box& region, double fill, std::vector<vtkIdType>& crossing);
 
   double BackgroundValue = 0.0;
   bool BackgroundFromScan = true;
@@ -141,6 +154,8 @@ protected:
   // State of the last update: the image, and the displacement it was computed for (in the
   // displacement's type; nullptr before the first update or without one).
   vtkNew<vtkImageData> Image;
+  vtkNew<vtkImageData> Labels; // the deformed label map (empty without one)
+  vtkMTimeType LabelsTime = 0;
   vtkSmartPointer<vtkDataArray> Applied;
   vtkMTimeType SourceTime = 0; // the upstream vtkChainMailFilter's change time then
   vtkIdType LastScannedPoints = 0;

@@ -572,50 +572,23 @@ vtkChainMailDeformedImage* vtkChainMailSession::GetDeformedImage() const
   return this->Internals->Deformed;
 }
 
-vtkChainMailDeformedImage* vtkChainMailSession::GetDeformedLabels() const
+vtkImageData* vtkChainMailSession::GetDeformedLabels() const
 {
-  return this->Internals->DeformedLabels;
+  vtkChainMailDeformedImage* deformed = this->Internals->Deformed;
+  vtkImageData* out =
+    deformed && this->Internals->DeformedLabelsOf ? deformed->GetLabelsOutput() : nullptr;
+  return out && out->GetNumberOfPoints() > 0 ? out : nullptr;
 }
 
-vtkChainMailDeformedImage* vtkChainMailSession::SyncDeformedLabels()
+void vtkChainMailSession::SyncDeformedLabels()
 {
   vtkInternals& in = *this->Internals;
-  int scanDims[3] = { 0, 0, 0 }, labelDims[3] = { -1, -1, -1 };
-  if (in.Scan)
+  if (in.Deformed && in.DeformedLabelsOf != in.Labels.Get())
   {
-    in.Scan->GetDimensions(scanDims);
+    vtkSmartPointer<vtkImageData> labels = LabelsOnScanGrid(in.Labels, in.Scan);
+    in.Deformed->SetLabelsData(labels);
+    in.DeformedLabelsOf = labels ? in.Labels.Get() : nullptr;
   }
-  if (in.Labels)
-  {
-    in.Labels->GetDimensions(labelDims);
-  }
-  if (!in.Filter || !in.Deformed || !std::equal(scanDims, scanDims + 3, labelDims))
-  {
-    in.DeformedLabels = nullptr;
-    in.DeformedLabelsOf = nullptr;
-    return nullptr;
-  }
-  if (!in.DeformedLabels || in.DeformedLabelsOf != in.Labels.Get() ||
-    in.DeformedLabels->GetInputAlgorithm(0, 0) != in.Filter.Get())
-  {
-    in.DeformedLabels = vtkSmartPointer<vtkChainMailDeformedImage>::New();
-    in.DeformedLabels->SetInputConnection(in.Filter->GetOutputPort());
-    // The labels on the scan's grid (the deformation is in the scan's world space).
-    vtkNew<vtkImageData> labels;
-    labels->ShallowCopy(in.Labels);
-    labels->SetOrigin(in.Scan->GetOrigin());
-    labels->SetSpacing(in.Scan->GetSpacing());
-    labels->SetDirectionMatrix(in.Scan->GetDirectionMatrix());
-    in.DeformedLabels->SetScanData(labels);
-    in.DeformedLabels->SetInterpolationModeToNearestNeighbor();
-    in.DeformedLabels->SetBackgroundValue(0);
-    in.DeformedLabelsOf = in.Labels;
-    if (this->SliceIndicesSet)
-    {
-      in.DeformedLabels->SetSlices(this->SliceIndices);
-    }
-  }
-  return in.DeformedLabels;
 }
 
 void vtkChainMailSession::DropObject(bool emit)
@@ -625,7 +598,6 @@ void vtkChainMailSession::DropObject(bool emit)
   in.Rest = nullptr;
   in.Filter = nullptr;
   in.Deformed = nullptr;
-  in.DeformedLabels = nullptr;
   in.DeformedLabelsOf = nullptr;
   in.Pins = nullptr;
   in.Shadow = nullptr;
@@ -655,11 +627,8 @@ void vtkChainMailSession::SetSliceIndices(int i, int j, int k)
   vtkInternals& in = *this->Internals;
   if (this->UpdateDeformedImage && in.Deformed && in.Filter)
   {
+    this->SyncDeformedLabels();
     in.Deformed->Update();
-    if (in.DeformedLabels)
-    {
-      in.DeformedLabels->Update();
-    }
   }
 }
 
@@ -677,21 +646,18 @@ bool vtkChainMailSession::GetSliceIndices(int ijk[3]) const
 
 void vtkChainMailSession::ApplySliceIndices()
 {
-  for (vtkChainMailDeformedImage* deformed :
-    { this->Internals->Deformed.Get(), this->Internals->DeformedLabels.Get() })
+  vtkChainMailDeformedImage* deformed = this->Internals->Deformed;
+  if (!deformed)
   {
-    if (!deformed)
-    {
-      continue;
-    }
-    if (this->SliceIndicesSet)
-    {
-      deformed->SetSlices(this->SliceIndices);
-    }
-    else
-    {
-      deformed->ClearSlices();
-    }
+    return;
+  }
+  if (this->SliceIndicesSet)
+  {
+    deformed->SetSlices(this->SliceIndices);
+  }
+  else
+  {
+    deformed->ClearSlices();
   }
 }
 
@@ -703,11 +669,8 @@ void vtkChainMailSession::AfterStateChange(bool timeSlices)
   {
     const Clock::time_point start = Clock::now();
     const double cpu = ThreadCpuMs();
+    this->SyncDeformedLabels();
     in.Deformed->Update();
-    if (vtkChainMailDeformedImage* labels = this->SyncDeformedLabels())
-    {
-      labels->Update();
-    }
     if (timeSlices)
     {
       this->Statistics.SliceMs = Since(start);
@@ -1677,6 +1640,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       in.Rest = t.Rest;
       in.Filter = t.Filter;
       in.Deformed = t.DeformedImage;
+      in.DeformedLabelsOf = in.Deformed->GetNumberOfInputConnections(2) ? in.Labels.Get() : nullptr;
       in.Pins = t.Pins;
       this->ApplySliceIndices();
       in.Shadow = t.Shadow;
@@ -1744,6 +1708,8 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
         in.Rest = t.Rest;
         in.Filter = t.Filter;
         in.Deformed = t.DeformedImage;
+        in.DeformedLabelsOf =
+          in.Deformed->GetNumberOfInputConnections(2) ? in.Labels.Get() : nullptr;
         in.Pins = t.Pins;
         this->ApplySliceIndices();
         in.Shadow = t.Shadow;

@@ -248,12 +248,12 @@ public:
   vtkStructuredGrid* GetDeformedGrid() const; // the filter's output, up to date
   vtkChainMailDeformedImage* GetDeformedImage() const;
   /**
-   * The label map deformed like the scan (nearest neighbour: each voxel shows the label of
-   * the tissue moved onto it; 0 where the object left), updated with the deformed image and
-   * on its planes. nullptr until the object first moves, and without labels of the scan's
+   * The label map deformed like the scan, in the same pass (GetDeformedImage()'s second
+   * output: each voxel shows the label of the tissue moved onto it, 0 where the object
+   * left), on the same planes. nullptr without an object, and without labels of the scan's
    * size.
    */
-  vtkChainMailDeformedImage* GetDeformedLabels() const;
+  vtkImageData* GetDeformedLabels() const;
 
   ///@{
   /**
@@ -513,9 +513,8 @@ protected:
   void AfterStateChange(bool timeSlices);
   // The slice indices onto the (new) deformed image.
   void ApplySliceIndices();
-  // The deformed labels for the current object and labels (made when missing); nullptr
-  // when there are none to deform.
-  vtkChainMailDeformedImage* SyncDeformedLabels();
+  // Give the deformed image the current labels when they changed since it got its last.
+  void SyncDeformedLabels();
   // Close the current action as one undo step: the elements that differ from the shadow
   // state, the pins it flipped, the obstacles before it (when it changed them).
   void Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,

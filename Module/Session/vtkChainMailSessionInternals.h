@@ -98,6 +98,10 @@ bool DecodeState(const SessionFileData& data, vtkDataArray* rest,
 
 // A tissue table with the same tissues (no pipeline state to copy).
 vtkSmartPointer<vtkChainMailTissueTable> CopyTable(vtkChainMailTissueTable* table);
+
+// The label map on the scan's grid (the deformation is in the scan's world space), sharing
+// its voxels; nullptr unless both exist with the same dimensions.
+vtkSmartPointer<vtkImageData> LabelsOnScanGrid(vtkImageData* labels, vtkImageData* scan);
 }
 }
 
@@ -117,9 +121,7 @@ public:
   vtkSmartPointer<vtkStructuredGrid> Rest;
   vtkSmartPointer<vtkChainMailFilter> Filter;
   vtkSmartPointer<vtkChainMailDeformedImage> Deformed;
-  // The label map through the same deformation (nearest neighbour), made at the first
-  // state change; for the labels it was made from (compared by address only).
-  vtkSmartPointer<vtkChainMailDeformedImage> DeformedLabels;
+  // The labels the deformed image deforms with the scan (its input 2; compared by address).
   vtkImageData* DeformedLabelsOf = nullptr;
   vtkSmartPointer<vtkUnsignedCharArray> Pins;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> ObstacleFunctions;

@@ -74,6 +74,33 @@ vtkSmartPointer<vtkImageData> Detached(vtkImageData* image)
   copy->ShallowCopy(image);
   return copy;
 }
+}
+
+vtkSmartPointer<vtkImageData> chainmail::session::LabelsOnScanGrid(
+  vtkImageData* labels, vtkImageData* scan)
+{
+  int a[3], b[3];
+  if (!labels || !scan)
+  {
+    return nullptr;
+  }
+  labels->GetDimensions(a);
+  scan->GetDimensions(b);
+  if (!std::equal(a, a + 3, b))
+  {
+    return nullptr;
+  }
+  vtkSmartPointer<vtkImageData> copy = Detached(labels);
+  copy->SetExtent(scan->GetExtent());
+  copy->SetOrigin(scan->GetOrigin());
+  copy->SetSpacing(scan->GetSpacing());
+  copy->SetDirectionMatrix(scan->GetDirectionMatrix());
+  return copy;
+}
+
+namespace
+{
+using namespace chainmail::session;
 
 bool ReadImage(vtkChainMailSessionTask* task, const std::string& path, const std::string& series,
   double lo, double hi, vtkSmartPointer<vtkImageData>& image, std::string& format,
@@ -396,6 +423,8 @@ bool BuildObject(vtkChainMailSessionTask* task, vtkImageData* scan, vtkImageData
   out.Deformed = vtkSmartPointer<vtkChainMailDeformedImage>::New();
   out.Deformed->SetInputConnection(out.Filter->GetOutputPort());
   out.Deformed->SetScanData(Detached(scan));
+  // The overlay over the deformed anatomy: the labels deformed in the same pass.
+  out.Deformed->SetLabelsData(LabelsOnScanGrid(labels, scan));
   {
     StageProgress progress(task, out.Deformed, lo + 0.6 * span, hi);
     out.Deformed->Update();

@@ -580,8 +580,8 @@ TEST(DeformedImage, NearestNeighborModeMovesLabelsWithoutMixingThem)
   chainmail->SetCompression(1.0);
   chainmail->SetStretch(1.0);
   chainmail->SetShear(0.0);
-  vtkNew<vtkChainMailDeformedImage> nearest, linear;
-  for (vtkChainMailDeformedImage* d : { nearest.Get(), linear.Get() })
+  vtkNew<vtkChainMailDeformedImage> nearest, linear, both;
+  for (vtkChainMailDeformedImage* d : { nearest.Get(), linear.Get(), both.Get() })
   {
     d->SetInputConnection(chainmail->GetOutputPort());
     d->SetScanData(labels);
@@ -590,6 +590,9 @@ TEST(DeformedImage, NearestNeighborModeMovesLabelsWithoutMixingThem)
   nearest->SetInterpolationModeToNearestNeighbor();
   nearest->Update();
   linear->Update();
+  // The scan (trilinear) and its label map (nearest) deformed in one pass.
+  both->SetLabelsData(labels);
+  both->Update();
   double x[3];
   chainmail->Update();
   chainmail->GetOutput()->GetPoint(0, x);
@@ -612,6 +615,16 @@ TEST(DeformedImage, NearestNeighborModeMovesLabelsWithoutMixingThem)
         notALabel += m != 0 && m != 1 && m != 4 && m != 7;
       }
   EXPECT_GT(notALabel, 0);
+  both->Update();
+  for (vtkIdType v = 0; v < out->GetNumberOfTuples(); ++v)
+  {
+    ASSERT_EQ(both->GetOutput()->GetPointData()->GetScalars()->GetComponent(v, 0),
+      mixed->GetComponent(v, 0))
+      << v;
+    ASSERT_EQ(both->GetLabelsOutput()->GetPointData()->GetScalars()->GetComponent(v, 0),
+      out->GetComponent(v, 0))
+      << v;
+  }
   // Back to linear: recomputed in full, the same voxels as the linear filter's.
   nearest->SetInterpolationModeToLinear();
   nearest->Update();

@@ -573,7 +573,8 @@ TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
   double x[3], ijk[3];
   Position(s, e, x);
   s->GetScan()->TransformPhysicalPointToContinuousIndex(x, ijk);
-  EXPECT_EQ(s->GetDeformedLabels(), nullptr); // nothing moved yet: the labels themselves
+  // Deformed with the scan from the build on: at rest, the labels themselves.
+  ASSERT_NE(s->GetDeformedLabels(), nullptr);
   const double o[3] = { 2.0, -1.0, 1.0 };
   int slices[3];
   for (int c = 0; c < 3; ++c)
@@ -584,9 +585,9 @@ TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
   }
   s->SetSliceIndices(slices[0], slices[1], slices[2]);
   DragBy(s, e, o);
-  vtkChainMailDeformedImage* deformed = s->GetDeformedLabels();
-  ASSERT_NE(deformed, nullptr);
-  vtkImageData* shown = deformed->GetOutput();
+  vtkImageData* shown = s->GetDeformedLabels();
+  ASSERT_NE(shown, nullptr);
+  EXPECT_EQ(shown, s->GetDeformedImage()->GetLabelsOutput()); // one pass for both
   vtkImageData* rest = s->GetLabels();
   int dims[3];
   rest->GetDimensions(dims);
@@ -640,7 +641,7 @@ TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
     ASSERT_TRUE(known.count(shown->GetPointData()->GetScalars()->GetComponent(p, 0))) << p;
   }
   ASSERT_TRUE(s->Undo());
-  EXPECT_EQ(planes(deformed->GetOutput(), rest), 0);
+  EXPECT_EQ(planes(s->GetDeformedLabels(), rest), 0);
 }
 
 TEST(Session, SetStateThenMovesMatchMoves)

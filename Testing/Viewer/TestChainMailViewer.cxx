@@ -247,9 +247,8 @@ TEST_F(Viewer, StartsOnTheDefaultDatasetAndDragsWithTheMouse)
     voxel[c] = static_cast<int>(std::lround(ijk[c]));
   }
   this->Window->SetCursor(voxel[0], voxel[1], voxel[2]);
-  vtkChainMailDeformedImage* deformedLabels = this->Session()->GetDeformedLabels();
-  ASSERT_NE(deformedLabels, nullptr);
-  vtkImageData* shown = deformedLabels->GetOutput();
+  vtkImageData* shown = this->Session()->GetDeformedLabels();
+  ASSERT_NE(shown, nullptr);
   for (int v = 0; v < 3; ++v)
   {
     ASSERT_NE(this->Window->SliceView(v)->LabelImage(), nullptr);
