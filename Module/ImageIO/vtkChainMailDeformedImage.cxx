@@ -473,10 +473,25 @@ struct IndexTransform
         this->M[4 * r + c] = m->GetElement(r, c);
       }
     }
-    this->Aligned = this->M[1] == 0 && this->M[2] == 0 && this->M[4] == 0 && this->M[6] == 0 &&
-      this->M[8] == 0 && this->M[9] == 0;
+    // Aligned: each index axis r follows one world axis Axis[r] (a diagonal or permuted
+    // direction matrix, flips included).
+    this->Aligned = true;
+    for (int r = 0; r < 3; ++r)
+    {
+      int nonzero = 0;
+      for (int c = 0; c < 3; ++c)
+      {
+        if (this->M[4 * r + c] != 0)
+        {
+          this->Axis[r] = c;
+          ++nonzero;
+        }
+      }
+      this->Aligned = this->Aligned && nonzero == 1;
+    }
   }
-  bool Aligned; // index c depends on world c only (a diagonal direction matrix)
+  bool Aligned;
+  int Axis[3] = { 0, 1, 2 };
   Vec operator()(const double x[3]) const
   {
     Vec v;
@@ -568,9 +583,10 @@ bool CellHexes(const TupleReader& points, const TupleReader& displacement,
 namespace
 {
 // The voxel boxes of `cell`'s deformed hexahedron and, when `restBox` is given, of its rest
-// one; returns whether a corner is displaced. For axis-aligned scans (the usual case) only
-// each axis's extremes are transformed: the same boxes as VoxelBox of CellHexes (the
-// transform is monotonic per axis, and its rounding too), for a fraction of the cost.
+// one; returns whether a corner is displaced. For axis-aligned scans (the usual case, axes
+// permuted or flipped too) only each axis's extremes are transformed: the same boxes as VoxelBox of
+// CellHexes (the transform is monotonic per axis, and its rounding too), for a fraction of the
+// cost.
 bool CellBoxes(const TupleReader& points, const TupleReader& displacement,
   const IndexTransform& index, vtkIdType cell, vtkIdType gx, vtkIdType gxy, const int dims[3],
   Box& nowBox, Box* restBox)
@@ -611,8 +627,9 @@ bool CellBoxes(const TupleReader& points, const TupleReader& displacement,
   {
     for (int c = 0; c < 3; ++c)
     {
-      const double a = index.M[5 * c], shift = index.M[4 * c + 3];
-      const double v0 = a * l[c] + shift, v1 = a * u[c] + shift;
+      const int w = index.Axis[c];
+      const double a = index.M[4 * c + w], shift = index.M[4 * c + 3];
+      const double v0 = a * l[w] + shift, v1 = a * u[w] + shift;
       b[2 * c] = std::max(0, VoxelAtOrAbove(std::min(v0, v1), dims[c]));
       b[2 * c + 1] = std::min(dims[c] - 1, VoxelAtOrBelow(std::max(v0, v1), dims[c]));
     }
