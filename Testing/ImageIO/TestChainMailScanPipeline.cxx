@@ -495,6 +495,24 @@ TEST(ImageToGrid, TissueColoursAndDeformation)
   EXPECT_GT(chainmail->GetLastMovedCount(), 10);
 }
 
+namespace
+{
+// A rigid object over columns 2..12 of a 20x10x8 image (cropped so that it has room to move
+// inside the image): every element moves with the grabbed one.
+vtkSmartPointer<vtkChainMailFilter> RigidCroppedObject(vtkImageData* image)
+{
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(image);
+  build->SetVOI(2, 12, 0, 9, 0, 7);
+  auto chainmail = vtkSmartPointer<vtkChainMailFilter>::New();
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetCompression(1.0);
+  chainmail->SetStretch(1.0);
+  chainmail->SetShear(0.0);
+  return chainmail;
+}
+}
+
 TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
 {
   // A box of intensities, rigid material, no labels: every element moves with the grabbed one.
@@ -504,15 +522,7 @@ TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
   g.Dims[2] = 8;
   g.Spacing[0] = g.Spacing[1] = g.Spacing[2] = 1.0;
   vtkSmartPointer<vtkImageData> scan = MakeRamp(VTK_FLOAT, g);
-  // Crop so that the object has room to move inside the image.
-  vtkNew<vtkChainMailImageToGrid> build;
-  build->SetInputData(scan);
-  build->SetVOI(2, 12, 0, 9, 0, 7);
-  vtkNew<vtkChainMailFilter> chainmail;
-  chainmail->SetInputConnection(build->GetOutputPort());
-  chainmail->SetCompression(1.0);
-  chainmail->SetStretch(1.0);
-  chainmail->SetShear(0.0);
+  vtkSmartPointer<vtkChainMailFilter> chainmail = RigidCroppedObject(scan);
   vtkNew<vtkChainMailDeformedImage> deformed;
   deformed->SetInputConnection(chainmail->GetOutputPort());
   deformed->SetScanData(scan);
@@ -572,14 +582,7 @@ TEST(DeformedImage, NearestNeighborModeMovesLabelsWithoutMixingThem)
       {
         labels->GetPointData()->GetScalars()->SetComponent(i + 20 * (j + 10 * k), 0, label(i));
       }
-  vtkNew<vtkChainMailImageToGrid> build;
-  build->SetInputData(labels);
-  build->SetVOI(2, 12, 0, 9, 0, 7);
-  vtkNew<vtkChainMailFilter> chainmail;
-  chainmail->SetInputConnection(build->GetOutputPort());
-  chainmail->SetCompression(1.0);
-  chainmail->SetStretch(1.0);
-  chainmail->SetShear(0.0);
+  vtkSmartPointer<vtkChainMailFilter> chainmail = RigidCroppedObject(labels);
   vtkNew<vtkChainMailDeformedImage> nearest, linear, both;
   for (vtkChainMailDeformedImage* d : { nearest.Get(), linear.Get(), both.Get() })
   {

@@ -570,9 +570,8 @@ TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
   ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
   int e[3] = { 0, 0, 0 };
   ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
-  double x[3], ijk[3];
+  double x[3];
   Position(s, e, x);
-  s->GetScan()->TransformPhysicalPointToContinuousIndex(x, ijk);
   // Deformed with the scan from the build on: at rest, the labels themselves.
   ASSERT_NE(s->GetDeformedLabels(), nullptr);
   const double o[3] = { 2.0, -1.0, 1.0 };
