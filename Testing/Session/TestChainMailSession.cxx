@@ -580,16 +580,30 @@ TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
   Position(s, e, x);
   // Deformed with the scan from the build on: at rest, the labels themselves.
   ASSERT_NE(s->GetDeformedLabels(), nullptr);
-  const double o[3] = { 2.0, -1.0, 1.0 };
+  // ct.json anchors the bone rod (issue 14), which would hold this drag: free it.
+  vtkChainMailTissueTable::Tissue rod = *s->GetTissueTable()->FindTissue(3);
+  rod.Anchored = false;
+  ASSERT_TRUE(s->SetTissue(rod)) << s->GetLastError();
+  // Planes through the grabbed element's rest place during the drag, then through where it
+  // is after it.
   int slices[3];
   for (int c = 0; c < 3; ++c)
   {
-    double target[3] = { x[0] + o[0], x[1] + o[1], x[2] + o[2] }, t[3];
-    s->GetScan()->TransformPhysicalPointToContinuousIndex(target, t);
+    double t[3];
+    s->GetScan()->TransformPhysicalPointToContinuousIndex(x, t);
     slices[c] = static_cast<int>(std::lround(t[c]));
   }
   s->SetSliceIndices(slices[0], slices[1], slices[2]);
-  DragBy(s, e, o);
+  const double o[3] = { 2.0, -1.0, 1.0 };
+  EXPECT_GT(DragBy(s, e, o), 0.0);
+  double now[3], at[3];
+  Position(s, e, now);
+  s->GetScan()->TransformPhysicalPointToContinuousIndex(now, at);
+  const int v[3] = { static_cast<int>(std::lround(at[0])), static_cast<int>(std::lround(at[1])),
+    static_cast<int>(std::lround(at[2])) };
+  ASSERT_FALSE(std::equal(v, v + 3, slices)); // it moved to another voxel
+  std::copy_n(v, 3, slices);
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
   vtkImageData* shown = s->GetDeformedLabels();
   ASSERT_NE(shown, nullptr);
   EXPECT_EQ(shown, s->GetDeformedImage()->GetLabelsOutput()); // one pass for both
@@ -599,12 +613,6 @@ TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
   ASSERT_EQ(shown->GetNumberOfPoints(), rest->GetNumberOfPoints());
   ASSERT_EQ(shown->GetScalarType(), rest->GetScalarType());
   // Where the grabbed element is now (on all three planes), its tissue.
-  double now[3], at[3];
-  Position(s, e, now);
-  s->GetScan()->TransformPhysicalPointToContinuousIndex(now, at);
-  const int v[3] = { static_cast<int>(std::lround(at[0])), static_cast<int>(std::lround(at[1])),
-    static_cast<int>(std::lround(at[2])) };
-  ASSERT_TRUE(std::equal(v, v + 3, slices));
   EXPECT_EQ(shown->GetScalarComponentAsDouble(v[0], v[1], v[2], 0), 2.0);
   auto planes = [&](vtkImageData* a, vtkImageData* b)
   {
