@@ -847,6 +847,8 @@ vtkIdType vtkChainMailFilter::GetLastMovedCount() const
 void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "ChangeTime: " << this->GetChangeTime() << " (" << this->ChangeLog.size()
+     << " logged changes)\n";
   os << indent << "Compression: " << this->Compression[0] << " " << this->Compression[1] << " "
      << this->Compression[2] << "\n";
   os << indent << "Stretch: " << this->Stretch[0] << " " << this->Stretch[1] << " "

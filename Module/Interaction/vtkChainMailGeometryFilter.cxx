@@ -781,4 +781,6 @@ void vtkChainMailGeometryFilter::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "TopologyBuildCount: " << this->TopologyBuildCount << "\n";
   os << indent << "LastUpdatedPointCount: " << this->LastUpdatedPointCount << "\n";
+  os << indent << "LastComparedPointCount: " << this->LastComparedPointCount << "\n";
+  os << indent << "PassDisplacement: " << this->PassDisplacement << "\n";
 }
