@@ -218,6 +218,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     return false;
   }
   std::vector<Tissue> tissues;
+  std::vector<std::string> warnings;
   std::unordered_set<int> seen;
   for (const json& entry : doc["tissues"])
   {
@@ -291,6 +292,21 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       }
       t.Anchored = entry["anchored"].get<bool>();
     }
+    // Unknown keys are kept for tables of later versions, but a misspelt one ("anchor")
+    // silently leaves its default: each is reported. Keys that start with '_' are comments.
+    static const char* const known[] = { "label", "name", "compression", "stretch", "shear",
+      "elastic_compression", "elastic_stretch", "elastic_shear", "relaxation", "visible",
+      "anchored", "color" };
+    for (const auto& item : entry.items())
+    {
+      const std::string& key = item.key();
+      if (!key.empty() && key[0] != '_' &&
+        std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) ==
+          std::end(known))
+      {
+        warnings.push_back(Label(t) + ": unknown key " + json(key).dump() + " ignored");
+      }
+    }
     if (!Validate(t, this->LastError))
     {
       return false;
@@ -304,6 +320,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     tissues.push_back(t);
   }
   this->Tissues = tissues;
+  this->Warnings = warnings;
   this->LastError.clear();
   this->Modified();
   return true;
@@ -371,24 +388,15 @@ std::string vtkChainMailTissueTable::ToJSON() const
 
 bool vtkChainMailTissueTable::WriteJSON(const std::string& path) const
 {
-  vtkNew<vtkChainMailOutputFile> output;
-  if (!output->Open(path))
+  return this->WriteText(path, this->ToJSON());
+}
+
+bool vtkChainMailTissueTable::WriteText(const std::string& path, const std::string& text) const
+{
+  std::string why;
+  if (!vtkChainMailOutputFile::WriteText(path, text, why))
   {
-    this->LastError = "cannot write " + path + ": " + output->GetLastError();
-    return false;
-  }
-  {
-    std::ofstream out(output->GetTemporaryPath(), std::ios::binary | std::ios::trunc);
-    out << this->ToJSON();
-    if (!out.flush())
-    {
-      this->LastError = "cannot write " + path;
-      return false; // the output discards the temporary
-    }
-  }
-  if (!output->Commit())
-  {
-    this->LastError = "cannot write " + path + ": " + output->GetLastError();
+    this->LastError = "cannot write " + path + (why.empty() ? "" : ": " + why);
     return false;
   }
   return true;

@@ -165,6 +165,15 @@ bool vtkChainMailTissueTable::ParseITKSnapLabels(const std::string& text)
     this->LastError = "the ITK-SNAP label description has no label lines";
     return false;
   }
+  for (long label : anchored)
+  {
+    if (!entries.count(static_cast<int>(label)))
+    {
+      this->LastError = "the ChainMail anchored comment names label " + std::to_string(label) +
+        ", which the ITK-SNAP label description does not list";
+      return false;
+    }
+  }
   std::vector<Tissue> tissues = this->Tissues;
   for (const auto& entry : entries)
   {
@@ -282,22 +291,5 @@ std::string vtkChainMailTissueTable::ToITKSnapLabels() const
 
 bool vtkChainMailTissueTable::WriteITKSnapLabels(const std::string& path) const
 {
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << this->ToITKSnapLabels();
-    if (!out.flush())
-    {
-      this->LastError = "cannot write " + path;
-      std::remove(temp.c_str());
-      return false;
-    }
-  }
-  if (std::rename(temp.c_str(), path.c_str()) != 0)
-  {
-    this->LastError = "cannot write " + path;
-    std::remove(temp.c_str());
-    return false;
-  }
-  return true;
+  return this->WriteText(path, this->ToITKSnapLabels());
 }
