@@ -599,6 +599,7 @@ void ChainMailMainWindow::UpdateSliceImages()
     view->SetCursor(this->Cursor);
   }
   this->ShowPlanesOnly();
+  this->UpdateLabelOverlay();
 }
 
 void ChainMailMainWindow::ShowPlanesOnly()
@@ -617,6 +618,12 @@ void ChainMailMainWindow::ShowPlanesOnly()
 void ChainMailMainWindow::UpdateLabelOverlay()
 {
   vtkImageData* labels = this->SessionObject->GetLabels();
+  // Over the deformed anatomy, the labels deformed with it (the tissue moved onto a voxel).
+  vtkImageData* deformed = this->SessionObject->GetDeformedLabels();
+  if (this->ShowingDeformed && deformed)
+  {
+    labels = deformed;
+  }
   vtkLookupTable* colors = this->SessionObject->GetTissueLookupTable();
   for (auto* view : this->Slices)
   {
@@ -887,7 +894,9 @@ void ChainMailMainWindow::OnTaskFinished()
   this->Progress->hide();
   this->CancelButton->hide();
   bool ok = false;
-  if (task->GetState() == vtkChainMailSessionTask::ABORTED)
+  const bool superseded = this->Superseded;
+  this->Superseded = false;
+  if (task->GetState() == vtkChainMailSessionTask::ABORTED || superseded)
   {
     this->StatusText->setText(Q(task->GetDescription()) + ": cancelled; nothing changed");
   }
@@ -921,6 +930,13 @@ void ChainMailMainWindow::OnTaskFinished()
   if (done)
   {
     done(ok);
+  }
+  if (this->SegmentQueued && !this->IsBusy())
+  {
+    this->SegmentQueued = false;
+    Done next = this->QueuedSegmentDone;
+    this->QueuedSegmentDone = Done();
+    this->Segment(next);
   }
 }
 
@@ -1054,7 +1070,24 @@ void ChainMailMainWindow::BuildObject(const Done& done)
 
 void ChainMailMainWindow::Segment(const Done& done)
 {
+  if (this->IsSegmenting())
+  {
+    if (this->SegmentQueued && this->QueuedSegmentDone)
+    {
+      this->QueuedSegmentDone(false); // superseded before it started
+    }
+    this->SegmentQueued = true;
+    this->QueuedSegmentDone = done;
+    this->Superseded = true;
+    this->CancelTask();
+    return;
+  }
   this->RunTask(this->SessionObject->NewSegmentTask(), done);
+}
+
+bool ChainMailMainWindow::IsSegmenting() const
+{
+  return this->Running && this->Running->GetKind() == vtkChainMailSessionTask::SEGMENT;
 }
 
 bool ChainMailMainWindow::ConfirmOverwrite(const QString& path, bool& overwrite)

@@ -1,5 +1,6 @@
 #include "vtkChainMailDeformedImage.h"
 
+#include "vtkChainMailFilter.h"
 #include "vtkChainMailImageIOPipeline.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -131,7 +132,8 @@ bool IsIntegral(int type)
 //------------------------------------------------------------------------------
 vtkChainMailDeformedImage::vtkChainMailDeformedImage()
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
+  this->SetNumberOfOutputPorts(2);
 }
 
 vtkChainMailDeformedImage::~vtkChainMailDeformedImage() = default;
@@ -164,30 +166,50 @@ int vtkChainMailDeformedImage::FillInputPortInformation(int port, vtkInformation
 {
   info->Set(
     vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), port == 0 ? "vtkStructuredGrid" : "vtkImageData");
+  if (port == 2)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
   return 1;
+}
+
+void vtkChainMailDeformedImage::SetLabelsData(vtkImageData* labels)
+{
+  this->SetInputData(2, labels);
+}
+
+vtkImageData* vtkChainMailDeformedImage::GetLabelsOutput()
+{
+  return vtkImageData::SafeDownCast(this->GetOutputDataObject(1));
 }
 
 int vtkChainMailDeformedImage::RequestInformation(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  // The output is the scan's grid.
+  // Both outputs are on the scan's grid; each has its input's voxel type.
   vtkInformation* scanInfo = inputVector[1]->GetInformationObject(0);
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   if (!scanInfo)
   {
     return 1;
   }
-  outInfo->CopyEntry(scanInfo, vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
-  outInfo->CopyEntry(scanInfo, vtkDataObject::SPACING());
-  outInfo->CopyEntry(scanInfo, vtkDataObject::ORIGIN());
-  outInfo->CopyEntry(scanInfo, vtkDataObject::DIRECTION());
-  vtkChainMailImageIOPipeline::ZeroBasedInformation(outInfo); // as RequestData indexes it
-  vtkInformation* scalarInfo = vtkDataObject::GetActiveFieldInformation(
-    scanInfo, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
-  if (scalarInfo)
+  for (int port = 0; port < 2; ++port)
   {
-    vtkDataObject::SetPointDataActiveScalarInfo(
-      outInfo, scalarInfo->Get(vtkDataObject::FIELD_ARRAY_TYPE()), 1);
+    vtkInformation* outInfo = outputVector->GetInformationObject(port);
+    vtkInformation* valuesInfo = port == 0 ? scanInfo : inputVector[2]->GetInformationObject(0);
+    outInfo->CopyEntry(scanInfo, vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
+    outInfo->CopyEntry(scanInfo, vtkDataObject::SPACING());
+    outInfo->CopyEntry(scanInfo, vtkDataObject::ORIGIN());
+    outInfo->CopyEntry(scanInfo, vtkDataObject::DIRECTION());
+    vtkChainMailImageIOPipeline::ZeroBasedInformation(outInfo); // as RequestData indexes it
+    vtkInformation* scalarInfo = valuesInfo
+      ? vtkDataObject::GetActiveFieldInformation(
+          valuesInfo, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS)
+      : nullptr;
+    if (scalarInfo)
+    {
+      vtkDataObject::SetPointDataActiveScalarInfo(
+        outInfo, scalarInfo->Get(vtkDataObject::FIELD_ARRAY_TYPE()), 1);
+    }
   }
   return 1;
 }
@@ -195,70 +217,25 @@ int vtkChainMailDeformedImage::RequestInformation(
 int vtkChainMailDeformedImage::RequestUpdateExtent(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
 {
-  vtkChainMailImageIOPipeline::RequestWholeInputs(inputVector, 2);
+  vtkChainMailImageIOPipeline::RequestWholeInputs(inputVector, 3);
   return 1;
 }
 
-int vtkChainMailDeformedImage::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+namespace
 {
-  vtkStructuredGrid* grid = vtkStructuredGrid::GetData(inputVector[0]);
-  vtkImageData* scanInput = vtkImageData::GetData(inputVector[1]);
-  vtkSmartPointer<vtkImageData> scan =
-    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  vtkImageData* output = vtkImageData::GetData(outputVector);
-  this->LastError.clear();
-  // The requested extent, in the zero-based index space of RequestInformation.
-  int request[6] = { 0, -1, 0, -1, 0, -1 };
-  bool whole = true;
-  if (scan)
-  {
-    int dims[3];
-    scan->GetDimensions(dims);
-    for (int c = 0; c < 3; ++c)
-    {
-      request[2 * c] = 0;
-      request[2 * c + 1] = dims[c] - 1;
-    }
-    if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
-    {
-      int asked[6];
-      outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), asked);
-      for (int c = 0; c < 3; ++c)
-      {
-        request[2 * c] = std::max(0, asked[2 * c]);
-        request[2 * c + 1] = std::min(dims[c] - 1, asked[2 * c + 1]);
-        whole = whole && request[2 * c] == 0 && request[2 * c + 1] == dims[c] - 1;
-      }
-    }
-  }
-  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0, request, whole))
-  {
-    vtkErrorMacro(<< this->LastError);
-    this->Image->Initialize();
-    this->DisplacedIds.clear();
-    this->DisplacedBy.clear();
-    this->RestSample.clear();
-    this->Cells.clear();
-    this->CellSlot.clear();
-    this->CellStamp.clear();
-    this->Pending.clear();
-    output->Initialize();
-    return 1;
-  }
-  if (whole)
-  {
-    output->ShallowCopy(this->Image);
-    return 1;
-  }
-  // A sub-extent (one slice): a copy of it, the size of the request.
+// `output` = the extent `request` of `image` (its geometry, a copy of those voxels).
+void CopyExtent(vtkImageData* image, const int request[6], vtkImageData* output)
+{
   output->Initialize();
-  output->SetExtent(request);
-  output->SetSpacing(this->Image->GetSpacing());
-  output->SetOrigin(this->Image->GetOrigin());
-  output->SetDirectionMatrix(this->Image->GetDirectionMatrix());
-  vtkDataArray* from = this->Image->GetPointData()->GetScalars();
+  output->SetExtent(const_cast<int*>(request));
+  output->SetSpacing(image->GetSpacing());
+  output->SetOrigin(image->GetOrigin());
+  output->SetDirectionMatrix(image->GetDirectionMatrix());
+  vtkDataArray* from = image->GetPointData()->GetScalars();
+  if (!from)
+  {
+    return;
+  }
   vtkSmartPointer<vtkDataArray> to = vtk::TakeSmartPointer(from->NewInstance());
   to->SetName(from->GetName());
   to->SetNumberOfComponents(1);
@@ -267,7 +244,7 @@ int vtkChainMailDeformedImage::RequestData(
   {
     to->SetNumberOfTuples(nx * (request[3] - request[2] + 1) * (request[5] - request[4] + 1));
     int dims[3];
-    this->Image->GetDimensions(dims);
+    image->GetDimensions(dims);
     vtkIdType at = 0;
     for (int k = request[4]; k <= request[5]; ++k)
     {
@@ -279,6 +256,101 @@ int vtkChainMailDeformedImage::RequestData(
     }
   }
   output->GetPointData()->SetScalars(to);
+}
+}
+
+int vtkChainMailDeformedImage::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkStructuredGrid* grid = vtkStructuredGrid::GetData(inputVector[0]);
+  vtkImageData* scanInput = vtkImageData::GetData(inputVector[1]);
+  vtkSmartPointer<vtkImageData> scan =
+    scanInput ? vtkChainMailImageIOPipeline::ZeroBased(scanInput) : nullptr;
+  vtkImageData* labelsInput = vtkImageData::GetData(inputVector[2]);
+  vtkSmartPointer<vtkImageData> labels =
+    labelsInput ? vtkChainMailImageIOPipeline::ZeroBased(labelsInput) : nullptr;
+  vtkImageData* outputs[2] = { vtkImageData::GetData(outputVector, 0),
+    vtkImageData::GetData(outputVector, 1) };
+  this->LastError.clear();
+  // Each output's requested extent, in the zero-based index space of RequestInformation; the
+  // update computes their union.
+  int asked[2][6], request[6] = { 0, -1, 0, -1, 0, -1 };
+  bool whole[2] = { true, true };
+  if (scan)
+  {
+    int dims[3];
+    scan->GetDimensions(dims);
+    for (int port = 0; port < 2; ++port)
+    {
+      vtkInformation* outInfo = outputVector->GetInformationObject(port);
+      int e[6] = { 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+      if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+      {
+        outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), e);
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        asked[port][2 * c] = std::max(0, e[2 * c]);
+        asked[port][2 * c + 1] = std::min(dims[c] - 1, e[2 * c + 1]);
+        whole[port] =
+          whole[port] && asked[port][2 * c] == 0 && asked[port][2 * c + 1] == dims[c] - 1;
+      }
+    }
+    const int use = whole[0] || !labels ? 0 : (whole[1] ? 1 : -1);
+    for (int c = 0; c < 6; ++c)
+    {
+      request[c] = use >= 0
+        ? asked[use][c]
+        : (c % 2 ? std::max(asked[0][c], asked[1][c]) : std::min(asked[0][c], asked[1][c]));
+    }
+  }
+  const bool wholeRequest = whole[0] || (labels && whole[1]);
+  if (labels)
+  {
+    int scanDims[3], labelDims[3];
+    scan->GetDimensions(scanDims);
+    labels->GetDimensions(labelDims);
+    vtkDataArray* values = labels->GetPointData()->GetScalars();
+    if (!std::equal(scanDims, scanDims + 3, labelDims) || !values ||
+      values->GetNumberOfComponents() != 1)
+    {
+      vtkErrorMacro(<< "The labels (input 2) need one component on the scan's grid; ignored.");
+      labels = nullptr;
+    }
+  }
+  if (!this->Execute(grid, scan, scanInput ? scanInput->GetMTime() : 0, labels,
+        labelsInput ? labelsInput->GetMTime() : 0, request, wholeRequest))
+  {
+    vtkErrorMacro(<< this->LastError);
+    this->Image->Initialize();
+    this->Labels->Initialize();
+    this->Applied = nullptr;
+    this->RestSample.clear();
+    this->Cells.clear();
+    this->CellSlot.clear();
+    this->CellStamp.clear();
+    this->Pending.clear();
+    outputs[0]->Initialize();
+    outputs[1]->Initialize();
+    return 1;
+  }
+  vtkImageData* images[2] = { this->Image, this->Labels };
+  for (int port = 0; port < 2; ++port)
+  {
+    if (port == 1 && !labels)
+    {
+      outputs[1]->Initialize();
+    }
+    else if (whole[port])
+    {
+      outputs[port]->ShallowCopy(images[port]);
+    }
+    else
+    {
+      // A sub-extent (one slice): a copy of it, the size of the request.
+      CopyExtent(images[port], asked[port], outputs[port]);
+    }
+  }
   return 1;
 }
 
@@ -401,7 +473,25 @@ struct IndexTransform
         this->M[4 * r + c] = m->GetElement(r, c);
       }
     }
+    // Aligned: each index axis r follows one world axis Axis[r] (a diagonal or permuted
+    // direction matrix, flips included).
+    this->Aligned = true;
+    for (int r = 0; r < 3; ++r)
+    {
+      int nonzero = 0;
+      for (int c = 0; c < 3; ++c)
+      {
+        if (this->M[4 * r + c] != 0)
+        {
+          this->Axis[r] = c;
+          ++nonzero;
+        }
+      }
+      this->Aligned = this->Aligned && nonzero == 1;
+    }
   }
+  bool Aligned;
+  int Axis[3] = { 0, 1, 2 };
   Vec operator()(const double x[3]) const
   {
     Vec v;
@@ -490,9 +580,73 @@ bool CellHexes(const TupleReader& points, const TupleReader& displacement,
 }
 }
 
+namespace
+{
+// The voxel boxes of `cell`'s deformed hexahedron and, when `restBox` is given, of its rest
+// one; returns whether a corner is displaced. For axis-aligned scans (the usual case, axes
+// permuted or flipped too) only each axis's extremes are transformed: the same boxes as VoxelBox of
+// CellHexes (the transform is monotonic per axis, and its rounding too), for a fraction of the
+// cost.
+bool CellBoxes(const TupleReader& points, const TupleReader& displacement,
+  const IndexTransform& index, vtkIdType cell, vtkIdType gx, vtkIdType gxy, const int dims[3],
+  Box& nowBox, Box* restBox)
+{
+  if (!index.Aligned)
+  {
+    Hex now, rest;
+    const bool displaced = CellHexes(points, displacement, index, cell, gx, gxy, now, rest);
+    nowBox = VoxelBox(now, dims);
+    if (restBox)
+    {
+      *restBox = VoxelBox(rest, dims);
+    }
+    return displaced;
+  }
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  double rlo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double rhi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  bool displaced = false;
+  for (int k = 0; k < 8; ++k)
+  {
+    const vtkIdType p = cell + ((k & 1) ? 1 : 0) + ((k & 2) ? gx : 0) + ((k & 4) ? gxy : 0);
+    double x[3], d[3];
+    points.Get(p, x);
+    displacement.Get(p, d);
+    displaced = displaced || d[0] != 0 || d[1] != 0 || d[2] != 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::min(lo[c], x[c]);
+      hi[c] = std::max(hi[c], x[c]);
+      const double r = x[c] - d[c];
+      rlo[c] = std::min(rlo[c], r);
+      rhi[c] = std::max(rhi[c], r);
+    }
+  }
+  auto box = [&](const double* l, const double* u, Box& b)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const int w = index.Axis[c];
+      const double a = index.M[4 * c + w], shift = index.M[4 * c + 3];
+      const double v0 = a * l[w] + shift, v1 = a * u[w] + shift;
+      b[2 * c] = std::max(0, VoxelAtOrAbove(std::min(v0, v1), dims[c]));
+      b[2 * c + 1] = std::min(dims[c] - 1, VoxelAtOrBelow(std::max(v0, v1), dims[c]));
+    }
+  };
+  box(lo, hi, nowBox);
+  if (restBox)
+  {
+    box(rlo, rhi, *restBox);
+  }
+  return displaced;
+}
+}
+
 //------------------------------------------------------------------------------
 bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* scan,
-  vtkMTimeType scanTime, const int request[6], bool wholeRequest)
+  vtkMTimeType scanTime, vtkImageData* labels, vtkMTimeType labelsTime, const int request[6],
+  bool wholeRequest)
 {
   vtkDataArray* values = scan ? scan->GetPointData()->GetScalars() : nullptr;
   if (!values || values->GetNumberOfComponents() != 1)
@@ -517,6 +671,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   int dims[3];
   scan->GetDimensions(dims);
   const Box wholeBox{ 0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1 };
+  const int wholeGrid[6] = { 0, gd[0] - 1, 0, gd[1] - 1, 0, gd[2] - 1 };
 
   double background = this->BackgroundValue;
   if (this->BackgroundFromScan)
@@ -550,16 +705,27 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       std::abs(restSample[c] - this->RestSample[c]) <= 1e-5 * (1.0 + std::abs(restSample[c]));
   }
   const bool full = this->Image->GetNumberOfPoints() == 0 || this->ScanTime != scanTime ||
-    !sameRest || this->AppliedBackground != background;
+    !sameRest || this->AppliedBackground != background ||
+    this->AppliedInterpolation != this->InterpolationMode ||
+    (labels ? labelsTime : 0) != this->LabelsTime;
   const vtkIdType gx = gd[0], gxy = static_cast<vtkIdType>(gd[0]) * gd[1];
   const vtkIdType numberOfCells = gxy * gd[2];
   if (full)
   {
     this->Image->DeepCopy(scan);
-    this->DisplacedIds.clear();
-    this->DisplacedBy.clear();
+    if (labels)
+    {
+      this->Labels->DeepCopy(labels);
+    }
+    else
+    {
+      this->Labels->Initialize();
+    }
+    this->LabelsTime = labels ? labelsTime : 0;
+    this->Applied = nullptr;
     this->ScanTime = scanTime;
     this->AppliedBackground = background;
+    this->AppliedInterpolation = this->InterpolationMode;
     std::copy(gd, gd + 3, this->GridDims);
     this->RestSample.swap(restSample);
     this->GridTime = 0;
@@ -574,6 +740,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   vtkPoints* points = grid->GetPoints();
   const IndexTransform index(scan);
   this->LastUpdatedVoxels = 0;
+  this->LastScannedPoints = 0;
 
   // The points moved since the last update. The pass over every point is skipped when
   // neither the points nor the displacement changed (the other slices of the same move).
@@ -582,101 +749,98 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   if (gridTime != this->GridTime)
   {
     this->GridTime = gridTime;
-    // Scratch kept between updates (no reallocation in a move); after the swap below they
-    // hold the previous state.
-    std::vector<vtkIdType>& ids = this->SpareIds;
-    std::vector<double>& by = this->SpareBy;
-    ids.clear();
-    by.clear();
-    if (displacement)
+    // The points whose displacement changed since the last update: compared with the
+    // displacement that update used, over the extent the filter logged as moved since then
+    // (in proportion to the move), or over every point when it cannot tell.
+    std::vector<vtkIdType>& changed = this->Changed;
+    changed.clear();
+    int extent[6] = { 0, gd[0] - 1, 0, gd[1] - 1, 0, gd[2] - 1 };
+    vtkChainMailFilter* source = vtkChainMailFilter::FindSource(this, grid);
+    const bool fresh = !this->Applied || !displacement ||
+      this->Applied->GetDataType() != displacement->GetDataType() ||
+      this->Applied->GetNumberOfTuples() != n;
+    if (fresh && displacement)
     {
-      // This scan runs at every update over every point: read float and double arrays
-      // directly rather than through GetTuple (about 4x faster at 1M points).
-      auto scanDisplaced = [&](const auto* x)
+      // Zeros: every displaced point counts as changed (the image was a copy of the scan).
+      this->Applied.TakeReference(displacement->NewInstance());
+      this->Applied->SetNumberOfComponents(3);
+      this->Applied->SetNumberOfTuples(n);
+      this->Applied->Fill(0.0);
+      // A new array: only the image's previous state tells what it was computed for.
+      for (const DeformedCell& c : this->Cells)
       {
-        using Value = std::remove_cv_t<std::remove_pointer_t<decltype(x)>>;
-        using Bits = std::conditional_t<sizeof(Value) == 4, std::uint32_t, std::uint64_t>;
-        const Bits magnitude = ~(Bits(1) << (8 * sizeof(Bits) - 1));
-        // Mostly zeros: skip blocks of 16 points whose bits (but signs: -0 is 0) are all 0,
-        // a test the compiler vectorises.
-        const vtkIdType block = 16;
-        for (vtkIdType start = 0; start < n; start += block)
+        for (int corner = 0; corner < 8; ++corner)
         {
-          const vtkIdType end = std::min(n, start + block);
-          Bits any = 0;
-          for (vtkIdType v = 3 * start; v < 3 * end; ++v)
+          changed.push_back(
+            c.Id + ((corner & 1) ? 1 : 0) + ((corner & 2) ? gx : 0) + ((corner & 4) ? gxy : 0));
+        }
+      }
+    }
+    else if (!displacement && this->Applied)
+    {
+      for (const DeformedCell& c : this->Cells)
+      {
+        changed.push_back(c.Id);
+      }
+      this->Applied = nullptr;
+    }
+    if (displacement &&
+      (full || fresh || !source || !source->GetChangedExtent(this->SourceTime, extent)))
+    {
+      std::copy_n(wholeGrid, 6, extent);
+    }
+    this->SourceTime = source ? source->GetChangeTime() : 0;
+    if (displacement && extent[0] <= extent[1] && extent[2] <= extent[3] && extent[4] <= extent[5])
+    {
+      auto compare = [&](const auto* x, auto* applied)
+      {
+        for (int k = std::max(0, extent[4]); k <= std::min(gd[2] - 1, extent[5]); ++k)
+        {
+          for (int j = std::max(0, extent[2]); j <= std::min(gd[1] - 1, extent[3]); ++j)
           {
-            Bits b;
-            std::memcpy(&b, x + v, sizeof(b));
-            any |= b & magnitude;
-          }
-          if (any == 0)
-          {
-            continue;
-          }
-          for (vtkIdType p = start; p < end; ++p)
-          {
-            const Value* xp = x + 3 * p;
-            if (xp[0] != 0 || xp[1] != 0 || xp[2] != 0)
+            const vtkIdType row = j * gx + k * gxy;
+            for (vtkIdType p = row + std::max(0, extent[0]);
+                 p <= row + std::min(gd[0] - 1, extent[1]); ++p)
             {
-              ids.push_back(p);
-              by.insert(by.end(), { double(xp[0]), double(xp[1]), double(xp[2]) });
+              const auto* xp = x + 3 * p;
+              auto* ap = applied + 3 * p;
+              if (xp[0] != ap[0] || xp[1] != ap[1] || xp[2] != ap[2])
+              {
+                changed.push_back(p);
+                ap[0] = xp[0];
+                ap[1] = xp[1];
+                ap[2] = xp[2];
+              }
             }
+            this->LastScannedPoints += std::min(gd[0] - 1, extent[1]) - std::max(0, extent[0]) + 1;
           }
         }
       };
       const int type = displacement->GetDataType();
-      if ((type == VTK_FLOAT || type == VTK_DOUBLE) && displacement->HasStandardMemoryLayout())
+      if (type == VTK_FLOAT && displacement->HasStandardMemoryLayout())
       {
-        if (type == VTK_FLOAT)
-        {
-          scanDisplaced(static_cast<const float*>(displacement->GetVoidPointer(0)));
-        }
-        else
-        {
-          scanDisplaced(static_cast<const double*>(displacement->GetVoidPointer(0)));
-        }
+        compare(static_cast<const float*>(displacement->GetVoidPointer(0)),
+          static_cast<float*>(this->Applied->GetVoidPointer(0)));
+      }
+      else if (type == VTK_DOUBLE && displacement->HasStandardMemoryLayout())
+      {
+        compare(static_cast<const double*>(displacement->GetVoidPointer(0)),
+          static_cast<double*>(this->Applied->GetVoidPointer(0)));
       }
       else
       {
         for (vtkIdType p = 0; p < n; ++p)
         {
-          double d[3];
+          double d[3], was[3];
           displacement->GetTuple(p, d);
-          if (d[0] != 0 || d[1] != 0 || d[2] != 0)
+          this->Applied->GetTuple(p, was);
+          if (!std::equal(d, d + 3, was))
           {
-            ids.push_back(p);
-            by.insert(by.end(), d, d + 3);
+            changed.push_back(p);
+            this->Applied->SetTuple(p, d);
           }
         }
-      }
-    }
-    // Points whose displacement changed since the last update (merge of both sorted lists).
-    std::vector<vtkIdType>& changed = this->Changed;
-    changed.clear();
-    {
-      std::size_t a = 0, b = 0;
-      const std::vector<vtkIdType>& old = this->DisplacedIds;
-      while (a < old.size() || b < ids.size())
-      {
-        if (b == ids.size() || (a < old.size() && old[a] < ids[b]))
-        {
-          changed.push_back(old[a++]);
-        }
-        else if (a == old.size() || ids[b] < old[a])
-        {
-          changed.push_back(ids[b++]);
-        }
-        else
-        {
-          if (!std::equal(
-                by.begin() + 3 * b, by.begin() + 3 * b + 3, this->DisplacedBy.begin() + 3 * a))
-          {
-            changed.push_back(ids[b]);
-          }
-          ++a;
-          ++b;
-        }
+        this->LastScannedPoints = n;
       }
     }
     if (!changed.empty())
@@ -713,11 +877,15 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
                 continue;
               }
               this->CellStamp[cell] = this->Stamp;
-              Hex now, rest;
-              const bool deformed =
-                CellHexes(pointReader, displacementReader, index, cell, gx, gxy, now, rest);
-              const Box nowBox = VoxelBox(now, dims), restBox = VoxelBox(rest, dims);
               int& slot = this->CellSlot[cell];
+              // A cell's rest box never changes: computed once, when it first deforms.
+              Box nowBox, restBox;
+              const bool deformed = CellBoxes(pointReader, displacementReader, index, cell, gx, gxy,
+                dims, nowBox, slot >= 0 ? nullptr : &restBox);
+              if (slot >= 0)
+              {
+                restBox = this->Cells[slot].Rest;
+              }
               changedBox = Union(changedBox, slot >= 0 ? this->Cells[slot].Now : restBox);
               changedBox = Union(Union(changedBox, nowBox), restBox);
               if (deformed)
@@ -744,8 +912,6 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
           }
         }
       }
-      this->DisplacedIds.swap(ids);
-      this->DisplacedBy.swap(by);
       if (!IsEmpty(changedBox))
       {
         this->Pending.push_back(changedBox);
@@ -821,21 +987,27 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   }
   for (std::size_t r = 0; r < regions.size(); ++r)
   {
-    this->ComputeRegion(grid, scan, regions[r], fill, crossing[r]);
+    this->ComputeRegion(grid, scan, labels, regions[r], fill, crossing[r]);
   }
   if (!regions.empty())
   {
     out->Modified();
+    if (labels)
+    {
+      this->Labels->GetPointData()->GetScalars()->Modified();
+    }
   }
   return true;
 }
 
 //------------------------------------------------------------------------------
 void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan,
-  const Box& box, double fill, std::vector<vtkIdType>& crossing)
+  vtkImageData* labels, const Box& box, double fill, std::vector<vtkIdType>& crossing)
 {
   vtkDataArray* values = scan->GetPointData()->GetScalars();
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
+  vtkDataArray* labelValues = labels ? labels->GetPointData()->GetScalars() : nullptr;
+  vtkDataArray* labelOut = labels ? this->Labels->GetPointData()->GetScalars() : nullptr;
   vtkDataArray* displacement = grid->GetPointData()->GetArray("Displacement");
   vtkPoints* points = grid->GetPoints();
   const bool integral = IsIntegral(out->GetDataType());
@@ -853,14 +1025,34 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
       {
         const vtkIdType v = i + j * sx + k * sxy;
         out->SetComponent(v, 0, values->GetComponent(v, 0));
+        if (labelOut)
+        {
+          labelOut->SetComponent(v, 0, labelValues->GetComponent(v, 0));
+        }
       }
     }
   }
   this->LastUpdatedVoxels +=
     static_cast<vtkIdType>(box[1] - box[0] + 1) * (box[3] - box[2] + 1) * (box[5] - box[4] + 1);
 
+  auto nearestVoxel = [&](const Vec& x)
+  {
+    vtkIdType v = 0;
+    const vtkIdType step[3] = { 1, sx, sxy };
+    for (int c = 0; c < 3; ++c)
+    {
+      const double clamped = std::min<double>(dims[c] - 1, std::max(0.0, x[c]));
+      v += static_cast<vtkIdType>(std::floor(clamped + 0.5)) * step[c];
+    }
+    return v;
+  };
+  const bool nearest = this->AppliedInterpolation == NearestNeighbor;
   auto sample = [&](const Vec& x)
   {
+    if (nearest)
+    {
+      return values->GetComponent(nearestVoxel(x), 0);
+    }
     double f[3];
     int i0[3];
     for (int c = 0; c < 3; ++c)
@@ -932,14 +1124,27 @@ void vtkChainMailDeformedImage::ComputeRegion(vtkStructuredGrid* grid, vtkImageD
     rasterize(nowHex[c], b, 1,
       [&](vtkIdType v, const Vec& rst)
       {
-        const double value = sample(Trilinear(rest, rst[0], rst[1], rst[2]));
+        const Vec from = Trilinear(rest, rst[0], rst[1], rst[2]);
+        const double value = sample(from);
         out->SetComponent(v, 0, integral ? std::round(value) : value);
+        if (labelOut)
+        {
+          labelOut->SetComponent(v, 0, labelValues->GetComponent(nearestVoxel(from), 0));
+        }
       });
   }
   for (std::size_t c = 0; c < crossing.size(); ++c)
   {
     const Box b = Intersect(this->Cells[this->CellSlot[crossing[c]]].Rest, box);
-    rasterize(restHex[c], b, 2, [&](vtkIdType v, const Vec&) { out->SetComponent(v, 0, fill); });
+    rasterize(restHex[c], b, 2,
+      [&](vtkIdType v, const Vec&)
+      {
+        out->SetComponent(v, 0, fill);
+        if (labelOut)
+        {
+          labelOut->SetComponent(v, 0, 0);
+        }
+      });
   }
 }
 
@@ -951,7 +1156,10 @@ void vtkChainMailDeformedImage::PrintSelf(ostream& os, vtkIndent indent)
      << (this->BackgroundFromScan ? std::string("(scan minimum)")
                                   : std::to_string(this->BackgroundValue))
      << "\n";
+  os << indent << "InterpolationMode: "
+     << (this->InterpolationMode == NearestNeighbor ? "NearestNeighbor" : "Linear") << "\n";
   os << indent << "LastUpdatedVoxels: " << this->LastUpdatedVoxels << "\n";
+  os << indent << "LastScannedPoints: " << this->LastScannedPoints << "\n";
   os << indent << "Slices: ";
   if (this->SlicesEnabled)
   {

@@ -31,13 +31,15 @@
 
 #include "ChainMailImageIOModule.h" // For export macro
 #include "vtkImageAlgorithm.h"
-#include "vtkNew.h" // For vtkNew
+#include "vtkNew.h"          // For vtkNew
+#include "vtkSmartPointer.h" // For vtkSmartPointer
 
 #include <algorithm> // For std::copy_n
 #include <array>     // For std::array
 #include <string>    // For std::string
 #include <vector>    // For std::vector
 
+class vtkDataArray;
 class vtkImageData;
 class vtkStructuredGrid;
 
@@ -53,10 +55,41 @@ public:
   void SetScanData(vtkImageData* scan);
 
   ///@{
+  /**
+   * An optional label map on the scan's grid (input port 2). Output port 1 is then the label
+   * map deformed in the same pass as the scan (each voxel the label nearest to the rest
+   * position it shows, 0 where the object left), for an overlay over the deformed anatomy:
+   * the bookkeeping and the cell inversions serve both images. Requests, slices and pending
+   * voxels apply to both. A label map of other dimensions is ignored with an error.
+   */
+  void SetLabelsConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(2, output); }
+  void SetLabelsData(vtkImageData* labels);
+  vtkImageData* GetLabelsOutput();
+  ///@}
+
+  ///@{
   /** Value of voxels the object left; the scan's minimum unless set. */
   void SetBackgroundValue(double value);
   double GetBackgroundValue() const { return this->BackgroundValue; }
   void UseScanMinimumAsBackground();
+  ///@}
+
+  enum InterpolationModes
+  {
+    Linear = 0,
+    NearestNeighbor
+  };
+
+  ///@{
+  /**
+   * How a deformed voxel samples the scan at its rest position: trilinear (the default), or
+   * the nearest voxel, for label images (no label between two labels). A change recomputes
+   * the whole image at the next update.
+   */
+  vtkSetClampMacro(InterpolationMode, int, Linear, NearestNeighbor);
+  vtkGetMacro(InterpolationMode, int);
+  void SetInterpolationModeToLinear() { this->SetInterpolationMode(Linear); }
+  void SetInterpolationModeToNearestNeighbor() { this->SetInterpolationMode(NearestNeighbor); }
   ///@}
 
   ///@{
@@ -85,6 +118,13 @@ public:
   /** Voxels recomputed by the last update (for the incremental update's cost). */
   vtkIdType GetLastUpdatedVoxels() const { return this->LastUpdatedVoxels; }
 
+  /**
+   * Grid points whose displacement the last update compared with the previous one: the
+   * extent the upstream vtkChainMailFilter logged as moved (GetChangedExtent), or every point
+   * when there is no such filter or it cannot tell.
+   */
+  vtkIdType GetLastScannedPoints() const { return this->LastScannedPoints; }
+
   /** Why the last update failed; empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }
 
@@ -100,26 +140,31 @@ protected:
   using Box = std::array<int, 6>; // voxel index extent, inclusive
 
   bool Execute(vtkStructuredGrid* grid, vtkImageData* scan, vtkMTimeType scanTime,
-    const int request[6], bool wholeRequest);
+    vtkImageData* labels, vtkMTimeType labelsTime, const int request[6], bool wholeRequest);
   // Recompute the voxels of `region` from the scan and the deformed cells crossing it
   // (`crossing`, any order; sorted here).
-  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, const Box& region, double fill,
-    std::vector<vtkIdType>& crossing);
+  void ComputeRegion(vtkStructuredGrid* grid, vtkImageData* scan, vtkImageData* labels,
+    const Box& region, double fill, std::vector<vtkIdType>& crossing);
 
   double BackgroundValue = 0.0;
   bool BackgroundFromScan = true;
   vtkIdType LastUpdatedVoxels = 0;
   std::string LastError;
 
-  // State of the last update: the image, and the displaced points (sorted ids, with their
-  // displacement) it was computed for.
+  // State of the last update: the image, and the displacement it was computed for (in the
+  // displacement's type; nullptr before the first update or without one).
   vtkNew<vtkImageData> Image;
-  std::vector<vtkIdType> DisplacedIds;
-  std::vector<double> DisplacedBy;
+  vtkNew<vtkImageData> Labels; // the deformed label map (empty without one)
+  vtkMTimeType LabelsTime = 0;
+  vtkSmartPointer<vtkDataArray> Applied;
+  vtkMTimeType SourceTime = 0; // the upstream vtkChainMailFilter's change time then
+  vtkIdType LastScannedPoints = 0;
   vtkMTimeType ScanTime = 0;
   int GridDims[3] = { 0, 0, 0 };
   std::vector<double> RestSample; // rest positions of every (n / 61)-th point
   double AppliedBackground = 0.0;
+  int InterpolationMode = Linear;
+  int AppliedInterpolation = Linear;
   vtkMTimeType GridTime = 0; // of the points and displacement the state was computed for
 
   // The bound index: every deformed cell (by its lowest corner's id) with the voxel boxes
@@ -136,8 +181,7 @@ protected:
   std::vector<unsigned int> CellStamp; // cells seen in this update's bookkeeping
   unsigned int Stamp = 0;
 
-  std::vector<vtkIdType> SpareIds, Changed; // scratch of Execute
-  std::vector<double> SpareBy;
+  std::vector<vtkIdType> Changed;  // scratch of Execute
   std::vector<unsigned char> Mark; // ComputeRegion's per-voxel state (kept: no reallocation)
 
   // Changed voxels not yet recomputed.

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -39,6 +40,18 @@ vtkSmartPointer<vtkImageData> Detached(vtkImageData* image)
 double Since(Clock::time_point start)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// CPU time of the calling thread in ms (wall time where the platform has no such clock).
+double ThreadCpuMs()
+{
+#if defined(CLOCK_THREAD_CPUTIME_ID)
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+#else
+  return std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count();
+#endif
 }
 
 std::string Lower(std::string s)
@@ -559,6 +572,25 @@ vtkChainMailDeformedImage* vtkChainMailSession::GetDeformedImage() const
   return this->Internals->Deformed;
 }
 
+vtkImageData* vtkChainMailSession::GetDeformedLabels() const
+{
+  vtkChainMailDeformedImage* deformed = this->Internals->Deformed;
+  vtkImageData* out =
+    deformed && this->Internals->DeformedLabelsOf ? deformed->GetLabelsOutput() : nullptr;
+  return out && out->GetNumberOfPoints() > 0 ? out : nullptr;
+}
+
+void vtkChainMailSession::SyncDeformedLabels()
+{
+  vtkInternals& in = *this->Internals;
+  if (in.Deformed && in.DeformedLabelsOf != in.Labels.Get())
+  {
+    vtkSmartPointer<vtkImageData> labels = LabelsOnScanGrid(in.Labels, in.Scan);
+    in.Deformed->SetLabelsData(labels);
+    in.DeformedLabelsOf = labels ? in.Labels.Get() : nullptr;
+  }
+}
+
 void vtkChainMailSession::DropObject(bool emit)
 {
   vtkInternals& in = *this->Internals;
@@ -566,6 +598,7 @@ void vtkChainMailSession::DropObject(bool emit)
   in.Rest = nullptr;
   in.Filter = nullptr;
   in.Deformed = nullptr;
+  in.DeformedLabelsOf = nullptr;
   in.Pins = nullptr;
   in.Shadow = nullptr;
   in.RelaxPending = false;
@@ -594,6 +627,7 @@ void vtkChainMailSession::SetSliceIndices(int i, int j, int k)
   vtkInternals& in = *this->Internals;
   if (this->UpdateDeformedImage && in.Deformed && in.Filter)
   {
+    this->SyncDeformedLabels();
     in.Deformed->Update();
   }
 }
@@ -634,10 +668,13 @@ void vtkChainMailSession::AfterStateChange(bool timeSlices)
   if (this->UpdateDeformedImage && in.Deformed)
   {
     const Clock::time_point start = Clock::now();
+    const double cpu = ThreadCpuMs();
+    this->SyncDeformedLabels();
     in.Deformed->Update();
     if (timeSlices)
     {
       this->Statistics.SliceMs = Since(start);
+      this->Statistics.SliceCpuMs = ThreadCpuMs() - cpu;
       this->Statistics.SliceVoxels = in.Deformed->GetLastUpdatedVoxels();
     }
   }
@@ -756,6 +793,7 @@ double vtkChainMailSession::DragTo(double x, double y, double z)
   this->Statistics.MovedCount = in.Filter->GetLastMovedCount();
   this->Statistics.Fraction = fraction;
   this->Statistics.SliceMs = 0.0;
+  this->Statistics.SliceCpuMs = 0.0;
   this->Statistics.SliceVoxels = 0;
   this->AfterStateChange(true);
   return fraction;
@@ -1610,6 +1648,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       in.Rest = t.Rest;
       in.Filter = t.Filter;
       in.Deformed = t.DeformedImage;
+      in.DeformedLabelsOf = in.Deformed->GetNumberOfInputConnections(2) ? in.Labels.Get() : nullptr;
       in.Pins = t.Pins;
       this->ApplySliceIndices();
       in.Shadow = t.Shadow;
@@ -1677,6 +1716,8 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
         in.Rest = t.Rest;
         in.Filter = t.Filter;
         in.Deformed = t.DeformedImage;
+        in.DeformedLabelsOf =
+          in.Deformed->GetNumberOfInputConnections(2) ? in.Labels.Get() : nullptr;
         in.Pins = t.Pins;
         this->ApplySliceIndices();
         in.Shadow = t.Shadow;

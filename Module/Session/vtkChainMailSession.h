@@ -247,6 +247,13 @@ public:
   vtkChainMailFilter* GetFilter() const;
   vtkStructuredGrid* GetDeformedGrid() const; // the filter's output, up to date
   vtkChainMailDeformedImage* GetDeformedImage() const;
+  /**
+   * The label map deformed like the scan, in the same pass (GetDeformedImage()'s second
+   * output: each voxel shows the label of the tissue moved onto it, 0 where the object
+   * left), on the same planes. nullptr without an object, and without labels of the scan's
+   * size.
+   */
+  vtkImageData* GetDeformedLabels() const;
 
   ///@{
   /**
@@ -401,6 +408,7 @@ public:
   {
     double DeformationMs = 0.0; // the ChainMail move
     double SliceMs = 0.0;       // the deformed image's update
+    double SliceCpuMs = 0.0;    // the same, in this thread's CPU time (the machine may be busy)
     double GeometryMs = 0.0;    // recorded by the GUI (RecordGeometryTime)
     double RenderMs = 0.0;      // recorded by the GUI (RecordRenderTime)
     double RelaxMs = 0.0;       // the last RelaxStep()
@@ -509,6 +517,8 @@ protected:
   void AfterStateChange(bool timeSlices);
   // The slice indices onto the (new) deformed image.
   void ApplySliceIndices();
+  // Give the deformed image the current labels when they changed since it got its last.
+  void SyncDeformedLabels();
   // Close the current action as one undo step: the elements that differ from the shadow
   // state, the pins it flipped, the obstacles before it (when it changed them).
   void Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,

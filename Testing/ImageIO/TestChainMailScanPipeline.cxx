@@ -555,6 +555,24 @@ TEST(ImageToGrid, TissueColoursAndDeformation)
   EXPECT_GT(chainmail->GetLastMovedCount(), 10);
 }
 
+namespace
+{
+// A rigid object over columns 2..12 of a 20x10x8 image (cropped so that it has room to move
+// inside the image): every element moves with the grabbed one.
+vtkSmartPointer<vtkChainMailFilter> RigidCroppedObject(vtkImageData* image)
+{
+  vtkNew<vtkChainMailImageToGrid> build;
+  build->SetInputData(image);
+  build->SetVOI(2, 12, 0, 9, 0, 7);
+  auto chainmail = vtkSmartPointer<vtkChainMailFilter>::New();
+  chainmail->SetInputConnection(build->GetOutputPort());
+  chainmail->SetCompression(1.0);
+  chainmail->SetStretch(1.0);
+  chainmail->SetShear(0.0);
+  return chainmail;
+}
+}
+
 TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
 {
   // A box of intensities, rigid material, no labels: every element moves with the grabbed one.
@@ -564,15 +582,7 @@ TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
   g.Dims[2] = 8;
   g.Spacing[0] = g.Spacing[1] = g.Spacing[2] = 1.0;
   vtkSmartPointer<vtkImageData> scan = MakeRamp(VTK_FLOAT, g);
-  // Crop so that the object has room to move inside the image.
-  vtkNew<vtkChainMailImageToGrid> build;
-  build->SetInputData(scan);
-  build->SetVOI(2, 12, 0, 9, 0, 7);
-  vtkNew<vtkChainMailFilter> chainmail;
-  chainmail->SetInputConnection(build->GetOutputPort());
-  chainmail->SetCompression(1.0);
-  chainmail->SetStretch(1.0);
-  chainmail->SetShear(0.0);
+  vtkSmartPointer<vtkChainMailFilter> chainmail = RigidCroppedObject(scan);
   vtkNew<vtkChainMailDeformedImage> deformed;
   deformed->SetInputConnection(chainmail->GetOutputPort());
   deformed->SetScanData(scan);
@@ -617,6 +627,77 @@ TEST(DeformedImage, UndeformedIsTheScanAndRigidShiftMovesIt)
       }
 }
 
+TEST(DeformedImage, NearestNeighborModeMovesLabelsWithoutMixingThem)
+{
+  // A label image (labels 1, 4, 7 by column), rigid object over columns 2..12, shifted by
+  // 2.4 voxels along +x: each moved voxel takes the label of the voxel its rest place is
+  // nearest to; trilinear sampling would make labels that are not in the image.
+  vtkNew<vtkImageData> labels;
+  labels->SetDimensions(20, 10, 8);
+  labels->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto label = [](int i) { return 1 + 3 * (i % 3); };
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 20; ++i)
+      {
+        labels->GetPointData()->GetScalars()->SetComponent(i + 20 * (j + 10 * k), 0, label(i));
+      }
+  vtkSmartPointer<vtkChainMailFilter> chainmail = RigidCroppedObject(labels);
+  vtkNew<vtkChainMailDeformedImage> nearest, linear, both;
+  for (vtkChainMailDeformedImage* d : { nearest.Get(), linear.Get(), both.Get() })
+  {
+    d->SetInputConnection(chainmail->GetOutputPort());
+    d->SetScanData(labels);
+    d->SetBackgroundValue(0);
+  }
+  nearest->SetInterpolationModeToNearestNeighbor();
+  nearest->Update();
+  linear->Update();
+  // The scan (trilinear) and its label map (nearest) deformed in one pass.
+  both->SetLabelsData(labels);
+  both->Update();
+  double x[3];
+  chainmail->Update();
+  chainmail->GetOutput()->GetPoint(0, x);
+  ASSERT_EQ(chainmail->MoveElement(0, 0, 0, x[0] + 2.4, x[1], x[2]), 1.0);
+  nearest->Update();
+  linear->Update();
+  vtkDataArray* out = nearest->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* mixed = linear->GetOutput()->GetPointData()->GetScalars();
+  ASSERT_EQ(out->GetDataType(), VTK_UNSIGNED_CHAR);
+  int notALabel = 0;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 20; ++i)
+      {
+        const vtkIdType v = i + 20 * (j + 10 * k);
+        // Covered after the shift: 4.4 .. 14.4; left behind: 2 .. 4.
+        const int expected = i >= 5 && i <= 14 ? label(i - 2) : (i >= 2 && i <= 4 ? 0 : label(i));
+        ASSERT_EQ(out->GetComponent(v, 0), expected) << i << " " << j << " " << k;
+        const int m = static_cast<int>(mixed->GetComponent(v, 0));
+        notALabel += m != 0 && m != 1 && m != 4 && m != 7;
+      }
+  EXPECT_GT(notALabel, 0);
+  both->Update();
+  for (vtkIdType v = 0; v < out->GetNumberOfTuples(); ++v)
+  {
+    ASSERT_EQ(both->GetOutput()->GetPointData()->GetScalars()->GetComponent(v, 0),
+      mixed->GetComponent(v, 0))
+      << v;
+    ASSERT_EQ(both->GetLabelsOutput()->GetPointData()->GetScalars()->GetComponent(v, 0),
+      out->GetComponent(v, 0))
+      << v;
+  }
+  // Back to linear: recomputed in full, the same voxels as the linear filter's.
+  nearest->SetInterpolationModeToLinear();
+  nearest->Update();
+  out = nearest->GetOutput()->GetPointData()->GetScalars();
+  for (vtkIdType v = 0; v < out->GetNumberOfTuples(); ++v)
+  {
+    ASSERT_EQ(out->GetComponent(v, 0), mixed->GetComponent(v, 0)) << v;
+  }
+}
+
 TEST(DeformedImage, IncrementalUpdateEqualsFullRecompute)
 {
   vtkSmartPointer<vtkImageData> ct = MakeCTPhantom();
@@ -647,6 +728,9 @@ TEST(DeformedImage, IncrementalUpdateEqualsFullRecompute)
     incremental->Update();
     EXPECT_GT(incremental->GetLastUpdatedVoxels(), 0);
     EXPECT_LT(incremental->GetLastUpdatedVoxels(), total);
+    // Only the extent the filter logged as moved is compared, not every point.
+    EXPECT_GE(incremental->GetLastScannedPoints(), chainmail->GetLastMovedCount());
+    EXPECT_LT(incremental->GetLastScannedPoints(), grid->GetNumberOfPoints());
 
     vtkNew<vtkChainMailDeformedImage> fresh;
     fresh->SetInputConnection(chainmail->GetOutputPort());

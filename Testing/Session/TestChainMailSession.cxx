@@ -27,6 +27,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -563,6 +564,97 @@ TEST(Session, SliceIndicesComputeTheShownPlanesExactly)
   image->Update();
   EXPECT_EQ(image->GetPendingVoxels(), 0);
   EXPECT_EQ(planesDiffer(true), 0);
+}
+
+TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
+{
+  // After a drag the label overlay is the label map deformed like the scan: the voxel the
+  // grabbed element moved onto shows its tissue, and the shown planes equal a fresh
+  // nearest-neighbour resampling of the labels; undo brings the rest labels back.
+  const PhantomFiles f = WritePhantomFiles("session-deformed-labels");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
+  double x[3];
+  Position(s, e, x);
+  // Deformed with the scan from the build on: at rest, the labels themselves.
+  ASSERT_NE(s->GetDeformedLabels(), nullptr);
+  // ct.json anchors the bone rod (issue 14), which would hold this drag: free it.
+  vtkChainMailTissueTable::Tissue rod = *s->GetTissueTable()->FindTissue(3);
+  rod.Anchored = false;
+  ASSERT_TRUE(s->SetTissue(rod)) << s->GetLastError();
+  // Planes through the grabbed element's rest place during the drag, then through where it
+  // is after it.
+  int slices[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    double t[3];
+    s->GetScan()->TransformPhysicalPointToContinuousIndex(x, t);
+    slices[c] = static_cast<int>(std::lround(t[c]));
+  }
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
+  const double o[3] = { 2.0, -1.0, 1.0 };
+  EXPECT_GT(DragBy(s, e, o), 0.0);
+  double now[3], at[3];
+  Position(s, e, now);
+  s->GetScan()->TransformPhysicalPointToContinuousIndex(now, at);
+  const int v[3] = { static_cast<int>(std::lround(at[0])), static_cast<int>(std::lround(at[1])),
+    static_cast<int>(std::lround(at[2])) };
+  ASSERT_FALSE(std::equal(v, v + 3, slices)); // it moved to another voxel
+  std::copy_n(v, 3, slices);
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
+  vtkImageData* shown = s->GetDeformedLabels();
+  ASSERT_NE(shown, nullptr);
+  EXPECT_EQ(shown, s->GetDeformedImage()->GetLabelsOutput()); // one pass for both
+  vtkImageData* rest = s->GetLabels();
+  int dims[3];
+  rest->GetDimensions(dims);
+  ASSERT_EQ(shown->GetNumberOfPoints(), rest->GetNumberOfPoints());
+  ASSERT_EQ(shown->GetScalarType(), rest->GetScalarType());
+  // Where the grabbed element is now (on all three planes), its tissue.
+  EXPECT_EQ(shown->GetScalarComponentAsDouble(v[0], v[1], v[2], 0), 2.0);
+  auto planes = [&](vtkImageData* a, vtkImageData* b)
+  {
+    long differ = 0;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i)
+        {
+          if (i == slices[0] || j == slices[1] || k == slices[2])
+          {
+            differ += a->GetScalarComponentAsDouble(i, j, k, 0) !=
+              b->GetScalarComponentAsDouble(i, j, k, 0);
+          }
+        }
+    return differ;
+  };
+  EXPECT_GT(planes(shown, rest), 0); // the overlay moved
+  vtkNew<vtkChainMailDeformedImage> fresh;
+  fresh->SetInputData(0, s->GetDeformedGrid());
+  vtkNew<vtkImageData> labels; // on the scan's grid, as the session resamples them
+  labels->ShallowCopy(rest);
+  labels->SetOrigin(s->GetScan()->GetOrigin());
+  labels->SetSpacing(s->GetScan()->GetSpacing());
+  labels->SetDirectionMatrix(s->GetScan()->GetDirectionMatrix());
+  fresh->SetScanData(labels);
+  fresh->SetInterpolationModeToNearestNeighbor();
+  fresh->SetBackgroundValue(0);
+  fresh->Update();
+  EXPECT_EQ(planes(shown, fresh->GetOutput()), 0);
+  // Nearest neighbour: only labels of the map (or 0 where the object left).
+  std::set<double> known;
+  for (vtkIdType p = 0; p < rest->GetNumberOfPoints(); ++p)
+  {
+    known.insert(rest->GetPointData()->GetScalars()->GetComponent(p, 0));
+  }
+  known.insert(0.0);
+  for (vtkIdType p = 0; p < shown->GetNumberOfPoints(); ++p)
+  {
+    ASSERT_TRUE(known.count(shown->GetPointData()->GetScalars()->GetComponent(p, 0))) << p;
+  }
+  ASSERT_TRUE(s->Undo());
+  EXPECT_EQ(planes(s->GetDeformedLabels(), rest), 0);
 }
 
 TEST(Session, SetStateThenMovesMatchMoves)
