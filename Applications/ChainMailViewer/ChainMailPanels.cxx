@@ -4,6 +4,7 @@
 #include "ChainMailObjectView.h"
 #include "ChainMailViewerReporter.h"
 
+#include "vtkChainMailFilter.h"
 #include "vtkChainMailGeometryFilter.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailScanSegmentation.h"
@@ -418,6 +419,7 @@ enum TissueColumns
   ColLabel = 0,
   ColName,
   ColColor,
+  ColAnchored, // issue 14: every element of the tissue pinned; up front, where it is seen
   ColCompression,
   ColStretch,
   ColShear,
@@ -425,7 +427,6 @@ enum TissueColumns
   ColElasticStretch,
   ColElasticShear,
   ColRelaxation,
-  ColAnchored, // issue 14: every element of the tissue pinned
   ColCount
 };
 }
@@ -435,8 +436,8 @@ ChainMailTissuePanel::ChainMailTissuePanel(ChainMailMainWindow* window, QWidget*
 {
   auto* layout = new QVBoxLayout(this);
   this->Rows = new QTableWidget(0, ColCount, this);
-  this->Rows->setHorizontalHeaderLabels({ "label", "name", "colour", "compression", "stretch",
-    "shear", "elastic compr.", "elastic stretch", "elastic shear", "relaxation", "anchored" });
+  this->Rows->setHorizontalHeaderLabels({ "label", "name", "colour", "anchored", "compression",
+    "stretch", "shear", "elastic compr.", "elastic stretch", "elastic shear", "relaxation" });
   this->Rows->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   layout->addWidget(
     new QLabel("Edits apply to the live object. Limits: one ratio, or i, j, k.", this));
@@ -911,6 +912,7 @@ ChainMailDeformPanel::ChainMailDeformPanel(ChainMailMainWindow* window, QWidget*
   auto* pins = new QHBoxLayout();
   this->PinsText = new QLabel(this);
   auto* clearPins = new QPushButton("Free all pins", this);
+  clearPins->setToolTip("Free the pin tool's pins; anchored tissues stay pinned (Tissues panel)");
   pins->addWidget(this->PinsText, 1);
   pins->addWidget(clearPins);
   layout->addLayout(pins);
@@ -953,7 +955,13 @@ void ChainMailDeformPanel::Refresh()
   {
     this->Obstacles->setCurrentRow(this->Obstacles->count() - 1);
   }
-  this->PinsText->setText(QString("%1 pinned").arg(s->HasObject() ? s->GetNumberOfPinned() : 0));
+  // Anchored tissues pin too (issue 14): say how many, so that "Free all pins" (the tool's
+  // pins only) does not read as freeing them.
+  const vtkIdType tool = s->HasObject() ? s->GetNumberOfPinned() : 0;
+  const vtkIdType all = s->HasObject() ? s->GetFilter()->GetNumberOfPinned() : 0;
+  this->PinsText->setText(all > tool
+      ? QString("%1 pinned (%2 by the pin tool, the rest by anchored tissues)").arg(all).arg(tool)
+      : QString("%1 pinned").arg(tool));
   this->Updating = false;
   this->ObstacleSelected();
 }

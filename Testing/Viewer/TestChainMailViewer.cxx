@@ -495,8 +495,9 @@ TEST_F(Viewer, AStifferTissueEditedInThePanelMovesLess)
     }
   }
   ASSERT_GE(row, 0);
-  const std::pair<int, const char*> edits[] = { { 6, "1" }, { 7, "1" }, { 8, "0" }, { 3, "0.97" },
-    { 4, "1.03" }, { 5, "0.02" } };
+  // Columns: elastic compression, stretch, shear (7-9), then compression, stretch, shear (4-6).
+  const std::pair<int, const char*> edits[] = { { 7, "1" }, { 8, "1" }, { 9, "0" }, { 4, "0.97" },
+    { 5, "1.03" }, { 6, "0.02" } };
   for (const auto& edit : edits)
   {
     row = -1;
@@ -913,20 +914,26 @@ TEST_F(Viewer, DecliningATissueEditRevertsTheCellWithoutASecondDialog)
     }
   }
   ASSERT_GE(row, 0);
-  const QString old = table->item(row, 4)->text();
+  int stretch = -1;
+  for (int c = 0; c < table->columnCount(); ++c)
+  {
+    stretch = table->horizontalHeaderItem(c)->text() == "stretch" ? c : stretch;
+  }
+  ASSERT_GE(stretch, 0);
+  const QString old = table->item(row, stretch)->text();
   const double oldStretch = this->Session()->GetTissueTable()->FindTissue(5)->Stretch[2];
   this->Reporter->Answer = false;
   int asked = 0;
   this->Reporter->WhileAsking = [&]()
   {
     ++asked;
-    table->item(row, 4)->setText("1.001"); // the editor's second commit
+    table->item(row, stretch)->setText("1.001"); // the editor's second commit
   };
-  table->item(row, 4)->setText("1.001");
+  table->item(row, stretch)->setText("1.001");
   EXPECT_EQ(asked, 1);
   EXPECT_EQ(this->Reporter->Questions.size(), 1);
   EXPECT_EQ(this->Reporter->ErrorCount(), 0) << this->Reporter->Messages.join("\n").toStdString();
-  EXPECT_EQ(table->item(row, 4)->text(), old);
+  EXPECT_EQ(table->item(row, stretch)->text(), old);
   EXPECT_EQ(this->Session()->GetTissueTable()->FindTissue(5)->Stretch[2], oldStretch);
   EXPECT_EQ(Positions(this->Session()), before);
   this->Reporter->WhileAsking = nullptr;
