@@ -312,19 +312,26 @@ int Deform(const Options& opt)
     chainmail::CheckGridFile(opt.Input);
   }
   // No output may replace a file of the run (also through a link): checked before any work.
-  chainmail::ProtectedPaths inputs{ { opt.Input, scanInput ? "scan" : "input" },
-    { opt.Moves, "moves file" } };
+  chainmail::ProtectedPaths inputs{ { opt.Moves, "moves file" } };
+  if (scanInput)
+  {
+    chainmail::ProtectScan(inputs, opt.Input, "scan");
+  }
+  else
+  {
+    inputs.emplace_back(opt.Input, "input");
+  }
   if (opt.UseTissues)
   {
     inputs.emplace_back(opt.Tissues, "tissue table");
   }
   if (scanInput && opt.UseLabels)
   {
-    inputs.emplace_back(opt.Labels, "label map");
+    chainmail::ProtectScan(inputs, opt.Labels, "label map");
   }
   if (scanInput && opt.UsePinned)
   {
-    inputs.emplace_back(opt.Pinned, "pin image");
+    chainmail::ProtectScan(inputs, opt.Pinned, "pin image");
   }
   if (chainmail::Extension(opt.Output) != ".vts")
   {

@@ -288,6 +288,15 @@ void CheckLabelRange(vtkDataArray* labels, const std::string& what)
 }
 
 //------------------------------------------------------------------------------
+void ProtectScan(ProtectedPaths& paths, const std::string& path, const std::string& role)
+{
+  paths.emplace_back(path, role);
+  for (const std::string& file : vtkChainMailScanReader::GetDataFiles(path))
+  {
+    paths.emplace_back(file, "data file of the " + role);
+  }
+}
+
 bool IsScanPath(const std::string& path)
 {
   struct stat info;
@@ -429,7 +438,8 @@ int Segment(const SegmentOptions& opt)
       "--seed i,j,k,lo,hi or --seed-confidence i,j,k,multiplier");
   }
   CheckScanOutput("output", opt.Output);
-  const ProtectedPaths inputs{ { opt.Scan, "scan" } };
+  ProtectedPaths inputs;
+  ProtectScan(inputs, opt.Scan, "scan");
   CheckOutput("", opt.Output, inputs);
   vtkNew<vtkChainMailScanSegmentation> segmentation;
   for (const std::string& rule : opt.Thresholds)

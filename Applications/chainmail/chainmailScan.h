@@ -4,6 +4,7 @@
 #ifndef chainmailScan_h
 #define chainmailScan_h
 
+#include "chainmailFiles.h"
 #include "vtkSmartPointer.h"
 
 #include <string>
@@ -20,6 +21,10 @@ class OutputFile;
 // A directory (DICOM series) or a file with a scan extension (.nrrd, .nhdr, .mha, .mhd, .nii,
 // .nii.gz).
 bool IsScanPath(const std::string& path);
+
+// Protect a scan input and the files it is read from (a header's data files, a DICOM
+// folder's slices): no output may replace them, also through links.
+void ProtectScan(ProtectedPaths& paths, const std::string& path, const std::string& role);
 
 // Read a scan; `series` picks a DICOM series (an index, or a UID or its prefix; empty: the
 // only one). `role` names it in messages ("scan", "label map"); `format` receives the format

@@ -1,5 +1,6 @@
 #include "vtkChainMailScanReader.h"
 
+#include "vtkChainMailScanChecks.h"
 #include "vtkChainMailScanITK.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -10,6 +11,7 @@
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
+#include <dirent.h>
 #include <sys/stat.h>
 
 vtkStandardNewMacro(vtkChainMailScanReader);
@@ -30,6 +32,34 @@ vtkChainMailScanReader::~vtkChainMailScanReader()
 std::string vtkChainMailScanReader::GetFileFormat(const std::string& fileName)
 {
   return vtkChainMailScanITK::FormatOfPath(fileName);
+}
+
+std::vector<std::string> vtkChainMailScanReader::GetDataFiles(const std::string& path)
+{
+  std::vector<std::string> files;
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  {
+    if (DIR* d = ::opendir(path.c_str()))
+    {
+      while (const dirent* e = ::readdir(d))
+      {
+        const std::string file = path + "/" + e->d_name;
+        if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode))
+        {
+          files.push_back(file);
+        }
+      }
+      ::closedir(d);
+    }
+    return files;
+  }
+  const std::string format = GetFileFormat(path);
+  if (format == "MetaImage" || format == "NRRD")
+  {
+    files = vtkChainMailScanChecks::DataFiles(path, format);
+  }
+  return files;
 }
 
 //------------------------------------------------------------------------------

@@ -76,6 +76,13 @@ public:
    */
   static std::string GetFileFormat(const std::string& fileName);
 
+  /**
+   * The other files a scan at `path` is read from: the data files a MetaImage or NRRD header
+   * names (one, a LIST or a pattern), or the regular files of a DICOM folder. A writer must not
+   * replace them (a `.mhd` output brings its `.raw`). Empty when the data is in the file.
+   */
+  static std::vector<std::string> GetDataFiles(const std::string& path);
+
   /** "NRRD", "MetaImage", "NIfTI" or "DICOM" after a successful update. */
   const std::string& GetFormat() const { return this->Format; }
 

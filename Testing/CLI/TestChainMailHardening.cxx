@@ -723,6 +723,63 @@ TEST_F(Harden, OutputsAliasingEachOtherOrAnInputBySpellingAreRefused)
   EXPECT_TRUE(Leftovers(this->Dir).empty());
 }
 
+// A header output brings a data file (o.mhd writes o.raw or o.zraw): when the scan's own data
+// file has that name, or an output links to one of the scan's data files, it is refused.
+TEST_F(Harden, OutputsNeverReplaceTheDataFilesAScanIsReadFrom)
+{
+  const std::string moves = this->Moves("3 3 3 0 14 14\n");
+  for (const char* header : { "probe.mhd", "probe.nhdr" })
+  {
+    const std::string ext = fs::path(header).extension().string();
+    // What the writer puts beside this header.
+    const std::string probe = this->Path(header);
+    WriteScan(MakeCTPhantom(), probe);
+    std::string companion;
+    for (const auto& entry : fs::directory_iterator(this->Dir))
+    {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("probe.", 0) == 0 && name != header)
+      {
+        companion = name.substr(std::string("probe").size()); // ".raw", ".zraw", ".raw.gz"
+      }
+    }
+    ASSERT_FALSE(companion.empty()) << header;
+    // The scan x<ext> reads its voxels from o<companion>.
+    const std::string data = this->Path("o" + companion);
+    fs::rename(this->Path("probe" + companion), data);
+    std::string text = Slurp(probe);
+    const std::size_t at = text.find("probe" + companion);
+    ASSERT_NE(at, std::string::npos) << text;
+    text.replace(at, std::string("probe" + companion).size(), "o" + companion);
+    const std::string scan = this->Path("x" + ext);
+    std::ofstream(scan, std::ios::binary | std::ios::trunc) << text;
+    fs::remove(probe);
+    ExpectSuccess(this->Run({ "info", scan }));
+    const std::string before = Slurp(data);
+
+    ExpectError(this->Run({ "deform", scan, "-o", this->Path("out.vts"), "--moves", moves,
+                  "--deformed-image", this->Path("o" + ext) }),
+      1, "data file of the scan");
+    ExpectError(
+      this->Run({ "segment", scan, "--threshold", "0,100,1", "-o", this->Path("o" + ext) }), 1,
+      "data file of the scan");
+    // An output that links to the data file, hard or symbolic.
+    fs::create_hard_link(data, this->Path("hard.nrrd"));
+    fs::create_symlink(data, this->Path("soft.nrrd"));
+    for (const char* out : { "hard.nrrd", "soft.nrrd" })
+    {
+      ExpectError(this->Run({ "segment", scan, "--threshold", "0,100,1", "-o", this->Path(out) }),
+        1, "data file of the scan");
+      fs::remove(this->Path(out));
+    }
+    EXPECT_EQ(before, Slurp(data)) << header;
+    EXPECT_FALSE(fs::exists(this->Path("out.vts")));
+    EXPECT_TRUE(Leftovers(this->Dir).empty());
+    fs::remove(scan);
+    fs::remove(data);
+  }
+}
+
 TEST_F(Harden, CorruptBase64AndCompressedScanDataAreRefused)
 {
   // Inline base64 with a '!' in the points: VTK's decoder would take it as data.
