@@ -515,11 +515,27 @@ TEST_F(Harden, TargetsAndGridsBeyondThePointPrecisionAreRefused)
 //------------------------------------------------------------------------------
 // DICOM folders.
 
+namespace
+{
+// The CT phantom as a DICOM series in folder `dir`: its slice files, sorted.
+std::vector<std::string> WriteSeries(const std::string& dir)
+{
+  WriteScan(MakeCTPhantom(), dir + ".dcm");
+  fs::rename(dir + ".dcm", dir);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir))
+  {
+    files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+}
+
 TEST_F(Harden, DicomUnreadableEntriesAreSkippedWithAWarning)
 {
   const std::string dir = this->Path("series");
-  WriteScan(MakeCTPhantom(), dir + ".dcm");
-  fs::rename(dir + ".dcm", dir);
+  WriteSeries(dir);
   fs::create_symlink(this->Path("nowhere.dcm"), dir + "/dangling.dcm");
   fs::create_symlink(dir + "/loop2.dcm", dir + "/loop1.dcm");
   fs::create_symlink(dir + "/loop1.dcm", dir + "/loop2.dcm");
@@ -534,14 +550,7 @@ TEST_F(Harden, DicomUnreadableEntriesAreSkippedWithAWarning)
 TEST_F(Harden, DicomGapsAndDuplicatesAreRefused)
 {
   const std::string dir = this->Path("series");
-  WriteScan(MakeCTPhantom(), dir + ".dcm");
-  fs::rename(dir + ".dcm", dir);
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-  {
-    files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = WriteSeries(dir);
   ASSERT_EQ(files.size(), 16u);
   // A missing slice in the middle.
   fs::rename(files[7], this->Path("slice8.dcm"));
@@ -556,14 +565,7 @@ TEST_F(Harden, DicomSlicesCutInTheirFileMetaHeaderAreSkippedNotFatal)
 {
   // GDCM asserts (aborts the process) on a Part-10 file cut inside its file meta group.
   const std::string dir = this->Path("series");
-  WriteScan(MakeCTPhantom(), dir + ".dcm");
-  fs::rename(dir + ".dcm", dir);
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-  {
-    files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = WriteSeries(dir);
   ASSERT_EQ(files.size(), 16u);
   for (const std::size_t cut : { 132u, 140u, 200u })
   {
