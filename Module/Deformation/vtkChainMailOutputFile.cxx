@@ -4,6 +4,7 @@
 #include "vtkObjectFactory.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <csignal>
@@ -16,6 +17,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <pthread.h>
+#include <sched.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -35,6 +37,17 @@ struct PendingSlot
 };
 PendingSlot Slots[MaxSlots];
 bool HandlersInstalled = false;
+
+// A signal that arrives during CommitAll waits for its end. Blocking it in the committing
+// thread is not enough: the kernel hands a process-directed SIGTERM to any thread that does
+// not block it (VTK's and ITK's worker threads), whose handler would end the process between
+// two renames. A handler and a commit each announce themselves, then look at the other
+// (seq_cst, so at least one sees the other): a handler that sees a commit defers to it; a
+// commit that sees a handler ending the process waits for the end instead of renaming.
+std::atomic<int> Committing{ 0 };
+std::atomic<int> HandlersRunning{ 0 };
+std::atomic<int> DeferredSignal{ 0 };
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
 
 // Remove every entry of `path` (files only: the writers create no sub-folders), then it.
 void RemoveStaging(const char* path)
@@ -68,7 +81,7 @@ void RemoveStaging(const char* path)
   ::rmdir(path);
 }
 
-extern "C" void vtkChainMailOutputFileOnSignal(int sig)
+void CleanUpAndDie(int sig)
 {
   for (PendingSlot& slot : Slots)
   {
@@ -84,6 +97,20 @@ extern "C" void vtkChainMailOutputFileOnSignal(int sig)
   }
   ::signal(sig, SIG_DFL);
   ::raise(sig);
+}
+
+extern "C" void vtkChainMailOutputFileOnSignal(int sig)
+{
+  // Recorded first: CommitAll clears Committing and then reads DeferredSignal, so a signal is
+  // never lost between the two (at worst both end the process).
+  DeferredSignal.store(sig);
+  HandlersRunning.fetch_add(1);
+  if (Committing.load() > 0)
+  {
+    HandlersRunning.fetch_sub(1);
+    return;
+  }
+  CleanUpAndDie(sig);
 }
 
 void InstallHandlers()
@@ -488,7 +515,28 @@ bool vtkChainMailOutputFile::CommitAll(
 {
   // Signals wait until every output is in place: an interrupt cannot leave one new output
   // beside an old one (or a .mhd without its data file).
-  const BlockSignals block;
+  bool ok = true;
+  {
+    const BlockSignals block;
+    Committing.fetch_add(1);
+    while (HandlersRunning.load() > 0)
+    {
+      ::sched_yield(); // a handler is removing the staged files and ending the process
+    }
+    ok = CommitEach(outputs, count, error);
+    Committing.fetch_sub(1);
+  }
+  const int deferred = DeferredSignal.load();
+  if (deferred != 0 && Committing.load() == 0)
+  {
+    CleanUpAndDie(deferred);
+  }
+  return ok;
+}
+
+bool vtkChainMailOutputFile::CommitEach(
+  vtkChainMailOutputFile* const* outputs, int count, std::string& error)
+{
   error.clear();
   bool ok = true;
   for (int n = 0; n < count && ok; ++n)

@@ -76,8 +76,9 @@ public:
 
   /**
    * Commit `count` outputs as one: every one is checked first (none moves when one fails,
-   * all are discarded), then all move into place with SIGINT / SIGTERM / SIGHUP held back,
-   * so that a signal never leaves a new output beside an old one. False with `error` set.
+   * all are discarded), then all move into place with SIGINT / SIGTERM / SIGHUP held back
+   * (on whichever thread the kernel delivers them), so that a signal never leaves a new
+   * output beside an old one. False with `error` set.
    * (Only a crash or SIGKILL between two renames can still do that: POSIX has no atomic
    * rename of two files.)
    */
@@ -114,6 +115,7 @@ private:
   void operator=(const vtkChainMailOutputFile&) = delete;
 
   bool CheckAs(const std::string& path, bool directory, std::string& error) const;
+  static bool CommitEach(vtkChainMailOutputFile* const* outputs, int count, std::string& error);
   bool Prepare();       // the checks of Commit(), nothing moved
   bool MoveIntoPlace(); // the renames of Commit()
 

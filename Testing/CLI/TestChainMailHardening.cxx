@@ -11,6 +11,7 @@
 #include "vtkPointData.h"
 #include "vtkShortArray.h"
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -698,6 +699,73 @@ TEST_F(Harden, PairedOutputsCommitTogetherOrNotAtAll)
   EXPECT_EQ(Slurp(grid), "new grid");
   EXPECT_EQ(Slurp(image), "new image");
   EXPECT_TRUE(Leftovers(this->Dir).empty());
+}
+
+TEST_F(Harden, ASignalDeliveredToAnotherThreadWaitsForThePairedCommit)
+{
+  // The committing thread blocks SIGTERM, so the kernel hands a process-directed one to
+  // another thread (VTK's and ITK's workers). Its handler must wait for the commit too: a
+  // child commits 16 outputs while a second thread sends SIGTERM after a spread of delays;
+  // afterwards either all 16 are old or all are new.
+  constexpr int Count = 16;
+  auto names = [&](int n) { return this->Path("out" + std::to_string(n) + ".txt"); };
+  int mixed = 0, allNew = 0;
+  for (int trial = 0; trial < 40; ++trial)
+  {
+    for (int n = 0; n < Count; ++n)
+    {
+      this->WriteText("out" + std::to_string(n) + ".txt", "old");
+    }
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0)
+    {
+      std::vector<vtkSmartPointer<vtkChainMailOutputFile>> outputs;
+      std::vector<vtkChainMailOutputFile*> raw;
+      for (int n = 0; n < Count; ++n)
+      {
+        outputs.push_back(vtkSmartPointer<vtkChainMailOutputFile>::New());
+        if (!outputs.back()->Open(names(n)))
+        {
+          ::_exit(3);
+        }
+        std::ofstream(outputs.back()->GetTemporaryPath()) << "new";
+        raw.push_back(outputs.back());
+      }
+      std::atomic<bool> go{ false };
+      std::thread killer(
+        [&]()
+        {
+          while (!go.load())
+          {
+          }
+          std::this_thread::sleep_for(std::chrono::microseconds(10 * trial));
+          ::kill(::getpid(), SIGTERM);
+          for (;;)
+          {
+            ::pause(); // the handler runs here when the commit is over
+          }
+        });
+      go.store(true);
+      std::string why;
+      const bool ok = vtkChainMailOutputFile::CommitAll(raw.data(), Count, why);
+      std::this_thread::sleep_for(std::chrono::seconds(5)); // the signal ends the process
+      ::_exit(ok ? 4 : 5);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+    int fresh = 0;
+    for (int n = 0; n < Count; ++n)
+    {
+      fresh += Slurp(names(n)) == "new" ? 1 : 0;
+    }
+    mixed += fresh != 0 && fresh != Count ? 1 : 0;
+    allNew += fresh == Count ? 1 : 0;
+    EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{}) << "trial " << trial;
+  }
+  EXPECT_EQ(mixed, 0);
+  RecordProperty("all_new", allNew);
 }
 
 TEST_F(Harden, OutputsAliasingEachOtherOrAnInputBySpellingAreRefused)
