@@ -18,6 +18,7 @@
 #include "vtkAbstractArray.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailLattice.h"
+#include "vtkChainMailMoveList.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -212,9 +213,33 @@ void ApplyConstraint(vtkChainMailFilter* filter, const char* option, const std::
   }
 }
 
-void CheckIndices(const std::vector<chainmail::Move>& moves, const Options& opt, const int d[3])
+using Move = vtkChainMailMoveList::Entry;
+
+// The moves file through the one MOVES parser (the viewer's too). Cut lines parse, but this
+// tool does not execute them yet: refused, naming the line.
+std::vector<Move> ReadMoves(const std::string& path)
 {
-  for (const chainmail::Move& m : moves)
+  vtkNew<vtkChainMailMoveList> list;
+  if (!list->ReadFile(path))
+  {
+    throw Failure(list->GetLastError());
+  }
+  std::vector<Move> moves;
+  for (int n = 0; n < list->GetNumberOfEntries(); ++n)
+  {
+    const Move& m = list->GetEntry(n);
+    if (m.Kind != vtkChainMailMoveList::MOVE)
+    {
+      throw Failure(path + ":" + std::to_string(m.Line) + ": cut lines are not supported yet");
+    }
+    moves.push_back(m);
+  }
+  return moves;
+}
+
+void CheckIndices(const std::vector<Move>& moves, const Options& opt, const int d[3])
+{
+  for (const Move& m : moves)
   {
     const int* ijk = m.Index;
     if (ijk[0] < 0 || ijk[1] < 0 || ijk[2] < 0 || ijk[0] >= d[0] || ijk[1] >= d[1] ||
@@ -346,7 +371,7 @@ int Deform(const Options& opt)
   {
     chainmail::CheckOutput("--deformed-image", opt.DeformedImage, imageInputs);
   }
-  const std::vector<chainmail::Move> moves = chainmail::ReadMoves(opt.Moves);
+  const std::vector<Move> moves = ReadMoves(opt.Moves);
   vtkSmartPointer<vtkChainMailTissueTable> tissues;
   if (opt.UseTissues)
   {
@@ -489,7 +514,7 @@ int Deform(const Options& opt)
       number(reach * epsilon) + ", more than 1/1000 of its rest length " + number(restLength) +
       "; " + remedy);
   }
-  for (const chainmail::Move& m : moves)
+  for (const Move& m : moves)
   {
     const double far =
       std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
@@ -519,7 +544,7 @@ int Deform(const Options& opt)
   };
   double totalMs = 0.0, maxMs = 0.0, relaxMs = 0.0;
   long long moved = 0;
-  for (const chainmail::Move& m : moves)
+  for (const Move& m : moves)
   {
     const Clock::time_point start = Clock::now();
     const double fraction = filter->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target);

@@ -2,16 +2,12 @@
 
 #include "vtkChainMailOutputFile.h"
 
-#include "chainmailFiles.h"
-
 #include <cerrno>
 #include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 namespace chainmail
 {
@@ -230,65 +226,5 @@ int ParseSweeps(const std::string& option, const std::string& text)
     throw Failure(option + " " + Quote(text) + ": expected a number of sweeps, an integer >= 0");
   }
   return n;
-}
-
-//------------------------------------------------------------------------------
-std::vector<Move> ReadMoves(const std::string& name)
-{
-  CheckReadableFile(name, "moves file", /*allowEmpty=*/true);
-  std::ifstream in(name, std::ios::binary);
-  if (!in)
-  {
-    throw Failure("cannot open moves file " + Quote(name) + ": " + std::strerror(errno));
-  }
-  std::vector<Move> moves = ParseMoves(in, name);
-  if (in.bad())
-  {
-    throw Failure("error reading moves file " + Quote(name) + ": " + std::strerror(errno));
-  }
-  return moves;
-}
-
-std::vector<Move> ParseMoves(std::istream& in, const std::string& name)
-{
-  std::vector<Move> moves;
-  std::string line;
-  for (int lineNumber = 1; std::getline(in, line); ++lineNumber)
-  {
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed[0] == '#')
-    {
-      continue;
-    }
-    const std::string where = name + ":" + std::to_string(lineNumber) + ": ";
-    if (line.size() > 4096)
-    {
-      throw Failure(where + "the line is " + std::to_string(line.size()) +
-        " characters long; a move is \"i j k x y z\"");
-    }
-    std::istringstream tokens(trimmed);
-    std::vector<std::string> t;
-    for (std::string token; tokens >> token;)
-    {
-      t.push_back(token);
-    }
-    Move m;
-    m.Line = lineNumber;
-    bool ok = t.size() == 6;
-    for (int a = 0; ok && a < 3; ++a)
-    {
-      ok = ToInt(t[a], m.Index[a]) && ToDouble(t[3 + a], m.Target[a]);
-    }
-    if (!ok)
-    {
-      throw Failure(where + "expected \"i j k x y z\", got " + Quote(trimmed));
-    }
-    if (!std::isfinite(m.Target[0]) || !std::isfinite(m.Target[1]) || !std::isfinite(m.Target[2]))
-    {
-      throw Failure(where + "the target is not finite: " + Quote(trimmed));
-    }
-    moves.push_back(m);
-  }
-  return moves;
 }
 }

@@ -1,10 +1,9 @@
-// Text parsing for the chainmail tool: link limits and moves files. Kept free of VTK so the
-// rules are easy to read and to test.
+// Text parsing for the chainmail tool: option values. Kept free of VTK so the rules are easy
+// to read and to test. MOVES files: vtkChainMailMoveList, the parser the viewer shares.
 
 #ifndef chainmailParse_h
 #define chainmailParse_h
 
-#include <istream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -56,20 +55,6 @@ Plane ParsePlane(const std::string& text);
 
 // A sweep count for `option` (--relax, --release-relax): an integer >= 0.
 int ParseSweeps(const std::string& option, const std::string& text);
-
-struct Move
-{
-  int Index[3];
-  double Target[3];
-  int Line; // 1-based line of the moves file, for error messages
-};
-
-// Read "i j k x y z" lines; blank and '#' lines are skipped. `name` is the path as the user
-// gave it, used in messages ("name:line: ...").
-std::vector<Move> ReadMoves(const std::string& name);
-
-// The lines of a moves file from `in` (ReadMoves' parser; the fuzzer's entry point).
-std::vector<Move> ParseMoves(std::istream& in, const std::string& name);
 
 // One-line, bounded rendering of untrusted text for a message.
 std::string Quote(const std::string& text);

@@ -1,6 +1,7 @@
 set(classes
   vtkChainMailFilter
   vtkChainMailLattice
+  vtkChainMailMoveList
   vtkChainMailOutputFile
   vtkChainMailTissueTable)
 

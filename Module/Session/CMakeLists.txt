@@ -1,5 +1,4 @@
 set(classes
-  vtkChainMailMoveList
   vtkChainMailRecentFiles
   vtkChainMailSession
   vtkChainMailSessionTask

@@ -822,14 +822,19 @@ int vtkChainMailSession::PlayMoves(vtkChainMailMoveList* moves, int relaxSweeps)
     return 0;
   }
   int applied = 0;
-  for (int n = 0; n < moves->GetNumberOfMoves(); ++n)
+  for (int n = 0; n < moves->GetNumberOfEntries(); ++n)
   {
-    const auto& m = moves->GetMove(n);
+    const auto& m = moves->GetEntry(n);
     // "FILE:LINE: why" like the move list's own parse errors (FILE: the list's name).
     const std::string& name = moves->GetSourceName();
     const std::string where = m.Line > 0
       ? (name.empty() ? "line " : name + ":") + std::to_string(m.Line) + ": "
       : (name.empty() ? "" : name + ": ");
+    if (m.Kind != vtkChainMailMoveList::MOVE)
+    {
+      this->Fail(where + "the viewer does not play cut lines yet");
+      return applied;
+    }
     ++this->QuietFailures;
     const bool grabbed = this->BeginDrag(m.Index[0], m.Index[1], m.Index[2]);
     const bool moved = grabbed && this->DragTo(m.Target[0], m.Target[1], m.Target[2]) >= 0.0;
@@ -861,7 +866,7 @@ bool vtkChainMailSession::PlayMovesFile(const std::string& path, int relaxSweeps
   {
     return this->Fail(moves->GetLastError());
   }
-  return this->PlayMoves(moves, relaxSweeps) == moves->GetNumberOfMoves();
+  return this->PlayMoves(moves, relaxSweeps) == moves->GetNumberOfEntries();
 }
 
 //------------------------------------------------------------------------------

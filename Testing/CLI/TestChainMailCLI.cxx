@@ -901,6 +901,18 @@ TEST_F(CLI, MovesNegativeIndex)
   this->ExpectBadInput(this->Deform(this->Box(), moves), moves + ":1: element (0,-1,0)");
 }
 
+TEST_F(CLI, MovesCutLineParsesButIsNotExecutedYet)
+{
+  // The grammar is vtkChainMailMoveList's (issue 13 executes cuts): a malformed cut names its
+  // line like a malformed move, a well-formed one is refused before any work.
+  const std::string bad = this->Moves("2 1 1 2.1 1 1\ncut 0 0 0 1 1 1\n");
+  this->ExpectBadInput(this->Deform(this->Box(), bad),
+    bad + ":2: expected \"cut ax ay az bx by bz cx cy cz dx dy dz\", got \"cut 0 0 0 1 1 1\"");
+  const std::string good = this->Moves("2 1 1 2.1 1 1\n\ncut 0 0 -1 0 0 9 9 0 -1 9 0 9\n");
+  this->ExpectBadInput(
+    this->Deform(this->Box(), good), good + ":3: cut lines are not supported yet");
+}
+
 //------------------------------------------------------------------------------
 // Bad pinned array, bad output
 

@@ -1034,9 +1034,9 @@ TEST(Session, PlayMatchesDirectMoves)
   {
     h = std::min(h, s->GetFilter()->GetLattice()->GetRestLength(a));
   }
-  for (int n = 0; n < list->GetNumberOfMoves(); ++n)
+  for (int n = 0; n < list->GetNumberOfEntries(); ++n)
   {
-    const auto& m = list->GetMove(n);
+    const auto& m = list->GetEntry(n);
     ASSERT_GE(direct->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target), 0.0);
     direct->Relax(3, 1e-6 * h, m.Index[0], m.Index[1], m.Index[2]);
   }

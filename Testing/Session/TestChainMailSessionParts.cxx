@@ -1,5 +1,5 @@
-// The session's parts on their own: MOVES lists, recent files, undo history, ITK-SNAP labels.
-#include "vtkChainMailMoveList.h"
+// The session's parts on their own (MOVES lists: Testing/Unit): recent files, undo history,
+// ITK-SNAP labels.
 #include "vtkChainMailRecentFiles.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkChainMailUndoHistory.h"
@@ -21,47 +21,6 @@ std::string TempDir(const std::string& name)
   std::filesystem::create_directories(dir);
   return dir.string();
 }
-}
-
-TEST(MoveList, ParsesTheCLIFormat)
-{
-  vtkNew<vtkChainMailMoveList> moves;
-  ASSERT_TRUE(moves->Parse("# a drag\n\n 1 2 3 4.5 -6 7e-1 \n10 0 0 1 2 3\n", "m.txt"))
-    << moves->GetLastError();
-  ASSERT_EQ(moves->GetNumberOfMoves(), 2);
-  EXPECT_EQ(moves->GetMove(0).Index[2], 3);
-  EXPECT_DOUBLE_EQ(moves->GetMove(0).Target[1], -6.0);
-  EXPECT_DOUBLE_EQ(moves->GetMove(0).Target[2], 0.7);
-  EXPECT_EQ(moves->GetMove(0).Line, 3);
-  EXPECT_EQ(moves->GetMove(1).Index[0], 10);
-}
-
-TEST(MoveList, BadLinesNameTheLineAndKeepTheList)
-{
-  vtkNew<vtkChainMailMoveList> moves;
-  ASSERT_TRUE(moves->Parse("1 1 1 0 0 0\n"));
-  EXPECT_FALSE(moves->Parse("1 1 1 0 0 0\n1 1 x 0 0 0\n", "bad.txt"));
-  EXPECT_NE(moves->GetLastError().find("bad.txt:2:"), std::string::npos) << moves->GetLastError();
-  EXPECT_FALSE(moves->Parse("1 1 1 0 0 nan\n", "nan.txt"));
-  EXPECT_NE(moves->GetLastError().find("not finite"), std::string::npos);
-  EXPECT_FALSE(moves->Parse("1 1 1 0 0\n", "short.txt"));
-  EXPECT_EQ(moves->GetNumberOfMoves(), 1);
-  EXPECT_FALSE(moves->ReadFile("/nonexistent/moves.txt"));
-  EXPECT_NE(moves->GetLastError().find("does not exist"), std::string::npos);
-}
-
-TEST(MoveList, WriteReadRoundTrip)
-{
-  const std::string dir = TempDir("moves");
-  vtkNew<vtkChainMailMoveList> moves;
-  moves->AddMove(1, 2, 3, 0.1, 1.0 / 3.0, -2e-7);
-  ASSERT_TRUE(moves->WriteFile(dir + "/m.txt")) << moves->GetLastError();
-  vtkNew<vtkChainMailMoveList> back;
-  ASSERT_TRUE(back->ReadFile(dir + "/m.txt")) << back->GetLastError();
-  ASSERT_EQ(back->GetNumberOfMoves(), 1);
-  EXPECT_EQ(back->GetMove(0).Target[1], 1.0 / 3.0);
-  EXPECT_EQ(back->GetMove(0).Target[2], -2e-7);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(RecentFiles, OrderedDeduplicatedCapped)
