@@ -1,6 +1,7 @@
 add_executable(chainmail
   chainmail.cxx
   chainmailFiles.cxx
+  chainmailOptions.cxx
   chainmailGrid.cxx
   chainmailParse.cxx
   chainmailPins.cxx

@@ -7,10 +7,12 @@
 //     [--walls xmin,xmax,ymin,ymax,zmin,zmax] [--sphere cx,cy,cz,r ...]
 //     [--plane ox,oy,oz,nx,ny,nz ...] [--stats]
 //
-// Exit status: 0 success, 1 bad input (one "chainmail: ..." line on stderr), 2 usage error.
+// Exit status: 0 success, 1 bad input (one "chainmail: ..." line on stderr), 2 usage error
+// (chainmailOptions.h: the command line's own mistakes, bad option values among them).
 
 #include "chainmailFiles.h"
 #include "chainmailGrid.h"
+#include "chainmailOptions.h"
 #include "chainmailParse.h"
 #include "chainmailPins.h"
 #include "chainmailScan.h"
@@ -30,8 +32,6 @@
 #include "vtkStructuredGrid.h"
 #include "vtkType.h"
 
-#include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -39,7 +39,6 @@
 #include <cstdio>
 #include <memory>
 #include <new>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -47,76 +46,10 @@
 
 namespace
 {
-struct Options
-{
-  std::string Input;
-  std::string Output;
-  std::string Moves;
-  std::string Compression = "0.8";
-  std::string Stretch = "1.2";
-  std::string Shear = "0.1";
-  bool LimitsGiven = false; // any of --compression/--stretch/--shear on the command line
-  std::string Pinned;
-  bool UsePinned = false; // --pinned given, even as "" (which then names no array)
-  std::string PinLabels;  // --pin-labels: labels whose tissues are anchored
-  bool UsePinLabels = false;
-  std::string Labels;
-  bool UseLabels = false;
-  std::string Tissues;
-  bool UseTissues = false;
-  std::string Relax = "0";
-  std::string ReleaseRelax = "0";
-  std::string Walls;
-  bool UseWalls = false;
-  std::vector<std::string> Spheres;
-  std::vector<std::string> Planes;
-  bool Stats = false;
-  // Scan inputs only.
-  std::string Series;
-  std::string Stride;
-  std::string Crop;
-  bool ResampleLabels = false;
-  std::string DeformedImage;
-};
-
+using chainmail::DeformOptions;
 using chainmail::Failure;
 using chainmail::Quote;
-
-// The one line a failure prints: line breaks become spaces, library decoration ("itk::ERROR:
-// NrrdImageIO(0x55...): ") goes, and control bytes from file names or contents are escaped.
-std::string OneLine(std::string text)
-{
-  for (char& c : text)
-  {
-    if (c == '\n' || c == '\r' || c == '\t')
-    {
-      c = ' ';
-    }
-  }
-  static const std::regex decoration(
-    R"((itk::|ITK )?(ERROR|WARNING): |[A-Za-z_][A-Za-z0-9_:]*\(0x[0-9a-fA-F]+\): ?)");
-  text = std::regex_replace(text, decoration, "");
-  std::string out;
-  for (const char ch : text)
-  {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c == 0x7f)
-    {
-      char hex[8];
-      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
-      out += hex;
-    }
-    else if (!(c == ' ' && (out.empty() || out.back() == ' ')))
-    {
-      out += ch;
-    }
-  }
-  while (!out.empty() && out.back() == ' ')
-  {
-    out.pop_back();
-  }
-  return out;
-}
+using Move = vtkChainMailMoveList::Entry;
 
 bool IsIntegerType(int type)
 {
@@ -203,24 +136,18 @@ vtkSmartPointer<vtkChainMailTissueTable> ReadTissues(const std::string& path)
   return table;
 }
 
-// Update the filter after a new constraint; a rest shape that already breaks it fails.
-void ApplyConstraint(vtkChainMailFilter* filter, const char* option, const std::string& value)
+// "MOVES:LINE: " for a message about one line of the moves file.
+std::string Where(const DeformOptions& opt, const Move& m)
 {
-  filter->Update();
-  if (!filter->GetLattice()->IsInitialized() || !filter->GetLastError().empty())
-  {
-    throw Failure(std::string(option) + " " + Quote(value) + ": " + Reason(filter->GetLastError()));
-  }
+  return opt.Moves + ":" + std::to_string(m.Line) + ": ";
 }
-
-using Move = vtkChainMailMoveList::Entry;
 
 // The moves file through the one MOVES parser (the viewer's too). Cut lines parse, but this
 // tool does not execute them yet: refused, naming the line.
-std::vector<Move> ReadMoves(const std::string& path)
+std::vector<Move> ReadMoves(const DeformOptions& opt)
 {
   vtkNew<vtkChainMailMoveList> list;
-  if (!list->ReadFile(path))
+  if (!list->ReadFile(opt.Moves))
   {
     throw Failure(list->GetLastError());
   }
@@ -230,14 +157,14 @@ std::vector<Move> ReadMoves(const std::string& path)
     const Move& m = list->GetEntry(n);
     if (m.Kind != vtkChainMailMoveList::MOVE)
     {
-      throw Failure(path + ":" + std::to_string(m.Line) + ": cut lines are not supported yet");
+      throw Failure(Where(opt, m) + "cut lines are not supported yet");
     }
     moves.push_back(m);
   }
   return moves;
 }
 
-void CheckIndices(const std::vector<Move>& moves, const Options& opt, const int d[3])
+void CheckIndices(const std::vector<Move>& moves, const DeformOptions& opt, const int d[3])
 {
   for (const Move& m : moves)
   {
@@ -245,65 +172,34 @@ void CheckIndices(const std::vector<Move>& moves, const Options& opt, const int 
     if (ijk[0] < 0 || ijk[1] < 0 || ijk[2] < 0 || ijk[0] >= d[0] || ijk[1] >= d[1] ||
       ijk[2] >= d[2])
     {
-      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": element (" +
-        std::to_string(ijk[0]) + "," + std::to_string(ijk[1]) + "," + std::to_string(ijk[2]) +
-        ") is outside the grid of " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
-        std::to_string(d[2]) + " points");
+      throw Failure(Where(opt, m) + "element (" + std::to_string(ijk[0]) + "," +
+        std::to_string(ijk[1]) + "," + std::to_string(ijk[2]) + ") is outside the grid of " +
+        std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) + " points");
     }
   }
 }
 
-int Deform(const Options& opt)
-{
-  // Contradictory options first: they fail whatever the files hold.
-  if (opt.UseTissues && !opt.UseLabels)
-  {
-    throw Failure("--tissues needs --labels (the point-data array of tissue labels)");
-  }
-  if (opt.UseTissues && opt.LimitsGiven)
-  {
-    throw Failure("the tissue table sets the limits; drop --compression/--stretch/--shear");
-  }
-  using chainmail::LimitKind;
-  double compression[3], stretch[3], shear[3];
-  chainmail::ParseLimit("--compression", opt.Compression, LimitKind::Compression, compression);
-  chainmail::ParseLimit("--stretch", opt.Stretch, LimitKind::Stretch, stretch);
-  chainmail::ParseLimit("--shear", opt.Shear, LimitKind::Shear, shear);
-  const int relaxSweeps = chainmail::ParseSweeps("--relax", opt.Relax);
-  const int releaseSweeps = chainmail::ParseSweeps("--release-relax", opt.ReleaseRelax);
-  double walls[6];
-  if (opt.UseWalls)
-  {
-    chainmail::ParseWalls(opt.Walls, walls);
-  }
-  std::vector<chainmail::Sphere> spheres;
-  for (const std::string& text : opt.Spheres)
-  {
-    spheres.push_back(chainmail::ParseSphere(text));
-  }
-  std::vector<chainmail::Plane> planes;
-  for (const std::string& text : opt.Planes)
-  {
-    planes.push_back(chainmail::ParsePlane(text));
-  }
+//------------------------------------------------------------------------------
+// deform, step by step: the command line against the input's kind, the files, the grid, the
+// filter and its constraints, the moves, the outputs.
 
-  // Cheap checks first, so that a typo fails before a large grid is read.
-  const bool scanInput = chainmail::IsScanPath(opt.Input);
-  chainmail::ScanGridOptions scanOptions;
+// Scan-only and grid-only options (which the input's kind decides); fills `scan` for a scan.
+void CheckInputKind(const DeformOptions& opt, bool scanInput, chainmail::ScanGridOptions& scan)
+{
   if (scanInput)
   {
     if (opt.UsePinned && opt.Pinned.empty())
     {
       throw Failure("--pinned needs a pin image file for a scan input (non-zero = pinned)");
     }
-    scanOptions.Pinned = opt.UsePinned ? opt.Pinned : std::string();
-    scanOptions.Scan = opt.Input;
-    scanOptions.Series = opt.Series;
-    scanOptions.Labels = opt.UseLabels ? opt.Labels : std::string();
-    scanOptions.Stride = opt.Stride;
-    scanOptions.Crop = opt.Crop;
-    scanOptions.ResampleLabels = opt.ResampleLabels;
-    chainmail::CheckScanGridOptions(scanOptions);
+    scan.Pinned = opt.UsePinned ? opt.Pinned : std::string();
+    scan.Scan = opt.Input;
+    scan.Series = opt.Series;
+    scan.Labels = opt.UseLabels ? opt.Labels : std::string();
+    scan.Stride = opt.Stride;
+    scan.Crop = opt.Crop;
+    scan.ResampleLabels = opt.ResampleLabels;
+    chainmail::CheckScanGridOptions(scan);
     if (!opt.DeformedImage.empty())
     {
       chainmail::CheckScanOutput("--deformed-image", opt.DeformedImage);
@@ -312,32 +208,34 @@ int Deform(const Options& opt)
     {
       throw Failure("--labels needs a label-map file for a scan input");
     }
+    return;
   }
-  else
+  for (const auto& scanOnly : { std::make_pair("--stride", &opt.Stride),
+         std::make_pair("--crop", &opt.Crop), std::make_pair("--series", &opt.Series) })
   {
-    for (const auto& scanOnly : { std::make_pair("--stride", &opt.Stride),
-           std::make_pair("--crop", &opt.Crop), std::make_pair("--series", &opt.Series) })
+    if (!scanOnly.second->empty())
     {
-      if (!scanOnly.second->empty())
-      {
-        throw Failure(std::string(scanOnly.first) +
-          " applies to scan inputs (NRRD, MetaImage, "
-          "NIfTI, DICOM), not to " +
-          Quote(opt.Input));
-      }
+      throw Failure(std::string(scanOnly.first) +
+        " applies to scan inputs (NRRD, MetaImage, NIfTI, DICOM), not to " + Quote(opt.Input));
     }
-    if (opt.ResampleLabels)
-    {
-      throw Failure("--resample-labels applies to scan inputs with a label-map file");
-    }
-    if (!opt.DeformedImage.empty())
-    {
-      throw Failure("--deformed-image applies to scan inputs (it resamples the scan)");
-    }
-    chainmail::CheckGridFile(opt.Input);
   }
-  // No output may replace a file of the run (also through a link): checked before any work.
-  chainmail::ProtectedPaths inputs{ { opt.Moves, "moves file" } };
+  if (opt.ResampleLabels)
+  {
+    throw Failure("--resample-labels applies to scan inputs with a label-map file");
+  }
+  if (!opt.DeformedImage.empty())
+  {
+    throw Failure("--deformed-image applies to scan inputs (it resamples the scan)");
+  }
+  chainmail::CheckGridFile(opt.Input);
+}
+
+// The files no output may replace (also through a link); `imageInputs` adds the grid output,
+// which the deformed image must not be either (links, "a/../b"). Checked before any work.
+void CheckOutputs(const DeformOptions& opt, bool scanInput, chainmail::ProtectedPaths& inputs,
+  chainmail::ProtectedPaths& imageInputs)
+{
+  inputs = { { opt.Moves, "moves file" } };
   if (scanInput)
   {
     chainmail::ProtectScan(inputs, opt.Input, "scan");
@@ -364,14 +262,247 @@ int Deform(const Options& opt)
       "output " + Quote(opt.Output) + " must end in .vts: deform writes a VTK XML structured grid");
   }
   chainmail::CheckOutput("", opt.Output, inputs);
-  // The deformed image must not be the grid output either (links, "a/../b").
-  chainmail::ProtectedPaths imageInputs = inputs;
+  imageInputs = inputs;
   imageInputs.emplace_back(opt.Output, "output");
   if (!opt.DeformedImage.empty())
   {
     chainmail::CheckOutput("--deformed-image", opt.DeformedImage, imageInputs);
   }
-  const std::vector<Move> moves = ReadMoves(opt.Moves);
+}
+
+// The point-data arrays a grid input's options name.
+void CheckGridArrays(vtkStructuredGrid* grid, const DeformOptions& opt)
+{
+  if (opt.UsePinned)
+  {
+    CheckIntegerArray(grid, "--pinned", opt.Pinned, opt.Input);
+  }
+  if (opt.UseLabels)
+  {
+    // The filter would take a float array as labels; a fractional label is a mistake.
+    CheckIntegerArray(grid, "--labels", opt.Labels, opt.Input);
+    chainmail::CheckLabelRange(
+      vtkArrayDownCast<vtkDataArray>(grid->GetPointData()->GetAbstractArray(opt.Labels.c_str())),
+      "--labels " + Quote(opt.Labels));
+  }
+}
+
+// Update the filter after a new constraint; a rest shape that already breaks it fails.
+void ApplyConstraint(vtkChainMailFilter* filter, const char* option, const std::string& value)
+{
+  filter->Update();
+  if (!filter->GetLattice()->IsInitialized() || !filter->GetLastError().empty())
+  {
+    throw Failure(std::string(option) + " " + Quote(value) + ": " + Reason(filter->GetLastError()));
+  }
+}
+
+// Constraints one at a time, so that a failure names the option that caused it.
+void ApplyConstraints(vtkChainMailFilter* filter, const DeformOptions& opt)
+{
+  if (opt.UseWalls)
+  {
+    filter->SetWalls((opt.Walls));
+    ApplyConstraint(filter, "--walls", opt.WallsText);
+  }
+  for (std::size_t n = 0; n < opt.Spheres.size(); ++n)
+  {
+    vtkNew<vtkSphere> sphere;
+    sphere->SetCenter((opt.Spheres[n].Center));
+    sphere->SetRadius(opt.Spheres[n].Radius);
+    filter->AddObstacle(sphere);
+    ApplyConstraint(filter, "--sphere", opt.SphereTexts[n]);
+  }
+  for (std::size_t n = 0; n < opt.Planes.size(); ++n)
+  {
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin((opt.Planes[n].Origin));
+    plane->SetNormal((opt.Planes[n].Normal));
+    filter->AddObstacle(plane);
+    ApplyConstraint(filter, "--plane", opt.PlaneTexts[n]);
+  }
+}
+
+// The filter on `grid` with the options' limits, pins and labels, its lattice built (outside
+// the timed moves: this is where a bad rest shape or bad labels show up), its constraints set.
+void SetUpFilter(vtkChainMailFilter* filter, vtkStructuredGrid* grid, const DeformOptions& opt,
+  bool scanInput, const std::string& labelArray, vtkChainMailTissueTable* tissues)
+{
+  filter->SetInputData(grid);
+  if (!tissues)
+  {
+    filter->SetCompression((opt.Compression));
+    filter->SetStretch((opt.Stretch));
+    filter->SetShear((opt.Shear));
+  }
+  if (opt.UsePinned)
+  {
+    filter->SetPinnedArrayName(scanInput ? "Pinned" : opt.Pinned.c_str());
+  }
+  if (opt.UseLabels)
+  {
+    filter->SetLabelArrayName(labelArray.c_str());
+    filter->SetTissueTable(tissues);
+  }
+  chainmail::TakeVTKError();
+  filter->Update();
+  if (!filter->GetLattice()->IsInitialized())
+  {
+    throw Failure("input " + Quote(opt.Input) + ": " + Reason(filter->GetLastError()));
+  }
+  ApplyConstraints(filter, opt);
+}
+
+// The smallest rest length along an axis that has links.
+double SmallestRestLength(vtkChainMailLattice* lattice, const int dims[3])
+{
+  double restLength = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] > 1)
+    {
+      const double h = lattice->GetRestLength(a);
+      restLength = restLength > 0.0 ? std::min(restLength, h) : h;
+    }
+  }
+  return restLength;
+}
+
+std::string Number(double v)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", v);
+  return std::string(text);
+}
+
+// Coordinates the point precision cannot resolve to a thousandth of a rest length would
+// give links that break their limits (or inf) with exit 0: refuse them, naming the fix.
+// The rule is the lattice's (vtkChainMailLattice::IsResolvable, which Move() also applies
+// for the viewer and Python); checked here first to fail before any move, with the line.
+void CheckResolvable(vtkStructuredGrid* grid, double restLength, const std::vector<Move>& moves,
+  const DeformOptions& opt)
+{
+  const bool floatPoints = grid->GetPoints()->GetDataType() == VTK_FLOAT;
+  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52); // for the message
+  double bounds[6];
+  grid->GetBounds(bounds);
+  double reach = 0.0;
+  for (double b : bounds)
+  {
+    reach = std::max(reach, std::fabs(b));
+  }
+  const std::string precision = floatPoints ? "float" : "double";
+  const std::string remedy = floatPoints
+    ? "write the grid with double (Float64) points or move it nearer the origin"
+    : "move the grid nearer the origin";
+  std::string unresolved;
+  if (!vtkChainMailLattice::IsResolvable(reach, restLength, floatPoints, unresolved))
+  {
+    throw Failure("input " + Quote(opt.Input) + ": its " + precision + " points lie up to " +
+      Number(reach) + " from the origin, where " + precision + " resolves only " +
+      Number(reach * epsilon) + ", more than 1/1000 of its rest length " + Number(restLength) +
+      "; " + remedy);
+  }
+  for (const Move& m : moves)
+  {
+    const double far =
+      std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
+    if (!vtkChainMailLattice::IsResolvable(far, restLength, floatPoints, unresolved))
+    {
+      throw Failure(Where(opt, m) + "the target (" + Number(m.Target[0]) + ", " +
+        Number(m.Target[1]) + ", " + Number(m.Target[2]) +
+        ") is too far from the origin for the grid's " + precision + " points: they resolve only " +
+        Number(far * epsilon) + " there, more than 1/1000 of the rest length " +
+        Number(restLength) + "; " + remedy);
+    }
+  }
+}
+
+struct Timings
+{
+  double TotalMs = 0.0;
+  double MaxMs = 0.0;
+  double RelaxMs = 0.0;
+  double BuildMs = 0.0;
+  long long Moved = 0;
+};
+
+// The moves in order, each followed by its relaxation, then the release relaxation.
+// Relaxation stops once a sweep moves no element further than `tolerance`.
+void RunMoves(vtkChainMailFilter* filter, const std::vector<Move>& moves, const DeformOptions& opt,
+  double tolerance, Timings& t)
+{
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point start)
+  { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); };
+  auto relax = [&](int sweeps, const int* held)
+  {
+    const Clock::time_point start = Clock::now();
+    const int done = held ? filter->Relax(sweeps, tolerance, held[0], held[1], held[2])
+                          : filter->Relax(sweeps, tolerance);
+    t.RelaxMs += since(start);
+    if (done < 0)
+    {
+      throw Failure("the relaxation failed: " + Reason(filter->GetLastError()));
+    }
+  };
+  vtkChainMailLattice* lattice = filter->GetLattice();
+  for (const Move& m : moves)
+  {
+    const Clock::time_point start = Clock::now();
+    const double fraction = filter->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target);
+    const double ms = since(start);
+    if (fraction < 0.0)
+    {
+      // The lattice's message is the bare reason; the filter's adds its own prefix.
+      const std::string& why = lattice->GetLastError();
+      throw Failure(Where(opt, m) + (why.empty() ? Reason(filter->GetLastError()) : why));
+    }
+    t.TotalMs += ms;
+    t.MaxMs = std::max(t.MaxMs, ms);
+    t.Moved += lattice->GetLastMovedCount();
+    if (opt.RelaxSweeps > 0)
+    {
+      relax(opt.RelaxSweeps, m.Index);
+    }
+  }
+  if (opt.ReleaseSweeps > 0)
+  {
+    relax(opt.ReleaseSweeps, nullptr);
+  }
+  filter->Update();
+  if (!lattice->IsInitialized())
+  {
+    throw Failure("the deformation failed: " + Reason(filter->GetLastError()));
+  }
+}
+
+void PrintStats(vtkChainMailFilter* filter, std::size_t moves, const Timings& t,
+  const DeformOptions& opt, bool scanInput)
+{
+  const double meanMs = moves == 0 ? 0.0 : t.TotalMs / moves;
+  std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", moves, t.Moved,
+    t.TotalMs, meanMs, t.MaxMs);
+  if (opt.RelaxSweeps > 0 || opt.ReleaseSweeps > 0)
+  {
+    std::printf(" relax_ms=%.3f energy=%.6g", t.RelaxMs, filter->GetEnergy());
+  }
+  if (scanInput)
+  {
+    std::printf(" build_ms=%.3f", t.BuildMs);
+  }
+  std::printf(" pinned=%lld\n", static_cast<long long>(filter->GetNumberOfPinned()));
+}
+
+int Deform(const DeformOptions& opt)
+{
+  // Cheap checks first, so that a typo fails before a large grid is read.
+  const bool scanInput = chainmail::IsScanPath(opt.Input);
+  chainmail::ScanGridOptions scanOptions;
+  CheckInputKind(opt, scanInput, scanOptions);
+  chainmail::ProtectedPaths inputs, imageInputs;
+  CheckOutputs(opt, scanInput, inputs, imageInputs);
+  const std::vector<Move> moves = ReadMoves(opt);
   vtkSmartPointer<vtkChainMailTissueTable> tissues;
   if (opt.UseTissues)
   {
@@ -384,14 +515,15 @@ int Deform(const Options& opt)
     imageOutput.reset(new chainmail::OutputFile(opt.DeformedImage, imageInputs));
   }
 
+  // The grid, and the arrays the options name.
+  Timings timings;
   vtkSmartPointer<vtkStructuredGrid> grid;
   vtkSmartPointer<vtkImageData> scan;
-  double buildMs = 0.0;
   std::string labelArray = opt.Labels;
   if (scanInput)
   {
     scanOptions.Tissues = tissues;
-    grid = chainmail::BuildScanGrid(scanOptions, buildMs, scan);
+    grid = chainmail::BuildScanGrid(scanOptions, timings.BuildMs, scan);
     labelArray = "Label";
   }
   else
@@ -401,180 +533,24 @@ int Deform(const Options& opt)
   int dims[3];
   grid->GetDimensions(dims);
   CheckIndices(moves, opt, dims);
-  if (opt.UsePinned && !scanInput)
+  if (!scanInput)
   {
-    CheckIntegerArray(grid, "--pinned", opt.Pinned, opt.Input);
+    CheckGridArrays(grid, opt);
   }
-  if (opt.UseLabels && !scanInput)
-  {
-    // The filter would take a float array as labels; a fractional label is a mistake.
-    CheckIntegerArray(grid, "--labels", opt.Labels, opt.Input);
-    chainmail::CheckLabelRange(
-      vtkArrayDownCast<vtkDataArray>(grid->GetPointData()->GetAbstractArray(opt.Labels.c_str())),
-      "--labels " + Quote(opt.Labels));
-  }
-
   if (opt.UsePinLabels)
   {
     chainmail::AnchorLabels(opt.PinLabels,
       opt.UseLabels ? grid->GetPointData()->GetArray(labelArray.c_str()) : nullptr, opt.Tissues,
-      tissues, compression, stretch, shear);
+      tissues, opt.Compression, opt.Stretch, opt.Shear);
   }
 
   vtkNew<vtkChainMailFilter> filter;
-  filter->SetInputData(grid);
-  if (!tissues)
-  {
-    filter->SetCompression(compression);
-    filter->SetStretch(stretch);
-    filter->SetShear(shear);
-  }
-  if (opt.UsePinned)
-  {
-    filter->SetPinnedArrayName(scanInput ? "Pinned" : opt.Pinned.c_str());
-  }
-  if (opt.UseLabels)
-  {
-    filter->SetLabelArrayName(labelArray.c_str());
-    filter->SetTissueTable(tissues);
-  }
-  chainmail::TakeVTKError();
-  // Build the lattice outside the timed moves; this is where a bad rest shape or bad labels
-  // show up.
-  filter->Update();
-  vtkChainMailLattice* lattice = filter->GetLattice();
-  if (!lattice->IsInitialized())
-  {
-    throw Failure("input " + Quote(opt.Input) + ": " + Reason(filter->GetLastError()));
-  }
-  // Constraints one at a time, so that a failure names the option that caused it.
-  if (opt.UseWalls)
-  {
-    filter->SetWalls(walls);
-    ApplyConstraint(filter, "--walls", opt.Walls);
-  }
-  for (std::size_t n = 0; n < spheres.size(); ++n)
-  {
-    vtkNew<vtkSphere> sphere;
-    sphere->SetCenter(spheres[n].Center);
-    sphere->SetRadius(spheres[n].Radius);
-    filter->AddObstacle(sphere);
-    ApplyConstraint(filter, "--sphere", opt.Spheres[n]);
-  }
-  for (std::size_t n = 0; n < planes.size(); ++n)
-  {
-    vtkNew<vtkPlane> plane;
-    plane->SetOrigin(planes[n].Origin);
-    plane->SetNormal(planes[n].Normal);
-    filter->AddObstacle(plane);
-    ApplyConstraint(filter, "--plane", opt.Planes[n]);
-  }
-
+  SetUpFilter(filter, grid, opt, scanInput, labelArray, tissues);
   // Relaxation stops once a sweep moves no element further than this, far below anything
   // visible and relative to the spacing, so N is only an upper bound on the work.
-  double restLength = 0.0;
-  for (int a = 0; a < 3; ++a)
-  {
-    if (dims[a] > 1)
-    {
-      const double h = lattice->GetRestLength(a);
-      restLength = restLength > 0.0 ? std::min(restLength, h) : h;
-    }
-  }
-  const double tolerance = 1e-6 * restLength;
-
-  // Coordinates the point precision cannot resolve to a thousandth of a rest length would
-  // give links that break their limits (or inf) with exit 0: refuse them, naming the fix.
-  // The rule is the lattice's (vtkChainMailLattice::IsResolvable, which Move() also applies
-  // for the viewer and Python); checked here first to fail before any move, with the line.
-  const bool floatPoints = grid->GetPoints()->GetDataType() == VTK_FLOAT;
-  const double epsilon = floatPoints ? 1.0 / (1 << 23) : 1.0 / (1LL << 52); // for the message
-  double bounds[6];
-  grid->GetBounds(bounds);
-  double reach = 0.0;
-  for (double b : bounds)
-  {
-    reach = std::max(reach, std::fabs(b));
-  }
-  auto number = [](double v)
-  {
-    char text[32];
-    std::snprintf(text, sizeof(text), "%g", v);
-    return std::string(text);
-  };
-  const std::string precision = floatPoints ? "float" : "double";
-  const std::string remedy = floatPoints
-    ? "write the grid with double (Float64) points or move it nearer the origin"
-    : "move the grid nearer the origin";
-  std::string unresolved;
-  if (!vtkChainMailLattice::IsResolvable(reach, restLength, floatPoints, unresolved))
-  {
-    throw Failure("input " + Quote(opt.Input) + ": its " + precision + " points lie up to " +
-      number(reach) + " from the origin, where " + precision + " resolves only " +
-      number(reach * epsilon) + ", more than 1/1000 of its rest length " + number(restLength) +
-      "; " + remedy);
-  }
-  for (const Move& m : moves)
-  {
-    const double far =
-      std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
-    if (!vtkChainMailLattice::IsResolvable(far, restLength, floatPoints, unresolved))
-    {
-      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": the target (" +
-        number(m.Target[0]) + ", " + number(m.Target[1]) + ", " + number(m.Target[2]) +
-        ") is too far from the origin for the grid's " + precision + " points: they resolve only " +
-        number(far * epsilon) + " there, more than 1/1000 of the rest length " +
-        number(restLength) + "; " + remedy);
-    }
-  }
-
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point start)
-  { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); };
-  auto relax = [&](int sweeps, const int* held, double& ms)
-  {
-    const Clock::time_point start = Clock::now();
-    const int done = held ? filter->Relax(sweeps, tolerance, held[0], held[1], held[2])
-                          : filter->Relax(sweeps, tolerance);
-    ms += since(start);
-    if (done < 0)
-    {
-      throw Failure("the relaxation failed: " + Reason(filter->GetLastError()));
-    }
-  };
-  double totalMs = 0.0, maxMs = 0.0, relaxMs = 0.0;
-  long long moved = 0;
-  for (const Move& m : moves)
-  {
-    const Clock::time_point start = Clock::now();
-    const double fraction = filter->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target);
-    const double ms = since(start);
-    if (fraction < 0.0)
-    {
-      // The lattice's message is the bare reason; the filter's adds its own prefix.
-      const std::string& why = lattice->GetLastError();
-      throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": " +
-        (why.empty() ? Reason(filter->GetLastError()) : why));
-    }
-    totalMs += ms;
-    maxMs = std::max(maxMs, ms);
-    moved += lattice->GetLastMovedCount();
-    if (relaxSweeps > 0)
-    {
-      relax(relaxSweeps, m.Index, relaxMs);
-    }
-  }
-  if (releaseSweeps > 0)
-  {
-    relax(releaseSweeps, nullptr, relaxMs);
-  }
-  filter->Update();
-  if (!lattice->IsInitialized())
-  {
-    throw Failure("the deformation failed: " + Reason(filter->GetLastError()));
-  }
-  const bool relaxed = relaxSweeps > 0 || releaseSweeps > 0;
-  const double energy = relaxed ? filter->GetEnergy() : 0.0;
+  const double restLength = SmallestRestLength(filter->GetLattice(), dims);
+  CheckResolvable(grid, restLength, moves, opt);
+  RunMoves(filter, moves, opt, 1e-6 * restLength, timings);
 
   // Both outputs are written whole, then committed as one: a failure or a signal leaves
   // either both new or both old.
@@ -588,21 +564,9 @@ int Deform(const Options& opt)
   {
     output.Commit();
   }
-
   if (opt.Stats)
   {
-    const double meanMs = moves.empty() ? 0.0 : totalMs / moves.size();
-    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", moves.size(), moved,
-      totalMs, meanMs, maxMs);
-    if (relaxed)
-    {
-      std::printf(" relax_ms=%.3f energy=%.6g", relaxMs, energy);
-    }
-    if (scanInput)
-    {
-      std::printf(" build_ms=%.3f", buildMs);
-    }
-    std::printf(" pinned=%lld\n", static_cast<long long>(filter->GetNumberOfPinned()));
+    PrintStats(filter, moves.size(), timings, opt, scanInput);
   }
   return 0;
 }
@@ -611,228 +575,27 @@ int Deform(const Options& opt)
 int main(int argc, char** argv)
 {
   chainmail::CaptureVTKMessages();
-
-  CLI::App app{ "3D ChainMail deformation of structured grids.", "chainmail" };
-  app.require_subcommand(1);
-  Options opt;
-  CLI::App* deform = app.add_subcommand("deform", "Deform a grid by a list of moves");
-  deform->footer(
-    "Applies the moves of MOVES.txt, in order, to the grid INPUT and writes the deformed grid "
-    "(input point data plus a \"Displacement\" vector array) to OUTPUT.vts.\n"
-    "Relaxation (--relax, --release-relax) stops early once a sweep moves no element further "
-    "than 1e-6 of the smallest rest length (the mean spacing along a lattice axis). Obstacles "
-    "and walls that already contain part of the input are an error.\n"
-    "Exit status: 0 success, 1 bad input (one \"chainmail: \" line on stderr), 2 usage error.");
-  deform
-    ->add_option(
-      "INPUT", opt.Input, "Input grid: .vts structured grid, or .vti image (one element per voxel)")
-    ->required()
-    ->type_name("FILE");
-  deform->add_option("-o,--output", opt.Output, "Output structured grid (.vts)")
-    ->required()
-    ->type_name("OUTPUT.vts");
-  deform
-    ->add_option("--moves", opt.Moves,
-      "Moves, one \"i j k x y z\" per line: grab lattice element (i, j, k), 0-based, and "
-      "move it toward world position (x, y, z); '#' lines are comments")
-    ->required()
-    ->type_name("MOVES.txt");
-  CLI::Option* limits[3];
-  limits[0] = deform
-                ->add_option("--compression", opt.Compression,
-                  "Compression limit in (0, 1]: one value, or three for lattice axes i,j,k")
-                ->capture_default_str()
-                ->type_name("C");
-  limits[1] = deform
-                ->add_option("--stretch", opt.Stretch,
-                  "Stretch limit >= 1: one value, or three for lattice axes i,j,k")
-                ->capture_default_str()
-                ->type_name("S");
-  limits[2] = deform
-                ->add_option("--shear", opt.Shear,
-                  "Shear limit >= 0: one value, or three for lattice axes i,j,k")
-                ->capture_default_str()
-                ->type_name("H");
-  CLI::Option* pinned =
-    deform
-      ->add_option("--pinned", opt.Pinned,
-        "Integer point-data array of INPUT; elements where it is non-zero never move. For a "
-        "scan input, an integer image on the scan's geometry (non-zero = pinned)")
-      ->type_name("ARRAYNAME|IMAGE");
-  CLI::Option* labels =
-    deform
-      ->add_option("--labels", opt.Labels,
-        "Integer point-data array of INPUT with tissue labels; label 0 is not part of the "
-        "object (non-convex objects). Without --tissues the limits above apply everywhere")
-      ->type_name("ARRAYNAME");
-  CLI::Option* tissues =
-    deform
-      ->add_option("--tissues", opt.Tissues,
-        "Tissue table (JSON, see Data/README.md): limits, elastic range and relaxation rate per "
-        "label of --labels; replaces --compression/--stretch/--shear")
-      ->type_name("TABLE.json");
-  CLI::Option* pinLabels =
-    deform
-      ->add_option("--pin-labels", opt.PinLabels,
-        "Anchor these labels of --labels (comma-separated): their elements never move, with "
-        "the --pinned ones (the tissue table's \"anchored\"; each label must be present and, "
-        "with --tissues, in the table)")
-      ->type_name("L1,L2,...");
-  deform
-    ->add_option("--relax", opt.Relax,
-      "Relaxation sweeps after every move, the grabbed element held at its target")
-    ->capture_default_str()
-    ->type_name("N");
-  deform
-    ->add_option("--release-relax", opt.ReleaseRelax,
-      "After the last move, release the grabbed element and relax up to N sweeps")
-    ->capture_default_str()
-    ->type_name("N");
-  CLI::Option* walls =
-    deform
-      ->add_option("--walls", opt.Walls,
-        "Axis-aligned box (world units) that every element stays inside; min <= max per axis")
-      ->type_name("xmin,xmax,ymin,ymax,zmin,zmax");
-  // One value per occurrence (not CLI11's greedy vector default), so that a repeated flag adds
-  // an obstacle and never swallows INPUT.
-  deform
-    ->add_option("--sphere", opt.Spheres,
-      "Spherical obstacle (center, radius > 0): every element stays outside the ball. "
-      "Repeat the flag for more spheres")
-    ->allow_extra_args(false)
-    ->type_name("cx,cy,cz,r");
-  deform
-    ->add_option("--plane", opt.Planes,
-      "Plane obstacle through (ox,oy,oz) with normal (nx,ny,nz), any non-zero length: every "
-      "element stays on the side the normal points to. Repeat the flag for more planes")
-    ->allow_extra_args(false)
-    ->type_name("ox,oy,oz,nx,ny,nz");
-  deform
-    ->add_option("--series", opt.Series,
-      "Scan input that is a DICOM directory of several series: the series, by index (as "
-      "'chainmail info' lists them) or by UID (or a unique prefix of one)")
-    ->type_name("INDEX|UID");
-  deform
-    ->add_option("--stride", opt.Stride,
-      "Scan input: keep every s-th voxel (0, s, 2s, ...), one value or one per axis; MOVES "
-      "indices refer to the kept voxels")
-    ->type_name("s|si,sj,sk");
-  deform
-    ->add_option("--crop", opt.Crop,
-      "Scan input: build the grid from the voxels i0..i1, j0..j1, k0..k1 (inclusive, voxel "
-      "indices of the scan) only, or from the bounding box of the non-zero labels ('labels')")
-    ->type_name("i0,i1,j0,j1,k0,k1|labels");
-  deform
-    ->add_option("--deformed-image", opt.DeformedImage,
-      "Scan input: also write the scan resampled through the deformation (same geometry and "
-      "voxel type; voxels the object left take the scan's minimum), format by extension")
-    ->type_name("IMAGE");
-  deform->add_flag("--resample-labels", opt.ResampleLabels,
-    "Scan input: resample a label map of another geometry onto the scan (nearest neighbour) "
-    "instead of failing");
-  deform->add_flag("--stats", opt.Stats,
-    "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time of "
-    "the moves); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
-    "energy at the end); for a scan input, \" build_ms=B\" follows (reading the scan and "
-    "building its grid); \" pinned=P\" ends it: the elements pinned (--pinned, --pin-labels and "
-    "the table's anchored tissues)");
-
-  chainmail::InfoOptions info;
-  CLI::App* infoCommand = app.add_subcommand("info", "Describe a scan (and its label map)");
-  infoCommand->footer("Prints dimensions, spacing, origin, direction, voxel type and value range; "
-                      "with --labels, whether the label map has the scan's geometry and the "
-                      "voxel count of every label. A DICOM directory lists its series first.");
-  infoCommand
-    ->add_option("SCAN", info.Scan,
-      "Scan: .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, or a directory of DICOM files")
-    ->required()
-    ->type_name("SCAN");
-  CLI::Option* infoLabels =
-    infoCommand->add_option("--labels", info.Labels, "Label map file")->type_name("LABELS");
-  infoCommand->add_option("--series", info.Series, "DICOM series, by index or UID")
-    ->type_name("INDEX|UID");
-
-  chainmail::SegmentOptions seg;
-  CLI::App* segment = app.add_subcommand("segment", "Segment a scan into a label map");
-  segment->footer("Exactly one method. --threshold rules give lo <= value < hi the label; later "
-                  "rules win. --ct-preset (Hounsfield units): air < -400 stays 0, fat "
-                  "[-400, -30) is 1, soft tissue [-30, 300) is 2, bone >= 300 is 3. --otsu N: N "
-                  "Otsu thresholds, labels 0 (darkest) to N. --seed grows the region of "
-                  "lo <= value <= hi connected to voxel (i, j, k) as label 1; --seed-confidence "
-                  "grows it by the region's mean +- multiplier x standard deviation. The output "
-                  "format follows its extension.");
-  segment
-    ->add_option("SCAN", seg.Scan,
-      "Scan: .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, or a directory of DICOM files")
-    ->required()
-    ->type_name("SCAN");
-  segment
-    ->add_option("-o,--output", seg.Output, "Label map (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)")
-    ->required()
-    ->type_name("LABELS");
-  segment
-    ->add_option("--threshold", seg.Thresholds, "Rule: lo <= value < hi gets label (repeatable)")
-    ->allow_extra_args(false)
-    ->type_name("lo,hi,label");
-  segment->add_flag("--ct-preset", seg.CTPreset, "Hounsfield presets: air, fat, soft tissue, bone");
-  segment->add_option("--otsu", seg.Otsu, "Otsu's method with N thresholds (MR)")->type_name("N");
-  segment->add_option("--seed", seg.Seed, "Region growing by connected threshold")
-    ->type_name("i,j,k,lo,hi");
-  segment
-    ->add_option("--seed-confidence", seg.SeedConfidence, "Region growing by confidence connected")
-    ->type_name("i,j,k,multiplier");
-  segment
-    ->add_option("--smooth", seg.Smooth,
-      "Gaussian smoothing before segmenting: standard deviation in the scan's units (mm)")
-    ->type_name("SIGMA");
-  segment->add_flag("--fill-holes", seg.FillHoles,
-    "Fill background voxels enclosed by the object with the nearest label");
-  segment->add_flag("--largest", seg.Largest, "Keep only the largest connected part of the object");
-  segment->add_option("--series", seg.Series, "DICOM series, by index or UID")
-    ->type_name("INDEX|UID");
-
+  chainmail::CommandLine line;
+  const int usage = chainmail::Parse(argc, argv, line);
+  if (usage >= 0)
+  {
+    return usage;
+  }
   try
   {
-    app.parse(argc, argv);
-  }
-  catch (const CLI::ParseError& e)
-  {
-    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+    if (line.IsInfo)
     {
-      return app.exit(e); // --help
+      return chainmail::Info(line.Info);
     }
-    // CLI11 reports a mistyped subcommand as a missing one; name it instead.
-    const std::string first = argc > 1 ? argv[1] : "";
-    const bool known = first == "deform" || first == "info" || first == "segment";
-    const std::string what = argc > 1 && argv[1][0] != '-' && !known
-      ? "unknown subcommand " + Quote(argv[1])
-      : OneLine(e.what());
-    std::fprintf(stderr, "chainmail: %s (see 'chainmail --help')\n", what.c_str());
-    return 2;
-  }
-
-  opt.UsePinned = pinned->count() > 0;
-  opt.UsePinLabels = pinLabels->count() > 0;
-  opt.UseLabels = labels->count() > 0;
-  opt.UseTissues = tissues->count() > 0;
-  opt.UseWalls = walls->count() > 0;
-  opt.LimitsGiven = std::any_of(limits, limits + 3, [](CLI::Option* o) { return o->count() > 0; });
-  try
-  {
-    if (infoCommand->parsed())
+    if (line.IsSegment)
     {
-      info.UseLabels = infoLabels->count() > 0;
-      return chainmail::Info(info);
+      return chainmail::Segment(line.Segment);
     }
-    if (segment->parsed())
-    {
-      return chainmail::Segment(seg);
-    }
-    return Deform(opt);
+    return Deform(line.Deform);
   }
   catch (const Failure& e)
   {
-    std::fprintf(stderr, "chainmail: %s\n", OneLine(e.what()).c_str());
+    std::fprintf(stderr, "chainmail: %s\n", chainmail::OneLine(e.what()).c_str());
   }
   catch (const std::bad_alloc&)
   {
@@ -840,7 +603,7 @@ int main(int argc, char** argv)
   }
   catch (const std::exception& e)
   {
-    std::fprintf(stderr, "chainmail: internal error: %s\n", OneLine(e.what()).c_str());
+    std::fprintf(stderr, "chainmail: internal error: %s\n", chainmail::OneLine(e.what()).c_str());
   }
   return 1;
 }

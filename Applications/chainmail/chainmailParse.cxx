@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <regex>
 
 namespace chainmail
 {
@@ -109,6 +110,40 @@ const char* RangeRule(LimitKind kind, double v)
 std::string Quote(const std::string& text)
 {
   return vtkChainMailOutputFile::Quote(text); // one escaping rule for every message
+}
+
+std::string OneLine(std::string text)
+{
+  for (char& c : text)
+  {
+    if (c == '\n' || c == '\r' || c == '\t')
+    {
+      c = ' ';
+    }
+  }
+  static const std::regex decoration(
+    R"((itk::|ITK )?(ERROR|WARNING): |[A-Za-z_][A-Za-z0-9_:]*\(0x[0-9a-fA-F]+\): ?)");
+  text = std::regex_replace(text, decoration, "");
+  std::string out;
+  for (const char ch : text)
+  {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else if (!(c == ' ' && (out.empty() || out.back() == ' ')))
+    {
+      out += ch;
+    }
+  }
+  while (!out.empty() && out.back() == ' ')
+  {
+    out.pop_back();
+  }
+  return out;
 }
 
 void ParseLimit(const std::string& option, const std::string& text, LimitKind kind, double out[3])

@@ -58,6 +58,10 @@ int ParseSweeps(const std::string& option, const std::string& text);
 
 // One-line, bounded rendering of untrusted text for a message.
 std::string Quote(const std::string& text);
+
+// A message as the one line the tool prints: line breaks and tabs become single spaces,
+// control bytes are escaped, library decoration is dropped.
+std::string OneLine(std::string text);
 }
 
 #endif

@@ -558,27 +558,41 @@ void WriteDeformedImage(
 }
 
 //------------------------------------------------------------------------------
+void CheckStride(const std::string& text)
+{
+  ParseStride(text);
+}
+
+void CheckCrop(const std::string& text)
+{
+  if (text == "labels")
+  {
+    return;
+  }
+  const std::vector<int> c = ParseInts("--crop", text, "i0,i1,j0,j1,k0,k1", 6, 0);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (c[2 * a] > c[2 * a + 1])
+    {
+      throw Failure("--crop " + Quote(text) + ": the range along axis " + std::to_string(a) +
+        " is empty (its first index is past its last)");
+    }
+  }
+}
+
 void CheckScanGridOptions(const ScanGridOptions& opt)
 {
   if (!opt.Stride.empty())
   {
-    ParseStride(opt.Stride);
+    CheckStride(opt.Stride);
   }
   if (opt.Crop == "labels" && opt.Labels.empty())
   {
     throw Failure("--crop labels needs --labels (the label map whose bounding box to crop to)");
   }
-  if (!opt.Crop.empty() && opt.Crop != "labels")
+  if (!opt.Crop.empty())
   {
-    const std::vector<int> c = ParseInts("--crop", opt.Crop, "i0,i1,j0,j1,k0,k1", 6, 0);
-    for (int a = 0; a < 3; ++a)
-    {
-      if (c[2 * a] > c[2 * a + 1])
-      {
-        throw Failure("--crop " + Quote(opt.Crop) + ": the range along axis " + std::to_string(a) +
-          " is empty (its first index is past its last)");
-      }
-    }
+    CheckCrop(opt.Crop);
   }
 }
 

@@ -70,7 +70,12 @@ struct ScanGridOptions
   vtkChainMailTissueTable* Tissues = nullptr;
   std::string Pinned; // a pin image on the scan's geometry (--pinned); empty: none
 };
-// Parse --stride / --crop (throws Failure), so that they fail before anything is read.
+// The value of --stride ("s" or "si,sj,sk", integers >= 1) and of --crop ("labels", or
+// "i0,i1,j0,j1,k0,k1" with i0 <= i1 ...): throw Failure naming the option and the value.
+void CheckStride(const std::string& text);
+void CheckCrop(const std::string& text);
+// The scan options that the command line alone decides (throws Failure), so that they fail
+// before anything is read.
 void CheckScanGridOptions(const ScanGridOptions& opt);
 // Read the scan (and labels) and build the grid; `ms` receives the time taken, `scan` the scan.
 vtkSmartPointer<vtkStructuredGrid> BuildScanGrid(

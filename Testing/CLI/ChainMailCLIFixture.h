@@ -226,6 +226,14 @@ protected:
     this->ExpectNoOutput();
   }
 
+  // A run refused as a usage error (a bad option value, contradictory options): exit 2, one
+  // line holding `phrase`, no output.
+  void ExpectUsageError(const Result& r, const std::string& phrase) const
+  {
+    ExpectError(r, 2, phrase);
+    this->ExpectNoOutput();
+  }
+
   static void ExpectSuccess(const Result& r)
   {
     EXPECT_EQ(r.Code, 0) << r.Err;

@@ -238,6 +238,73 @@ TEST_F(CLI, UnknownFlagIsUsageError)
   this->ExpectNoOutput();
 }
 
+TEST_F(CLI, ShortOptionWithEqualsIsUsageError)
+{
+  // CLI11 reads "-o=old.vts" as the name "=old.vts"; a file of that name must not appear.
+  const std::string box = this->Box();
+  const std::string moves = this->Moves(GoodMove);
+  const Result r = this->Run({ "deform", box, "-o=" + this->Path("old.vts"), "--moves", moves });
+  ExpectError(
+    r, 2, "-o \"=" + this->Path("old.vts") + "\": an output name does not start with '='");
+  for (const auto& entry : fs::directory_iterator(this->Dir))
+  {
+    EXPECT_EQ(entry.path().filename().string().find('='), std::string::npos)
+      << "written: " << entry.path();
+  }
+  EXPECT_FALSE(fs::exists(this->Path("old.vts")));
+  // The long form takes '=' as CLI11 documents.
+  ExpectSuccess(
+    this->Run({ "deform", box, "--output=" + this->Path("out.vts"), "--moves", moves }));
+  EXPECT_TRUE(fs::exists(this->Path("out.vts")));
+  // segment's -o too, before the scan is looked at.
+  ExpectError(this->Run({ "segment", this->Path("none.nrrd"), "-o=x.nrrd", "--otsu", "2" }), 2,
+    "-o \"=x.nrrd\"");
+}
+
+TEST_F(CLI, BadOptionValueIsAUsageErrorBeforeAnyFileIsRead)
+{
+  // The value is judged while the command line is parsed: the missing input is not reached.
+  const std::string missing = this->Path("missing.vts");
+  const std::string moves = this->Path("missing.txt");
+  for (const std::vector<std::string>& extra : std::vector<std::vector<std::string>>{
+         { "--compression", "1.5" }, { "--relax", "-1" }, { "--walls", "1,0,0,1,0,1" },
+         { "--sphere", "0,0,0,1", "--sphere", "0,0,0,0" }, { "--plane", "0,0,0,0,0,0" },
+         { "--stride", "0" }, { "--crop", "2,1,0,1,0,1" }, { "--deformed-image", "=d.nrrd" } })
+  {
+    const Result r = this->Deform(missing, moves, extra);
+    ExpectError(r, 2, extra[extra.size() - 2]);
+    EXPECT_EQ(r.Err.find("does not exist"), std::string::npos) << r.Err;
+    EXPECT_NE(r.Err.find("(see 'chainmail --help')"), std::string::npos) << r.Err;
+  }
+  this->ExpectNoOutput();
+}
+
+TEST_F(CLI, DeformHelpShowsTheOptionRelations)
+{
+  const Result r = this->Run({ "deform", "--help" });
+  EXPECT_EQ(r.Code, 0);
+  EXPECT_NE(r.Out.find("Needs: --labels"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Out.find("Excludes: --compression --stretch --shear"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Out.find("2 usage error"), std::string::npos) << r.Out;
+}
+
+TEST_F(CLI, SweepCountsAreDecimal)
+{
+  // "010" is ten sweeps, not CLI11's octal eight: the sweep count goes through the tool's own
+  // decimal parser. Ten sweeps and eight give different results on this drag.
+  const std::string box = this->Box();
+  const std::string moves = this->Moves("2 1 1 3.2 1.4 1.3\n");
+  auto relax = [&](const char* sweeps, const char* name)
+  {
+    ExpectSuccess(this->Run(
+      { "deform", box, "-o", this->Path(name), "--moves", moves, "--release-relax", sweeps }));
+    return Slurp(this->Path(name));
+  };
+  const std::string octal = relax("010", "a.vts");
+  EXPECT_EQ(octal, relax("10", "b.vts"));
+  EXPECT_NE(octal, relax("8", "c.vts"));
+}
+
 TEST_F(CLI, MissingMovesOptionIsUsageError)
 {
   ExpectError(this->Run({ "deform", this->Box(), "-o", this->Path("out.vts") }), 2, "--moves");
@@ -747,33 +814,34 @@ TEST_F(CLI, MirroredGridIsRejected)
 
 TEST_F(CLI, CompressionOutOfRange)
 {
-  this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", "1.5" }),
+  this->ExpectUsageError(
+    this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", "1.5" }),
     "--compression \"1.5\"");
-  this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", "0" }),
+  this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", "0" }),
     "--compression \"0\"");
 }
 
 TEST_F(CLI, NegativeCompression)
 {
-  this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--compression=-0.5" }),
+  this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { "--compression=-0.5" }),
     "--compression \"-0.5\"");
 }
 
 TEST_F(CLI, StretchBelowOne)
 {
-  this->ExpectBadInput(
+  this->ExpectUsageError(
     this->Deform(this->Box(), this->Moves(GoodMove), { "--stretch", "0.9" }), "--stretch \"0.9\"");
 }
 
 TEST_F(CLI, NegativeShear)
 {
-  this->ExpectBadInput(
+  this->ExpectUsageError(
     this->Deform(this->Box(), this->Moves(GoodMove), { "--shear", "-0.1" }), "--shear \"-0.1\"");
 }
 
 TEST_F(CLI, PerAxisLimitOutOfRange)
 {
-  this->ExpectBadInput(
+  this->ExpectUsageError(
     this->Deform(this->Box(), this->Moves(GoodMove), { "--stretch", "1.1,0.5,1.2" }), "axis j");
 }
 
@@ -781,7 +849,7 @@ TEST_F(CLI, LimitNotANumber)
 {
   for (const char* bad : { "abc", "0.5x", "1..2", "0x", "+" })
   {
-    this->ExpectBadInput(
+    this->ExpectUsageError(
       this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", bad }), "not a number");
   }
 }
@@ -790,7 +858,7 @@ TEST_F(CLI, LimitNotFinite)
 {
   for (const char* bad : { "nan", "inf", "-inf", "1e999" })
   {
-    this->ExpectBadInput(
+    this->ExpectUsageError(
       this->Deform(this->Box(), this->Moves(GoodMove), { std::string("--stretch=") + bad }),
       "not finite");
   }
@@ -800,7 +868,8 @@ TEST_F(CLI, LimitWrongCount)
 {
   for (const char* bad : { "0.9,0.8", "0.9,0.8,0.7,0.6", "0.9,0.8,0.7," })
   {
-    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", bad }),
+    this->ExpectUsageError(
+      this->Deform(this->Box(), this->Moves(GoodMove), { "--compression", bad }),
       "three comma-separated");
   }
 }
@@ -809,7 +878,7 @@ TEST_F(CLI, LimitEmptyPiece)
 {
   for (const char* bad : { "", "0.9,,0.7", ",0.8,0.7", " " })
   {
-    this->ExpectBadInput(
+    this->ExpectUsageError(
       this->Deform(this->Box(), this->Moves(GoodMove), { "--shear", bad }), "empty value");
   }
 }
@@ -865,7 +934,7 @@ TEST_F(CLI, MovesHexadecimalTargetIsMalformed)
 
 TEST_F(CLI, LimitHexadecimalIsNotANumber)
 {
-  this->ExpectBadInput(
+  this->ExpectUsageError(
     this->Deform(this->Box(), this->Moves(GoodMove), { "--stretch", "0x2" }), "not a number");
 }
 
@@ -1408,7 +1477,7 @@ TEST_F(CLI, PlasticTissueKeepsItsShapeAfterRelease)
 TEST_F(CLI, TissuesWithoutLabels)
 {
   const std::string table = this->WriteText("t.json", Table({ "\"label\": 1" }));
-  this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--tissues", table }),
+  this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { "--tissues", table }),
     "--tissues needs --labels");
 }
 
@@ -1422,8 +1491,8 @@ TEST_F(CLI, TissuesWithLimitFlags)
   for (const auto& flag : std::vector<std::pair<std::string, std::string>>{
          { "--compression", "0.8" }, { "--stretch", "1.2" }, { "--shear", "0.1" } })
   {
-    this->ExpectBadInput(this->Deform(input, this->Moves(GoodMove),
-                           { "--labels", "Label", "--tissues", table, flag.first, flag.second }),
+    this->ExpectUsageError(this->Deform(input, this->Moves(GoodMove),
+                             { "--labels", "Label", "--tissues", table, flag.first, flag.second }),
       "the tissue table sets the limits; drop --compression/--stretch/--shear");
   }
 }
@@ -1555,7 +1624,7 @@ TEST_F(CLI, WallsMalformed)
   };
   for (const auto& c : cases)
   {
-    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--walls", c.first }),
+    this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { "--walls", c.first }),
       "--walls \"" + c.first + "\": " + c.second);
   }
 }
@@ -1574,7 +1643,8 @@ TEST_F(CLI, SphereMalformed)
   };
   for (const auto& c : cases)
   {
-    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--sphere", c.first }),
+    this->ExpectUsageError(
+      this->Deform(this->Box(), this->Moves(GoodMove), { "--sphere", c.first }),
       "--sphere \"" + c.first + "\": " + c.second);
   }
 }
@@ -1591,7 +1661,7 @@ TEST_F(CLI, PlaneMalformed)
   };
   for (const auto& c : cases)
   {
-    this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { "--plane", c.first }),
+    this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { "--plane", c.first }),
       "--plane \"" + c.first + "\": " + c.second);
   }
 }
@@ -1602,7 +1672,7 @@ TEST_F(CLI, RelaxSweepsMalformed)
   {
     for (const char* bad : { "abc", "-1", "1.5", "", "1e3", "99999999999", "nan" })
     {
-      this->ExpectBadInput(this->Deform(this->Box(), this->Moves(GoodMove), { flag, bad }),
+      this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { flag, bad }),
         std::string(flag) + " \"" + bad + "\": expected a number of sweeps, an integer >= 0");
     }
   }

@@ -265,6 +265,13 @@ TEST_F(ScanCLI, DeformRejectsBadScans)
     SCOPED_TRACE(input);
     this->ExpectBadInput(this->Deform(input, moves, extra), phrase);
   };
+  // Mistakes of the command line alone: usage errors (exit 2), found before the scan is read.
+  auto usage =
+    [&](const std::string& input, const std::vector<std::string>& extra, const std::string& phrase)
+  {
+    SCOPED_TRACE(input);
+    this->ExpectUsageError(this->Deform(input, moves, extra), phrase);
+  };
   bad(this->Path("missing.nii.gz"), {}, "does not exist");
   for (const char* name : { "t.nrrd", "t.mha", "t.nii", "t.nii.gz" })
   {
@@ -298,15 +305,15 @@ TEST_F(ScanCLI, DeformRejectsBadScans)
   bad(this->Path("huge.mha"), {}, "needs 116.4 TiB, more than the");
 
   const std::string ct = this->CT("ct.nrrd");
-  bad(ct, { "--stride", "0" }, "--stride \"0\": values must be >= 1");
-  bad(ct, { "--stride", "1,2" }, "--stride");
+  usage(ct, { "--stride", "0" }, "--stride \"0\": values must be >= 1");
+  usage(ct, { "--stride", "1,2" }, "--stride");
   bad(ct, { "--crop", "0,30,0,5,0,5" },
     "--crop \"0,30,0,5,0,5\": crop 0..30 along axis 0 is outside the image's 0..23");
-  bad(ct, { "--crop", "5,2,0,5,0,5" }, "is empty");
+  usage(ct, { "--crop", "5,2,0,5,0,5" }, "is empty");
   bad(ct, { "--crop", "labels" }, "--crop labels needs --labels");
   bad(ct, { "--pinned", "P" }, "pin image \"P\" does not exist"); // a scan pins by image
   bad(ct, { "--labels", this->Path("missing.nrrd") }, "label map");
-  bad(ct, { "--tissues", this->Table("ct.json") }, "--tissues needs --labels");
+  usage(ct, { "--tissues", this->Table("ct.json") }, "--tissues needs --labels");
   // A label the table does not have.
   vtkSmartPointer<vtkImageData> labels = PhantomLabels(MakeCTPhantom());
   labels->GetPointData()->GetScalars()->SetComponent(0, 0, 9);
