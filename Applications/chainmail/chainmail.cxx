@@ -120,13 +120,8 @@ vtkSmartPointer<vtkChainMailTissueTable> ReadTissues(const std::string& path)
   auto table = vtkSmartPointer<vtkChainMailTissueTable>::New();
   if (!table->ReadJSON(path))
   {
-    // ReadJSON prefixes the path; ours is quoted instead.
-    std::string why = table->GetLastError();
-    if (why.compare(0, path.size() + 2, path + ": ") == 0)
-    {
-      why = why.substr(path.size() + 2);
-    }
-    throw Failure("tissue table " + Quote(path) + ": " + why);
+    // The path quoted our way, then the table's reason.
+    throw Failure("tissue table " + Quote(path) + ": " + table->GetLastErrorReason());
   }
   for (const std::string& warning : table->GetWarnings())
   {

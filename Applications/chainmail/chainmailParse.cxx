@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <regex>
 
 namespace chainmail
 {
@@ -121,9 +120,6 @@ std::string OneLine(std::string text)
       c = ' ';
     }
   }
-  static const std::regex decoration(
-    R"((itk::|ITK )?(ERROR|WARNING): |[A-Za-z_][A-Za-z0-9_:]*\(0x[0-9a-fA-F]+\): ?)");
-  text = std::regex_replace(text, decoration, "");
   std::string out;
   for (const char ch : text)
   {

@@ -60,7 +60,9 @@ int ParseSweeps(const std::string& option, const std::string& text);
 std::string Quote(const std::string& text);
 
 // A message as the one line the tool prints: line breaks and tabs become single spaces,
-// control bytes are escaped, library decoration is dropped.
+// control bytes are escaped. Formatting only: library decoration (ITK's "ITK ERROR: X(0x..):",
+// VTK's file and line) is removed where the message enters (vtkChainMailScanITK's Describe,
+// TakeVTKError), never scraped here.
 std::string OneLine(std::string text);
 }
 

@@ -393,38 +393,41 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
 
 bool vtkChainMailTissueTable::ReadJSON(const std::string& path)
 {
+  // The reason and the file are kept apart, and joined once here.
+  auto fail = [this, &path](const std::string& reason)
+  {
+    this->LastErrorReason = reason;
+    this->LastError = path + ": " + reason;
+    return false;
+  };
   // A regular file only (a FIFO would block), and of a bounded size: a table is a few KiB,
   // and parsing an arbitrary one would need many times its size in memory.
   struct stat st;
   if (::stat(path.c_str(), &st) != 0)
   {
-    this->LastError = "cannot read " + path;
-    return false;
+    return fail("cannot be read");
   }
   if (!S_ISREG(st.st_mode))
   {
-    this->LastError = path + ": not a regular file";
-    return false;
+    return fail("not a regular file");
   }
   if (st.st_size > MaximumFileBytes)
   {
-    this->LastError = path + ": " + std::to_string(st.st_size) + " bytes, more than the " +
-      std::to_string(MaximumFileBytes) + " a tissue table may have";
-    return false;
+    return fail(std::to_string(st.st_size) + " bytes, more than the " +
+      std::to_string(MaximumFileBytes) + " a tissue table may have");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in)
   {
-    this->LastError = "cannot read " + path;
-    return false;
+    return fail("cannot be read");
   }
   std::ostringstream text;
   text << in.rdbuf();
   if (!this->ParseJSON(text.str()))
   {
-    this->LastError = path + ": " + this->LastError;
-    return false;
+    return fail(this->LastError);
   }
+  this->LastErrorReason.clear();
   return true;
 }
 

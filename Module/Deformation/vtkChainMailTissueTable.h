@@ -122,6 +122,11 @@ public:
   ///@}
 
   const std::string& GetLastError() const { return this->LastError; }
+  /**
+   * After a failed ReadJSON: what is wrong with the file, without its name (GetLastError()
+   * is "PATH: reason"), for callers that name the file their own way.
+   */
+  const std::string& GetLastErrorReason() const { return this->LastErrorReason; }
 
   /**
    * What the last successful ParseJSON / ReadJSON accepted but ignored: each unknown key of a
@@ -136,6 +141,7 @@ protected:
 
   std::vector<Tissue> Tissues;
   mutable std::string LastError;
+  std::string LastErrorReason;
   std::vector<std::string> Warnings;
 
 private:

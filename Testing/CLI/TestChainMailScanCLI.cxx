@@ -263,7 +263,12 @@ TEST_F(ScanCLI, DeformRejectsBadScans)
     [&](const std::string& input, const std::vector<std::string>& extra, const std::string& phrase)
   {
     SCOPED_TRACE(input);
-    this->ExpectBadInput(this->Deform(input, moves, extra), phrase);
+    const Result r = this->Deform(input, moves, extra);
+    this->ExpectBadInput(r, phrase);
+    // Library decoration (ITK's "ITK ERROR: NrrdImageIO(0x55...): ", VTK's "ERROR: In ...")
+    // is removed where the message enters; the tool's OneLine only formats.
+    EXPECT_EQ(r.Err.find("(0x"), std::string::npos) << r.Err;
+    EXPECT_EQ(r.Err.find("ERROR"), std::string::npos) << r.Err;
   };
   // Mistakes of the command line alone: usage errors (exit 2), found before the scan is read.
   auto usage =

@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <fstream>
 #include <random>
@@ -1500,6 +1501,26 @@ TEST(TissueTable, BadTablesNameTheProblem)
   EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 1}, {"label": 1}]})"));
   EXPECT_FALSE(table->ParseJSON(R"([1, 2])"));
   EXPECT_FALSE(table->ReadJSON("/nonexistent/table.json"));
+}
+
+TEST(Tissue, ReadJSONKeepsTheReasonApartFromThePath)
+{
+  vtkNew<vtkChainMailTissueTable> table;
+  EXPECT_FALSE(table->ReadJSON("/nonexistent/table.json"));
+  EXPECT_EQ(table->GetLastError(), "/nonexistent/table.json: cannot be read");
+  EXPECT_EQ(table->GetLastErrorReason(), "cannot be read");
+  const std::string path = ::testing::TempDir() + "/reason_table.json";
+  std::ofstream(path) << R"({"tissues": [{"label": 1, "relaxation": 2}]})";
+  EXPECT_FALSE(table->ReadJSON(path));
+  EXPECT_FALSE(table->ParseJSON(R"({"tissues": [{"label": 1, "relaxation": 2}]})"));
+  const std::string reason = table->GetLastError();
+  EXPECT_FALSE(table->ReadJSON(path));
+  EXPECT_EQ(table->GetLastErrorReason(), reason);
+  EXPECT_EQ(table->GetLastError(), path + ": " + reason);
+  std::ofstream(path) << R"({"tissues": [{"label": 1}]})";
+  EXPECT_TRUE(table->ReadJSON(path)) << table->GetLastError();
+  EXPECT_EQ(table->GetLastErrorReason(), "");
+  std::remove(path.c_str());
 }
 
 // Points outside the object (label 0) are not elements: their coordinates are not checked,
