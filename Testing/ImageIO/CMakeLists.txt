@@ -10,7 +10,8 @@ target_compile_options(chainmail_scan_test_utilities PRIVATE ${CHAINMAIL_WARNING
 
 add_executable(chainmail_imageio_tests
   TestChainMailScanIO.cxx
-  TestChainMailScanPipeline.cxx)
+  TestChainMailScanPipeline.cxx
+  TestChainMailScanWriterOptions.cxx)
 target_link_libraries(chainmail_imageio_tests PRIVATE
   chainmail_scan_test_utilities
   ChainMail::Deformation
