@@ -8,6 +8,7 @@
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailGrabWidget.h"
+#include "vtkChainMailOutputFile.h"
 #include "vtkChainMailRecentFiles.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailSession.h"
@@ -1192,48 +1193,20 @@ bool SameFile(const std::string& a, const std::string& b)
     sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+// The project's one write-then-rename (vtkChainMailOutputFile): a staging folder beside the
+// file, removed on failure and on SIGINT / SIGTERM / SIGHUP.
 bool WriteAtomically(const std::string& path, const QByteArray& bytes, std::string& why)
 {
-  struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  const std::string text(bytes.constData(), static_cast<size_t>(bytes.size()));
+  if (vtkChainMailOutputFile::WriteText(path, text, why))
   {
-    why = "it is a folder";
-    return false;
+    return true;
   }
-  std::string temp = path + ".tmpXXXXXX";
-  const int fd = ::mkstemp(&temp[0]);
-  if (fd < 0)
+  if (why.empty())
   {
     why = std::strerror(errno);
-    return false;
   }
-  const char* data = bytes.constData();
-  size_t left = static_cast<size_t>(bytes.size());
-  while (left > 0)
-  {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0)
-    {
-      if (errno == EINTR)
-      {
-        continue;
-      }
-      why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(temp.c_str());
-      return false;
-    }
-    data += n;
-    left -= static_cast<size_t>(n);
-  }
-  ::fchmod(fd, 0644);
-  if (::close(fd) != 0 || ::rename(temp.c_str(), path.c_str()) != 0)
-  {
-    why = std::strerror(errno);
-    ::unlink(temp.c_str());
-    return false;
-  }
-  return true;
+  return false;
 }
 }
 

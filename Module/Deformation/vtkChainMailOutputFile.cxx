@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include <fstream>
+#include <mutex>
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -37,6 +38,9 @@ struct PendingSlot
 };
 PendingSlot Slots[MaxSlots];
 bool HandlersInstalled = false;
+// Threads claim and release slots under this lock (the session's tasks write outputs from
+// worker threads while the GUI thread saves too); the signal handler never takes it.
+std::mutex SlotsMutex;
 
 // A signal that arrives during CommitAll waits for its end. Blocking it in the committing
 // thread is not enough: the kernel hands a process-directed SIGTERM to any thread that does
@@ -115,6 +119,7 @@ extern "C" void vtkChainMailOutputFileOnSignal(int sig)
 
 void InstallHandlers()
 {
+  const std::lock_guard<std::mutex> lock(SlotsMutex);
   if (HandlersInstalled)
   {
     return;
@@ -422,6 +427,7 @@ bool vtkChainMailOutputFile::Open(const std::string& path)
   }
   std::vector<char> buffer(pattern.begin(), pattern.end());
   buffer.push_back('\0');
+  const std::lock_guard<std::mutex> lock(SlotsMutex);
   int slot = -1;
   for (int s = 0; s < MaxSlots; ++s)
   {
@@ -461,6 +467,7 @@ void vtkChainMailOutputFile::Discard()
   const BlockSignals block; // the handler sees the slot until the folder is gone
   if (this->Slot >= 0)
   {
+    const std::lock_guard<std::mutex> lock(SlotsMutex);
     Slots[this->Slot].Used = 0;
     this->Slot = -1;
   }
@@ -654,6 +661,7 @@ std::string vtkChainMailOutputFile::MakeScratchFolder(std::string& error)
   }
   InstallHandlers();
   const BlockSignals block;
+  const std::lock_guard<std::mutex> lock(SlotsMutex);
   int slot = -1;
   for (int n = 0; n < MaxSlots && slot < 0; ++n)
   {
@@ -681,6 +689,7 @@ void vtkChainMailOutputFile::RemoveScratchFolder(const std::string& path)
   }
   const BlockSignals block;
   RemoveStaging(path.c_str());
+  const std::lock_guard<std::mutex> lock(SlotsMutex);
   for (PendingSlot& slot : Slots)
   {
     if (slot.Used && path == slot.Path)

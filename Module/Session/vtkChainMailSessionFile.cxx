@@ -67,76 +67,24 @@ bool ReadTextFile(
   return true;
 }
 
-std::string TemporaryPathBeside(const std::string& path)
-{
-  static std::mt19937_64 random(std::random_device{}());
-  const std::filesystem::path p(path);
-  std::ostringstream name;
-  name << "." << p.filename().string() << ".tmp-" << ::getpid() << "-" << std::hex << random();
-  return (p.parent_path() / name.str()).string();
-}
-
-bool RenameInto(const std::string& from, const std::string& to, std::string& why)
-{
-  if (std::rename(from.c_str(), to.c_str()) != 0)
-  {
-    why = "cannot rename the temporary file into " + Quote(to) + ": " + std::strerror(errno);
-    std::remove(from.c_str());
-    return false;
-  }
-  return true;
-}
-
-bool CreateTemporary(const std::string& temp, const std::string& path, std::string& why)
-{
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-  {
-    why = "cannot write " + Quote(path) + ": it is a folder";
-    return false;
-  }
-  std::FILE* f = std::fopen(temp.c_str(), "wb");
-  if (!f)
-  {
-    why = "cannot write " + Quote(path) + ": " + std::strerror(errno);
-    return false;
-  }
-  std::fclose(f);
-  return true;
-}
-
 bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string& why)
 {
+  // The project's one write-then-rename (vtkChainMailOutputFile): a staging folder beside the
+  // file, removed on failure and on SIGINT / SIGTERM / SIGHUP.
   if (path.empty())
   {
     why = "no file name given";
     return false;
   }
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  if (!vtkChainMailOutputFile::WriteText(path, bytes, why))
   {
-    why = Quote(path) + " is a folder";
-    return false;
-  }
-  const std::string tmp = TemporaryPathBeside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-    {
-      why = "cannot write " + Quote(path) + ": " + std::strerror(errno);
-      return false;
-    }
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out)
+    if (why.empty())
     {
       why = "error writing " + Quote(path) + ": " + std::strerror(errno);
-      out.close();
-      std::remove(tmp.c_str());
-      return false;
     }
+    return false;
   }
-  return RenameInto(tmp, path, why);
+  return true;
 }
 
 bool SamePath(const std::string& a, const std::string& b)

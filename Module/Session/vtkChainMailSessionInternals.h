@@ -34,14 +34,8 @@ std::string Quote(const std::string& text);
 // Read a whole file; `role` names it in messages ("moves file", "session file").
 bool ReadTextFile(
   const std::string& path, const std::string& role, std::string& text, std::string& why);
-// Write through a temporary file in the destination's folder, then rename.
+// Write whole or not at all (vtkChainMailOutputFile::WriteText).
 bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string& why);
-// A temporary name beside `path` for writers that take a file name (renamed by the caller).
-std::string TemporaryPathBeside(const std::string& path);
-bool RenameInto(const std::string& from, const std::string& to, std::string& why);
-// Create (empty) the temporary file `temp` of `path`; on failure `why` says the OS reason
-// (missing folder, permission): VTK writers report only an error code.
-bool CreateTemporary(const std::string& temp, const std::string& path, std::string& why);
 // Whether two paths name the same existing file (or the same path when one is missing).
 bool SamePath(const std::string& a, const std::string& b);
 

@@ -6,6 +6,7 @@
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailImageToGrid.h"
 #include "vtkChainMailLattice.h"
+#include "vtkChainMailOutputFile.h"
 #include "vtkChainMailScanReader.h"
 #include "vtkChainMailScanSegmentation.h"
 #include "vtkChainMailScanWriter.h"
@@ -452,25 +453,32 @@ vtkSmartPointer<vtkDataArray> CopyOf(vtkDataArray* a)
 
 bool WriteObject(vtkStructuredGrid* grid, const std::string& path, std::string& why)
 {
-  const std::string temp = TemporaryPathBeside(path);
-  if (!CreateTemporary(temp, path, why))
+  // The folder and the name are checked first, with the OS's reason: VTK writers report only
+  // an error code.
+  vtkNew<vtkChainMailOutputFile> output;
+  if (!output->Open(path))
   {
+    why = "cannot write " + output->GetLastError();
     return false;
   }
   vtkNew<vtkXMLStructuredGridWriter> writer;
   writer->SetInputData(grid);
-  writer->SetFileName(temp.c_str());
+  writer->SetFileName(output->GetTemporaryPath().c_str());
   writer->SetCompressorTypeToLZ4();
   if (writer->Write() != 1 || writer->GetErrorCode() != 0)
   {
-    std::remove(temp.c_str());
     const unsigned long code = writer->GetErrorCode();
     why = "cannot write " + Quote(path) + ": " +
       (code == vtkErrorCode::OutOfDiskSpaceError ? std::string("the disk is full")
                                                  : vtkErrorCode::GetStringFromErrorCode(code));
     return false;
   }
-  return RenameInto(temp, path, why);
+  if (!output->Commit())
+  {
+    why = "cannot write " + output->GetLastError();
+    return false;
+  }
+  return true;
 }
 
 bool WriteImage(vtkImageData* image, const std::string& path, std::string& why)

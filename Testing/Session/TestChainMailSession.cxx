@@ -1156,16 +1156,19 @@ TEST(Session, SavesAreAtomicAndNeverOverInputs)
   }
   EXPECT_FALSE(s->SaveDeformedScan(f.Dir + "/deformed.png"));
   EXPECT_NE(s->GetLastError().find("format"), std::string::npos);
-  // A failed write says the OS reason, not a VTK error code.
+  // A failed write says the reason (vtkChainMailOutputFile's checks), not a VTK error code.
   EXPECT_FALSE(s->SaveObject(f.Dir + "/no_such_folder/deformed.vts"));
-  EXPECT_NE(s->GetLastError().find(std::strerror(ENOENT)), std::string::npos) << s->GetLastError();
+  EXPECT_NE(s->GetLastError().find("no_such_folder\" does not exist"), std::string::npos)
+    << s->GetLastError();
   EXPECT_EQ(s->GetLastError().find("error code"), std::string::npos) << s->GetLastError();
   EXPECT_FALSE(s->SaveObject(f.Dir));
-  EXPECT_NE(s->GetLastError().find("folder"), std::string::npos) << s->GetLastError();
-  // No temporary files left behind.
+  EXPECT_NE(s->GetLastError().find("is a directory"), std::string::npos) << s->GetLastError();
+  // No temporary files (nor vtkChainMailOutputFile's ".cm" staging folders) left behind.
   for (const auto& entry : fs::directory_iterator(f.Dir))
   {
-    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find(".tmp"), std::string::npos) << entry.path();
+    EXPECT_NE(name.rfind(".cm", 0), 0u) << entry.path();
   }
 }
 

@@ -832,17 +832,20 @@ TEST_F(Viewer, TheScreenshotNeverOverwritesAnInputAndSaysWhyAWriteFailed)
   EXPECT_FALSE(this->Window->SaveScreenshot(scan, &why));
   EXPECT_TRUE(why.contains("a file the viewer read")) << why.toStdString();
   EXPECT_FALSE(this->Window->SaveScreenshot(QString::fromStdString(dir + "/missing/x.png"), &why));
-  EXPECT_TRUE(why.contains(QString::fromLocal8Bit(std::strerror(ENOENT)))) << why.toStdString();
+  EXPECT_TRUE(why.contains("missing\" does not exist")) << why.toStdString();
   EXPECT_FALSE(this->Window->SaveScreenshot(QString::fromStdString(dir), &why));
-  EXPECT_TRUE(why.contains("folder")) << why.toStdString();
+  EXPECT_TRUE(why.contains("is a directory")) << why.toStdString();
 
   const QString png = QString::fromStdString(dir + "/window.png");
   ASSERT_TRUE(this->Window->SaveScreenshot(png, &why)) << why.toStdString();
   QImage back(png);
   EXPECT_EQ(back.size(), this->Window->size());
-  for (const QString& name : QDir(QString::fromStdString(dir)).entryList(QDir::Files))
+  // No temporary file nor vtkChainMailOutputFile's hidden ".cm" staging folder is left.
+  for (const QString& name : QDir(QString::fromStdString(dir))
+                               .entryList(QDir::AllEntries | QDir::Hidden | QDir::NoDotAndDotDot))
   {
     EXPECT_FALSE(name.contains(".tmp")) << name.toStdString();
+    EXPECT_FALSE(name.startsWith(".cm")) << name.toStdString();
   }
 }
 
