@@ -90,6 +90,25 @@ std::vector<CLI::Option*> AddLimits(CLI::App* deform, DeformOptions& opt)
   return options;
 }
 
+// A repeatable obstacle option: each occurrence parsed into `values`, its text kept in `texts`
+// for messages. One value per occurrence (not CLI11's greedy vector default), so that a
+// repeated flag adds an obstacle and never swallows INPUT.
+template <typename T>
+void AddObstacles(CLI::App* deform, const char* name, const char* help, const char* type,
+  std::vector<T>& values, std::vector<std::string>& texts, T (*parse)(const std::string&))
+{
+  const std::string description = help; // a const string: CLI11's description overload
+  Each(deform->add_option(name, description),
+    [&values, &texts, parse](const std::string& text)
+    {
+      values.push_back(parse(text));
+      texts.push_back(text);
+    })
+    ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+    ->allow_extra_args(false)
+    ->type_name(type);
+}
+
 void AddConstraints(CLI::App* deform, DeformOptions& opt)
 {
   Each(deform->add_option(
@@ -111,30 +130,14 @@ void AddConstraints(CLI::App* deform, DeformOptions& opt)
       opt.UseWalls = true;
     })
     ->type_name("xmin,xmax,ymin,ymax,zmin,zmax");
-  // One value per occurrence (not CLI11's greedy vector default), so that a repeated flag adds
-  // an obstacle and never swallows INPUT.
-  Each(deform->add_option("--sphere",
-         "Spherical obstacle (center, radius > 0): every element stays outside the ball. "
-         "Repeat the flag for more spheres"),
-    [&opt](const std::string& text)
-    {
-      opt.Spheres.push_back(ParseSphere(text));
-      opt.SphereTexts.push_back(text);
-    })
-    ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-    ->allow_extra_args(false)
-    ->type_name("cx,cy,cz,r");
-  Each(deform->add_option("--plane",
-         "Plane obstacle through (ox,oy,oz) with normal (nx,ny,nz), any non-zero length: every "
-         "element stays on the side the normal points to. Repeat the flag for more planes"),
-    [&opt](const std::string& text)
-    {
-      opt.Planes.push_back(ParsePlane(text));
-      opt.PlaneTexts.push_back(text);
-    })
-    ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-    ->allow_extra_args(false)
-    ->type_name("ox,oy,oz,nx,ny,nz");
+  AddObstacles(deform, "--sphere",
+    "Spherical obstacle (center, radius > 0): every element stays outside the ball. "
+    "Repeat the flag for more spheres",
+    "cx,cy,cz,r", opt.Spheres, opt.SphereTexts, ParseSphere);
+  AddObstacles(deform, "--plane",
+    "Plane obstacle through (ox,oy,oz) with normal (nx,ny,nz), any non-zero length: every "
+    "element stays on the side the normal points to. Repeat the flag for more planes",
+    "ox,oy,oz,nx,ny,nz", opt.Planes, opt.PlaneTexts, ParsePlane);
 }
 
 void AddScanOptions(CLI::App* deform, DeformOptions& opt)

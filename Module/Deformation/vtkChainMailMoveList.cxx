@@ -79,6 +79,24 @@ bool AllFinite(const double* v, int n)
   return true;
 }
 
+// Whether a line's fields parsed (`parsed`) and its `n` coordinates `v` are finite; else `why`
+// says which, with the line as given (`got`).
+bool Verdict(bool parsed, const double* v, int n, const char* syntax, const char* what,
+  const std::string& got, std::string& why)
+{
+  if (!parsed)
+  {
+    why = std::string("expected \"") + syntax + "\", got " + got;
+    return false;
+  }
+  if (!AllFinite(v, n))
+  {
+    why = std::string(what) + " is not finite: " + got;
+    return false;
+  }
+  return true;
+}
+
 // One non-blank, non-comment line into `e`; false with `why` (no "NAME:LINE: " prefix).
 bool ParseLine(const std::string& trimmed, vtkChainMailMoveList::Entry& e, std::string& why)
 {
@@ -97,17 +115,7 @@ bool ParseLine(const std::string& trimmed, vtkChainMailMoveList::Entry& e, std::
     {
       ok = ToDouble(t[1 + n], e.Blade[n]);
     }
-    if (!ok)
-    {
-      why = std::string("expected \"") + CutSyntax + "\", got " + got;
-      return false;
-    }
-    if (!AllFinite(e.Blade, 12))
-    {
-      why = "the blade is not finite: " + got;
-      return false;
-    }
-    return true;
+    return Verdict(ok, e.Blade, 12, CutSyntax, "the blade", got, why);
   }
   e.Kind = vtkChainMailMoveList::MOVE;
   bool ok = t.size() == 6;
@@ -115,17 +123,7 @@ bool ParseLine(const std::string& trimmed, vtkChainMailMoveList::Entry& e, std::
   {
     ok = ToInt(t[a], e.Index[a]) && ToDouble(t[3 + a], e.Target[a]);
   }
-  if (!ok)
-  {
-    why = std::string("expected \"") + MoveSyntax + "\", got " + got;
-    return false;
-  }
-  if (!AllFinite(e.Target, 3))
-  {
-    why = "the target is not finite: " + got;
-    return false;
-  }
-  return true;
+  return Verdict(ok, e.Target, 3, MoveSyntax, "the target", got, why);
 }
 }
 

@@ -3,7 +3,7 @@ add_executable(chainmail_session_tests
   TestChainMailSession.cxx
   TestChainMailSessionParts.cxx
   TestChainMailSessionAnchored.cxx
-  TestChainMailSessionTolerance.cxx)
+  TestChainMailSessionPlay.cxx)
 target_link_libraries(chainmail_session_tests PRIVATE
   chainmail_scan_test_utilities
   ChainMail::Session

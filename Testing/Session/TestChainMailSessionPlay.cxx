@@ -1,12 +1,15 @@
-// vtkChainMailSession::SetRelaxationTolerance: the relaxation stops once a sweep moves no
-// element further than tolerance x the smallest rest length.
+// Scripted drags through the session: the relaxation tolerance of PlayMoves' sweeps, and what
+// the player does with a MOVES file's cut lines.
 #include "ChainMailSessionTestUtilities.h"
 
 #include "vtkChainMailMoveList.h"
+#include "vtkChainMailUndoHistory.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 namespace
 {
@@ -43,4 +46,26 @@ TEST(Session, RelaxationToleranceStopsTheSweeps)
   vtkNew<vtkChainMailSession> s;
   s->SetRelaxationTolerance(-1.0);
   EXPECT_EQ(s->GetRelaxationTolerance(), 0.0);
+}
+
+TEST(Session, PlayMovesRefusesCutLinesNamingTheLine)
+{
+  // The one MOVES parser reads cut lines (issue 13); the viewer does not play them yet, and
+  // says so at the line instead of skipping it. The moves before it are applied.
+  const PhantomFiles f = WritePhantomFiles("session-cut-line");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f));
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
+  double x[3];
+  RestPosition(s, e, x);
+  std::ostringstream text;
+  text.precision(17);
+  text << e[0] << ' ' << e[1] << ' ' << e[2] << ' ' << x[0] - 0.5 << ' ' << x[1] << ' ' << x[2]
+       << "\n# then a cut\ncut 0 0 0 1 0 0 0 1 0 1 1 0\n";
+  vtkNew<vtkChainMailMoveList> moves;
+  ASSERT_TRUE(moves->Parse(text.str(), "cut.txt")) << moves->GetLastError();
+  EXPECT_EQ(s->PlayMoves(moves), 1);
+  EXPECT_EQ(s->GetLastError(), "cut.txt:3: the viewer does not play cut lines yet");
+  EXPECT_EQ(s->GetHistory()->GetNumberOfUndoSteps(), 1);
 }
