@@ -293,6 +293,8 @@ CLI::App* AddSegment(CLI::App& app, SegmentOptions& seg)
   segment->add_flag("--largest", seg.Largest, "Keep only the largest connected part of the object");
   segment->add_option("--series", seg.Series, "DICOM series, by index or UID")
     ->type_name("INDEX|UID");
+  // The method and its values need no file: checked with the command line.
+  segment->callback([&seg]() { seg.Method = ParseSegmentMethod(seg); });
   return segment;
 }
 

@@ -427,7 +427,7 @@ int Info(const InfoOptions& opt)
 }
 
 //------------------------------------------------------------------------------
-int Segment(const SegmentOptions& opt)
+SegmentMethod ParseSegmentMethod(const SegmentOptions& opt)
 {
   const int methods = (opt.Thresholds.empty() ? 0 : 1) + (opt.CTPreset ? 1 : 0) +
     (opt.Otsu.empty() ? 0 : 1) + (opt.Seed.empty() ? 0 : 1) + (opt.SeedConfidence.empty() ? 0 : 1);
@@ -437,11 +437,7 @@ int Segment(const SegmentOptions& opt)
       " segmentation method: --threshold lo,hi,label (repeatable), --ct-preset, --otsu N, "
       "--seed i,j,k,lo,hi or --seed-confidence i,j,k,multiplier");
   }
-  CheckScanOutput("output", opt.Output);
-  ProtectedPaths inputs;
-  ProtectScan(inputs, opt.Scan, "scan");
-  CheckOutput("", opt.Output, inputs);
-  vtkNew<vtkChainMailScanSegmentation> segmentation;
+  SegmentMethod m;
   for (const std::string& rule : opt.Thresholds)
   {
     double v[3];
@@ -454,61 +450,93 @@ int Segment(const SegmentOptions& opt)
     {
       throw Failure("--threshold " + Quote(rule) + ": the label must be an integer in 1..65535");
     }
-    segmentation->AddThreshold(v[0], v[1], static_cast<int>(v[2]));
+    m.Thresholds.push_back(SegmentMethod::Rule{ v[0], v[1], static_cast<int>(v[2]) });
   }
-  if (opt.CTPreset)
-  {
-    segmentation->SetMethodToCTPreset();
-  }
+  m.CTPreset = opt.CTPreset;
   if (!opt.Otsu.empty())
   {
-    const int n = ParseInts("--otsu", opt.Otsu, "N", 1, 1)[0];
-    if (n > 32)
+    m.OtsuThresholds = ParseInts("--otsu", opt.Otsu, "N", 1, 1)[0];
+    if (m.OtsuThresholds > 32)
     {
       throw Failure("--otsu " + Quote(opt.Otsu) + ": at most 32 thresholds");
     }
-    segmentation->SetMethodToOtsu();
-    segmentation->SetNumberOfOtsuThresholds(n);
   }
   if (!opt.Seed.empty())
   {
     double v[5];
     ParseNumbers("--seed", opt.Seed, "i,j,k,lo,hi", v);
-    int ijk[3];
-    SeedIndex("--seed", opt.Seed, v, ijk);
+    SeedIndex("--seed", opt.Seed, v, m.Seed);
     if (!(v[3] <= v[4]))
     {
       throw Failure("--seed " + Quote(opt.Seed) + ": lo must not exceed hi");
     }
-    segmentation->SetMethodToConnectedThreshold();
-    segmentation->SetSeed(ijk[0], ijk[1], ijk[2]);
-    segmentation->SetSeedLower(v[3]);
-    segmentation->SetSeedUpper(v[4]);
+    m.Seeded = true;
+    m.SeedLower = v[3];
+    m.SeedUpper = v[4];
   }
   if (!opt.SeedConfidence.empty())
   {
     double v[4];
-    ParseNumbers("--seed-confidence", opt.SeedConfidence, "i,j,k,multiplier", v);
     const std::string& s = opt.SeedConfidence;
-    int ijk[3];
-    SeedIndex("--seed-confidence", s, v, ijk);
+    ParseNumbers("--seed-confidence", s, "i,j,k,multiplier", v);
+    SeedIndex("--seed-confidence", s, v, m.Seed);
     if (!(v[3] > 0))
     {
       throw Failure("--seed-confidence " + Quote(s) + ": the multiplier must be positive");
     }
-    segmentation->SetMethodToConfidenceConnected();
-    segmentation->SetSeed(ijk[0], ijk[1], ijk[2]);
-    segmentation->SetConfidenceMultiplier(v[3]);
+    m.Seeded = m.Confidence = true;
+    m.Multiplier = v[3];
   }
   if (!opt.Smooth.empty())
   {
-    double sigma;
-    ParseNumbers("--smooth", opt.Smooth, "sigma", &sigma);
-    if (sigma < 0)
+    ParseNumbers("--smooth", opt.Smooth, "sigma", &m.Sigma);
+    if (m.Sigma < 0)
     {
       throw Failure("--smooth " + Quote(opt.Smooth) + ": sigma must be >= 0");
     }
-    segmentation->SetSmoothingSigma(sigma);
+  }
+  return m;
+}
+
+int Segment(const SegmentOptions& opt)
+{
+  const SegmentMethod& m = opt.Method;
+  CheckScanOutput("output", opt.Output);
+  ProtectedPaths inputs;
+  ProtectScan(inputs, opt.Scan, "scan");
+  CheckOutput("", opt.Output, inputs);
+  vtkNew<vtkChainMailScanSegmentation> segmentation;
+  for (const SegmentMethod::Rule& rule : m.Thresholds)
+  {
+    segmentation->AddThreshold(rule.Lower, rule.Upper, rule.Label);
+  }
+  if (m.CTPreset)
+  {
+    segmentation->SetMethodToCTPreset();
+  }
+  if (m.OtsuThresholds > 0)
+  {
+    segmentation->SetMethodToOtsu();
+    segmentation->SetNumberOfOtsuThresholds(m.OtsuThresholds);
+  }
+  if (m.Seeded)
+  {
+    segmentation->SetSeed(m.Seed[0], m.Seed[1], m.Seed[2]);
+    if (m.Confidence)
+    {
+      segmentation->SetMethodToConfidenceConnected();
+      segmentation->SetConfidenceMultiplier(m.Multiplier);
+    }
+    else
+    {
+      segmentation->SetMethodToConnectedThreshold();
+      segmentation->SetSeedLower(m.SeedLower);
+      segmentation->SetSeedUpper(m.SeedUpper);
+    }
+  }
+  if (m.Sigma > 0)
+  {
+    segmentation->SetSmoothingSigma(m.Sigma);
   }
   segmentation->SetFillHoles(opt.FillHoles);
   segmentation->SetKeepLargestComponent(opt.Largest);

@@ -42,6 +42,25 @@ struct InfoOptions
 // chainmail info: print the scan's geometry, voxel type, value range (and label counts).
 int Info(const InfoOptions& opt);
 
+// The segmentation a `segment` command line asks for, parsed and checked.
+struct SegmentMethod
+{
+  struct Rule
+  {
+    double Lower, Upper; // Lower <= value < Upper
+    int Label;           // 1..65535
+  };
+  std::vector<Rule> Thresholds;
+  bool CTPreset = false;
+  int OtsuThresholds = 0; // 0: not Otsu
+  bool Seeded = false;    // --seed or --seed-confidence
+  bool Confidence = false;
+  int Seed[3] = { 0, 0, 0 };
+  double SeedLower = 0.0, SeedUpper = 0.0; // --seed
+  double Multiplier = 0.0;                 // --seed-confidence
+  double Sigma = 0.0;                      // --smooth; 0: none
+};
+
 struct SegmentOptions
 {
   std::string Scan;
@@ -55,7 +74,11 @@ struct SegmentOptions
   std::string Smooth;
   bool FillHoles = false;
   bool Largest = false;
+  SegmentMethod Method; // ParseSegmentMethod of the above, filled while the command line parses
 };
+// The method and its values from the options' text: exactly one method, every value in range
+// (throws Failure naming the option and the value). Needs no file: a usage error.
+SegmentMethod ParseSegmentMethod(const SegmentOptions& opt);
 // chainmail segment: write a label map.
 int Segment(const SegmentOptions& opt);
 

@@ -161,21 +161,27 @@ TEST_F(ScanCLI, SegmentRejectsBadOptions)
 {
   const std::string ct = this->CT("ct.nrrd");
   const std::string out = this->Path("out.nrrd");
-  auto expectBad = [&](const std::vector<std::string>& args, const std::string& phrase)
+  // Exit 1 for what needs the scan to judge, 2 (usage) for the command line's own mistakes.
+  auto expectBad = [&](const std::vector<std::string>& args, const std::string& phrase, int code)
   {
     std::vector<std::string> all{ "segment", ct, "-o", out };
     all.insert(all.end(), args.begin(), args.end());
-    ExpectError(this->Run(all), 1, phrase);
+    ExpectError(this->Run(all), code, phrase);
     EXPECT_FALSE(Exists(out));
   };
-  expectBad({}, "choose a segmentation method");
-  expectBad({ "--ct-preset", "--otsu", "2" }, "choose one segmentation method");
-  expectBad({ "--threshold", "5,2,1" }, "lo must be less than hi");
-  expectBad({ "--threshold", "1,2,0" }, "label must be an integer in 1..65535");
-  expectBad({ "--threshold", "1,2" }, "--threshold");
-  expectBad({ "--otsu", "0" }, "--otsu");
-  expectBad({ "--seed", "100,0,0,0,10" }, "outside the image of 24x20x16");
-  expectBad({ "--seed", "1.5,0,0,0,10" }, "voxel indices");
+  expectBad({}, "choose a segmentation method", 2);
+  expectBad({ "--ct-preset", "--otsu", "2" }, "choose one segmentation method", 2);
+  expectBad({ "--threshold", "5,2,1" }, "lo must be less than hi", 2);
+  expectBad({ "--threshold", "1,2,0" }, "label must be an integer in 1..65535", 2);
+  expectBad({ "--threshold", "1,2" }, "--threshold", 2);
+  expectBad({ "--otsu", "0" }, "--otsu", 2);
+  expectBad({ "--seed", "100,0,0,0,10" }, "outside the image of 24x20x16", 1);
+  expectBad({ "--seed", "1.5,0,0,0,10" }, "voxel indices", 2);
+  expectBad({ "--seed-confidence", "1,1,1,0" }, "the multiplier must be positive", 2);
+  expectBad({ "--otsu", "2", "--smooth", "-1" }, "sigma must be >= 0", 2);
+  // A usage error is found before the scan is looked at.
+  ExpectError(this->Run({ "segment", this->Path("missing.nrrd"), "-o", out, "--otsu", "99" }), 2,
+    "at most 32 thresholds");
   ExpectError(this->Run({ "segment", ct, "-o", this->Path("out.png"), "--ct-preset" }), 1,
     "unsupported type");
   ExpectError(this->Run({ "segment", this->Path("missing.nrrd"), "-o", out, "--ct-preset" }), 1,
