@@ -534,7 +534,7 @@ int Deform(const DeformOptions& opt)
   }
   if (opt.UsePinLabels)
   {
-    chainmail::AnchorLabels(opt.PinLabels,
+    chainmail::AnchorLabels(opt.PinLabels, opt.PinLabelValues,
       opt.UseLabels ? grid->GetPointData()->GetArray(labelArray.c_str()) : nullptr, opt.Tissues,
       tissues, opt.Compression, opt.Stretch, opt.Shear);
   }

@@ -1,5 +1,7 @@
 #include "chainmailOptions.h"
 
+#include "chainmailPins.h"
+
 #include <cstdio>
 #include <functional>
 
@@ -215,13 +217,14 @@ CLI::App* AddDeform(CLI::App& app, DeformOptions& opt, std::vector<Relation>& re
     Relate(relations, tissues, limit, false,
       "the tissue table sets the limits; drop --compression/--stretch/--shear");
   }
-  CLI::Option* pinLabels =
-    deform
-      ->add_option("--pin-labels", opt.PinLabels,
-        "Anchor these labels of --labels (comma-separated): their elements never move, with "
-        "the --pinned ones (the tissue table's \"anchored\"; each label must be present and, "
-        "with --tissues, in the table)")
-      ->type_name("L1,L2,...");
+  CLI::Option* pinLabels = Each(
+    deform->add_option("--pin-labels", opt.PinLabels,
+      "Anchor these labels of --labels (comma-separated): their elements never move, with "
+      "the --pinned ones (the tissue table's \"anchored\"; each label must be present and, "
+      "with --tissues, in the table)"),
+    [&opt](const std::string& text) {
+      opt.PinLabelValues = ParsePinLabels(text);
+    })->type_name("L1,L2,...");
   AddConstraints(deform, opt);
   AddScanOptions(deform, opt);
   deform->add_flag("--stats", opt.Stats,

@@ -28,7 +28,8 @@ struct DeformOptions
   double Shear[3] = { 0.1, 0.1, 0.1 };
   std::string Pinned;
   bool UsePinned = false; // --pinned given, even as "" (which then names no array)
-  std::string PinLabels;  // --pin-labels: labels whose tissues are anchored
+  std::string PinLabels;  // --pin-labels as given: labels whose tissues are anchored
+  std::vector<int> PinLabelValues;
   bool UsePinLabels = false;
   std::string Labels;
   bool UseLabels = false;

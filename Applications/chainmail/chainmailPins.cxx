@@ -14,9 +14,7 @@
 
 namespace chainmail
 {
-void AnchorLabels(const std::string& text, vtkDataArray* labels, const std::string& tablePath,
-  vtkSmartPointer<vtkChainMailTissueTable>& table, const double compression[3],
-  const double stretch[3], const double shear[3])
+std::vector<int> ParsePinLabels(const std::string& text)
 {
   const std::string what = "--pin-labels " + Quote(text);
   std::vector<int> wanted;
@@ -46,6 +44,14 @@ void AnchorLabels(const std::string& text, vtkDataArray* labels, const std::stri
     }
     start = comma + 1;
   }
+  return wanted;
+}
+
+void AnchorLabels(const std::string& text, const std::vector<int>& wanted, vtkDataArray* labels,
+  const std::string& tablePath, vtkSmartPointer<vtkChainMailTissueTable>& table,
+  const double compression[3], const double stretch[3], const double shear[3])
+{
+  const std::string what = "--pin-labels " + Quote(text);
   if (!labels)
   {
     throw Failure(what + " needs --labels (the tissue labels to anchor)");

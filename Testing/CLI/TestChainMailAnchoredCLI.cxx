@@ -128,12 +128,13 @@ TEST_F(AnchoredCLI, BadPinLabelsAreOneLineErrors)
 {
   const std::string grid = this->LayeredGrid();
   const std::string moves = this->Pull();
+  // Not labels at all: usage errors (exit 2); labels the grid or table lacks: bad input (1).
   for (const char* bad : { "2,x", "0", "-2", "2,", "", "1.5", "2 " })
   {
-    this->ExpectBadInput(
+    this->ExpectUsageError(
       this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", bad }), "is not a label");
   }
-  this->ExpectBadInput(
+  this->ExpectUsageError(
     this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", "99999999999" }),
     "label \"99999999999\" is too large (labels go up to 2147483647)");
   this->ExpectBadInput(this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", "1,9" }),
