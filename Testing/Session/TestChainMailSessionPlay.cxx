@@ -10,24 +10,37 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace
 {
 using namespace chainmail_test;
 
-// The phantom after one drag of its soft tissue and `sweeps` relaxation sweeps at `tolerance`.
-std::vector<unsigned char> Relaxed(const PhantomFiles& f, double tolerance, int sweeps)
+// The phantom object in `s`, and the move "`dx` from the rest position" of a soft element as
+// the text of a MOVES line.
+std::string LoadAndPickMove(vtkChainMailSession* s, const PhantomFiles& f, double dx, double dy)
 {
-  vtkNew<vtkChainMailSession> s;
   EXPECT_TRUE(LoadPhantom(s, f));
-  s->SetRelaxationTolerance(tolerance);
-  EXPECT_EQ(s->GetRelaxationTolerance(), tolerance);
   int e[3] = { 0, 0, 0 };
   EXPECT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
   double x[3];
   RestPosition(s, e, x);
+  std::ostringstream line;
+  line.precision(17);
+  line << e[0] << ' ' << e[1] << ' ' << e[2] << ' ' << x[0] + dx << ' ' << x[1] + dy << ' ' << x[2]
+       << '\n';
+  return line.str();
+}
+
+// The phantom after one drag of its soft tissue and `sweeps` relaxation sweeps at `tolerance`.
+std::vector<unsigned char> Relaxed(const PhantomFiles& f, double tolerance, int sweeps)
+{
+  vtkNew<vtkChainMailSession> s;
   vtkNew<vtkChainMailMoveList> moves;
-  moves->AddMove(e[0], e[1], e[2], x[0] - 1.5, x[1] + 0.5, x[2]);
+  EXPECT_TRUE(moves->Parse(LoadAndPickMove(s, f, -1.5, 0.5)));
+  s->SetRelaxationTolerance(tolerance);
+  EXPECT_EQ(s->GetRelaxationTolerance(), tolerance);
   EXPECT_EQ(s->PlayMoves(moves, sweeps), 1) << s->GetLastError();
   return Snapshot(s);
 }
@@ -54,17 +67,10 @@ TEST(Session, PlayMovesRefusesCutLinesNamingTheLine)
   // says so at the line instead of skipping it. The moves before it are applied.
   const PhantomFiles f = WritePhantomFiles("session-cut-line");
   vtkNew<vtkChainMailSession> s;
-  ASSERT_TRUE(LoadPhantom(s, f));
-  int e[3] = { 0, 0, 0 };
-  ASSERT_TRUE(FindElement(s, 2, 0.3, 0.5, 0.5, e));
-  double x[3];
-  RestPosition(s, e, x);
-  std::ostringstream text;
-  text.precision(17);
-  text << e[0] << ' ' << e[1] << ' ' << e[2] << ' ' << x[0] - 0.5 << ' ' << x[1] << ' ' << x[2]
-       << "\n# then a cut\ncut 0 0 0 1 0 0 0 1 0 1 1 0\n";
+  const std::string text =
+    LoadAndPickMove(s, f, -0.5, 0.0) + "# then a cut\ncut 0 0 0 1 0 0 0 1 0 1 1 0\n";
   vtkNew<vtkChainMailMoveList> moves;
-  ASSERT_TRUE(moves->Parse(text.str(), "cut.txt")) << moves->GetLastError();
+  ASSERT_TRUE(moves->Parse(text, "cut.txt")) << moves->GetLastError();
   EXPECT_EQ(s->PlayMoves(moves), 1);
   EXPECT_EQ(s->GetLastError(), "cut.txt:3: the viewer does not play cut lines yet");
   EXPECT_EQ(s->GetHistory()->GetNumberOfUndoSteps(), 1);
