@@ -80,18 +80,18 @@ bool AllFinite(const double* v, int n)
 }
 
 // Whether a line's fields parsed (`parsed`) and its `n` coordinates `v` are finite; else `why`
-// says which, with the line as given (`got`).
+// says which, with the line as given (`line`; quoted only then: most lines are fine).
 bool Verdict(bool parsed, const double* v, int n, const char* syntax, const char* what,
-  const std::string& got, std::string& why)
+  const std::string& line, std::string& why)
 {
   if (!parsed)
   {
-    why = std::string("expected \"") + syntax + "\", got " + got;
+    why = std::string("expected \"") + syntax + "\", got " + vtkChainMailOutputFile::Quote(line);
     return false;
   }
   if (!AllFinite(v, n))
   {
-    why = std::string(what) + " is not finite: " + got;
+    why = std::string(what) + " is not finite: " + vtkChainMailOutputFile::Quote(line);
     return false;
   }
   return true;
@@ -106,7 +106,6 @@ bool ParseLine(const std::string& trimmed, vtkChainMailMoveList::Entry& e, std::
   {
     t.push_back(token);
   }
-  const std::string got = vtkChainMailOutputFile::Quote(trimmed);
   if (t[0] == "cut")
   {
     e.Kind = vtkChainMailMoveList::CUT;
@@ -115,7 +114,7 @@ bool ParseLine(const std::string& trimmed, vtkChainMailMoveList::Entry& e, std::
     {
       ok = ToDouble(t[1 + n], e.Blade[n]);
     }
-    return Verdict(ok, e.Blade, 12, CutSyntax, "the blade", got, why);
+    return Verdict(ok, e.Blade, 12, CutSyntax, "the blade", trimmed, why);
   }
   e.Kind = vtkChainMailMoveList::MOVE;
   bool ok = t.size() == 6;
@@ -123,7 +122,7 @@ bool ParseLine(const std::string& trimmed, vtkChainMailMoveList::Entry& e, std::
   {
     ok = ToInt(t[a], e.Index[a]) && ToDouble(t[3 + a], e.Target[a]);
   }
-  return Verdict(ok, e.Target, 3, MoveSyntax, "the target", got, why);
+  return Verdict(ok, e.Target, 3, MoveSyntax, "the target", trimmed, why);
 }
 }
 
@@ -133,10 +132,15 @@ bool vtkChainMailMoveList::Parse(const std::string& text, const std::string& nam
   this->LastError.clear();
   this->LastErrorLine = 0;
   std::vector<Entry> entries;
-  std::istringstream in(text);
   std::string line;
-  for (int lineNumber = 1; std::getline(in, line); ++lineNumber)
+  std::size_t start = 0;
+  for (int lineNumber = 1; start < text.size(); ++lineNumber)
   {
+    // getline's lines, without a stream's copy of the text: '\n' ends a line, a last line
+    // needs none.
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    line.assign(text, start, end - start);
+    start = end + 1;
     std::string why;
     Entry e;
     e.Line = lineNumber;
