@@ -6,6 +6,7 @@ set(classes
 
 set(sources
   vtkChainMailLatticeCollision.cxx
+  vtkChainMailLatticeCut.cxx
   vtkChainMailLatticePropagation.cxx
   vtkChainMailLatticeRelaxation.cxx
   vtkChainMailLatticeRelaxationAVX.cxx

@@ -308,6 +308,14 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     {
       return this->Fail("Cannot deform this grid: " + this->Lattice->GetLastError());
     }
+    // A grid written by this filter keeps its cuts.
+    if (vtkDataArray* severed = input->GetPointData()->GetArray(GetSeveredLinksArrayName()))
+    {
+      if (!this->Lattice->SetSeveredLinks(severed))
+      {
+        return this->Fail("Bad SeveredLinks array: " + this->Lattice->GetLastError());
+      }
+    }
     this->AppliedPins.Valid = false; // force pins and constraints to be read
     this->AppliedMaterials = this->MaterialsKey();
     this->AppliedConstraintTime = vtkTimeStamp();
@@ -712,6 +720,7 @@ int vtkChainMailFilter::RequestData(
   {
     output->GetPointData()->AddArray(this->Displacement);
   }
+  this->AddCutArrays(output);
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
   vtkNew<vtkStringArray> names;
@@ -846,6 +855,57 @@ void vtkChainMailFilter::Reset()
     this->SyncDisplacement(false);
     this->Modified();
   }
+}
+
+vtkIdType vtkChainMailFilter::Cut(
+  const double a0[3], const double b0[3], const double a1[3], const double b1[3])
+{
+  this->Update();
+  if (!this->Lattice->IsInitialized())
+  {
+    if (this->LastError.empty())
+    {
+      this->Fail("Cut: the filter has no usable input grid.");
+    }
+    return 0;
+  }
+  const vtkIdType count = this->Lattice->Cut(a0, b0, a1, b1);
+  if (!this->Lattice->GetLastError().empty())
+  {
+    this->Fail("Cut: " + this->Lattice->GetLastError());
+    return 0;
+  }
+  this->LastError.clear();
+  if (count > 0)
+  {
+    this->Modified();
+  }
+  return count;
+}
+
+void vtkChainMailFilter::AddCutArrays(vtkStructuredGrid* output)
+{
+  vtkPointData* pd = output->GetPointData();
+  pd->RemoveArray(GetSeveredLinksArrayName()); // the input's, if any: the lattice's is current
+  pd->RemoveArray(GetComponentIdArrayName());
+  if (this->Lattice->GetNumberOfSeveredLinks() == 0)
+  {
+    return; // an uncut object pays nothing; its pieces are those of its shape
+  }
+  const vtkMTimeType t = this->Lattice->GetSeveredTime();
+  if (!this->SeveredArray || t != this->CutArraysTime)
+  {
+    // Only when the cuts changed: components follow the links, never the moves.
+    this->SeveredArray = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    this->SeveredArray->SetName(GetSeveredLinksArrayName());
+    this->Lattice->GetSeveredLinks(this->SeveredArray);
+    this->ComponentIds = vtkSmartPointer<vtkIntArray>::New();
+    this->ComponentIds->SetName(GetComponentIdArrayName());
+    this->NumberOfComponents = this->Lattice->ComputeComponents(this->ComponentIds);
+    this->CutArraysTime = t;
+  }
+  pd->AddArray(this->SeveredArray);
+  pd->AddArray(this->ComponentIds);
 }
 
 vtkIdType vtkChainMailFilter::GetLastMovedCount() const

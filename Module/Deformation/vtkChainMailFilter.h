@@ -200,6 +200,23 @@ public:
    */
   vtkIdType ApplyMoves(vtkIntArray* indices, vtkDataArray* targets, vtkDoubleArray* fractions);
 
+  /**
+   * Cut: sweep a blade from segment (bladeStart0, bladeEnd0) to segment (bladeStart1,
+   * bladeEnd1) and sever every link whose current segment crosses the swept surface (see
+   * vtkChainMailLattice::Cut). Returns the number of links severed: 0 for a sweep outside the
+   * object (no error), 0 with vtkErrorMacro for a degenerate or non-finite blade. Once any
+   * link is severed the output carries a "SeveredLinks" point-data array (unsigned char, bit
+   * a set: the link to the neighbour along +a is cut) and a "ComponentId" array (the piece of
+   * each element over the surviving links, -1 where there is no element). An input grid that
+   * carries SeveredLinks (a file this filter wrote) starts with those cuts.
+   */
+  vtkIdType Cut(const double bladeStart0[3], const double bladeEnd0[3], const double bladeStart1[3],
+    const double bladeEnd1[3]);
+  static const char* GetSeveredLinksArrayName() { return "SeveredLinks"; }
+  static const char* GetComponentIdArrayName() { return "ComponentId"; }
+  /** Pieces after the last Update of a cut object (1 or more); 0 before any cut. */
+  int GetNumberOfComponents() const { return this->NumberOfComponents; }
+
   /** Return the object to its rest shape (the input). */
   void Reset();
 
@@ -267,6 +284,12 @@ protected:
   // Log the lattice's region not yet written to the displacement (before that write).
   void RecordChange();
   void SetLimit(double* member, const char* name, double i, double j, double k);
+  // SeveredLinks and ComponentId on the output, rebuilt only when the cuts changed.
+  void AddCutArrays(vtkStructuredGrid* output);
+  vtkSmartPointer<vtkUnsignedCharArray> SeveredArray;
+  vtkSmartPointer<vtkIntArray> ComponentIds;
+  vtkMTimeType CutArraysTime = 0;
+  int NumberOfComponents = 0;
 
   double Compression[3] = { 0.8, 0.8, 0.8 };
   double Stretch[3] = { 1.2, 1.2, 1.2 };

@@ -35,6 +35,7 @@ chainmail::Material MaterialFrom(const vtkChainMailTissueTable::Tissue& t)
   std::copy_n(t.ElasticStretch, 3, m.ElasticStretch);
   std::copy_n(t.ElasticShear, 3, m.ElasticShear);
   m.Relaxation = t.Relaxation;
+  m.Tear = t.TearStretch;
   return m;
 }
 
@@ -164,14 +165,28 @@ void chainmail::PairLimits::Build(const double h[3])
     }
     single = single && (mat == first || mat == 0);
   }
-  this->FastPath = full && single;
+  this->Tears = false;
+  for (size_t u = 1; u < m; ++u)
+  {
+    this->Tears = this->Tears || this->Materials[u].Tear > 0.0;
+  }
+  // A cut or a tearing tissue takes the general path: its sweeps and searches know links.
+  this->FastPath = full && single && this->SeveredCount == 0 && !this->Tears;
   this->SoleMaterial = first ? first : 1;
 }
 
 void vtkChainMailLattice::vtkInternals::BuildPairBoxes()
 {
   this->Search.Field.Valid = false; // the kept distances come from the old limits
+  if (this->Limits.SeveredCount > 0 && this->Limits.MaterialOf.empty())
+  {
+    this->Limits.MaterialOf.assign(this->N, 1); // the general path reads materials per element
+  }
   this->Limits.Build(this->RestLength);
+  if (this->Limits.Tears && this->Limits.Severed.empty())
+  {
+    this->Limits.Severed.assign(this->N, 0); // so that a tear inside a move allocates nothing
+  }
   if (!this->Limits.FastPath)
   {
     this->Search.Allocate(this->N, this->Dims);
@@ -836,6 +851,7 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   this->LastError.clear();
   this->LastMovedCount = 0;
   this->LastAttemptCount = 0;
+  this->LastTornCount = 0;
   if (!this->Internals)
   {
     this->LastError = "the lattice is not initialized";
@@ -913,6 +929,10 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   }
   ++this->LastAttemptCount;
   bool blocked = fraction > 0.0 && in.Propagate(i, j, k, step) != vtkInternals::Done;
+  if (in.Limits.Tears && fraction > 0.0)
+  {
+    blocked = this->Tear(i, j, k, step, blocked);
+  }
   // Blocked by pins alone, the general path bisects (below): each trial stops at the first pin
   // it would move, while a dry run searches everything the full step reaches, which for a
   // scalp dragged against an anchored skull is the whole scalp (issue 14: 277 ms against
@@ -969,6 +989,7 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
   this->LastMovedCount = in.Changes.AttemptMoved;
   if (in.Changes.AttemptMoved > 0)
   {
+    in.Changes.EverMoved.Add(in.Changes.AttemptBox);
     in.Changes.DirtyBox.Add(in.Changes.AttemptBox);
     in.Changes.DirtyRowsOnly =
       in.Changes.DirtyRowsOnly && in.Limits.FastPath; // only the fast path marks rows
@@ -977,6 +998,61 @@ double vtkChainMailLattice::Move(int i, int j, int k, const double target[3])
     this->Modified();
   }
   return fraction;
+}
+
+bool vtkChainMailLattice::Tear(int i, int j, int k, const double step[3], bool blocked)
+{
+  vtkInternals& in = *this->Internals;
+  const vtkIdType g = this->ElementId(i, j, k);
+  // Bounded so that a move through a thick section costs at most this many propagations; the
+  // next move goes on tearing where this one stopped.
+  constexpr int MaxTearsPerMove = 256;
+  Box3 torn = Box3::Empty();
+  for (int n = 0; n < MaxTearsPerMove; ++n)
+  {
+    bool measured = !blocked;
+    if (blocked && in.Pins.Count > 0)
+    {
+      // Held by pins: the demand is that of the move the pins stop, measured without them.
+      // (Swapping the flags out allocates nothing.)
+      in.Restore();
+      std::vector<unsigned char> flags;
+      std::swap(flags, in.Pins.Flags);
+      const vtkIdType count = in.Pins.Count;
+      in.Pins.Count = 0;
+      ++this->LastAttemptCount;
+      measured = in.Propagate(i, j, k, step) == vtkInternals::Done;
+      std::swap(flags, in.Pins.Flags);
+      in.Pins.Count = count;
+    }
+    vtkIdType owner = -1;
+    int axis = -1;
+    if (!measured || !in.MostDemandedTear(g, owner, axis))
+    {
+      if (measured && blocked)
+      {
+        in.Restore(); // the measuring move; the caller bisects the real one
+      }
+      break;
+    }
+    in.Restore();
+    in.Sever(owner, axis);
+    ++this->LastTornCount;
+    int ijk[3];
+    in.Ijk(owner, ijk);
+    torn.Add(ijk[0], ijk[1], ijk[2]);
+    torn.Add(ijk[0] + (axis == 0), ijk[1] + (axis == 1), ijk[2] + (axis == 2));
+    // The search's caches follow the new links before the move is redone.
+    in.Search.Field.Valid = false;
+    in.Search.SkipOctantSweep = 0;
+    ++this->LastAttemptCount;
+    blocked = in.Propagate(i, j, k, step) != vtkInternals::Done;
+  }
+  if (!torn.IsEmpty())
+  {
+    in.AfterSevering(torn);
+  }
+  return blocked;
 }
 
 void vtkChainMailLattice::Reset()
@@ -990,6 +1066,7 @@ void vtkChainMailLattice::Reset()
   in.Changes.DirtyBox = Box3{ { 0, 0, 0 }, { in.Dims[0] - 1, in.Dims[1] - 1, in.Dims[2] - 1 } };
   in.Changes.DirtyRowsOnly = false;
   in.Changes.RelaxBox.SetEmpty();
+  in.Changes.EverMoved.SetEmpty();
   in.Hash.Time = 0;
   in.Constraints.ObjectBoundsValid = false;
   in.State->Modified();

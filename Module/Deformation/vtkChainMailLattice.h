@@ -40,7 +40,9 @@ struct Material;
 class vtkDataArray;
 class vtkIdList;
 class vtkImplicitFunction;
+class vtkIntArray;
 class vtkPoints;
+class vtkUnsignedCharArray;
 
 class CHAINMAILDEFORMATION_EXPORT vtkChainMailLattice : public vtkObject
 {
@@ -238,6 +240,53 @@ public:
   bool SetState(vtkIdList* ids, vtkDataArray* positions);
   ///@}
 
+  ///@{
+  /**
+   * Cutting (Documentation/Algorithm.md, "Cutting and tearing"). Cut() sweeps a blade from
+   * segment (a0, b0) to segment (a1, b1) and severs every link whose current segment crosses
+   * the swept quad (triangles a0 b0 b1 and a0 b1 a1); it returns the number severed: 0 for a
+   * sweep that meets no link, and 0 with GetLastError() set for a non-finite or degenerate
+   * blade (one that sweeps no area). Its cost follows the links under the sweep and the
+   * region moved since the rest shape, not the object's size. No move, relaxation sweep or
+   * collision acts across a severed link: each side keeps its own limits and the pieces move
+   * apart freely; the result of a move is the per-component shortest-path definition over
+   * the surviving links. A cut object takes the general path.
+   */
+  vtkIdType Cut(const double a0[3], const double b0[3], const double a1[3], const double b1[3]);
+  /** Sever the link from element (i, j, k) to its neighbour along +axis; false if none. */
+  bool SeverLink(int i, int j, int k, int axis);
+  bool IsSevered(vtkIdType id, int axis) const;
+  vtkIdType GetNumberOfSeveredLinks() const;
+  /** Links the last Move() tore (tissues with tear_stretch). */
+  vtkIdType GetLastTornCount() const { return this->LastTornCount; }
+  ///@}
+
+  ///@{
+  /**
+   * The severed links as one value per point: bit a (1 = +i, 2 = +j, 4 = +k) set when the
+   * link to the neighbour along +a is cut. SetSeveredLinks(nullptr) heals every link. It
+   * refuses (state unchanged) a mask of the wrong size, values outside 0..7, or one that
+   * restores a link the current state breaks: to undo a cut, restore the positions
+   * (SetState) first, then the mask; to redo, the mask first.
+   */
+  void GetSeveredLinks(vtkUnsignedCharArray* mask) const;
+  bool SetSeveredLinks(vtkDataArray* mask);
+  /** When the severed links last changed (Cut, tearing, SetSeveredLinks, a new lattice). */
+  vtkMTimeType GetSeveredTime() const;
+  /**
+   * The lattice-index region (imin, imax, jmin, jmax, kmin, kmax) whose links were severed
+   * since the region was last cleared (`clear`); empty (imin > imax) when none were.
+   */
+  void GetSeveredRegion(int extent[6], bool clear);
+  ///@}
+
+  /**
+   * Label the connected components over the surviving links: `ids` (optional) gets one
+   * value per point, the component of the element (0, 1, ...) or -1 where there is no
+   * element. Returns the number of components. O(number of points).
+   */
+  int ComputeComponents(vtkIntArray* ids) const;
+
   /** The message of the last failed call, empty when it succeeded. */
   const std::string& GetLastError() const { return this->LastError; }
 
@@ -254,6 +303,8 @@ protected:
   double LastRelaxationMove = 0.0;
   vtkIdType LastMovedCount = 0;
   int LastAttemptCount = 0;
+  vtkIdType LastCutCount = 0;
+  vtkIdType LastTornCount = 0;
   std::string LastError;
 
 private:
@@ -263,6 +314,9 @@ private:
   std::unique_ptr<vtkInternals> Internals;
   bool HasTissueTable = false;
   chainmail::Material DefaultMaterial() const;
+  // Tear the links a move demands too much of (tear_stretch), redoing the move after each;
+  // returns whether the move is still blocked.
+  bool Tear(int i, int j, int k, const double step[3], bool blocked);
 };
 
 #endif

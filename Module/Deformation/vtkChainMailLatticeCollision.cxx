@@ -243,6 +243,10 @@ bool Internals::CellContains(vtkIdType minCorner, const double p[3]) const
     }
     this->GetPosition(id, v[b]);
   }
+  if (!this->CellIntact(minCorner))
+  {
+    return false; // a cut cell is no solid: its sides move apart
+  }
   // Six tetrahedra around the diagonal 0-7 (corner bits: x = 1, y = 2, z = 4).
   static const int tets[6][2] = { { 1, 3 }, { 3, 2 }, { 2, 6 }, { 6, 4 }, { 4, 5 }, { 5, 1 } };
   for (const auto& t : tets)
@@ -282,7 +286,8 @@ void Internals::BuildHash()
     // Buckets must hold a whole cell around its min corner: the largest link extent.
     for (int a = 0; a < 3; ++a)
     {
-      if (ijk[a] + 1 < this->Dims[a] && this->Exists(id + this->Stride[a]))
+      if (ijk[a] + 1 < this->Dims[a] && this->Exists(id + this->Stride[a]) &&
+        !this->Limits.IsSevered(id, a)) // a cut link may stretch without bound: not a cell
       {
         double y[3];
         this->GetPosition(id + this->Stride[a], y);
@@ -428,7 +433,7 @@ bool CellsAroundContainOther(const Internals& self, vtkIdType id, const Internal
         hi[k] = std::max(hi[k], x[k]);
       }
     }
-    if (!exists)
+    if (!exists || !self.CellIntact(corner))
     {
       continue;
     }

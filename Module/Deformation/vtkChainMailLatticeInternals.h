@@ -37,6 +37,7 @@ struct Material
   double Compression[3], Stretch[3], Shear[3];
   double ElasticCompression[3], ElasticStretch[3], ElasticShear[3];
   double Relaxation;
+  double Tear; // tear_stretch ratio along every axis; 0 = never tears
 };
 
 struct Box3
@@ -146,7 +147,20 @@ struct PairLimits
   std::vector<float> OrientedF;
   std::vector<double> OrientedD;
 
+  // Severed links (cutting, tearing): bit a of Severed[e] is set when the link from e to its
+  // neighbour along +a is cut. Empty while nothing is cut, which keeps the fast path and
+  // costs the uncut paths one emptiness test.
+  std::vector<unsigned char> Severed;
+  vtkIdType SeveredCount = 0;
+  // Some material tears (Material::Tear > 0): moves measure the demand on their links.
+  bool Tears = false;
+
   bool Exists(vtkIdType id) const { return this->MaterialOf.empty() || this->MaterialOf[id]; }
+  // Whether the link from `from` to its neighbour along +axis is cut.
+  bool IsSevered(vtkIdType from, int axis) const
+  {
+    return !this->Severed.empty() && ((this->Severed[from] >> axis) & 1);
+  }
   int MaterialIndex(vtkIdType id) const
   {
     return this->MaterialOf.empty() ? 1 : this->MaterialOf[id];
@@ -253,12 +267,16 @@ struct ChangeTracking
   bool DirtyRowsOnly = true;
   int RowsPerPlane = 0; // dims[1]
   Box3 RelaxBox;        // may be out of equilibrium
+  // Everything moved since the rest shape (Reset empties it): outside it every element is at
+  // its rest position, which lets a cut find its links from the rest grid.
+  Box3 EverMoved;
 
   void Allocate(const int dims[3])
   {
     this->AttemptBox.SetEmpty();
     this->DirtyBox.SetEmpty();
     this->RelaxBox.SetEmpty();
+    this->EverMoved.SetEmpty();
     this->RowsPerPlane = dims[1];
     const size_t rows = static_cast<size_t>(dims[1]) * dims[2];
     this->RowLo.assign(rows, 0);
@@ -485,7 +503,7 @@ public:
   }
   void GetPosition(vtkIdType id, double x[3]) const;
 
-  // Calls f(e, n, axis) for every link between existing elements e and n = e + axis.
+  // Calls f(e, n, axis) for every surviving link between existing elements e and n = e + axis.
   template <typename F>
   void ForEachLink(F&& f) const
   {
@@ -503,7 +521,8 @@ public:
           const int ijk[3] = { i, j, k };
           for (int a = 0; a < 3; ++a)
           {
-            if (ijk[a] + 1 < this->Dims[a] && this->Exists(e + this->Stride[a]))
+            if (ijk[a] + 1 < this->Dims[a] && this->Exists(e + this->Stride[a]) &&
+              !this->Limits.IsSevered(e, a))
             {
               f(e, e + this->Stride[a], a);
             }
@@ -535,6 +554,18 @@ public:
   template <typename F>
   void ForElementsNear(const double lo[3], const double hi[3], F&& f) const;
   bool RestCollides(std::string& why) const;
+
+  // Cutting (vtkChainMailLatticeCut.cxx). Sever the link from e along +axis; false when it
+  // does not exist or is cut already. AfterSevering() once after a batch: the caches that
+  // depend on the links (fast path, kept distance field, collision hash, relaxation region).
+  bool Sever(vtkIdType e, int axis);
+  void AfterSevering(const Box3& where);
+  // Whether every one of the 12 links of the cell with this min corner survives.
+  bool CellIntact(vtkIdType minCorner) const;
+  // The link to tear after a move (the moved list holds the old positions): false if none.
+  bool MostDemandedTear(vtkIdType grabbed, vtkIdType& owner, int& axis) const;
+  vtkTimeStamp SeveredTime;            // when the mask last changed
+  Box3 LastSeveredBox = Box3::Empty(); // cut since GetSeveredRegion last cleared it
 
   // Relaxation (vtkChainMailLatticeRelaxation.cxx).
   double RelaxSweep(vtkIdType held);

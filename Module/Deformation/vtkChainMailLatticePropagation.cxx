@@ -526,6 +526,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
 
   chainmail::SearchSlot* slot = in.Search.Slots.data();
   const uint16_t* material = in.Limits.MaterialOf.data();
+  const unsigned char* severed = in.Limits.Severed.empty() ? nullptr : in.Limits.Severed.data();
   const unsigned char* pinned = in.Pins.Flags.empty() ? nullptr : in.Pins.Flags.data();
   const vtkIdType s1 = in.Stride[1], s2 = in.Stride[2];
   const int ni = in.Dims[0], nj = in.Dims[1], nk = in.Dims[2];
@@ -721,7 +722,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     auto offer = [&](vtkIdType n, int dir, int a) CHAINMAIL_ALWAYS_INLINE
     {
       const int mn = material[n];
-      if (!mn)
+      if (!mn || (severed && ((severed[dir == 0 ? e : n] >> a) & 1)))
       {
         return;
       }
@@ -971,7 +972,7 @@ inline SweepResult PlaceBetweenPredecessors(
     }
     const vtkIdType pr = e - s[a] * in.Stride[a];
     const int mp = material[pr];
-    if (mp == 0)
+    if (mp == 0 || in.Limits.IsSevered(s[a] > 0 ? pr : e, a))
     {
       continue;
     }
@@ -1246,7 +1247,8 @@ Internals::Outcome Internals::Propagate(int gi, int gj, int gk, const double tar
   this->Changes.HitPin = false;
   this->Log.Size = 0;
   this->Changes.AttemptBox.SetEmpty();
-  this->Log.ExactSearch = this->Pins.Count > 0 || mayCollide;
+  // Tearing reads the old positions of what the move dragged from the log too.
+  this->Log.ExactSearch = this->Pins.Count > 0 || mayCollide || this->Limits.Tears;
   if (checked)
   {
     this->ReserveMoveLog(); // normally done already, when the constraint was set

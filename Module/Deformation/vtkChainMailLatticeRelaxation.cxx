@@ -149,9 +149,9 @@ struct HalfSweep : SweepTally
                 continue;
               }
               const vtkIdType n = e + dir * in.Stride[a];
-              if (!in.Exists(n))
+              if (!in.Exists(n) || in.Limits.IsSevered(dir > 0 ? e : n, a))
               {
-                continue;
+                continue; // no element there, or the link is cut: no force, no limit
               }
               ++links;
               const LinkBox& box = in.Limits.PairBox(me, in.Limits.MaterialIndex(n), a);
@@ -493,6 +493,7 @@ double Internals::RelaxSweep(vtkIdType held)
     });
   this->Changes.RelaxBox = moved;
   this->Changes.DirtyBox.Add(moved);
+  this->Changes.EverMoved.Add(moved);
   this->Changes.DirtyRowsOnly = false;
   return maxMove;
 }

@@ -86,7 +86,7 @@ LocalWorst LocalViolation(const vtkChainMailLattice::vtkInternals& in, const T* 
         for (int a = 0; a < 3; ++a)
         {
           const vtkIdType nb = e + in.Stride[a];
-          if (ijk[a] + 1 >= in.Dims[a] || !in.Exists(nb))
+          if (ijk[a] + 1 >= in.Dims[a] || !in.Exists(nb) || in.Limits.IsSevered(e, a))
           {
             continue;
           }
@@ -223,6 +223,7 @@ bool vtkChainMailLattice::SetState(vtkIdList* ids, vtkDataArray* positions)
   in.Changes.DirtyBox.Add(box);
   in.Changes.DirtyRowsOnly = false; // the changed elements are not on the fast path's row marks
   in.Changes.RelaxBox.Add(box);
+  in.Changes.EverMoved.Add(box);
   in.Hash.Time = 0;
   in.Constraints.ObjectBoundsValid = false;
   in.State->GetData()->Modified();

@@ -130,6 +130,14 @@ bool vtkChainMailTissueTable::Check(const Tissue& t, Problem& problem)
       return false;
     }
   }
+  const double stretchMax = std::max({ t.Stretch[0], t.Stretch[1], t.Stretch[2] });
+  if (t.TearStretch != 0.0 && !(t.TearStretch > stretchMax && std::isfinite(t.TearStretch)))
+  {
+    problem.Field = "tear_stretch";
+    problem.Value = t.TearStretch;
+    problem.Rule = "> stretch (or absent: never tears)";
+    return false;
+  }
   if (!InRange(t.Relaxation, 0.0, 1.0))
   {
     problem.Field = "relaxation";
@@ -339,6 +347,20 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
       }
       t.Relaxation = entry["relaxation"].get<double>();
     }
+    if (entry.contains("tear_stretch"))
+    {
+      if (!entry["tear_stretch"].is_number())
+      {
+        this->LastError = Label(t) + ": tear_stretch must be a number";
+        return false;
+      }
+      t.TearStretch = entry["tear_stretch"].get<double>();
+      if (t.TearStretch == 0.0)
+      {
+        this->LastError = Label(t) + ": tear_stretch must be > stretch (leave it out: never tears)";
+        return false;
+      }
+    }
     if (entry.contains("visible"))
     {
       if (!entry["visible"].is_boolean())
@@ -361,7 +383,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     // silently leaves its default: each is reported. Keys that start with '_' are comments.
     static const char* const known[] = { "label", "name", "compression", "stretch", "shear",
       "elastic_compression", "elastic_stretch", "elastic_shear", "relaxation", "visible",
-      "anchored", "color" };
+      "anchored", "color", "tear_stretch" };
     for (const auto& item : entry.items())
     {
       const std::string& key = item.key();
@@ -446,6 +468,10 @@ std::string vtkChainMailTissueTable::ToJSON() const
     if (t.Anchored)
     {
       tissues.back()["anchored"] = true; // likewise only when set
+    }
+    if (t.TearStretch > 0.0)
+    {
+      tissues.back()["tear_stretch"] = t.TearStretch;
     }
   }
   return json{ { "tissues", tissues } }.dump(2) + "\n";

@@ -55,6 +55,10 @@ public:
     bool Visible = true;
     // Every element of the tissue is pinned (JSON "anchored"): the skull under a scalp.
     bool Anchored = false;
+    // Tearing (JSON "tear_stretch"): a link of this tissue held at its stretch limit breaks
+    // once a move demands more than this ratio of its rest length (> every stretch); 0, the
+    // default, never tears. A link between two tissues tears at the mean where both tear.
+    double TearStretch = 0.0;
   };
 
   /**

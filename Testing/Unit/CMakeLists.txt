@@ -3,7 +3,8 @@ add_executable(chainmail_unit_tests
   TestChainMailLattice.cxx
   TestChainMailFilter.cxx
   TestChainMailTissue.cxx
-  TestChainMailAnchored.cxx)
+  TestChainMailAnchored.cxx
+  TestChainMailCut.cxx)
 target_link_libraries(chainmail_unit_tests PRIVATE
   ChainMail::Deformation
   VTK::CommonCore

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 
 namespace chainmail_test
@@ -241,4 +242,103 @@ Limits RandomLimits(std::mt19937& rng)
   }
   return limits;
 }
+// The exact per-component definition (Documentation/Algorithm.md, "What the general path
+// computes"), computed independently: every
+// coordinate of x(n) - x(e) over a link lies in [lo, hi], so per component the grabbed
+// element's connected component goes to clamp(old, t + L, t + U), L and U the longest and
+// shortest constraint paths from g (Bellman-Ford with a FIFO queue, in double); every other
+// element stays.
+std::vector<Vec3> ExactDefinition(const Grid& grid, const std::vector<Limits>& byLabel,
+  const std::vector<int>& label, const std::vector<Vec3>& x, long g, const Vec3& t,
+  const std::function<bool(long, int)>& severed)
+{
+  const long n = grid.Size();
+  std::vector<Vec3> out = x;
+  struct Link
+  {
+    long To;
+    int Axis;
+    int Dir;
+  };
+  auto links = [&](long e, std::vector<Link>& nb)
+  {
+    nb.clear();
+    const int ijk[3] = { static_cast<int>(e % grid.Dims[0]),
+      static_cast<int>((e / grid.Dims[0]) % grid.Dims[1]),
+      static_cast<int>(e / (static_cast<long>(grid.Dims[0]) * grid.Dims[1])) };
+    const long stride[3] = { 1, grid.Dims[0], static_cast<long>(grid.Dims[0]) * grid.Dims[1] };
+    for (int a = 0; a < 3; ++a)
+    {
+      if (ijk[a] + 1 < grid.Dims[a] && label[e + stride[a]] && !(severed && severed(e, a)))
+      {
+        nb.push_back(Link{ e + stride[a], a, 1 });
+      }
+      if (ijk[a] > 0 && label[e - stride[a]] && !(severed && severed(e - stride[a], a)))
+      {
+        nb.push_back(Link{ e - stride[a], a, -1 });
+      }
+    }
+  };
+  // Bounds on x(to) - x(from) for a link along `axis` with `to` on the `dir` side.
+  auto range = [&](long from, long to, int axis, int dir, int c, double& lo, double& hi)
+  {
+    const Limits& u = byLabel[label[from]];
+    const Limits& v = byLabel[label[to]];
+    const double h = grid.Spacing[axis];
+    const double l = c == axis ? 0.5 * (u.Compression[axis] + v.Compression[axis]) * h
+                               : -0.5 * (u.Shear[axis] + v.Shear[axis]) * h;
+    const double m = c == axis ? 0.5 * (u.Stretch[axis] + v.Stretch[axis]) * h
+                               : 0.5 * (u.Shear[axis] + v.Shear[axis]) * h;
+    lo = dir > 0 ? l : -m;
+    hi = dir > 0 ? m : -l;
+  };
+  std::vector<Link> nb;
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int upper = 0; upper < 2; ++upper)
+    {
+      const double sign = upper ? 1.0 : -1.0; // minimise sign * bound
+      std::vector<double> b(n, HUGE_VAL);
+      std::vector<char> queued(n, 0);
+      std::deque<long> queue;
+      b[g] = sign * t[c];
+      queue.push_back(g);
+      queued[g] = 1;
+      while (!queue.empty())
+      {
+        const long e = queue.front();
+        queue.pop_front();
+        queued[e] = 0;
+        links(e, nb);
+        for (const Link& l : nb)
+        {
+          double lo, hi;
+          range(e, l.To, l.Axis, l.Dir, c, lo, hi);
+          const double candidate = b[e] + (upper ? hi : -lo);
+          if (candidate < b[l.To])
+          {
+            b[l.To] = candidate;
+            if (!queued[l.To])
+            {
+              queued[l.To] = 1;
+              queue.push_back(l.To);
+            }
+          }
+        }
+      }
+      for (long e = 0; e < n; ++e)
+      {
+        if (b[e] == HUGE_VAL)
+        {
+          continue;
+        }
+        const double bound = sign * b[e];
+        out[e][c] = upper ? std::min(out[e][c], bound) : std::max(out[e][c], bound);
+      }
+    }
+  }
+  out[g] = t;
+  return out;
+}
+
 }

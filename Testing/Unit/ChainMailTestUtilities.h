@@ -6,6 +6,7 @@
 #include "vtkSmartPointer.h"
 
 #include <array>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -56,6 +57,15 @@ std::vector<Vec3> ClosedForm(const Grid& grid, const Limits& limits, const std::
 // start + t (target - start) without moving any pinned element (closed form).
 double LargestPermissibleStep(const Grid& grid, const Limits& limits, const std::vector<Vec3>& old,
   const std::vector<char>& pinned, int gi, int gj, int gk, const Vec3& target);
+
+// The exact per-component definition (Documentation/Algorithm.md, "What the general path
+// computes"): per component, the grabbed element's connected component over the surviving
+// links goes to clamp(old, t + L, t + U) (Bellman-Ford); every other element stays.
+// byLabel[label[e]] are element e's limits (a link takes the mean of each ratio), label 0 is
+// no element; `severed(e, a)` says whether the link from e along +a is cut (empty: none).
+std::vector<Vec3> ExactDefinition(const Grid& grid, const std::vector<Limits>& byLabel,
+  const std::vector<int>& label, const std::vector<Vec3>& x, long g, const Vec3& t,
+  const std::function<bool(long, int)>& severed = {});
 
 Grid RandomGrid(std::mt19937& rng, int maxPerAxis = 12);
 Limits RandomLimits(std::mt19937& rng);
