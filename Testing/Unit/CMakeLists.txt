@@ -4,7 +4,8 @@ add_executable(chainmail_unit_tests
   TestChainMailFilter.cxx
   TestChainMailTissue.cxx
   TestChainMailAnchored.cxx
-  TestChainMailCut.cxx)
+  TestChainMailCut.cxx
+  TestChainMailMoveList.cxx)
 target_link_libraries(chainmail_unit_tests PRIVATE
   ChainMail::Deformation
   VTK::CommonCore
