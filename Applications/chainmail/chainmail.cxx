@@ -215,8 +215,8 @@ void ApplyConstraint(vtkChainMailFilter* filter, const char* option, const std::
 
 using Move = vtkChainMailMoveList::Entry;
 
-// The moves file through the one MOVES parser (the viewer's too). Cut lines parse, but this
-// tool does not execute them yet: refused, naming the line.
+// The moves file through the one MOVES parser (the viewer's too): moves and cuts, in file
+// order.
 std::vector<Move> ReadMoves(const std::string& path)
 {
   vtkNew<vtkChainMailMoveList> list;
@@ -227,20 +227,24 @@ std::vector<Move> ReadMoves(const std::string& path)
   std::vector<Move> moves;
   for (int n = 0; n < list->GetNumberOfEntries(); ++n)
   {
-    const Move& m = list->GetEntry(n);
-    if (m.Kind != vtkChainMailMoveList::MOVE)
-    {
-      throw Failure(path + ":" + std::to_string(m.Line) + ": cut lines are not supported yet");
-    }
-    moves.push_back(m);
+    moves.push_back(list->GetEntry(n));
   }
   return moves;
+}
+
+bool IsCut(const Move& m)
+{
+  return m.Kind == vtkChainMailMoveList::CUT;
 }
 
 void CheckIndices(const std::vector<Move>& moves, const Options& opt, const int d[3])
 {
   for (const Move& m : moves)
   {
+    if (IsCut(m))
+    {
+      continue;
+    }
     const int* ijk = m.Index;
     if (ijk[0] < 0 || ijk[1] < 0 || ijk[2] < 0 || ijk[0] >= d[0] || ijk[1] >= d[1] ||
       ijk[2] >= d[2])
@@ -516,6 +520,10 @@ int Deform(const Options& opt)
   }
   for (const Move& m : moves)
   {
+    if (IsCut(m))
+    {
+      continue; // a blade only selects links: it puts no element anywhere
+    }
     const double far =
       std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
     if (!vtkChainMailLattice::IsResolvable(far, restLength, floatPoints, unresolved))
@@ -542,10 +550,25 @@ int Deform(const Options& opt)
       throw Failure("the relaxation failed: " + Reason(filter->GetLastError()));
     }
   };
-  double totalMs = 0.0, maxMs = 0.0, relaxMs = 0.0;
-  long long moved = 0;
+  double totalMs = 0.0, maxMs = 0.0, relaxMs = 0.0, cutMs = 0.0;
+  long long moved = 0, severed = 0;
+  size_t cuts = 0;
   for (const Move& m : moves)
   {
+    if (IsCut(m))
+    {
+      const Clock::time_point start = Clock::now();
+      const double* b = m.Blade;
+      severed += filter->Cut(b, b + 3, b + 6, b + 9);
+      cutMs += since(start);
+      ++cuts;
+      const std::string& why = lattice->GetLastError();
+      if (!why.empty())
+      {
+        throw Failure(opt.Moves + ":" + std::to_string(m.Line) + ": " + why);
+      }
+      continue;
+    }
     const Clock::time_point start = Clock::now();
     const double fraction = filter->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target);
     const double ms = since(start);
@@ -591,9 +614,14 @@ int Deform(const Options& opt)
 
   if (opt.Stats)
   {
-    const double meanMs = moves.empty() ? 0.0 : totalMs / moves.size();
-    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", moves.size(), moved,
+    const size_t grabs = moves.size() - cuts;
+    const double meanMs = grabs == 0 ? 0.0 : totalMs / grabs;
+    std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", grabs, moved,
       totalMs, meanMs, maxMs);
+    if (cuts > 0)
+    {
+      std::printf(" cuts=%zu severed=%lld cut_ms=%.3f", cuts, severed, cutMs);
+    }
     if (relaxed)
     {
       std::printf(" relax_ms=%.3f energy=%.6g", relaxMs, energy);
@@ -634,7 +662,9 @@ int main(int argc, char** argv)
   deform
     ->add_option("--moves", opt.Moves,
       "Moves, one \"i j k x y z\" per line: grab lattice element (i, j, k), 0-based, and "
-      "move it toward world position (x, y, z); '#' lines are comments")
+      "move it toward world position (x, y, z); or \"cut ax ay az bx by bz cx cy cz dx dy dz\": "
+      "sweep the blade from segment (a, b) to segment (c, d) and sever the links it crosses; "
+      "moves and cuts apply in file order; '#' lines are comments")
     ->required()
     ->type_name("MOVES.txt");
   CLI::Option* limits[3];

@@ -901,16 +901,53 @@ TEST_F(CLI, MovesNegativeIndex)
   this->ExpectBadInput(this->Deform(this->Box(), moves), moves + ":1: element (0,-1,0)");
 }
 
-TEST_F(CLI, MovesCutLineParsesButIsNotExecutedYet)
+TEST_F(CLI, MovesCutLineMalformedOrDegenerate)
 {
-  // The grammar is vtkChainMailMoveList's (issue 13 executes cuts): a malformed cut names its
-  // line like a malformed move, a well-formed one is refused before any work.
+  // The grammar is vtkChainMailMoveList's: a malformed cut names its line like a malformed
+  // move; a blade that sweeps no area names its line too, and nothing is written.
   const std::string bad = this->Moves("2 1 1 2.1 1 1\ncut 0 0 0 1 1 1\n");
   this->ExpectBadInput(this->Deform(this->Box(), bad),
     bad + ":2: expected \"cut ax ay az bx by bz cx cy cz dx dy dz\", got \"cut 0 0 0 1 1 1\"");
-  const std::string good = this->Moves("2 1 1 2.1 1 1\n\ncut 0 0 -1 0 0 9 9 0 -1 9 0 9\n");
-  this->ExpectBadInput(
-    this->Deform(this->Box(), good), good + ":3: cut lines are not supported yet");
+  const std::string flat = this->Moves("2 1 1 2.1 1 1\n\ncut 1 1 1 1 1 1 2 2 2 2 2 2\n");
+  this->ExpectBadInput(this->Deform(this->Box(), flat), flat + ":3: the blade sweeps no area");
+}
+
+// Issue 13: a cut line severs the links it crosses, in file order with the moves: the grid
+// (5x4x3) cut between i = 1 and 2, then its i = 4 face pulled: the i <= 1 side stays.
+TEST_F(CLI, MovesCutLineSeversAndMovesInterleave)
+{
+  const std::string moves = this->Moves("2 1 1 2.05 1 1\n"
+                                        "cut 1.5 -1 -1 1.5 -1 9 1.5 9 -1 1.5 9 9\n"
+                                        "4 1 1 9 1 1\n");
+  const Result r = this->Deform(this->Box(), moves, { "--stats" });
+  ExpectSuccess(r);
+  EXPECT_NE(r.Out.find("moves=2 "), std::string::npos) << r.Out;
+  EXPECT_NE(r.Out.find("cuts=1 severed=12"), std::string::npos) << r.Out;
+  auto out = this->ReadOutput();
+  vtkDataArray* severed = out->GetPointData()->GetArray("SeveredLinks");
+  vtkDataArray* pieces = out->GetPointData()->GetArray("ComponentId");
+  ASSERT_NE(severed, nullptr);
+  ASSERT_NE(pieces, nullptr);
+  auto rest = MakeGrid(5, 4, 3);
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    const int i = static_cast<int>(id % 5);
+    EXPECT_EQ(severed->GetComponent(id, 0), i == 1 ? 1.0 : 0.0) << id;
+    double x[3], x0[3];
+    out->GetPoint(id, x);
+    rest->GetPoint(id, x0);
+    if (i <= 1)
+    {
+      // Moved only by the first move (before the cut), which reaches no further than i = 1's
+      // slack: the second move must not have moved them at all.
+      EXPECT_NEAR(x[0], x0[0], 0.1) << id;
+      EXPECT_NE(pieces->GetComponent(id, 0), pieces->GetComponent(4 + 5 * (1 + 4 * 1), 0));
+    }
+    else
+    {
+      EXPECT_GT(x[0], x0[0] + 2.0) << id;
+    }
+  }
 }
 
 //------------------------------------------------------------------------------
