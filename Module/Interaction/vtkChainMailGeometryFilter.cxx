@@ -15,6 +15,7 @@
 #include "vtkPolyData.h"
 #include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
 #include <cmath>
@@ -155,51 +156,46 @@ void vtkChainMailGeometryFilter::BuildQuads(const int dims[3],
       {
         const vtkIdType p0 = u * stride[b] + v * stride[c];
         const vtkIdType q[4] = { p0, p0 + stride[b], p0 + stride[b] + stride[c], p0 + stride[c] };
-        if (exists[q[0]] && exists[q[1]] && exists[q[2]] && exists[q[3]])
+        // A quad with a cut edge opens, like a cut cell.
+        const bool cut = !this->SeveredCopy.empty() &&
+          (((this->SeveredCopy[q[0]] >> b) & 1) || ((this->SeveredCopy[q[0]] >> c) & 1) ||
+            ((this->SeveredCopy[q[1]] >> c) & 1) || ((this->SeveredCopy[q[3]] >> b) & 1));
+        if (exists[q[0]] && exists[q[1]] && exists[q[2]] && exists[q[3]] && !cut)
         {
           corners.insert(corners.end(), q, q + 4);
+          this->QuadOwner.push_back(p0);
         }
       }
     }
     return;
   }
 
-  // A cell exists when its 8 corners do; a face of an existing cell is on the boundary when
-  // the cell across it does not exist.
+  // A cell is solid when its 8 corners exist and none of its 12 links is cut; a face of a
+  // solid cell is on the boundary when the cell across it is not solid. A cut opens the
+  // cells it crosses, so the faces of the solid cells beside it are the exposed faces.
   const int cd[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
   const vtkIdType ncells = static_cast<vtkIdType>(cd[0]) * cd[1] * cd[2];
-  std::vector<unsigned char> cell(ncells, 0);
-  int first[3] = { -1, -1, -1 };
-  for (int k = 0; k < cd[2]; ++k)
+  this->ExistsCopy = exists;
+  this->CellSolid.assign(ncells, 0);
+  const int all[6] = { 0, cd[0] - 1, 0, cd[1] - 1, 0, cd[2] - 1 };
+  this->UpdateCells(all);
+  // The lattice axes map onto +x, +y, +z in some order; cells never invert, so one cell
+  // says whether (i, j, k) is right-handed, and that fixes every face's outward winding.
+  vtkIdType origin = -1;
+  for (vtkIdType c = 0; c < ncells && origin < 0; ++c)
   {
-    for (int j = 0; j < cd[1]; ++j)
+    if (this->CellSolid[c])
     {
-      for (int i = 0; i < cd[0]; ++i)
-      {
-        const vtkIdType p = id(i, j, k);
-        bool all = true;
-        for (int c = 0; c < 8 && all; ++c)
-        {
-          all = exists[p + (c & 1) + ((c >> 1) & 1) * sj + ((c >> 2) & 1) * sk] != 0;
-        }
-        cell[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)] = all;
-        if (all && first[0] < 0)
-        {
-          first[0] = i;
-          first[1] = j;
-          first[2] = k;
-        }
-      }
+      const int i = static_cast<int>(c % cd[0]), j = static_cast<int>((c / cd[0]) % cd[1]),
+                k = static_cast<int>(c / (static_cast<vtkIdType>(cd[0]) * cd[1]));
+      origin = id(i, j, k);
     }
   }
-  if (first[0] < 0)
+  if (origin < 0)
   {
     return;
   }
-  // The lattice axes map onto +x, +y, +z in some order; cells never invert, so one cell
-  // says whether (i, j, k) is right-handed, and that fixes every face's outward winding.
   double p0[3], e[3][3];
-  const vtkIdType origin = id(first[0], first[1], first[2]);
   points->GetPoint(origin, p0);
   for (int a = 0; a < 3; ++a)
   {
@@ -212,24 +208,62 @@ void vtkChainMailGeometryFilter::BuildQuads(const int dims[3],
   const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
     e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
     e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-  const bool rightHanded = det >= 0.0;
+  this->RightHanded = det >= 0.0;
+  this->EmitFaces(all, corners);
+}
 
+void vtkChainMailGeometryFilter::UpdateCells(const int region[6])
+{
+  const int* dims = this->BuiltDims;
+  const int cd[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  const vtkIdType sj = dims[0], sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+  const unsigned char* m = this->SeveredCopy.empty() ? nullptr : this->SeveredCopy.data();
+  for (int k = region[4]; k <= region[5]; ++k)
+  {
+    for (int j = region[2]; j <= region[3]; ++j)
+    {
+      for (int i = region[0]; i <= region[1]; ++i)
+      {
+        const vtkIdType p = i + sj * j + sk * k;
+        bool solid = true;
+        for (int c = 0; c < 8 && solid; ++c)
+        {
+          solid = this->ExistsCopy[p + (c & 1) + ((c >> 1) & 1) * sj + ((c >> 2) & 1) * sk] != 0;
+        }
+        // The 12 edges: 4 along each axis, owned by the corners on that axis' low face.
+        solid = solid &&
+          (!m ||
+            (!(m[p] & 7) && !(m[p + 1] & 6) && !(m[p + sj] & 5) && !(m[p + sk] & 3) &&
+              !(m[p + 1 + sj] & 4) && !(m[p + 1 + sk] & 2) && !(m[p + sj + sk] & 1)));
+        this->CellSolid[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)] = solid;
+      }
+    }
+  }
+}
+
+void vtkChainMailGeometryFilter::EmitFaces(const int region[6], std::vector<vtkIdType>& corners)
+{
+  const int* dims = this->BuiltDims;
+  const int cd[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  const vtkIdType sj = dims[0], sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+  const vtkIdType stride[3] = { 1, sj, sk };
   auto cellExists = [&](int i, int j, int k)
   {
     return i >= 0 && j >= 0 && k >= 0 && i < cd[0] && j < cd[1] && k < cd[2] &&
-      cell[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)];
+      this->CellSolid[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)];
   };
-  for (int k = 0; k < cd[2]; ++k)
+  for (int k = region[4]; k <= region[5]; ++k)
   {
-    for (int j = 0; j < cd[1]; ++j)
+    for (int j = region[2]; j <= region[3]; ++j)
     {
-      for (int i = 0; i < cd[0]; ++i)
+      for (int i = region[0]; i <= region[1]; ++i)
       {
-        if (!cell[i + cd[0] * (j + static_cast<vtkIdType>(cd[1]) * k)])
+        if (!cellExists(i, j, k))
         {
           continue;
         }
         const int ijk[3] = { i, j, k };
+        const vtkIdType owner = i + sj * j + sk * k;
         for (int a = 0; a < 3; ++a)
         {
           for (int s = 0; s < 2; ++s)
@@ -241,18 +275,20 @@ void vtkChainMailGeometryFilter::BuildQuads(const int dims[3],
               continue;
             }
             const int b = (a + 1) % 3, c = (a + 2) % 3;
-            const vtkIdType base = id(ijk[0], ijk[1], ijk[2]) + s * stride[a];
+            const vtkIdType base = owner + s * stride[a];
             vtkIdType q[4] = { base, base + stride[b], base + stride[b] + stride[c],
               base + stride[c] };
             // (b, c) order winds toward +a: reverse it for the -a face, and for a
             // left-handed lattice.
-            if ((s == 0) == rightHanded)
+            if ((s == 0) == this->RightHanded)
             {
               std::swap(q[1], q[3]);
             }
             corners.insert(corners.end(), q, q + 4);
+            this->QuadOwner.push_back(owner);
           }
         }
+        (void)ijk;
       }
     }
   }
@@ -317,7 +353,8 @@ bool vtkChainMailGeometryFilter::BuildTopology(
             const vtkIdType id = i + sj * j + sk * k;
             for (int a = 0; a < 3; ++a)
             {
-              if (exists[id] && ijk[a] + 1 < dims[a] && exists[id + stride[a]])
+              if (exists[id] && ijk[a] + 1 < dims[a] && exists[id + stride[a]] &&
+                (this->SeveredCopy.empty() || !((this->SeveredCopy[id] >> a) & 1)))
               {
                 conn.push_back(id);
                 conn.push_back(id + stride[a]);
@@ -369,11 +406,24 @@ bool vtkChainMailGeometryFilter::BuildTopology(
                                                                       << "x" << dims[2] << ".");
       return false;
     }
-    this->BuildQuads(dims, exists, flat, input->GetPoints(), this->QuadCorners);
-    for (vtkIdType e : this->QuadCorners)
+    this->QuadInput.clear();
+    this->QuadOwner.clear();
+    this->BuildQuads(dims, exists, flat, input->GetPoints(), this->QuadInput);
+    this->Uses.assign(n, 0);
+    for (vtkIdType e : this->QuadInput)
     {
-      map[e] = 0;
+      ++this->Uses[e];
     }
+    this->Map.assign(n, -1);
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      if (this->Uses[id])
+      {
+        this->Elements.push_back(id);
+      }
+    }
+    this->FinishQuads();
+    return true;
   }
   for (vtkIdType id = 0; id < n; ++id)
   {
@@ -411,9 +461,44 @@ bool vtkChainMailGeometryFilter::BuildTopology(
     return true;
   }
 
-  for (vtkIdType& e : this->QuadCorners)
+  return true;
+}
+
+// The compact output of the quad modes from QuadInput and Elements (sorted input ids): what
+// a build and an update after a cut share. O(surface).
+void vtkChainMailGeometryFilter::FinishQuads()
+{
+  const int* dims = this->BuiltDims;
+  const vtkIdType np = static_cast<vtkIdType>(this->Elements.size());
+  for (vtkIdType p = 0; p < np; ++p)
   {
-    e = map[e];
+    this->Map[this->Elements[p]] = p;
+  }
+  const vtkIdType rows = static_cast<vtkIdType>(dims[1]) * dims[2];
+  this->RowStart.assign(rows + 1, np);
+  for (vtkIdType p = np; p-- > 0;)
+  {
+    this->RowStart[this->Elements[p] / dims[0]] = p;
+  }
+  for (vtkIdType r = rows; r-- > 0;)
+  {
+    this->RowStart[r] = std::min(this->RowStart[r], this->RowStart[r + 1]);
+  }
+  // New arrays: a consumer may still hold the old ones.
+  this->ElementIds = vtkSmartPointer<vtkIdTypeArray>::New();
+  this->ElementIds->SetName("ElementId");
+  this->ElementIds->SetNumberOfValues(np);
+  std::copy(this->Elements.begin(), this->Elements.end(), this->ElementIds->GetPointer(0));
+  this->OutPoints = vtkSmartPointer<vtkPoints>::New();
+  this->OutPoints->SetDataTypeToFloat();
+  this->OutPoints->SetNumberOfPoints(np);
+  this->Gathered.clear();
+  this->OutDisplacement = nullptr;
+
+  this->QuadCorners.resize(this->QuadInput.size());
+  for (size_t c = 0; c < this->QuadInput.size(); ++c)
+  {
+    this->QuadCorners[c] = this->Map[this->QuadInput[c]];
   }
   this->Polys = MakeCells(this->QuadCorners, 4);
   const vtkIdType nq = static_cast<vtkIdType>(this->QuadCorners.size()) / 4;
@@ -443,6 +528,114 @@ bool vtkChainMailGeometryFilter::BuildTopology(
   this->QuadStamp.assign(nq, 0);
   this->PointStamp.assign(np, 0);
   this->Stamp = 0;
+}
+
+bool vtkChainMailGeometryFilter::UpdateAfterCut(const int changed[6])
+{
+  const int* dims = this->BuiltDims;
+  const bool flat = dims[0] == 1 || dims[1] == 1 || dims[2] == 1;
+  if (this->Mode != Surface || flat || this->CellSolid.empty())
+  {
+    return false; // the caller rebuilds
+  }
+  ++this->CutUpdateCount;
+  const int cd[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  // The cells holding a changed link (its owner is their corner on the low side), and the
+  // cells beside those, whose faces toward them may open or close.
+  int cells[6], faces[6];
+  for (int a = 0; a < 3; ++a)
+  {
+    cells[2 * a] = std::max(0, changed[2 * a] - 1);
+    cells[2 * a + 1] = std::min(cd[a] - 1, changed[2 * a + 1]);
+    faces[2 * a] = std::max(0, cells[2 * a] - 1);
+    faces[2 * a + 1] = std::min(cd[a] - 1, cells[2 * a + 1] + 1);
+    if (cells[2 * a] > cells[2 * a + 1])
+    {
+      return true; // no cell there: nothing to show changes
+    }
+  }
+  this->UpdateCells(cells);
+  const vtkIdType sj = dims[0], sk = static_cast<vtkIdType>(dims[0]) * dims[1];
+  auto inFaces = [&](vtkIdType owner)
+  {
+    const int i = static_cast<int>(owner % sj), j = static_cast<int>((owner / sj) % dims[1]),
+              k = static_cast<int>(owner / sk);
+    return i >= faces[0] && i <= faces[1] && j >= faces[2] && j <= faces[3] && k >= faces[4] &&
+      k <= faces[5];
+  };
+  // Drop the quads of the cells around the cut, then emit theirs again.
+  std::vector<vtkIdType> gone, added;
+  size_t keep = 0;
+  const size_t nq = this->QuadOwner.size();
+  for (size_t q = 0; q < nq; ++q)
+  {
+    if (inFaces(this->QuadOwner[q]))
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        const vtkIdType e = this->QuadInput[4 * q + c];
+        if (--this->Uses[e] == 0)
+        {
+          gone.push_back(e);
+        }
+      }
+      continue;
+    }
+    if (keep != q)
+    {
+      this->QuadOwner[keep] = this->QuadOwner[q];
+      std::copy_n(&this->QuadInput[4 * q], 4, &this->QuadInput[4 * keep]);
+    }
+    ++keep;
+  }
+  this->QuadOwner.resize(keep);
+  this->QuadInput.resize(4 * keep);
+  this->EmitFaces(faces, this->QuadInput);
+  for (size_t c = 4 * keep; c < this->QuadInput.size(); ++c)
+  {
+    const vtkIdType e = this->QuadInput[c];
+    if (this->Uses[e]++ == 0)
+    {
+      added.push_back(e);
+    }
+  }
+  // Elements stay in input id order: merge the survivors with the newly shown.
+  std::sort(added.begin(), added.end());
+  added.erase(std::unique(added.begin(), added.end()), added.end());
+  for (vtkIdType e : gone)
+  {
+    this->Map[e] = -1;
+  }
+  std::vector<vtkIdType> elements;
+  elements.reserve(this->Elements.size() + added.size());
+  auto next = added.begin();
+  for (vtkIdType e : this->Elements)
+  {
+    for (; next != added.end() && *next < e; ++next)
+    {
+      if (this->Uses[*next] > 0)
+      {
+        elements.push_back(*next);
+      }
+    }
+    if (next != added.end() && *next == e)
+    {
+      ++next; // shown before and after
+    }
+    if (this->Uses[e] > 0)
+    {
+      elements.push_back(e);
+    }
+  }
+  for (; next != added.end(); ++next)
+  {
+    if (this->Uses[*next] > 0)
+    {
+      elements.push_back(*next);
+    }
+  }
+  this->Elements.swap(elements);
+  this->FinishQuads();
   return true;
 }
 
@@ -713,7 +906,66 @@ int vtkChainMailGeometryFilter::RequestData(
     return 1;
   }
 
-  const bool build = !this->TopologyIsCurrent(input, labels, mask);
+  // The cuts of the vtkChainMailFilter upstream (its SeveredLinks array), if any.
+  vtkDataArray* severed = pd->GetArray(vtkChainMailFilter::GetSeveredLinksArrayName());
+  if (severed && (severed->GetNumberOfTuples() != n || severed->GetNumberOfComponents() != 1))
+  {
+    severed = nullptr;
+  }
+  const vtkMTimeType severedTime = severed ? severed->GetMTime() : 0;
+  const bool cutChanged = severed != this->BuiltSevered || severedTime != this->BuiltSeveredTime;
+  this->BuiltSevered = severed;
+  this->BuiltSeveredTime = severedTime;
+  bool build = !this->TopologyIsCurrent(input, labels, mask);
+  bool recut = false;
+  if (cutChanged || build)
+  {
+    // The new mask, and the point region where it differs from the one shown.
+    std::vector<unsigned char> next;
+    int changed[6] = { 0, -1, 0, -1, 0, -1 };
+    if (severed)
+    {
+      next.resize(n);
+      auto* bytes = vtkUnsignedCharArray::FastDownCast(severed);
+      for (vtkIdType id = 0; id < n; ++id)
+      {
+        next[id] =
+          bytes ? bytes->GetValue(id) : static_cast<unsigned char>(severed->GetComponent(id, 0));
+      }
+    }
+    if (!build)
+    {
+      int d[3];
+      input->GetDimensions(d);
+      int lo[3] = { d[0], d[1], d[2] }, hi[3] = { -1, -1, -1 };
+      for (vtkIdType id = 0; id < n; ++id)
+      {
+        const unsigned char was = this->SeveredCopy.empty() ? 0 : this->SeveredCopy[id];
+        const unsigned char now = next.empty() ? 0 : next[id];
+        if (was != now)
+        {
+          const int ijk[3] = { static_cast<int>(id % d[0]), static_cast<int>((id / d[0]) % d[1]),
+            static_cast<int>(id / (static_cast<vtkIdType>(d[0]) * d[1])) };
+          for (int a = 0; a < 3; ++a)
+          {
+            lo[a] = std::min(lo[a], ijk[a]);
+            hi[a] = std::max(hi[a], ijk[a]);
+          }
+        }
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        changed[2 * a] = lo[a];
+        changed[2 * a + 1] = hi[a];
+      }
+    }
+    this->SeveredCopy.swap(next);
+    if (!build && changed[0] <= changed[1])
+    {
+      recut = this->UpdateAfterCut(changed);
+      build = !recut;
+    }
+  }
   if (build)
   {
     std::vector<unsigned char> exists(n, 1);
@@ -737,9 +989,9 @@ int vtkChainMailGeometryFilter::RequestData(
   }
   else
   {
-    this->GatherStaticArrays(input, build);
-    this->UpdatePoints(input, build);
-    this->UpdateNormals(build);
+    this->GatherStaticArrays(input, build || recut);
+    this->UpdatePoints(input, build || recut);
+    this->UpdateNormals(build || recut);
     output->SetPoints(this->OutPoints);
     for (const GatheredArray& g : this->Gathered)
     {

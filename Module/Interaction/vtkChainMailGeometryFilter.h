@@ -107,6 +107,8 @@ public:
 
   /** How many times the topology was built (for tests and profiling). */
   vtkGetMacro(TopologyBuildCount, int);
+  /** How many times a cut was shown by updating only the cells around it. */
+  vtkGetMacro(CutUpdateCount, int);
 
   /** Output points whose position changed in the last execution (all of them after a build). */
   vtkGetMacro(LastUpdatedPointCount, vtkIdType);
@@ -123,6 +125,14 @@ protected:
   bool BuildTopology(vtkStructuredGrid* input, const std::vector<unsigned char>& exists);
   void BuildQuads(const int dims[3], const std::vector<unsigned char>& exists, bool flat,
     vtkPoints* points, std::vector<vtkIdType>& corners);
+  // Cell solidity (8 corners, 12 intact links) and the boundary faces in a cell region
+  // (imin, imax, ...); FinishQuads builds the output from QuadInput and Elements.
+  void UpdateCells(const int region[6]);
+  void EmitFaces(const int region[6], std::vector<vtkIdType>& corners);
+  void FinishQuads();
+  // After the severed links changed in the point region `changed`: only the cells around it
+  // are looked at again. False when the mode needs a rebuild instead.
+  bool UpdateAfterCut(const int changed[6]);
   void GatherStaticArrays(vtkStructuredGrid* input, bool force);
   void UpdatePoints(vtkStructuredGrid* input, bool all);
   void UpdateNormals(bool all);
@@ -131,6 +141,7 @@ protected:
   char* LabelArrayName = nullptr;
   char* MaskArrayName = nullptr;
   int TopologyBuildCount = 0;
+  int CutUpdateCount = 0;
   vtkIdType LastUpdatedPointCount = 0;
   vtkIdType LastComparedPointCount = 0;
   bool PassDisplacement = true;
@@ -143,6 +154,17 @@ protected:
   vtkDataArray* BuiltMask = nullptr;
   vtkMTimeType BuiltLabelsTime = 0;
   vtkMTimeType BuiltMaskTime = 0;
+  // The input's SeveredLinks when the topology was last made (compared by address and time).
+  vtkDataArray* BuiltSevered = nullptr;
+  vtkMTimeType BuiltSeveredTime = 0;
+  std::vector<unsigned char> SeveredCopy; // its values then (empty: no cut)
+  std::vector<unsigned char> ExistsCopy;  // the existence rule's result then
+  std::vector<unsigned char> CellSolid;   // per cell (Surface mode on 3D grids)
+  bool RightHanded = true;
+  std::vector<vtkIdType> QuadInput; // quad corners as input point ids
+  std::vector<vtkIdType> QuadOwner; // per quad: the min corner of the cell (or quad) it shows
+  std::vector<int> Uses;            // per input point: quads it is a corner of
+  std::vector<vtkIdType> Map;       // per input point: its output point, -1 when not shown
 
   // The cached output.
   bool SharesPoints = false;            // Points and Links show the input's points

@@ -7,7 +7,8 @@ file(MAKE_DIRECTORY "${chainmail_render_temp_dir}")
 
 add_executable(chainmail_geometry_tests
   ChainMailRenderingTestUtilities.cxx
-  TestChainMailGeometryFilter.cxx)
+  TestChainMailGeometryFilter.cxx
+  TestChainMailCutGeometry.cxx)
 target_link_libraries(chainmail_geometry_tests PRIVATE
   ChainMail::Interaction
   ChainMail::Deformation
