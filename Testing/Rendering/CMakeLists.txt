@@ -31,7 +31,8 @@ set(chainmail_render_modules
 add_executable(chainmail_rendering_tests
   ChainMailRenderingTestUtilities.cxx
   TestChainMailRendering.cxx
-  TestChainMailGrabWidget.cxx)
+  TestChainMailGrabWidget.cxx
+  TestChainMailCutRendering.cxx)
 target_link_libraries(chainmail_rendering_tests PRIVATE
   ChainMail::Interaction
   ChainMail::Deformation
