@@ -895,13 +895,19 @@ void vtkChainMailFilter::AddCutArrays(vtkStructuredGrid* output)
   const vtkMTimeType t = this->Lattice->GetSeveredTime();
   if (!this->SeveredArray || t != this->CutArraysTime)
   {
-    // Only when the cuts changed: components follow the links, never the moves.
-    this->SeveredArray = vtkSmartPointer<vtkUnsignedCharArray>::New();
-    this->SeveredArray->SetName(GetSeveredLinksArrayName());
+    // Only when the cuts changed: components follow the links, never the moves. The arrays
+    // are refilled in place (as Displacement is): new pages cost more than the fill.
+    if (!this->SeveredArray)
+    {
+      this->SeveredArray = vtkSmartPointer<vtkUnsignedCharArray>::New();
+      this->SeveredArray->SetName(GetSeveredLinksArrayName());
+      this->ComponentIds = vtkSmartPointer<vtkIntArray>::New();
+      this->ComponentIds->SetName(GetComponentIdArrayName());
+    }
     this->Lattice->GetSeveredLinks(this->SeveredArray);
-    this->ComponentIds = vtkSmartPointer<vtkIntArray>::New();
-    this->ComponentIds->SetName(GetComponentIdArrayName());
     this->NumberOfComponents = this->Lattice->ComputeComponents(this->ComponentIds);
+    this->SeveredArray->Modified();
+    this->ComponentIds->Modified();
     this->CutArraysTime = t;
   }
   pd->AddArray(this->SeveredArray);
@@ -938,6 +944,7 @@ void vtkChainMailFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RelaxationRate: " << this->RelaxationRate << "\n";
   os << indent << "NumberOfObstacles: " << this->Obstacles.size() << "\n";
   os << indent << "NumberOfColliders: " << this->GetNumberOfColliders() << "\n";
+  os << indent << "NumberOfComponents: " << this->NumberOfComponents << "\n";
   os << indent << "Walls: " << (this->HasWalls ? "" : "(none)");
   if (this->HasWalls)
   {

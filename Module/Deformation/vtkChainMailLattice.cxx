@@ -1215,6 +1215,8 @@ void vtkChainMailLattice::PrintSelf(ostream& os, vtkIndent indent)
   print3("ElasticStretch", this->DefaultTissue.ElasticStretch);
   print3("ElasticShear", this->DefaultTissue.ElasticShear);
   os << indent << "RelaxationRate: " << this->DefaultTissue.Relaxation << "\n";
+  os << indent << "NumberOfSeveredLinks: " << this->GetNumberOfSeveredLinks() << "\n";
+  os << indent << "LastTornCount: " << this->LastTornCount << "\n";
   os << indent << "TissueTable: " << (this->HasTissueTable ? "yes" : "no") << "\n";
   os << indent << "Uniform: " << (this->IsUniform() ? "yes" : "no") << "\n";
   os << indent << "NumberOfPinned: " << this->GetNumberOfPinned() << "\n";

@@ -480,52 +480,86 @@ int vtkChainMailLattice::ComputeComponents(vtkIntArray* ids) const
     return 0;
   }
   const vtkInternals& in = *this->Internals;
-  std::vector<int> label(in.N, -1);
-  std::vector<vtkIdType> stack;
-  int count = 0;
-  for (vtkIdType seed = 0; seed < in.N; ++seed)
+  // Union-find in one pass over the lattice in memory order (each element joins its -i, -j,
+  // -k neighbours across surviving links), then the roots numbered in order of first
+  // appearance: no queue, no index division.
+  // Kept between calls: fresh pages for 8 bytes an element cost more than the labelling.
+  std::vector<vtkIdType>& parent = in.ComponentParent;
+  parent.assign(in.N, -1);
+  auto find = [&](vtkIdType e)
   {
-    if (label[seed] >= 0 || !in.Exists(seed))
+    while (parent[e] != e)
     {
-      continue;
+      parent[e] = parent[parent[e]]; // path halving
+      e = parent[e];
     }
-    label[seed] = count;
-    stack.push_back(seed);
-    while (!stack.empty())
+    return e;
+  };
+  auto unite = [&](vtkIdType a, vtkIdType b)
+  {
+    a = find(a);
+    b = find(b);
+    if (a != b)
     {
-      const vtkIdType e = stack.back();
-      stack.pop_back();
-      int ijk[3];
-      in.Ijk(e, ijk);
-      for (int a = 0; a < 3; ++a)
+      parent[std::max(a, b)] = std::min(a, b); // the lower id stays the root
+    }
+  };
+  const vtkIdType s1 = in.Stride[1], s2 = in.Stride[2];
+  const bool cut = !in.Limits.Severed.empty();
+  const unsigned char* m = cut ? in.Limits.Severed.data() : nullptr;
+  vtkIdType e = 0;
+  for (int k = 0; k < in.Dims[2]; ++k)
+  {
+    for (int j = 0; j < in.Dims[1]; ++j)
+    {
+      for (int i = 0; i < in.Dims[0]; ++i, ++e)
       {
-        if (ijk[a] + 1 < in.Dims[a] && !in.Limits.IsSevered(e, a))
+        if (!in.Exists(e))
         {
-          const vtkIdType nb = e + in.Stride[a];
-          if (label[nb] < 0 && in.Exists(nb))
-          {
-            label[nb] = count;
-            stack.push_back(nb);
-          }
+          continue;
         }
-        if (ijk[a] > 0 && !in.Limits.IsSevered(e - in.Stride[a], a))
+        parent[e] = e;
+        if (i > 0 && parent[e - 1] >= 0 && !(m && (m[e - 1] & 1)))
         {
-          const vtkIdType nb = e - in.Stride[a];
-          if (label[nb] < 0 && in.Exists(nb))
-          {
-            label[nb] = count;
-            stack.push_back(nb);
-          }
+          unite(e - 1, e);
+        }
+        if (j > 0 && parent[e - s1] >= 0 && !(m && (m[e - s1] & 2)))
+        {
+          unite(e - s1, e);
+        }
+        if (k > 0 && parent[e - s2] >= 0 && !(m && (m[e - s2] & 4)))
+        {
+          unite(e - s2, e);
         }
       }
     }
-    ++count;
   }
+  // Roots are the least id of their component, so one pass in id order numbers them (the
+  // root's number is kept in its parent slot, as -2 - number).
+  int count = 0;
+  int* label = nullptr;
   if (ids)
   {
     ids->SetNumberOfComponents(1);
     ids->SetNumberOfTuples(in.N);
-    std::copy(label.begin(), label.end(), ids->GetPointer(0));
+    label = ids->GetPointer(0);
+  }
+  for (vtkIdType id = 0; id < in.N; ++id)
+  {
+    int value = -1;
+    if (parent[id] == id)
+    {
+      value = count++;
+    }
+    else if (parent[id] >= 0)
+    {
+      const vtkIdType root = find(id);
+      value = label ? label[root] : -1;
+    }
+    if (label)
+    {
+      label[id] = value;
+    }
   }
   return count;
 }

@@ -564,8 +564,9 @@ public:
   bool CellIntact(vtkIdType minCorner) const;
   // The link to tear after a move (the moved list holds the old positions): false if none.
   bool MostDemandedTear(vtkIdType grabbed, vtkIdType& owner, int& axis) const;
-  vtkTimeStamp SeveredTime;            // when the mask last changed
-  Box3 LastSeveredBox = Box3::Empty(); // cut since GetSeveredRegion last cleared it
+  mutable std::vector<vtkIdType> ComponentParent; // ComputeComponents' scratch
+  vtkTimeStamp SeveredTime;                       // when the mask last changed
+  Box3 LastSeveredBox = Box3::Empty();            // cut since GetSeveredRegion last cleared it
 
   // Relaxation (vtkChainMailLatticeRelaxation.cxx).
   double RelaxSweep(vtkIdType held);

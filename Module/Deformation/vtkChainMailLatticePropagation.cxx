@@ -437,9 +437,11 @@ struct DryRun
 // bound and queues the neighbours, from which the search goes on wherever the move now
 // reaches further. Nothing of that depends on the state, so moves, relaxation or a new
 // state in between leave it valid.
-template <typename T, typename Touch>
-bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
-  double grabbed, Touch&& touch, DryRun* dry = nullptr, bool reuse = false)
+// Cuts: whether the object has severed links. A template argument, so that the search of an
+// uncut object, the hottest loop of the general path, tests no mask per neighbour.
+template <bool Cuts, typename T, typename Touch>
+bool BoundSearchOver(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
+  double grabbed, Touch&& touch, DryRun* dry, bool reuse)
 {
   const size_t m = in.Limits.Materials.size();
   // Weights and reduced weights, [((dir * m + mp) * m + me) * 3 + axis] * 2 (+ 1).
@@ -722,7 +724,7 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
     auto offer = [&](vtkIdType n, int dir, int a) CHAINMAIL_ALWAYS_INLINE
     {
       const int mn = material[n];
-      if (!mn || (severed && ((severed[dir == 0 ? e : n] >> a) & 1)))
+      if (!mn || (Cuts && ((severed[dir == 0 ? e : n] >> a) & 1)))
       {
         return;
       }
@@ -869,6 +871,15 @@ bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sig
   return true;
 }
 
+template <typename T, typename Touch>
+bool BoundSearch(Internals& in, T* X, const T* R, vtkIdType g, int c, double sign, uint32_t run,
+  double grabbed, Touch&& touch, DryRun* dry = nullptr, bool reuse = false)
+{
+  return in.Limits.Severed.empty()
+    ? BoundSearchOver<false>(in, X, R, g, c, sign, run, grabbed, touch, dry, reuse)
+    : BoundSearchOver<true>(in, X, R, g, c, sign, run, grabbed, touch, dry, reuse);
+}
+
 // The general path: varying limits and non-convex objects. The homogeneous closed form
 // clamp(x, P + R(offset)) generalises exactly: per component, every element of the grabbed
 // element's connected component goes to clamp(old, L, U), L and U the longest and shortest
@@ -952,7 +963,7 @@ enum class SweepResult
 
 // Clamp element e (di, dj, dk steps out in octant s) into the intersection of
 // its predecessors' link boxes.
-template <typename T>
+template <bool Cuts, typename T>
 inline SweepResult PlaceBetweenPredecessors(
   Internals& in, T* X, vtkIdType e, int di, int dj, int dk, const int s[3], uint32_t stamp)
 {
@@ -972,7 +983,7 @@ inline SweepResult PlaceBetweenPredecessors(
     }
     const vtkIdType pr = e - s[a] * in.Stride[a];
     const int mp = material[pr];
-    if (mp == 0 || in.Limits.IsSevered(s[a] > 0 ? pr : e, a))
+    if (mp == 0 || (Cuts && ((in.Limits.Severed[s[a] > 0 ? pr : e] >> a) & 1)))
     {
       continue;
     }
@@ -1013,8 +1024,8 @@ inline SweepResult PlaceBetweenPredecessors(
   return SweepResult::Done;
 }
 
-template <typename T>
-SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
+template <bool Cuts, typename T>
+SweepResult OctantSweepOver(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
 {
   const int* dims = in.Dims;
   const vtkIdType g = gi + gj * in.Stride[1] + gk * in.Stride[2];
@@ -1103,7 +1114,7 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
           }
           if (in.Limits.MaterialOf[e])
           {
-            const SweepResult r = PlaceBetweenPredecessors(in, X, e, di, dj, dk, s, stamp);
+            const SweepResult r = PlaceBetweenPredecessors<Cuts>(in, X, e, di, dj, dk, s, stamp);
             if (r != SweepResult::Done)
             {
               return r;
@@ -1135,6 +1146,13 @@ SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const doubl
     }
   }
   return SweepResult::Done;
+}
+
+template <typename T>
+SweepResult OctantSweep(Internals& in, T* X, int gi, int gj, int gk, const double target[3])
+{
+  return in.Limits.Severed.empty() ? OctantSweepOver<false>(in, X, gi, gj, gk, target)
+                                   : OctantSweepOver<true>(in, X, gi, gj, gk, target);
 }
 
 //------------------------------------------------------------------------------

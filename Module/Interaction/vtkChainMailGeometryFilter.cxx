@@ -1032,6 +1032,7 @@ void vtkChainMailGeometryFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaskArrayName: " << (this->MaskArrayName ? this->MaskArrayName : "(none)")
      << "\n";
   os << indent << "TopologyBuildCount: " << this->TopologyBuildCount << "\n";
+  os << indent << "CutUpdateCount: " << this->CutUpdateCount << "\n";
   os << indent << "LastUpdatedPointCount: " << this->LastUpdatedPointCount << "\n";
   os << indent << "LastComparedPointCount: " << this->LastComparedPointCount << "\n";
   os << indent << "PassDisplacement: " << this->PassDisplacement << "\n";

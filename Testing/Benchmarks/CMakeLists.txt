@@ -60,6 +60,24 @@ if (CHAINMAIL_ENABLE_SESSION)
     LABELS benchmark)
 endif ()
 
+# Cutting (issue 13): the scalpel sweep and the surface update after a cut (no rendering).
+if (CHAINMAIL_ENABLE_INTERACTION)
+  add_executable(chainmail_cut_benchmarks ChainMailCutBenchmarks.cxx)
+  target_link_libraries(chainmail_cut_benchmarks PRIVATE
+    ChainMail::Interaction
+    ChainMail::Deformation
+    VTK::CommonCore
+    VTK::CommonDataModel
+    benchmark::benchmark)
+  target_compile_options(chainmail_cut_benchmarks PRIVATE ${CHAINMAIL_WARNING_FLAGS})
+  add_test(NAME chainmail_cut_benchmarks_smoke
+    COMMAND chainmail_cut_benchmarks "--benchmark_filter=CutSweep/n:64/"
+      --benchmark_min_time=0.01)
+  set_tests_properties(chainmail_cut_benchmarks_smoke PROPERTIES
+    FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+    LABELS benchmark)
+endif ()
+
 # Frames while dragging with the grab widget's calls (renders: runs under Xvfb).
 if (CHAINMAIL_ENABLE_INTERACTION)
   set(chainmail_interaction_bench_modules VTK::InteractionStyle VTK::RenderingOpenGL2

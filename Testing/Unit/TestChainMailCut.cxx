@@ -670,3 +670,19 @@ TEST(Cut, FilterCutsAndCarriesTheMask)
   EXPECT_EQ(again->GetLattice()->GetNumberOfSeveredLinks(), 9);
   EXPECT_EQ(again->GetNumberOfComponents(), 2);
 }
+
+// Collisions: a cell with a cut link is open (no solid), the cells beside it stay solid.
+TEST(Cut, CutCellsAreNotSolid)
+{
+  Grid grid;
+  grid.Dims[0] = grid.Dims[1] = grid.Dims[2] = 5;
+  auto lattice = MakeLattice(grid, Limits());
+  const double inCut[3] = { 2.5, 2.5, 2.5 }, beside[3] = { 1.5, 2.5, 2.5 };
+  EXPECT_TRUE(lattice->ContainsPoint(inCut));
+  EXPECT_TRUE(lattice->ContainsPoint(beside));
+  // The +k link of the cell's corner (3, 3, 2): one of its 12 edges.
+  ASSERT_TRUE(lattice->SeverLink(3, 3, 2, 2));
+  EXPECT_FALSE(lattice->SeverLink(3, 3, 2, 2)) << "already cut";
+  EXPECT_FALSE(lattice->ContainsPoint(inCut));
+  EXPECT_TRUE(lattice->ContainsPoint(beside));
+}
