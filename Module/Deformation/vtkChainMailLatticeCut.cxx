@@ -222,8 +222,11 @@ vtkIdType vtkChainMailLattice::Cut(
         for (int c = 0; c < 3; ++c)
         {
           const double h = in.RestLength[c] > 0.0 ? in.RestLength[c] : 1.0;
-          const double from = std::floor((lo[c] - origin[c]) / h) - 1.0;
-          const double to = std::ceil((hi[c] - origin[c]) / h) + 1.0;
+          // A rest link from index q along c spans [q, q + 1] h: it can meet [lo, hi] only
+          // from q = ceil(lo / h) - 1 to floor(hi / h) (links across c sit at q h itself).
+          // The slack covers rounding of the rest coordinates.
+          const double from = std::ceil((lo[c] - origin[c]) / h - 1e-6) - 1.0;
+          const double to = std::floor((hi[c] - origin[c]) / h + 1e-6);
           rest.Min[c] = static_cast<int>(std::max(0.0, std::min(from, in.Dims[c] - 1.0)));
           rest.Max[c] = static_cast<int>(std::max(-1.0, std::min(to, in.Dims[c] - 1.0)));
           if (to < 0.0 || from > in.Dims[c] - 1.0)
