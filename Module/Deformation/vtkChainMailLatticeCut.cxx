@@ -640,7 +640,8 @@ bool Internals::MostDemandedTear(vtkIdType g, vtkIdType& owner, int& axis) const
             // Lengths along the link's axis, oriented from its -a end to its +a end.
             const double now = dir * (static_cast<double>(X[3 * nb + a]) - X[3 * e + a]);
             const double demand = dir * (static_cast<double>(X[3 * nb + a]) - oe[a]);
-            if (now < box.Hi[a] - 1e-6 * h || !(demand > tear * h))
+            // At the limit up to rounding of the coordinates (Eps: a few ulps of them).
+            if (now < box.Hi[a] - std::max(1e-6 * h, 4.0 * this->Eps) || !(demand > tear * h))
             {
               continue;
             }
