@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -685,4 +686,60 @@ TEST(Cut, CutCellsAreNotSolid)
   EXPECT_FALSE(lattice->SeverLink(3, 3, 2, 2)) << "already cut";
   EXPECT_FALSE(lattice->ContainsPoint(inCut));
   EXPECT_TRUE(lattice->ContainsPoint(beside));
+}
+
+// Property: on random tearing objects (two tissues, one tearing, random pins), after every move
+// and every relaxation sweep each surviving link holds its limits, and a tear only ever adds
+// severed links.
+TEST(Cut, RandomTearingKeepsEverySurvivingLink)
+{
+  std::mt19937 rng(1414);
+  int tore = 0;
+  for (int trial = 0; trial < 40; ++trial)
+  {
+    const Grid grid = RandomGrid(rng, 8);
+    std::vector<Limits> byLabel = { Limits(), RandomLimits(rng), RandomLimits(rng) };
+    auto lattice = MakeLattice(grid, Limits(), trial % 2 == 1);
+    vtkNew<vtkChainMailTissueTable> table;
+    const double stretch = *std::max_element(byLabel[1].Stretch.begin(), byLabel[1].Stretch.end());
+    ASSERT_TRUE(table->SetTissue(MakeTissue(1, byLabel[1], stretch + 0.1 + 0.01 * (rng() % 20))));
+    ASSERT_TRUE(table->SetTissue(MakeTissue(2, byLabel[2])));
+    std::vector<int> label(grid.Size());
+    for (int& l : label)
+    {
+      l = rng() % 4 == 0 ? 2 : 1;
+    }
+    ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr))
+      << lattice->GetLastError();
+    vtkNew<vtkUnsignedCharArray> pins;
+    pins->SetNumberOfTuples(grid.Size());
+    pins->FillValue(0);
+    for (int p = 0; p < 2; ++p)
+    {
+      pins->SetValue(rng() % grid.Size(), 1);
+    }
+    ASSERT_TRUE(lattice->SetPinned(pins));
+    const auto severed = SeveredOf(lattice);
+    vtkIdType cut = 0;
+    for (int move = 0; move < 10; ++move)
+    {
+      const long g = rng() % grid.Size();
+      const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+        static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+        static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+      const Vec3 target = RandomTarget(rng, grid, 0.5);
+      ASSERT_GE(lattice->Move(ijk[0], ijk[1], ijk[2], target.data()), 0.0);
+      ASSERT_GE(lattice->GetNumberOfSeveredLinks(), cut);
+      cut = lattice->GetNumberOfSeveredLinks();
+      tore += lattice->GetLastTornCount() > 0;
+      ASSERT_LE(
+        MaxViolationSurviving(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
+        << "trial " << trial << " move " << move;
+      lattice->Relax(1, 0.0);
+      ASSERT_LE(
+        MaxViolationSurviving(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
+        << "trial " << trial << " move " << move << " relaxed";
+    }
+  }
+  EXPECT_GT(tore, 20);
 }
