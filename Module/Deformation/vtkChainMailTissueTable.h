@@ -17,7 +17,9 @@
  *
  * Each ratio is a number or an [i, j, k] triple; "visible" (true or false, default true) says
  * whether views draw the tissue; "anchored" (true or false, default false) pins every element
- * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins). Only
+ * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins);
+ * "tear_stretch" (a number above every stretch ratio; absent: never tears) makes the tissue
+ * tear where a move demands more of a link (see vtkChainMailLattice::Cut). Only
  * "label" is required; missing keys
  * take the defaults of Tissue below, unknown keys are ignored.
  */
