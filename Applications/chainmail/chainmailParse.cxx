@@ -111,6 +111,37 @@ std::string Quote(const std::string& text)
   return vtkChainMailOutputFile::Quote(text); // one escaping rule for every message
 }
 
+std::string OneLine(std::string text)
+{
+  for (char& c : text)
+  {
+    if (c == '\n' || c == '\r' || c == '\t')
+    {
+      c = ' ';
+    }
+  }
+  std::string out;
+  for (const char ch : text)
+  {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f)
+    {
+      char hex[8];
+      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
+      out += hex;
+    }
+    else if (!(c == ' ' && (out.empty() || out.back() == ' ')))
+    {
+      out += ch;
+    }
+  }
+  while (!out.empty() && out.back() == ' ')
+  {
+    out.pop_back();
+  }
+  return out;
+}
+
 void ParseLimit(const std::string& option, const std::string& text, LimitKind kind, double out[3])
 {
   const std::vector<std::string> pieces = SplitCommas(text);
