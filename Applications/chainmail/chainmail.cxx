@@ -137,8 +137,8 @@ std::string Where(const DeformOptions& opt, const Move& m)
   return opt.Moves + ":" + std::to_string(m.Line) + ": ";
 }
 
-// The moves file through the one MOVES parser (the viewer's too). Cut lines parse, but this
-// tool does not execute them yet: refused, naming the line.
+// The moves file through the one MOVES parser (the viewer's too): moves and cuts, in file
+// order.
 std::vector<Move> ReadMoves(const DeformOptions& opt)
 {
   vtkNew<vtkChainMailMoveList> list;
@@ -149,20 +149,24 @@ std::vector<Move> ReadMoves(const DeformOptions& opt)
   std::vector<Move> moves;
   for (int n = 0; n < list->GetNumberOfEntries(); ++n)
   {
-    const Move& m = list->GetEntry(n);
-    if (m.Kind != vtkChainMailMoveList::MOVE)
-    {
-      throw Failure(Where(opt, m) + "cut lines are not supported yet");
-    }
-    moves.push_back(m);
+    moves.push_back(list->GetEntry(n));
   }
   return moves;
+}
+
+bool IsCut(const Move& m)
+{
+  return m.Kind == vtkChainMailMoveList::CUT;
 }
 
 void CheckIndices(const std::vector<Move>& moves, const DeformOptions& opt, const int d[3])
 {
   for (const Move& m : moves)
   {
+    if (IsCut(m))
+    {
+      continue;
+    }
     const int* ijk = m.Index;
     if (ijk[0] < 0 || ijk[1] < 0 || ijk[2] < 0 || ijk[0] >= d[0] || ijk[1] >= d[1] ||
       ijk[2] >= d[2])
@@ -400,6 +404,10 @@ void CheckResolvable(vtkStructuredGrid* grid, double restLength, const std::vect
   }
   for (const Move& m : moves)
   {
+    if (IsCut(m))
+    {
+      continue; // a blade only selects links: it puts no element anywhere
+    }
     const double far =
       std::max({ std::fabs(m.Target[0]), std::fabs(m.Target[1]), std::fabs(m.Target[2]) });
     if (!vtkChainMailLattice::IsResolvable(far, restLength, floatPoints, unresolved))
@@ -419,7 +427,10 @@ struct Timings
   double MaxMs = 0.0;
   double RelaxMs = 0.0;
   double BuildMs = 0.0;
+  double CutMs = 0.0;
   long long Moved = 0;
+  long long Severed = 0;
+  std::size_t Cuts = 0;
 };
 
 // The moves in order, each followed by its relaxation, then the release relaxation.
@@ -444,6 +455,20 @@ void RunMoves(vtkChainMailFilter* filter, const std::vector<Move>& moves, const 
   vtkChainMailLattice* lattice = filter->GetLattice();
   for (const Move& m : moves)
   {
+    if (IsCut(m))
+    {
+      const Clock::time_point start = Clock::now();
+      const double* b = m.Blade;
+      t.Severed += filter->Cut(b, b + 3, b + 6, b + 9);
+      t.CutMs += since(start);
+      ++t.Cuts;
+      const std::string& why = lattice->GetLastError();
+      if (!why.empty())
+      {
+        throw Failure(Where(opt, m) + why);
+      }
+      continue;
+    }
     const Clock::time_point start = Clock::now();
     const double fraction = filter->MoveElement(m.Index[0], m.Index[1], m.Index[2], m.Target);
     const double ms = since(start);
@@ -475,9 +500,14 @@ void RunMoves(vtkChainMailFilter* filter, const std::vector<Move>& moves, const 
 void PrintStats(vtkChainMailFilter* filter, std::size_t moves, const Timings& t,
   const DeformOptions& opt, bool scanInput)
 {
-  const double meanMs = moves == 0 ? 0.0 : t.TotalMs / moves;
-  std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", moves, t.Moved,
+  const std::size_t grabs = moves - t.Cuts;
+  const double meanMs = grabs == 0 ? 0.0 : t.TotalMs / grabs;
+  std::printf("moves=%zu moved=%lld total_ms=%.3f mean_ms=%.3f max_ms=%.3f", grabs, t.Moved,
     t.TotalMs, meanMs, t.MaxMs);
+  if (t.Cuts > 0)
+  {
+    std::printf(" cuts=%zu severed=%lld cut_ms=%.3f", t.Cuts, t.Severed, t.CutMs);
+  }
   if (opt.RelaxSweeps > 0 || opt.ReleaseSweeps > 0)
   {
     std::printf(" relax_ms=%.3f energy=%.6g", t.RelaxMs, filter->GetEnergy());

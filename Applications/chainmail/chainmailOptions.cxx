@@ -188,7 +188,9 @@ CLI::App* AddDeform(CLI::App& app, DeformOptions& opt, std::vector<Relation>& re
   deform
     ->add_option("--moves", opt.Moves,
       "Moves, one \"i j k x y z\" per line: grab lattice element (i, j, k), 0-based, and "
-      "move it toward world position (x, y, z); '#' lines are comments")
+      "move it toward world position (x, y, z); or \"cut ax ay az bx by bz cx cy cz dx dy dz\": "
+      "sweep the blade from segment (a, b) to segment (c, d) and sever the links it crosses; "
+      "moves and cuts apply in file order; '#' lines are comments")
     ->required()
     ->type_name("MOVES.txt");
   const std::vector<CLI::Option*> limits = AddLimits(deform, opt);

@@ -7,7 +7,8 @@ file(MAKE_DIRECTORY "${chainmail_render_temp_dir}")
 
 add_executable(chainmail_geometry_tests
   ChainMailRenderingTestUtilities.cxx
-  TestChainMailGeometryFilter.cxx)
+  TestChainMailGeometryFilter.cxx
+  TestChainMailCutGeometry.cxx)
 target_link_libraries(chainmail_geometry_tests PRIVATE
   ChainMail::Interaction
   ChainMail::Deformation
@@ -30,7 +31,8 @@ set(chainmail_render_modules
 add_executable(chainmail_rendering_tests
   ChainMailRenderingTestUtilities.cxx
   TestChainMailRendering.cxx
-  TestChainMailGrabWidget.cxx)
+  TestChainMailGrabWidget.cxx
+  TestChainMailCutRendering.cxx)
 target_link_libraries(chainmail_rendering_tests PRIVATE
   ChainMail::Interaction
   ChainMail::Deformation

@@ -4,6 +4,7 @@ add_executable(chainmail_unit_tests
   TestChainMailFilter.cxx
   TestChainMailTissue.cxx
   TestChainMailAnchored.cxx
+  TestChainMailCut.cxx
   TestChainMailMoveList.cxx)
 target_link_libraries(chainmail_unit_tests PRIVATE
   ChainMail::Deformation
