@@ -7,6 +7,7 @@
 
 #include "vtkCallbackCommand.h"
 #include "vtkChainMailDeformedImage.h"
+#include "vtkChainMailGeometryFilter.h"
 #include "vtkChainMailGrabWidget.h"
 #include "vtkChainMailRecentFiles.h"
 #include "vtkChainMailRenderHelper.h"
@@ -124,6 +125,12 @@ ChainMailMainWindow::ChainMailMainWindow(ChainMailViewerReporter* reporter, QWid
   {
     this->SessionObject->AddObserver(event, this->SessionObserver);
   }
+  // The deformed scan's bookkeeping after a move of millions of elements (an undo, a drag's
+  // release) takes a third of a microsecond per cell: in steps of this many cells, one per
+  // event-loop turn (ContinueSlices), so that no turn of the GUI thread is long.
+  this->SessionObject->SetDeformedImageCellsPerUpdate(SliceCellsPerTurn);
+  // A dropped object of millions of elements takes tens of ms to free: a worker frees it.
+  this->SessionObject->SetKeepDroppedObjects(true);
 
   this->BuildViews();
   this->BuildPanels();
@@ -159,6 +166,13 @@ ChainMailMainWindow::~ChainMailMainWindow()
   if (this->Preparer)
   {
     this->Preparer->wait();
+  }
+  for (const QPointer<QThread>& releaser : this->Releasers)
+  {
+    if (releaser)
+    {
+      releaser->wait();
+    }
   }
   this->SessionObject->RemoveObserver(this->SessionObserver);
 }
@@ -206,15 +220,16 @@ void ChainMailMainWindow::BuildViews()
     {
       if (this->SlicesDeferred)
       {
+        const double start = vtkTimerLog::GetUniversalTime();
         this->SlicesDeferred = false;
         this->SessionObject->SetUpdateDeformedImage(true);
         if (vtkChainMailDeformedImage* deformed = this->SessionObject->GetDeformedImage())
         {
-          this->StatusText->setText("Updating the slices ...");
-          deformed->Update();
-          this->StatusText->setText(QString());
+          deformed->Update(); // the first part; ContinueSlices does the rest
         }
         this->UpdateSliceImages();
+        this->ContinueSlices();
+        this->TimeHandler(start);
         this->ScheduleRender();
       }
     });
@@ -371,23 +386,9 @@ void ChainMailMainWindow::BuildMenus()
   quit->setShortcut(QKeySequence::Quit);
 
   QMenu* edit = this->menuBar()->addMenu("&Edit");
-  this->UndoAction = edit->addAction("&Undo", this,
-    [this]()
-    {
-      if (!this->SessionObject->Undo() && !this->SessionObject->GetLastError().empty())
-      {
-        this->ShowError("Undo", Q(this->SessionObject->GetLastError()));
-      }
-    });
+  this->UndoAction = edit->addAction("&Undo", this, [this]() { this->Undo(); });
   this->UndoAction->setShortcut(QKeySequence("Ctrl+Z"));
-  this->RedoAction = edit->addAction("&Redo", this,
-    [this]()
-    {
-      if (!this->SessionObject->Redo() && !this->SessionObject->GetLastError().empty())
-      {
-        this->ShowError("Redo", Q(this->SessionObject->GetLastError()));
-      }
-    });
+  this->RedoAction = edit->addAction("&Redo", this, [this]() { this->Redo(); });
   this->RedoAction->setShortcuts({ QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y") });
   this->ResetAction = edit->addAction("Reset to &rest", this,
     [this]()
@@ -550,6 +551,7 @@ void ChainMailMainWindow::OnSessionEvent(unsigned long event)
       break;
     case vtkChainMailSession::DeformedEvent:
       this->UpdateSliceImages();
+      this->ContinueSlices();
       break;
     case vtkChainMailSession::ConstraintsChangedEvent:
       this->View3D->ConstraintsChanged();
@@ -600,6 +602,32 @@ void ChainMailMainWindow::UpdateSliceImages()
   }
   this->ShowPlanesOnly();
   this->UpdateLabelOverlay();
+}
+
+void ChainMailMainWindow::ContinueSlices()
+{
+  if (this->SlicesContinuing || !this->SessionObject->IsDeformedImagePending())
+  {
+    return;
+  }
+  this->SlicesContinuing = true;
+  this->StatusText->setText("Updating the slices ...");
+  QTimer::singleShot(0, this,
+    [this]()
+    {
+      this->SlicesContinuing = false;
+      const double start = vtkTimerLog::GetUniversalTime();
+      const bool more = this->SessionObject->ContinueDeformedImage();
+      this->TimeHandler(start);
+      if (more)
+      {
+        this->ContinueSlices();
+        return;
+      }
+      this->StatusText->setText(QString());
+      this->UpdateSliceImages();
+      this->ScheduleRender(false); // the 3D view drew the state already
+    });
 }
 
 void ChainMailMainWindow::ShowPlanesOnly()
@@ -670,8 +698,9 @@ void ChainMailMainWindow::UpdateStatus()
   this->FpsText->setText(QString("%1 fps").arg(this->Fps, 0, 'f', 0));
 }
 
-void ChainMailMainWindow::ScheduleRender()
+void ChainMailMainWindow::ScheduleRender(bool objectView)
 {
+  this->RenderObjectPending = this->RenderObjectPending || objectView;
   if (this->RenderPending)
   {
     return;
@@ -682,7 +711,9 @@ void ChainMailMainWindow::ScheduleRender()
     [this]()
     {
       this->RenderPending = false;
-      for (int view = 0; view < 4; ++view)
+      const int views = this->RenderObjectPending ? 4 : 3;
+      this->RenderObjectPending = false;
+      for (int view = 0; view < views; ++view)
       {
         QTimer::singleShot(0, this,
           [this, view]()
@@ -694,10 +725,17 @@ void ChainMailMainWindow::ScheduleRender()
             }
             else if (!this->View3D->IsDragging())
             {
+              // The surface's update is work (timed as such); the draw is OpenGL's.
+              if (this->SessionObject->HasObject() && !this->View3D->IsPreparing())
+              {
+                this->View3D->GetHelper()->GetGeometryFilter()->Update();
+                this->TimeHandler(start);
+                start = vtkTimerLog::GetUniversalTime();
+              }
               this->View3D->RenderNow();
               ++this->FramesThisSecond;
             }
-            this->TimeHandler(start);
+            this->TimeHandler(start, true);
           });
       }
     });
@@ -715,13 +753,39 @@ void ChainMailMainWindow::RenderAll()
     this->View3D->RenderNow();
     ++this->FramesThisSecond;
   }
-  this->TimeHandler(start);
+  this->TimeHandler(start, true);
 }
 
-void ChainMailMainWindow::TimeHandler(double start)
+void ChainMailMainWindow::TimeHandler(double start, bool render)
 {
-  this->LongestHandlerTime =
-    std::max(this->LongestHandlerTime, 1000.0 * (vtkTimerLog::GetUniversalTime() - start));
+  const double ms = 1000.0 * (vtkTimerLog::GetUniversalTime() - start);
+  this->LongestHandlerTime = std::max(this->LongestHandlerTime, ms);
+  if (!render)
+  {
+    this->LongestWorkTime = std::max(this->LongestWorkTime, ms);
+  }
+}
+
+void ChainMailMainWindow::Undo()
+{
+  const double start = vtkTimerLog::GetUniversalTime();
+  const bool ok = this->SessionObject->Undo();
+  this->TimeHandler(start);
+  if (!ok && !this->SessionObject->GetLastError().empty())
+  {
+    this->ShowError("Undo", Q(this->SessionObject->GetLastError()));
+  }
+}
+
+void ChainMailMainWindow::Redo()
+{
+  const double start = vtkTimerLog::GetUniversalTime();
+  const bool ok = this->SessionObject->Redo();
+  this->TimeHandler(start);
+  if (!ok && !this->SessionObject->GetLastError().empty())
+  {
+    this->ShowError("Redo", Q(this->SessionObject->GetLastError()));
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -919,6 +983,7 @@ void ChainMailMainWindow::OnTaskFinished()
     }
   }
   this->TimeHandler(start);
+  this->ReleaseDroppedObjects();
   if (this->Preparer)
   {
     // Report once the new object can be drawn and dragged.
@@ -938,6 +1003,24 @@ void ChainMailMainWindow::OnTaskFinished()
     this->QueuedSegmentDone = Done();
     this->Segment(next);
   }
+}
+
+void ChainMailMainWindow::ReleaseDroppedObjects()
+{
+  std::vector<vtkSmartPointer<vtkObjectBase>> dropped = this->SessionObject->TakeDroppedObjects();
+  if (dropped.empty())
+  {
+    return;
+  }
+  // The views let go of them in the commit's events: these are the last references.
+  QThread* releaser =
+    QThread::create([objects = std::move(dropped)]() mutable { objects.clear(); });
+  connect(releaser, &QThread::finished, releaser, &QObject::deleteLater);
+  this->Releasers.erase(std::remove_if(this->Releasers.begin(), this->Releasers.end(),
+                          [](const QPointer<QThread>& t) { return t.isNull(); }),
+    this->Releasers.end());
+  this->Releasers.emplace_back(releaser);
+  releaser->start(QThread::LowPriority);
 }
 
 void ChainMailMainWindow::PrepareObjectView()
@@ -1165,6 +1248,15 @@ bool ChainMailMainWindow::PlayMoves(const QString& path)
   {
     this->ShowError("Play moves", Q(this->SessionObject->GetLastError()));
     return false;
+  }
+  // A script's next step (a screenshot) shows the slices complete: the queued part of the
+  // deformed scan now, not in idle time.
+  if (this->SessionObject->IsDeformedImagePending())
+  {
+    while (this->SessionObject->ContinueDeformedImage())
+    {
+    }
+    this->UpdateSliceImages();
   }
   double played = vtkTimerLog::GetUniversalTime();
   this->RenderAll();

@@ -18,6 +18,7 @@
 #include "vtkSmartPointer.h"
 
 #include <functional>
+#include <vector>
 
 class ChainMailBuildPanel;
 class ChainMailDataPanel;
@@ -100,7 +101,12 @@ public:
   // Milliseconds of the longest GUI-thread stretch spent in this window's own handlers
   // (commits, renders) since the last reset: the event loop's budget is 100 ms.
   double LongestHandlerMs() const { return this->LongestHandlerTime; }
-  void ResetLongestHandler() { this->LongestHandlerTime = 0.0; }
+  // The same without the draws of the views (OpenGL; software rendering under Xvfb).
+  double LongestWorkMs() const { return this->LongestWorkTime; }
+  void ResetLongestHandler() { this->LongestHandlerTime = this->LongestWorkTime = 0.0; }
+  // Edit > Undo / Redo (Ctrl+Z, Ctrl+Shift+Z): a dialog when the step cannot be applied.
+  void Undo();
+  void Redo();
 
   // Views.
   void SetActiveView(int view); // 0, 1, 2: the slice view of that axis; 3: the 3D view
@@ -110,7 +116,11 @@ public:
   void ResetCamera();
   void SetOverlayOpacity(double opacity);
   void RenderAll();
-  void ScheduleRender();
+  // Draw the views in the next event-loop turns (`objectView` false: the slice views only).
+  void ScheduleRender(bool objectView = true);
+
+  // Cells of the deformed scan's bookkeeping per event-loop turn (about 30 ms on a slow core).
+  static constexpr vtkIdType SliceCellsPerTurn = 100000;
 
   // Frames the 3D view rendered in the last second.
   double FramesPerSecond() const { return this->Fps; }
@@ -136,6 +146,8 @@ private:
   void FillRecentMenu();
   void ShowError(const QString& title, const QString& message);
   void ShowPlanesOnly();
+  // While the deformed scan has queued work: its next part in the next event-loop turn.
+  void ContinueSlices();
   void UpdateSliceImages();
   void UpdateLabelOverlay();
   void UpdateActions();
@@ -144,13 +156,15 @@ private:
   static void SessionCallback(vtkObject*, unsigned long event, void* self, void*);
   void OnTaskFinished();
   void PrepareObjectView();
+  // Free the objects the session dropped (a rebuild's old object) on a worker thread.
+  void ReleaseDroppedObjects();
   void OnObjectViewPrepared();
   void PollTask();
   void RelaxTick();
   void OpenPath(const QString& path, bool askKind);
   void StartChain();
   void FinishStart(bool ok);
-  void TimeHandler(double startSeconds);
+  void TimeHandler(double startSeconds, bool render = false);
 
   ChainMailViewerReporter* ReporterObject;
   vtkSmartPointer<vtkChainMailSession> SessionObject;
@@ -167,8 +181,10 @@ private:
   int Cursor[3] = { 0, 0, 0 };
   int CursorDims[3] = { 0, 0, 0 };
   bool RenderPending = false;
+  bool RenderObjectPending = false;
   bool ShowingDeformed = false;
   bool SlicesDeferred = false;
+  bool SlicesContinuing = false;
 
   // Panels.
   QTabWidget* Tabs = nullptr;
@@ -193,6 +209,7 @@ private:
   QThread* Worker = nullptr;
   // The 3D view's surface of a new object, built off the GUI thread; the task's `done` waits.
   QThread* Preparer = nullptr;
+  std::vector<QPointer<QThread>> Releasers; // freeing dropped objects (waited for on close)
   Done PreparedDone;
   bool PreparedOk = false;
   QTimer ProgressTimer;
@@ -200,6 +217,7 @@ private:
   QPushButton* CancelButton = nullptr;
   QLabel* TaskLabel = nullptr;
   double LongestHandlerTime = 0.0;
+  double LongestWorkTime = 0.0;
 
   // Status bar and timers.
   QLabel* StatusText = nullptr;

@@ -328,7 +328,10 @@ int vtkChainMailDeformedImage::RequestData(
     this->RestSample.clear();
     this->Cells.clear();
     this->CellSlot.clear();
-    this->CellStamp.clear();
+    this->Queued.clear();
+    this->Queue.clear();
+    this->QueuedBox = Box{ 0, -1, 0, -1, 0, -1 };
+    this->ComputePending = false;
     this->Pending.clear();
     outputs[0]->Initialize();
     outputs[1]->Initialize();
@@ -374,6 +377,18 @@ void vtkChainMailDeformedImage::ClearSlices()
     this->SlicesEnabled = false;
     this->Modified();
   }
+}
+
+bool vtkChainMailDeformedImage::ContinueUpdate()
+{
+  if (!this->IsUpdatePending())
+  {
+    return false;
+  }
+  // The inputs did not change: only this filter knows that work is left.
+  this->Modified();
+  this->Update();
+  return true;
 }
 
 vtkIdType vtkChainMailDeformedImage::GetPendingVoxels() const
@@ -731,8 +746,10 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     this->GridTime = 0;
     this->Cells.clear();
     this->CellSlot.assign(numberOfCells, -1); // by lowest corner id (the last layers unused)
-    this->CellStamp.assign(numberOfCells, 0);
-    this->Stamp = 0;
+    this->Queued.assign(numberOfCells, 0);
+    this->Queue.clear();
+    this->QueuedBox = Box{ 0, -1, 0, -1, 0, -1 };
+    this->ComputePending = false;
     this->Pending.clear();
   }
   vtkDataArray* out = this->Image->GetPointData()->GetScalars();
@@ -741,6 +758,7 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
   const IndexTransform index(scan);
   this->LastUpdatedVoxels = 0;
   this->LastScannedPoints = 0;
+  this->LastBookedCells = 0;
 
   // The points moved since the last update. The pass over every point is skipped when
   // neither the points nor the displacement changed (the other slices of the same move).
@@ -843,81 +861,104 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
         this->LastScannedPoints = n;
       }
     }
-    if (!changed.empty())
+    // The cells (by their lowest corner's id) touching a changed point join the queue, each
+    // once (a flag per cell rather than sorting millions of ids after a large move).
+    for (vtkIdType p : changed)
     {
-      // The cells (by their lowest corner's id) touching a changed point, each once (by a
-      // stamp per cell rather than sorting millions of ids after a large move), with the
-      // voxels they covered before (their last boxes: deformed, or at rest), cover now and
-      // at rest: the changed voxels. The bound index follows them.
-      if (++this->Stamp == 0)
+      const int i = static_cast<int>(p % gx), j = static_cast<int>((p / gx) % gd[1]),
+                k = static_cast<int>(p / gxy);
+      for (int dk = -1; dk <= 0; ++dk)
       {
-        std::fill(this->CellStamp.begin(), this->CellStamp.end(), 0);
-        this->Stamp = 1;
-      }
-      const TupleReader pointReader(points->GetData()), displacementReader(displacement);
-      Box changedBox{ 0, -1, 0, -1, 0, -1 };
-      for (vtkIdType p : changed)
-      {
-        const int i = static_cast<int>(p % gx), j = static_cast<int>((p / gx) % gd[1]),
-                  k = static_cast<int>(p / gxy);
-        for (int dk = -1; dk <= 0; ++dk)
+        for (int dj = -1; dj <= 0; ++dj)
         {
-          for (int dj = -1; dj <= 0; ++dj)
+          for (int di = -1; di <= 0; ++di)
           {
-            for (int di = -1; di <= 0; ++di)
+            const int a = i + di, b = j + dj, c = k + dk;
+            if (a < 0 || b < 0 || c < 0 || a >= gd[0] - 1 || b >= gd[1] - 1 || c >= gd[2] - 1)
             {
-              const int a = i + di, b = j + dj, c = k + dk;
-              if (a < 0 || b < 0 || c < 0 || a >= gd[0] - 1 || b >= gd[1] - 1 || c >= gd[2] - 1)
-              {
-                continue;
-              }
-              const vtkIdType cell = a + b * gx + c * gxy;
-              if (this->CellStamp[cell] == this->Stamp)
-              {
-                continue;
-              }
-              this->CellStamp[cell] = this->Stamp;
-              int& slot = this->CellSlot[cell];
-              // A cell's rest box never changes: computed once, when it first deforms.
-              Box nowBox, restBox;
-              const bool deformed = CellBoxes(pointReader, displacementReader, index, cell, gx, gxy,
-                dims, nowBox, slot >= 0 ? nullptr : &restBox);
-              if (slot >= 0)
-              {
-                restBox = this->Cells[slot].Rest;
-              }
-              changedBox = Union(changedBox, slot >= 0 ? this->Cells[slot].Now : restBox);
-              changedBox = Union(Union(changedBox, nowBox), restBox);
-              if (deformed)
-              {
-                if (slot < 0)
-                {
-                  slot = static_cast<int>(this->Cells.size());
-                  this->Cells.push_back({ cell, {}, {} });
-                }
-                DeformedCell& entry = this->Cells[slot];
-                entry.Now = nowBox;
-                entry.Rest = restBox;
-              }
-              else if (slot >= 0)
-              {
-                // Swap-remove.
-                const DeformedCell last = this->Cells.back();
-                this->Cells[slot] = last;
-                this->CellSlot[last.Id] = slot;
-                this->Cells.pop_back();
-                slot = -1;
-              }
+              continue;
+            }
+            const vtkIdType cell = a + b * gx + c * gxy;
+            if (!this->Queued[cell])
+            {
+              this->Queued[cell] = 1;
+              this->Queue.push_back(cell);
             }
           }
         }
       }
-      if (!IsEmpty(changedBox))
-      {
-        this->Pending.push_back(changedBox);
-      }
     }
   }
+  if (!this->Queue.empty())
+  {
+    // Book the queued cells (all, or MaximumCellsPerUpdate of them): the voxels they covered
+    // before (their last boxes: deformed, or at rest), cover now and at rest are the changed
+    // voxels, and the bound index follows them. A cell booked in a later update reads the
+    // points then, so a queue that spans several updates stays exact.
+    const TupleReader pointReader(points->GetData()), displacementReader(displacement);
+    const std::size_t count = this->MaximumCellsPerUpdate > 0
+      ? std::min<std::size_t>(this->Queue.size(), this->MaximumCellsPerUpdate)
+      : this->Queue.size();
+    Box changedBox = this->QueuedBox;
+    for (std::size_t m = 0; m < count; ++m)
+    {
+      const vtkIdType cell = this->Queue.back();
+      this->Queue.pop_back();
+      this->Queued[cell] = 0;
+      int& slot = this->CellSlot[cell];
+      // A cell's rest box never changes: computed once, when it first deforms.
+      Box nowBox, restBox;
+      const bool deformed = CellBoxes(pointReader, displacementReader, index, cell, gx, gxy, dims,
+        nowBox, slot >= 0 ? nullptr : &restBox);
+      if (slot >= 0)
+      {
+        restBox = this->Cells[slot].Rest;
+      }
+      changedBox = Union(changedBox, slot >= 0 ? this->Cells[slot].Now : restBox);
+      changedBox = Union(Union(changedBox, nowBox), restBox);
+      if (deformed)
+      {
+        if (slot < 0)
+        {
+          slot = static_cast<int>(this->Cells.size());
+          this->Cells.push_back({ cell, {}, {} });
+        }
+        DeformedCell& entry = this->Cells[slot];
+        entry.Now = nowBox;
+        entry.Rest = restBox;
+      }
+      else if (slot >= 0)
+      {
+        // Swap-remove.
+        const DeformedCell last = this->Cells.back();
+        this->Cells[slot] = last;
+        this->CellSlot[last.Id] = slot;
+        this->Cells.pop_back();
+        slot = -1;
+      }
+    }
+    this->LastBookedCells = static_cast<vtkIdType>(count);
+    if (!this->Queue.empty())
+    {
+      // Until the queue is empty the bound index is partly old: compute nothing, so that the
+      // output stays the last complete state (ContinueUpdate() goes on).
+      this->QueuedBox = changedBox;
+      return true;
+    }
+    this->QueuedBox = Box{ 0, -1, 0, -1, 0, -1 };
+    if (!IsEmpty(changedBox))
+    {
+      this->Pending.push_back(changedBox);
+    }
+    // A large share of the limit booked: the voxels (their inversions) are the next update's.
+    if (this->MaximumCellsPerUpdate > 0 &&
+      static_cast<vtkIdType>(count) > this->MaximumCellsPerUpdate / 2)
+    {
+      this->ComputePending = true;
+      return true;
+    }
+  }
+  this->ComputePending = false;
   if (this->Pending.empty())
   {
     return true;
@@ -1160,6 +1201,9 @@ void vtkChainMailDeformedImage::PrintSelf(ostream& os, vtkIndent indent)
      << (this->InterpolationMode == NearestNeighbor ? "NearestNeighbor" : "Linear") << "\n";
   os << indent << "LastUpdatedVoxels: " << this->LastUpdatedVoxels << "\n";
   os << indent << "LastScannedPoints: " << this->LastScannedPoints << "\n";
+  os << indent << "LastBookedCells: " << this->LastBookedCells << "\n";
+  os << indent << "MaximumCellsPerUpdate: " << this->MaximumCellsPerUpdate << "\n";
+  os << indent << "QueuedCells: " << this->Queue.size() << "\n";
   os << indent << "Slices: ";
   if (this->SlicesEnabled)
   {

@@ -112,6 +112,37 @@ public:
    */
   vtkIdType GetPendingVoxels() const;
 
+  ///@{
+  /**
+   * The most cells whose bound-index entry one update books (0, the default: no limit).
+   * After a large move (an undo of a drag that moved millions of elements) the bookkeeping
+   * costs about a third of a microsecond per changed cell; with a limit an update books at
+   * most this many and, while cells are left (GetQueuedCells() > 0), computes no voxel and
+   * leaves the output as it was (the last complete state), so that a GUI thread can spread
+   * the work over several turns of its event loop with ContinueUpdate(). Later moves join
+   * the queue; once it is empty, an update computes the voxels as without a limit, except
+   * after booking more than half the limit: then the voxels wait for the next update
+   * (IsUpdatePending()), so that no update does both large parts.
+   */
+  vtkSetClampMacro(MaximumCellsPerUpdate, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(MaximumCellsPerUpdate, vtkIdType);
+  ///@}
+
+  /** Cells whose bookkeeping is still queued. */
+  vtkIdType GetQueuedCells() const { return static_cast<vtkIdType>(this->Queue.size()); }
+
+  /** Whether an update left work for ContinueUpdate() (queued cells, or their voxels). */
+  bool IsUpdatePending() const { return !this->Queue.empty() || this->ComputePending; }
+
+  /**
+   * Book the next MaximumCellsPerUpdate queued cells (and, once none is left, compute the
+   * voxels): Modified() and Update(). Returns false, doing nothing, when nothing is pending.
+   */
+  bool ContinueUpdate();
+
+  /** Cells the last update booked (its share of the queue). */
+  vtkIdType GetLastBookedCells() const { return this->LastBookedCells; }
+
   /** Deformed cells (cells with a displaced corner) in the bound index. */
   vtkIdType GetNumberOfDeformedCells() const { return static_cast<vtkIdType>(this->Cells.size()); }
 
@@ -178,8 +209,14 @@ protected:
   };
   std::vector<DeformedCell> Cells;
   std::vector<int> CellSlot;
-  std::vector<unsigned int> CellStamp; // cells seen in this update's bookkeeping
-  unsigned int Stamp = 0;
+  // Cells whose points moved, not yet booked (each once: Queued is 1 for a cell in Queue),
+  // and the changed voxels of the cells booked so far.
+  std::vector<vtkIdType> Queue;
+  std::vector<unsigned char> Queued;
+  Box QueuedBox{ { 0, -1, 0, -1, 0, -1 } };
+  vtkIdType MaximumCellsPerUpdate = 0;
+  vtkIdType LastBookedCells = 0;
+  bool ComputePending = false; // the queue is booked, its voxels not yet computed
 
   std::vector<vtkIdType> Changed;  // scratch of Execute
   std::vector<unsigned char> Mark; // ComputeRegion's per-voxel state (kept: no reallocation)

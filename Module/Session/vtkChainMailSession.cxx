@@ -66,19 +66,37 @@ bool EndsWith(const std::string& s, const std::string& tail)
 }
 
 // The elements whose coordinates differ between `a` and `b` (same type and size), ascending,
-// with their values in each, as doubles (exact for float and double).
+// with their values in each, as doubles (exact for float and double). Counted first, so that
+// a drag of millions of elements fills its record without regrowing it.
 template <typename T>
 void Diff(const T* a, const T* b, vtkIdType n, vtkChainMailUndoHistory::Record& r)
 {
-  for (vtkIdType id = 0; id < n; ++id)
+  auto differs = [&](vtkIdType id)
   {
     const T* x = a + 3 * id;
     const T* y = b + 3 * id;
-    if (x[0] != y[0] || x[1] != y[1] || x[2] != y[2])
+    return x[0] != y[0] || x[1] != y[1] || x[2] != y[2];
+  };
+  size_t count = 0;
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    count += differs(id) ? 1 : 0;
+  }
+  r.Ids.resize(count);
+  r.Before.resize(3 * count);
+  r.After.resize(3 * count);
+  size_t m = 0;
+  for (vtkIdType id = 0; id < n && m < count; ++id)
+  {
+    if (differs(id))
     {
-      r.Ids.push_back(id);
-      r.Before.insert(r.Before.end(), { double(x[0]), double(x[1]), double(x[2]) });
-      r.After.insert(r.After.end(), { double(y[0]), double(y[1]), double(y[2]) });
+      r.Ids[m] = id;
+      for (int c = 0; c < 3; ++c)
+      {
+        r.Before[3 * m + c] = static_cast<double>(a[3 * id + c]);
+        r.After[3 * m + c] = static_cast<double>(b[3 * id + c]);
+      }
+      ++m;
     }
   }
 }
@@ -102,10 +120,34 @@ void DiffArrays(vtkDataArray* before, vtkDataArray* after, vtkChainMailUndoHisto
 void WriteShadow(
   vtkDataArray* shadow, const std::vector<vtkIdType>& ids, const std::vector<double>& v)
 {
-  for (size_t m = 0; m < ids.size(); ++m)
+  // The shadow has the points' type (float or double): written directly, not per tuple.
+  auto write = [&](auto* x)
   {
-    shadow->SetTuple(ids[m], v.data() + 3 * m);
+    using T = std::remove_pointer_t<decltype(x)>;
+    for (size_t m = 0; m < ids.size(); ++m)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        x[3 * ids[m] + c] = static_cast<T>(v[3 * m + c]);
+      }
+    }
+  };
+  if (shadow->GetDataType() == VTK_FLOAT)
+  {
+    write(static_cast<float*>(shadow->GetVoidPointer(0)));
   }
+  else if (shadow->GetDataType() == VTK_DOUBLE)
+  {
+    write(static_cast<double*>(shadow->GetVoidPointer(0)));
+  }
+  else
+  {
+    for (size_t m = 0; m < ids.size(); ++m)
+    {
+      shadow->SetTuple(ids[m], v.data() + 3 * m);
+    }
+  }
+  shadow->Modified();
 }
 }
 
@@ -262,21 +304,8 @@ void vtkChainMailSession::GetScanRange(double range[2]) const
 
 std::vector<std::pair<int, vtkIdType>> vtkChainMailSession::GetLabelCounts() const
 {
-  std::map<int, vtkIdType> counts;
-  if (this->Internals->Labels)
-  {
-    vtkDataArray* s = this->Internals->Labels->GetPointData()->GetScalars();
-    const vtkIdType n = s->GetNumberOfTuples();
-    for (vtkIdType id = 0; id < n; ++id)
-    {
-      const int v = static_cast<int>(s->GetComponent(id, 0));
-      if (v != 0)
-      {
-        ++counts[v];
-      }
-    }
-  }
-  return { counts.begin(), counts.end() };
+  // Counted by the task that read or segmented the labels (on its worker thread).
+  return this->Internals->LabelCounts;
 }
 
 //------------------------------------------------------------------------------
@@ -337,9 +366,12 @@ void vtkChainMailSession::UpdateLookupTable()
   lut->Modified();
 }
 
-bool vtkChainMailSession::ApplyTable(vtkChainMailTissueTable* candidate, bool resetIfViolated)
+bool vtkChainMailSession::ApplyTable(
+  vtkChainMailTissueTable* candidate, bool resetIfViolated, const std::string& label)
 {
   vtkInternals& in = *this->Internals;
+  const bool record = in.Filter && !label.empty();
+  const std::string before = record ? in.Tissues->ToJSON() : std::string();
   if (in.Filter)
   {
     this->FinishPending();
@@ -368,6 +400,10 @@ bool vtkChainMailSession::ApplyTable(vtkChainMailTissueTable* candidate, bool re
   }
   in.Tissues = candidate;
   this->UpdateLookupTable();
+  if (record)
+  {
+    this->Record(label, {}, nullptr, &before);
+  }
   this->Emit(TissuesChangedEvent);
   return true;
 }
@@ -381,8 +417,10 @@ bool vtkChainMailSession::SetTissue(
     return this->Fail("bad tissue: " + why);
   }
   auto candidate = CopyTable(this->Internals->Tissues);
+  const bool exists = candidate->FindTissue(tissue.Label) != nullptr;
   candidate->SetTissue(tissue);
-  return this->ApplyTable(candidate, resetIfViolated);
+  return this->ApplyTable(candidate, resetIfViolated,
+    (exists ? "Edit tissue " : "Add tissue ") + std::to_string(tissue.Label));
 }
 
 bool vtkChainMailSession::RemoveTissue(int label)
@@ -392,7 +430,7 @@ bool vtkChainMailSession::RemoveTissue(int label)
   {
     return this->Fail("there is no tissue with label " + std::to_string(label));
   }
-  return this->ApplyTable(candidate, false);
+  return this->ApplyTable(candidate, false, "Remove tissue " + std::to_string(label));
 }
 
 bool vtkChainMailSession::LoadTissueTable(const std::string& path, bool resetIfViolated)
@@ -421,7 +459,7 @@ bool vtkChainMailSession::LoadTissueTable(const std::string& path, bool resetIfV
       return this->Fail(Quote(path) + ": " + candidate->GetLastError());
     }
   }
-  if (!this->ApplyTable(candidate, resetIfViolated))
+  if (!this->ApplyTable(candidate, resetIfViolated, "Load tissue table"))
   {
     return false;
   }
@@ -445,7 +483,7 @@ bool vtkChainMailSession::ImportITKSnapLabels(const std::string& path)
   {
     return this->Fail(Quote(path) + ": " + candidate->GetLastError());
   }
-  return this->ApplyTable(candidate, false);
+  return this->ApplyTable(candidate, false, "Import ITK-SNAP labels");
 }
 
 bool vtkChainMailSession::CheckWritable(const std::string& path, bool overwrite)
@@ -595,10 +633,22 @@ void vtkChainMailSession::DropObject(bool emit)
 {
   vtkInternals& in = *this->Internals;
   const bool had = in.Filter != nullptr;
+  if (had && in.KeepDropped)
+  {
+    for (vtkObjectBase* o :
+      std::initializer_list<vtkObjectBase*>{ in.Rest, in.Filter, in.Deformed, in.Pins, in.Shadow })
+    {
+      if (o)
+      {
+        in.Dropped.emplace_back(o);
+      }
+    }
+  }
   in.Rest = nullptr;
   in.Filter = nullptr;
   in.Deformed = nullptr;
   in.DeformedLabelsOf = nullptr;
+  in.DeformedStale = false;
   in.Pins = nullptr;
   in.Shadow = nullptr;
   in.RelaxPending = false;
@@ -614,6 +664,27 @@ void vtkChainMailSession::DropObject(bool emit)
   }
 }
 
+void vtkChainMailSession::SetKeepDroppedObjects(bool keep)
+{
+  this->Internals->KeepDropped = keep;
+  if (!keep)
+  {
+    this->Internals->Dropped.clear();
+  }
+}
+
+bool vtkChainMailSession::GetKeepDroppedObjects() const
+{
+  return this->Internals->KeepDropped;
+}
+
+std::vector<vtkSmartPointer<vtkObjectBase>> vtkChainMailSession::TakeDroppedObjects()
+{
+  std::vector<vtkSmartPointer<vtkObjectBase>> out;
+  out.swap(this->Internals->Dropped);
+  return out;
+}
+
 //------------------------------------------------------------------------------
 // Recording actions for undo.
 
@@ -627,9 +698,48 @@ void vtkChainMailSession::SetSliceIndices(int i, int j, int k)
   vtkInternals& in = *this->Internals;
   if (this->UpdateDeformedImage && in.Deformed && in.Filter)
   {
+    in.DeformedStale = false;
     this->SyncDeformedLabels();
     in.Deformed->Update();
   }
+}
+
+void vtkChainMailSession::SetDeformedImageCellsPerUpdate(vtkIdType cells)
+{
+  this->DeformedImageCellsPerUpdate = std::max<vtkIdType>(0, cells);
+  if (this->Internals->Deformed)
+  {
+    this->Internals->Deformed->SetMaximumCellsPerUpdate(this->DeformedImageCellsPerUpdate);
+  }
+  this->Modified();
+}
+
+bool vtkChainMailSession::IsDeformedImagePending() const
+{
+  const vtkChainMailDeformedImage* deformed = this->Internals->Deformed;
+  return deformed && (this->Internals->DeformedStale || deformed->IsUpdatePending());
+}
+
+bool vtkChainMailSession::ContinueDeformedImage()
+{
+  vtkInternals& in = *this->Internals;
+  vtkChainMailDeformedImage* deformed = in.Deformed;
+  if (!deformed || !in.Filter)
+  {
+    return false;
+  }
+  in.Filter->Update();
+  if (in.DeformedStale)
+  {
+    in.DeformedStale = false;
+    this->SyncDeformedLabels();
+    deformed->Update();
+  }
+  else
+  {
+    deformed->ContinueUpdate();
+  }
+  return deformed->IsUpdatePending();
 }
 
 void vtkChainMailSession::ClearSliceIndices()
@@ -661,12 +771,20 @@ void vtkChainMailSession::ApplySliceIndices()
   }
 }
 
-void vtkChainMailSession::AfterStateChange(bool timeSlices)
+void vtkChainMailSession::AfterStateChange(bool timeSlices, bool deferSlices)
 {
   vtkInternals& in = *this->Internals;
   in.Filter->Update();
-  if (this->UpdateDeformedImage && in.Deformed)
+  if (this->UpdateDeformedImage && in.Deformed && deferSlices &&
+    this->DeformedImageCellsPerUpdate > 0)
   {
+    // An undo, redo or reset may restore millions of elements: the deformed image starts in
+    // ContinueDeformedImage(), so that this call is only the state change.
+    in.DeformedStale = true;
+  }
+  else if (this->UpdateDeformedImage && in.Deformed)
+  {
+    in.DeformedStale = false;
     const Clock::time_point start = Clock::now();
     const double cpu = ThreadCpuMs();
     this->SyncDeformedLabels();
@@ -681,8 +799,8 @@ void vtkChainMailSession::AfterStateChange(bool timeSlices)
   this->Emit(DeformedEvent);
 }
 
-void vtkChainMailSession::Record(
-  const std::string& label, std::vector<vtkIdType> pinsFlipped, const std::string* obstaclesBefore)
+void vtkChainMailSession::Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,
+  const std::string* obstaclesBefore, const std::string* tissuesBefore)
 {
   vtkInternals& in = *this->Internals;
   if (!in.Filter)
@@ -699,6 +817,12 @@ void vtkChainMailSession::Record(
     r.HasObstacles = true;
     r.ObstaclesBefore = *obstaclesBefore;
     r.ObstaclesAfter = ObstaclesToJSON(this->Obstacles);
+  }
+  if (tissuesBefore)
+  {
+    r.HasTissues = true;
+    r.TissuesBefore = *tissuesBefore;
+    r.TissuesAfter = in.Tissues->ToJSON();
   }
   in.RelaxPending = false;
   if (!r.IsEmpty())
@@ -1233,10 +1357,11 @@ bool vtkChainMailSession::ApplyRecord(const vtkChainMailUndoHistory::Record& r, 
     vtkNew<vtkIdList> ids;
     ids->SetNumberOfIds(static_cast<vtkIdType>(r.Ids.size()));
     std::copy(r.Ids.begin(), r.Ids.end(), ids->GetPointer(0));
+    // The record's values as the array, without a copy (SetState only reads them).
     vtkNew<vtkDoubleArray> positions;
     positions->SetNumberOfComponents(3);
-    positions->SetNumberOfTuples(static_cast<vtkIdType>(r.Ids.size()));
-    std::copy(values.begin(), values.end(), positions->GetPointer(0));
+    positions->SetArray(
+      const_cast<double*>(values.data()), static_cast<vtkIdType>(values.size()), /*save=*/1);
     vtkChainMailLattice* lattice = in.Filter->GetLattice();
     if (!lattice->SetState(ids, positions))
     {
@@ -1264,9 +1389,21 @@ bool vtkChainMailSession::ApplyRecord(const vtkChainMailUndoHistory::Record& r, 
       return this->Fail("cannot restore the obstacles: " + (why.empty() ? this->LastError : why));
     }
   }
+  if (r.HasTissues)
+  {
+    auto table = vtkSmartPointer<vtkChainMailTissueTable>::New();
+    if (!table->ParseJSON(undo ? r.TissuesBefore : r.TissuesAfter))
+    {
+      return this->Fail("cannot restore the tissue table: " + table->GetLastError());
+    }
+    if (!this->ApplyTable(table, false, ""))
+    {
+      return false; // the deformation breaks the restored limits: said by ApplyTable
+    }
+  }
   if (!r.Ids.empty())
   {
-    this->AfterStateChange(true);
+    this->AfterStateChange(true, true);
   }
   return true;
 }
@@ -1340,7 +1477,7 @@ bool vtkChainMailSession::ResetToRest()
   }
   this->FinishPending();
   in.Filter->Reset();
-  this->AfterStateChange(true);
+  this->AfterStateChange(true, true);
   this->Record("Reset", {}, nullptr);
   return true;
 }
@@ -1580,6 +1717,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       ++in.ScanGeneration;
       in.Labels = nullptr;
       in.LabelsChecksum.clear();
+      in.LabelCounts.clear();
       this->LabelsSource.clear();
       this->LabelsPath.clear();
       ++in.LabelsGeneration;
@@ -1597,6 +1735,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       this->DropObject();
       in.Labels = t.Image;
       in.LabelsChecksum = t.Checksum;
+      in.LabelCounts = t.LabelCounts;
       if (task->GetKind() == vtkChainMailSessionTask::LOAD_LABELS)
       {
         this->LabelsSource = "file";
@@ -1650,6 +1789,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       in.Deformed = t.DeformedImage;
       in.DeformedLabelsOf = in.Deformed->GetNumberOfInputConnections(2) ? in.Labels.Get() : nullptr;
       in.Pins = t.Pins;
+      in.Deformed->SetMaximumCellsPerUpdate(this->DeformedImageCellsPerUpdate);
       this->ApplySliceIndices();
       in.Shadow = t.Shadow;
       in.BuiltWith = t.Build;
@@ -1667,7 +1807,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
           }
         }
         in.Tissues = t.Tissues;
-        if (!this->ApplyTable(edited, true))
+        if (!this->ApplyTable(edited, true, ""))
         {
           t.Warning +=
             "the tissue edits made during the build could not be applied: " + this->LastError +
@@ -1697,6 +1837,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       ++in.ScanGeneration;
       in.Labels = t.OpenedLabels;
       in.LabelsChecksum = d.LabelsChecksum;
+      in.LabelCounts = t.LabelCounts;
       this->LabelsSource = d.LabelsSource;
       this->LabelsPath = d.LabelsPath;
       ++in.LabelsGeneration;
@@ -1719,6 +1860,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
         in.DeformedLabelsOf =
           in.Deformed->GetNumberOfInputConnections(2) ? in.Labels.Get() : nullptr;
         in.Pins = t.Pins;
+        in.Deformed->SetMaximumCellsPerUpdate(this->DeformedImageCellsPerUpdate);
         this->ApplySliceIndices();
         in.Shadow = t.Shadow;
         in.History->SetRecords(d.Undo, d.Redo);
@@ -1857,6 +1999,7 @@ void vtkChainMailSession::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RelaxationSweepsPerStep: " << this->RelaxationSweepsPerStep << "\n";
   os << indent << "RelaxationTolerance: " << this->RelaxationTolerance << "\n";
   os << indent << "UpdateDeformedImage: " << this->UpdateDeformedImage << "\n";
+  os << indent << "DeformedImageCellsPerUpdate: " << this->DeformedImageCellsPerUpdate << "\n";
   os << indent << "SliceIndices: ";
   if (this->SliceIndicesSet)
   {

@@ -177,6 +177,9 @@ public:
    * uses its limits, relaxation its elastic range and rate. When the current deformation
    * breaks the new limits the edit is refused (false, GetLastError() names the link)
    * unless `resetIfViolated`: then the object returns to rest first (an undoable "Reset").
+   * With an object, every table change (SetTissue, RemoveTissue, LoadTissueTable,
+   * ImportITKSnapLabels) is one undo step that restores the whole table; undoing it is
+   * refused, like an edit, when the deformation at that point breaks the restored limits.
    */
   bool SetTissue(const vtkChainMailTissueTable::Tissue& tissue, bool resetIfViolated = false);
   bool RemoveTissue(int label);
@@ -230,6 +233,20 @@ public:
   vtkChainMailSessionTask* NewBuildTask();
   bool BuildObject();
 
+  ///@{
+  /**
+   * Freeing a dropped object (a rebuild, a new scan or session) takes tens of milliseconds at
+   * millions of elements (its lattice, grids, deformed image and undo shadow). With
+   * KeepDroppedObjects on, the session hands its references to them to the caller instead:
+   * TakeDroppedObjects() after the call or commit that dropped the object, to release them
+   * on another thread (nothing else uses them then; others' references, such as a view's
+   * pipeline, go as usual). Off by default.
+   */
+  void SetKeepDroppedObjects(bool keep);
+  bool GetKeepDroppedObjects() const;
+  std::vector<vtkSmartPointer<vtkObjectBase>> TakeDroppedObjects();
+  ///@}
+
   /** Whether an object is built. */
   bool HasObject() const;
   vtkIdType GetNumberOfElements() const;
@@ -266,6 +283,25 @@ public:
   vtkSetMacro(UpdateDeformedImage, bool);
   vtkGetMacro(UpdateDeformedImage, bool);
   vtkBooleanMacro(UpdateDeformedImage, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Keep each update of the deformed image short, for a GUI thread: at most this many cells
+   * are booked per update (vtkChainMailDeformedImage::SetMaximumCellsPerUpdate; 0, the
+   * default, no limit; applied to the current deformed image and each new one). A state
+   * change that moved more (the undo or release of a drag of a million elements) leaves the
+   * rest queued and the slices showing the last complete state: IsDeformedImagePending()
+   * says so, and ContinueDeformedImage() does the next part (call it in idle time until it
+   * returns false). With a limit, Undo(), Redo() and ResetToRest() only change the state and
+   * leave the whole update to ContinueDeformedImage(). The build and open tasks compute their
+   * first image whole, on the worker.
+   */
+  void SetDeformedImageCellsPerUpdate(vtkIdType cells);
+  vtkIdType GetDeformedImageCellsPerUpdate() const { return this->DeformedImageCellsPerUpdate; }
+  bool IsDeformedImagePending() const;
+  /** Does the next part of the queued work; returns whether work is left after it. */
+  bool ContinueDeformedImage();
   ///@}
 
   ///@{
@@ -511,10 +547,14 @@ protected:
   static vtkChainMailSessionTask* FailedTask(vtkChainMailSessionTask* task, const std::string& why);
   bool CheckWritable(const std::string& path, bool overwrite);
   void UpdateLookupTable();
-  bool ApplyTable(vtkChainMailTissueTable* candidate, bool resetIfViolated);
+  // Apply a table to the live object; with an object and a non-empty `label`, one undo step.
+  bool ApplyTable(
+    vtkChainMailTissueTable* candidate, bool resetIfViolated, const std::string& label);
   void DropObject(bool emit = true);
   // After element positions changed: the filter's output, the deformed image, DeformedEvent.
-  void AfterStateChange(bool timeSlices);
+  // `deferSlices` (undo, redo, reset): with DeformedImageCellsPerUpdate, the deformed image
+  // waits for ContinueDeformedImage().
+  void AfterStateChange(bool timeSlices, bool deferSlices = false);
   // The slice indices onto the (new) deformed image.
   void ApplySliceIndices();
   // Give the deformed image the current labels when they changed since it got its last.
@@ -522,7 +562,7 @@ protected:
   // Close the current action as one undo step: the elements that differ from the shadow
   // state, the pins it flipped, the obstacles before it (when it changed them).
   void Record(const std::string& label, std::vector<vtkIdType> pinsFlipped,
-    const std::string* obstaclesBefore);
+    const std::string* obstaclesBefore, const std::string* tissuesBefore = nullptr);
   void RecordObstacles(const std::string& label, const std::string& before, int index);
   // End a drag and record pending relaxation before another action starts.
   void FinishPending();
@@ -548,6 +588,7 @@ protected:
   BuildSettings Build_;
   std::vector<Obstacle> Obstacles;
   bool UpdateDeformedImage = true;
+  vtkIdType DeformedImageCellsPerUpdate = 0;
   bool SliceIndicesSet = false;
   int SliceIndices[3] = { -1, -1, -1 };
   bool Dragging = false;

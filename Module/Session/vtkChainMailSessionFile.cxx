@@ -390,6 +390,11 @@ json RecordToJSON(const vtkChainMailUndoHistory::Record& r)
     j["obstacles_before"] = json::parse(r.ObstaclesBefore);
     j["obstacles_after"] = json::parse(r.ObstaclesAfter);
   }
+  if (r.HasTissues)
+  {
+    j["tissues_before"] = json::parse(r.TissuesBefore);
+    j["tissues_after"] = json::parse(r.TissuesAfter);
+  }
   return j;
 }
 
@@ -436,6 +441,21 @@ bool RecordFromJSON(const json& j, vtkChainMailUndoHistory::Record& r, std::stri
     {
       why = "undo record \"" + r.Label + "\": " + why;
       return false;
+    }
+  }
+  r.HasTissues = j.contains("tissues_before") && j.contains("tissues_after");
+  if (r.HasTissues)
+  {
+    r.TissuesBefore = j["tissues_before"].dump();
+    r.TissuesAfter = j["tissues_after"].dump();
+    for (const std::string* text : { &r.TissuesBefore, &r.TissuesAfter })
+    {
+      vtkNew<vtkChainMailTissueTable> check;
+      if (!check->ParseJSON(*text))
+      {
+        why = "undo record \"" + r.Label + "\": its tissue table: " + check->GetLastError();
+        return false;
+      }
     }
   }
   return true;

@@ -55,6 +55,11 @@ bool Decompress(const std::string& bytes, size_t size, std::string& out);
 std::string ImageChecksum(vtkImageData* image);
 std::string ArrayChecksum(vtkDataArray* array);
 
+// Voxel count of each non-zero label (ascending labels). A pass over every voxel: the tasks
+// count on their worker thread, so that panels asking on the GUI thread get a stored answer.
+using LabelCounts = std::vector<std::pair<int, vtkIdType>>;
+LabelCounts CountLabels(vtkImageData* labels);
+
 using Obstacle = vtkChainMailSession::Obstacle;
 // The obstacle list's JSON form: [{"type": "sphere", "center": [..], "radius": r},
 // {"type": "plane", "origin": [..], "normal": [..]}].
@@ -113,6 +118,7 @@ public:
   vtkSmartPointer<vtkImageData> Labels;
   std::string ScanChecksum;
   std::string LabelsChecksum;
+  chainmail::session::LabelCounts LabelCounts; // of Labels, counted by the task that made it
   std::string ScanFormat;
   vtkSmartPointer<vtkChainMailTissueTable> Tissues;
   vtkNew<vtkLookupTable> Lookup;
@@ -123,6 +129,9 @@ public:
   vtkSmartPointer<vtkChainMailDeformedImage> Deformed;
   // The labels the deformed image deforms with the scan (its input 2; compared by address).
   vtkImageData* DeformedLabelsOf = nullptr;
+  // The state changed without the deformed image's update (deferred: an undo with
+  // DeformedImageCellsPerUpdate set); ContinueDeformedImage() starts it.
+  bool DeformedStale = false;
   vtkSmartPointer<vtkUnsignedCharArray> Pins;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> ObstacleFunctions;
   // The build settings, labels and tissues the object was built with (for session files).
@@ -132,6 +141,10 @@ public:
   vtkSmartPointer<vtkDataArray> Shadow;
   bool RelaxPending = false; // relaxation since the last record
   int CoalesceObstacle = -1; // the obstacle the newest record moved, while nothing else happened
+
+  // The objects of dropped objects, kept for TakeDroppedObjects() (KeepDropped).
+  std::vector<vtkSmartPointer<vtkObjectBase>> Dropped;
+  bool KeepDropped = false;
 
   vtkNew<vtkChainMailUndoHistory> History;
   vtkNew<vtkChainMailRecentFiles> Recent;
@@ -170,6 +183,7 @@ public:
   // Results.
   vtkSmartPointer<vtkImageData> Image; // the scan or labels read or segmented
   std::string Checksum;
+  chainmail::session::LabelCounts LabelCounts; // of the labels read or segmented
   std::string Format;
   std::string SeriesRead;
   vtkSmartPointer<vtkStructuredGrid> Rest;

@@ -17,6 +17,7 @@
 #include "vtkXMLStructuredGridWriter.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <new>
@@ -74,6 +75,58 @@ vtkSmartPointer<vtkImageData> Detached(vtkImageData* image)
   copy->ShallowCopy(image);
   return copy;
 }
+}
+
+chainmail::session::LabelCounts chainmail::session::CountLabels(vtkImageData* labels)
+{
+  vtkDataArray* s = labels ? labels->GetPointData()->GetScalars() : nullptr;
+  if (!s)
+  {
+    return {};
+  }
+  // Label maps are small integers: a dense histogram of the typed values where the range
+  // allows (no virtual call or map per voxel), a map otherwise.
+  double range[2];
+  s->GetRange(range, 0);
+  const vtkIdType n = s->GetNumberOfTuples();
+  const int components = s->GetNumberOfComponents();
+  std::map<int, vtkIdType> counts;
+  if (range[0] >= -65536 && range[1] <= 65536 && s->HasStandardMemoryLayout())
+  {
+    const int lo = static_cast<int>(std::floor(range[0]));
+    std::vector<vtkIdType> histogram(static_cast<size_t>(std::floor(range[1]) - lo) + 1, 0);
+    switch (s->GetDataType())
+    {
+      vtkTemplateMacro({
+        const VTK_TT* v = static_cast<const VTK_TT*>(s->GetVoidPointer(0));
+        for (vtkIdType id = 0; id < n; ++id)
+        {
+          ++histogram[static_cast<size_t>(static_cast<int>(v[id * components]) - lo)];
+        }
+      });
+      default:
+        break;
+    }
+    for (size_t b = 0; b < histogram.size(); ++b)
+    {
+      if (histogram[b] > 0 && static_cast<int>(b) + lo != 0)
+      {
+        counts[static_cast<int>(b) + lo] = histogram[b];
+      }
+    }
+  }
+  else
+  {
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      const int v = static_cast<int>(s->GetComponent(id, 0));
+      if (v != 0)
+      {
+        ++counts[v];
+      }
+    }
+  }
+  return { counts.begin(), counts.end() };
 }
 
 vtkSmartPointer<vtkImageData> chainmail::session::LabelsOnScanGrid(
@@ -571,6 +624,7 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       in.Checksum = ImageChecksum(in.Image);
+      in.LabelCounts = CountLabels(in.Image);
       return true;
     }
 
@@ -580,6 +634,7 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       in.Checksum = ImageChecksum(in.Image);
+      in.LabelCounts = CountLabels(in.Image);
       return true;
 
     case BUILD:
@@ -591,6 +646,7 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       in.Rest = built.Rest;
+      built.Rest->GetBounds(); // computed here and kept: the views ask on the GUI thread
       in.Filter = built.Filter;
       in.DeformedImage = built.Deformed;
       in.KeptObstacles = built.Obstacles;
@@ -664,6 +720,7 @@ bool vtkChainMailSessionTask::Execute()
           : "segmenting the scan again gave other labels than the session's";
         return false;
       }
+      in.LabelCounts = CountLabels(in.OpenedLabels);
       in.Tissues = vtkSmartPointer<vtkChainMailTissueTable>::New();
       if (!in.Tissues->ParseJSON(d.TissuesJSON))
       {
@@ -747,6 +804,7 @@ bool vtkChainMailSessionTask::Execute()
       }
       built.Deformed->Update();
       in.Rest = built.Rest;
+      built.Rest->GetBounds(); // computed here and kept: the views ask on the GUI thread
       in.Filter = built.Filter;
       in.DeformedImage = built.Deformed;
       in.KeptObstacles = built.Obstacles;

@@ -5,8 +5,9 @@
  * One Record per user action (a drag, a pin change, an obstacle edit, a reset, a relaxation
  * run). A record stores only what changed: the ids of the elements whose position changed
  * with their positions before and after (as doubles: float states round-trip exactly), the
- * pins that flipped, and the obstacle list before and after (the session's JSON form) when
- * obstacles changed. Undo applies Before, redo applies After, so both are exact.
+ * pins that flipped, the obstacle list before and after (the session's JSON form) when
+ * obstacles changed, and the tissue table before and after (its JSON) for a table edit. Undo
+ * applies Before, redo applies After, so both are exact.
  *
  * Push() clears the redo stack (Ctrl+Z, Ctrl+Shift+Z semantics). When the records take
  * more than MaximumBytes, or there are more than MaximumSteps, the oldest are dropped.
@@ -41,9 +42,13 @@ public:
     bool HasObstacles = false;          // whether the obstacle lists below apply
     std::string ObstaclesBefore;        // JSON array, vtkChainMailSession's obstacle form
     std::string ObstaclesAfter;
+    bool HasTissues = false;   // whether the tissue tables below apply (a table edit)
+    std::string TissuesBefore; // the table's JSON (vtkChainMailTissueTable::ToJSON)
+    std::string TissuesAfter;
     bool IsEmpty() const
     {
-      return this->Ids.empty() && this->PinsFlipped.empty() && !this->HasObstacles;
+      return this->Ids.empty() && this->PinsFlipped.empty() && !this->HasObstacles &&
+        !this->HasTissues;
     }
     size_t GetBytes() const;
   };

@@ -373,7 +373,13 @@ TEST(Session, StifferTissueMovesLessWithoutRebuild)
   EXPECT_EQ(Snapshot(s), state);
   EXPECT_DOUBLE_EQ(s->GetTissueTable()->FindTissue(2)->Stretch[0], 1.03);
   ASSERT_TRUE(s->SetTissue(t, true)) << s->GetLastError();
+  // Two undo steps: the reset, then the edit.
+  EXPECT_EQ(s->GetUndoLabel(), "Edit tissue 2");
+  EXPECT_DOUBLE_EQ(s->GetTissueTable()->FindTissue(2)->Stretch[0], 1.005);
+  ASSERT_TRUE(s->Undo()) << s->GetLastError();
   EXPECT_EQ(s->GetUndoLabel(), "Reset");
+  EXPECT_DOUBLE_EQ(s->GetTissueTable()->FindTissue(2)->Stretch[0], 1.03);
+  ASSERT_TRUE(s->Redo()) << s->GetLastError();
   EXPECT_DOUBLE_EQ(s->GetTissueTable()->FindTissue(2)->Stretch[0], 1.005);
   EXPECT_NEAR(reach(), 0.005 * h * (dims[0] - 1), 0.0005 * h * dims[0]);
 
@@ -564,6 +570,205 @@ TEST(Session, SliceIndicesComputeTheShownPlanesExactly)
   image->Update();
   EXPECT_EQ(image->GetPendingVoxels(), 0);
   EXPECT_EQ(planesDiffer(true), 0);
+}
+
+//------------------------------------------------------------------------------
+// With a limit on the cells booked per update (the viewer's, so that no event-loop turn is
+// long), a drag, its undo and redo and a drag during the queued work reach the planes of a
+// full recompute, in steps that each book at most the limit, with the output left at the
+// last complete state in between.
+TEST(Session, SliceUpdatesInStepsOfAFewCellsEqualAFullRecompute)
+{
+  const PhantomFiles f = WritePhantomFiles("session-slice-steps");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
+  // Stiff tissues and a free bone, so that a drag carries many elements.
+  for (int label : { 1, 2, 3 })
+  {
+    vtkChainMailTissueTable::Tissue t = *s->GetTissueTable()->FindTissue(label);
+    t.Anchored = false;
+    for (int a = 0; a < 3; ++a)
+    {
+      t.Compression[a] = t.ElasticCompression[a] = 0.97;
+      t.Stretch[a] = t.ElasticStretch[a] = 1.03;
+      t.Shear[a] = t.ElasticShear[a] = 0.02;
+    }
+    ASSERT_TRUE(s->SetTissue(t)) << s->GetLastError();
+  }
+  const vtkIdType limit = 40;
+  s->SetDeformedImageCellsPerUpdate(limit);
+  EXPECT_EQ(s->GetDeformedImageCellsPerUpdate(), limit);
+  vtkChainMailDeformedImage* image = s->GetDeformedImage();
+  EXPECT_EQ(image->GetMaximumCellsPerUpdate(), limit);
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.25, 0.5, e)); // soft tissue away from the bone
+  double x[3], ijk[3];
+  Position(s, e, x);
+  image->GetOutput()->TransformPhysicalPointToContinuousIndex(x, ijk);
+  int slices[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    slices[c] = static_cast<int>(std::lround(ijk[c]));
+  }
+  s->SetSliceIndices(slices[0], slices[1], slices[2]);
+  int dims[3];
+  s->GetScan()->GetDimensions(dims);
+  auto planes = [&](vtkImageData* a)
+  {
+    std::vector<double> v;
+    for (int k = 0; k < dims[2]; ++k)
+      for (int j = 0; j < dims[1]; ++j)
+        for (int i = 0; i < dims[0]; ++i)
+        {
+          if (i == slices[0] || j == slices[1] || k == slices[2])
+          {
+            v.push_back(a->GetScalarComponentAsDouble(i, j, k, 0));
+          }
+        }
+    return v;
+  };
+  auto fresh = [&]()
+  {
+    vtkNew<vtkChainMailDeformedImage> full;
+    full->SetInputData(0, s->GetDeformedGrid());
+    full->SetScanData(s->GetScan());
+    full->Update();
+    return planes(full->GetOutput());
+  };
+  // Runs the queued work to the end: the number of steps, each within the limit.
+  auto finish = [&]()
+  {
+    int steps = 0;
+    while (s->IsDeformedImagePending() && steps < 100000)
+    {
+      s->ContinueDeformedImage();
+      EXPECT_LE(image->GetLastBookedCells(), limit);
+      ++steps;
+    }
+    EXPECT_FALSE(s->IsDeformedImagePending());
+    EXPECT_FALSE(s->ContinueDeformedImage()); // nothing left
+    return steps;
+  };
+  const std::vector<double> atRest = planes(s->GetScan());
+  ASSERT_EQ(planes(image->GetOutput()), atRest);
+
+  const double o[3] = { 0.0, -2.5, 1.0 };
+  DragBy(s, e, o);
+  ASSERT_GT(s->GetHistory()->GetUndoRecords().back().Ids.size(), size_t(8 * limit));
+  EXPECT_LE(image->GetLastBookedCells(), limit);
+  ASSERT_TRUE(s->IsDeformedImagePending()) << "a four-move drag changes more than 40 cells";
+  EXPECT_EQ(planes(image->GetOutput()), atRest) << "the output moved before the queue was done";
+  EXPECT_GT(finish(), 1);
+  const std::vector<double> dragged = fresh();
+  EXPECT_EQ(planes(image->GetOutput()), dragged);
+  EXPECT_NE(dragged, atRest);
+
+  // Undo changes the state only: the image starts in the next step.
+  ASSERT_TRUE(s->Undo());
+  EXPECT_TRUE(s->IsDeformedImagePending());
+  EXPECT_EQ(image->GetLastBookedCells(), 0);
+  EXPECT_EQ(planes(image->GetOutput()), dragged);
+  EXPECT_GT(finish(), 1);
+  EXPECT_EQ(planes(image->GetOutput()), atRest);
+
+  // Redo, and a drag while the redo's cells are still queued: the queue spans both.
+  ASSERT_TRUE(s->Redo());
+  s->ContinueDeformedImage();
+  s->ContinueDeformedImage();
+  ASSERT_TRUE(s->IsDeformedImagePending());
+  const double back[3] = { -0.5, 0.5, 0.0 };
+  DragBy(s, e, back, 2);
+  finish();
+  EXPECT_EQ(planes(image->GetOutput()), fresh());
+
+  // Without a limit every call is complete again.
+  s->SetDeformedImageCellsPerUpdate(0);
+  ASSERT_TRUE(s->Undo());
+  EXPECT_FALSE(s->IsDeformedImagePending());
+  EXPECT_EQ(planes(image->GetOutput()), dragged);
+}
+
+//------------------------------------------------------------------------------
+// Every change of the tissue table is one undo step that restores the whole table (to the
+// live object too), and the steps survive a session file.
+TEST(Session, TissueTableEditsAreUndoSteps)
+{
+  const PhantomFiles f = WritePhantomFiles("session-tissue-undo");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
+  EXPECT_FALSE(s->CanUndo());
+  const std::string original = s->GetTissueTable()->ToJSON();
+  vtkChainMailTissueTable::Tissue soft = *s->GetTissueTable()->FindTissue(2);
+  soft.Name = "stiffer soft tissue";
+  for (int a = 0; a < 3; ++a)
+  {
+    soft.Stretch[a] = std::max(1.0, 0.5 * (1.0 + soft.Stretch[a]));
+  }
+  ASSERT_TRUE(s->SetTissue(soft)) << s->GetLastError();
+  EXPECT_EQ(s->GetUndoLabel(), "Edit tissue 2");
+  const std::string edited = s->GetTissueTable()->ToJSON();
+  ASSERT_NE(edited, original);
+  // The live object uses the edited table.
+  EXPECT_EQ(s->GetFilter()->GetTissueTable()->ToJSON(), edited);
+
+  // A drag between the edits, and an ITK-SNAP import (names and colours).
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.5, 0.5, e));
+  const double o[3] = { 0.8, 0.0, 0.4 };
+  DragBy(s, e, o);
+  const auto dragged = Snapshot(s);
+  const std::string labels = f.Dir + "/labels.txt";
+  {
+    std::ofstream out(labels);
+    out << "    2   10  200   30        1  1  1    \"renamed soft\"\n";
+  }
+  ASSERT_TRUE(s->ImportITKSnapLabels(labels)) << s->GetLastError();
+  EXPECT_EQ(s->GetUndoLabel(), "Import ITK-SNAP labels");
+  EXPECT_EQ(s->GetTissueTable()->FindTissue(2)->Name, "renamed soft");
+  const std::string imported = s->GetTissueTable()->ToJSON();
+
+  // Saved and reopened: the history keeps the table steps.
+  const std::string session = f.Dir + "/tissues.cmsession";
+  ASSERT_TRUE(s->SaveSession(session)) << s->GetLastError();
+  vtkNew<vtkChainMailSession> r;
+  ASSERT_TRUE(r->OpenSession(session)) << r->GetLastError();
+  for (vtkChainMailSession* t : { s.GetPointer(), r.GetPointer() })
+  {
+    SCOPED_TRACE(t == s.GetPointer() ? "live" : "reopened");
+    EXPECT_EQ(t->GetTissueTable()->ToJSON(), imported);
+    ASSERT_TRUE(t->Undo()) << t->GetLastError();
+    EXPECT_EQ(t->GetTissueTable()->ToJSON(), edited);
+    EXPECT_EQ(t->GetFilter()->GetTissueTable()->ToJSON(), edited);
+    EXPECT_EQ(Snapshot(t), dragged);
+    EXPECT_EQ(t->GetUndoLabel(), "Drag");
+    ASSERT_TRUE(t->Undo());
+    EXPECT_EQ(t->GetUndoLabel(), "Edit tissue 2");
+    ASSERT_TRUE(t->Undo());
+    EXPECT_EQ(t->GetTissueTable()->ToJSON(), original);
+    EXPECT_EQ(t->GetFilter()->GetTissueTable()->ToJSON(), original);
+    EXPECT_FALSE(t->CanUndo());
+    ASSERT_TRUE(t->Redo());
+    EXPECT_EQ(t->GetTissueTable()->ToJSON(), edited);
+    ASSERT_TRUE(t->Redo());
+    ASSERT_TRUE(t->Redo());
+    EXPECT_EQ(t->GetTissueTable()->ToJSON(), imported);
+    EXPECT_EQ(Snapshot(t), dragged);
+    EXPECT_FALSE(t->CanRedo());
+  }
+
+  // Loading a table is a step too; a refused load is none.
+  ASSERT_TRUE(s->LoadTissueTable(f.Tissues)) << s->GetLastError();
+  EXPECT_EQ(s->GetUndoLabel(), "Load tissue table");
+  const std::string bad = f.Dir + "/bad.json";
+  {
+    std::ofstream out(bad);
+    out << "{\"tissues\": [{\"label\": 2, \"compression\": 7}]}";
+  }
+  const int steps = s->GetHistory()->GetNumberOfUndoSteps();
+  EXPECT_FALSE(s->LoadTissueTable(bad));
+  EXPECT_EQ(s->GetHistory()->GetNumberOfUndoSteps(), steps);
+  ASSERT_TRUE(s->Undo());
+  EXPECT_EQ(s->GetTissueTable()->ToJSON(), imported);
 }
 
 TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)

@@ -11,16 +11,19 @@
 #include "ChainMailSliceView.h"
 #include "ChainMailViewerReporter.h"
 
+#include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkChainMailDeformedImage.h"
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailGeometryFilter.h"
 #include "vtkChainMailGrabWidget.h"
+#include "vtkChainMailLattice.h"
 #include "vtkChainMailMoveList.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailScanSegmentation.h"
 #include "vtkChainMailSession.h"
 #include "vtkChainMailTissueTable.h"
+#include "vtkChainMailUndoHistory.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkPointData.h"
@@ -53,8 +56,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <iostream>
 #include <limits>
 #include <memory>
+#include <thread>
 #include <vector>
 
 using namespace chainmail_viewer_test;
@@ -247,6 +252,8 @@ TEST_F(Viewer, StartsOnTheDefaultDatasetAndDragsWithTheMouse)
     voxel[c] = static_cast<int>(std::lround(ijk[c]));
   }
   this->Window->SetCursor(voxel[0], voxel[1], voxel[2]);
+  // A large drag's slices complete in steps, one per event-loop turn.
+  ASSERT_TRUE(WaitFor([&]() { return !this->Session()->IsDeformedImagePending(); }));
   vtkImageData* shown = this->Session()->GetDeformedLabels();
   ASSERT_NE(shown, nullptr);
   for (int v = 0; v < 3; ++v)
@@ -707,6 +714,235 @@ TEST_F(Viewer, TheEventLoopStaysResponsiveDuringABuild)
     WaitFor([]() { return false; }, 1000); // the new object's first frame
   }
   EXPECT_LE(best, 100) << "a 10 ms timer was " << best << " ms late during the build";
+}
+
+//------------------------------------------------------------------------------
+namespace
+{
+// How late a 10 ms timer fired at worst while the event loop ran from start() to stop(): what
+// the GUI thread's longest turn cost, whoever's work it was (the machine's scheduling too).
+class LatencyProbe
+{
+public:
+  LatencyProbe()
+  {
+    this->Timer.setTimerType(Qt::PreciseTimer);
+    this->Timer.setInterval(10);
+    QObject::connect(&this->Timer, &QTimer::timeout,
+      [this]()
+      {
+        const qint64 now = this->Clock.elapsed();
+        this->Worst = std::max(this->Worst, now - this->Last - 10);
+        this->Last = now;
+        ++this->Ticks;
+      });
+  }
+  void start()
+  {
+    this->Worst = this->Last = 0;
+    this->Ticks = 0;
+    this->Clock.start();
+    this->Timer.start();
+  }
+  void stop() { this->Timer.stop(); }
+  qint64 Worst = 0;
+  int Ticks = 0;
+
+private:
+  QElapsedTimer Clock;
+  QTimer Timer;
+  qint64 Last = 0;
+};
+
+// Counts the updates of a deformed image and the most cells one of them booked.
+struct BookingCounter
+{
+  explicit BookingCounter(vtkChainMailDeformedImage* image)
+    : Image(image)
+  {
+    this->Command->SetClientData(this);
+    this->Command->SetCallback(
+      [](vtkObject*, unsigned long, void* self, void*)
+      {
+        auto* c = static_cast<BookingCounter*>(self);
+        ++c->Updates;
+        c->Most = std::max(c->Most, c->Image->GetLastBookedCells());
+      });
+    this->Tag = image->AddObserver(vtkCommand::EndEvent, this->Command);
+  }
+  ~BookingCounter() { this->Image->RemoveObserver(this->Tag); }
+  void Reset() { this->Updates = 0, this->Most = 0; }
+  vtkChainMailDeformedImage* Image;
+  vtkNew<vtkCallbackCommand> Command;
+  unsigned long Tag = 0;
+  int Updates = 0;
+  vtkIdType Most = 0;
+};
+}
+
+TEST_F(Viewer, TheEventLoopStaysResponsiveWhileAMillionElementDragIsUndone)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()));
+  vtkChainMailSession* s = this->Session();
+  WaitFor([]() { return false; }, 1000); // the start-up's first frames
+  // The topmost element of the head's middle column, pulled 60 mm sideways: nearly every
+  // element follows, so the drag's undo step restores most of the million.
+  int d[3];
+  s->GetDimensions(d);
+  int grab[3] = { d[0] / 2, d[1] / 2, -1 };
+  double x0[3];
+  for (int k = d[2] - 1; k >= 0 && grab[2] < 0; --k)
+  {
+    if (this->Element(grab[0], grab[1], k, x0))
+    {
+      grab[2] = k;
+    }
+  }
+  ASSERT_GE(grab[2], 0);
+  const std::vector<double> rest = Positions(s);
+  ASSERT_TRUE(s->BeginDrag(grab[0], grab[1], grab[2]));
+  ASSERT_GE(s->DragTo(x0[0] + 200.0, x0[1], x0[2]), 0.0) << s->GetLastError();
+  s->EndDrag();
+  ASSERT_TRUE(s->CanUndo());
+  const size_t changed = s->GetHistory()->GetUndoRecords().back().Ids.size();
+  vtkChainMailLattice* lattice = s->GetFilter()->GetLattice();
+  size_t elements = 0;
+  for (vtkIdType id = 0; id < s->GetNumberOfElements(); ++id)
+  {
+    elements += lattice->IsElement(id) ? 1 : 0;
+  }
+  EXPECT_GT(changed, 9 * elements / 10) << "elements moved, of " << elements;
+  EXPECT_GT(changed, size_t(3 * ChainMailMainWindow::SliceCellsPerTurn));
+  ASSERT_TRUE(WaitFor([&]() { return !s->IsDeformedImagePending(); }));
+  const std::vector<double> dragged = Positions(s);
+
+  // Undo, redo, undo, each from the shortcut's handler until the slices are complete. The
+  // deformed scan's bookkeeping (a third of a microsecond per cell, over 2 M cells) goes in
+  // steps of at most SliceCellsPerTurn cells, one per event-loop turn: counted, not timed.
+  // The window's own work per turn (the undo itself, a step, not the draws: software OpenGL
+  // under Xvfb) must stay under 100 ms; as tests share two cores, the best of the three.
+  BookingCounter booking(s->GetDeformedImage());
+  LatencyProbe probe;
+  double bestWork = std::numeric_limits<double>::max();
+  qint64 bestLate = std::numeric_limits<qint64>::max();
+  for (int step = 0; step < 3; ++step)
+  {
+    booking.Reset();
+    this->Window->ResetLongestHandler();
+    probe.start();
+    if (step == 1)
+    {
+      this->Window->Redo();
+    }
+    else
+    {
+      this->Window->Undo();
+    }
+    EXPECT_TRUE(s->IsDeformedImagePending()) << "the first turn booked everything";
+    ASSERT_TRUE(WaitFor([&]() { return !s->IsDeformedImagePending(); }));
+    WaitFor([]() { return false; }, 300); // the views' draws
+    probe.stop();
+    EXPECT_EQ(Positions(s), step == 1 ? dragged : rest) << "step " << step;
+    EXPECT_GE(booking.Updates, 3) << "step " << step;
+    EXPECT_LE(booking.Most, ChainMailMainWindow::SliceCellsPerTurn) << "step " << step;
+    bestWork = std::min(bestWork, this->Window->LongestWorkMs());
+    bestLate = std::min(bestLate, probe.Worst);
+  }
+  EXPECT_LE(bestWork, 100.0) << "the window's longest turn of work (no draw) in an undo or redo";
+  std::cout << "[ latency ] undo/redo of " << changed << " elements: longest work turn " << bestWork
+            << " ms, timer late by " << bestLate << " ms (best of 3)\n";
+
+  // At rest again, the planes shown are the scan's voxels.
+  int shown[3];
+  ASSERT_TRUE(s->GetSliceIndices(shown));
+  vtkImageData* scan = s->GetScan();
+  vtkImageData* out = s->GetDeformedImage()->GetOutput();
+  int sd[3];
+  scan->GetDimensions(sd);
+  long differ = 0;
+  for (int k = 0; k < sd[2]; ++k)
+  {
+    for (int j = 0; j < sd[1]; ++j)
+    {
+      for (int i = 0; i < sd[0]; ++i)
+      {
+        if (i == shown[0] || j == shown[1] || k == shown[2])
+        {
+          differ += scan->GetScalarComponentAsDouble(i, j, k, 0) !=
+            out->GetScalarComponentAsDouble(i, j, k, 0);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0) << "voxels of the shown planes that differ from the scan at rest";
+}
+
+TEST_F(Viewer, TheEventLoopStaysResponsiveWhileAFiveMillionElementBuildIsCommitted)
+{
+  // A CT phantom whose labels' box holds 5 M voxels, built at stride 1 at start-up and then
+  // rebuilt: the commit drops the old 5 M-element object and swaps the new one in.
+  const std::string dir = TempDirectory("five_million");
+  chainmail_test::PhantomGeometry g;
+  g.Dims[0] = g.Dims[1] = 220;
+  g.Dims[2] = 164;
+  auto ct = chainmail_test::MakeCTPhantom(g);
+  ChainMailViewerOptions options;
+  options.Scan = dir + "/ct.nii";
+  options.Labels = dir + "/labels.nii";
+  options.Tissues = std::string(CHAINMAIL_SOURCE_DATA_DIR) + "/tissues/ct.json";
+  options.Stride = 1;
+  chainmail_test::WriteScan(ct, options.Scan);
+  chainmail_test::WriteScan(chainmail_test::PhantomLabels(ct), options.Labels);
+  ct = nullptr;
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  ASSERT_GE(this->Session()->GetNumberOfElements(), 5000000);
+  WaitFor([]() { return false; }, 1500); // the first frames
+  LatencyProbe probe;
+  double bestHandler = std::numeric_limits<double>::max();
+  qint64 bestLate = std::numeric_limits<qint64>::max();
+  for (int attempt = 0; attempt < 2 && (bestHandler > 100.0 || bestLate > 100); ++attempt)
+  {
+    // The old object is freed on another thread (tens of ms at 5 M elements): its filter's
+    // destructor reports where it ran.
+    std::thread::id freedOn;
+    bool freed = false;
+    {
+      vtkNew<vtkCallbackCommand> deleted;
+      deleted->SetClientData(&freedOn);
+      deleted->SetCallback([](vtkObject*, unsigned long, void* id, void*)
+        { *static_cast<std::thread::id*>(id) = std::this_thread::get_id(); });
+      this->Session()->GetFilter()->AddObserver(vtkCommand::DeleteEvent, deleted);
+    }
+    bool finished = false, ok = false;
+    double longest = 0.0;
+    probe.start();
+    this->Window->ResetLongestHandler();
+    this->Window->BuildObject(
+      [&](bool result)
+      {
+        ok = result;
+        finished = true;
+        probe.stop();
+        longest = this->Window->LongestHandlerMs();
+      });
+    ASSERT_TRUE(WaitFor([&]() { return finished; }));
+    ASSERT_TRUE(ok) << this->Reporter->Messages.join("\n").toStdString();
+    EXPECT_GT(probe.Ticks, 5);
+    bestHandler = std::min(bestHandler, longest);
+    bestLate = std::min(bestLate, probe.Worst);
+    freed = WaitFor([&]() { return freedOn != std::thread::id(); }, 30000);
+    EXPECT_TRUE(freed) << "the old object was not freed";
+    EXPECT_NE(freedOn, std::this_thread::get_id()) << "the old object was freed on the GUI thread";
+    WaitFor([]() { return false; }, 1500); // the new object's first frame
+  }
+  std::cout << "[ latency ] 5 M-element build: longest handler " << bestHandler
+            << " ms, timer late by " << bestLate << " ms (best of 2)\n";
+  // The window's own handlers have the 100 ms. The timer also waits for whatever
+  // else holds the GUI thread and for the machine's scheduling (tests share two cores with a
+  // busy worker thread): a generous margin there.
+  EXPECT_LE(bestHandler, 100.0) << "the window's longest GUI-thread handler during the build";
+  EXPECT_LE(bestLate, 250) << "a 10 ms timer was " << bestLate << " ms late during the build";
 }
 
 //------------------------------------------------------------------------------
