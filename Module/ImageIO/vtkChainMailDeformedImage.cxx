@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 vtkStandardNewMacro(vtkChainMailDeformedImage);
@@ -899,7 +900,22 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     const std::size_t count = this->MaximumCellsPerUpdate > 0
       ? std::min<std::size_t>(this->Queue.size(), this->MaximumCellsPerUpdate)
       : this->Queue.size();
-    Box changedBox = this->QueuedBox;
+    // The changed voxels' box grows by plain min / max from an inverted box (no emptiness
+    // test of the accumulator per cell: three per booked cell added up to 5 % of a slice update).
+    const int big = std::numeric_limits<int>::max();
+    Box changedBox{ big, -big, big, -big, big, -big };
+    auto grow = [&changedBox](const Box& b)
+    {
+      if (b[0] <= b[1] && b[2] <= b[3] && b[4] <= b[5])
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          changedBox[2 * c] = std::min(changedBox[2 * c], b[2 * c]);
+          changedBox[2 * c + 1] = std::max(changedBox[2 * c + 1], b[2 * c + 1]);
+        }
+      }
+    };
+    grow(this->QueuedBox);
     for (std::size_t m = 0; m < count; ++m)
     {
       const vtkIdType cell = this->Queue.back();
@@ -914,8 +930,9 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
       {
         restBox = this->Cells[slot].Rest;
       }
-      changedBox = Union(changedBox, slot >= 0 ? this->Cells[slot].Now : restBox);
-      changedBox = Union(Union(changedBox, nowBox), restBox);
+      grow(slot >= 0 ? this->Cells[slot].Now : restBox);
+      grow(nowBox);
+      grow(restBox);
       if (deformed)
       {
         if (slot < 0)
@@ -1015,12 +1032,19 @@ bool vtkChainMailDeformedImage::Execute(vtkStructuredGrid* grid, vtkImageData* s
     this->Pending.assign(1, merged);
   }
   // The deformed cells crossing each region, in one pass over the bound index.
+  // An overlap test that stops at the first separating axis (most cells are off a plane); an
+  // empty box may pass it, and then draws nothing.
+  auto overlaps = [](const Box& a, const Box& b)
+  {
+    return a[4] <= b[5] && b[4] <= a[5] && a[2] <= b[3] && b[2] <= a[3] && a[0] <= b[1] &&
+      b[0] <= a[1];
+  };
   std::vector<std::vector<vtkIdType>> crossing(regions.size());
   for (const DeformedCell& c : this->Cells)
   {
     for (std::size_t r = 0; r < regions.size(); ++r)
     {
-      if (!IsEmpty(Intersect(c.Now, regions[r])) || !IsEmpty(Intersect(c.Rest, regions[r])))
+      if (overlaps(c.Now, regions[r]) || overlaps(c.Rest, regions[r]))
       {
         crossing[r].push_back(c.Id);
       }
