@@ -130,6 +130,8 @@ bool Measure(const char* name, const std::string& scan, const std::string& label
     spacing = x[2] - below[2];
   }
   ChainMailObjectView* view = window.ObjectView();
+  // The whole slice update of each move, as before the window split large ones over turns.
+  s->SetDeformedImageCellsPerUpdate(0);
   window.SetCursor(d[0] / 2, d[1] / 2, top); // not voxel indices at stride > 1, but on the object
   window.RenderAll();
   std::vector<Sample> samples;
