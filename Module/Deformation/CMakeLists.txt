@@ -1,11 +1,13 @@
 set(classes
   vtkChainMailFilter
   vtkChainMailLattice
+  vtkChainMailMoveList
   vtkChainMailOutputFile
   vtkChainMailTissueTable)
 
 set(sources
   vtkChainMailLatticeCollision.cxx
+  vtkChainMailLatticeCut.cxx
   vtkChainMailLatticePropagation.cxx
   vtkChainMailLatticeRelaxation.cxx
   vtkChainMailLatticeRelaxationAVX.cxx

@@ -17,7 +17,9 @@
  *
  * Each ratio is a number or an [i, j, k] triple; "visible" (true or false, default true) says
  * whether views draw the tissue; "anchored" (true or false, default false) pins every element
- * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins). Only
+ * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins);
+ * "tear_stretch" (a number above every stretch ratio; absent: never tears) makes the tissue
+ * tear where a move demands more of a link (see vtkChainMailLattice::Cut). Only
  * "label" is required; missing keys
  * take the defaults of Tissue below, unknown keys are ignored.
  */
@@ -55,6 +57,10 @@ public:
     bool Visible = true;
     // Every element of the tissue is pinned (JSON "anchored"): the skull under a scalp.
     bool Anchored = false;
+    // Tearing (JSON "tear_stretch"): a link of this tissue held at its stretch limit breaks
+    // once a move demands more than this ratio of its rest length (> every stretch); 0, the
+    // default, never tears. A link between two tissues tears at the mean where both tear.
+    double TearStretch = 0.0;
   };
 
   /**
