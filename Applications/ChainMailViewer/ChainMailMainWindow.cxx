@@ -235,6 +235,19 @@ void ChainMailMainWindow::BuildViews()
     });
   connect(
     this->View3D, &ChainMailObjectView::PinToggled, this, [this]() { this->ScheduleRender(); });
+  connect(this->View3D, &ChainMailObjectView::CutMade, this,
+    [this](long long severed)
+    {
+      if (severed < 0)
+      {
+        this->ShowError("Cut", Q(this->SessionObject->GetLastError()));
+        return;
+      }
+      this->StatusText->setText(QString("cut: %1 links severed, %2 in all")
+                                  .arg(severed)
+                                  .arg(this->SessionObject->GetNumberOfSeveredLinks()));
+      this->ScheduleRender();
+    });
   // ITK-SNAP's layout: axial and sagittal on top, coronal and 3D below.
   grid->addWidget(Titled("Axial", this->Slices[2], this->ViewArea), 0, 0);
   grid->addWidget(Titled("Sagittal", this->Slices[0], this->ViewArea), 0, 1);

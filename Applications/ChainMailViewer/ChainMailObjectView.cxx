@@ -9,13 +9,16 @@
 #include "vtkChainMailFilter.h"
 #include "vtkChainMailGeometryFilter.h"
 #include "vtkChainMailGrabWidget.h"
+#include "vtkChainMailLattice.h"
 #include "vtkChainMailRenderHelper.h"
 #include "vtkChainMailSession.h"
 #include "vtkChainMailTissueTable.h"
 #include "vtkCommand.h"
+#include "vtkDataArray.h"
 #include "vtkGenericOpenGLRenderWindow.h"
 #include "vtkInteractorStyleTrackballCamera.h"
 #include "vtkPlaneSource.h"
+#include "vtkPoints.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkProperty.h"
 #include "vtkRenderWindowInteractor.h"
@@ -27,6 +30,7 @@
 #include "vtkUnsignedCharArray.h"
 
 #include <QCursor>
+#include <QMouseEvent>
 
 #include <algorithm>
 #include <cmath>
@@ -314,6 +318,91 @@ bool ChainMailObjectView::TogglePinUnderCursor()
   }
   emit this->PinToggled();
   return true;
+}
+
+void ChainMailObjectView::SetScalpel(bool on)
+{
+  this->ScalpelOn = on;
+  this->Cutting = false;
+  this->setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
+}
+
+vtkIdType ChainMailObjectView::CutAlong(int fromX, int fromY, int toX, int toY)
+{
+  if (!this->Session || !this->Session->HasObject() || this->Preparing)
+  {
+    return 0;
+  }
+  const vtkIdType id = this->GrabRep->PickElement(fromX, fromY);
+  if (id < 0)
+  {
+    return 0;
+  }
+  double p[3];
+  this->Session->GetFilter()->GetLattice()->GetPoints()->GetPoint(id, p);
+  // The release point at the press point's depth, through the renderer's display transform.
+  this->Renderer->SetWorldPoint(p[0], p[1], p[2], 1.0);
+  this->Renderer->WorldToDisplay();
+  double display[3];
+  this->Renderer->GetDisplayPoint(display);
+  this->Renderer->SetDisplayPoint(toX, toY, display[2]);
+  this->Renderer->DisplayToWorld();
+  double world[4];
+  this->Renderer->GetWorldPoint(world);
+  if (world[3] == 0.0)
+  {
+    return 0;
+  }
+  const double q[3] = { world[0] / world[3], world[1] / world[3], world[2] / world[3] };
+  double v[3];
+  this->Renderer->GetActiveCamera()->GetDirectionOfProjection(v);
+  double bounds[6];
+  this->Session->GetRestGrid()->GetBounds(bounds);
+  const double depth = std::sqrt(std::pow(bounds[1] - bounds[0], 2) +
+    std::pow(bounds[3] - bounds[2], 2) + std::pow(bounds[5] - bounds[4], 2));
+  double a0[3], b0[3], a1[3], b1[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    a0[c] = p[c] - depth * v[c];
+    b0[c] = p[c] + depth * v[c];
+    a1[c] = q[c] - depth * v[c];
+    b1[c] = q[c] + depth * v[c];
+  }
+  const vtkIdType severed = this->Session->Cut(a0, b0, a1, b1);
+  emit this->CutMade(static_cast<long long>(severed));
+  return severed;
+}
+
+bool ChainMailObjectView::event(QEvent* event)
+{
+  const QEvent::Type type = event->type();
+  if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove &&
+    type != QEvent::MouseButtonRelease)
+  {
+    return QVTKOpenGLNativeWidget::event(event);
+  }
+  auto* mouse = static_cast<QMouseEvent*>(event);
+  const double ratio = this->devicePixelRatioF();
+  const int x = static_cast<int>(mouse->pos().x() * ratio);
+  const int y = static_cast<int>((this->height() - 1 - mouse->pos().y()) * ratio);
+  if (type == QEvent::MouseButtonPress && this->ScalpelOn && mouse->button() == Qt::LeftButton)
+  {
+    this->CutFrom[0] = x;
+    this->CutFrom[1] = y;
+    this->Cutting = true;
+    return true;
+  }
+  if (type == QEvent::MouseMove && this->Cutting)
+  {
+    return true; // the stroke is cut on release; the camera stays
+  }
+  if (type == QEvent::MouseButtonRelease && this->Cutting && mouse->button() == Qt::LeftButton)
+  {
+    this->Cutting = false;
+    this->CutAlong(this->CutFrom[0], this->CutFrom[1], x, y);
+    return true;
+  }
+  return QVTKOpenGLNativeWidget::event(event);
 }
 
 void ChainMailObjectView::OnGrabEvent(vtkObject*, unsigned long event, void* self, void*)

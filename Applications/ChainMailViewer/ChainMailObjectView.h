@@ -66,6 +66,16 @@ public:
   // Pin or free the element under the cursor (the P key); false when none is hovered.
   bool TogglePinUnderCursor();
 
+  // The scalpel (the Deform panel's toggle): while on, a left-button drag that starts on the
+  // object cuts instead of grabbing. The blade is the line of sight through the press point,
+  // swept to the line of sight through the release point (at the press point's depth), as
+  // deep as the object: one vtkChainMailSession::Cut, one undo step.
+  void SetScalpel(bool on);
+  bool Scalpel() const { return this->ScalpelOn; }
+  // The cut of a stroke from display point `from` to `to` (VTK display coordinates, origin
+  // bottom left); the links severed, 0 when the stroke starts off the object, -1 on error.
+  vtkIdType CutAlong(int fromX, int fromY, int toX, int toY);
+
   vtkRenderer* GetRenderer() { return this->Renderer; }
   vtkGenericOpenGLRenderWindow* GetWindow() { return this->Window; }
   vtkChainMailRenderHelper* GetHelper() { return this->Helper; }
@@ -77,6 +87,12 @@ signals:
   void DragMoved();
   void DragEnded();
   void PinToggled();
+  void CutMade(long long severed);
+
+protected:
+  // The scalpel's strokes are taken here, before QVTKOpenGLNativeWidget hands mouse events
+  // to the VTK interactor (the grab widget, the camera).
+  bool event(QEvent* event) override;
 
 private:
   static void OnGrabEvent(vtkObject* caller, unsigned long event, void* self, void*);
@@ -96,6 +112,9 @@ private:
   vtkNew<vtkCallbackCommand> GrabObserver;
   vtkNew<vtkCallbackCommand> RenderObserver;
   std::vector<vtkSmartPointer<vtkActor>> ObstacleActors;
+  bool ScalpelOn = false;
+  bool Cutting = false;      // a scalpel stroke is in progress
+  int CutFrom[2] = { 0, 0 }; // its press point, display coordinates
 };
 
 #endif

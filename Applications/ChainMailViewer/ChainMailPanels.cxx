@@ -917,6 +917,13 @@ ChainMailDeformPanel::ChainMailDeformPanel(ChainMailMainWindow* window, QWidget*
   pins->addWidget(clearPins);
   layout->addLayout(pins);
   connect(clearPins, &QPushButton::clicked, this, [this]() { this->Session()->ClearPins(); });
+  this->ScalpelButton = new QPushButton("Scalpel", this);
+  this->ScalpelButton->setCheckable(true);
+  this->ScalpelButton->setToolTip("While on, a left-button drag over the object cuts it along "
+                                  "the stroke, through its whole depth (one undo step per cut)");
+  layout->addWidget(this->ScalpelButton);
+  connect(this->ScalpelButton, &QPushButton::toggled, this,
+    [this](bool on) { this->Window->ObjectView()->SetScalpel(on); });
   auto* reset = new QPushButton("Reset to rest", this);
   layout->addWidget(reset);
   connect(reset, &QPushButton::clicked, this, [this]() { this->Session()->ResetToRest(); });

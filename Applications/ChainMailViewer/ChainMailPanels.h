@@ -138,6 +138,7 @@ public:
   QComboBox* RenderMode() const { return this->Mode; }
   QComboBox* ColorMode() const { return this->Colors; }
   QPushButton* PlayButton() const { return this->Play; }
+  QPushButton* Scalpel() const { return this->ScalpelButton; }
   // Add a sphere / plane obstacle beside the object.
   bool AddSphere();
   bool AddPlane();
@@ -155,6 +156,7 @@ private:
   QDoubleSpinBox* Radius;
   QDoubleSpinBox* Normal[3];
   QLabel* PinsText;
+  QPushButton* ScalpelButton;
   bool Updating = false;
 };
 

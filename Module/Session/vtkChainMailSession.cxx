@@ -651,6 +651,8 @@ void vtkChainMailSession::DropObject(bool emit)
   in.DeformedStale = false;
   in.Pins = nullptr;
   in.Shadow = nullptr;
+  in.ShadowSevered = nullptr;
+  in.SeveredTime = 0;
   in.RelaxPending = false;
   in.CoalesceObstacle = -1;
   this->Dragging = false;
@@ -811,6 +813,7 @@ void vtkChainMailSession::Record(const std::string& label, std::vector<vtkIdType
   r.Label = label;
   DiffArrays(in.Shadow, in.Filter->GetLattice()->GetPoints()->GetData(), r);
   WriteShadow(in.Shadow, r.Ids, r.After);
+  this->DiffSevered(r);
   r.PinsFlipped = std::move(pinsFlipped);
   if (obstaclesBefore)
   {
@@ -831,6 +834,97 @@ void vtkChainMailSession::Record(const std::string& label, std::vector<vtkIdType
     in.History->Push(std::move(r));
     this->Emit(HistoryChangedEvent);
   }
+}
+
+void vtkChainMailSession::DiffSevered(vtkChainMailUndoHistory::Record& r)
+{
+  // Cuts and tearing change the lattice's severed links: the bits that differ from the
+  // shadow mask go into the record (one byte per element when it changed, none otherwise).
+  vtkInternals& in = *this->Internals;
+  vtkChainMailLattice* lattice = in.Filter->GetLattice();
+  if (lattice->GetSeveredTime() == in.SeveredTime)
+  {
+    return;
+  }
+  vtkNew<vtkUnsignedCharArray> now;
+  lattice->GetSeveredLinks(now);
+  const unsigned char* after = now->GetPointer(0);
+  const unsigned char* before = in.ShadowSevered ? in.ShadowSevered->GetPointer(0) : nullptr;
+  const vtkIdType n = now->GetNumberOfTuples();
+  bool any = false;
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    const unsigned char b = before ? before[id] : 0;
+    any = any || after[id] != 0;
+    if (b != after[id])
+    {
+      r.SeveredIds.push_back(id);
+      r.SeveredBefore.push_back(b);
+      r.SeveredAfter.push_back(after[id]);
+    }
+  }
+  in.ShadowSevered = any ? vtkSmartPointer<vtkUnsignedCharArray>(now.GetPointer()) : nullptr;
+  in.SeveredTime = lattice->GetSeveredTime();
+}
+
+bool vtkChainMailSession::ApplySevered(const vtkChainMailUndoHistory::Record& r, bool undo)
+{
+  vtkInternals& in = *this->Internals;
+  vtkChainMailLattice* lattice = in.Filter->GetLattice();
+  vtkNew<vtkUnsignedCharArray> mask;
+  lattice->GetSeveredLinks(mask);
+  const std::vector<unsigned char>& bits = undo ? r.SeveredBefore : r.SeveredAfter;
+  for (size_t m = 0; m < r.SeveredIds.size(); ++m)
+  {
+    mask->SetValue(r.SeveredIds[m], bits[m]);
+  }
+  if (!lattice->SetSeveredLinks(mask))
+  {
+    return this->Fail("cannot " + std::string(undo ? "undo" : "redo") + " \"" + r.Label +
+      "\": " + lattice->GetLastError());
+  }
+  in.Filter->Modified();
+  const unsigned char* v = mask->GetPointer(0);
+  const bool any = std::any_of(v, v + mask->GetNumberOfTuples(), [](unsigned char b) { return b; });
+  in.ShadowSevered = any ? vtkSmartPointer<vtkUnsignedCharArray>(mask.GetPointer()) : nullptr;
+  in.SeveredTime = lattice->GetSeveredTime();
+  return true;
+}
+
+vtkIdType vtkChainMailSession::Cut(
+  const double a0[3], const double b0[3], const double a1[3], const double b1[3])
+{
+  vtkInternals& in = *this->Internals;
+  if (!in.Filter)
+  {
+    this->Fail("there is no object to cut: build one first");
+    return -1;
+  }
+  this->FinishPending();
+  // Reported once, by the session: the filter's vtkErrorMacro stays quiet meanwhile.
+  vtkNew<vtkCallbackCommand> quiet;
+  const unsigned long tag = in.Filter->AddObserver(vtkCommand::ErrorEvent, quiet);
+  const vtkIdType severed = in.Filter->Cut(a0, b0, a1, b1);
+  in.Filter->RemoveObserver(tag);
+  const std::string why = in.Filter->GetLattice()->GetLastError();
+  if (severed <= 0 && !why.empty())
+  {
+    this->Fail("cannot cut: " + why);
+    return -1;
+  }
+  if (severed > 0)
+  {
+    this->AfterStateChange(false);
+    this->Record("Cut", {}, nullptr);
+  }
+  this->LastError.clear();
+  return severed;
+}
+
+vtkIdType vtkChainMailSession::GetNumberOfSeveredLinks() const
+{
+  vtkChainMailFilter* filter = this->Internals->Filter;
+  return filter ? filter->GetLattice()->GetNumberOfSeveredLinks() : 0;
 }
 
 void vtkChainMailSession::FinishPending()
@@ -1357,6 +1451,11 @@ bool vtkChainMailSession::ApplyRecord(const vtkChainMailUndoHistory::Record& r, 
     return this->Fail("there is no object");
   }
   const std::vector<double>& values = undo ? r.Before : r.After;
+  // A redo severs before the positions that need the cut; an undo heals after them.
+  if (!undo && !r.SeveredIds.empty() && !this->ApplySevered(r, false))
+  {
+    return false;
+  }
   if (!r.Ids.empty())
   {
     vtkNew<vtkIdList> ids;
@@ -1375,6 +1474,10 @@ bool vtkChainMailSession::ApplyRecord(const vtkChainMailUndoHistory::Record& r, 
     }
     in.Filter->Modified();
     WriteShadow(in.Shadow, r.Ids, values);
+  }
+  if (undo && !r.SeveredIds.empty() && !this->ApplySevered(r, true))
+  {
+    return false;
   }
   if (!r.PinsFlipped.empty())
   {
@@ -1406,7 +1509,7 @@ bool vtkChainMailSession::ApplyRecord(const vtkChainMailUndoHistory::Record& r, 
       return false; // the deformation breaks the restored limits: said by ApplyTable
     }
   }
-  if (!r.Ids.empty())
+  if (!r.Ids.empty() || !r.SeveredIds.empty())
   {
     this->AfterStateChange(true, true);
   }
@@ -1558,6 +1661,11 @@ vtkChainMailSessionTask* vtkChainMailSession::NewSaveSessionTask(
       {
         d.Pins.push_back(id);
       }
+    }
+    if (in.ShadowSevered)
+    {
+      const unsigned char* v = in.ShadowSevered->GetPointer(0);
+      d.Severed.assign(v, v + in.ShadowSevered->GetNumberOfTuples());
     }
     d.Undo = in.History->GetUndoRecords();
     d.Redo = in.History->GetRedoRecords();
@@ -1797,6 +1905,7 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
       in.Deformed->SetMaximumCellsPerUpdate(this->DeformedImageCellsPerUpdate);
       this->ApplySliceIndices();
       in.Shadow = t.Shadow;
+      in.SeveredTime = in.Filter->GetLattice()->GetSeveredTime();
       in.BuiltWith = t.Build;
       this->Obstacles = t.KeptObstacles;
       in.ObstacleFunctions = t.ObstacleFunctions;
@@ -1868,6 +1977,13 @@ bool vtkChainMailSession::Commit(vtkChainMailSessionTask* task)
         in.Deformed->SetMaximumCellsPerUpdate(this->DeformedImageCellsPerUpdate);
         this->ApplySliceIndices();
         in.Shadow = t.Shadow;
+        if (!d.Severed.empty())
+        {
+          in.ShadowSevered = vtkSmartPointer<vtkUnsignedCharArray>::New();
+          in.ShadowSevered->SetNumberOfTuples(static_cast<vtkIdType>(d.Severed.size()));
+          std::copy(d.Severed.begin(), d.Severed.end(), in.ShadowSevered->GetPointer(0));
+        }
+        in.SeveredTime = in.Filter->GetLattice()->GetSeveredTime();
         in.History->SetRecords(d.Undo, d.Redo);
       }
       this->SessionPath = task->GetPath();

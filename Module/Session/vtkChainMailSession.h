@@ -345,6 +345,19 @@ public:
   bool PlayMovesFile(const std::string& path, int relaxSweeps = 0);
 
   //----------------------------------------------------------------------------
+  // Cutting (one undo step per cut).
+
+  /**
+   * The scalpel: sweep a blade from segment (a0, b0) to segment (a1, b1) through the deformed
+   * object and sever every link it crosses (vtkChainMailFilter::Cut). Returns the links
+   * severed (0: the sweep met none), -1 on error (no object, a degenerate blade). One undo
+   * step "Cut"; undo heals exactly those links. Session files keep the severed links.
+   */
+  vtkIdType Cut(const double a0[3], const double b0[3], const double a1[3], const double b1[3]);
+  /** Links severed in the object (cuts, and tearing of tissues with tear_stretch). */
+  vtkIdType GetNumberOfSeveredLinks() const;
+
+  //----------------------------------------------------------------------------
   // Pins (one undo step per call).
 
   bool SetPinned(int i, int j, int k, bool pinned);
@@ -566,6 +579,9 @@ protected:
   void RecordObstacles(const std::string& label, const std::string& before, int index);
   // End a drag and record pending relaxation before another action starts.
   void FinishPending();
+  // The severed links that changed since the last record, into `r` (the shadow follows).
+  void DiffSevered(vtkChainMailUndoHistory::Record& r);
+  bool ApplySevered(const vtkChainMailUndoHistory::Record& r, bool undo);
   bool ElementIndex(int i, int j, int k, vtkIdType& id);
   bool ApplyPins();
   bool ApplyObstacles(std::vector<Obstacle> obstacles);

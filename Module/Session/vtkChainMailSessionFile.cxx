@@ -390,6 +390,20 @@ json RecordToJSON(const vtkChainMailUndoHistory::Record& r)
     j["obstacles_before"] = json::parse(r.ObstaclesBefore);
     j["obstacles_after"] = json::parse(r.ObstaclesAfter);
   }
+  if (!r.SeveredIds.empty())
+  {
+    std::vector<int64_t> severed(r.SeveredIds.size());
+    int64_t last = 0;
+    for (size_t n = 0; n < r.SeveredIds.size(); ++n)
+    {
+      severed[n] = static_cast<int64_t>(r.SeveredIds[n]) - last;
+      last = static_cast<int64_t>(r.SeveredIds[n]);
+    }
+    j["severed_count"] = severed.size();
+    j["severed_ids"] = Pack(severed);
+    j["severed_before"] = Pack(r.SeveredBefore);
+    j["severed_after"] = Pack(r.SeveredAfter);
+  }
   if (r.HasTissues)
   {
     j["tissues_before"] = json::parse(r.TissuesBefore);
@@ -441,6 +455,28 @@ bool RecordFromJSON(const json& j, vtkChainMailUndoHistory::Record& r, std::stri
     {
       why = "undo record \"" + r.Label + "\": " + why;
       return false;
+    }
+  }
+  if (j.contains("severed_count"))
+  {
+    const size_t severed = j["severed_count"].is_number_unsigned()
+      ? j["severed_count"].get<size_t>()
+      : (size_t(1) << 40);
+    std::vector<int64_t> deltas;
+    if (severed > (size_t(1) << 34) || !Unpack(j, "severed_ids", severed, deltas, why) ||
+      !Unpack(j, "severed_before", severed, r.SeveredBefore, why) ||
+      !Unpack(j, "severed_after", severed, r.SeveredAfter, why))
+    {
+      why = "undo record \"" + r.Label +
+        "\": its severed links: " + (why.empty() ? std::string("implausibly many") : why);
+      return false;
+    }
+    r.SeveredIds.resize(severed);
+    int64_t at = 0;
+    for (size_t n = 0; n < severed; ++n)
+    {
+      at += deltas[n];
+      r.SeveredIds[n] = static_cast<vtkIdType>(at);
     }
   }
   r.HasTissues = j.contains("tissues_before") && j.contains("tissues_after");
@@ -719,6 +755,10 @@ bool FormatSessionFile(
           { "values", state->GetNumberOfValues() }, { "encoding", "xor-rest-zlib-base64" },
           { "data", Base64Encode(z) } } },
       { "pins_count", pins.size() }, { "pins", Pack(pins) } };
+    if (!d.Severed.empty())
+    {
+      j["object"]["severed"] = Pack(d.Severed); // vtkChainMailLattice's mask, one per element
+    }
     json undo = json::array(), redo = json::array();
     for (const auto& r : d.Undo)
     {
@@ -821,6 +861,11 @@ bool ParseSessionFile(const std::string& text, SessionFileData& d, std::string& 
       return false;
     }
     d.Pins.assign(pins.begin(), pins.end());
+    d.Severed.clear();
+    if (object.contains("severed") && !Unpack(object, "severed", expected / 3, d.Severed, why))
+    {
+      return false;
+    }
     const json history = j.value("history", json::object());
     d.Undo.clear();
     d.Redo.clear();

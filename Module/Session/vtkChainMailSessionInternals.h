@@ -85,6 +85,7 @@ struct SessionFileData
   int Dimensions[3] = { 0, 0, 0 };
   std::string RestChecksum;
   std::vector<vtkIdType> Pins;
+  std::vector<unsigned char> Severed; // the severed-link mask, one per element; empty: none
   bool RelaxationPlaying = false;
   int RelaxationSweepsPerStep = 4;
   double RelaxationTolerance = 1e-6;
@@ -139,6 +140,10 @@ public:
   // The state at the end of the last recorded action, in the points' precision: the undo
   // record of the next action is the difference from it.
   vtkSmartPointer<vtkDataArray> Shadow;
+  // The severed links at the end of the last recorded action (nullptr: none severed), and
+  // the lattice's severed time then: a record diffs them only when that time moved.
+  vtkSmartPointer<vtkUnsignedCharArray> ShadowSevered;
+  vtkMTimeType SeveredTime = 0;
   bool RelaxPending = false; // relaxation since the last record
   int CoalesceObstacle = -1; // the obstacle the newest record moved, while nothing else happened
 

@@ -754,6 +754,19 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       vtkChainMailLattice* lattice = built.Filter->GetLattice();
+      if (!d.Severed.empty())
+      {
+        // The cuts before the positions that need them.
+        vtkNew<vtkUnsignedCharArray> severed;
+        severed->SetNumberOfTuples(static_cast<vtkIdType>(d.Severed.size()));
+        std::copy(d.Severed.begin(), d.Severed.end(), severed->GetPointer(0));
+        if (!lattice->SetSeveredLinks(severed))
+        {
+          why = "the session's severed links: " + lattice->GetLastError();
+          return false;
+        }
+        built.Filter->Modified();
+      }
       if (!lattice->SetState(state))
       {
         why = "the session's deformation state: " + lattice->GetLastError();
@@ -788,7 +801,11 @@ bool vtkChainMailSessionTask::Execute()
           const bool inRange = std::all_of(r.Ids.begin(), r.Ids.end(),
                                  [&](vtkIdType id) { return id >= 0 && id < n; }) &&
             std::all_of(r.PinsFlipped.begin(), r.PinsFlipped.end(),
-              [&](vtkIdType id) { return id >= 0 && id < n; });
+              [&](vtkIdType id) { return id >= 0 && id < n; }) &&
+            std::all_of(r.SeveredIds.begin(), r.SeveredIds.end(),
+              [&](vtkIdType id) { return id >= 0 && id < n; }) &&
+            r.SeveredBefore.size() == r.SeveredIds.size() &&
+            r.SeveredAfter.size() == r.SeveredIds.size();
           if (!sizes || !inRange)
           {
             why = "the session's undo step \"" + r.Label + "\" does not fit the object";

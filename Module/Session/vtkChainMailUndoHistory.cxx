@@ -14,7 +14,8 @@ size_t vtkChainMailUndoHistory::Record::GetBytes() const
   return sizeof(Record) + this->Label.size() + this->Ids.size() * sizeof(vtkIdType) +
     (this->Before.size() + this->After.size()) * sizeof(double) +
     this->PinsFlipped.size() * sizeof(vtkIdType) + this->ObstaclesBefore.size() +
-    this->ObstaclesAfter.size() + this->TissuesBefore.size() + this->TissuesAfter.size();
+    this->ObstaclesAfter.size() + this->TissuesBefore.size() + this->TissuesAfter.size() +
+    this->SeveredIds.size() * (sizeof(vtkIdType) + 2);
 }
 
 void vtkChainMailUndoHistory::Push(Record record)

@@ -6,7 +6,8 @@
  * run). A record stores only what changed: the ids of the elements whose position changed
  * with their positions before and after (as doubles: float states round-trip exactly), the
  * pins that flipped, the obstacle list before and after (the session's JSON form) when
- * obstacles changed, and the tissue table before and after (its JSON) for a table edit. Undo
+ * obstacles changed, the tissue table before and after (its JSON) for a table edit, and the
+ * severed-link bits of the elements whose links a cut (or tearing) changed. Undo
  * applies Before, redo applies After, so both are exact.
  *
  * Push() clears the redo stack (Ctrl+Z, Ctrl+Shift+Z semantics). When the records take
@@ -42,13 +43,16 @@ public:
     bool HasObstacles = false;          // whether the obstacle lists below apply
     std::string ObstaclesBefore;        // JSON array, vtkChainMailSession's obstacle form
     std::string ObstaclesAfter;
+    std::vector<vtkIdType> SeveredIds;        // elements whose severed-link bits changed
+    std::vector<unsigned char> SeveredBefore; // their bits (vtkChainMailLattice's mask)
+    std::vector<unsigned char> SeveredAfter;
     bool HasTissues = false;   // whether the tissue tables below apply (a table edit)
     std::string TissuesBefore; // the table's JSON (vtkChainMailTissueTable::ToJSON)
     std::string TissuesAfter;
     bool IsEmpty() const
     {
       return this->Ids.empty() && this->PinsFlipped.empty() && !this->HasObstacles &&
-        !this->HasTissues;
+        !this->HasTissues && this->SeveredIds.empty();
     }
     size_t GetBytes() const;
   };

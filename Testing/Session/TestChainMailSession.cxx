@@ -771,6 +771,60 @@ TEST(Session, TissueTableEditsAreUndoSteps)
   EXPECT_EQ(s->GetTissueTable()->ToJSON(), imported);
 }
 
+//------------------------------------------------------------------------------
+// The scalpel: a cut severs links through the filter, is one undo step that heals exactly
+// those links, and session files keep the cut and its step.
+TEST(Session, ACutIsOneUndoStepAndSessionFilesKeepIt)
+{
+  const PhantomFiles f = WritePhantomFiles("session-cut");
+  vtkNew<vtkChainMailSession> s;
+  ASSERT_TRUE(LoadPhantom(s, f)) << s->GetLastError();
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), 0);
+  double b[6];
+  s->GetRestGrid()->GetBounds(b);
+  const double y = 0.5 * (b[2] + b[3]);
+  // A blade across the whole object at mid height of y, swept from one side to the other.
+  const double a0[3] = { b[0] - 1, y, b[4] - 1 }, b0[3] = { b[0] - 1, y, b[5] + 1 };
+  const double a1[3] = { b[1] + 1, y, b[4] - 1 }, b1[3] = { b[1] + 1, y, b[5] + 1 };
+  const auto rest = Snapshot(s);
+  const vtkIdType severed = s->Cut(a0, b0, a1, b1);
+  ASSERT_GT(severed, 0) << s->GetLastError();
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), severed);
+  EXPECT_EQ(s->GetUndoLabel(), "Cut");
+  EXPECT_EQ(Snapshot(s), rest); // a cut moves nothing
+  // A degenerate blade is refused with a reason, and is no step.
+  EXPECT_EQ(s->Cut(a0, a0, a0, a0), -1);
+  EXPECT_NE(s->GetLastError().find("cannot cut"), std::string::npos) << s->GetLastError();
+  EXPECT_EQ(s->GetHistory()->GetNumberOfUndoSteps(), 1);
+
+  // A drag after the cut, saved and reopened.
+  int e[3] = { 0, 0, 0 };
+  ASSERT_TRUE(FindElement(s, 2, 0.5, 0.8, 0.5, e));
+  const double o[3] = { 0.0, 1.5, 0.5 };
+  DragBy(s, e, o);
+  const auto dragged = Snapshot(s);
+  const std::string session = f.Dir + "/cut.cmsession";
+  ASSERT_TRUE(s->SaveSession(session)) << s->GetLastError();
+  vtkNew<vtkChainMailSession> r;
+  ASSERT_TRUE(r->OpenSession(session)) << r->GetLastError();
+  for (vtkChainMailSession* t : { s.GetPointer(), r.GetPointer() })
+  {
+    SCOPED_TRACE(t == s.GetPointer() ? "live" : "reopened");
+    EXPECT_EQ(t->GetNumberOfSeveredLinks(), severed);
+    EXPECT_EQ(Snapshot(t), dragged);
+    ASSERT_TRUE(t->Undo()) << t->GetLastError(); // the drag
+    EXPECT_EQ(t->GetNumberOfSeveredLinks(), severed);
+    ASSERT_TRUE(t->Undo()) << t->GetLastError(); // the cut
+    EXPECT_EQ(t->GetNumberOfSeveredLinks(), 0);
+    EXPECT_EQ(Snapshot(t), rest);
+    EXPECT_FALSE(t->CanUndo());
+    ASSERT_TRUE(t->Redo()) << t->GetLastError();
+    EXPECT_EQ(t->GetNumberOfSeveredLinks(), severed);
+    ASSERT_TRUE(t->Redo()) << t->GetLastError();
+    EXPECT_EQ(Snapshot(t), dragged);
+  }
+}
+
 TEST(Session, DeformedLabelsShowTheMovedTissueOnTheSlices)
 {
   // After a drag the label overlay is the label map deformed like the scan: the voxel the

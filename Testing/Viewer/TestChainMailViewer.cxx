@@ -43,6 +43,7 @@
 #include <QFile>
 #include <QLabel>
 #include <QMimeData>
+#include <QPushButton>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QSurfaceFormat>
@@ -876,6 +877,59 @@ TEST_F(Viewer, TheEventLoopStaysResponsiveWhileAMillionElementDragIsUndone)
     }
   }
   EXPECT_EQ(differ, 0) << "voxels of the shown planes that differ from the scan at rest";
+}
+
+TEST_F(Viewer, TheScalpelCutsAlongAMouseStrokeAndUndoHealsTheCut)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()));
+  vtkChainMailSession* s = this->Session();
+  ChainMailObjectView* view = this->Window->ObjectView();
+  view->RenderNow();
+  ChainMailSessionGrabRepresentation* rep = view->GetGrabRepresentation();
+  QPoint at;
+  vtkIdType picked = -1;
+  for (int r = 0; r < 200 && picked < 0; r += 6)
+  {
+    for (int dx : { 0, r, -r })
+    {
+      QPoint p(view->width() / 2 + dx, view->height() / 2 - r / 2);
+      picked = rep->PickElement(p.x(), view->height() - 1 - p.y());
+      if (picked >= 0)
+      {
+        at = p;
+        break;
+      }
+    }
+  }
+  ASSERT_GE(picked, 0) << "nothing under the cursor in the 3D view";
+  const std::vector<double> rest = Positions(s);
+  const int moves = rep->GetNumberOfMoves();
+
+  // The Deform panel's toggle, then a stroke with real mouse events: a cut, not a drag.
+  this->Window->DeformPanel()->Scalpel()->setChecked(true);
+  ASSERT_TRUE(view->Scalpel());
+  Drag(view, at, at + QPoint(60, 10), 6);
+  const vtkIdType severed = s->GetNumberOfSeveredLinks();
+  EXPECT_GT(severed, 0);
+  EXPECT_EQ(rep->GetNumberOfMoves(), moves) << "the scalpel grabbed";
+  EXPECT_EQ(s->GetUndoLabel(), "Cut");
+  EXPECT_EQ(Positions(s), rest);
+  // A stroke that starts off the object cuts nothing.
+  Drag(view, QPoint(2, 2), QPoint(12, 4), 2);
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), severed);
+
+  this->Window->Undo();
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), 0);
+  this->Window->Redo();
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), severed);
+
+  // Off again, the same stroke drags.
+  this->Window->DeformPanel()->Scalpel()->setChecked(false);
+  Drag(view, at, at + QPoint(25, -40), 6);
+  EXPECT_GT(rep->GetNumberOfMoves(), moves);
+  EXPECT_EQ(s->GetUndoLabel(), "Drag");
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), severed);
 }
 
 TEST_F(Viewer, TheEventLoopStaysResponsiveWhileAFiveMillionElementBuildIsCommitted)
