@@ -49,6 +49,11 @@ bool Decompress(const std::string& bytes, size_t size, std::string& out);
 std::string ImageChecksum(vtkImageData* image);
 std::string ArrayChecksum(vtkDataArray* array);
 
+// Voxel count of each non-zero label (ascending labels). A pass over every voxel: the tasks
+// count on their worker thread, so that panels asking on the GUI thread get a stored answer.
+using LabelCounts = std::vector<std::pair<int, vtkIdType>>;
+LabelCounts CountLabels(vtkImageData* labels);
+
 using Obstacle = vtkChainMailSession::Obstacle;
 // The obstacle list's JSON form: [{"type": "sphere", "center": [..], "radius": r},
 // {"type": "plane", "origin": [..], "normal": [..]}].
@@ -74,6 +79,7 @@ struct SessionFileData
   int Dimensions[3] = { 0, 0, 0 };
   std::string RestChecksum;
   std::vector<vtkIdType> Pins;
+  std::vector<unsigned char> Severed; // the severed-link mask, one per element; empty: none
   bool RelaxationPlaying = false;
   int RelaxationSweepsPerStep = 4;
   double RelaxationTolerance = 1e-6;
@@ -107,6 +113,7 @@ public:
   vtkSmartPointer<vtkImageData> Labels;
   std::string ScanChecksum;
   std::string LabelsChecksum;
+  chainmail::session::LabelCounts LabelCounts; // of Labels, counted by the task that made it
   std::string ScanFormat;
   vtkSmartPointer<vtkChainMailTissueTable> Tissues;
   vtkNew<vtkLookupTable> Lookup;
@@ -117,6 +124,9 @@ public:
   vtkSmartPointer<vtkChainMailDeformedImage> Deformed;
   // The labels the deformed image deforms with the scan (its input 2; compared by address).
   vtkImageData* DeformedLabelsOf = nullptr;
+  // The state changed without the deformed image's update (deferred: an undo with
+  // DeformedImageCellsPerUpdate set); ContinueDeformedImage() starts it.
+  bool DeformedStale = false;
   vtkSmartPointer<vtkUnsignedCharArray> Pins;
   std::vector<vtkSmartPointer<vtkImplicitFunction>> ObstacleFunctions;
   // The build settings, labels and tissues the object was built with (for session files).
@@ -124,8 +134,16 @@ public:
   // The state at the end of the last recorded action, in the points' precision: the undo
   // record of the next action is the difference from it.
   vtkSmartPointer<vtkDataArray> Shadow;
+  // The severed links at the end of the last recorded action (nullptr: none severed), and
+  // the lattice's severed time then: a record diffs them only when that time moved.
+  vtkSmartPointer<vtkUnsignedCharArray> ShadowSevered;
+  vtkMTimeType SeveredTime = 0;
   bool RelaxPending = false; // relaxation since the last record
   int CoalesceObstacle = -1; // the obstacle the newest record moved, while nothing else happened
+
+  // The objects of dropped objects, kept for TakeDroppedObjects() (KeepDropped).
+  std::vector<vtkSmartPointer<vtkObjectBase>> Dropped;
+  bool KeepDropped = false;
 
   vtkNew<vtkChainMailUndoHistory> History;
   vtkNew<vtkChainMailRecentFiles> Recent;
@@ -164,6 +182,7 @@ public:
   // Results.
   vtkSmartPointer<vtkImageData> Image; // the scan or labels read or segmented
   std::string Checksum;
+  chainmail::session::LabelCounts LabelCounts; // of the labels read or segmented
   std::string Format;
   std::string SeriesRead;
   vtkSmartPointer<vtkStructuredGrid> Rest;

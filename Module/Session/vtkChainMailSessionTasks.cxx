@@ -18,6 +18,7 @@
 #include "vtkXMLStructuredGridWriter.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <new>
@@ -75,6 +76,58 @@ vtkSmartPointer<vtkImageData> Detached(vtkImageData* image)
   copy->ShallowCopy(image);
   return copy;
 }
+}
+
+chainmail::session::LabelCounts chainmail::session::CountLabels(vtkImageData* labels)
+{
+  vtkDataArray* s = labels ? labels->GetPointData()->GetScalars() : nullptr;
+  if (!s)
+  {
+    return {};
+  }
+  // Label maps are small integers: a dense histogram of the typed values where the range
+  // allows (no virtual call or map per voxel), a map otherwise.
+  double range[2];
+  s->GetRange(range, 0);
+  const vtkIdType n = s->GetNumberOfTuples();
+  const int components = s->GetNumberOfComponents();
+  std::map<int, vtkIdType> counts;
+  if (range[0] >= -65536 && range[1] <= 65536 && s->HasStandardMemoryLayout())
+  {
+    const int lo = static_cast<int>(std::floor(range[0]));
+    std::vector<vtkIdType> histogram(static_cast<size_t>(std::floor(range[1]) - lo) + 1, 0);
+    switch (s->GetDataType())
+    {
+      vtkTemplateMacro({
+        const VTK_TT* v = static_cast<const VTK_TT*>(s->GetVoidPointer(0));
+        for (vtkIdType id = 0; id < n; ++id)
+        {
+          ++histogram[static_cast<size_t>(static_cast<int>(v[id * components]) - lo)];
+        }
+      });
+      default:
+        break;
+    }
+    for (size_t b = 0; b < histogram.size(); ++b)
+    {
+      if (histogram[b] > 0 && static_cast<int>(b) + lo != 0)
+      {
+        counts[static_cast<int>(b) + lo] = histogram[b];
+      }
+    }
+  }
+  else
+  {
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      const int v = static_cast<int>(s->GetComponent(id, 0));
+      if (v != 0)
+      {
+        ++counts[v];
+      }
+    }
+  }
+  return { counts.begin(), counts.end() };
 }
 
 vtkSmartPointer<vtkImageData> chainmail::session::LabelsOnScanGrid(
@@ -579,6 +632,7 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       in.Checksum = ImageChecksum(in.Image);
+      in.LabelCounts = CountLabels(in.Image);
       return true;
     }
 
@@ -588,6 +642,7 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       in.Checksum = ImageChecksum(in.Image);
+      in.LabelCounts = CountLabels(in.Image);
       return true;
 
     case BUILD:
@@ -599,6 +654,7 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       in.Rest = built.Rest;
+      built.Rest->GetBounds(); // computed here and kept: the views ask on the GUI thread
       in.Filter = built.Filter;
       in.DeformedImage = built.Deformed;
       in.KeptObstacles = built.Obstacles;
@@ -672,6 +728,7 @@ bool vtkChainMailSessionTask::Execute()
           : "segmenting the scan again gave other labels than the session's";
         return false;
       }
+      in.LabelCounts = CountLabels(in.OpenedLabels);
       in.Tissues = vtkSmartPointer<vtkChainMailTissueTable>::New();
       if (!in.Tissues->ParseJSON(d.TissuesJSON))
       {
@@ -705,6 +762,19 @@ bool vtkChainMailSessionTask::Execute()
         return false;
       }
       vtkChainMailLattice* lattice = built.Filter->GetLattice();
+      if (!d.Severed.empty())
+      {
+        // The cuts before the positions that need them.
+        vtkNew<vtkUnsignedCharArray> severed;
+        severed->SetNumberOfTuples(static_cast<vtkIdType>(d.Severed.size()));
+        std::copy(d.Severed.begin(), d.Severed.end(), severed->GetPointer(0));
+        if (!lattice->SetSeveredLinks(severed))
+        {
+          why = "the session's severed links: " + lattice->GetLastError();
+          return false;
+        }
+        built.Filter->Modified();
+      }
       if (!lattice->SetState(state))
       {
         why = "the session's deformation state: " + lattice->GetLastError();
@@ -739,7 +809,11 @@ bool vtkChainMailSessionTask::Execute()
           const bool inRange = std::all_of(r.Ids.begin(), r.Ids.end(),
                                  [&](vtkIdType id) { return id >= 0 && id < n; }) &&
             std::all_of(r.PinsFlipped.begin(), r.PinsFlipped.end(),
-              [&](vtkIdType id) { return id >= 0 && id < n; });
+              [&](vtkIdType id) { return id >= 0 && id < n; }) &&
+            std::all_of(r.SeveredIds.begin(), r.SeveredIds.end(),
+              [&](vtkIdType id) { return id >= 0 && id < n; }) &&
+            r.SeveredBefore.size() == r.SeveredIds.size() &&
+            r.SeveredAfter.size() == r.SeveredIds.size();
           if (!sizes || !inRange)
           {
             why = "the session's undo step \"" + r.Label + "\" does not fit the object";
@@ -755,6 +829,7 @@ bool vtkChainMailSessionTask::Execute()
       }
       built.Deformed->Update();
       in.Rest = built.Rest;
+      built.Rest->GetBounds(); // computed here and kept: the views ask on the GUI thread
       in.Filter = built.Filter;
       in.DeformedImage = built.Deformed;
       in.KeptObstacles = built.Obstacles;
