@@ -21,6 +21,12 @@
 #include "vtkXMLStructuredGridWriter.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace chainmail
@@ -114,6 +120,122 @@ vtkSmartPointer<vtkStructuredGrid> ImageToGrid(vtkImageData* image, const std::s
 #endif
 }
 
+// The value of attribute `name` in an XML start tag, in double or single quotes.
+bool XmlAttribute(const std::string& tag, const std::string& name, std::string& value)
+{
+  for (std::size_t at = tag.find(name); at != std::string::npos; at = tag.find(name, at + 1))
+  {
+    std::size_t q = at + name.size();
+    if (at == 0 || !std::isspace(static_cast<unsigned char>(tag[at - 1])))
+    {
+      continue;
+    }
+    q = tag.find_first_not_of(" \t\r\n", q);
+    if (q == std::string::npos || tag[q] != '=')
+    {
+      continue;
+    }
+    q = tag.find_first_not_of(" \t\r\n", q + 1);
+    if (q == std::string::npos || (tag[q] != '"' && tag[q] != '\''))
+    {
+      return false;
+    }
+    const std::size_t end = tag.find(tag[q], q + 1);
+    if (end == std::string::npos)
+    {
+      return false;
+    }
+    value = tag.substr(q + 1, end - q - 1);
+    return true;
+  }
+  return false;
+}
+
+// A .vti's Origin, Spacing and Direction as its header spells them: VTK's reader parses them
+// with operator>>, which stops at "nan" or "inf" and keeps the default (spacing 1), and it
+// takes a zero or negative spacing or a singular direction as given.
+void CheckImageGeometry(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string head(1 << 20, '\0');
+  in.read(&head[0], static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  const std::size_t at = head.find("<ImageData");
+  const std::size_t close = at == std::string::npos ? at : head.find('>', at);
+  if (close == std::string::npos)
+  {
+    return; // the reader reports a file without one
+  }
+  const std::string tag = head.substr(at, close - at);
+  const std::string what = "input file " + Quote(path);
+  struct Field
+  {
+    const char* Name;
+    std::size_t Count;
+  };
+  std::vector<double> direction;
+  for (const Field f : { Field{ "Origin", 3 }, Field{ "Spacing", 3 }, Field{ "Direction", 9 } })
+  {
+    std::string value;
+    if (!XmlAttribute(tag, f.Name, value))
+    {
+      continue; // VTK's defaults: origin 0, spacing 1, identity
+    }
+    std::istringstream words(value);
+    std::vector<double> v;
+    for (std::string w; words >> w;)
+    {
+      char* end = nullptr;
+      const double x = std::strtod(w.c_str(), &end);
+      if (end != w.c_str() + w.size() || !std::isfinite(x))
+      {
+        throw Failure(what + " has an invalid " + f.Name + " " + Quote(value) + ": " + Quote(w) +
+          " is not a finite number");
+      }
+      v.push_back(x);
+    }
+    if (v.size() != f.Count)
+    {
+      throw Failure(what + " has an invalid " + f.Name + " " + Quote(value) + ": " +
+        std::to_string(v.size()) + " number(s) where it needs " + std::to_string(f.Count));
+    }
+    for (std::size_t k = 0; std::string(f.Name) == "Spacing" && k < 3; ++k)
+    {
+      if (!(v[k] > 0))
+      {
+        char num[32];
+        std::snprintf(num, sizeof(num), "%g", v[k]);
+        throw Failure(what + " has an invalid Spacing " + Quote(value) + ": value " +
+          std::to_string(k + 1) + " is " + num + "; spacings must be positive");
+      }
+    }
+    if (f.Count == 9)
+    {
+      direction = v;
+    }
+  }
+  if (!direction.empty())
+  {
+    // Columns normalised: only their independence matters.
+    double m[9];
+    for (int c = 0; c < 3; ++c)
+    {
+      const double len = std::sqrt(direction[c] * direction[c] +
+        direction[3 + c] * direction[3 + c] + direction[6 + c] * direction[6 + c]);
+      for (int r = 0; r < 3; ++r)
+      {
+        m[3 * r + c] = len > 0 ? direction[3 * r + c] / len : 0.0;
+      }
+    }
+    const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+      m[2] * (m[3] * m[7] - m[4] * m[6]);
+    if (!(std::fabs(det) > 1e-6))
+    {
+      throw Failure(what + " has a singular Direction: its axes are not independent");
+    }
+  }
+}
+
 template <typename Reader>
 vtkSmartPointer<Reader> Read(const std::string& path, const char* kind)
 {
@@ -177,6 +299,7 @@ vtkSmartPointer<vtkStructuredGrid> ReadGrid(const std::string& path)
   }
   else
   {
+    CheckImageGeometry(path);
     grid = ImageToGrid(Read<vtkXMLImageDataReader>(path, "ImageData (.vti)")->GetOutput(), path);
   }
   const vtkIdType n = grid->GetNumberOfPoints();

@@ -453,6 +453,7 @@ struct NiftiHeader
   int Version = 0; // 1 or 2
   int Read = 0;    // bytes of header read
   bool Gzip = false;
+  bool Swapped = false; // stored in the other byte order
   long long Dims = 0;
   long long Dim[8] = { 0 };
   double Pixdim[8] = { 0 };
@@ -511,6 +512,7 @@ bool ReadNiftiHeader(const std::string& path, NiftiHeader& n, std::string& error
       ", not 348 (NIfTI-1) or 540 (NIfTI-2)";
     return false;
   }
+  n.Swapped = swapped;
   auto field = [&](int at, int bytes, void* out)
   {
     unsigned char b[8];
@@ -634,6 +636,51 @@ std::string Number(double v)
   return text;
 }
 
+// The extensions between the header and vox_offset (NIfTI: a 4-byte "extender" whose first
+// byte says whether any follow, then blocks of esize bytes, a multiple of 16, with esize and
+// ecode first). niftilib stops at a block that runs past vox_offset and reads on, so the
+// voxels would overlap an extension.
+bool CheckNiftiExtensions(const std::string& path, const NiftiHeader& n, std::string& error)
+{
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz)
+  {
+    return true;
+  }
+  const long long extender = n.Version == 1 ? 348 : 540;
+  unsigned char bytes[8] = { 0 };
+  auto readAt = [&](long long at, int count)
+  { return gzseek(gz, at, SEEK_SET) == at && gzread(gz, bytes, count) == count; };
+  bool ok = true;
+  if (readAt(extender, 4) && bytes[0] != 0)
+  {
+    const long long end = static_cast<long long>(n.VoxOffset);
+    long long at = extender + 4;
+    for (int k = 0; k < 100000 && end - at >= 16 && readAt(at, 8); ++k)
+    {
+      if (n.Swapped)
+      {
+        std::reverse(bytes, bytes + 4);
+      }
+      std::int32_t esize;
+      std::memcpy(&esize, bytes, 4);
+      if (esize < 16 || esize % 16 != 0 || esize > end - at)
+      {
+        error = "has a NIfTI extension at byte " + std::to_string(at) + " of esize " +
+          std::to_string(esize) +
+          (esize < 16 || esize % 16 != 0
+              ? ", not a positive multiple of 16"
+              : ", which runs past vox_offset " + Number(n.VoxOffset) + " into the voxel data");
+        ok = false;
+        break;
+      }
+      at += esize;
+    }
+  }
+  gzclose(gz);
+  return ok;
+}
+
 bool CheckNifti(const std::string& path, std::string& error)
 {
   NiftiHeader n;
@@ -710,6 +757,10 @@ bool CheckNifti(const std::string& path, std::string& error)
       error = "has an invalid NIfTI orientation: " + name + " is not finite";
       return false;
     }
+  }
+  if (!CheckNiftiExtensions(path, n, error))
+  {
+    return false;
   }
   for (long long i = 1; i <= std::min<long long>(n.Dims, 3); ++i)
   {
@@ -792,6 +843,26 @@ bool Inflate(std::istream& in, double available, double limit, double& decoded, 
     return false;
   }
   return true;
+}
+
+// MetaIO's reading of a boolean field: true when it starts with T, t or 1.
+bool IsMetaTrue(const std::string& value)
+{
+  return !value.empty() && (value[0] == 'T' || value[0] == 't' || value[0] == '1');
+}
+
+// A whole number in [least, most], the whole text.
+bool WholeNumber(const std::string& text, double least, double most, double& value)
+{
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+  {
+    return false;
+  }
+  value = static_cast<double>(v);
+  return value >= least && value <= most;
 }
 
 double FileSize(const std::string& path)
@@ -993,92 +1064,6 @@ bool CheckCompressionRatio(double needed, double available, std::string& error)
   return true;
 }
 
-bool CheckMetaImageData(const std::string& path, double bytes, std::string& error)
-{
-  const Header h = ReadMetaHeader(path);
-  const std::string* dataFile = h.Find("ElementDataFile");
-  if (!dataFile)
-  {
-    return true; // ITK has judged the header
-  }
-  const std::string* flag = h.Find("CompressedData");
-  const bool compressed = flag && (*flag == "True" || *flag == "true");
-  const std::string* sizeText = h.Find("CompressedDataSize");
-  const double claimed = sizeText ? std::atof(sizeText->c_str()) : -1;
-  auto shortBy = [&](double have, double need)
-  {
-    if (have >= need)
-    {
-      return false;
-    }
-    error = "is truncated: " + FormatBytes(std::max(have, 0.0)) +
-      " of voxel data where the header promises " + FormatBytes(need);
-    return true;
-  };
-  std::vector<std::string> files = DataFiles(path, "MetaImage");
-  if (files.size() > 1)
-  {
-    // LIST or pattern: one slice per file, each at least its share.
-    const double each = bytes / static_cast<double>(files.size());
-    for (const std::string& f : files)
-    {
-      const double size = FileSize(f);
-      if (!compressed && size < each)
-      {
-        error = "is truncated: data file " + Shown(f) + " holds " +
-          FormatBytes(std::max(size, 0.0)) + " where a slice needs " + FormatBytes(each);
-        return false;
-      }
-    }
-    return true;
-  }
-  std::ifstream in;
-  double available = 0;
-  if (files.empty())
-  {
-    if (h.DataOffset < 0)
-    {
-      return true;
-    }
-    in.open(path, std::ios::binary);
-    in.seekg(h.DataOffset);
-    available = FileSize(path) - static_cast<double>(h.DataOffset);
-  }
-  else
-  {
-    in.open(files.front(), std::ios::binary);
-    available = FileSize(files.front());
-  }
-  if (!compressed)
-  {
-    return !shortBy(available, bytes);
-  }
-  if (claimed >= 0 && shortBy(available, claimed))
-  {
-    return false;
-  }
-  const double stream = claimed > 0 ? std::min(claimed, available) : available;
-  if (!CheckCompressionRatio(bytes, stream, error))
-  {
-    return false;
-  }
-  double decoded = 0;
-  std::string why;
-  if (!Inflate(in, stream, bytes, decoded, why))
-  {
-    error = why;
-    return false;
-  }
-  if (decoded != bytes)
-  {
-    error = "has compressed voxel data that decodes to " +
-      (decoded > bytes ? "more than" : FormatBytes(decoded) + ", not") + " the " +
-      FormatBytes(bytes) + " the header promises";
-    return false;
-  }
-  return true;
-}
-
 //------------------------------------------------------------------------------
 namespace
 {
@@ -1197,6 +1182,54 @@ bool CheckAsciiValues(
   return token.empty() || seen >= count || check();
 }
 
+// MetaImage text voxels (BinaryData = False): as many values as voxels, each of its type.
+bool CheckMetaAsciiValues(std::istream& in, const Header& h, double bytes, std::string& error)
+{
+  const std::string* type = h.Find("ElementType");
+  if (!type)
+  {
+    return true; // ITK has judged the header
+  }
+  // MetaIO's sizes: MET_LONG is 4 bytes.
+  const std::pair<const char*, const char*> types[] = { { "MET_CHAR", "int8" },
+    { "MET_UCHAR", "uint8" }, { "MET_SHORT", "int16" }, { "MET_USHORT", "uint16" },
+    { "MET_INT", "int32" }, { "MET_UINT", "uint32" }, { "MET_LONG", "int32" },
+    { "MET_ULONG", "uint32" }, { "MET_LONG_LONG", "int64" }, { "MET_ULONG_LONG", "uint64" },
+    { "MET_FLOAT", "float" }, { "MET_DOUBLE", "double" } };
+  std::string name;
+  for (const auto& t : types)
+  {
+    if (*type == t.first)
+    {
+      name = t.second;
+    }
+  }
+  const AsciiType t = NrrdType(name);
+  if (t.Bits <= 0)
+  {
+    return true; // arrays of channels: ITK refuses more than one component
+  }
+  const double voxels = bytes / (t.Bits / 8);
+  double seen = 0;
+  if (!CheckAsciiValues(in, name, voxels, seen, error))
+  {
+    const std::size_t at = error.find(Shown(name)); // said with the header's own type name
+    if (at != std::string::npos)
+    {
+      error.replace(at, Shown(name).size(), Shown(*type));
+    }
+    error += " (BinaryData = False: the voxels are text)";
+    return false;
+  }
+  if (seen < voxels)
+  {
+    error = "has " + Number(seen) + " text voxel values where the header promises " +
+      Number(voxels) + " (BinaryData = False: the voxels are text)";
+    return false;
+  }
+  return true;
+}
+
 // Where a NRRD's data starts in `file` (header path for attached data): after `lineSkip`
 // lines and `byteSkip` bytes (the skips apply to the decoded stream for gzip).
 double FileStart(const Header& h, const std::string& file, const std::string& path)
@@ -1209,6 +1242,156 @@ long long Skip(const Header& h, const char* key)
   const std::string* v = h.Find(key);
   return v ? std::atoll(v->c_str()) : 0;
 }
+}
+
+bool CheckMetaImageData(const std::string& path, double bytes, std::string& error)
+{
+  const Header h = ReadMetaHeader(path);
+  const std::string* dataFile = h.Find("ElementDataFile");
+  if (!dataFile)
+  {
+    return true; // ITK has judged the header
+  }
+  const std::string* flag = h.Find("CompressedData");
+  const bool compressed = flag && IsMetaTrue(*flag);
+  // MetaIO reads text values with operator>>, which leaves zeros where binary bytes are.
+  const std::string* binaryFlag = h.Find("BinaryData");
+  const bool ascii = !compressed && binaryFlag && !IsMetaTrue(*binaryFlag);
+  double claimed = -1;
+  if (const std::string* sizeText = h.Find("CompressedDataSize"))
+  {
+    // MetaIO reads exactly this many bytes: 0 leaves the voxels uninitialised.
+    if (!WholeNumber(*sizeText, 1, 1e18, claimed))
+    {
+      error = "has an invalid CompressedDataSize field " + Shown(*sizeText) +
+        "; it must be the byte count of the compressed data (a whole number >= 1)";
+      return false;
+    }
+  }
+  // HeaderSize: where the voxels start in the data file (the header file for LOCAL);
+  // -1: they end the file. MetaIO seeks there without checking the file is that long.
+  double headerSize = 0;
+  if (const std::string* skipText = h.Find("HeaderSize"))
+  {
+    if (!WholeNumber(*skipText, -1, 1e18, headerSize))
+    {
+      error = "has an invalid HeaderSize field " + Shown(*skipText) +
+        "; it must be -1 (data at the end of the file) or a byte count >= 0";
+      return false;
+    }
+  }
+  auto sayHeaderSize = [&](const std::string& file, double size)
+  {
+    error = "has a HeaderSize of " + Number(headerSize) + " bytes, but its data file " +
+      Shown(file) + " holds " + FormatBytes(std::max(size, 0.0)) +
+      (headerSize >= size ? ": the voxels would start past its end"
+                          : ": too few bytes after that offset for the voxels the header " +
+            std::string("promises (") + FormatBytes(bytes) + ")");
+    return false;
+  };
+  auto shortBy = [&](double have, double need)
+  {
+    if (have >= need)
+    {
+      return false;
+    }
+    error = "is truncated: " + FormatBytes(std::max(have, 0.0)) +
+      " of voxel data where the header promises " + FormatBytes(need);
+    return true;
+  };
+  std::vector<std::string> files = DataFiles(path, "MetaImage");
+  if (files.size() > 1)
+  {
+    // LIST or pattern: one slice per file, each at least its share after HeaderSize.
+    const double each = bytes / static_cast<double>(files.size());
+    for (const std::string& f : files)
+    {
+      const double size = FileSize(f);
+      if (!compressed && !ascii && headerSize > 0 && size < headerSize + each)
+      {
+        return sayHeaderSize(f, size);
+      }
+      if (!compressed && !ascii && size < each)
+      {
+        error = "is truncated: data file " + Shown(f) + " holds " +
+          FormatBytes(std::max(size, 0.0)) + " where a slice needs " + FormatBytes(each);
+        return false;
+      }
+    }
+    return true;
+  }
+  std::ifstream in;
+  double available = 0, start = 0, fileSize = 0;
+  const std::string file = files.empty() ? path : files.front();
+  if (files.empty())
+  {
+    if (h.DataOffset < 0)
+    {
+      return true;
+    }
+    start = static_cast<double>(h.DataOffset);
+  }
+  fileSize = FileSize(file);
+  const double need = compressed ? (claimed > 0 ? claimed : 1) : ascii ? 1 : bytes;
+  if (headerSize > 0)
+  {
+    if (headerSize + need > fileSize)
+    {
+      return sayHeaderSize(file, fileSize);
+    }
+    start = headerSize;
+  }
+  else if (headerSize < 0 && !ascii)
+  {
+    // The voxels end the file: they must not reach back into the header.
+    const double size = compressed ? claimed : bytes;
+    if (compressed && claimed < 0)
+    {
+      error = "has HeaderSize -1 (data at the end) for compressed data without a "
+              "CompressedDataSize field";
+      return false;
+    }
+    if (fileSize - size < start)
+    {
+      return !shortBy(fileSize - start, size);
+    }
+    start = fileSize - size;
+  }
+  in.open(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(start));
+  available = fileSize - start;
+  if (ascii)
+  {
+    return CheckMetaAsciiValues(in, h, bytes, error);
+  }
+  if (!compressed)
+  {
+    return !shortBy(available, bytes);
+  }
+  if (claimed >= 0 && shortBy(available, claimed))
+  {
+    return false;
+  }
+  const double stream = claimed > 0 ? std::min(claimed, available) : available;
+  if (!CheckCompressionRatio(bytes, stream, error))
+  {
+    return false;
+  }
+  double decoded = 0;
+  std::string why;
+  if (!Inflate(in, stream, bytes, decoded, why))
+  {
+    error = why;
+    return false;
+  }
+  if (decoded != bytes)
+  {
+    error = "has compressed voxel data that decodes to " +
+      (decoded > bytes ? "more than" : FormatBytes(decoded) + ", not") + " the " +
+      FormatBytes(bytes) + " the header promises";
+    return false;
+  }
+  return true;
 }
 
 bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
@@ -1295,7 +1478,10 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error)
     {
     }
     in.ignore(static_cast<std::streamsize>(std::max(0LL, byteSkip)));
-    if (type && !CheckAsciiValues(in, *type, bytes, total, error))
+    // Values, not bytes: a short takes one value of two bytes.
+    const int bits = type ? NrrdType(*type).Bits : -1;
+    const double values = bits > 0 ? bytes / (bits / 8) : bytes;
+    if (type && !CheckAsciiValues(in, *type, values, total, error))
     {
       return false;
     }
@@ -1368,5 +1554,360 @@ bool CheckNiftiData(const std::string& path, double voxels, std::string& error)
     return false;
   }
   return whole(total - n.VoxOffset);
+}
+}
+
+//------------------------------------------------------------------------------
+namespace vtkChainMailScanChecks
+{
+namespace
+{
+// A walk through one DICOM data set: element headers are read, values skipped except the
+// few the checks need.
+class DicomWalk
+{
+public:
+  DicomWalk(const std::string& path, double size)
+    : In(path, std::ios::binary)
+    , Size(size)
+  {
+  }
+
+  // Bytes at `at`, false when the file ends first.
+  bool Get(double at, void* out, std::size_t n)
+  {
+    if (at < 0 || at + static_cast<double>(n) > this->Size)
+    {
+      return false;
+    }
+    this->In.clear();
+    this->In.seekg(static_cast<std::streamoff>(at));
+    this->In.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+    return this->In.gcount() == static_cast<std::streamsize>(n);
+  }
+
+  std::string Text(double at, std::uint32_t length)
+  {
+    std::string t(std::min<std::uint32_t>(length, 256), '\0');
+    if (!t.empty() && !this->Get(at, &t[0], t.size()))
+    {
+      return std::string();
+    }
+    while (!t.empty() && (t.back() == ' ' || t.back() == '\0'))
+    {
+      t.pop_back();
+    }
+    return t;
+  }
+
+  static std::string TagText(std::uint16_t group, std::uint16_t element)
+  {
+    char text[16];
+    std::snprintf(text, sizeof(text), "(%04x,%04x)", group, element);
+    return text;
+  }
+
+  // One element's header at `at`: tag, value length, where the value starts.
+  struct Element
+  {
+    std::uint16_t Group = 0, Number = 0;
+    std::uint32_t Length = 0;
+    double Value = 0;
+    char VR[3] = { 0, 0, 0 };
+  };
+
+  bool Header(double at, bool explicitVR, Element& e, std::string& error)
+  {
+    unsigned char b[12];
+    if (!this->Get(at, b, 8))
+    {
+      error = "is cut: an element header at byte " + Number(at) +
+        " runs past the end of the file (" + Number(this->Size) + " bytes)";
+      return false;
+    }
+    e.Group = static_cast<std::uint16_t>(b[0] | (b[1] << 8));
+    e.Number = static_cast<std::uint16_t>(b[2] | (b[3] << 8));
+    const auto u32 = [](const unsigned char* p)
+    {
+      return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+        (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+    };
+    // Items and delimiters have no VR in either encoding.
+    if (!explicitVR || e.Group == 0xfffe)
+    {
+      e.VR[0] = e.VR[1] = 0;
+      e.Length = u32(b + 4);
+      e.Value = at + 8;
+      return true;
+    }
+    e.VR[0] = static_cast<char>(b[4]);
+    e.VR[1] = static_cast<char>(b[5]);
+    static const char* const longForms[] = { "OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC",
+      "UN", "UR", "UT", "UV" };
+    const bool longForm =
+      std::find_if(std::begin(longForms), std::end(longForms),
+        [&e](const char* v) { return v[0] == e.VR[0] && v[1] == e.VR[1]; }) != std::end(longForms);
+    if (!longForm)
+    {
+      e.Length = static_cast<std::uint32_t>(b[6] | (b[7] << 8));
+      e.Value = at + 8;
+      return true;
+    }
+    if (!this->Get(at, b, 12))
+    {
+      error = "is cut: the header of element " + TagText(e.Group, e.Number) + " at byte " +
+        Number(at) + " runs past the end of the file (" + Number(this->Size) + " bytes)";
+      return false;
+    }
+    e.Length = u32(b + 8);
+    e.Value = at + 12;
+    return true;
+  }
+
+  // Elements from `at` up to `end` (defined length) or up to the item delimiter `stop`
+  // (undefined length); `at` is left after what was read.
+  bool Walk(
+    double& at, double end, bool explicitVR, int depth, bool untilDelimiter, std::string& error)
+  {
+    if (depth > 32)
+    {
+      error = "is corrupt: its sequences nest deeper than 32 levels";
+      return false;
+    }
+    while (at < end)
+    {
+      Element e;
+      if (!this->Header(at, explicitVR, e, error))
+      {
+        return false;
+      }
+      if (e.Group == 0xfffe && e.Number == 0xe00d)
+      {
+        at = e.Value;
+        if (untilDelimiter)
+        {
+          return true;
+        }
+        continue; // a stray delimiter: GDCM skips it too
+      }
+      const std::string tag = TagText(e.Group, e.Number);
+      if (e.Length == 0xffffffffu)
+      {
+        // Undefined length: a sequence (or encapsulated pixel data) of items.
+        const bool pixels = depth == 0 && e.Group == 0x7fe0 && e.Number == 0x0010;
+        const bool implicitInside = !explicitVR || (e.VR[0] == 'U' && e.VR[1] == 'N');
+        at = e.Value;
+        if (pixels)
+        {
+          this->Encapsulated = true;
+        }
+        if (!this->Items(at, !implicitInside, depth, pixels, tag, error))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (e.Value + e.Length > this->Size)
+      {
+        error = "is cut: element " + tag + " at byte " + Number(at) + " claims " +
+          Number(e.Length) + " bytes, past the end of the file (" + Number(this->Size) + " bytes)";
+        return false;
+      }
+      if (depth == 0)
+      {
+        this->Note(e);
+      }
+      at = e.Value + e.Length;
+    }
+    if (untilDelimiter)
+    {
+      error = "is cut: an item ends without its delimiter at the end of the file";
+      return false;
+    }
+    return true;
+  }
+
+  // The items of an undefined-length sequence, up to its delimiter (fffe,e0dd).
+  bool Items(
+    double& at, bool explicitVR, int depth, bool pixels, const std::string& tag, std::string& error)
+  {
+    while (true)
+    {
+      Element item;
+      if (!this->Header(at, false, item, error))
+      {
+        error = "is cut: sequence " + tag + " ends without its delimiter";
+        return false;
+      }
+      at = item.Value;
+      if (item.Group == 0xfffe && item.Number == 0xe0dd)
+      {
+        return true;
+      }
+      if (item.Group != 0xfffe || item.Number != 0xe000)
+      {
+        error = "is corrupt: sequence " + tag + " holds " + TagText(item.Group, item.Number) +
+          " at byte " + Number(at - 8) + " where an item belongs";
+        return false;
+      }
+      if (item.Length == 0xffffffffu && !pixels)
+      {
+        if (!this->Walk(at, this->Size, explicitVR, depth + 1, true, error))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (item.Value + item.Length > this->Size)
+      {
+        error = "is cut: an item of " + tag + " at byte " + Number(at - 8) + " claims " +
+          Number(item.Length) + " bytes, past the end of the file (" + Number(this->Size) +
+          " bytes)";
+        return false;
+      }
+      at = item.Value + item.Length;
+    }
+  }
+
+  // The values the checks need, from the top-level data set.
+  void Note(const Element& e)
+  {
+    auto us = [&]()
+    {
+      unsigned char b[2];
+      return e.Length == 2 && this->Get(e.Value, b, 2) ? b[0] | (b[1] << 8) : -1;
+    };
+    if (e.Group == 0x0002 && e.Number == 0x0010)
+    {
+      this->TransferSyntax = this->Text(e.Value, e.Length);
+    }
+    else if (e.Group == 0x0028)
+    {
+      switch (e.Number)
+      {
+        case 0x0002:
+          this->Samples = us();
+          break;
+        case 0x0004:
+          this->Photometric = this->Text(e.Value, e.Length);
+          break;
+        case 0x0008:
+          this->Frames = std::atof(this->Text(e.Value, e.Length).c_str());
+          break;
+        case 0x0010:
+          this->Rows = us();
+          break;
+        case 0x0011:
+          this->Columns = us();
+          break;
+        case 0x0030:
+          this->HasSpacing = true;
+          this->PixelSpacing = this->Text(e.Value, e.Length);
+          break;
+        case 0x0100:
+          this->BitsAllocated = us();
+          break;
+        default:
+          break;
+      }
+    }
+    else if (e.Group == 0x7fe0 && e.Number == 0x0010)
+    {
+      this->PixelLength = e.Length;
+    }
+  }
+
+  std::ifstream In;
+  double Size;
+  std::string TransferSyntax, Photometric, PixelSpacing;
+  bool HasSpacing = false, Encapsulated = false;
+  int Rows = -1, Columns = -1, BitsAllocated = -1, Samples = 1;
+  double Frames = 1, PixelLength = -1;
+};
+}
+
+bool CheckDicomFile(const std::string& path, std::string& error)
+{
+  const double size = FileSize(path);
+  if (size < 144)
+  {
+    return true; // the folder's own checks judge short files
+  }
+  DicomWalk walk(path, size);
+  char magic[4];
+  if (!walk.Get(128, magic, 4) || std::memcmp(magic, "DICM", 4) != 0)
+  {
+    return true; // not Part 10: GDCM reads or drops it
+  }
+  // The file meta group: explicit VR little endian, whatever the data set's transfer syntax.
+  double at = 132;
+  while (true)
+  {
+    DicomWalk::Element e;
+    if (!walk.Header(at, true, e, error))
+    {
+      return false;
+    }
+    if (e.Group != 0x0002)
+    {
+      break;
+    }
+    if (e.Length == 0xffffffffu || e.Value + e.Length > size)
+    {
+      error = "is cut: element " + DicomWalk::TagText(e.Group, e.Number) + " at byte " +
+        Number(at) + " runs past the end of the file";
+      return false;
+    }
+    walk.Note(e);
+    at = e.Value + e.Length;
+  }
+  const std::string& ts = walk.TransferSyntax;
+  if (ts == "1.2.840.10008.1.2.2" || ts == "1.2.840.10008.1.2.1.99")
+  {
+    return true; // big endian or deflated: GDCM's to judge
+  }
+  const bool explicitVR = ts != "1.2.840.10008.1.2";
+  if (!walk.Walk(at, size, explicitVR, 0, false, error))
+  {
+    return false;
+  }
+  if (walk.HasSpacing)
+  {
+    std::vector<double> v;
+    std::string bad, text = walk.PixelSpacing;
+    std::replace(text.begin(), text.end(), '\\', ' ');
+    if (!ParseNumbers(text, v, bad) || v.size() != 2 || !(v[0] > 0) || !(v[1] > 0))
+    {
+      error = "has an invalid PixelSpacing (0028,0030) " + Shown(walk.PixelSpacing) +
+        "; it must be two positive numbers (row and column spacing, mm)";
+      return false;
+    }
+  }
+  if (walk.PixelLength < 0 && !walk.Encapsulated && walk.Rows > 0 && walk.Columns > 0)
+  {
+    // GDCM drops such a file from the series without a word.
+    error = "has Rows and Columns but no pixel data (7fe0,0010): is it cut?";
+    return false;
+  }
+  const bool subsampled = walk.Photometric.find("_42") != std::string::npos;
+  if (walk.PixelLength >= 0 && !walk.Encapsulated && !subsampled && walk.Rows >= 0 &&
+    walk.Columns >= 0 && walk.BitsAllocated > 0)
+  {
+    const double frames = walk.Frames >= 1 ? std::floor(walk.Frames) : 1;
+    const double samples = walk.Samples > 0 ? walk.Samples : 1;
+    const double needed =
+      std::ceil(walk.Rows * walk.Columns * samples * frames * walk.BitsAllocated / 8.0);
+    const bool padded = std::fmod(needed, 2) == 1 && walk.PixelLength == needed + 1;
+    if (walk.PixelLength != needed && !padded)
+    {
+      error = "has pixel data (7fe0,0010) of " + FormatBytes(walk.PixelLength) + " where Rows " +
+        std::to_string(walk.Rows) + " x Columns " + std::to_string(walk.Columns) +
+        " x SamplesPerPixel " + Number(samples) +
+        (frames > 1 ? " x frames " + Number(frames) : "") + " x BitsAllocated " +
+        std::to_string(walk.BitsAllocated) + " / 8 needs " + FormatBytes(needed);
+      return false;
+    }
+  }
+  return true;
 }
 }

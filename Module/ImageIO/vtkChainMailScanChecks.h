@@ -51,6 +51,15 @@ bool CheckNrrdData(const std::string& path, double bytes, std::string& error);
  */
 bool CheckNiftiData(const std::string& path, double voxels, std::string& error);
 
+/**
+ * A DICOM Part-10 file walked element by element, without GDCM (which asserts on a data set
+ * cut short): every element and sequence lies inside the file, uncompressed pixel data holds
+ * Rows x Columns x SamplesPerPixel x NumberOfFrames x BitsAllocated / 8 bytes, and
+ * PixelSpacing (0028,0030) holds two positive numbers. True also for files this check does
+ * not judge (no "DICM" at byte 128, big-endian or deflated data sets). False with `error`.
+ */
+bool CheckDicomFile(const std::string& path, std::string& error);
+
 /** "1.5 GiB" */
 std::string FormatBytes(double bytes);
 

@@ -34,6 +34,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <set>
 #include <sstream>
 #include <sys/stat.h>
 #include <system_error>
@@ -362,7 +363,6 @@ bool ReadSeriesAs(
   {
     return false;
   }
-  reader->Update();
   ImageType* itkImage = reader->GetOutput();
   Geometry g;
   for (int a = 0; a < 3; ++a)
@@ -375,6 +375,13 @@ bool ReadSeriesAs(
       g.Direction[3 * a + b] = itkImage->GetDirection()[a][b];
     }
   }
+  // Before reading: ITK takes a zero slice spacing or a singular orientation silently.
+  if (!vtkChainMailScanChecks::CheckGeometry(g.Spacing, g.Origin, g.Direction, error))
+  {
+    return false;
+  }
+  reader->Update();
+  itkImage = reader->GetOutput();
   // Adopt ITK's buffer (allocated with new[]) instead of copying it.
   const vtkIdType n = static_cast<vtkIdType>(size[0] * size[1] * size[2]);
   itkImage->GetPixelContainer()->SetContainerManageMemory(false);
@@ -720,6 +727,13 @@ public:
       {
         why = "its file meta header is cut short"; // GDCM asserts on such a file
       }
+      else if (!vtkChainMailScanChecks::CheckDicomFile(entry.path().string(), shortText))
+      {
+        // GDCM aborts on a data set cut short and reads pixel data the header disagrees
+        // with: the whole folder is refused, naming the file.
+        this->Error = "has a corrupt DICOM file: " + name + " " + shortText;
+        return;
+      }
       if (why)
       {
         skipped = true;
@@ -737,6 +751,7 @@ public:
       return;
     }
     this->Files = good.size();
+    this->Names = good;
     if (!skipped)
     {
       return;
@@ -760,6 +775,7 @@ public:
   std::string Path;  // what GDCM lists
   std::string Error; // set when the folder cannot be listed
   std::size_t Files = 0;
+  std::vector<std::string> Names; // the entries handed to GDCM
 
 private:
   std::string Scratch;
@@ -773,10 +789,11 @@ bool CheckSlicePositions(const std::vector<std::string>& files, std::string& err
   {
     return true;
   }
-  const gdcm::Tag ipp(0x0020, 0x0032), iop(0x0020, 0x0037);
+  const gdcm::Tag ipp(0x0020, 0x0032), iop(0x0020, 0x0037), spacing(0x0028, 0x0030);
   gdcm::Scanner scanner;
   scanner.AddTag(ipp);
   scanner.AddTag(iop);
+  scanner.AddTag(spacing);
   if (!scanner.Scan(files))
   {
     return true; // WholePixelData and ITK judge unreadable files
@@ -799,6 +816,48 @@ bool CheckSlicePositions(const std::vector<std::string>& files, std::string& err
     }
     return true;
   };
+  // ITK takes the first slice's orientation and pixel spacing for all of them.
+  const std::string first = fs::path(files.front()).filename().string();
+  auto shown = [](const char* text)
+  {
+    std::string t = text ? text : "(none)";
+    t = t.substr(0, 80);
+    for (char& c : t)
+    {
+      c = static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f ? '?' : c;
+    }
+    while (!t.empty() && t.back() == ' ')
+    {
+      t.pop_back();
+    }
+    return "\"" + t + "\"";
+  };
+  for (const auto& field : { std::make_pair(iop, 6), std::make_pair(spacing, 2) })
+  {
+    const char* reference = scanner.GetValue(files.front().c_str(), field.first);
+    double a[6] = { 0 }, b[6] = { 0 };
+    const bool hasReference = numbers(reference, field.second, a);
+    for (const std::string& f : files)
+    {
+      const char* value = scanner.GetValue(f.c_str(), field.first);
+      const bool has = numbers(value, field.second, b);
+      bool same = has == hasReference;
+      for (int k = 0; same && has && k < field.second; ++k)
+      {
+        same = std::fabs(a[k] - b[k]) <= 1e-4 * std::max(1.0, std::fabs(a[k]));
+      }
+      if (!same)
+      {
+        const bool orient = field.second == 6;
+        error = std::string("has DICOM slices of different ") +
+          (orient ? "orientations (ImageOrientationPatient (0020,0037))"
+                  : "pixel spacings (PixelSpacing (0028,0030))") +
+          ": " + first + " has " + shown(reference) + ", " + fs::path(f).filename().string() +
+          " has " + shown(value);
+        return false;
+      }
+    }
+  }
   double orientation[6];
   if (!numbers(scanner.GetValue(files.front().c_str(), iop), 6, orientation))
   {
@@ -900,12 +959,17 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
     names->SetGlobalWarningDisplay(false);
     names->SetUseSeriesDetails(true);
     names->SetDirectory(folder.Path);
+    std::set<std::string> used;
     for (const std::string& uid : names->GetSeriesUIDs())
     {
       Series s;
       s.Identifier = uid;
       const std::vector<std::string>& list = names->GetFileNames(uid);
       s.Files = list.size();
+      for (const std::string& f : list)
+      {
+        used.insert(fs::path(f).filename().string());
+      }
       if (!list.empty())
       {
         auto io = itk::GDCMImageIO::New();
@@ -924,6 +988,15 @@ bool ListSeries(const std::string& directory, std::vector<Series>& series, std::
         trim(s.Modality);
       }
       series.push_back(s);
+    }
+    // GDCM drops files it cannot read as images without a word.
+    for (const std::string& name : folder.Names)
+    {
+      if (warnings && !series.empty() && used.count(name) == 0)
+      {
+        warnings->push_back(
+          "ignored " + name + " in the DICOM folder: not a DICOM image file GDCM can read");
+      }
     }
   }
   catch (const itk::ExceptionObject& e)
