@@ -399,6 +399,16 @@ void CheckAppendedData(const std::string& path)
     double position = base;
     bool done = false;
     Base64Text text;
+    // Uncompressed, each array is one stream (header and data): '=' only at its end, so
+    // padding may only be followed by the start of the next array.
+    text.OneStream = compressor.empty();
+    std::vector<double> starts;
+    for (std::size_t at = xml.find(" offset=\""); at != std::string::npos && at < appended;
+         at = xml.find(" offset=\"", at + 1))
+    {
+      starts.push_back(std::atof(xml.c_str() + at + 9));
+    }
+    std::sort(starts.begin(), starts.end());
     while (!done && in)
     {
       in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
@@ -411,10 +421,19 @@ void CheckAppendedData(const std::string& path)
           done = true;
           break;
         }
+        if (text.Padded && std::binary_search(starts.begin(), starts.end(), position - base))
+        {
+          text.Padded = false; // the next array's stream
+        }
         if (!std::isspace(ch) && !text.Add(ch))
         {
           char at[32];
           std::snprintf(at, sizeof(at), "%.0f", position);
+          if (text.OneStream && text.Padded && IsBase64(ch))
+          {
+            throw Failure(what + " is corrupt: its base64 appended data goes on at byte " + at +
+              " after '=' padding, inside an array's stream");
+          }
           throw Failure(what + " is corrupt: its base64 appended data has " + ShownByte(ch) +
             " at byte " + at + ", which is not base64 there");
         }

@@ -989,3 +989,311 @@ TEST_F(Harden, SignalsNeverLeaveANewDeformedImageBesideAnOldGrid)
   }
   RecordProperty("interrupted", interrupted);
 }
+
+//------------------------------------------------------------------------------
+// Third hostile re-test (the second one's open findings).
+
+TEST_F(Harden, MetaImageHeaderSizeCompressedDataSizeAndBinaryDataAreChecked)
+{
+  std::string voxels(64, '\0');
+  for (int n = 0; n < 64; ++n)
+  {
+    voxels[n] = static_cast<char>(n);
+  }
+  const std::string head =
+    "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\n";
+  auto mha = [&](const std::string& name, const std::string& fields, const std::string& data)
+  { return this->WriteText(name, head + fields + "ElementDataFile = LOCAL\n" + data); };
+  // Valid: the same fields with values the data backs.
+  this->WriteText("d.raw", std::string(20, 'x') + voxels);
+  const std::string fine =
+    this->WriteText("fine.mhd", head + "HeaderSize = 20\nElementDataFile = d.raw\n");
+  ExpectSuccess(this->Run({ "info", fine }));
+  const std::string atEnd =
+    this->WriteText("end.mhd", head + "HeaderSize = -1\nElementDataFile = d.raw\n");
+  ExpectSuccess(this->Run({ "info", atEnd }));
+  std::string text;
+  for (int n = 0; n < 64; ++n)
+  {
+    text += std::to_string(n) + (n % 8 == 7 ? "\n" : " ");
+  }
+  ExpectSuccess(this->Run({ "info", mha("text.mha", "BinaryData = False\n", text) }));
+  uLongf packed = compressBound(64);
+  std::string z(packed, '\0');
+  ASSERT_EQ(compress(reinterpret_cast<Bytef*>(&z[0]), &packed,
+              reinterpret_cast<const Bytef*>(voxels.data()), 64),
+    Z_OK);
+  z.resize(packed);
+  ExpectSuccess(this->Run({ "info",
+    mha("z.mha", "CompressedData = True\nCompressedDataSize = " + std::to_string(z.size()) + "\n",
+      z) }));
+
+  // HeaderSize past the end of the file: MetaIO read nothing (uninitialised voxels).
+  ExpectBadInput(this->Run({ "info", mha("far.mha", "HeaderSize = 5000\n", voxels) }),
+    "HeaderSize of 5000 bytes");
+  // HeaderSize leaving the data file short: trailing zeros.
+  const std::string shortData =
+    this->WriteText("short.mhd", head + "HeaderSize = 40\nElementDataFile = d.raw\n");
+  ExpectBadInput(this->Run({ "info", shortData }), "HeaderSize of 40 bytes");
+  ExpectBadInput(this->Run({ "info", mha("neg.mha", "HeaderSize = -7\n", voxels) }),
+    "invalid HeaderSize field \"-7\"");
+  // CompressedDataSize 0 over valid zlib data: uninitialised voxels.
+  ExpectBadInput(
+    this->Run({ "info", mha("z0.mha", "CompressedData = True\nCompressedDataSize = 0\n", z) }),
+    "invalid CompressedDataSize field \"0\"");
+  // BinaryData = False over binary bytes: zeros.
+  ExpectBadInput(
+    this->Run({ "info",
+      mha("bin.mha", "BinaryData = False\n", std::string(1, '\xc8') + voxels.substr(1)) }),
+    "BinaryData = False");
+  ExpectBadInput(this->Run({ "info", mha("few.mha", "BinaryData = False\n", text.substr(0, 40)) }),
+    "text voxel values where the header promises 64");
+  // The deform path refuses the same way, writing nothing.
+  const Result r = this->Run({ "deform", this->Path("far.mha"), "-o", this->Path("out.vts"),
+    "--moves", this->Moves("1 1 1 1 1 1\n"), "--deformed-image", this->Path("out.nrrd") });
+  ExpectBadInput(r, "HeaderSize");
+  EXPECT_FALSE(fs::exists(this->Path("out.nrrd")));
+}
+
+namespace
+{
+// Where DICOM element (group, element) of `bytes` has its value, and its length: explicit VR
+// little endian (short form) or implicit. npos when absent.
+std::pair<std::size_t, std::size_t> DicomValue(
+  const std::string& bytes, std::uint16_t group, std::uint16_t element)
+{
+  const char tag[4] = { static_cast<char>(group & 0xff), static_cast<char>(group >> 8),
+    static_cast<char>(element & 0xff), static_cast<char>(element >> 8) };
+  const std::size_t at = bytes.find(std::string(tag, 4), 132);
+  if (at == std::string::npos || at + 8 > bytes.size())
+  {
+    return { std::string::npos, 0 };
+  }
+  if (std::isupper(static_cast<unsigned char>(bytes[at + 4])) &&
+    std::isupper(static_cast<unsigned char>(bytes[at + 5])))
+  {
+    const std::size_t length = static_cast<unsigned char>(bytes[at + 6]) |
+      (static_cast<std::size_t>(static_cast<unsigned char>(bytes[at + 7])) << 8);
+    return { at + 8, length };
+  }
+  std::uint32_t length;
+  std::memcpy(&length, bytes.data() + at + 4, 4);
+  return { at + 8, length };
+}
+
+// Set a DICOM text value in place (space-padded to its length) or a US value.
+void PatchDicom(
+  const std::string& file, std::uint16_t group, std::uint16_t element, const std::string& text)
+{
+  std::string bytes = Slurp(file);
+  const auto v = DicomValue(bytes, group, element);
+  ASSERT_NE(v.first, std::string::npos) << file;
+  ASSERT_LE(text.size(), v.second) << text;
+  bytes.replace(v.first, v.second, text + std::string(v.second - text.size(), ' '));
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+void PatchDicomUS(const std::string& file, std::uint16_t group, std::uint16_t element, int value)
+{
+  std::string bytes = Slurp(file);
+  const auto v = DicomValue(bytes, group, element);
+  ASSERT_NE(v.first, std::string::npos) << file;
+  ASSERT_EQ(v.second, 2u);
+  bytes[v.first] = static_cast<char>(value & 0xff);
+  bytes[v.first + 1] = static_cast<char>(value >> 8);
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+std::string DicomText(const std::string& file, std::uint16_t group, std::uint16_t element)
+{
+  const std::string bytes = Slurp(file);
+  const auto v = DicomValue(bytes, group, element);
+  std::string t = v.first == std::string::npos ? std::string() : bytes.substr(v.first, v.second);
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\0'))
+  {
+    t.pop_back();
+  }
+  return t;
+}
+}
+
+TEST_F(Harden, DicomPixelDataMustMatchRowsColumnsAndBitsAllocated)
+{
+  const std::string dir = this->Path("series");
+  const std::vector<std::string> files = WriteSeries(dir);
+  ASSERT_EQ(files.size(), 16u);
+  ExpectSuccess(this->Run({ "info", dir }));
+  const std::string saved = Slurp(files[5]);
+  // BitsAllocated 16 -> 8 on one slice: its pixel data is twice what the header says.
+  PatchDicomUS(files[5], 0x0028, 0x0100, 8);
+  ExpectBadInput(this->Run({ "info", dir }), "BitsAllocated 8 / 8 needs");
+  std::ofstream(files[5], std::ios::binary | std::ios::trunc) << saved;
+  // Rows 30000 over a few hundred bytes: info reported it and segment ran out of memory.
+  for (const std::string& f : files)
+  {
+    PatchDicomUS(f, 0x0028, 0x0010, 30000);
+  }
+  ExpectBadInput(this->Run({ "info", dir }), "Rows 30000");
+  const Result r =
+    this->Run({ "segment", dir, "--threshold", "0,10,1", "-o", this->Path("labels.nrrd") });
+  ExpectError(r, 1, "Rows 30000");
+  EXPECT_FALSE(fs::exists(this->Path("labels.nrrd")));
+}
+
+TEST_F(Harden, DicomSliceCutInItsDataSetIsRefusedNotAborted)
+{
+  // GDCM aborted (SIGABRT) on a slice cut inside its data set; every cut is one line now.
+  const std::string dir = this->Path("series");
+  const std::vector<std::string> files = WriteSeries(dir);
+  ASSERT_EQ(files.size(), 16u);
+  const std::string saved = Slurp(files[7]);
+  const std::size_t pixels = saved.rfind(std::string("\xe0\x7f\x10\x00", 4));
+  ASSERT_NE(pixels, std::string::npos);
+  const std::size_t metaEnd = DicomValue(saved, 0x0008, 0x0016).first; // first data set value
+  ASSERT_NE(metaEnd, std::string::npos);
+  for (const std::size_t cut : { metaEnd + 3, (metaEnd + pixels) / 2, pixels, pixels + 6,
+         pixels + 40, saved.size() / 2, saved.size() - 1 })
+  {
+    SCOPED_TRACE(cut);
+    ASSERT_LT(cut, saved.size());
+    std::ofstream(files[7], std::ios::binary | std::ios::trunc) << saved.substr(0, cut);
+    ExpectBadInput(
+      this->Run({ "info", dir }), "corrupt DICOM file: " + fs::path(files[7]).filename().string());
+  }
+  std::ofstream(files[7], std::ios::binary | std::ios::trunc) << saved;
+  ExpectSuccess(this->Run({ "info", dir }));
+}
+
+TEST_F(Harden, DicomPixelSpacingMustBePositiveAndAlikeAcrossTheSeries)
+{
+  const std::string dir = this->Path("series");
+  const std::vector<std::string> files = WriteSeries(dir);
+  ASSERT_EQ(files.size(), 16u);
+  const std::string spacing = DicomText(files[0], 0x0028, 0x0030);
+  const std::string orientation = DicomText(files[0], 0x0020, 0x0037);
+  ASSERT_FALSE(spacing.empty());
+  ASSERT_EQ(orientation.substr(0, 6), "1\\0\\0\\") << orientation;
+  const std::string saved = Slurp(files[4]);
+  // 0, -1 and NaN were read as 1.
+  for (const char* bad : { "0\\.8", "-1\\.8", "nan\\.8" })
+  {
+    SCOPED_TRACE(bad);
+    PatchDicom(files[4], 0x0028, 0x0030, bad);
+    ExpectBadInput(this->Run({ "info", dir }), "invalid PixelSpacing (0028,0030)");
+  }
+  // Another pixel spacing, or another orientation, on one slice: ITK stacked it silently.
+  PatchDicom(files[4], 0x0028, 0x0030, spacing == ".7\\.7" ? ".6\\.6" : ".7\\.7");
+  ExpectBadInput(this->Run({ "info", dir }), "different pixel spacings");
+  std::ofstream(files[4], std::ios::binary | std::ios::trunc) << saved;
+  // The same row and column directions, swapped: a slice of another orientation.
+  std::string swapped = orientation;
+  const std::size_t third = swapped.find('\\', swapped.find('\\', swapped.find('\\') + 1) + 1);
+  swapped = orientation.substr(third + 1) + "\\" + orientation.substr(0, third);
+  PatchDicom(files[4], 0x0020, 0x0037, swapped);
+  const Result r = this->Run({ "info", dir });
+  ExpectBadInput(r, "different orientations");
+  EXPECT_NE(r.Err.find(fs::path(files[4]).filename().string()), std::string::npos) << r.Err;
+}
+
+TEST_F(Harden, DicomJunkFilesAreIgnoredWithAWarning)
+{
+  const std::string dir = this->Path("series");
+  WriteSeries(dir);
+  std::string junk(3000, '\0');
+  for (std::size_t n = 0; n < junk.size(); ++n)
+  {
+    junk[n] = static_cast<char>((n * 131 + 7) % 251);
+  }
+  this->WriteText("series/junk.dcm", junk);
+  this->WriteText("series/notes.txt", "scanned on Tuesday\n");
+  const Result r = this->Run({ "info", dir });
+  EXPECT_EQ(r.Code, 0) << r.Err;
+  EXPECT_NE(r.Out.find("dimensions: 24 20 16\n"), std::string::npos) << r.Out;
+  EXPECT_NE(r.Err.find("chainmail: warning: ignored junk.dcm"), std::string::npos) << r.Err;
+  EXPECT_NE(r.Err.find("chainmail: warning: ignored notes.txt"), std::string::npos) << r.Err;
+}
+
+TEST_F(Harden, NiftiExtensionRunningIntoTheVoxelsIsRefused)
+{
+  const std::string ct = this->Path("ct.nii");
+  WriteScan(MakeCTPhantom(), ct);
+  const std::string good = Slurp(ct);
+  float voxOffset;
+  std::memcpy(&voxOffset, good.data() + 108, 4);
+  ASSERT_EQ(voxOffset, 352.0f);
+  // One 32-byte extension between the header and the voxels: valid.
+  auto withExtension = [&](std::int32_t esize)
+  {
+    std::string t = good.substr(0, 352) + std::string(32, 'e') + good.substr(352);
+    t[348] = 1; // the extender: extensions follow
+    const float offset = 384;
+    std::memcpy(&t[108], &offset, 4);
+    const std::int32_t code = 4;
+    std::memcpy(&t[352], &esize, 4);
+    std::memcpy(&t[356], &code, 4);
+    return this->WriteText("ext.nii", t);
+  };
+  ExpectSuccess(this->Run({ "info", withExtension(32) }));
+  ExpectBadInput(this->Run({ "info", withExtension(48) }), "runs past vox_offset 384");
+  ExpectBadInput(this->Run({ "info", withExtension(20) }), "not a positive multiple of 16");
+}
+
+TEST_F(Harden, VtiGeometryMustBeFinitePositiveAndNotSingular)
+{
+  auto vti = [&](const std::string& attributes)
+  {
+    std::string values;
+    for (int n = 0; n < 27; ++n)
+    {
+      values += "1 ";
+    }
+    return this->WriteText("in.vti",
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\">\n<ImageData WholeExtent=\"0 2 0 2 0 2\" " +
+        attributes +
+        ">\n<Piece Extent=\"0 2 0 2 0 2\">\n<PointData><DataArray type=\"UInt8\" "
+        "Name=\"Labels\" format=\"ascii\">" +
+        values + "</DataArray></PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
+  };
+  const std::string moves = this->Moves("1 1 1 1.2 1 1\n");
+  ExpectSuccess(this->Deform(vti("Origin=\"0 0 0\" Spacing=\"1 1 1\""), moves));
+  fs::remove(this->Path("out.vts"));
+  const std::pair<const char*, const char*> cases[] = {
+    { "Origin=\"0 0 0\" Spacing=\"nan 1 1\"", "invalid Spacing \"nan 1 1\"" }, // read as 1
+    { "Spacing=\"0 1 1\"", "value 1 is 0; spacings must be positive" },
+    { "Spacing=\"1 -2 1\"", "value 2 is -2" },
+    { "Spacing=\"1 1 inf\"", "\"inf\" is not a finite number" },
+    { "Origin=\"nan 0 0\"", "invalid Origin \"nan 0 0\"" },
+    { "Spacing=\"1 1\"", "2 number(s) where it needs 3" },
+    { "Direction=\"1 0 0 0 1 0 0 0 0\"", "singular Direction" },
+  };
+  for (const auto& c : cases)
+  {
+    SCOPED_TRACE(c.first);
+    ExpectBadInput(this->Deform(vti(c.first), moves), c.second);
+  }
+}
+
+TEST_F(Harden, PaddingInsideUncompressedAppendedBase64IsRefused)
+{
+  const std::string input = this->Path("b64.vts");
+  {
+    vtkNew<vtkXMLStructuredGridWriter> writer;
+    writer->SetInputData(MakeGrid(6, 5, 4));
+    writer->SetFileName(input.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOn();
+    writer->SetCompressorTypeToNone();
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  const std::string moves = this->Moves(Move);
+  ExpectSuccess(this->Deform(input, moves));
+  fs::remove(this->Path("out.vts"));
+  std::string text = Slurp(input);
+  const std::size_t data = text.find('_', text.find("<AppendedData")) + 1;
+  ASSERT_NE(data, std::string::npos);
+  // '=' ending a group in the middle of the first array's stream (VTK decodes on, shifted).
+  text[data + 4 * 5 + 3] = '=';
+  std::ofstream(input, std::ios::binary | std::ios::trunc) << text;
+  ExpectBadInput(this->Deform(input, moves), "after '=' padding, inside an array's stream");
+}
