@@ -731,7 +731,7 @@ public:
       {
         // GDCM aborts on a data set cut short and reads pixel data the header disagrees
         // with: the whole folder is refused, naming the file.
-        this->Error = "has a corrupt DICOM file: " + name + " " + shortText;
+        this->Error = "has a truncated or corrupt DICOM file: " + name + " " + shortText;
         return;
       }
       if (why)
