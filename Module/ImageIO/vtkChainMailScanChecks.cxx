@@ -1333,6 +1333,13 @@ bool CheckMetaImageData(const std::string& path, double bytes, std::string& erro
   }
   fileSize = FileSize(file);
   const double need = compressed ? (claimed > 0 ? claimed : 1) : ascii ? 1 : bytes;
+  if (headerSize > 0 && files.empty() && headerSize < start)
+  {
+    // An offset from the start of the file (MetaIO seeks there): voxels of header text.
+    error = "has a HeaderSize of " + Number(headerSize) +
+      " bytes, inside its own header (its data starts at byte " + Number(start) + ")";
+    return false;
+  }
   if (headerSize > 0)
   {
     if (headerSize + need > fileSize)
@@ -1887,6 +1894,13 @@ bool CheckDicomFile(const std::string& path, std::string& error)
   {
     // GDCM drops such a file from the series without a word.
     error = "has Rows and Columns but no pixel data (7fe0,0010): is it cut?";
+    return false;
+  }
+  const int bits = walk.BitsAllocated;
+  if (walk.PixelLength >= 0 && bits != -1 && bits != 1 && (bits < 8 || bits > 64 || bits % 8 != 0))
+  {
+    error = "has an invalid BitsAllocated (0028,0100) " + std::to_string(bits) +
+      "; expected 1 or a multiple of 8 up to 64";
     return false;
   }
   const bool subsampled = walk.Photometric.find("_42") != std::string::npos;

@@ -725,7 +725,11 @@ public:
       }
       else if (CutFileMetaHeader(entry.path().string(), st.st_size))
       {
-        why = "its file meta header is cut short"; // GDCM asserts on such a file
+        // GDCM asserts on such a file; skipped, it would be a slice lost without a word
+        // when it is the first or last one.
+        this->Error =
+          "has a truncated or corrupt DICOM file: " + name + " has its file meta header cut short";
+        return;
       }
       else if (!vtkChainMailScanChecks::CheckDicomFile(entry.path().string(), shortText))
       {

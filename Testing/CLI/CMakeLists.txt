@@ -40,8 +40,9 @@ target_compile_options(chainmail_make_phantom PRIVATE ${CHAINMAIL_WARNING_FLAGS}
 find_package(ZLIB REQUIRED)
 target_link_libraries(TestChainMailCLI PRIVATE ZLIB::ZLIB)
 
-# Hostile sweep (issue 12): about 400 generated bad inputs in six classes (.vts, NRRD, NIfTI,
-# MetaImage, moves/tables/options, outputs that alias inputs or each other); each must give
+# Hostile sweep (issue 12): about 675 generated bad inputs in nine classes (.vts, NRRD, NIfTI,
+# MetaImage, moves/tables/options, outputs that alias inputs or each other, DICOM folders,
+# .vti geometry, the third re-test's MetaImage and NIfTI fields); each must give
 # one "chainmail: " line, exit 1 or 2, no output and no temporary left.
 find_program(CHAINMAIL_PYTHON3 NAMES python3)
 if (CHAINMAIL_PYTHON3)
@@ -53,7 +54,7 @@ if (CHAINMAIL_PYTHON3)
   add_test(NAME Harden.HostileSweep
     COMMAND ${CHAINMAIL_PYTHON3} ${PROJECT_SOURCE_DIR}/Testing/Scripts/hostile_sweep.py
       $<TARGET_FILE:chainmail> ${chainmail_sweep_subset})
-  set_tests_properties(Harden.HostileSweep PROPERTIES LABELS cli TIMEOUT 180)
+  set_tests_properties(Harden.HostileSweep PROPERTIES LABELS cli TIMEOUT 400)
 endif ()
 
 # The generators parse their command line: --help prints the usage (it once named the output

@@ -562,28 +562,28 @@ TEST_F(Harden, DicomGapsAndDuplicatesAreRefused)
   ExpectError(this->Run({ "info", dir }), 1, "same position");
 }
 
-TEST_F(Harden, DicomSlicesCutInTheirFileMetaHeaderAreSkippedNotFatal)
+TEST_F(Harden, DicomSlicesCutInTheirFileMetaHeaderAreRefusedNotFatal)
 {
   // GDCM asserts (aborts the process) on a Part-10 file cut inside its file meta group.
+  // Skipping it lost the first or last slice silently: the folder is refused, naming it.
   const std::string dir = this->Path("series");
   const std::vector<std::string> files = WriteSeries(dir);
   ASSERT_EQ(files.size(), 16u);
-  for (const std::size_t cut : { 132u, 140u, 200u })
+  for (const std::size_t slice : { 0u, 7u, 15u })
   {
-    SCOPED_TRACE(cut);
-    std::string bytes = Slurp(files[7]);
-    ASSERT_GT(bytes.size(), cut);
-    const std::string saved = bytes;
-    bytes.resize(cut);
-    std::ofstream(files[7], std::ios::binary | std::ios::trunc) << bytes;
-    // The warning line, then the one error line.
-    const Result r = this->Run({ "info", dir });
-    EXPECT_EQ(r.Code, 1) << r.Err;
-    EXPECT_NE(r.Err.find("chainmail: warning: skipped"), std::string::npos) << r.Err;
-    EXPECT_NE(r.Err.find("file meta header is cut short"), std::string::npos) << r.Err;
-    EXPECT_NE(r.Err.find("\nchainmail: scan"), std::string::npos) << r.Err;
-    EXPECT_NE(r.Err.find("missing slice"), std::string::npos) << r.Err;
-    std::ofstream(files[7], std::ios::binary | std::ios::trunc) << saved;
+    for (const std::size_t cut : { 132u, 140u, 200u })
+    {
+      SCOPED_TRACE(std::to_string(slice) + " cut at " + std::to_string(cut));
+      std::string bytes = Slurp(files[slice]);
+      ASSERT_GT(bytes.size(), cut);
+      const std::string saved = bytes;
+      bytes.resize(cut);
+      std::ofstream(files[slice], std::ios::binary | std::ios::trunc) << bytes;
+      ExpectBadInput(this->Run({ "info", dir }),
+        "corrupt DICOM file: " + fs::path(files[slice]).filename().string() + " has its file " +
+          "meta header cut short");
+      std::ofstream(files[slice], std::ios::binary | std::ios::trunc) << saved;
+    }
   }
   EXPECT_EQ(this->Run({ "info", dir }).Code, 0);
 }
@@ -1035,6 +1035,8 @@ TEST_F(Harden, MetaImageHeaderSizeCompressedDataSizeAndBinaryDataAreChecked)
   const std::string shortData =
     this->WriteText("short.mhd", head + "HeaderSize = 40\nElementDataFile = d.raw\n");
   ExpectBadInput(this->Run({ "info", shortData }), "HeaderSize of 40 bytes");
+  ExpectBadInput(this->Run({ "info", mha("inside.mha", "HeaderSize = 10\n", voxels) }),
+    "inside its own header");
   ExpectBadInput(this->Run({ "info", mha("neg.mha", "HeaderSize = -7\n", voxels) }),
     "invalid HeaderSize field \"-7\"");
   // CompressedDataSize 0 over valid zlib data: uninitialised voxels.

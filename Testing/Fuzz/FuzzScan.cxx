@@ -1,8 +1,9 @@
 // libFuzzer: scan files through ChainMail::ImageIO's own checks, the ones that run before ITK
 // opens a file (header fields, data files, NIfTI header) and after it (geometry, MetaImage,
 // NRRD and NIfTI voxel data, compression ratio). The first byte picks the format (.nrrd, .nhdr,
-// .mha, .mhd, .nii); the rest is the file. (Debian's ITK headers do not compile with Clang, so
-// ITK's own parsers are not under the fuzzer; the CLI tests and Testing/Data/Hostile cover them.)
+// .mha, .mhd, .nii; 250 and up: a DICOM slice for the element walk); the rest is the file.
+// (Debian's ITK headers do not compile with Clang, so ITK's own parsers are not under the fuzzer;
+// the CLI tests and Testing/Data/Hostile cover them.)
 #include "vtkChainMailScanChecks.h"
 
 #include <cmath>
@@ -20,9 +21,11 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
   {
     return 0;
   }
-  static const char* const extensions[] = { ".nrrd", ".nhdr", ".mha", ".mhd", ".nii" };
-  static const char* const formats[] = { "NRRD", "NRRD", "MetaImage", "MetaImage", "NIfTI" };
-  const int pick = data[0] % 5;
+  static const char* const extensions[] = { ".nrrd", ".nhdr", ".mha", ".mhd", ".nii", ".dcm" };
+  static const char* const formats[] = { "NRRD", "NRRD", "MetaImage", "MetaImage", "NIfTI",
+    "DICOM" };
+  // A first byte of 250 or more: a DICOM slice (the older seeds keep their formats).
+  const int pick = data[0] >= 250 ? 5 : data[0] % 5;
   const std::string path = "/tmp/chainmail-fuzz-" + std::to_string(::getpid()) + extensions[pick];
   if (FILE* f = std::fopen(path.c_str(), "wb"))
   {
@@ -30,6 +33,17 @@ extern "C" int LLVMFuzzerTestOneInput(const unsigned char* data, std::size_t siz
     std::fclose(f);
   }
   std::string error;
+  if (pick == 5)
+  {
+    // The walk that runs before GDCM sees a file: a failure is one line, never a crash.
+    if (!vtkChainMailScanChecks::CheckDicomFile(path, error) &&
+      (error.empty() || error.find('\n') != std::string::npos))
+    {
+      std::abort();
+    }
+    std::remove(path.c_str());
+    return 0;
+  }
   const bool ok = vtkChainMailScanChecks::CheckHeader(path, formats[pick], error);
   if (!ok && (error.empty() || error.find('\n') != std::string::npos))
   {

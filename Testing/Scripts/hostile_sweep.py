@@ -9,7 +9,8 @@ class at a time, each of which must be refused the documented way:
 
 Usage: hostile_sweep.py CHAINMAIL_EXE [--every N] [CLASS...]
 (prints one line per failure, exit 1 if any; --every N runs every N-th case only)
-Classes: vts nrrd nifti metaimage moves outputs.  Deterministic: the same cases every run.
+Classes: vts nrrd nifti metaimage moves outputs dicom vti.  Deterministic: the same cases every
+run. Warning lines ("chainmail: warning: ...") may come before the one error line.
 """
 import gzip
 import hashlib
@@ -298,6 +299,174 @@ def outputs_cases():
     return cases
 
 
+# ---------------------------------------------------------------------------- third re-test
+def dicom_element(group, elem, vr, value, implicit=False):
+    if isinstance(value, str):
+        value = value.encode()
+        if len(value) % 2:
+            value += b"\0" if vr == "UI" else b" "
+    if len(value) % 2:
+        value += b"\0"
+    if implicit and group != 2:
+        return struct.pack("<HHI", group, elem, len(value)) + value
+    if vr in ("OB", "OW", "SQ", "UN", "UT"):
+        return struct.pack("<HH2sHI", group, elem, vr.encode(), 0, len(value)) + value
+    return struct.pack("<HH2sH", group, elem, vr.encode(), len(value)) + value
+
+
+def dicom_slice(z, rows=4, cols=4, bits=8, spacing="0.8\\0.9", iop="1\\0\\0\\0\\1\\0", implicit=False,
+                bits_said=None, rows_said=None, thickness=1.5):
+    """One CT slice of a 4-slice series (Part 10, explicit or implicit VR little endian)."""
+    def e(g, n, vr, v):
+        return dicom_element(g, n, vr, v, implicit)
+    us = lambda v: struct.pack("<H", v)
+    sop = "1.2.826.0.1.3680043.9.7.%d" % (z + 1)
+    meta = (e(2, 1, "OB", b"\0\1") + e(2, 2, "UI", "1.2.840.10008.5.1.4.1.1.2") + e(2, 3, "UI", sop)
+            + e(2, 0x10, "UI", "1.2.840.10008.1.2" if implicit else "1.2.840.10008.1.2.1")
+            + e(2, 0x12, "UI", "1.2.826.0.1.3680043.9.7"))
+    meta = e(2, 0, "UL", struct.pack("<I", len(meta))) + meta
+    pixels = bytes((i * 7 + z) % 256 for i in range(rows * cols * bits // 8))
+    ds = (e(8, 0x16, "UI", "1.2.840.10008.5.1.4.1.1.2") + e(8, 0x18, "UI", sop) + e(8, 0x60, "CS", "CT")
+          + e(0x10, 0x10, "PN", "Sweep^Phantom") + e(0x20, 0xD, "UI", "1.2.826.0.1.3680043.9.7.1")
+          + e(0x20, 0xE, "UI", "1.2.826.0.1.3680043.9.7.2") + e(0x20, 0x13, "IS", str(z + 1))
+          + e(0x20, 0x32, "DS", "0\\0\\%g" % (thickness * z)) + e(0x20, 0x37, "DS", iop)
+          + e(0x28, 2, "US", us(1)) + e(0x28, 4, "CS", "MONOCHROME2")
+          + e(0x28, 0x10, "US", us(rows if rows_said is None else rows_said)) + e(0x28, 0x11, "US", us(cols))
+          + e(0x28, 0x30, "DS", spacing) + e(0x28, 0x100, "US", us(bits if bits_said is None else bits_said))
+          + e(0x28, 0x101, "US", us(bits)) + e(0x28, 0x102, "US", us(bits - 1)) + e(0x28, 0x103, "US", us(0))
+          + e(0x7FE0, 0x10, "OB" if bits == 8 else "OW", pixels))
+    return b"\0" * 128 + b"DICM" + meta + ds
+
+
+def dicom_cases():
+    """DICOM folders: pixel data against its header, cut slices, pixel spacing, mixed slices."""
+    cases = []
+
+    def series(implicit=False, edit=None, **kw):
+        files = {}
+        for z in range(4):
+            files["ser/s%02d.dcm" % z] = dicom_slice(z, implicit=implicit, **kw)
+        if edit:
+            edit(files)
+        return files
+
+    for implicit in (False, True):
+        tag = "imp" if implicit else "exp"
+        for z in range(4):
+            for said in (16, 32, 1, 0):
+                def bits(files, z=z, said=said, implicit=implicit):
+                    files["ser/s%02d.dcm" % z] = dicom_slice(z, implicit=implicit, bits_said=said)
+                cases.append(("dcm-%s-bits%d-slice%d" % (tag, said, z), series(implicit, bits)))
+        for rows in (30000, 65535, 5, 0):
+            cases.append(("dcm-%s-rows%d" % (tag, rows), series(implicit, rows_said=rows)))
+        good = dicom_slice(2, implicit=implicit)
+        for cut in [132, 140, 160] + [int(len(good) * f / 20) for f in range(7, 20)] + [len(good) - 1]:
+            def cutter(files, cut=cut, good=good):
+                files["ser/s02.dcm"] = good[:cut]
+            cases.append(("dcm-%s-cut%d" % (tag, cut), series(implicit, cutter)))
+        for z in (0, 3):  # the first and last slices: no gap shows them
+            def cut_end(files, z=z, implicit=implicit):
+                b = dicom_slice(z, implicit=implicit)
+                files["ser/s%02d.dcm" % z] = b[:len(b) // 2]
+            cases.append(("dcm-%s-cut-end%d" % (tag, z), series(implicit, cut_end)))
+        for sp in ("0\\0.9", "-1\\0.9", "nan\\0.9", "inf\\1", "0.8", "0.8\\0", "a\\b", "1e400\\1"):
+            cases.append(("dcm-%s-spacing-%s" % (tag, sp.replace("\\", "_")), series(implicit, spacing=sp)))
+        for other in ("0\\1\\0\\1\\0\\0", "1\\0\\0\\0\\0\\1", "0.7071\\0.7071\\0\\0\\0\\1"):
+            def orient(files, other=other, implicit=implicit):
+                files["ser/s02.dcm"] = dicom_slice(2, implicit=implicit, iop=other)
+            cases.append(("dcm-%s-orient-%s" % (tag, other.replace("\\", "_")), series(implicit, orient)))
+        for other in ("0.7\\0.9", "0.8\\1.8", "1.6\\1.8"):
+            def spacing(files, other=other, implicit=implicit):
+                files["ser/s01.dcm"] = dicom_slice(1, implicit=implicit, spacing=other)
+            cases.append(("dcm-%s-mixed-spacing-%s" % (tag, other.replace("\\", "_")), series(implicit, spacing)))
+    out = []
+    for name, files in cases:
+        out.append((name, files, ["info", "ser"]))
+        if name.endswith("rows30000") or "bits16" in name:
+            # the run that ran out of memory: segment after info said yes
+            out.append((name + "-segment", files, ["segment", "ser", "--threshold", "0,10,1", "-o", "l.nrrd"]))
+    return out
+
+
+def vti(origin="0 0 0", spacing="1 1 1", direction=None):
+    d = ' Direction="%s"' % direction if direction else ""
+    return ('<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian">\n'
+            '<ImageData WholeExtent="0 2 0 2 0 2" Origin="%s" Spacing="%s"%s>\n<Piece Extent="0 2 0 2 0 2">\n'
+            '<PointData><DataArray type="UInt8" Name="Labels" format="ascii">%s</DataArray></PointData>\n'
+            '</Piece>\n</ImageData>\n</VTKFile>\n' % (origin, spacing, d, " ".join(["1"] * 27))).encode()
+
+
+def vti_cases():
+    """.vti geometry (VTK reads "nan" as the default spacing 1) and base64 '=' padding."""
+    cases = []
+    bad = ["nan", "-nan", "inf", "-inf", "0", "-1", "1e400", "x", "0x", ""]
+    for axis in range(3):
+        for v in bad:
+            s = ["1", "1", "1"]
+            s[axis] = v
+            cases.append(("vti-spacing%d-%s" % (axis, v or "empty"), {"in.vti": vti(spacing=" ".join(s))}))
+            if v not in ("0", "-1"):
+                o = ["0", "0", "0"]
+                o[axis] = v
+                cases.append(("vti-origin%d-%s" % (axis, v or "empty"), {"in.vti": vti(origin=" ".join(o))}))
+    for n, d in enumerate(["1 0 0 0 1 0 0 0 0", "1 0 0 1 0 0 0 0 1", "0 0 0 0 0 0 0 0 0", "1 0 0 0 nan 0 0 0 1",
+                           "1 0 0 0 1 0 0 0", "1 0 0 0 1 0 0 0 inf"]):
+        cases.append(("vti-direction%d" % n, {"in.vti": vti(direction=d)}))
+    for n, s in enumerate(["1 1", "1 1 1 1", "1,1,1"]):
+        cases.append(("vti-spacing-count%d" % n, {"in.vti": vti(spacing=s)}))
+    out = [(name, dict(files, **{"m.txt": MOVE}), ["deform", "in.vti", "-o", "out.vts", "--moves", "m.txt"])
+           for name, files in cases]
+    # '=' ending a group inside an uncompressed appended array's base64 stream.
+    seed = vts("base64", False)
+    start = seed.index(b"   _") + 4
+    first = int(seed[seed.index(b'offset="', seed.index(b"<Points")) + 8:].split(b'"')[0])
+    for at in range(3, 400, 8):
+        if at + 1 == first or at + 1 >= len(seed) - start:
+            continue
+        b = bytearray(seed)
+        if b[start + at] in b"=<":
+            continue
+        b[start + at] = ord("=")
+        out.append(("vts-b64-pad%d" % at, {"in.vts": bytes(b), "m.txt": MOVE},
+                    ["deform", "in.vts", "-o", "out.vts", "--moves", "m.txt"]))
+    return out
+
+
+def third_metaimage_cases():
+    """MetaImage HeaderSize, CompressedDataSize and BinaryData (second re-test's findings)."""
+    cases = []
+    z = zlib.compress(VOXELS)
+    for hs in ("5000", "176", "120", "64", "-2", "-7", "1.5", "x", "99999999999999999999"):
+        cases.append(("mha-headersize-%s" % hs, {"in.mha": meta([("HeaderSize", hs), ("ElementDataFile", "LOCAL")])}))
+    for hs in ("30", "60", "64", "1000"):
+        cases.append(("mhd-headersize-%s" % hs, {"in.mhd": meta([("HeaderSize", hs), ("ElementDataFile", "d.raw")], b""),
+                                                 "d.raw": b"x" * 20 + VOXELS}))
+    for cds in ("0", "-1", "x", "1.5", str(len(z) + 100), "1", "3"):
+        cases.append(("mha-cds-%s" % cds, {"in.mha": meta([("CompressedData", "True"), ("CompressedDataSize", cds),
+                                                           ("ElementDataFile", "LOCAL")], z)}))
+    for n, data in enumerate([bytes(range(200, 256)) + bytes(8), VOXELS, b"\x01\x02\x03" * 30,
+                              b"1 2 3", b"1 " * 63, b"300 " * 64, b"-1 " * 64, b"1.5 " * 64, b"nan " * 64,
+                              (b"1 " * 63) + b"\xff"]):
+        cases.append(("mha-text%d" % n, {"in.mha": meta([("BinaryData", "False"), ("ElementDataFile", "LOCAL")], data)}))
+    return [(name, files, ["info", name.startswith("mhd") and "in.mhd" or "in.mha"]) for name, files in cases]
+
+
+def third_nifti_cases():
+    """NIfTI extensions that run into the voxels, or are not in blocks of 16 bytes."""
+    cases = []
+    for esize in (48, 64, 1024, 2 ** 31 - 16, 8, 20, 0, -16):
+        h = bytearray(nifti(1)[:352])
+        struct.pack_into("<f", h, 108, 384.0)
+        h[348] = 1
+        ext = struct.pack("<ii", esize, 4) + b"x" * 24
+        cases.append(("nii-ext-esize%d" % esize, bytes(h) + ext + VOXELS))
+    return [(name, {"in.nii": data}, ["info", "in.nii"]) for name, data in cases]
+
+
+def third_cases():
+    return third_metaimage_cases() + third_nifti_cases()
+
+
 # ---------------------------------------------------------------------------- running
 def digest(folder):
     out = {}
@@ -326,6 +495,7 @@ def run(case):
     try:
         os.mkdir(os.path.join(work, "sub"))
         for f, data in files.items():
+            os.makedirs(os.path.dirname(os.path.join(work, f)), exist_ok=True)
             with open(os.path.join(work, f), "wb") as fh:
                 fh.write(data)
         for link, target in links.items():
@@ -351,7 +521,11 @@ def run(case):
         lines = err.split("\n")
         if lines and lines[-1] == "":
             lines.pop()
-        if r.returncode not in (1, 2):
+        while len(lines) > 1 and lines[0].startswith("chainmail: warning: "):
+            lines.pop(0)
+        if r.returncode < 0 or r.returncode > 128:
+            problems.append("killed by signal %d" % (-r.returncode if r.returncode < 0 else r.returncode - 128))
+        elif r.returncode not in (1, 2):
             problems.append("exit %d" % r.returncode)
         if len(lines) != 1 or not lines[0].startswith("chainmail: "):
             problems.append("stderr %r" % err[:300])
@@ -371,7 +545,8 @@ def run(case):
 
 def main():
     classes = {"vts": vts_cases, "nrrd": nrrd_cases, "nifti": nifti_cases,
-               "metaimage": metaimage_cases, "moves": moves_cases, "outputs": outputs_cases}
+               "metaimage": metaimage_cases, "moves": moves_cases, "outputs": outputs_cases,
+               "dicom": dicom_cases, "vti": vti_cases, "third": third_cases}
     args = sys.argv[2:]
     every = 1
     if "--every" in args:  # a deterministic subset (sanitizer builds run every 4th case)
