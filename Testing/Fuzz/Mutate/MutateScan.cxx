@@ -7,6 +7,8 @@
 //   * a failure is one non-empty line in GetLastError();
 //   * an accepted image is whole: 1 component, as many voxels as its extent, dimensions >= 1;
 //   * a seed cut by 8 bytes or more is never accepted (no partial image).
+// DICOM seeds are one slice, read as the middle of a 3-slice series folder; a cut slice may
+// also be dropped with a warning naming it (GDCM reads no image from it), never silently.
 // Usage: chainmail_mutate_scan [--runs N] [--seconds S] [--seed K] [--findings DIR] [CORPUS...]
 // Prints "executions=N findings=F"; exit 1 when F > 0 (each finding saved in DIR).
 #include "vtkChainMailScanReader.h"
@@ -32,6 +34,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -39,7 +42,7 @@ namespace
 {
 struct Seed
 {
-  std::string Extension; // ".nrrd", ".mha", ".nii", ".nii.gz"
+  std::string Extension; // ".nrrd", ".mha", ".nii", ".nii.gz", ".dcm"
   std::string Bytes;
   bool Whole = false;  // a valid file without trailing slack: any cut of 8+ bytes must fail
   bool Refuse = false; // a past finding ("refuse-*" in the corpus): must be refused as it is
@@ -94,6 +97,64 @@ std::string Nifti(bool gz)
   return gz ? Gzip(file, 15 + 16) : file;
 }
 
+// A DICOM element, explicit or implicit VR little endian (the file meta group is explicit).
+std::string DicomElement(
+  std::uint16_t group, std::uint16_t element, const char* vr, std::string value, bool implicitVR)
+{
+  if (value.size() % 2)
+  {
+    value += std::strcmp(vr, "UI") == 0 || std::strcmp(vr, "OB") == 0 ? '\0' : ' ';
+  }
+  std::string e(4, '\0');
+  std::memcpy(&e[0], &group, 2);
+  std::memcpy(&e[2], &element, 2);
+  const std::uint32_t length = static_cast<std::uint32_t>(value.size());
+  if (implicitVR && group != 2)
+  {
+    e.append(reinterpret_cast<const char*>(&length), 4);
+  }
+  else if (!std::strcmp(vr, "OB") || !std::strcmp(vr, "OW") || !std::strcmp(vr, "SQ"))
+  {
+    e += std::string(vr) + std::string(2, '\0');
+    e.append(reinterpret_cast<const char*>(&length), 4);
+  }
+  else
+  {
+    const std::uint16_t shortLength = static_cast<std::uint16_t>(length);
+    e += vr;
+    e.append(reinterpret_cast<const char*>(&shortLength), 2);
+  }
+  return e + value;
+}
+
+// Slice z of a 3-slice 6x5 CT series of 16-bit voxels, 1.5 apart.
+std::string DicomSlice(int z, bool implicitVR)
+{
+  auto el = [implicitVR](std::uint16_t g, std::uint16_t n, const char* vr, const std::string& v)
+  { return DicomElement(g, n, vr, v, implicitVR); };
+  auto us = [](std::uint16_t v) { return std::string(reinterpret_cast<const char*>(&v), 2); };
+  const std::string sop = "1.2.826.0.1.3680043.9.7." + std::to_string(z + 1);
+  const std::string ct = "1.2.840.10008.5.1.4.1.1.2";
+  std::string meta = el(2, 1, "OB", std::string("\0\1", 2)) + el(2, 2, "UI", ct) +
+    el(2, 3, "UI", sop) +
+    el(2, 0x10, "UI", implicitVR ? "1.2.840.10008.1.2" : "1.2.840.10008.1.2.1") +
+    el(2, 0x12, "UI", "1.2.826.0.1.3680043.9.7");
+  const std::uint32_t metaLength = static_cast<std::uint32_t>(meta.size());
+  meta = el(2, 0, "UL", std::string(reinterpret_cast<const char*>(&metaLength), 4)) + meta;
+  char position[64];
+  std::snprintf(position, sizeof(position), "0\\0\\%g", 1.5 * z);
+  const std::string data = el(8, 0x16, "UI", ct) + el(8, 0x18, "UI", sop) +
+    el(8, 0x60, "CS", "CT") + el(0x10, 0x10, "PN", "Mutate^Phantom") +
+    el(0x20, 0xd, "UI", "1.2.826.0.1.3680043.9.7.1") +
+    el(0x20, 0xe, "UI", "1.2.826.0.1.3680043.9.7.2") + el(0x20, 0x13, "IS", std::to_string(z + 1)) +
+    el(0x20, 0x32, "DS", position) + el(0x20, 0x37, "DS", "1\\0\\0\\0\\1\\0") +
+    el(0x28, 2, "US", us(1)) + el(0x28, 4, "CS", "MONOCHROME2") + el(0x28, 0x10, "US", us(5)) +
+    el(0x28, 0x11, "US", us(6)) + el(0x28, 0x30, "DS", "0.7\\0.5") + el(0x28, 0x100, "US", us(16)) +
+    el(0x28, 0x101, "US", us(16)) + el(0x28, 0x102, "US", us(15)) + el(0x28, 0x103, "US", us(0)) +
+    el(0x7fe0, 0x10, "OW", Voxels(6 * 5 * 2, z));
+  return std::string(128, '\0') + "DICM" + meta + data;
+}
+
 std::vector<Seed> BuiltInSeeds()
 {
   std::vector<Seed> seeds;
@@ -119,6 +180,15 @@ std::vector<Seed> BuiltInSeeds()
     true });
   seeds.push_back({ ".nii", Nifti(false), true });
   seeds.push_back({ ".nii.gz", Nifti(true), true });
+  seeds.push_back({ ".dcm", DicomSlice(1, false), true });
+  seeds.push_back({ ".dcm", DicomSlice(1, true), true });
+  // The ascii variant that once aborted (second re-test): values separated by commas.
+  std::string commas;
+  for (int i = 0; i < 6 * 5 * 4; ++i)
+  {
+    commas += std::to_string(i * 37 - 2000) + (i % 6 == 5 ? ",\n" : ", ");
+  }
+  seeds.push_back({ ".nrrd", nrrd + "encoding: ascii\n\n" + commas, false });
   return seeds;
 }
 
@@ -266,17 +336,32 @@ struct Driver
     std::printf("FINDING %s: %s\n", name.c_str(), why.c_str());
   }
 
+  // Where `bytes` of a seed of `extension` are read from: the file, or for DICOM a series
+  // folder with `bytes` as its middle slice.
+  std::string Stage(const std::string& extension, const std::string& bytes)
+  {
+    if (extension != ".dcm")
+    {
+      const std::string path = this->Work + "/input" + extension;
+      std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+      return path;
+    }
+    const std::string dir = this->Work + "/series";
+    ::mkdir(dir.c_str(), 0700);
+    const bool implicitVR = bytes.find("1.2.840.10008.1.2.1") == std::string::npos;
+    std::ofstream(dir + "/s0.dcm", std::ios::binary | std::ios::trunc) << DicomSlice(0, implicitVR);
+    std::ofstream(dir + "/s1.dcm", std::ios::binary | std::ios::trunc) << bytes;
+    std::ofstream(dir + "/s2.dcm", std::ios::binary | std::ios::trunc) << DicomSlice(2, implicitVR);
+    return dir;
+  }
+
   void RunOne()
   {
     const Seed& seed = this->Seeds[this->Below(this->Seeds.size())];
     bool cutOnly = false;
     std::size_t cutBy = 0;
     const std::string bytes = this->Mutate(seed, cutOnly, cutBy);
-    const std::string path = this->Work + "/input" + seed.Extension;
-    {
-      std::ofstream out(path, std::ios::binary | std::ios::trunc);
-      out << bytes;
-    }
+    const std::string path = this->Stage(seed.Extension, bytes);
     vtkNew<vtkChainMailScanReader> reader;
     reader->SetFileName(path.c_str());
     reader->SetMaximumBytes(64.0 * 1024 * 1024);
@@ -307,7 +392,9 @@ struct Driver
     {
       this->Finding("accepted an image that is not whole", seed.Extension, bytes);
     }
-    else if (cutOnly && seed.Whole)
+    else if (cutOnly && seed.Whole &&
+      !(seed.Extension == ".dcm" && reader->GetWarnings().size() == 1 &&
+        reader->GetWarnings().front().find("s1.dcm") != std::string::npos))
     {
       this->Finding(
         "accepted a file cut by " + std::to_string(cutBy) + " bytes", seed.Extension, bytes);
@@ -387,8 +474,7 @@ int main(int argc, char* argv[])
     {
       continue;
     }
-    const std::string path = d.Work + "/seed" + s.Extension;
-    std::ofstream(path, std::ios::binary) << s.Bytes;
+    const std::string path = d.Stage(s.Extension, s.Bytes);
     vtkNew<vtkChainMailScanReader> reader;
     reader->SetFileName(path.c_str());
     reader->Update();
@@ -397,7 +483,6 @@ int main(int argc, char* argv[])
       std::printf("seed %s refused: %s\n", s.Extension.c_str(), reader->GetLastError().c_str());
       return 2;
     }
-    std::remove(path.c_str());
   }
   const auto start = std::chrono::steady_clock::now();
   for (long long n = 0; runs < 0 || n < runs; ++n)
@@ -414,6 +499,11 @@ int main(int argc, char* argv[])
   {
     std::remove((input + ext).c_str());
   }
+  for (const char* slice : { "/series/s0.dcm", "/series/s1.dcm", "/series/s2.dcm" })
+  {
+    std::remove((d.Work + slice).c_str());
+  }
+  ::rmdir((d.Work + "/series").c_str());
   ::rmdir(work);
   std::printf("executions=%lld accepted=%lld findings=%lld\n", d.Executions, d.Accepted, d.Found);
   return d.Found ? 1 : 0;
