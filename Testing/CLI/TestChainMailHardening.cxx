@@ -1035,8 +1035,8 @@ TEST_F(Harden, MetaImageHeaderSizeCompressedDataSizeAndBinaryDataAreChecked)
   const std::string shortData =
     this->WriteText("short.mhd", head + "HeaderSize = 40\nElementDataFile = d.raw\n");
   ExpectBadInput(this->Run({ "info", shortData }), "HeaderSize of 40 bytes");
-  ExpectBadInput(this->Run({ "info", mha("inside.mha", "HeaderSize = 10\n", voxels) }),
-    "inside its own header");
+  ExpectBadInput(
+    this->Run({ "info", mha("inside.mha", "HeaderSize = 10\n", voxels) }), "inside its own header");
   ExpectBadInput(this->Run({ "info", mha("neg.mha", "HeaderSize = -7\n", voxels) }),
     "invalid HeaderSize field \"-7\"");
   // CompressedDataSize 0 over valid zlib data: uninitialised voxels.

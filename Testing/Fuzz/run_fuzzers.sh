@@ -5,6 +5,7 @@
 #   Testing/Fuzz/run_fuzzers.sh BUILD_DIR [SECONDS] [FUZZER...]
 # With CHAINMAIL_FUZZ_RUNS=N each fuzzer runs at most N inputs from a fixed seed (CI): the
 # same inputs on every run, so a green run stays green and only new code can find something.
+# The two cheapest parsers (moves, options: ~10^4 inputs/s) get 5 times that budget.
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 build=${1:?usage: run_fuzzers.sh BUILD_DIR [SECONDS] [FUZZER...]}
@@ -25,10 +26,12 @@ for name in "${fuzzers[@]}"; do
   fi
   mkdir -p "$work/$name/corpus" "$work/$name/artifacts"
   cp "$here/corpus/$name/"* "$work/$name/corpus/" 2>/dev/null || true
+  budget=${CHAINMAIL_FUZZ_RUNS:-}
+  case "$name" in moves | options) budget=${budget:+$((budget * 5))} ;; esac
   # One line per fuzzer: its executions and whether it found anything.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$here/lsan.supp":print_suppressions=0 \
-    "$exe" -max_total_time="$seconds" ${CHAINMAIL_FUZZ_RUNS:+-runs=$CHAINMAIL_FUZZ_RUNS -seed=1} -timeout=20 -rss_limit_mb=2560 -max_len=65536 \
+    "$exe" -max_total_time="$seconds" ${budget:+-runs=$budget -seed=1} -timeout=20 -rss_limit_mb=2560 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$work/$name/artifacts/" "$work/$name/corpus" \
     > "$work/$name/log" 2>&1
   rc=$?
