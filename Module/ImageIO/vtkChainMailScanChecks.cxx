@@ -242,8 +242,9 @@ std::vector<std::string> PatternFiles(const std::string& value, std::string& err
   std::vector<std::string> files;
   // Bounded before any arithmetic: the numbers come from the file.
   const auto small = [](long long v) { return v >= -1000000000LL && v <= 1000000000LL; };
+  // The range must name at least one file: min 14, max 10, step 16 names none (the fuzzer).
   if (!(words >> format >> lo >> hi >> step) || step == 0 || !small(lo) || !small(hi) ||
-    !small(step) || (hi - lo) / step < 0 || (hi - lo) / step > 100000)
+    !small(step) || (step > 0 ? hi < lo : hi > lo) || (hi - lo) / step > 100000)
   {
     error = "has a data file pattern " + Shown(value) + " that is not \"format min max step\" " +
       "(at most 100000 files)";

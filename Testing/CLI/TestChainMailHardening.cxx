@@ -1050,6 +1050,11 @@ TEST_F(Harden, MetaImageHeaderSizeCompressedDataSizeAndBinaryDataAreChecked)
     "BinaryData = False");
   ExpectBadInput(this->Run({ "info", mha("few.mha", "BinaryData = False\n", text.substr(0, 40)) }),
     "text voxel values where the header promises 64");
+  // A data file pattern whose range names no file (found by the scan fuzzer: the check
+  // failed without a reason, and the message ended in an empty one).
+  const std::string pattern =
+    this->WriteText("pattern.mhd", head + "ElementDataFile = s%d.raw 14 10 16\n");
+  ExpectBadInput(this->Run({ "info", pattern }), "data file pattern \"s%d.raw 14 10 16\"");
   // The deform path refuses the same way, writing nothing.
   const Result r = this->Run({ "deform", this->Path("far.mha"), "-o", this->Path("out.vts"),
     "--moves", this->Moves("1 1 1 1 1 1\n"), "--deformed-image", this->Path("out.nrrd") });

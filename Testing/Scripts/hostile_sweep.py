@@ -448,6 +448,9 @@ def third_metaimage_cases():
                               b"1 2 3", b"1 " * 63, b"300 " * 64, b"-1 " * 64, b"1.5 " * 64, b"nan " * 64,
                               (b"1 " * 63) + b"\xff"]):
         cases.append(("mha-text%d" % n, {"in.mha": meta([("BinaryData", "False"), ("ElementDataFile", "LOCAL")], data)}))
+    for pattern in ("s%d.raw 14 10 16", "s%d.raw 10 14 -1", "s%d.raw 0 0 0"):
+        cases.append(("mhd-pattern-%s" % pattern.replace(" ", "_").replace("%", ""),
+                      {"in.mhd": meta([("ElementDataFile", pattern)], b"")}))
     return [(name, files, ["info", name.startswith("mhd") and "in.mhd" or "in.mha"]) for name, files in cases]
 
 
