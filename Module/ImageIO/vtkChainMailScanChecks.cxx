@@ -1650,6 +1650,20 @@ public:
     }
     e.VR[0] = static_cast<char>(b[4]);
     e.VR[1] = static_cast<char>(b[5]);
+    // GDCM asserts (aborts) on an unknown VR in the file meta group (the mutation driver).
+    static const char* const known[] = { "AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS",
+      "LO", "LT", "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ", "SS", "ST", "SV",
+      "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV" };
+    if (std::find_if(std::begin(known), std::end(known),
+          [&e](const char* v) { return v[0] == e.VR[0] && v[1] == e.VR[1]; }) == std::end(known))
+    {
+      char vr[16];
+      std::snprintf(vr, sizeof(vr), "\\x%02x\\x%02x", b[4], b[5]);
+      error = "is corrupt: element " + TagText(e.Group, e.Number) + " at byte " + Number(at) +
+        " has an unknown VR " +
+        (std::isupper(b[4]) && std::isupper(b[5]) ? Shown(std::string(e.VR, 2)) : std::string(vr));
+      return false;
+    }
     static const char* const longForms[] = { "OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC",
       "UN", "UR", "UT", "UV" };
     const bool longForm =

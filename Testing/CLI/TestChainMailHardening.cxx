@@ -1171,6 +1171,22 @@ TEST_F(Harden, DicomSliceCutInItsDataSetIsRefusedNotAborted)
   ExpectSuccess(this->Run({ "info", dir }));
 }
 
+TEST_F(Harden, DicomUnknownVRInTheFileMetaGroupIsRefusedNotAborted)
+{
+  // GDCM asserts ("Should not happen") on an unknown VR in the file meta group: found by the
+  // mutation driver, which aborted with it.
+  const std::string dir = this->Path("series");
+  const std::vector<std::string> files = WriteSeries(dir);
+  ASSERT_EQ(files.size(), 16u);
+  std::string bytes = Slurp(files[9]);
+  const std::size_t at = bytes.find(std::string("\x02\x00\x10\x00UI", 6));
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 4] = 'Q';
+  std::ofstream(files[9], std::ios::binary | std::ios::trunc) << bytes;
+  ExpectBadInput(this->Run({ "info", dir }),
+    "(0002,0010) at byte " + std::to_string(at) + " has an unknown VR \"QI\"");
+}
+
 TEST_F(Harden, DicomPixelSpacingMustBePositiveAndAlikeAcrossTheSeries)
 {
   const std::string dir = this->Path("series");

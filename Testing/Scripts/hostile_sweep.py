@@ -379,6 +379,17 @@ def dicom_cases():
             def spacing(files, other=other, implicit=implicit):
                 files["ser/s01.dcm"] = dicom_slice(1, implicit=implicit, spacing=other)
             cases.append(("dcm-%s-mixed-spacing-%s" % (tag, other.replace("\\", "_")), series(implicit, spacing)))
+    # Unknown VRs (GDCM asserts on one in the file meta group).
+    good = dicom_slice(2)
+    for tag in (b"\x02\x00\x10\x00", b"\x02\x00\x12\x00", b"\x02\x00\x02\x00", b"\x28\x00\x10\x00",
+                b"\x20\x00\x37\x00", b"\xe0\x7f\x10\x00"):
+        for vr in (b"QI", b"\0\0", b"ui", b"  "):
+            at = good.index(tag) + 4
+            bad = good[:at] + vr + good[at + 2:]
+
+            def swap(files, bad=bad):
+                files["ser/s02.dcm"] = bad
+            cases.append(("dcm-vr-%s-%s" % (tag[:4].hex(), vr.hex()), series(False, swap)))
     out = []
     for name, files in cases:
         out.append((name, files, ["info", "ser"]))
