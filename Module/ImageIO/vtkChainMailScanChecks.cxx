@@ -1865,14 +1865,20 @@ bool CheckDicomFile(const std::string& path, std::string& error)
   double at = 132;
   while (true)
   {
+    unsigned char group[2];
+    if (!walk.Get(at, group, 2))
+    {
+      error = "is cut: it ends after its file meta group, with no data set";
+      return false;
+    }
+    if ((group[0] | (group[1] << 8)) != 0x0002)
+    {
+      break; // the data set, in its own transfer syntax
+    }
     DicomWalk::Element e;
     if (!walk.Header(at, true, e, error))
     {
       return false;
-    }
-    if (e.Group != 0x0002)
-    {
-      break;
     }
     if (e.Length == 0xffffffffu || e.Value + e.Length > size)
     {
