@@ -370,7 +370,10 @@ void CheckAppendedData(const std::string& path)
   const bool base64 = encoding == "base64";
   if (!base64 && encoding != "raw")
   {
-    return; // VTK refuses other encodings itself
+    // VTK reports an unknown encoding and reads on through a base64 stream with no input
+    // (a segmentation fault: the grid fuzzer).
+    throw Failure(what + " is corrupt: its appended data has encoding " + Quote(encoding) +
+      "; VTK reads \"raw\" or \"base64\"");
   }
   const int headerBytes = Attribute(fileTag, "header_type") == "UInt64" ? 8 : 4;
   const bool swap = Attribute(fileTag, "byte_order") == "BigEndian";

@@ -1837,6 +1837,10 @@ public:
     {
       this->PixelLength = e.Length;
     }
+    else if (e.Group == 0x7fe0 && (e.Number == 0x0008 || e.Number == 0x0009))
+    {
+      this->Encapsulated = true; // float or double pixel data: GDCM's to judge
+    }
   }
 
   std::ifstream In;
@@ -1918,10 +1922,11 @@ bool CheckDicomFile(const std::string& path, std::string& error)
     return false;
   }
   const int bits = walk.BitsAllocated;
-  if (walk.PixelLength >= 0 && bits != -1 && bits != 1 && (bits < 8 || bits > 64 || bits % 8 != 0))
+  if (walk.PixelLength >= 0 && bits != -1 && bits != 1 && bits != 12 &&
+    (bits < 8 || bits > 64 || bits % 8 != 0))
   {
     error = "has an invalid BitsAllocated (0028,0100) " + std::to_string(bits) +
-      "; expected 1 or a multiple of 8 up to 64";
+      "; expected 1, 12 or a multiple of 8 up to 64";
     return false;
   }
   const bool subsampled = walk.Photometric.find("_42") != std::string::npos;

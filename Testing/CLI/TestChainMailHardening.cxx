@@ -1320,3 +1320,32 @@ TEST_F(Harden, PaddingInsideUncompressedAppendedBase64IsRefused)
   std::ofstream(input, std::ios::binary | std::ios::trunc) << text;
   ExpectBadInput(this->Deform(input, moves), "after '=' padding, inside an array's stream");
 }
+
+TEST_F(Harden, AppendedDataOfAnUnknownOrMissingEncodingIsRefusedNotACrash)
+{
+  // VTK reads on through an empty base64 stream and crashes (SIGSEGV; the grid fuzzer).
+  const std::string input = this->Path("enc.vts");
+  {
+    vtkNew<vtkXMLStructuredGridWriter> writer;
+    writer->SetInputData(MakeGrid(4, 4, 4));
+    writer->SetFileName(input.c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOn();
+    writer->SetCompressorTypeToNone();
+    ASSERT_EQ(writer->Write(), 1);
+  }
+  const std::string moves = this->Moves(Move);
+  ExpectSuccess(this->Deform(input, moves));
+  fs::remove(this->Path("out.vts"));
+  const std::string good = Slurp(input);
+  const std::size_t at = good.find(" encoding=\"base64\"");
+  ASSERT_NE(at, std::string::npos);
+  for (const std::string& replacement : { std::string(" encoding=\"base65\""), std::string() })
+  {
+    SCOPED_TRACE(replacement);
+    std::string text = good;
+    text.replace(at, 18, replacement);
+    std::ofstream(input, std::ios::binary | std::ios::trunc) << text;
+    ExpectBadInput(this->Deform(input, moves), "its appended data has encoding");
+  }
+}
