@@ -26,10 +26,14 @@ for name in "${fuzzers[@]}"; do
   fi
   mkdir -p "$work/$name/corpus" "$work/$name/artifacts"
   cp "$here/corpus/$name/"* "$work/$name/corpus/" 2>/dev/null || true
+  # VTK's libraries have no frame pointers: with the fast unwinder a leak's stack stops in
+  # VTK, short of the vtkXMLReader frames lsan.supp names, so the grid fuzzer unwinds slowly.
+  unwind=
+  [ "$name" = grid ] && unwind=:fast_unwind_on_malloc=0
   budget=${CHAINMAIL_FUZZ_RUNS:-}
   case "$name" in moves | options) budget=${budget:+$((budget * 5))} ;; esac
   # One line per fuzzer: its executions and whether it found anything.
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1$unwind UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$here/lsan.supp":print_suppressions=0 \
     "$exe" -max_total_time="$seconds" ${budget:+-runs=$budget -seed=1} -timeout=20 -rss_limit_mb=2560 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$work/$name/artifacts/" "$work/$name/corpus" \
