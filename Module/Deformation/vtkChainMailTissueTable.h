@@ -17,7 +17,9 @@
  *
  * Each ratio is a number or an [i, j, k] triple; "visible" (true or false, default true) says
  * whether views draw the tissue; "anchored" (true or false, default false) pins every element
- * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins). Only
+ * of the tissue (bone attached to the body: vtkChainMailFilter adds them to its pins);
+ * "tear_stretch" (a number above every stretch ratio; absent: never tears) makes the tissue
+ * tear where a move demands more of a link (see vtkChainMailLattice::Cut). Only
  * "label" is required; missing keys
  * take the defaults of Tissue below, unknown keys are ignored.
  */
@@ -55,6 +57,10 @@ public:
     bool Visible = true;
     // Every element of the tissue is pinned (JSON "anchored"): the skull under a scalp.
     bool Anchored = false;
+    // Tearing (JSON "tear_stretch"): a link of this tissue held at its stretch limit breaks
+    // once a move demands more than this ratio of its rest length (> every stretch); 0, the
+    // default, never tears. A link between two tissues tears at the mean where both tear.
+    double TearStretch = 0.0;
   };
 
   /**
@@ -122,6 +128,11 @@ public:
   ///@}
 
   const std::string& GetLastError() const { return this->LastError; }
+  /**
+   * After a failed ReadJSON: what is wrong with the file, without its name (GetLastError()
+   * is "PATH: reason"), for callers that name the file their own way.
+   */
+  const std::string& GetLastErrorReason() const { return this->LastErrorReason; }
 
   /**
    * What the last successful ParseJSON / ReadJSON accepted but ignored: each unknown key of a
@@ -136,6 +147,7 @@ protected:
 
   std::vector<Tissue> Tissues;
   mutable std::string LastError;
+  std::string LastErrorReason;
   std::vector<std::string> Warnings;
 
 private:
