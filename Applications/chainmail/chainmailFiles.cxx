@@ -370,7 +370,10 @@ void CheckAppendedData(const std::string& path)
   const bool base64 = encoding == "base64";
   if (!base64 && encoding != "raw")
   {
-    return; // VTK refuses other encodings itself
+    // VTK reports an unknown encoding and reads on through a base64 stream with no input
+    // (a segmentation fault: the grid fuzzer).
+    throw Failure(what + " is corrupt: its appended data has encoding " + Quote(encoding) +
+      "; VTK reads \"raw\" or \"base64\"");
   }
   const int headerBytes = Attribute(fileTag, "header_type") == "UInt64" ? 8 : 4;
   const bool swap = Attribute(fileTag, "byte_order") == "BigEndian";
@@ -399,6 +402,16 @@ void CheckAppendedData(const std::string& path)
     double position = base;
     bool done = false;
     Base64Text text;
+    // Uncompressed, each array is one stream (header and data): '=' only at its end, so
+    // padding may only be followed by the start of the next array.
+    text.OneStream = compressor.empty();
+    std::vector<double> starts;
+    for (std::size_t at = xml.find(" offset=\""); at != std::string::npos && at < appended;
+         at = xml.find(" offset=\"", at + 1))
+    {
+      starts.push_back(std::atof(xml.c_str() + at + 9));
+    }
+    std::sort(starts.begin(), starts.end());
     while (!done && in)
     {
       in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
@@ -411,10 +424,19 @@ void CheckAppendedData(const std::string& path)
           done = true;
           break;
         }
+        if (text.Padded && std::binary_search(starts.begin(), starts.end(), position - base))
+        {
+          text.Padded = false; // the next array's stream
+        }
         if (!std::isspace(ch) && !text.Add(ch))
         {
           char at[32];
           std::snprintf(at, sizeof(at), "%.0f", position);
+          if (text.OneStream && text.Padded && IsBase64(ch))
+          {
+            throw Failure(what + " is corrupt: its base64 appended data goes on at byte " + at +
+              " after '=' padding, inside an array's stream");
+          }
           throw Failure(what + " is corrupt: its base64 appended data has " + ShownByte(ch) +
             " at byte " + at + ", which is not base64 there");
         }
