@@ -431,6 +431,7 @@ struct Timings
   long long Moved = 0;
   long long Severed = 0;
   std::size_t Cuts = 0;
+  std::size_t PinnedGrabs = 0;
 };
 
 // The moves in order, each followed by its relaxation, then the release relaxation.
@@ -481,10 +482,25 @@ void RunMoves(vtkChainMailFilter* filter, const std::vector<Move>& moves, const 
     t.TotalMs += ms;
     t.MaxMs = std::max(t.MaxMs, ms);
     t.Moved += lattice->GetLastMovedCount();
+    const int* d = lattice->GetDimensions();
+    const vtkIdType id = m.Index[0] +
+      static_cast<vtkIdType>(d[0]) * (m.Index[1] + static_cast<vtkIdType>(d[1]) * m.Index[2]);
+    if (lattice->IsPinned(id) && t.PinnedGrabs++ == 0)
+    {
+      // A grab of a pinned element moves nothing: say so once, not once per line.
+      std::fprintf(stderr,
+        "chainmail: warning: %selement (%d, %d, %d) is pinned: its moves leave the object as "
+        "it is\n",
+        Where(opt, m).c_str(), m.Index[0], m.Index[1], m.Index[2]);
+    }
     if (opt.RelaxSweeps > 0)
     {
       relax(opt.RelaxSweeps, m.Index);
     }
+  }
+  if (t.PinnedGrabs > 1)
+  {
+    std::fprintf(stderr, "chainmail: warning: %zu moves grabbed pinned elements\n", t.PinnedGrabs);
   }
   if (opt.ReleaseSweeps > 0)
   {

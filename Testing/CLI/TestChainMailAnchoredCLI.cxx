@@ -247,3 +247,23 @@ TEST_F(AnchoredCLI, ScanPinLabelsAndPinImage)
   this->ExpectBadInput(this->Deform(ct, moves, args), "no element has label 5");
   this->ExpectBadInput(this->Deform(ct, moves, { "--pin-labels", "3" }), "needs --labels");
 }
+
+TEST_F(AnchoredCLI, GrabbingAPinnedElementIsOneWarning)
+{
+  // Moves of anchored elements change nothing; the tool says so once (naming the first line),
+  // then counts them, instead of succeeding silently.
+  const std::string grid = this->LayeredGrid();
+  Result r = this->Deform(grid, this->Moves("1 1 0 1 1 -5\n3 3 5 3 3 6\n2 2 0 2 2 -5\n"),
+    { "--labels", "Label", "--pin-labels", "2", "--stats" });
+  EXPECT_EQ(r.Code, 0) << r.Err;
+  EXPECT_NE(r.Err.find("chainmail: warning: "), std::string::npos) << r.Err;
+  EXPECT_NE(r.Err.find(":1: element (1, 1, 0) is pinned"), std::string::npos) << r.Err;
+  EXPECT_NE(r.Err.find("2 moves grabbed pinned elements"), std::string::npos) << r.Err;
+  EXPECT_EQ(r.Err.find("(2, 2, 0)"), std::string::npos) << "warned twice: " << r.Err;
+  EXPECT_EQ(0, MovedWithLabel(this->ReadOutput(), 2));
+
+  // A free grab warns nothing.
+  r = this->Deform(grid, this->Pull(), { "--labels", "Label", "--pin-labels", "2" });
+  ExpectSuccess(r);
+  EXPECT_EQ(r.Err.find("pinned"), std::string::npos) << r.Err;
+}

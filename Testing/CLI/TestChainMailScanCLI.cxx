@@ -239,8 +239,9 @@ TEST_F(ScanCLI, DeformBuildsTheGridFromScanAndLabels)
 
 TEST_F(ScanCLI, DeformTakesADICOMSeries)
 {
+  // A soft-tissue element (ct.json anchors the bone rod along the middle).
   const std::string dicom = this->CT("ct.dcm");
-  const Result r = this->Deform(dicom, this->Moves("12 10 8 0 14.5 14.5\n"),
+  const Result r = this->Deform(dicom, this->Moves("17 10 8 0 14.5 14.5\n"),
     { "--labels", this->Labels("l.mha"), "--tissues", this->Table("ct.json"), "--stats" });
   ExpectSuccess(r);
   EXPECT_TRUE(std::regex_match(r.Out, ScanStats)) << r.Out;
