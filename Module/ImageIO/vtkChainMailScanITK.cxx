@@ -1211,6 +1211,15 @@ bool WriteFile(vtkImageData* image, const std::string& path, bool compress, std:
     error = Describe(e);
     return false;
   }
+  // ITK's MetaImage and NIfTI writers do not report a short write (a full disk, ulimit -f):
+  // what landed is checked as a reader would check it, so a cut file is never committed.
+  std::string why;
+  if (!DataComplete(path, format, static_cast<double>(scalars->GetNumberOfTuples()),
+        scalars->GetDataTypeSize(), why))
+  {
+    error = "the written file is incomplete (disk full or file size limit?): " + why;
+    return false;
+  }
   return true;
 }
 

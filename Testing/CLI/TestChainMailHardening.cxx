@@ -1349,3 +1349,25 @@ TEST_F(Harden, AppendedDataOfAnUnknownOrMissingEncodingIsRefusedNotACrash)
     ExpectBadInput(this->Deform(input, moves), "its appended data has encoding");
   }
 }
+
+TEST_F(Harden, AShortWriteIsNeverCommittedAsWhole)
+{
+  // A file size limit (as a full disk would) cuts the writer short. ITK's MetaImage and NIfTI
+  // writers report nothing, so what landed is checked: exit 1 naming it, the old file stays.
+  const std::string ct = this->Path("ct.nrrd");
+  WriteScan(MakeCTPhantom(), ct);
+  for (const char* name : { "o.mha", "o.nii", "o.nrrd", "o.mhd" })
+  {
+    SCOPED_TRACE(name);
+    const std::string out = this->WriteText(name, "old output");
+    const std::string command = std::string("ulimit -f 4; trap '' XFSZ; exec '") + CHAINMAIL_EXE +
+      "' segment '" + ct + "' --ct-preset -o '" + out + "' 2>'" + this->Path("err.txt") + "'";
+    const int status = std::system(("/bin/sh -c \"" + command + "\"").c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_EQ(Slurp(out), "old output");
+    const std::string err = Slurp(this->Path("err.txt"));
+    EXPECT_NE(err.find(name), std::string::npos) << err;
+    EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
+  }
+}
