@@ -49,6 +49,9 @@ std::mutex SlotsMutex;
 // (seq_cst, so at least one sees the other): a handler that sees a commit defers to it; a
 // commit that sees a handler ending the process waits for the end instead of renaming.
 std::atomic<int> Committing{ 0 };
+// The signals whose default action ends the process and that a user or the system sends to
+// stop a run (SIGXFSZ: a file size limit reached while writing).
+constexpr int EndingSignals[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGXFSZ, SIGUSR1, SIGUSR2 };
 std::atomic<int> HandlersRunning{ 0 };
 std::atomic<int> DeferredSignal{ 0 };
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs lock-free atomics");
@@ -125,7 +128,7 @@ void InstallHandlers()
     return;
   }
   HandlersInstalled = true;
-  for (int sig : { SIGINT, SIGTERM, SIGHUP })
+  for (int sig : EndingSignals)
   {
     struct sigaction old;
     if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
@@ -147,7 +150,7 @@ public:
   {
     sigset_t set;
     sigemptyset(&set);
-    for (int sig : { SIGINT, SIGTERM, SIGHUP })
+    for (int sig : EndingSignals)
     {
       sigaddset(&set, sig);
     }

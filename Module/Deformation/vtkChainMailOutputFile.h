@@ -9,8 +9,9 @@
  * inside that folder, so that headers naming their data files, like .mhd and .nhdr, stay
  * right and names near NAME_MAX still fit). Commit() renames every file of the staging
  * folder into place, data files before headers, and removes the folder. Without Commit(),
- * the destructor, Discard(), and SIGINT / SIGTERM / SIGHUP remove the staging folder, so a
- * failed or interrupted run leaves the old output intact and no temporary behind.
+ * the destructor, Discard(), and SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGXFSZ, SIGUSR1 and SIGUSR2
+ * remove the staging folder, so a failed or interrupted run leaves the old output intact and no
+ * temporary behind.
  *
  * With SetDirectory(true) the output is a folder (a DICOM series): it is created when
  * missing and the staged files move into it.
@@ -76,7 +77,7 @@ public:
 
   /**
    * Commit `count` outputs as one: every one is checked first (none moves when one fails,
-   * all are discarded), then all move into place with SIGINT / SIGTERM / SIGHUP held back
+   * all are discarded), then all move into place with those signals held back
    * (on whichever thread the kernel delivers them), so that a signal never leaves a new
    * output beside an old one. False with `error` set.
    * (Only a crash or SIGKILL between two renames can still do that: POSIX has no atomic
@@ -90,7 +91,7 @@ public:
   const std::string& GetLastError() const { return this->LastError; }
 
   /**
-   * A private scratch folder in $TMPDIR (else /tmp) that SIGINT / SIGTERM / SIGHUP remove too,
+   * A private scratch folder in $TMPDIR (else /tmp) that those signals remove too,
    * for files that are no output (links to a DICOM series' readable files). Empty, with
    * `error` set, on failure. RemoveScratchFolder() removes it and its files.
    */

@@ -70,7 +70,7 @@ bool ReadTextFile(
 bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string& why)
 {
   // The project's one write-then-rename (vtkChainMailOutputFile): a staging folder beside the
-  // file, removed on failure and on SIGINT / SIGTERM / SIGHUP.
+  // file, removed on failure and on an ending signal (vtkChainMailOutputFile).
   if (path.empty())
   {
     why = "no file name given";

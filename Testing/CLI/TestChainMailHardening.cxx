@@ -618,51 +618,56 @@ TEST_F(Harden, SigtermMidWriteLeavesTheOldOutputAndNoTemporary)
 {
   const std::string input = this->WriteGrid(MakeGrid(90, 90, 90), "big.vts");
   const std::string moves = this->Moves("45 45 45 45.5 45 45\n");
-  bool caught = false;
-  for (int attempt = 0; attempt < 5 && !caught; ++attempt)
+  // SIGUSR1 stands for the other ending signals the tool handles (SIGQUIT, SIGXFSZ dump core).
+  for (const int sig : { SIGTERM, SIGUSR1 })
   {
-    this->WriteText("out.vts", "old contents");
-    const pid_t pid = ::fork();
-    if (pid == 0)
+    SCOPED_TRACE(sig);
+    bool caught = false;
+    for (int attempt = 0; attempt < 5 && !caught; ++attempt)
     {
-      const int null = ::open("/dev/null", O_WRONLY);
-      ::dup2(null, 1);
-      ::dup2(null, 2);
-      ::execl(CHAINMAIL_EXE, CHAINMAIL_EXE, "deform", input.c_str(), "-o",
-        this->Path("out.vts").c_str(), "--moves", moves.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ASSERT_GT(pid, 0);
-    // Wait for the temporary file inside the staging folder: the writer has started.
-    for (int n = 0; n < 200000 && !caught; ++n)
-    {
-      for (const std::string& name : Leftovers(this->Dir))
+      this->WriteText("out.vts", "old contents");
+      const pid_t pid = ::fork();
+      if (pid == 0)
       {
-        std::error_code ec;
-        for (const auto& e : fs::directory_iterator(this->Path(name), ec))
+        const int null = ::open("/dev/null", O_WRONLY);
+        ::dup2(null, 1);
+        ::dup2(null, 2);
+        ::execl(CHAINMAIL_EXE, CHAINMAIL_EXE, "deform", input.c_str(), "-o",
+          this->Path("out.vts").c_str(), "--moves", moves.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+      }
+      ASSERT_GT(pid, 0);
+      // Wait for the temporary file inside the staging folder: the writer has started.
+      for (int n = 0; n < 200000 && !caught; ++n)
+      {
+        for (const std::string& name : Leftovers(this->Dir))
         {
-          caught = caught || e.file_size(ec) > 0;
+          std::error_code ec;
+          for (const auto& e : fs::directory_iterator(this->Path(name), ec))
+          {
+            caught = caught || e.file_size(ec) > 0;
+          }
+        }
+        int status = 0;
+        if (!caught && ::waitpid(pid, &status, WNOHANG) == pid)
+        {
+          break; // finished before we saw it writing: try again
         }
       }
-      int status = 0;
-      if (!caught && ::waitpid(pid, &status, WNOHANG) == pid)
+      if (caught)
       {
-        break; // finished before we saw it writing: try again
+        ::kill(pid, sig);
+        int status = 0;
+        ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+        EXPECT_EQ(Slurp(this->Path("out.vts")), "old contents");
+        EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
       }
     }
-    if (caught)
+    if (!caught)
     {
-      ::kill(pid, SIGTERM);
-      int status = 0;
-      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-      EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
-      EXPECT_EQ(Slurp(this->Path("out.vts")), "old contents");
-      EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
+      GTEST_SKIP() << "the writer always finished before it could be interrupted";
     }
-  }
-  if (!caught)
-  {
-    GTEST_SKIP() << "the writer always finished before it could be interrupted";
   }
 }
 
