@@ -15,3 +15,5 @@ target_link_libraries(chainmail PRIVATE
   VTK::IOXML)
 target_compile_options(chainmail PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 install(TARGETS chainmail RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# --version prints the project's version.
+target_compile_definitions(chainmail PRIVATE "CHAINMAIL_VERSION=\"${PROJECT_VERSION}\"")

@@ -207,6 +207,10 @@ void CheckInputKind(const DeformOptions& opt, bool scanInput, chainmail::ScanGri
     {
       throw Failure("--labels needs a label-map file for a scan input");
     }
+    if (opt.ResampleLabels && !opt.UseLabels)
+    {
+      throw Failure("--resample-labels applies to scan inputs with a label-map file (--labels)");
+    }
     return;
   }
   for (const auto& scanOnly : { std::make_pair("--stride", &opt.Stride),

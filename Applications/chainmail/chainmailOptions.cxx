@@ -12,9 +12,45 @@ namespace
 // A value parser run by CLI11 on every value of an option, in the order given: CLI11 catches
 // only its own ValidationError (whose text it prefixes with the option name), so the parsers'
 // Failure passes through with its message whole and Parse() makes it a usage error.
+//
+// Every value first passes CheckValue (an option's own parser would otherwise judge "" or a
+// swallowed option by its own rules, or not at all).
+void CheckValue(const std::string& option, const std::string& text)
+{
+  if (text.empty())
+  {
+    throw Failure(option + ": empty value");
+  }
+  // CLI11 hands an option that needs a value the next argument even when it is an option
+  // ("--moves --stats m"); a file really named "--x" can be given as ./--x.
+  if (text.compare(0, 2, "--") == 0)
+  {
+    throw Failure(option + ": missing value (got option " + text + ")");
+  }
+}
+
 CLI::Option* Each(CLI::Option* option, std::function<void(const std::string&)> parse)
 {
-  return option->each(std::move(parse));
+  const std::string name = option->get_name();
+  return option->each(
+    [name, parse](const std::string& text)
+    {
+      CheckValue(name, text);
+      parse(text);
+    });
+}
+
+// CheckValue on every value of every option of `command` that takes one (flags take none).
+void CheckEveryValue(CLI::App* command)
+{
+  for (CLI::Option* option : command->get_options())
+  {
+    if (option->get_type_size() != 0)
+    {
+      const std::string name = option->get_name();
+      option->each([name](const std::string& text) { CheckValue(name, text); });
+    }
+  }
 }
 
 // CLI11 reads "-o=x" as the value "=x" (only long options take "="): refuse such a name rather
@@ -227,6 +263,8 @@ CLI::App* AddDeform(CLI::App& app, DeformOptions& opt, std::vector<Relation>& re
     [&opt](const std::string& text) {
       opt.PinLabelValues = ParsePinLabels(text);
     })->type_name("L1,L2,...");
+  Relate(relations, pinLabels, labels, true,
+    "--pin-labels needs --labels (the tissue labels to anchor)");
   AddConstraints(deform, opt);
   AddScanOptions(deform, opt);
   deform->add_flag("--stats", opt.Stats,
@@ -235,10 +273,15 @@ CLI::App* AddDeform(CLI::App& app, DeformOptions& opt, std::vector<Relation>& re
     "energy at the end); for a scan input, \" build_ms=B\" follows (reading the scan and "
     "building its grid); \" pinned=P\" ends it: the elements pinned (--pinned, --pin-labels and "
     "the table's anchored tissues)");
-  // After every check: what was given, even as "".
+  CheckEveryValue(deform);
+  // After every check: what was given.
   deform->callback(
     [&opt, pinned, labels, tissues, pinLabels]()
     {
+      if (opt.Crop == "labels" && labels->count() == 0)
+      {
+        throw Failure("--crop labels needs --labels (the label map whose bounding box to crop to)");
+      }
       opt.UsePinned = pinned->count() > 0;
       opt.UseLabels = labels->count() > 0;
       opt.UseTissues = tissues->count() > 0;
@@ -258,6 +301,7 @@ CLI::App* AddInfo(CLI::App& app, InfoOptions& info)
     command->add_option("--labels", info.Labels, "Label map file")->type_name("LABELS");
   command->add_option("--series", info.Series, "DICOM series, by index or UID")
     ->type_name("INDEX|UID");
+  CheckEveryValue(command);
   command->callback([&info, labels]() { info.UseLabels = labels->count() > 0; });
   return command;
 }
@@ -271,7 +315,8 @@ CLI::App* AddSegment(CLI::App& app, SegmentOptions& seg)
                   "Otsu thresholds, labels 0 (darkest) to N. --seed grows the region of "
                   "lo <= value <= hi connected to voxel (i, j, k) as label 1; --seed-confidence "
                   "grows it by the region's mean +- multiplier x standard deviation. The output "
-                  "format follows its extension.");
+                  "format follows its extension. A segmentation that labels no voxel is an "
+                  "error (exit 1, nothing written): deform would refuse its label map.");
   segment->add_option("SCAN", seg.Scan, ScanHelp)->required()->type_name("SCAN");
   Each(segment->add_option(
          "-o,--output", seg.Output, "Label map (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)"),
@@ -298,6 +343,7 @@ CLI::App* AddSegment(CLI::App& app, SegmentOptions& seg)
   segment->add_flag("--largest", seg.Largest, "Keep only the largest connected part of the object");
   segment->add_option("--series", seg.Series, "DICOM series, by index or UID")
     ->type_name("INDEX|UID");
+  CheckEveryValue(segment);
   // The method and its values need no file: checked with the command line.
   segment->callback([&seg]() { seg.Method = ParseSegmentMethod(seg); });
   return segment;
@@ -324,6 +370,11 @@ std::string UsageMessage(
   {
     return "unknown subcommand " + Quote(argv[1]);
   }
+  // An unknown option before the subcommand: CLI11 would report what the subcommand lacks.
+  if (argc > 1 && argv[1][0] == '-' && first != "-h" && first != "--help" && first != "--version")
+  {
+    return "unknown option " + Quote(argv[1]);
+  }
   return OneLine(e.what());
 }
 
@@ -338,6 +389,7 @@ int Parse(int argc, char** argv, CommandLine& line)
 {
   CLI::App app{ "3D ChainMail deformation of structured grids.", "chainmail" };
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("chainmail ") + CHAINMAIL_VERSION);
   std::vector<Relation> relations;
   AddDeform(app, line.Deform, relations);
   CLI::App* info = AddInfo(app, line.Info);

@@ -323,13 +323,24 @@ vtkSmartPointer<vtkImageData> ReadScan(
       reader->SetSeriesIdentifier(series.c_str());
     }
   }
+  // A single-file scan has one series: --series there is a mistake, not a no-op (as on .vts).
+  struct stat info;
+  if (!series.empty() && (::stat(path.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)))
+  {
+    throw Failure("--series applies to a DICOM directory, not to " + Quote(path));
+  }
   std::string why = UpdateQuietly(reader.Get());
   PrintWarnings(reader->GetWarnings());
   if (!why.empty())
   {
-    if (why.compare(0, path.size(), path) == 0)
+    // The reader names the file first ("x.nrrd: ..."), or not at all ("no file name").
+    if (!path.empty() && why.compare(0, path.size(), path) == 0)
     {
       why = why.substr(path.size());
+    }
+    else
+    {
+      why = ": " + why;
     }
     throw Failure(std::string(role) + " " + Quote(path) + why);
   }
@@ -547,6 +558,18 @@ int Segment(const SegmentOptions& opt)
   if (!why.empty())
   {
     throw Failure("segmentation of " + Quote(opt.Scan) + " failed: " + AsTail(why));
+  }
+  // An all-zero label map is refused rather than written: deform would fail on it anyway.
+  vtkDataArray* labels = segmentation->GetOutput()->GetPointData()->GetScalars();
+  double range[2] = { 0, 0 };
+  if (labels)
+  {
+    labels->GetRange(range, 0);
+  }
+  if (range[0] == 0 && range[1] == 0)
+  {
+    throw Failure("the segmentation labelled no voxel of " + Quote(opt.Scan) +
+      " (nothing in the threshold range, or a seed voxel outside it); nothing written");
   }
   WriteImage(segmentation->GetOutputPort(), opt.Output, inputs);
   return 0;

@@ -13,7 +13,8 @@ target_link_libraries(TestChainMailCLI PRIVATE
 target_compile_options(TestChainMailCLI PRIVATE ${CHAINMAIL_WARNING_FLAGS})
 target_compile_definitions(TestChainMailCLI PRIVATE
   "CHAINMAIL_EXE=\"$<TARGET_FILE:chainmail>\""
-  "CHAINMAIL_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  "CHAINMAIL_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\""
+  "CHAINMAIL_TEST_VERSION=\"${PROJECT_VERSION}\"")
 # The tests run the tool, so it must be built first.
 add_dependencies(TestChainMailCLI chainmail)
 gtest_discover_tests(TestChainMailCLI

@@ -129,7 +129,7 @@ TEST_F(AnchoredCLI, BadPinLabelsAreOneLineErrors)
   const std::string grid = this->LayeredGrid();
   const std::string moves = this->Pull();
   // Not labels at all: usage errors (exit 2); labels the grid or table lacks: bad input (1).
-  for (const char* bad : { "2,x", "0", "-2", "2,", "", "1.5", "2 " })
+  for (const char* bad : { "2,x", "0", "-2", "2,", "1.5", "2 " })
   {
     this->ExpectUsageError(
       this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", bad }), "is not a label");
@@ -143,8 +143,10 @@ TEST_F(AnchoredCLI, BadPinLabelsAreOneLineErrors)
   this->ExpectBadInput(
     this->Deform(grid, moves, { "--labels", "Label", "--tissues", table, "--pin-labels", "2" }),
     "label 2 is not in the tissue table");
-  this->ExpectBadInput(
-    this->Deform(grid, moves, { "--pin-labels", "2" }), "--pin-labels \"2\" needs --labels");
+  this->ExpectUsageError(this->Deform(grid, moves, { "--labels", "Label", "--pin-labels", "" }),
+    "--pin-labels: empty value");
+  this->ExpectUsageError(
+    this->Deform(grid, moves, { "--pin-labels", "2" }), "--pin-labels needs --labels");
   const std::string wrong =
     this->WriteText("w.json", R"({"tissues": [{"label": 1}, {"label": 2, "anchored": "yes"}]})");
   this->ExpectBadInput(this->Deform(grid, moves, { "--labels", "Label", "--tissues", wrong }),
@@ -240,12 +242,12 @@ TEST_F(AnchoredCLI, ScanPinLabelsAndPinImage)
   args.back() = this->Path("none.nrrd");
   this->ExpectBadInput(this->Deform(ct, moves, args), "none.nrrd");
   args.back() = "";
-  this->ExpectBadInput(this->Deform(ct, moves, args), "--pinned needs a pin image file");
+  this->ExpectUsageError(this->Deform(ct, moves, args), "--pinned: empty value");
   // --pin-labels on a scan: labels absent from the map, or no map.
   args = base;
   args.insert(args.end(), { "--pin-labels", "5" });
   this->ExpectBadInput(this->Deform(ct, moves, args), "no element has label 5");
-  this->ExpectBadInput(this->Deform(ct, moves, { "--pin-labels", "3" }), "needs --labels");
+  this->ExpectUsageError(this->Deform(ct, moves, { "--pin-labels", "3" }), "needs --labels");
 }
 
 TEST_F(AnchoredCLI, GrabbingAPinnedElementIsOneWarning)

@@ -1030,8 +1030,8 @@ TEST_F(CLI, PinnedArrayMissing)
 
 TEST_F(CLI, PinnedEmptyName)
 {
-  this->ExpectBadInput(
-    this->Deform(this->Box(), this->Moves(GoodMove), { "--pinned", "" }), "--pinned \"\"");
+  this->ExpectUsageError(
+    this->Deform(this->Box(), this->Moves(GoodMove), { "--pinned", "" }), "--pinned: empty value");
 }
 
 TEST_F(CLI, PinnedArrayNotInteger)
@@ -1655,7 +1655,6 @@ TEST_F(CLI, WallsMalformed)
     { "0,1,nan,1,0,1", "ymin \"nan\" is not finite" },
     { "0,1,0,inf,0,1", "ymax \"inf\" is not finite" },
     { "0,1,0,1,,1", "empty value for zmin" },
-    { "", "expected 6" },
     { "0,1,0,1,0,x", "zmax \"x\" is not a number" },
     { "5,4,0,1,0,1", "xmin 5 is greater than xmax 4" },
   };
@@ -1707,7 +1706,7 @@ TEST_F(CLI, RelaxSweepsMalformed)
 {
   for (const char* flag : { "--relax", "--release-relax" })
   {
-    for (const char* bad : { "abc", "-1", "1.5", "", "1e3", "99999999999", "nan" })
+    for (const char* bad : { "abc", "-1", "1.5", "1e3", "99999999999", "nan" })
     {
       this->ExpectUsageError(this->Deform(this->Box(), this->Moves(GoodMove), { flag, bad }),
         std::string(flag) + " \"" + bad + "\": expected a number of sweeps, an integer >= 0");
@@ -1755,4 +1754,78 @@ TEST_F(CLI, VtiInputAxesFollowTheWorldAxes)
       }
     }
   }
+}
+
+// Every option that takes a value refuses "" (and a swallowed option) as a usage error, naming
+// the option, before any file is read: the input does not exist here.
+TEST_F(CLI, EmptyOptionValueIsAUsageErrorForEveryOption)
+{
+  const std::string none = this->Path("none.vts");
+  const std::string moves = this->Moves(GoodMove);
+  const std::vector<std::string> deformOptions = { "--compression", "--stretch", "--shear",
+    "--pinned", "--labels", "--tissues", "--pin-labels", "--relax", "--release-relax", "--walls",
+    "--sphere", "--plane", "--series", "--stride", "--crop", "--deformed-image" };
+  for (const std::string& option : deformOptions)
+  {
+    this->ExpectUsageError(this->Deform(none, moves, { option, "" }), option + ": empty value");
+  }
+  this->ExpectUsageError(this->Run({ "deform", none, "-o", this->Path("out.vts"), "--moves", "" }),
+    "--moves: empty value");
+  this->ExpectUsageError(
+    this->Run({ "deform", none, "-o", "", "--moves", moves }), "--output: empty value");
+  this->ExpectUsageError(this->Run({ "deform", "", "-o", this->Path("out.vts"), "--moves", moves }),
+    "INPUT: empty value");
+  const std::string scan = this->Path("none.nrrd");
+  const std::string labels = this->Path("labels.nrrd");
+  for (const char* option :
+    { "--threshold", "--otsu", "--seed", "--seed-confidence", "--smooth", "--series" })
+  {
+    ExpectError(this->Run({ "segment", scan, "-o", labels, option, "" }), 2,
+      std::string(option) + ": empty value");
+    EXPECT_FALSE(fs::exists(labels));
+  }
+  ExpectError(this->Run({ "segment", scan, "-o", "", "--otsu", "2" }), 2, "--output: empty value");
+  for (const char* option : { "--labels", "--series" })
+  {
+    ExpectError(this->Run({ "info", scan, option, "" }), 2, std::string(option) + ": empty value");
+  }
+}
+
+TEST_F(CLI, OptionValueThatIsAnOptionIsAUsageError)
+{
+  const std::string box = this->Box();
+  const std::string moves = this->Moves(GoodMove);
+  this->ExpectUsageError(
+    this->Run({ "deform", box, "-o", this->Path("out.vts"), "--moves", "--stats", moves }),
+    "--moves: missing value (got option --stats)");
+  ExpectError(this->Run({ "deform", box, "--output=", "--moves", moves }), 2, "--output: ");
+  this->ExpectUsageError(this->Deform(box, moves, { "--labels", "--stats" }),
+    "--labels: missing value (got option --stats)");
+  // A file whose name starts with "--" is given by a path that does not.
+  const std::string odd = this->WriteText("--moves.txt", GoodMove);
+  ExpectSuccess(this->Run({ "deform", box, "-o", this->Path("out.vts"), "--moves", odd }));
+}
+
+TEST_F(CLI, VersionFlagPrintsTheVersion)
+{
+  const Result r = this->Run({ "--version" });
+  EXPECT_EQ(r.Code, 0) << r.Err;
+  EXPECT_EQ(r.Out, "chainmail " CHAINMAIL_TEST_VERSION "\n");
+}
+
+TEST_F(CLI, UnknownTopLevelOptionIsNamed)
+{
+  const Result r = this->Run({ "--bogus", "deform" });
+  ExpectError(r, 2, "unknown option \"--bogus\"");
+  EXPECT_EQ(r.Err.find("required"), std::string::npos) << r.Err;
+}
+
+TEST_F(CLI, PinLabelsWithoutLabelsIsAUsageErrorBeforeAnyFileIsRead)
+{
+  this->ExpectUsageError(
+    this->Deform(this->Path("none.vts"), this->Moves(GoodMove), { "--pin-labels", "1" }),
+    "--pin-labels needs --labels");
+  this->ExpectUsageError(
+    this->Deform(this->Path("none.nrrd"), this->Moves(GoodMove), { "--crop", "labels" }),
+    "--crop labels needs --labels");
 }

@@ -322,7 +322,7 @@ TEST_F(ScanCLI, DeformRejectsBadScans)
   bad(ct, { "--crop", "0,30,0,5,0,5" },
     "--crop \"0,30,0,5,0,5\": crop 0..30 along axis 0 is outside the image's 0..23");
   usage(ct, { "--crop", "5,2,0,5,0,5" }, "is empty");
-  bad(ct, { "--crop", "labels" }, "--crop labels needs --labels");
+  usage(ct, { "--crop", "labels" }, "--crop labels needs --labels");
   bad(ct, { "--pinned", "P" }, "pin image \"P\" does not exist"); // a scan pins by image
   bad(ct, { "--labels", this->Path("missing.nrrd") }, "label map");
   usage(ct, { "--tissues", this->Table("ct.json") }, "--tissues needs --labels");
@@ -429,4 +429,40 @@ TEST_F(ScanCLI, DeformWritesTheDeformedImage)
   this->ExpectBadInput(this->Deform(this->Box(), this->Moves("2 1 1 2.1 1.05 1.1\n"),
                          { "--deformed-image", this->Path("x.nrrd") }),
     "--deformed-image applies to scan inputs");
+}
+
+// A segmentation that labels nothing is refused, and nothing is written.
+TEST_F(ScanCLI, SegmentThatLabelsNoVoxelIsRefused)
+{
+  const std::string ct = this->CT("ct.nrrd");
+  const std::string out = this->Path("none-labelled.nrrd");
+  // The seed voxel (soft tissue) lies outside [lo, hi]; a threshold no voxel reaches.
+  for (const std::vector<std::string>& method :
+    { std::vector<std::string>{ "--seed", "12,4,8,5000,6000" },
+      std::vector<std::string>{ "--threshold", "5000,6000,1" } })
+  {
+    std::vector<std::string> args{ "segment", ct, "-o", out };
+    args.insert(args.end(), method.begin(), method.end());
+    ExpectError(this->Run(args), 1, "the segmentation labelled no voxel");
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// Options that would do nothing on this scan are refused, naming the option (as on .vts).
+TEST_F(ScanCLI, OptionsThatDoNothingOnTheScanAreRefused)
+{
+  const std::string moves = this->PhantomMove(12, 4, 2);
+  for (const char* name : { "ct.nii.gz", "ct.nrrd" })
+  {
+    const std::string ct = this->CT(name);
+    this->ExpectBadInput(
+      this->Deform(ct, moves, { "--series", "0" }), "--series applies to a DICOM directory");
+    ExpectError(this->Run({ "info", ct, "--series", "0" }), 1, "--series applies");
+    ExpectError(
+      this->Run({ "segment", ct, "-o", this->Path("l.nrrd"), "--ct-preset", "--series", "0" }), 1,
+      "--series applies");
+    EXPECT_FALSE(fs::exists(this->Path("l.nrrd")));
+    this->ExpectBadInput(
+      this->Deform(ct, moves, { "--resample-labels" }), "--resample-labels applies to scan");
+  }
 }
