@@ -1048,10 +1048,21 @@ int vtkChainMailSession::PlayMoves(vtkChainMailMoveList* moves, int relaxSweeps)
     const std::string where = m.Line > 0
       ? (name.empty() ? "line " : name + ":") + std::to_string(m.Line) + ": "
       : (name.empty() ? "" : name + ": ");
-    if (m.Kind != vtkChainMailMoveList::MOVE)
+    if (m.Kind == vtkChainMailMoveList::CUT)
     {
-      this->Fail(where + "the viewer does not play cut lines yet");
-      return applied;
+      // A cut line is the scalpel's cut, in file order: one undo step of its own.
+      ++this->QuietFailures;
+      const double* b = m.Blade;
+      const bool cut = this->Cut(b, b + 3, b + 6, b + 9) >= 0;
+      const std::string why = this->LastError;
+      --this->QuietFailures;
+      if (!cut)
+      {
+        this->Fail(where + why);
+        return applied;
+      }
+      ++applied;
+      continue;
     }
     ++this->QuietFailures;
     const bool grabbed = this->BeginDrag(m.Index[0], m.Index[1], m.Index[2]);

@@ -339,7 +339,9 @@ public:
   /**
    * A scripted drag through the same code: BeginDrag, DragTo, EndDrag per move (one undo
    * step each); after each move `relaxSweeps` sweeps holding the grabbed element (the CLI's
-   * --relax). Returns the moves applied; stops at the first failing one (GetLastError()).
+   * --relax). A cut line is a Cut, as the scalpel's (one undo step "Cut"), in file order.
+   * Returns the lines applied; stops at the first failing one (GetLastError() names the
+   * line).
    */
   int PlayMoves(vtkChainMailMoveList* moves, int relaxSweeps = 0);
   bool PlayMovesFile(const std::string& path, int relaxSweeps = 0);

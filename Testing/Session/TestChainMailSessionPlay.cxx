@@ -1,5 +1,5 @@
 // Scripted drags through the session: the relaxation tolerance of PlayMoves' sweeps, and what
-// the player does with a MOVES file's cut lines.
+// the player does with a MOVES file's cut lines (the scalpel's cuts, in file order).
 #include "ChainMailSessionTestUtilities.h"
 
 #include "vtkChainMailMoveList.h"
@@ -61,17 +61,73 @@ TEST(Session, RelaxationToleranceStopsTheSweeps)
   EXPECT_EQ(s->GetRelaxationTolerance(), 0.0);
 }
 
-TEST(Session, PlayMovesRefusesCutLinesNamingTheLine)
+TEST(Session, PlayMovesCutsInFileOrderLikeTheScalpel)
 {
-  // The one MOVES parser reads cut lines (issue 13); the viewer does not play them yet, and
-  // says so at the line instead of skipping it. The moves before it are applied.
+  // A MOVES file's cut lines are the scalpel's cuts (issue 13), in file order: a move, a cut
+  // across the object at mid height, a move again; each its own undo step. Played, the file
+  // gives the state of the same drags and cut made directly.
   const PhantomFiles f = WritePhantomFiles("session-cut-line");
+  vtkNew<vtkChainMailSession> played;
+  const std::string move = LoadAndPickMove(played, f, -1.5, 0.5);
+  double b[6];
+  played->GetRestGrid()->GetBounds(b);
+  const double y = 0.5 * (b[2] + b[3]);
+  std::ostringstream cut;
+  cut.precision(17);
+  cut << "cut " << b[0] - 1 << ' ' << y << ' ' << b[4] - 1 << ' ' << b[0] - 1 << ' ' << y << ' '
+      << b[5] + 1 << ' ' << b[1] + 1 << ' ' << y << ' ' << b[4] - 1 << ' ' << b[1] + 1 << ' ' << y
+      << ' ' << b[5] + 1 << '\n';
+  // The same element again, 1 mm back toward its rest position (the same target would move
+  // nothing).
+  vtkNew<vtkChainMailMoveList> first;
+  ASSERT_TRUE(first->Parse(move)) << first->GetLastError();
+  const auto& m0 = first->GetEntry(0);
+  std::ostringstream again;
+  again.precision(17);
+  again << m0.Index[0] << ' ' << m0.Index[1] << ' ' << m0.Index[2] << ' ' << m0.Target[0] + 1.0
+        << ' ' << m0.Target[1] << ' ' << m0.Target[2] << '\n';
+  vtkNew<vtkChainMailMoveList> moves;
+  ASSERT_TRUE(moves->Parse(move + "# then a cut\n" + cut.str() + again.str(), "cut.txt"))
+    << moves->GetLastError();
+  ASSERT_EQ(moves->GetNumberOfEntries(), 3);
+  const int before = played->GetHistory()->GetNumberOfUndoSteps();
+  EXPECT_EQ(played->PlayMoves(moves), 3) << played->GetLastError();
+  EXPECT_GT(played->GetNumberOfSeveredLinks(), 0);
+  EXPECT_EQ(played->GetHistory()->GetNumberOfUndoSteps(), before + 3);
+
+  vtkNew<vtkChainMailSession> direct;
+  ASSERT_TRUE(LoadPhantom(direct, f)) << direct->GetLastError();
+  for (int n = 0; n < 3; ++n)
+  {
+    const auto& m = moves->GetEntry(n);
+    if (m.Kind == vtkChainMailMoveList::CUT)
+    {
+      EXPECT_GT(direct->Cut(m.Blade, m.Blade + 3, m.Blade + 6, m.Blade + 9), 0);
+      continue;
+    }
+    ASSERT_TRUE(direct->BeginDrag(m.Index[0], m.Index[1], m.Index[2]));
+    EXPECT_GE(direct->DragTo(m.Target[0], m.Target[1], m.Target[2]), 0.0);
+    direct->EndDrag();
+  }
+  EXPECT_EQ(Snapshot(played), Snapshot(direct));
+  EXPECT_EQ(played->GetNumberOfSeveredLinks(), direct->GetNumberOfSeveredLinks());
+  // The cut's undo step heals it, as the scalpel's does.
+  ASSERT_TRUE(played->Undo());
+  ASSERT_TRUE(played->Undo());
+  EXPECT_EQ(played->GetNumberOfSeveredLinks(), 0);
+}
+
+TEST(Session, PlayMovesStopsAtAFailingCutLineNamingIt)
+{
+  // A degenerate blade is refused at its line; the moves before it are applied.
+  const PhantomFiles f = WritePhantomFiles("session-bad-cut-line");
   vtkNew<vtkChainMailSession> s;
   const std::string text =
-    LoadAndPickMove(s, f, -0.5, 0.0) + "# then a cut\ncut 0 0 0 1 0 0 0 1 0 1 1 0\n";
+    LoadAndPickMove(s, f, -0.5, 0.0) + "# then a cut\ncut 0 0 0 0 0 0 0 0 0 0 0 0\n";
   vtkNew<vtkChainMailMoveList> moves;
   ASSERT_TRUE(moves->Parse(text, "cut.txt")) << moves->GetLastError();
+  const int before = s->GetHistory()->GetNumberOfUndoSteps();
   EXPECT_EQ(s->PlayMoves(moves), 1);
-  EXPECT_EQ(s->GetLastError(), "cut.txt:3: the viewer does not play cut lines yet");
-  EXPECT_EQ(s->GetHistory()->GetNumberOfUndoSteps(), 1);
+  EXPECT_EQ(s->GetLastError().rfind("cut.txt:3: cannot cut: ", 0), 0u) << s->GetLastError();
+  EXPECT_EQ(s->GetHistory()->GetNumberOfUndoSteps(), before + 1);
 }
