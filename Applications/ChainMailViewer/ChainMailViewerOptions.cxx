@@ -1,6 +1,7 @@
 #include "ChainMailViewerOptions.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <sstream>
 
@@ -16,7 +17,7 @@ const char* ChainMailViewerOptions::Usage()
          "  -l, --tissues TABLE  tissue table: ChainMail JSON or an ITK-SNAP label file\n"
          "  --stride s           keep every s-th voxel along each axis when building\n"
          "  --session FILE       open a saved session\n"
-         "  --play MOVES.txt     apply scripted moves (i j k x y z per line) after building\n"
+         "  --play MOVES.txt     play a MOVES file (moves and cut lines) after building\n"
          "  --screenshot OUT.png save a picture of the window once everything is done\n"
          "  --quit               exit when done; errors go to stderr and the exit code is 1\n"
          "  --size WxH           fixed window size (documentation pictures, tests)\n"
@@ -87,6 +88,16 @@ bool ChainMailViewerOptions::Parse(const std::vector<std::string>& args, std::st
     {
       if (!value(i, this->Screenshot))
       {
+        return false;
+      }
+      // The picture is a PNG whatever the name says: a name that says otherwise is refused.
+      const std::string& n = this->Screenshot;
+      std::string ext = n.size() >= 4 ? n.substr(n.size() - 4) : std::string();
+      std::transform(
+        ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (ext != ".png")
+      {
+        error = "--screenshot \"" + n + "\" must end in .png: the viewer writes a PNG image";
         return false;
       }
     }

@@ -77,6 +77,12 @@ TEST(ViewerOptions, UsageErrorsNameTheProblem)
   Parse({ "--session", "s.json", "--labels", "labels.nii.gz" }, false, &why);
   EXPECT_NE(why.find("needs its scan"), std::string::npos) << why;
   Parse({ "scan.nii.gz", "-s", "labels.nii.gz" });
+  // The screenshot is a PNG: another name is a usage error, not a PNG under that name.
+  Parse({ "--screenshot", "x.txt" }, false, &why);
+  EXPECT_NE(why.find("\"x.txt\" must end in .png"), std::string::npos) << why;
+  Parse({ "--screenshot", "png" }, false, &why);
+  EXPECT_NE(why.find("must end in .png"), std::string::npos) << why;
+  EXPECT_EQ(Parse({ "--screenshot", "Out.PNG" }).Screenshot, "Out.PNG");
 }
 
 // Scripted runs print each error once, on one line, without vtkLogger's colour codes.
