@@ -244,9 +244,11 @@ void ChainMailMainWindow::BuildViews()
         this->ShowError("Cut", Q(this->SessionObject->GetLastError()));
         return;
       }
-      this->StatusText->setText(QString("cut: %1 links severed, %2 in all")
-                                  .arg(severed)
-                                  .arg(this->SessionObject->GetNumberOfSeveredLinks()));
+      // Short enough for the status bar's room beside the timings (it elided a longer one).
+      const long long total = this->SessionObject->GetNumberOfSeveredLinks();
+      this->StatusText->setText(total == severed
+          ? QString("cut %1 links").arg(severed)
+          : QString("cut %1 links, %2 in all").arg(severed).arg(total));
       this->ScheduleRender();
     });
   // ITK-SNAP's layout: axial and sagittal on top, coronal and 3D below.
@@ -784,6 +786,7 @@ void ChainMailMainWindow::Undo()
 {
   const double start = vtkTimerLog::GetUniversalTime();
   const bool ok = this->SessionObject->Undo();
+  this->View3D->GetGrabRepresentation()->ClearHover();
   this->TimeHandler(start);
   if (!ok && !this->SessionObject->GetLastError().empty())
   {
@@ -795,6 +798,7 @@ void ChainMailMainWindow::Redo()
 {
   const double start = vtkTimerLog::GetUniversalTime();
   const bool ok = this->SessionObject->Redo();
+  this->View3D->GetGrabRepresentation()->ClearHover();
   this->TimeHandler(start);
   if (!ok && !this->SessionObject->GetLastError().empty())
   {
@@ -1472,13 +1476,18 @@ void ChainMailMainWindow::StartChain()
 void ChainMailMainWindow::FinishStart(bool ok)
 {
   this->StartupOk = this->StartupOk && ok;
+  bool played = true;
   if (ok && !this->Options.Play.empty())
   {
-    this->StartupOk = this->PlayMoves(Q(this->Options.Play)) && this->StartupOk;
+    played = this->PlayMoves(Q(this->Options.Play));
+    this->StartupOk = played && this->StartupOk;
   }
   this->RenderAll();
   QString why;
-  if (!this->Options.Screenshot.empty() && !this->SaveScreenshot(Q(this->Options.Screenshot), &why))
+  // A script whose moves failed part-way gets no picture: it would show a state the script
+  // did not ask for.
+  if (played && !this->Options.Screenshot.empty() &&
+    !this->SaveScreenshot(Q(this->Options.Screenshot), &why))
   {
     this->ShowError("Screenshot", why);
     this->StartupOk = false;

@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 ChainMailObjectView::ChainMailObjectView(QWidget* parent)
   : QVTKOpenGLNativeWidget(parent)
@@ -333,10 +334,21 @@ vtkIdType ChainMailObjectView::CutAlong(int fromX, int fromY, int toX, int toY)
   {
     return 0;
   }
-  const vtkIdType id = this->GrabRep->PickElement(fromX, fromY);
+  vtkIdType id = this->GrabRep->PickElement(fromX, fromY);
   if (id < 0)
   {
-    return 0;
+    // A stroke that starts in the background cuts from where it first crosses the object.
+    const int steps = std::min(256, std::max(std::abs(toX - fromX), std::abs(toY - fromY)) / 2);
+    for (int n = 1; n <= steps && id < 0; ++n)
+    {
+      const int x = fromX + (toX - fromX) * n / steps;
+      const int y = fromY + (toY - fromY) * n / steps;
+      id = this->GrabRep->PickElement(x, y);
+    }
+    if (id < 0)
+    {
+      return 0;
+    }
   }
   double p[3];
   this->Session->GetFilter()->GetLattice()->GetPoints()->GetPoint(id, p);
@@ -376,8 +388,8 @@ vtkIdType ChainMailObjectView::CutAlong(int fromX, int fromY, int toX, int toY)
 bool ChainMailObjectView::event(QEvent* event)
 {
   const QEvent::Type type = event->type();
-  if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove &&
-    type != QEvent::MouseButtonRelease)
+  if (type != QEvent::MouseButtonPress && type != QEvent::MouseButtonDblClick &&
+    type != QEvent::MouseMove && type != QEvent::MouseButtonRelease)
   {
     return QVTKOpenGLNativeWidget::event(event);
   }
@@ -385,14 +397,18 @@ bool ChainMailObjectView::event(QEvent* event)
   const double ratio = this->devicePixelRatioF();
   const int x = static_cast<int>(mouse->pos().x() * ratio);
   const int y = static_cast<int>((this->height() - 1 - mouse->pos().y()) * ratio);
-  if (type == QEvent::MouseButtonPress && this->ScalpelOn && mouse->button() == Qt::LeftButton)
+  // In Scalpel mode the left button only ever cuts: wherever a stroke starts (a double click
+  // too), the camera stays.
+  if ((type == QEvent::MouseButtonPress || type == QEvent::MouseButtonDblClick) &&
+    this->ScalpelOn && mouse->button() == Qt::LeftButton)
   {
     this->CutFrom[0] = x;
     this->CutFrom[1] = y;
     this->Cutting = true;
     return true;
   }
-  if (type == QEvent::MouseMove && this->Cutting)
+  if (type == QEvent::MouseMove &&
+    (this->Cutting || (this->ScalpelOn && (mouse->buttons() & Qt::LeftButton))))
   {
     return true; // the stroke is cut on release; the camera stays
   }

@@ -66,14 +66,15 @@ public:
   // Pin or free the element under the cursor (the P key); false when none is hovered.
   bool TogglePinUnderCursor();
 
-  // The scalpel (the Deform panel's toggle): while on, a left-button drag that starts on the
-  // object cuts instead of grabbing. The blade is the line of sight through the press point,
-  // swept to the line of sight through the release point (at the press point's depth), as
-  // deep as the object: one vtkChainMailSession::Cut, one undo step.
+  // The scalpel (the Deform panel's toggle): while on, a left-button drag cuts instead of
+  // grabbing, and never turns the camera. The blade is the line of sight through the stroke's
+  // first point on the object (the press point, or where a stroke from the background first
+  // crosses it), swept to the line of sight through the release point (at that point's depth),
+  // as deep as the object: one vtkChainMailSession::Cut, one undo step.
   void SetScalpel(bool on);
   bool Scalpel() const { return this->ScalpelOn; }
   // The cut of a stroke from display point `from` to `to` (VTK display coordinates, origin
-  // bottom left); the links severed, 0 when the stroke starts off the object, -1 on error.
+  // bottom left); the links severed, 0 when the stroke misses the object, -1 on error.
   vtkIdType CutAlong(int fromX, int fromY, int toX, int toY);
 
   vtkRenderer* GetRenderer() { return this->Renderer; }

@@ -922,15 +922,23 @@ ChainMailDeformPanel::ChainMailDeformPanel(ChainMailMainWindow* window, QWidget*
   this->ScalpelButton->setToolTip("While on, a left-button drag over the object cuts it along "
                                   "the stroke, through its whole depth (one undo step per cut)");
   layout->addWidget(this->ScalpelButton);
-  connect(this->ScalpelButton, &QPushButton::toggled, this,
-    [this](bool on) { this->Window->ObjectView()->SetScalpel(on); });
   auto* reset = new QPushButton("Reset to rest", this);
   layout->addWidget(reset);
   connect(reset, &QPushButton::clicked, this, [this]() { this->Session()->ResetToRest(); });
-  layout->addWidget(new QLabel("Drag the object in the 3D view; P pins or frees the element "
-                               "under the cursor; Shift keeps a drag to one axis.",
-    this));
-  layout->itemAt(layout->count() - 1)->widget()->setProperty("wordWrap", true);
+  static const char* dragHint = "Drag the object in the 3D view; P pins or frees the element "
+                                "under the cursor; Shift keeps a drag to one axis.";
+  static const char* scalpelHint =
+    "Scalpel on: a left-button stroke across the object in the 3D view cuts it through its "
+    "whole depth (Ctrl+Z heals the cut); the camera stays. Turn it off to drag again.";
+  this->HintText = new QLabel(dragHint, this);
+  this->HintText->setWordWrap(true);
+  layout->addWidget(this->HintText);
+  connect(this->ScalpelButton, &QPushButton::toggled, this,
+    [this](bool on)
+    {
+      this->Window->ObjectView()->SetScalpel(on);
+      this->HintText->setText(on ? scalpelHint : dragHint);
+    });
   layout->addStretch(1);
   this->Refresh();
 }

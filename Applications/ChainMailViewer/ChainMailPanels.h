@@ -139,6 +139,8 @@ public:
   QComboBox* ColorMode() const { return this->Colors; }
   QPushButton* PlayButton() const { return this->Play; }
   QPushButton* Scalpel() const { return this->ScalpelButton; }
+  // The line under the buttons: what a left-button drag in the 3D view does now.
+  QLabel* Hint() const { return this->HintText; }
   // Add a sphere / plane obstacle beside the object.
   bool AddSphere();
   bool AddPlane();
@@ -157,6 +159,7 @@ private:
   QDoubleSpinBox* Normal[3];
   QLabel* PinsText;
   QPushButton* ScalpelButton;
+  QLabel* HintText;
   bool Updating = false;
 };
 

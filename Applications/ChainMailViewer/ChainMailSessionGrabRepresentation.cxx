@@ -28,6 +28,16 @@ bool ChainMailSessionGrabRepresentation::ElementIndex(vtkIdType id, int ijk[3])
   return true;
 }
 
+void ChainMailSessionGrabRepresentation::ClearHover()
+{
+  if (this->GrabbedElement >= 0)
+  {
+    return;
+  }
+  this->HoveredElement = -1;
+  this->BuildRepresentation();
+}
+
 void ChainMailSessionGrabRepresentation::StartWidgetInteraction(double e[2])
 {
   this->Superclass::StartWidgetInteraction(e);

@@ -19,6 +19,10 @@ public:
   // (i, j, k) of an element id of the session's object.
   bool ElementIndex(vtkIdType id, int ijk[3]);
 
+  // Forget the hovered element and hide its marker (outside a drag): after an undo or redo the
+  // element is elsewhere, and the marker would float where it was until the mouse moves.
+  void ClearHover();
+
   void StartWidgetInteraction(double eventPos[2]) override;
   void WidgetInteraction(double eventPos[2]) override;
   void EndWidgetInteraction(double eventPos[2]) override;

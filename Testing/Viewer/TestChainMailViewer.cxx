@@ -43,6 +43,7 @@
 #include <QFile>
 #include <QLabel>
 #include <QMimeData>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -57,6 +58,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -932,6 +934,70 @@ TEST_F(Viewer, TheScalpelCutsAlongAMouseStrokeAndUndoHealsTheCut)
   EXPECT_EQ(s->GetNumberOfSeveredLinks(), severed);
 }
 
+// In Scalpel mode the left button never turns the camera: a stroke from the background cuts
+// where it crosses the object, one wholly in the background (or a double click) does nothing.
+// The hint says what the scalpel does, the status line fits, an undo hides the grab marker.
+TEST_F(Viewer, TheScalpelNeverTurnsTheCameraAndCutsWhereAStrokeCrossesTheObject)
+{
+  REQUIRE_DEFAULT_DATASET();
+  ASSERT_TRUE(this->Open(ChainMailViewerOptions()));
+  vtkChainMailSession* s = this->Session();
+  ChainMailObjectView* view = this->Window->ObjectView();
+  view->RenderNow();
+  ChainMailSessionGrabRepresentation* rep = view->GetGrabRepresentation();
+  auto picks = [&](QPoint p) { return rep->PickElement(p.x(), view->height() - 1 - p.y()) >= 0; };
+  const QPoint at(view->width() / 2, view->height() / 2);
+  ASSERT_TRUE(picks(at)) << "nothing at the centre of the 3D view";
+  QPoint outside = at;
+  while (outside.x() > 0 && picks(outside))
+  {
+    outside.rx() -= 4;
+  }
+  ASSERT_FALSE(picks(outside)) << "the object fills the row";
+  outside.rx() = std::max(0, outside.x() - 8);
+  vtkCamera* camera = view->GetRenderer()->GetActiveCamera();
+  auto pose = [&]()
+  {
+    std::vector<double> p(camera->GetPosition(), camera->GetPosition() + 3);
+    p.insert(p.end(), camera->GetViewUp(), camera->GetViewUp() + 3);
+    return p;
+  };
+  const std::vector<double> before = pose();
+
+  QLabel* hint = this->Window->DeformPanel()->Hint();
+  const QString dragHint = hint->text();
+  this->Window->DeformPanel()->Scalpel()->setChecked(true);
+  EXPECT_TRUE(hint->text().contains("Scalpel on")) << hint->text().toStdString();
+  Drag(view, outside, at + QPoint(40, 0), 8);
+  const vtkIdType severed = s->GetNumberOfSeveredLinks();
+  EXPECT_GT(severed, 0) << "a stroke from the background that crosses the object cuts";
+  EXPECT_EQ(s->GetUndoLabel(), "Cut");
+  EXPECT_EQ(pose(), before) << "the scalpel turned the camera";
+  QLabel* status = this->Window->StatusLabel();
+  EXPECT_TRUE(status->text().startsWith("cut ")) << status->text().toStdString();
+  EXPECT_LE(status->fontMetrics().horizontalAdvance(status->text()), status->contentsRect().width())
+    << status->text().toStdString();
+
+  Drag(view, QPoint(2, 2), QPoint(40, 30), 6);
+  QMouseEvent dbl(QEvent::MouseButtonDblClick, QPoint(2, 2), view->mapToGlobal(QPoint(2, 2)),
+    Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(view, &dbl);
+  Drag(view, QPoint(2, 2), QPoint(40, 30), 6);
+  EXPECT_EQ(pose(), before) << "the scalpel turned the camera";
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), severed);
+
+  // Off again: a drag, then two undos (the drag, the cut) leave no marker behind.
+  this->Window->DeformPanel()->Scalpel()->setChecked(false);
+  EXPECT_EQ(hint->text(), dragHint);
+  Drag(view, at, at + QPoint(25, -40), 6);
+  EXPECT_EQ(s->GetUndoLabel(), "Drag");
+  EXPECT_GE(rep->GetHoveredElement(), 0) << "the marker stays on the dragged element";
+  this->Window->Undo();
+  this->Window->Undo();
+  EXPECT_EQ(s->GetNumberOfSeveredLinks(), 0);
+  EXPECT_EQ(rep->GetHoveredElement(), -1) << "the grab marker floats after the undo";
+}
+
 TEST_F(Viewer, TheEventLoopStaysResponsiveWhileAFiveMillionElementBuildIsCommitted)
 {
   // A CT phantom whose labels' box holds 5 M voxels, built at stride 1 at start-up and then
@@ -1088,6 +1154,48 @@ TEST_F(Viewer, TheThreeDViewHidesTissuesTheTableMarksInvisible)
   ASSERT_TRUE(this->Session()->SetTissue(air));
   EXPECT_EQ(countLabel(1, total), 0);
   EXPECT_EQ(total, headOnly);
+}
+
+//------------------------------------------------------------------------------
+// --play shares the CLI's MOVES grammar: its cut lines are the scalpel's cuts. A --play that
+// fails writes no screenshot.
+TEST_F(Viewer, PlayCutsAtCutLinesAndAFailedPlayWritesNoScreenshot)
+{
+  REQUIRE_DEFAULT_DATASET();
+  const std::string dir = TempDirectory("play-cut");
+  QFile moves(QString(CHAINMAIL_SOURCE_DATA_DIR) + "/viewer_moves.txt");
+  ASSERT_TRUE(moves.open(QIODevice::ReadOnly));
+  const std::string drags = moves.readAll().toStdString();
+  moves.close();
+  // A blade through the whole head (grid 128 x 62 x 128 at 2 mm) at x = 100 mm, swept along y.
+  const std::string cut = "cut 100 90 -10 100 90 270 100 240 -10 100 240 270\n";
+  auto write = [&](const std::string& name, const std::string& text)
+  {
+    const std::string path = dir + "/" + name;
+    std::ofstream out(path);
+    out << text;
+    return path;
+  };
+
+  ChainMailViewerOptions options;
+  options.Play = write("cut.txt", drags + cut);
+  options.Screenshot = dir + "/cut.png";
+  QFile::remove(QString::fromStdString(options.Screenshot));
+  ASSERT_TRUE(this->Open(options)) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_EQ(this->Reporter->ErrorCount(), 0);
+  EXPECT_GT(this->Session()->GetNumberOfSeveredLinks(), 0);
+  EXPECT_EQ(this->Session()->GetUndoLabel(), "Cut");
+  EXPECT_TRUE(QFile::exists(QString::fromStdString(options.Screenshot)));
+
+  // A degenerate blade: the play stops at its line, the start-up fails, and no picture.
+  options.Play = write("bad.txt", drags + "cut 1 1 1 1 1 1 1 1 1 1 1 1\n");
+  options.Screenshot = dir + "/bad.png";
+  QFile::remove(QString::fromStdString(options.Screenshot));
+  EXPECT_FALSE(this->Open(options));
+  ASSERT_EQ(this->Reporter->ErrorCount(), 1) << this->Reporter->Messages.join("\n").toStdString();
+  EXPECT_TRUE(this->Reporter->Messages.last().contains("bad.txt:11: cannot cut"))
+    << this->Reporter->Messages.last().toStdString();
+  EXPECT_FALSE(QFile::exists(QString::fromStdString(options.Screenshot)));
 }
 
 //------------------------------------------------------------------------------
