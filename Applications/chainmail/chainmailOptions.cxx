@@ -174,7 +174,9 @@ CLI::App* AddDeform(CLI::App& app, DeformOptions& opt, std::vector<Relation>& re
   CLI::App* deform = app.add_subcommand("deform", "Deform a grid by a list of moves");
   deform->footer(
     "Applies the moves of MOVES.txt, in order, to the grid INPUT and writes the deformed grid "
-    "(input point data plus a \"Displacement\" vector array) to OUTPUT.vts.\n"
+    "(input point data plus a \"Displacement\" vector array; once cut lines sever links, also "
+    "\"SeveredLinks\", a per-element bit mask of the cut links, and \"ComponentId\", the "
+    "piece of each element) to OUTPUT.vts.\n"
     "Relaxation (--relax, --release-relax) stops early once a sweep moves no element further "
     "than 1e-6 of the smallest rest length (the mean spacing along a lattice axis). Obstacles "
     "and walls that already contain part of the input are an error.\n"
