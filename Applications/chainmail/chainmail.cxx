@@ -429,7 +429,8 @@ struct Timings
   double BuildMs = 0.0;
   double CutMs = 0.0;
   long long Moved = 0;
-  long long Severed = 0;
+  long long Severed = 0; // by the blade (cut lines)
+  long long Torn = 0;    // by tearing (tear_stretch), inside moves
   std::size_t Cuts = 0;
   std::size_t PinnedGrabs = 0;
 };
@@ -482,6 +483,7 @@ void RunMoves(vtkChainMailFilter* filter, const std::vector<Move>& moves, const 
     t.TotalMs += ms;
     t.MaxMs = std::max(t.MaxMs, ms);
     t.Moved += lattice->GetLastMovedCount();
+    t.Torn += lattice->GetLastTornCount();
     const int* d = lattice->GetDimensions();
     const vtkIdType id = m.Index[0] +
       static_cast<vtkIdType>(d[0]) * (m.Index[1] + static_cast<vtkIdType>(d[1]) * m.Index[2]);
@@ -523,6 +525,10 @@ void PrintStats(vtkChainMailFilter* filter, std::size_t moves, const Timings& t,
   if (t.Cuts > 0)
   {
     std::printf(" cuts=%zu severed=%lld cut_ms=%.3f", t.Cuts, t.Severed, t.CutMs);
+  }
+  if (filter->GetLattice()->CanTear())
+  {
+    std::printf(" torn=%lld", t.Torn);
   }
   if (opt.RelaxSweeps > 0 || opt.ReleaseSweeps > 0)
   {

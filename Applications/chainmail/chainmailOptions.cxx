@@ -231,7 +231,9 @@ CLI::App* AddDeform(CLI::App& app, DeformOptions& opt, std::vector<Relation>& re
   AddScanOptions(deform, opt);
   deform->add_flag("--stats", opt.Stats,
     "Print \"moves=N moved=M total_ms=T mean_ms=A max_ms=B\" to stdout (deformation time of "
-    "the moves); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
+    "the moves); with cut lines, \" cuts=C severed=S cut_ms=T\" follows (the blade's cuts, the "
+    "links they severed, their time); when a tissue has tear_stretch, \" torn=N\" (the links "
+    "moves tore); with relaxation, \" relax_ms=R energy=E\" follows (time spent relaxing, elastic "
     "energy at the end); for a scan input, \" build_ms=B\" follows (reading the scan and "
     "building its grid); \" pinned=P\" ends it: the elements pinned (--pinned, --pin-labels and "
     "the table's anchored tissues)");

@@ -304,17 +304,11 @@ bool vtkChainMailFilter::UpdateLattice(vtkStructuredGrid* input)
     if (!this->Lattice->SetLimits(this->Compression, this->Stretch, this->Shear) ||
       !this->Lattice->SetElasticLimits(
         this->ElasticCompression, this->ElasticStretch, this->ElasticShear) ||
-      !this->Lattice->Initialize(dims, input->GetPoints(), labels, this->TissueTable, mask))
+      // A grid written by this filter keeps its cuts (and its severed links are not checked).
+      !this->Lattice->Initialize(dims, input->GetPoints(), labels, this->TissueTable, mask,
+        input->GetPointData()->GetArray(GetSeveredLinksArrayName())))
     {
       return this->Fail("Cannot deform this grid: " + this->Lattice->GetLastError());
-    }
-    // A grid written by this filter keeps its cuts.
-    if (vtkDataArray* severed = input->GetPointData()->GetArray(GetSeveredLinksArrayName()))
-    {
-      if (!this->Lattice->SetSeveredLinks(severed))
-      {
-        return this->Fail("Bad SeveredLinks array: " + this->Lattice->GetLastError());
-      }
     }
     this->AppliedPins.Valid = false; // force pins and constraints to be read
     this->AppliedMaterials = this->MaterialsKey();
@@ -888,10 +882,8 @@ void vtkChainMailFilter::AddCutArrays(vtkStructuredGrid* output)
   vtkPointData* pd = output->GetPointData();
   pd->RemoveArray(GetSeveredLinksArrayName()); // the input's, if any: the lattice's is current
   pd->RemoveArray(GetComponentIdArrayName());
-  if (this->Lattice->GetNumberOfSeveredLinks() == 0)
-  {
-    return; // an uncut object pays nothing; its pieces are those of its shape
-  }
+  // Always there (issue 13), cut or not, so a pipeline or file need not guess: 5 bytes a
+  // point, filled only when the lattice is built or its cuts change, never per move.
   const vtkMTimeType t = this->Lattice->GetSeveredTime();
   if (!this->SeveredArray || t != this->CutArraysTime)
   {

@@ -204,17 +204,19 @@ public:
    * Cut: sweep a blade from segment (bladeStart0, bladeEnd0) to segment (bladeStart1,
    * bladeEnd1) and sever every link whose current segment crosses the swept surface (see
    * vtkChainMailLattice::Cut). Returns the number of links severed: 0 for a sweep outside the
-   * object (no error), 0 with vtkErrorMacro for a degenerate or non-finite blade. Once any
-   * link is severed the output carries a "SeveredLinks" point-data array (unsigned char, bit
-   * a set: the link to the neighbour along +a is cut) and a "ComponentId" array (the piece of
-   * each element over the surviving links, -1 where there is no element). An input grid that
-   * carries SeveredLinks (a file this filter wrote) starts with those cuts.
+   * object (no error), 0 with vtkErrorMacro for a degenerate or non-finite blade. The output
+   * always carries a "SeveredLinks" point-data array (unsigned char, bit a set: the link to
+   * the neighbour along +a is cut; all 0 before any cut) and a "ComponentId" array (int, the
+   * piece of each element over the surviving links, -1 where there is no element): 5 bytes a
+   * point, refilled only when the lattice is built or its cuts change. An input grid that
+   * carries SeveredLinks (a file this filter wrote) starts with those cuts, and its severed
+   * links are left out of the rest-shape check.
    */
   vtkIdType Cut(const double bladeStart0[3], const double bladeEnd0[3], const double bladeStart1[3],
     const double bladeEnd1[3]);
   static const char* GetSeveredLinksArrayName() { return "SeveredLinks"; }
   static const char* GetComponentIdArrayName() { return "ComponentId"; }
-  /** Pieces after the last Update of a cut object (1 or more); 0 before any cut. */
+  /** Pieces (connected components over the surviving links) after the last Update. */
   int GetNumberOfComponents() const { return this->NumberOfComponents; }
 
   /** Return the object to its rest shape (the input). */

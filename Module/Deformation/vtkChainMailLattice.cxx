@@ -234,7 +234,7 @@ bool vtkChainMailLattice::IsUniform() const
 
 //------------------------------------------------------------------------------
 bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkDataArray* labels,
-  vtkChainMailTissueTable* table, vtkDataArray* mask)
+  vtkChainMailTissueTable* table, vtkDataArray* mask, vtkDataArray* severed)
 {
   this->LastError.clear();
   this->ReleaseState();
@@ -299,6 +299,19 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
     }
     extent = std::max({ extent, std::abs(x[0]), std::abs(x[1]), std::abs(x[2]) });
   }
+  // Cut links before anything measures links: a deformed cut object's severed links are off
+  // their limits, and the rest lengths and the rest-shape check are over surviving links.
+  std::string why;
+  if (!in->ReadSeveredMask(severed, in->Limits.Severed, in->Limits.SeveredCount, why))
+  {
+    this->LastError = "bad SeveredLinks array: " + why;
+    return false;
+  }
+  if (in->Limits.SeveredCount == 0)
+  {
+    in->Limits.Severed.clear(); // BuildPairBoxes allocates it for a tissue that tears
+  }
+  in->SeveredTime.Modified(); // a new mask: whatever was shown of the old one is stale
 
   // Rest length per axis: the mean along-axis extent of its links.
   double sum[3] = { 0, 0, 0 };

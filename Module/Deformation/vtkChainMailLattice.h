@@ -55,13 +55,16 @@ public:
    * Build the lattice with `rest` (dims[0]*dims[1]*dims[2] points, i fastest) as the rest
    * shape and the current state. The rest points are referenced, not copied; float points
    * stay float. Labels, a tissue table and a mask (optional, see SetMaterials) say which
-   * points are elements and of what material; only elements are checked. Returns false,
+   * points are elements and of what material; only elements are checked. `severed`
+   * (optional, as GetSeveredLinks writes it) starts the object with those links cut: they
+   * are left out of the rest-shape check, as a deformed cut object's are off. Returns false,
    * with GetLastError() set, when the grid cannot be a ChainMail object (too few points,
    * non-finite coordinates, an axis whose links do not point along +x, +y or +z, or a rest
    * shape that violates its limits).
    */
   bool Initialize(const int dims[3], vtkPoints* rest, vtkDataArray* labels = nullptr,
-    vtkChainMailTissueTable* table = nullptr, vtkDataArray* mask = nullptr);
+    vtkChainMailTissueTable* table = nullptr, vtkDataArray* mask = nullptr,
+    vtkDataArray* severed = nullptr);
 
   /**
    * Set the link limits, per lattice axis, as ratios of the rest length: compression in
@@ -259,6 +262,8 @@ public:
   vtkIdType GetNumberOfSeveredLinks() const;
   /** Links the last Move() tore (tissues with tear_stretch). */
   vtkIdType GetLastTornCount() const { return this->LastTornCount; }
+  /** Whether some tissue of the object sets tear_stretch (its moves may tear links). */
+  bool CanTear() const;
   ///@}
 
   ///@{

@@ -41,23 +41,38 @@ double Norm(const double a[3])
   return std::sqrt(Dot(a, a));
 }
 
-// Whether segment p-q meets triangle (v0, v1, v2), closed on both (Moeller-Trumbore). A
-// segment in the triangle's plane does not count: it does not cross the surface.
+// Whether link p-q (p its -axis end) crosses triangle (v0, v1, v2), the triangle closed and
+// the link half-open: a crossing at p counts, one at q does not, so a blade lying exactly on a
+// plane of nodes severs one layer of links, not the two that meet there. A link in the
+// triangle's plane does not cross the surface. The side of each end is tested first, with
+// ends within a rounding distance of the plane on it, so that the rule does not hang on
+// the rounding of a computed t.
 bool SegmentHitsTriangle(
   const double p[3], const double q[3], const double v0[3], const double v1[3], const double v2[3])
 {
-  double d[3], e1[3], e2[3], h[3], s[3], qv[3];
+  double d[3], e1[3], e2[3], h[3], s[3], qv[3], n[3], sq[3];
   Sub(q, p, d);
   Sub(v1, v0, e1);
   Sub(v2, v0, e2);
+  Cross(e1, e2, n);
+  Sub(p, v0, s);
+  Sub(q, v0, sq);
+  const double touch = 1e-9 * Norm(n) * Norm(d);
+  double dp = Dot(n, s), dq = Dot(n, sq);
+  dp = std::abs(dp) <= touch ? 0.0 : dp;
+  dq = std::abs(dq) <= touch ? 0.0 : dq;
+  if (dq == 0.0 || (dp != 0.0 && (dp > 0.0) == (dq > 0.0)))
+  {
+    return false; // q on the plane (or both ends in it), or both ends on one side
+  }
+  // Where the link meets the plane (Moeller-Trumbore's barycentric coordinates).
   Cross(d, e2, h);
   const double det = Dot(e1, h);
   if (!(std::abs(det) > 1e-12 * Norm(d) * Norm(e1) * Norm(e2)))
   {
-    return false; // parallel, or a degenerate triangle
+    return false; // a degenerate triangle
   }
   const double f = 1.0 / det;
-  Sub(p, v0, s);
   const double u = f * Dot(s, h);
   if (u < 0.0 || u > 1.0)
   {
@@ -65,12 +80,7 @@ bool SegmentHitsTriangle(
   }
   Cross(s, e1, qv);
   const double v = f * Dot(d, qv);
-  if (v < 0.0 || u + v > 1.0)
-  {
-    return false;
-  }
-  const double t = f * Dot(e2, qv);
-  return t >= 0.0 && t <= 1.0;
+  return v >= 0.0 && u + v <= 1.0;
 }
 
 bool Inside(const Box3& b, int i, int j, int k)
@@ -130,6 +140,54 @@ bool Internals::CellIntact(vtkIdType c) const
 }
 
 //------------------------------------------------------------------------------
+bool Internals::ReadSeveredMask(
+  vtkDataArray* mask, std::vector<unsigned char>& next, vtkIdType& count, std::string& why) const
+{
+  next.clear();
+  count = 0;
+  if (!mask)
+  {
+    return true;
+  }
+  if (mask->GetNumberOfTuples() != this->N || mask->GetNumberOfComponents() != 1)
+  {
+    std::ostringstream err;
+    err << "the severed-links mask has " << mask->GetNumberOfTuples() << " tuples of "
+        << mask->GetNumberOfComponents() << " components; it needs " << this->N << " of 1";
+    why = err.str();
+    return false;
+  }
+  next.assign(this->N, 0);
+  for (vtkIdType id = 0; id < this->N; ++id)
+  {
+    const double v = mask->GetComponent(id, 0);
+    if (!(v >= 0.0 && v <= 7.0) || v != std::floor(v))
+    {
+      std::ostringstream err;
+      err << "severed-links value " << v << " at point " << id
+          << " is not a bit mask of the +i, +j, +k links (0..7)";
+      why = err.str();
+      return false;
+    }
+    int ijk[3];
+    this->Ijk(id, ijk);
+    unsigned char bits = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      // Only links that exist can be cut; other bits are dropped.
+      if ((static_cast<int>(v) >> a & 1) && ijk[a] + 1 < this->Dims[a] && this->Exists(id) &&
+        this->Exists(id + this->Stride[a]))
+      {
+        bits |= static_cast<unsigned char>(1u << a);
+        ++count;
+      }
+    }
+    next[id] = bits;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 vtkIdType vtkChainMailLattice::Cut(
   const double a0[3], const double b0[3], const double a1[3], const double b1[3])
 {
@@ -150,19 +208,31 @@ vtkIdType vtkChainMailLattice::Cut(
         this->LastError = "the blade is not finite";
         return 0;
       }
+      // The crossing test multiplies three coordinate differences: beyond this it overflows.
+      if (std::abs(p[c]) > 1e100)
+      {
+        this->LastError = "the blade's coordinates are too large (beyond 1e100)";
+        return 0;
+      }
       lo[c] = std::min(lo[c], p[c]);
       hi[c] = std::max(hi[c], p[c]);
     }
   }
   // The swept quad a0 b0 b1 a1 as two triangles; it must have an area.
+  // Measured on the blade scaled to a unit box, so that neither tiny nor large blades under-
+  // or overflow.
+  const double size = std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] });
   double u[3], v[3], w[3], n0[3], n1[3];
-  Sub(b0, a0, u);
-  Sub(b1, a0, v);
-  Sub(a1, a0, w);
+  for (int c = 0; c < 3; ++c)
+  {
+    const double scale = size > 0.0 ? 1.0 / size : 0.0;
+    u[c] = (b0[c] - a0[c]) * scale;
+    v[c] = (b1[c] - a0[c]) * scale;
+    w[c] = (a1[c] - a0[c]) * scale;
+  }
   Cross(u, v, n0);
   Cross(v, w, n1);
-  const double size = std::max({ hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2] });
-  if (!(Norm(n0) + Norm(n1) > 1e-12 * size * size))
+  if (!(size > 0.0) || !(Norm(n0) + Norm(n1) > 1e-12))
   {
     this->LastError = "the blade sweeps no area (a point, or a blade moved along itself)";
     return 0;
@@ -323,6 +393,11 @@ bool vtkChainMailLattice::IsSevered(vtkIdType id, int axis) const
     this->Internals->Limits.IsSevered(id, axis);
 }
 
+bool vtkChainMailLattice::CanTear() const
+{
+  return this->Internals && this->Internals->Limits.Tears;
+}
+
 vtkIdType vtkChainMailLattice::GetNumberOfSeveredLinks() const
 {
   return this->Internals ? this->Internals->Limits.SeveredCount : 0;
@@ -384,45 +459,11 @@ bool vtkChainMailLattice::SetSeveredLinks(vtkDataArray* mask)
     return false;
   }
   vtkInternals& in = *this->Internals;
-  if (mask && (mask->GetNumberOfTuples() != in.N || mask->GetNumberOfComponents() != 1))
-  {
-    std::ostringstream err;
-    err << "the severed-links mask has " << mask->GetNumberOfTuples() << " tuples of "
-        << mask->GetNumberOfComponents() << " components; it needs " << in.N << " of 1";
-    this->LastError = err.str();
-    return false;
-  }
   std::vector<unsigned char> next;
   vtkIdType count = 0;
-  if (mask)
+  if (!in.ReadSeveredMask(mask, next, count, this->LastError))
   {
-    next.assign(in.N, 0);
-    for (vtkIdType id = 0; id < in.N; ++id)
-    {
-      const double v = mask->GetComponent(id, 0);
-      if (!(v >= 0.0 && v <= 7.0) || v != std::floor(v))
-      {
-        std::ostringstream err;
-        err << "severed-links value " << v << " at point " << id
-            << " is not a bit mask of the +i, +j, +k links (0..7)";
-        this->LastError = err.str();
-        return false;
-      }
-      int ijk[3];
-      in.Ijk(id, ijk);
-      unsigned char bits = 0;
-      for (int a = 0; a < 3; ++a)
-      {
-        // Only links that exist can be cut; other bits are dropped.
-        if ((static_cast<int>(v) >> a & 1) && ijk[a] + 1 < in.Dims[a] && in.Exists(id) &&
-          in.Exists(id + in.Stride[a]))
-        {
-          bits |= static_cast<unsigned char>(1u << a);
-          ++count;
-        }
-      }
-      next[id] = bits;
-    }
+    return false;
   }
   if (count == 0 && !in.Limits.Tears)
   {
@@ -483,6 +524,17 @@ int vtkChainMailLattice::ComputeComponents(vtkIntArray* ids) const
     return 0;
   }
   const vtkInternals& in = *this->Internals;
+  if (in.Limits.Severed.empty() && in.Limits.MaterialOf.empty())
+  {
+    // Uncut and every point an element: one piece, and no union-find memory to keep.
+    if (ids)
+    {
+      ids->SetNumberOfComponents(1);
+      ids->SetNumberOfTuples(in.N);
+      std::fill_n(ids->GetPointer(0), in.N, 0);
+    }
+    return 1;
+  }
   // Union-find in one pass over the lattice in memory order (each element joins its -i, -j,
   // -k neighbours across surviving links), then the roots numbered in order of first
   // appearance: no queue, no index division.

@@ -560,6 +560,11 @@ public:
   // depend on the links (fast path, kept distance field, collision hash, relaxation region).
   bool Sever(vtkIdType e, int axis);
   void AfterSevering(const Box3& where);
+  // Read a SeveredLinks bit mask (N tuples, 0..7) into `next` (empty for no mask), counting
+  // the links it cuts; bits of links that do not exist are dropped. False, with `why`, when
+  // the array is not such a mask.
+  bool ReadSeveredMask(
+    vtkDataArray* mask, std::vector<unsigned char>& next, vtkIdType& count, std::string& why) const;
   // Whether every one of the 12 links of the cell with this min corner survives.
   bool CellIntact(vtkIdType minCorner) const;
   // The link to tear after a move (the moved list holds the old positions): false if none.

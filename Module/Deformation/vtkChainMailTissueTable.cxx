@@ -78,6 +78,34 @@ bool InRange(double v, double lo, double hi)
 }
 }
 
+namespace
+{
+// tear_stretch must pass every stretch ratio; the message names the value and the limit it
+// failed against (with its axis when the stretch is anisotropic). One form for every bad
+// value, 0 included (JSON's way of asking for what absence already means).
+bool TearStretchHolds(
+  const vtkChainMailTissueTable::Tissue& t, vtkChainMailTissueTable::Problem& problem)
+{
+  const int a = static_cast<int>(std::max_element(t.Stretch, t.Stretch + 3) - t.Stretch);
+  if (t.TearStretch > t.Stretch[a] && std::isfinite(t.TearStretch))
+  {
+    return true;
+  }
+  std::ostringstream rule;
+  rule << "> stretch";
+  if (!(t.Stretch[0] == t.Stretch[1] && t.Stretch[1] == t.Stretch[2]))
+  {
+    rule << " along "
+         << "ijk"[a];
+  }
+  rule << ", " << t.Stretch[a] << " (leave it out: never tears)";
+  problem.Field = "tear_stretch";
+  problem.Value = t.TearStretch;
+  problem.Rule = rule.str();
+  return false;
+}
+}
+
 vtkChainMailTissueTable::vtkChainMailTissueTable() = default;
 vtkChainMailTissueTable::~vtkChainMailTissueTable() = default;
 
@@ -130,12 +158,8 @@ bool vtkChainMailTissueTable::Check(const Tissue& t, Problem& problem)
       return false;
     }
   }
-  const double stretchMax = std::max({ t.Stretch[0], t.Stretch[1], t.Stretch[2] });
-  if (t.TearStretch != 0.0 && !(t.TearStretch > stretchMax && std::isfinite(t.TearStretch)))
+  if (t.TearStretch != 0.0 && !TearStretchHolds(t, problem))
   {
-    problem.Field = "tear_stretch";
-    problem.Value = t.TearStretch;
-    problem.Rule = "> stretch (or absent: never tears)";
     return false;
   }
   if (!InRange(t.Relaxation, 0.0, 1.0))
@@ -296,6 +320,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
   for (const json& entry : doc["tissues"])
   {
     Tissue t;
+    bool zeroTear = false;
     if (!entry.is_object() || !entry.contains("label") || !entry["label"].is_number_integer())
     {
       std::ostringstream err;
@@ -355,11 +380,7 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
         return false;
       }
       t.TearStretch = entry["tear_stretch"].get<double>();
-      if (t.TearStretch == 0.0)
-      {
-        this->LastError = Label(t) + ": tear_stretch must be > stretch (leave it out: never tears)";
-        return false;
-      }
+      zeroTear = t.TearStretch == 0.0; // reported after the limits it is measured against
     }
     if (entry.contains("visible"))
     {
@@ -396,6 +417,12 @@ bool vtkChainMailTissueTable::ParseJSON(const std::string& text)
     }
     if (!Validate(t, this->LastError))
     {
+      return false;
+    }
+    Problem tear;
+    if (zeroTear && !TearStretchHolds(t, tear))
+    {
+      this->LastError = Label(t) + ": " + tear.Describe();
       return false;
     }
     // A set, not a scan of the tissues so far: a table of many entries stays linear.

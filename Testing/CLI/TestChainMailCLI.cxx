@@ -27,6 +27,7 @@
 #include <fstream>
 #include <limits>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -1017,6 +1018,110 @@ TEST_F(CLI, MovesCutLineSeversAndMovesInterleave)
       EXPECT_GT(x[0], x0[0] + 2.0) << id;
     }
   }
+}
+
+// A deformed cut output fed back in: its severed links are off their limits, which the
+// rest-shape check must not count (the mask says they are cut), and the cuts carry on.
+TEST_F(CLI, DeformedCutOutputDeformsAgain)
+{
+  const std::string first = this->Moves("cut 1.5 -1 -1 1.5 -1 9 1.5 9 -1 1.5 9 9\n"
+                                        "4 1 1 9 1 1\n");
+  ExpectSuccess(this->Deform(this->Box(), first));
+  const std::string cut1 = this->Path("cut1.vts");
+  fs::rename(this->Path("out.vts"), cut1);
+  const Result r = this->Deform(cut1, this->Moves("4 1 1 10 1 1\n"), { "--stats" });
+  ExpectSuccess(r);
+  auto out = this->ReadOutput();
+  vtkDataArray* severed = out->GetPointData()->GetArray("SeveredLinks");
+  ASSERT_NE(severed, nullptr);
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    EXPECT_EQ(severed->GetComponent(id, 0), id % 5 == 1 ? 1.0 : 0.0) << id;
+  }
+  double x[3];
+  out->GetPoint(4 + 5 * (1 + 4 * 1), x);
+  EXPECT_DOUBLE_EQ(x[0], 10.0);
+}
+
+// A blade lying on a plane of nodes (x = 2) severs one layer, the +i links leaving it: 12,
+// two pieces, no links in the plane.
+TEST_F(CLI, CutOnANodePlaneSeversOneLayer)
+{
+  const Result r =
+    this->Deform(this->Box(), this->Moves("cut 2 -1 -1 2 -1 9 2 9 -1 2 9 9\n"), { "--stats" });
+  ExpectSuccess(r);
+  EXPECT_NE(r.Out.find("cuts=1 severed=12 "), std::string::npos) << r.Out;
+  auto out = this->ReadOutput();
+  vtkDataArray* severed = out->GetPointData()->GetArray("SeveredLinks");
+  vtkDataArray* pieces = out->GetPointData()->GetArray("ComponentId");
+  ASSERT_NE(severed, nullptr);
+  ASSERT_NE(pieces, nullptr);
+  std::set<double> ids;
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    EXPECT_EQ(severed->GetComponent(id, 0), id % 5 == 2 ? 1.0 : 0.0) << id;
+    ids.insert(pieces->GetComponent(id, 0));
+  }
+  EXPECT_EQ(ids.size(), 2u);
+}
+
+// The cut arrays are in every output: an uncut run, and a cut that misses the object.
+TEST_F(CLI, CutArraysAreAlwaysWritten)
+{
+  for (const std::string& text :
+    { std::string(GoodMove), std::string("cut 50 -1 -1 50 -1 9 50 9 -1 50 9 9\n") })
+  {
+    ExpectSuccess(this->Deform(this->Box(), this->Moves(text)));
+    auto out = this->ReadOutput();
+    vtkDataArray* severed = out->GetPointData()->GetArray("SeveredLinks");
+    vtkDataArray* pieces = out->GetPointData()->GetArray("ComponentId");
+    ASSERT_NE(severed, nullptr) << text;
+    ASSERT_NE(pieces, nullptr) << text;
+    ASSERT_EQ(severed->GetNumberOfTuples(), out->GetNumberOfPoints());
+    for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+    {
+      EXPECT_EQ(severed->GetComponent(id, 0), 0.0);
+      EXPECT_EQ(pieces->GetComponent(id, 0), 0.0);
+    }
+  }
+}
+
+// A huge blade is named as such.
+TEST_F(CLI, CutLineHugeBlade)
+{
+  const std::string moves = this->Moves("cut 1e160 -1 -1 1e160 -1 9 -1e160 9 -1 -1e160 9 9\n");
+  this->ExpectBadInput(
+    this->Deform(this->Box(), moves), moves + ":1: the blade's coordinates are too large");
+}
+
+// --stats counts tears apart from the blade's cuts: a tearing bar yanked at its end.
+TEST_F(CLI, StatsCountTornLinks)
+{
+  auto grid = MakeGrid(10, 1, 1);
+  AddLabels(grid, [](int, int, int) { return 1; });
+  const std::string input = this->WriteGrid(grid, "bar.vts");
+  const std::string table = this->WriteText(
+    "tear.json", Table({ "\"label\": 1, \"stretch\": 1.2, \"tear_stretch\": 1.5" }));
+  const Result r = this->Deform(
+    input, this->Moves("9 0 0 15 0 0\n"), { "--labels", "Label", "--tissues", table, "--stats" });
+  ExpectSuccess(r);
+  auto out = this->ReadOutput();
+  vtkDataArray* severed = out->GetPointData()->GetArray("SeveredLinks");
+  ASSERT_NE(severed, nullptr);
+  long bits = 0;
+  for (vtkIdType id = 0; id < out->GetNumberOfPoints(); ++id)
+  {
+    bits += static_cast<long>(severed->GetComponent(id, 0)) & 1;
+  }
+  EXPECT_GE(bits, 1);
+  EXPECT_NE(r.Out.find(" torn=" + std::to_string(bits) + " "), std::string::npos) << r.Out;
+  EXPECT_EQ(r.Out.find("severed="), std::string::npos) << "no blade: " << r.Out;
+  // Without tear_stretch there is nothing to count, and no torn= field.
+  const std::string plain = this->WriteText("plain.json", Table({ "\"label\": 1" }));
+  const Result q = this->Deform(
+    input, this->Moves("9 0 0 15 0 0\n"), { "--labels", "Label", "--tissues", plain, "--stats" });
+  ExpectSuccess(q);
+  EXPECT_EQ(q.Out.find("torn="), std::string::npos) << q.Out;
 }
 
 //------------------------------------------------------------------------------

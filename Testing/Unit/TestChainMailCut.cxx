@@ -217,6 +217,61 @@ TEST(Cut, FullPlanarCutSeparatesTheBar)
   }
 }
 
+// A blade lying exactly on a plane of nodes: links count as crossing with t in [0, 1) along
+// their own direction, so only the links leaving the plane toward +i are cut (one layer, two
+// pieces), and the links lying in the plane are not. On a spacing that does not round
+// exactly too, and a tilted blade through one node plane.
+TEST(Cut, BladeOnANodePlaneSeversOneLayer)
+{
+  for (const double spacing : { 1.0, 0.1 })
+  {
+    Grid grid;
+    grid.Dims[0] = 9;
+    grid.Dims[1] = 4;
+    grid.Dims[2] = 3;
+    grid.Spacing = { { spacing, spacing, spacing } };
+    grid.Origin = { { 0.3, -0.2, 0.7 } };
+    auto lattice = MakeLattice(grid, Limits());
+    const double x0 = grid.Origin[0] + 4 * spacing; // the nodes i = 4
+    const double m = 10.0 * spacing;
+    const vtkIdType severed = CutPlaneX(lattice, x0, -m, m, -m, m);
+    EXPECT_EQ(severed, grid.Dims[1] * grid.Dims[2]) << spacing;
+    for (int k = 0; k < grid.Dims[2]; ++k)
+    {
+      for (int j = 0; j < grid.Dims[1]; ++j)
+      {
+        EXPECT_TRUE(lattice->IsSevered(grid.Id(4, j, k), 0));
+        EXPECT_FALSE(lattice->IsSevered(grid.Id(3, j, k), 0));
+        EXPECT_FALSE(lattice->IsSevered(grid.Id(4, j, k), 1));
+        EXPECT_FALSE(lattice->IsSevered(grid.Id(4, j, k), 2));
+      }
+    }
+    vtkNew<vtkIntArray> ids;
+    EXPECT_EQ(lattice->ComputeComponents(ids), 2) << spacing;
+  }
+  // A diagonal blade in the plane i + j = 4 (unit grid) passes through nodes: each +i and +j
+  // link leaving the plane toward i + j = 5 is cut once, none ending on it.
+  Grid grid;
+  grid.Dims[0] = 6;
+  grid.Dims[1] = 6;
+  grid.Dims[2] = 2;
+  auto lattice = MakeLattice(grid, Limits());
+  const double a0[3] = { -2, 6, -1 }, b0[3] = { -2, 6, 2 }, a1[3] = { 6, -2, -1 },
+               b1[3] = { 6, -2, 2 };
+  vtkIdType crossing = 0;
+  for (int j = 0; j < grid.Dims[1]; ++j)
+  {
+    for (int i = 0; i < grid.Dims[0]; ++i)
+    {
+      crossing += (i + j == 4 && i + 1 < grid.Dims[0]) + (i + j == 4 && j + 1 < grid.Dims[1]);
+    }
+  }
+  crossing *= grid.Dims[2];
+  EXPECT_EQ(lattice->Cut(a0, b0, a1, b1), crossing);
+  vtkNew<vtkIntArray> ids;
+  EXPECT_EQ(lattice->ComputeComponents(ids), 2);
+}
+
 // A partial incision: the motion goes round it, through the links that survive, and equals
 // the exact definition over them.
 TEST(Cut, PartialIncisionPassesMotionOnlyThroughSurvivingLinks)
@@ -471,7 +526,25 @@ TEST(Cut, TearStretchInTheTissueTable)
   vtkNew<vtkChainMailTissueTable> bad;
   EXPECT_FALSE(
     bad->ParseJSON(R"({"tissues": [{"label": 1, "stretch": 1.2, "tear_stretch": 1.1}]})"));
-  EXPECT_NE(bad->GetLastError().find("tear_stretch"), std::string::npos) << bad->GetLastError();
+  const std::string rule = ", must be > stretch, 1.2 (leave it out: never tears)";
+  EXPECT_NE(bad->GetLastError().find(": tear_stretch is 1.1" + rule), std::string::npos)
+    << bad->GetLastError();
+  // 0 (what absence means, written out) reads the same way, naming its value.
+  EXPECT_FALSE(bad->ParseJSON(R"({"tissues": [{"label": 1, "stretch": 1.2, "tear_stretch": 0}]})"));
+  EXPECT_NE(bad->GetLastError().find(": tear_stretch is 0" + rule), std::string::npos)
+    << bad->GetLastError();
+  vtkNew<vtkChainMailTissueTable> direct;
+  vtkChainMailTissueTable::Tissue negative = MakeTissue(1, Limits(), -2.0);
+  EXPECT_FALSE(direct->SetTissue(negative));
+  EXPECT_NE(direct->GetLastError().find(": tear_stretch is -2" + rule), std::string::npos)
+    << direct->GetLastError();
+  // Anisotropic stretch: the axis and the limit it failed against.
+  EXPECT_FALSE(bad->ParseJSON(
+    R"({"tissues": [{"label": 1, "stretch": [1.2, 1.5, 1.3], "tear_stretch": 1.4}]})"));
+  EXPECT_NE(bad->GetLastError().find(
+              ": tear_stretch is 1.4, must be > stretch along j, 1.5 (leave it out: never tears)"),
+    std::string::npos)
+    << bad->GetLastError();
   EXPECT_FALSE(bad->ParseJSON(R"({"tissues": [{"label": 1, "tear_stretch": "far"}]})"));
   EXPECT_NE(bad->GetLastError().find("tear_stretch"), std::string::npos);
 }
@@ -493,6 +566,21 @@ TEST(Cut, BadBladesAndCutsOutsideTheObject)
   const double e[3] = { 2.5, 6, -1 };
   EXPECT_EQ(lattice->Cut(a, nan, e, b), 0);
   EXPECT_NE(lattice->GetLastError().find("not finite"), std::string::npos);
+  // Finite but huge: its products would overflow; named as such, not as "no area".
+  for (const double big : { 1e160, 1e308, -1e308 })
+  {
+    const double h0[3] = { big, -1, -1 }, h1[3] = { big, 6, -1 }, h2[3] = { -big, -1, 6 },
+                 h3[3] = { -big, 6, 6 };
+    EXPECT_EQ(lattice->Cut(h0, h1, h2, h3), 0);
+    EXPECT_NE(
+      lattice->GetLastError().find("the blade's coordinates are too large"), std::string::npos)
+      << big << ": " << lattice->GetLastError();
+  }
+  // A tiny blade has an area all the same (scaled before the test): no error.
+  const double t0[3] = { 1e-200, 0, 0 }, t1[3] = { 2e-200, 0, 0 }, t2[3] = { 1e-200, 1e-200, 0 },
+               t3[3] = { 2e-200, 1e-200, 0 };
+  EXPECT_EQ(lattice->Cut(t0, t1, t2, t3), 0);
+  EXPECT_TRUE(lattice->GetLastError().empty()) << lattice->GetLastError();
   // Far away: nothing, and no error.
   const double f0[3] = { 50, -1, -1 }, f1[3] = { 50, 6, -1 }, f2[3] = { 50, -1, 6 },
                f3[3] = { 50, 6, 6 };
@@ -618,7 +706,22 @@ TEST(Cut, FilterCutsAndCarriesTheMask)
   vtkNew<vtkChainMailFilter> filter;
   filter->SetInputData(input);
   filter->Update();
-  EXPECT_EQ(filter->GetOutput()->GetPointData()->GetArray("SeveredLinks"), nullptr);
+  {
+    // Uncut, the arrays are there all the same: nothing severed, one piece.
+    vtkPointData* pd = filter->GetOutput()->GetPointData();
+    auto* none = vtkUnsignedCharArray::SafeDownCast(pd->GetArray("SeveredLinks"));
+    auto* one = vtkIntArray::SafeDownCast(pd->GetArray("ComponentId"));
+    ASSERT_NE(none, nullptr);
+    ASSERT_NE(one, nullptr);
+    ASSERT_EQ(none->GetNumberOfTuples(), grid.Size());
+    ASSERT_EQ(one->GetNumberOfTuples(), grid.Size());
+    for (long e = 0; e < grid.Size(); ++e)
+    {
+      EXPECT_EQ(none->GetValue(e), 0);
+      EXPECT_EQ(one->GetValue(e), 0);
+    }
+    EXPECT_EQ(filter->GetNumberOfComponents(), 1);
+  }
   ErrorCatcher errors(filter);
   const double a[3] = { 6.5, -1, -1 }, b[3] = { 6.5, -1, 4 }, c[3] = { 6.5, 4, -1 },
                d[3] = { 6.5, 4, 4 };
@@ -670,6 +773,61 @@ TEST(Cut, FilterCutsAndCarriesTheMask)
   again->Update();
   EXPECT_EQ(again->GetLattice()->GetNumberOfSeveredLinks(), 9);
   EXPECT_EQ(again->GetNumberOfComponents(), 2);
+
+  // The deformed output itself as a new input (a deform of a deformed cut file): its severed
+  // links are far off their limits, and are not checked; the surviving ones are.
+  vtkNew<vtkStructuredGrid> deformed;
+  deformed->DeepCopy(filter->GetOutput());
+  vtkNew<vtkChainMailFilter> onward;
+  ErrorCatcher onwardErrors(onward);
+  onward->SetInputData(deformed);
+  onward->Update();
+  EXPECT_TRUE(onwardErrors.Errors.empty()) << onwardErrors.Errors;
+  ASSERT_TRUE(onward->GetLattice()->IsInitialized());
+  EXPECT_EQ(onward->GetLattice()->GetNumberOfSeveredLinks(), 9);
+  EXPECT_EQ(onward->GetNumberOfComponents(), 2);
+  EXPECT_LE(onward->GetLattice()->GetMaxLimitViolation(), 1e-6);
+  // The free piece still moves alone from there.
+  const std::vector<Vec3> start = Positions(onward->GetOutput()->GetPoints());
+  EXPECT_EQ(1.0, onward->MoveElement(8, 1, 1, 8.0, 1.0, 4.0));
+  const std::vector<Vec3> next = Positions(onward->GetOutput()->GetPoints());
+  for (long e = 0; e < grid.Size(); ++e)
+  {
+    if (e % grid.Dims[0] <= 6)
+    {
+      EXPECT_EQ(start[e], next[e]);
+    }
+  }
+  // The same grid with the mask cleared is a rest shape that breaks its limits, as before.
+  vtkNew<vtkStructuredGrid> unmasked;
+  unmasked->DeepCopy(deformed);
+  unmasked->GetPointData()->RemoveArray("SeveredLinks");
+  vtkNew<vtkChainMailFilter> strict;
+  ErrorCatcher strictErrors(strict);
+  strict->SetInputData(unmasked);
+  strict->Update();
+  EXPECT_NE(strictErrors.Errors.find("the rest shape violates the limits"), std::string::npos)
+    << strictErrors.Errors;
+}
+
+// The cut arrays follow a rebuilt lattice: a new, smaller, uncut input gets arrays of its
+// own size.
+TEST(Cut, FilterCutArraysFollowANewInput)
+{
+  Grid big;
+  big.Dims[0] = 8;
+  big.Dims[1] = big.Dims[2] = 3;
+  Grid small;
+  small.Dims[0] = small.Dims[1] = small.Dims[2] = 2;
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(MakeStructuredGrid(big));
+  filter->Update();
+  filter->SetInputData(MakeStructuredGrid(small));
+  filter->Update();
+  vtkPointData* pd = filter->GetOutput()->GetPointData();
+  ASSERT_NE(pd->GetArray("SeveredLinks"), nullptr);
+  EXPECT_EQ(pd->GetArray("SeveredLinks")->GetNumberOfTuples(), small.Size());
+  EXPECT_EQ(pd->GetArray("ComponentId")->GetNumberOfTuples(), small.Size());
 }
 
 // Collisions: a cell with a cut link is open (no solid), the cells beside it stay solid.
