@@ -322,6 +322,32 @@ bool vtkChainMailLattice::Initialize(const int dims[3], vtkPoints* rest, vtkData
       sum[a] += restData->GetComponent(id + in->Stride[a], a) - restData->GetComponent(id, a);
       ++count[a];
     });
+  // An axis whose links are all cut still needs a length (for a later heal): its cut links'.
+  if (in->Limits.SeveredCount > 0 && (!count[0] || !count[1] || !count[2]))
+  {
+    double cutSum[3] = { 0, 0, 0 };
+    vtkIdType cutCount[3] = { 0, 0, 0 };
+    for (vtkIdType id = 0; id < n; ++id)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        if (in->Limits.IsSevered(id, a))
+        {
+          cutSum[a] +=
+            restData->GetComponent(id + in->Stride[a], a) - restData->GetComponent(id, a);
+          ++cutCount[a];
+        }
+      }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      if (!count[a])
+      {
+        sum[a] = cutSum[a];
+        count[a] = cutCount[a];
+      }
+    }
+  }
   for (int a = 0; a < 3; ++a)
   {
     in->RestLength[a] = count[a] ? sum[a] / count[a] : 0.0;

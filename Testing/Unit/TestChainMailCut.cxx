@@ -810,6 +810,32 @@ TEST(Cut, FilterCutsAndCarriesTheMask)
     << strictErrors.Errors;
 }
 
+// An input whose every link along an axis is cut still measures that axis' rest length (from
+// the cut links), so healing one later has a length to hold.
+TEST(Cut, FilterInputWithAnAxisCutEverywhere)
+{
+  Grid grid;
+  grid.Dims[0] = 2;
+  grid.Dims[1] = grid.Dims[2] = 3;
+  grid.Spacing = { { 0.5, 1, 1 } };
+  vtkNew<vtkChainMailFilter> filter;
+  filter->SetInputData(MakeStructuredGrid(grid));
+  filter->Update();
+  const double a[3] = { 0.25, -1, -1 }, b[3] = { 0.25, -1, 4 }, c[3] = { 0.25, 4, -1 },
+               d[3] = { 0.25, 4, 4 };
+  ASSERT_EQ(filter->Cut(a, b, c, d), 9);
+  filter->Update();
+  vtkNew<vtkStructuredGrid> saved;
+  saved->DeepCopy(filter->GetOutput());
+  vtkNew<vtkChainMailFilter> again;
+  again->SetInputData(saved);
+  again->Update();
+  ASSERT_TRUE(again->GetLattice()->IsInitialized());
+  EXPECT_EQ(again->GetLattice()->GetNumberOfSeveredLinks(), 9);
+  EXPECT_DOUBLE_EQ(again->GetLattice()->GetRestLength(0), 0.5);
+  EXPECT_EQ(again->GetNumberOfComponents(), 2);
+}
+
 // The cut arrays follow a rebuilt lattice: a new, smaller, uncut input gets arrays of its
 // own size.
 TEST(Cut, FilterCutArraysFollowANewInput)
