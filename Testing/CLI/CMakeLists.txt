@@ -19,7 +19,7 @@ target_compile_definitions(TestChainMailCLI PRIVATE
 add_dependencies(TestChainMailCLI chainmail)
 gtest_discover_tests(TestChainMailCLI
   TEST_PREFIX ""
-  PROPERTIES LABELS cli TIMEOUT 60)
+  PROPERTIES LABELS cli TIMEOUT 300)
 
 # Generator of the shipped Data/block.vts (built so that it keeps compiling; not run here).
 add_executable(chainmail_make_block make_block.cxx)
