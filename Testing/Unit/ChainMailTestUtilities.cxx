@@ -1,6 +1,7 @@
 #include "ChainMailTestUtilities.h"
 
 #include "vtkChainMailLattice.h"
+#include "vtkIntArray.h"
 #include "vtkPoints.h"
 
 #include "vtkStructuredGrid.h"
@@ -339,6 +340,98 @@ std::vector<Vec3> ExactDefinition(const Grid& grid, const std::vector<Limits>& b
   }
   out[g] = t;
   return out;
+}
+
+Vec3 RandomTarget(std::mt19937& rng, const Grid& grid, double reach)
+{
+  Vec3 t;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = grid.Dims[a] * grid.Spacing[a];
+    std::uniform_real_distribution<double> u(-reach * extent, (1 + reach) * extent);
+    t[a] = grid.Origin[a] + u(rng);
+  }
+  return t;
+}
+
+vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& values)
+{
+  auto labels = vtkSmartPointer<vtkIntArray>::New();
+  labels->SetName("Label");
+  labels->SetNumberOfTuples(grid.Size());
+  for (long id = 0; id < grid.Size(); ++id)
+  {
+    labels->SetValue(id, values[id]);
+  }
+  return labels;
+}
+
+double MaxDifference(const std::vector<Vec3>& a, const std::vector<Vec3>& b, long& where)
+{
+  double worst = 0.0;
+  where = -1;
+  for (size_t id = 0; id < a.size(); ++id)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const double d = std::abs(a[id][c] - b[id][c]);
+      if (d > worst)
+      {
+        worst = d;
+        where = static_cast<long>(id);
+      }
+    }
+  }
+  return worst;
+}
+
+RandomMove RandomMoveAgainstExactDefinition(vtkChainMailLattice* lattice, const Grid& grid,
+  const std::vector<Limits>& byLabel, const std::vector<int>& label, bool useFloat,
+  std::mt19937& rng, const std::function<bool(long, int)>& severed)
+{
+  RandomMove result;
+  const long g = rng() % grid.Size();
+  if (!label[g])
+  {
+    return result;
+  }
+  result.Drawn = true;
+  double h = 0.0, extent = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    h = std::max(h, grid.Spacing[a]);
+    extent += std::abs(grid.Origin[a]) + grid.Dims[a] * grid.Spacing[a] * 3.0;
+  }
+  const double tolerance = useFloat ? 64 * 1.2e-7 * extent : 1e-9 * h;
+  const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
+    static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
+    static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
+  Vec3 target = RandomTarget(rng, grid, 0.3);
+  if (useFloat)
+  {
+    for (double& v : target)
+    {
+      v = static_cast<float>(v);
+    }
+  }
+  const std::vector<Vec3> before = Positions(lattice->GetPoints());
+  const double fraction = lattice->Move(ijk[0], ijk[1], ijk[2], target.data());
+  result.After = Positions(lattice->GetPoints());
+  result.MovedCount = lattice->GetLastMovedCount();
+  if (fraction != 1.0)
+  {
+    result.Failure = "moved only " + std::to_string(fraction) + " of the way";
+    return result;
+  }
+  long where = -1;
+  const double off = MaxDifference(
+    result.After, ExactDefinition(grid, byLabel, label, before, g, target, severed), where);
+  if (off > tolerance)
+  {
+    result.Failure = "element " + std::to_string(where) + " is " + std::to_string(off) +
+      " from the exact definition (tolerance " + std::to_string(tolerance) + ")";
+  }
+  return result;
 }
 
 }

@@ -8,9 +8,11 @@
 #include <array>
 #include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 class vtkChainMailLattice;
+class vtkIntArray;
 class vtkPoints;
 class vtkStructuredGrid;
 
@@ -68,6 +70,31 @@ std::vector<Vec3> ExactDefinition(const Grid& grid, const std::vector<Limits>& b
   const std::function<bool(long, int)>& severed = {});
 
 Grid RandomGrid(std::mt19937& rng, int maxPerAxis = 12);
+
+// A point within `reach` (a fraction of the extent) around the grid on every side.
+Vec3 RandomTarget(std::mt19937& rng, const Grid& grid, double reach);
+
+// A "Label" array of `values`, one per grid point.
+vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& values);
+
+// Largest component difference between `a` and `b`; `where` is its point id (-1 if none).
+double MaxDifference(const std::vector<Vec3>& a, const std::vector<Vec3>& b, long& where);
+
+// One random grab of `lattice` (built on `grid` with per-label limits) compared with
+// ExactDefinition: an element drawn at random goes toward a random target within 0.3 of the
+// extent, in full (the object is unpinned). Drawn is false when the draw hit no element
+// (label 0: nothing moved); Failure says how the result differs, empty when it is exact
+// within the rounding of the point type.
+struct RandomMove
+{
+  bool Drawn = false;
+  std::string Failure;
+  long MovedCount = 0;
+  std::vector<Vec3> After;
+};
+RandomMove RandomMoveAgainstExactDefinition(vtkChainMailLattice* lattice, const Grid& grid,
+  const std::vector<Limits>& byLabel, const std::vector<int>& label, bool useFloat,
+  std::mt19937& rng, const std::function<bool(long, int)>& severed = {});
 Limits RandomLimits(std::mt19937& rng);
 }
 

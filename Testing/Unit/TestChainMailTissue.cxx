@@ -56,18 +56,6 @@ Limits Rigid()
   return r;
 }
 
-vtkSmartPointer<vtkIntArray> Labels(const Grid& grid, const std::vector<int>& values)
-{
-  auto labels = vtkSmartPointer<vtkIntArray>::New();
-  labels->SetName("Label");
-  labels->SetNumberOfTuples(grid.Size());
-  for (long id = 0; id < grid.Size(); ++id)
-  {
-    labels->SetValue(id, values[id]);
-  }
-  return labels;
-}
-
 // Independent check of every existing link against the mean-of-ratios limits.
 double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
   const std::vector<int>& label, const std::vector<Vec3>& x)
@@ -113,17 +101,6 @@ double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
   return worst;
 }
 
-Vec3 RandomTarget(std::mt19937& rng, const Grid& grid, double reach)
-{
-  Vec3 t;
-  for (int a = 0; a < 3; ++a)
-  {
-    const double extent = grid.Dims[a] * grid.Spacing[a];
-    std::uniform_real_distribution<double> u(-reach * extent, (1 + reach) * extent);
-    t[a] = grid.Origin[a] + u(rng);
-  }
-  return t;
-}
 }
 
 //------------------------------------------------------------------------------
@@ -229,25 +206,6 @@ TEST(Tissue, RandomInhomogeneousNonConvexHoldLimits)
   EXPECT_GT(completed, 300);
 }
 
-double MaxDifference(const std::vector<Vec3>& a, const std::vector<Vec3>& b, long& where)
-{
-  double worst = 0.0;
-  where = -1;
-  for (size_t id = 0; id < a.size(); ++id)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      const double d = std::abs(a[id][c] - b[id][c]);
-      if (d > worst)
-      {
-        worst = d;
-        where = static_cast<long>(id);
-      }
-    }
-  }
-  return worst;
-}
-
 // Random inhomogeneous non-convex objects: two random tissues and rigid tissue, holes
 // (label 0) that cut the object into several components; double and float points. Every
 // move must give the exact definition: double to 1e-9 of a rest length, float to a few ulps
@@ -275,40 +233,13 @@ TEST(Tissue, RandomObjectsEqualTheExactDefinition)
     }
     ASSERT_TRUE(lattice->SetMaterials(Labels(grid, label), table, nullptr))
       << lattice->GetLastError();
-    double h = 0.0, extent = 0.0;
-    for (int a = 0; a < 3; ++a)
-    {
-      h = std::max(h, grid.Spacing[a]);
-      extent += std::abs(grid.Origin[a]) + grid.Dims[a] * grid.Spacing[a] * 3.0;
-    }
-    const double tolerance = useFloat ? 64 * 1.2e-7 * extent : 1e-9 * h;
     for (int move = 0; move < 8; ++move)
     {
-      const long g = rng() % grid.Size();
-      if (!label[g])
-      {
-        continue;
-      }
-      const int ijk[3] = { static_cast<int>(g % grid.Dims[0]),
-        static_cast<int>((g / grid.Dims[0]) % grid.Dims[1]),
-        static_cast<int>(g / (grid.Dims[0] * grid.Dims[1])) };
-      Vec3 target = RandomTarget(rng, grid, 0.3);
-      if (useFloat)
-      {
-        for (double& v : target)
-        {
-          v = static_cast<float>(v);
-        }
-      }
-      const std::vector<Vec3> before = Positions(lattice->GetPoints());
-      ASSERT_EQ(1.0, lattice->Move(ijk[0], ijk[1], ijk[2], target.data()));
-      const std::vector<Vec3> after = Positions(lattice->GetPoints());
-      const std::vector<Vec3> expected = ExactDefinition(grid, byLabel, label, before, g, target);
-      long where = -1;
-      ASSERT_LE(MaxDifference(after, expected, where), tolerance)
-        << "trial " << trial << " move " << move << " element " << where;
-      ++compared;
-      moved += lattice->GetLastMovedCount() > 1;
+      const RandomMove m =
+        RandomMoveAgainstExactDefinition(lattice, grid, byLabel, label, useFloat, rng);
+      ASSERT_TRUE(m.Failure.empty()) << "trial " << trial << " move " << move << ": " << m.Failure;
+      compared += m.Drawn;
+      moved += m.MovedCount > 1;
     }
   }
   EXPECT_GT(compared, 800);
