@@ -911,6 +911,90 @@ std::vector<std::string> DataFiles(const std::string& path, const std::string& f
   return files;
 }
 
+namespace
+{
+// MetaImage LIST: one file per (LIST nD) sub-volume; MetaIO reads as many files as the
+// DimSize needs and leaves the voxels of the missing ones uninitialised.
+bool CheckListCount(const Header& h, const std::string& value, std::string& error)
+{
+  const std::string* sizes = h.Find("DimSize");
+  std::vector<double> dims;
+  std::string bad;
+  if (!sizes || !ParseNumbers(*sizes, dims, bad) || dims.empty())
+  {
+    return true; // CheckSizes / ITK judge the DimSize
+  }
+  std::istringstream words(value);
+  std::string list, fileDims;
+  words >> list >> fileDims;
+  std::size_t per = dims.size() - 1; // MetaIO's default: slices of NDims - 1
+  if (!fileDims.empty())
+  {
+    per = static_cast<std::size_t>(std::atoi(fileDims.c_str()));
+  }
+  if (per < 1 || per >= dims.size())
+  {
+    per = dims.size() - 1;
+  }
+  double needed = 1;
+  for (std::size_t a = per; a < dims.size(); ++a)
+  {
+    needed *= dims[a];
+  }
+  const double named = static_cast<double>(h.ListFiles.size());
+  if (named < needed)
+  {
+    error = "has a LIST of data files too short: the LIST names " + Number(named) +
+      (named == 1 ? " file" : " files") + " where the image has " + Number(needed) +
+      (per + 1 == dims.size() ? " slices" : " sub-volumes");
+    return false;
+  }
+  return true;
+}
+
+// NRRD space directions: one vector per spatial axis, its length the spacing. ITK takes
+// a length that overflows when squared (1e155 and up) as spacing 1.
+bool CheckDirectionLengths(const Header& h, std::string& error)
+{
+  const std::string* value = h.Find("space directions");
+  if (!value)
+  {
+    return true;
+  }
+  std::size_t n = 0;
+  for (std::size_t open = value->find('('); open != std::string::npos;
+       open = value->find('(', open + 1))
+  {
+    const std::size_t close = value->find(')', open);
+    if (close == std::string::npos)
+    {
+      return true; // ITK judges the syntax
+    }
+    std::vector<double> v;
+    std::string bad;
+    ++n;
+    if (!ParseNumbers(value->substr(open + 1, close - open - 1), v, bad))
+    {
+      return true; // CheckNumbers has reported it
+    }
+    double length = 0;
+    for (double x : v)
+    {
+      length = std::hypot(length, x);
+    }
+    if (!std::isfinite(length) || length < 1e-6 || length > 1e6)
+    {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%g", length);
+      error = "has an absurd space directions field " + Shown(*value) + ": vector " +
+        std::to_string(n) + " has length " + text + "; expected 1e-06..1e+06 (millimetres)";
+      return false;
+    }
+  }
+  return true;
+}
+}
+
 bool CheckHeader(const std::string& path, const std::string& format, std::string& error)
 {
   if (format == "NIfTI")
@@ -963,7 +1047,7 @@ bool CheckHeader(const std::string& path, const std::string& format, std::string
   else
   {
     if (!CheckNumbers(h, "spacings", true, error) ||
-      !CheckNumbers(h, "space directions", false, error) ||
+      !CheckNumbers(h, "space directions", false, error) || !CheckDirectionLengths(h, error) ||
       !CheckNumbers(h, "space origin", false, error))
     {
       return false;
@@ -982,15 +1066,35 @@ bool CheckHeader(const std::string& path, const std::string& format, std::string
       return false;
     }
   }
-  if (value && *value == "LIST" && h.ListFiles.empty())
+  std::string first;
+  if (value)
+  {
+    std::istringstream(*value) >> first;
+  }
+  if (first == "LIST" && h.ListFiles.empty())
   {
     error = "has a LIST of data files with no file in it";
     return false;
   }
+  if (meta && first == "LIST" && !CheckListCount(h, *value, error))
+  {
+    return false;
+  }
+  struct stat self;
+  const bool haveSelf = ::stat(path.c_str(), &self) == 0;
   for (const std::string& file : DataFiles(path, format))
   {
     if (!CheckRegular(file, error))
     {
+      return false;
+    }
+    // MetaIO would read the header text as voxels.
+    struct stat st;
+    if (meta && haveSelf && ::stat(file.c_str(), &st) == 0 && st.st_dev == self.st_dev &&
+      st.st_ino == self.st_ino)
+    {
+      error = "names itself as its ElementDataFile " + Shown(*value) +
+        ": the header text would be read as voxels (use LOCAL for data after the header)";
       return false;
     }
   }

@@ -877,6 +877,20 @@ bool CheckSlicePositions(const std::vector<std::string>& files, std::string& err
     double p[3];
     if (numbers(scanner.GetValue(f.c_str(), ipp), 3, p))
     {
+      // ITK's series reader asserts (aborts) on positions whose differences overflow;
+      // the bound is the one origins have (CheckGeometry).
+      for (int k = 0; k < 3; ++k)
+      {
+        if (!std::isfinite(p[k]) || std::fabs(p[k]) > 1e12)
+        {
+          char text[64];
+          std::snprintf(text, sizeof(text), "%g", p[k]);
+          error = "has a DICOM slice at an absurd position (ImagePositionPatient (0020,0032)): " +
+            fs::path(f).filename().string() + " has " + text + " along axis " + std::to_string(k) +
+            "; expected at most 1e+12 (millimetres)";
+          return false;
+        }
+      }
       ++withPosition;
       at.emplace_back(
         p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2], fs::path(f).filename().string());

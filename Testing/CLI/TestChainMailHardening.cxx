@@ -1084,8 +1084,10 @@ std::pair<std::size_t, std::size_t> DicomValue(
   if (std::isupper(static_cast<unsigned char>(bytes[at + 4])) &&
     std::isupper(static_cast<unsigned char>(bytes[at + 5])))
   {
-    const std::size_t length = static_cast<unsigned char>(bytes[at + 6]) |
-      (static_cast<std::size_t>(static_cast<unsigned char>(bytes[at + 7])) << 8);
+    // Explicit VR: "DS" and a 2-byte length; implicit VR: a 4-byte length (< 64 KiB here).
+    const std::size_t len = bytes.compare(at + 4, 2, "DS") == 0 ? at + 6 : at + 4;
+    const std::size_t length = static_cast<unsigned char>(bytes[len]) |
+      (static_cast<std::size_t>(static_cast<unsigned char>(bytes[len + 1])) << 8);
     return { at + 8, length };
   }
   std::uint32_t length;
@@ -1375,4 +1377,94 @@ TEST_F(Harden, AShortWriteIsNeverCommittedAsWhole)
     EXPECT_NE(err.find(name), std::string::npos) << err;
     EXPECT_EQ(Leftovers(this->Dir), std::vector<std::string>{});
   }
+}
+
+TEST_F(Harden, MetaImageListShorterThanItsSlicesIsRefused)
+{
+  // MetaIO reads the files the LIST names and leaves the other slices uninitialised.
+  this->WriteText("slice0.raw", std::string(32, '\1'));
+  this->WriteText("slice1.raw", std::string(32, '\2'));
+  for (const char* list : { "LIST 2D", "LIST" })
+  {
+    SCOPED_TRACE(list);
+    const std::string scan = this->WriteText("list.mhd",
+      std::string("ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_SHORT\n"
+                  "ElementDataFile = ") +
+        list + "\nslice0.raw\n");
+    ExpectError(
+      this->Run({ "info", scan }), 1, "the LIST names 1 file where the image has 4 slices");
+    const Result r =
+      this->Run({ "deform", scan, "-o", this->Path("out.vts"), "--moves", this->Moves(Move) });
+    ExpectBadInput(r, "the LIST names 1 file where the image has 4 slices");
+    EXPECT_FALSE(fs::exists(this->Path("out.vts")));
+  }
+  // As many files as slices is read.
+  this->WriteText("slice2.raw", std::string(32, '\3'));
+  this->WriteText("slice3.raw", std::string(32, '\4'));
+  const std::string whole = this->WriteText("whole.mhd",
+    "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_SHORT\n"
+    "ElementDataFile = LIST 2D\nslice0.raw\nslice1.raw\nslice2.raw\nslice3.raw\n");
+  const Result r = this->Run({ "info", whole });
+  EXPECT_EQ(r.Code, 0) << r.Err;
+  EXPECT_NE(r.Out.find("dimensions: 4 4 4\n"), std::string::npos) << r.Out;
+}
+
+TEST_F(Harden, MetaImageNamingItselfAsItsDataFileIsRefused)
+{
+  const std::string header = "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+                             "ElementType = MET_UCHAR\nElementDataFile = ";
+  for (const char* name : { "self.mhd", "./self.mhd" })
+  {
+    SCOPED_TRACE(name);
+    // Long enough that the header text would pass for the voxels.
+    const std::string scan = this->WriteText("self.mhd", header + name + "\n");
+    ExpectBadInput(this->Run({ "info", scan }), "names itself as its ElementDataFile");
+  }
+}
+
+TEST_F(Harden, NrrdSpaceDirectionsOfAbsurdLengthAreRefused)
+{
+  // ITK read lengths whose square overflows (1e155 and up) as spacing 1.
+  const std::pair<const char*, const char*> cases[] = { { "1e155", "1e+155" },
+    { "1e300", "1e+300" }, { "1e10", "1e+10" }, { "0", "0" } };
+  for (const auto& c : cases)
+  {
+    SCOPED_TRACE(c.first);
+    const std::string scan = this->WriteText("dir.nhdr",
+      std::string("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nspace: RAS\n"
+                  "space directions: (0,1,0) (") +
+        c.first + ",0,0) (0,0,1)\nencoding: raw\ndata file: dir.raw\n");
+    this->WriteText("dir.raw", std::string(8, '\1'));
+    ExpectBadInput(this->Run({ "info", scan }),
+      std::string("absurd space directions field \"(0,1,0) (") + c.first +
+        ",0,0) (0,0,1)\": vector 2 has length " + c.second);
+  }
+}
+
+TEST_F(Harden, DicomSlicePositionsBeyondTheOriginRangeAreRefusedNotFatal)
+{
+  // ITK's series reader asserted (vnl_matrix::assert_finite, abort) on slices 1e300 apart.
+  const std::string dir = this->Path("series");
+  const std::vector<std::string> files = WriteSeries(dir);
+  ASSERT_EQ(files.size(), 16u);
+  const std::string tag("\x20\x00\x32\x00", 4);
+  for (std::size_t n = 0; n < files.size(); ++n)
+  {
+    std::string bytes = Slurp(files[n]);
+    const std::size_t at = bytes.find(tag);
+    ASSERT_NE(at, std::string::npos) << files[n];
+    // Explicit VR: "DS" and a 2-byte length; implicit VR: a 4-byte length (< 64 KiB here).
+    const std::size_t len = bytes.compare(at + 4, 2, "DS") == 0 ? at + 6 : at + 4;
+    const std::size_t length = static_cast<unsigned char>(bytes[len]) |
+      (static_cast<std::size_t>(static_cast<unsigned char>(bytes[len + 1])) << 8);
+    std::string value = "0\\0\\" + std::to_string(n) + "e300";
+    value.resize((value.size() + 1) / 2 * 2, ' '); // DICOM values have even lengths
+    bytes.replace(at + 8, length, value);
+    bytes[len] = static_cast<char>(value.size());
+    bytes[len + 1] = 0;
+    std::ofstream(files[n], std::ios::binary | std::ios::trunc) << bytes;
+  }
+  ExpectBadInput(this->Run({ "info", dir }),
+    "absurd position (ImagePositionPatient (0020,0032)): " +
+      fs::path(files[1]).filename().string() + " has 1e+300 along axis 2");
 }
