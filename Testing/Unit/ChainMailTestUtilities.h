@@ -71,6 +71,13 @@ std::vector<Vec3> ExactDefinition(const Grid& grid, const std::vector<Limits>& b
 
 Grid RandomGrid(std::mt19937& rng, int maxPerAxis = 12);
 
+// Largest violation of any link between two elements (label != 0) of `x`, each link taking
+// the mean of its two elements' limits, relative to its rest length; links `severed` cuts
+// (none when empty) are skipped.
+double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
+  const std::vector<int>& label, const std::vector<Vec3>& x,
+  const std::function<bool(long, int)>& severed = {});
+
 // A point within `reach` (a fraction of the extent) around the grid on every side.
 Vec3 RandomTarget(std::mt19937& rng, const Grid& grid, double reach);
 

@@ -37,52 +37,6 @@ vtkChainMailTissueTable::Tissue MakeTissue(int label, const Limits& l, double te
   return t;
 }
 
-// Independent check of every surviving link (labels as in ExactDefinition).
-double MaxViolationSurviving(const Grid& grid, const std::vector<Limits>& byLabel,
-  const std::vector<int>& label, const std::vector<Vec3>& x,
-  const std::function<bool(long, int)>& severed)
-{
-  double worst = 0.0;
-  for (int k = 0; k < grid.Dims[2]; ++k)
-  {
-    for (int j = 0; j < grid.Dims[1]; ++j)
-    {
-      for (int i = 0; i < grid.Dims[0]; ++i)
-      {
-        const long e = grid.Id(i, j, k);
-        const int ijk[3] = { i, j, k };
-        for (int a = 0; a < 3; ++a)
-        {
-          if (ijk[a] + 1 >= grid.Dims[a] || severed(e, a))
-          {
-            continue;
-          }
-          int nb[3] = { i, j, k };
-          ++nb[a];
-          const long n = grid.Id(nb[0], nb[1], nb[2]);
-          if (!label[e] || !label[n])
-          {
-            continue;
-          }
-          const Limits& u = byLabel[label[e]];
-          const Limits& v = byLabel[label[n]];
-          const double h = grid.Spacing[a];
-          for (int c = 0; c < 3; ++c)
-          {
-            const double lo = c == a ? 0.5 * (u.Compression[a] + v.Compression[a]) * h
-                                     : -0.5 * (u.Shear[a] + v.Shear[a]) * h;
-            const double hi = c == a ? 0.5 * (u.Stretch[a] + v.Stretch[a]) * h
-                                     : 0.5 * (u.Shear[a] + v.Shear[a]) * h;
-            const double d = x[n][c] - x[e][c];
-            worst = std::max(worst, std::max(lo - d, d - hi) / h);
-          }
-        }
-      }
-    }
-  }
-  return worst;
-}
-
 // A plane x = x0 as a blade swept across the whole y-z extent [-m, m]^2.
 vtkIdType CutPlaneX(
   vtkChainMailLattice* lattice, double x0, double ylo, double yhi, double zlo, double zhi)
@@ -155,7 +109,7 @@ TEST(Cut, FullPlanarCutSeparatesTheBar)
     }
     std::vector<int> label(grid.Size(), 1);
     const std::vector<Limits> byLabel = { Limits(), Limits() };
-    EXPECT_LE(MaxViolationSurviving(grid, byLabel, label, after, SeveredOf(lattice)), 1e-5);
+    EXPECT_LE(MaxViolationMixed(grid, byLabel, label, after, SeveredOf(lattice)), 1e-5);
     EXPECT_LE(lattice->GetMaxLimitViolation(), 1e-5);
     // Relaxation pulls nothing across the cut either.
     lattice->Relax(50, 1e-9);
@@ -170,7 +124,7 @@ TEST(Cut, FullPlanarCutSeparatesTheBar)
         }
       }
     }
-    EXPECT_LE(MaxViolationSurviving(grid, byLabel, label, relaxed, SeveredOf(lattice)), 1e-5);
+    EXPECT_LE(MaxViolationMixed(grid, byLabel, label, relaxed, SeveredOf(lattice)), 1e-5);
   }
 }
 
@@ -324,7 +278,7 @@ TEST(Cut, RandomCutObjectsEqualTheExactDefinition)
         continue;
       }
       ASSERT_TRUE(m.Failure.empty()) << "trial " << trial << " move " << move << ": " << m.Failure;
-      ASSERT_LE(MaxViolationSurviving(grid, byLabel, label, m.After, severed), 1e-5);
+      ASSERT_LE(MaxViolationMixed(grid, byLabel, label, m.After, severed), 1e-5);
       ++compared;
       moved += m.MovedCount > 1;
       // A few relaxation sweeps, each keeping every surviving link.
@@ -332,8 +286,7 @@ TEST(Cut, RandomCutObjectsEqualTheExactDefinition)
       {
         lattice->Relax(1, 0.0);
         ASSERT_LE(
-          MaxViolationSurviving(grid, byLabel, label, Positions(lattice->GetPoints()), severed),
-          1e-5)
+          MaxViolationMixed(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
           << "trial " << trial << " sweep " << sweep;
       }
     }
@@ -398,7 +351,7 @@ TEST(Cut, TearingBreaksTheMostStretchedLink)
   EXPECT_EQ(after[0], before[0]) << "the far end stops following";
   // Every link that survives holds, and only tears that the yank demanded happened.
   const std::vector<Limits> byLabel = { Limits(), soft };
-  EXPECT_LE(MaxViolationSurviving(grid, byLabel, label, after, SeveredOf(lattice)), 1e-9);
+  EXPECT_LE(MaxViolationMixed(grid, byLabel, label, after, SeveredOf(lattice)), 1e-9);
   EXPECT_EQ(lattice->GetNumberOfSeveredLinks(), lattice->GetLastTornCount());
 }
 
@@ -850,11 +803,11 @@ TEST(Cut, RandomTearingKeepsEverySurvivingLink)
       cut = lattice->GetNumberOfSeveredLinks();
       tore += lattice->GetLastTornCount() > 0;
       ASSERT_LE(
-        MaxViolationSurviving(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
+        MaxViolationMixed(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
         << "trial " << trial << " move " << move;
       lattice->Relax(1, 0.0);
       ASSERT_LE(
-        MaxViolationSurviving(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
+        MaxViolationMixed(grid, byLabel, label, Positions(lattice->GetPoints()), severed), 1e-5)
         << "trial " << trial << " move " << move << " relaxed";
     }
   }

@@ -56,51 +56,6 @@ Limits Rigid()
   return r;
 }
 
-// Independent check of every existing link against the mean-of-ratios limits.
-double MaxViolationMixed(const Grid& grid, const std::vector<Limits>& byLabel,
-  const std::vector<int>& label, const std::vector<Vec3>& x)
-{
-  double worst = 0.0;
-  for (int k = 0; k < grid.Dims[2]; ++k)
-  {
-    for (int j = 0; j < grid.Dims[1]; ++j)
-    {
-      for (int i = 0; i < grid.Dims[0]; ++i)
-      {
-        const long e = grid.Id(i, j, k);
-        const int ijk[3] = { i, j, k };
-        for (int a = 0; a < 3; ++a)
-        {
-          if (ijk[a] + 1 >= grid.Dims[a])
-          {
-            continue;
-          }
-          int nb[3] = { i, j, k };
-          ++nb[a];
-          const long n = grid.Id(nb[0], nb[1], nb[2]);
-          if (!label[e] || !label[n])
-          {
-            continue;
-          }
-          const Limits& u = byLabel[label[e]];
-          const Limits& v = byLabel[label[n]];
-          const double h = grid.Spacing[a];
-          for (int c = 0; c < 3; ++c)
-          {
-            const double lo = c == a ? 0.5 * (u.Compression[a] + v.Compression[a]) * h
-                                     : -0.5 * (u.Shear[a] + v.Shear[a]) * h;
-            const double hi = c == a ? 0.5 * (u.Stretch[a] + v.Stretch[a]) * h
-                                     : 0.5 * (u.Shear[a] + v.Shear[a]) * h;
-            const double d = x[n][c] - x[e][c];
-            worst = std::max(worst, std::max(lo - d, d - hi) / h);
-          }
-        }
-      }
-    }
-  }
-  return worst;
-}
-
 }
 
 //------------------------------------------------------------------------------
